@@ -1,0 +1,56 @@
+cmake_minimum_required(VERSION 3.20)
+project(nhdiff VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Geometry of non-holonomic diffusion, computable")
+
+option(NHDIFF_BUILD_TESTS "Build the unit tests and register the claims with ctest" ${PROJECT_IS_TOP_LEVEL})
+option(NHDIFF_BUILD_BENCH "Build the Google Benchmark suites" ${PROJECT_IS_TOP_LEVEL})
+option(NHDIFF_WERROR "Treat warnings as errors" OFF)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
+endif()
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+include(GNUInstallDirs)
+include(cmake/nhdiffDependencies.cmake)
+
+# Warnings live on an INTERFACE target linked privately by our own targets,
+# never in global flags.
+add_library(nhdiff_dev INTERFACE)
+target_compile_options(nhdiff_dev INTERFACE -Wall -Wextra $<$<BOOL:${NHDIFF_WERROR}>:-Werror>)
+
+if(NHDIFF_BUILD_TESTS)
+  enable_testing()
+  include(GoogleTest)
+endif()
+
+include(cmake/nhdiffHelpers.cmake)
+add_subdirectory(geometry)
+add_subdirectory(stochastic)
+add_subdirectory(mechanics)
+add_subdirectory(verify)
+add_subdirectory(cli)
+if(NHDIFF_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(NHDIFF_BUILD_TESTS)
+  add_subdirectory(examples)
+endif()
+
+# ---- install and export the CMake package --------------------------------
+include(CMakePackageConfigHelpers)
+install(EXPORT nhdiffTargets NAMESPACE nhdiff:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nhdiff)
+configure_package_config_file(cmake/nhdiffConfig.cmake.in
+  ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nhdiff)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfigVersion.cmake
+  COMPATIBILITY SameMajorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nhdiff)

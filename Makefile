@@ -1,0 +1,34 @@
+# Thin wrapper: set-up, configure, build, verify, test.  See README.md.
+BUILD ?= build
+JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
+CMAKE_ARGS ?=
+
+.PHONY: all deps configure build verify test report bench orders clean
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt: | deps
+	cmake -S . -B $(BUILD) -G Ninja -DCMAKE_BUILD_TYPE=Release $(CMAKE_ARGS)
+
+configure: deps $(BUILD)/CMakeCache.txt
+
+build: configure
+	cmake --build $(BUILD) -j $(JOBS)
+
+verify: build
+	$(BUILD)/nhdiff verify
+
+test: build
+	ctest --test-dir $(BUILD) --output-on-failure -j $(JOBS)
+
+report: build
+	$(BUILD)/nhdiff report --out papers
+
+bench: build
+	$(BUILD)/bench/nhdiff_bench
+
+clean:
+	rm -rf $(BUILD)

@@ -1,0 +1,17 @@
+add_executable(nhdiff main.cpp cmd_verify.cpp cmd_report.cpp cmd_systems.cpp cmd_simulate.cpp)
+target_link_libraries(nhdiff PRIVATE nhdiff::verify nhdiff::mechanics nhdiff::stochastic
+                                     nhdiff::geometry CLI11::CLI11 nlohmann_json::nlohmann_json
+                                     fmt::fmt nhdiff_dev)
+# The program lands at build/nhdiff (README contract).
+set_target_properties(nhdiff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS nhdiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(NHDIFF_BUILD_TESTS)
+  # Every claim with a check becomes a ctest test `claim:<id>` (quick mode).
+  # The list is read from the built program at ctest time, like
+  # gtest_discover_tests, so a newly registered claim needs no CMake edit.
+  set(_claims_file ${CMAKE_BINARY_DIR}/nhdiff_claims_tests.cmake)
+  configure_file(${PROJECT_SOURCE_DIR}/cmake/discover_claims.cmake.in
+                 ${CMAKE_BINARY_DIR}/discover_claims.cmake @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${CMAKE_BINARY_DIR}/discover_claims.cmake)
+  add_subdirectory(tests)
+endif()

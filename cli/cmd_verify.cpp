@@ -1,0 +1,4 @@
+#include "commands.hpp"
+namespace nhdiff::cli {
+void add_verify_command(CLI::App& app, int& exit_code) { (void)app; (void)exit_code; }
+}

@@ -1,0 +1,21 @@
+#pragma once
+// Subcommands of the `nhdiff` program.  Each add_* function registers one or
+// more subcommands on the CLI11 app; the callback stores the process exit
+// status in `exit_code` (0 ok, 1 a claim failed / a run failed, 2 usage or
+// input error).  Errors go to stderr as one line naming the bad argument.
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace nhdiff::cli {
+
+void add_verify_command(CLI::App& app, int& exit_code);
+void add_report_command(CLI::App& app, int& exit_code);
+/// systems, drift, measure (mechanics layer).
+void add_system_commands(CLI::App& app, int& exit_code);
+/// simulate (stochastic layer, built-in systems).
+void add_simulate_command(CLI::App& app, int& exit_code);
+
+/// Print "nhdiff: <msg>" on stderr and return 2.
+int usage_error(const std::string& msg);
+
+}  // namespace nhdiff::cli

@@ -1,0 +1,3 @@
+#include <gtest/gtest.h>
+#include "nhdiff/geometry/autodiff.hpp"
+TEST(Autodiff, Placeholder) { SUCCEED(); }

@@ -1,0 +1,6 @@
+nhdiff_add_layer(mechanics
+  SOURCES src/mechanics.cpp
+  DEPENDS nhdiff::geometry nhdiff::stochastic)
+if(NHDIFF_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

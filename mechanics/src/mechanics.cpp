@@ -1,0 +1,1 @@
+// Compiled part of the mechanics layer (explicit instantiations for double).

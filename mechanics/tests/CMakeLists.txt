@@ -1,0 +1,1 @@
+# mechanics layer unit tests are added here

@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs the Debian packages nhdiff needs, only those that are missing.
+set -euo pipefail
+pkgs=(cmake ninja-build g++ make ccache libeigen3-dev libceres-dev libboost-dev libgtest-dev libgmock-dev
+      libbenchmark-dev librandom123-dev libcli11-dev nlohmann-json3-dev libfmt-dev gnuplot-nox)
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then exit 0; fi
+echo "install-deps: installing ${missing[*]}" >&2
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"

@@ -1,0 +1,6 @@
+nhdiff_add_layer(stochastic
+  SOURCES src/stochastic.cpp
+  DEPENDS nhdiff::geometry Threads::Threads)
+if(NHDIFF_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

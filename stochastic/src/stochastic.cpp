@@ -1,0 +1,1 @@
+// Compiled part of the stochastic layer (explicit instantiations for double).

@@ -1,0 +1,1 @@
+# stochastic layer unit tests are added here

@@ -1,0 +1,100 @@
+#pragma once
+// The claim registry.  Every claim of ../shared/CLAIMS.md has an entry in the
+// catalogue (id, paper reference, statement); a layer attaches a check to an
+// id with add_check().  A check returns its measured residual or estimate
+// with the tolerance and how the tolerance was justified; the verdict is one
+// of confirmed / corrected / failed (pending while no check exists).
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace nhdiff::verify {
+
+enum class Kind { identity, statistical };
+enum class Verdict { confirmed, corrected, failed, pending };
+
+const char* to_string(Kind k);
+const char* to_string(Verdict v);
+
+/// What a check is given: its own seed (derived from the global --seed and
+/// the claim id, so that one claim rerun alone gives the same numbers) and
+/// the mode (quick = sized for ctest/CI, full = `make verify`).
+struct Context {
+  std::uint64_t seed = 0;
+  bool quick = false;
+  /// A generator seeded with this claim's seed.
+  std::mt19937_64 rng() const { return std::mt19937_64(seed); }
+};
+
+/// Result of one check.  residual: max |printed − computed| (identity) or
+/// |estimate − expected| (statistical); tolerance: the bound it is compared
+/// with; stderr_: standard error of a Monte Carlo estimate (NaN for
+/// identities → JSON null); detail: sample counts, seeds, how the tolerance
+/// was derived, which mode's counts were used.
+struct Result {
+  Verdict verdict = Verdict::failed;
+  double residual = std::numeric_limits<double>::quiet_NaN();
+  double tolerance = std::numeric_limits<double>::quiet_NaN();
+  double stderr_ = std::numeric_limits<double>::quiet_NaN();
+  std::string detail;
+};
+
+/// An erratum: what the paper prints, what is right, and the evidence.
+struct Erratum {
+  std::string printed;
+  std::string correct;
+  std::string evidence;
+};
+
+using CheckFn = std::function<Result(const Context&)>;
+
+struct Claim {
+  std::string id;
+  std::string ref;        // section / equation of the paper
+  std::string statement;  // one line, our words
+  Kind kind = Kind::identity;
+  CheckFn check;          // empty → pending
+  std::optional<Erratum> erratum;
+  std::string where;      // source file of the check
+};
+
+class Registry {
+ public:
+  /// The registry with the whole catalogue and every layer's checks.
+  static Registry& instance();
+
+  /// Attach a check to a catalogue id; throws if the id is unknown or
+  /// already has one.  `where` names the file that implements the check.
+  void add_check(const std::string& id, Kind kind, CheckFn fn, const std::string& where,
+                 std::optional<Erratum> erratum = std::nullopt);
+
+  const std::vector<Claim>& claims() const { return claims_; }
+  const Claim* find(const std::string& id) const;
+
+  /// Seed of claim `id` under global seed `global`.
+  static std::uint64_t claim_seed(std::uint64_t global, const std::string& id);
+
+  /// Run one claim; exceptions become a `failed` verdict with the message.
+  Result run(const Claim& c, std::uint64_t global_seed, bool quick) const;
+
+  void add_catalogue_entry(const std::string& id, const std::string& ref,
+                           const std::string& statement);
+
+ private:
+  std::vector<Claim> claims_;
+};
+
+/// Helper for identity checks: confirmed if residual ≤ tolerance.
+Result identity_result(double residual, double tolerance, std::string detail,
+                       bool corrected = false);
+
+/// Helper for statistical checks: |estimate − expected| ≤ k·stderr + bias.
+Result statistical_result(double estimate, double expected, double stderr_, double k,
+                          double bias_budget, std::string detail, bool corrected = false);
+
+}  // namespace nhdiff::verify
