@@ -1,6 +1,7 @@
 nhdiff_add_layer(verify
   SOURCES src/registry.cpp src/catalogue.cpp src/report.cpp
           src/claims_geometry.cpp src/claims_mechanics.cpp src/claims_stochastic.cpp
+          src/claims_stochastic_geometry.cpp
   DEPENDS nhdiff::geometry nhdiff::stochastic nhdiff::mechanics nlohmann_json::nlohmann_json fmt::fmt)
 if(NHDIFF_BUILD_TESTS)
   add_subdirectory(tests)

@@ -8,6 +8,7 @@ void register_catalogue(Registry& r);
 void register_geometry_claims(Registry& r);
 void register_mechanics_claims(Registry& r);
 void register_stochastic_claims(Registry& r);
+void register_stochastic_geometry_claims(Registry& r);
 
 const char* to_string(Kind k) { return k == Kind::identity ? "identity" : "statistical"; }
 
@@ -28,6 +29,7 @@ Registry& Registry::instance() {
     register_geometry_claims(*reg);
     register_mechanics_claims(*reg);
     register_stochastic_claims(*reg);
+    register_stochastic_geometry_claims(*reg);
     return reg;
   }();
   return *r;
