@@ -1,4 +1,179 @@
+// nhdiff verify — run the claim checks and print the verdict table.
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <iomanip>
+#include <iostream>
+#include <regex>
+#include <sstream>
+#include <unistd.h>
+
 #include "commands.hpp"
+#include "nhdiff/verify/registry.hpp"
+
 namespace nhdiff::cli {
-void add_verify_command(CLI::App& app, int& exit_code) { (void)app; (void)exit_code; }
+namespace {
+
+struct VerifyOptions {
+  std::string filter;
+  bool list = false;
+  bool quick = false;
+  bool json = false;
+  bool ctest = false;
+  std::uint64_t seed = 20260101;
+};
+
+nlohmann::json number_or_null(double x) {
+  if (std::isfinite(x)) return x;
+  return nullptr;
 }
+
+/// Regex matching exactly `id` (for ctest's per-claim filter).
+std::string exact_regex(const std::string& id) {
+  std::string out = "^";
+  for (char ch : id) {
+    if (std::string("\\^$.|?*+()[]{}").find(ch) != std::string::npos) out += '\\';
+    out += ch;
+  }
+  return out + "$";
+}
+
+std::string fmt_num(double x) {
+  if (!std::isfinite(x)) return "-";
+  std::ostringstream os;
+  os << std::setprecision(3) << std::scientific << x;
+  return os.str();
+}
+
+std::string clip(const std::string& s, size_t n) {
+  // Clip on a UTF-8 character boundary.
+  if (s.size() <= n) return s;
+  size_t k = n;
+  while (k > 0 && (static_cast<unsigned char>(s[k]) & 0xC0) == 0x80) --k;
+  return s.substr(0, k) + "…";
+}
+
+int run_verify(const VerifyOptions& o) {
+  using namespace nhdiff::verify;
+  const Registry& reg = Registry::instance();
+  std::regex re;
+  try {
+    re = std::regex(o.filter.empty() ? std::string(".*") : o.filter);
+  } catch (const std::regex_error& e) {
+    return usage_error("verify: --filter '" + o.filter + "' is not a valid regular expression");
+  }
+  std::vector<const Claim*> selected;
+  for (const auto& c : reg.claims())
+    if (o.filter.empty() || std::regex_search(c.id, re)) selected.push_back(&c);
+  if (!o.filter.empty() && selected.empty())
+    return usage_error("verify: --filter '" + o.filter + "' matches no claim id");
+
+  if (o.ctest) {  // machine list for cmake/discover_claims.cmake.in
+    for (const Claim* c : selected)
+      if (c->check) std::cout << c->id << '\t' << exact_regex(c->id) << '\n';
+    return 0;
+  }
+
+  nlohmann::json out;
+  out["claims"] = nlohmann::json::array();
+  int counts[4] = {0, 0, 0, 0};
+  const bool tty = !o.json && isatty(STDOUT_FILENO);
+  if (!o.json) {
+    std::cout << std::left << std::setw(28) << "id" << std::setw(30) << "reference"
+              << std::setw(12) << "kind" << std::setw(11) << "residual" << std::setw(11)
+              << "tolerance" << std::setw(11) << "stderr" << "verdict\n";
+  }
+  for (const Claim* c : selected) {
+    Result r;
+    double secs = 0;
+    if (o.list) {
+      r.verdict = c->check ? Verdict::confirmed : Verdict::pending;  // placeholder
+    } else {
+      auto t0 = std::chrono::steady_clock::now();
+      r = reg.run(*c, o.seed, o.quick);
+      secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    nlohmann::json j;
+    j["id"] = c->id;
+    j["ref"] = c->ref;
+    j["kind"] = to_string(c->kind);
+    j["statement"] = c->statement;
+    if (o.list) {
+      j["verdict"] = c->check ? nlohmann::json(nullptr) : nlohmann::json("pending");
+      j["residual"] = nullptr;
+      j["tolerance"] = nullptr;
+      j["stderr"] = nullptr;
+      j["detail"] = c->check ? ("check in " + c->where) : "no check yet";
+      if (!c->check) ++counts[static_cast<int>(Verdict::pending)];
+    } else {
+      j["verdict"] = to_string(r.verdict);
+      j["residual"] = number_or_null(r.residual);
+      j["tolerance"] = number_or_null(r.tolerance);
+      j["stderr"] = number_or_null(r.stderr_);
+      j["detail"] = r.detail;
+      j["seconds"] = secs;
+      j["seed"] = c->check ? Registry::claim_seed(o.seed, c->id) : 0;
+      ++counts[static_cast<int>(r.verdict)];
+    }
+    if (c->erratum) {
+      j["erratum"] = {{"printed", c->erratum->printed},
+                      {"correct", c->erratum->correct},
+                      {"evidence", c->erratum->evidence}};
+    }
+    out["claims"].push_back(j);
+    if (!o.json) {
+      std::string verdict = o.list ? (c->check ? "has check" : "pending") : to_string(r.verdict);
+      if (tty && !o.list) {
+        const char* col = r.verdict == Verdict::failed      ? "\033[31m"
+                          : r.verdict == Verdict::pending   ? "\033[33m"
+                          : r.verdict == Verdict::corrected ? "\033[36m"
+                                                            : "\033[32m";
+        verdict = std::string(col) + verdict + "\033[0m";
+      }
+      std::cout << std::left << std::setw(28) << c->id << std::setw(30) << clip(c->ref, 28)
+                << std::setw(12) << to_string(c->kind) << std::setw(11)
+                << (o.list ? "-" : fmt_num(r.residual)) << std::setw(11)
+                << (o.list ? "-" : fmt_num(r.tolerance)) << std::setw(11)
+                << (o.list ? "-" : fmt_num(r.stderr_)) << verdict << "\n";
+      if (!o.list && (r.verdict == Verdict::failed || !o.quick) && !r.detail.empty())
+        std::cout << "    " << r.detail << "\n";
+      std::cout.flush();
+    }
+  }
+  out["summary"] = {{"confirmed", counts[0]},
+                    {"corrected", counts[1]},
+                    {"failed", counts[2]},
+                    {"pending", counts[3]}};
+  out["seed"] = o.seed;
+  out["mode"] = o.quick ? "quick" : "full";
+  if (o.json) {
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << "\nsummary: " << counts[0] << " confirmed, " << counts[1] << " corrected, "
+              << counts[2] << " failed, " << counts[3] << " pending"
+              << (o.list ? "" : (o.quick ? "  (quick mode)" : "  (full mode)"))
+              << "  seed " << o.seed << "\n";
+  }
+  return counts[static_cast<int>(Verdict::failed)] > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+void add_verify_command(CLI::App& app, int& exit_code) {
+  auto opts = std::make_shared<VerifyOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "verify", "Run the numerical check of every claim of the paper and print the verdicts");
+  sub->add_option("--filter", opts->filter, "Only claims whose id matches this regular expression");
+  sub->add_flag("--list", opts->list, "List the claim ids (pending ones too) without running them");
+  sub->add_flag("--quick", opts->quick, "Path and sample counts sized for CI (what ctest runs)");
+  sub->add_option("--seed", opts->seed,
+                  "Global seed; each claim's seed derives from it and the claim id")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_flag("--json", opts->json, "Machine-readable output on stdout");
+  sub->add_flag("--ctest", opts->ctest, "With --list: id<TAB>exact-regex per checked claim")
+      ->group("");  // hidden: used by the ctest discovery script
+  sub->callback([opts, &exit_code] { exit_code = run_verify(*opts); });
+}
+
+}  // namespace nhdiff::cli

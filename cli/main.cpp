@@ -20,6 +20,14 @@ int main(int argc, char** argv) {
   add_report_command(app, exit_code);
   add_system_commands(app, exit_code);
   add_simulate_command(app, exit_code);
+  if (argc > 1 && argv[1][0] != '-') {
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
+      known = known || sub->check_name(argv[1]);
+    if (!known)
+      return usage_error(std::string("unknown subcommand '") + argv[1] +
+                         "' (try: nhdiff --help)");
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

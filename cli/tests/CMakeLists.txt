@@ -1,1 +1,9 @@
-# CLI tests
+nhdiff_add_test(cli_tests SOURCES test_cli.cpp LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(cli_tests PRIVATE NHDIFF_BINARY="$<TARGET_FILE:nhdiff>")
+add_dependencies(cli_tests nhdiff)
+
+# The installed CMake package works for a downstream project.
+add_test(NAME package_consumer
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/cmake/consumer -P ${PROJECT_SOURCE_DIR}/cmake/test_consumer.cmake)
+set_tests_properties(package_consumer PROPERTIES TIMEOUT 600)

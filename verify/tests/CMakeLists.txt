@@ -1,1 +1,5 @@
-# verify tests
+nhdiff_add_test(verify_tests
+  SOURCES test_registry.cpp
+  LIBS nhdiff::verify)
+target_compile_definitions(verify_tests PRIVATE
+  NHDIFF_CLAIMS_MD="${PROJECT_SOURCE_DIR}/../shared/CLAIMS.md")
