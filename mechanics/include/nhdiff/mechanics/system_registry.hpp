@@ -1,0 +1,96 @@
+#pragma once
+// The list of built-in systems that `nhdiff systems` prints and that
+// `nhdiff drift / measure / simulate` look up by name.
+//
+// Adding a system = one function in your own file that calls
+// `reg.add(SystemInfo{...})`, plus ONE line calling it in
+// mechanics/src/system_registry.cpp (function build_registry).  Entries are
+// plain data; the optional `drift` / `measure` hooks are filled by systems
+// that are G-Chaplygin (the mechanics layer fills them for its systems).
+// The stochastic layer's systems (wheels, sphere) add their entries the same
+// way (see add_wheels_systems below).
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "nhdiff/geometry/types.hpp"
+
+namespace nhdiff::mechanics {
+
+struct SystemParam {
+  std::string name;
+  double default_value = 0.0;
+  std::string description;
+};
+
+/// Parameter values (or --at coordinates) by name.
+using ParamMap = std::map<std::string, double>;
+
+/// Result of `nhdiff drift`: b = Σ_a(∇^{μ0}_{u_a}u_a − ∇^M_{u_a}u_a) (e:AM)
+/// in the coordinates (or frame) named in `coords`.
+struct DriftResult {
+  std::vector<std::string> coords;
+  VecX b;
+  /// b = μ0^{-1}β computed independently (lem:b), for cross-checking.
+  VecX b_from_beta;
+};
+
+/// Result of `nhdiff measure` (prop:pm).
+struct MeasureResult {
+  bool beta_closed = false;
+  bool beta_exact = false;
+  std::vector<double> periods;           // ∮β over a basis of H1(M) (empty: H1 = 0)
+  bool preserved_measure = false;
+  std::optional<std::vector<double>> log_density;  // log N at the --at points
+  std::optional<double> div_residual;    // max |div(N X)| over sampled points of TM
+  double closed_residual = 0.0;          // max |dβ| over sampled points
+  std::string density;                   // human-readable density (relative to Ω^m)
+  std::vector<ParamMap> points;          // the --at points used (in at-coordinates)
+};
+
+struct SystemInfo {
+  std::string name;
+  std::string description;
+  std::vector<SystemParam> params;
+  std::vector<std::string> coords;       // coordinates of Q
+  std::vector<std::string> base_coords;  // coordinates of M (or frame names on a group base)
+  std::vector<std::string> at_coords;    // names `--at` accepts (base coordinates, or w x y z)
+  std::string base;                      // "T^2", "SO(3)", ...
+  std::string group;                     // "SE(2)", "R^2", ...
+  /// Optional hooks; empty when the system has no such computation.
+  std::function<DriftResult(const ParamMap& params, const ParamMap& at)> drift;
+  std::function<MeasureResult(const ParamMap& params, const std::vector<ParamMap>& at)> measure;
+};
+
+class SystemRegistry {
+ public:
+  /// Add an entry; throws std::logic_error on a duplicate name.
+  void add(SystemInfo info);
+  const SystemInfo* find(const std::string& name) const;
+  /// Like find, but an unknown name is an InputError listing the known ones.
+  const SystemInfo& at(const std::string& name) const;
+  const std::vector<SystemInfo>& all() const { return systems_; }
+
+ private:
+  std::vector<SystemInfo> systems_;
+};
+
+/// The registry with every built-in system.
+const SystemRegistry& system_registry();
+
+/// Defaults of `info`, overridden by "k=v" strings; an unknown name or a
+/// value that is not a number is an InputError naming it.
+ParamMap resolve_params(const SystemInfo& info, const std::vector<std::string>& kv);
+
+/// Parse "--at" strings ("coord=v" with coord in info.at_coords; on a group
+/// base four bare numbers "w x y z" are also accepted) into points.  Every
+/// "coord=v" list gives ONE point; a coordinate given twice starts a new
+/// point.  Missing coordinates are an InputError.
+std::vector<ParamMap> parse_at_points(const SystemInfo& info, const std::vector<std::string>& at);
+
+/// Registration functions (one per file that defines systems).
+void add_mechanics_systems(SystemRegistry& reg);  // robot, rolling_disk, chaplygin_ball, ...
+
+}  // namespace nhdiff::mechanics
