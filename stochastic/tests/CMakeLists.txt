@@ -1,1 +1,4 @@
 # stochastic layer unit tests are added here
+nhdiff_add_test(stochastic_geometry_tests
+  SOURCES test_frame_bm.cpp
+  LIBS nhdiff::stochastic)
