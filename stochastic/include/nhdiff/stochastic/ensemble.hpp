@@ -1,0 +1,106 @@
+#pragma once
+// Monte Carlo ensembles with standard errors.
+//
+// How to run an ensemble of a system with a scheme and get means/stderr at
+// output times:
+//
+//   #include "nhdiff/stochastic/ensemble.hpp"
+//   using namespace nhdiff::stochastic;
+//   System sys = erase(my_sde, "mine");            // sde.hpp
+//   auto scheme = make_scheme("euler-heun");        // schemes.hpp
+//   EnsembleOptions o;
+//   o.paths = 10000; o.steps = 400; o.t0 = 0; o.t_end = 2.0;
+//   o.times = {0.5, 1.0, 2.0};                      // grid gets these points
+//   o.seed = 42; o.threads = 2;                     // results independent of threads
+//   o.observe = [](double t, const VecX& x, VecX& y) { y = x; };   // optional
+//   EnsembleResult r = run_ensemble(sys, *scheme, x0, o);
+//   r.mean(i, c), r.stderr_(i, c): mean and standard error of observable c
+//   at r.times[i], over the paths still alive (conditional on survival);
+//   r.cov[i] the covariance matrix; r.p_stopped[i] ± r.p_stopped_stderr[i]
+//   the fraction of paths stopped by times[i] (left the domain or turned
+//   non-finite).  Never NaN: with no survivors means are reported as 0 with
+//   survivors(i) = 0.
+//
+// Determinism: path p uses Philox counters (p, step) only; paths are
+// grouped in blocks of `batch` consecutive indices, statistics of a block
+// are accumulated in index order, and blocks are merged in a fixed binary
+// tree over block index.  Hence results are bitwise identical for any
+// thread count; different batch sizes change only the rounding of the
+// merges (|Δ| ≲ 1e-14·(|mean| + stderr)).
+//
+// Layout: a block's states are held as a dim × batch matrix and stepped
+// time-outer, path-inner (structure of arrays over paths).
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "nhdiff/stochastic/schemes.hpp"
+
+namespace nhdiff::stochastic {
+
+/// Running mean and co-moment matrix (Welford), mergeable (Chan et al.).
+class RunningStats {
+ public:
+  RunningStats() = default;
+  explicit RunningStats(int dim);
+  void add(const VecX& y);
+  void merge(const RunningStats& o);
+  std::int64_t count() const { return n_; }
+  const VecX& mean() const { return mean_; }
+  /// Sample covariance (n − 1 denominator); zero when n < 2.
+  MatX covariance() const;
+  /// Standard error of each mean component, sqrt(var/n).
+  VecX stderr_of_mean() const;
+  int dim() const { return static_cast<int>(mean_.size()); }
+
+ private:
+  std::int64_t n_ = 0;
+  VecX mean_;
+  MatX m2_;
+};
+
+struct EnsembleOptions {
+  std::int64_t paths = 1000;
+  int steps = 100;  ///< uniform steps of [t0, t_end] before the grid is refined
+  double t0 = 0.0;
+  double t_end = 1.0;
+  /// Output times in (t0, t_end]; empty = {t_end}.  The grid contains them.
+  std::vector<double> times;
+  std::uint64_t seed = 0;
+  int threads = 1;  ///< ≤ 0: std::thread::hardware_concurrency()
+  int batch = 64;   ///< paths per block
+  SchemeOptions scheme_options;
+  /// Observables y = φ(t, x) (default identity); names for reports.
+  std::function<void(double t, const VecX& x, VecX& y)> observe;
+  int observe_dim = -1;  ///< required when observe is set
+  /// Progress line on stderr (the CLI sets it when stderr is a terminal and
+  /// the run is long).
+  bool progress = false;
+  /// Track the Lie-group defect (System::lie->defect) max over paths.
+  bool track_defect = false;
+};
+
+struct EnsembleResult {
+  std::vector<double> times;
+  std::vector<double> grid;  ///< the step grid actually used
+  std::int64_t paths = 0;
+  MatX mean;      ///< times × observables (conditional on survival)
+  MatX stderr_;   ///< times × observables
+  std::vector<MatX> cov;
+  std::vector<std::int64_t> survivors;
+  VecX p_stopped, p_stopped_stderr;  ///< P(τ ≤ t_i) and its standard error
+  double max_defect = 0.0;           ///< when track_defect
+};
+
+/// Uniform grid of [t0, t_end] with `steps` steps, with every point of
+/// `must_contain` inside (t0, t_end] inserted (points closer than
+/// 1e-12·(t_end − t0) to a grid point are merged into it).
+std::vector<double> make_grid(double t0, double t_end, int steps,
+                              const std::vector<double>& must_contain);
+
+/// Run the ensemble (check()s the scheme first: refusals throw InputError).
+EnsembleResult run_ensemble(const System& sys, const Scheme& scheme, const VecX& x0,
+                            const EnsembleOptions& opt);
+
+}  // namespace nhdiff::stochastic
