@@ -1,0 +1,80 @@
+// Noise classes, the Lie-group helpers and System::drift_for.
+#include <unsupported/Eigen/MatrixFunctions>
+
+#include "nhdiff/stochastic/noise_class.hpp"
+#include "nhdiff/stochastic/sde.hpp"
+
+namespace nhdiff::stochastic {
+
+const char* to_string(NoiseClass c) {
+  switch (c) {
+    case NoiseClass::additive: return "additive";
+    case NoiseClass::scalar: return "scalar";
+    case NoiseClass::diagonal: return "diagonal";
+    case NoiseClass::commutative: return "commutative";
+    case NoiseClass::general: return "general";
+  }
+  return "?";
+}
+
+const char* to_string(Calculus c) { return c == Calculus::ito ? "ito" : "stratonovich"; }
+
+NoiseClass parse_noise_class(const std::string& s, const std::string& what) {
+  for (NoiseClass c : kAllNoiseClasses)
+    if (s == to_string(c)) return c;
+  throw InputError(what + ": unknown noise class '" + s +
+                   "' (additive, scalar, diagonal, commutative, general)");
+}
+
+bool is_subclass(NoiseClass a, NoiseClass b) {
+  if (a == b || b == NoiseClass::general) return true;
+  if (b == NoiseClass::commutative) return a != NoiseClass::general;
+  return false;
+}
+
+void System::drift_for(Calculus target, double t, const VecX& x, VecX& out) const {
+  drift(t, x, out);
+  if (target == calculus) return;
+  if (!correction)
+    throw InputError("system " + name + " has no Stratonovich correction; cannot convert to " +
+                     to_string(target));
+  VecX c;
+  correction(t, x, c);
+  if (target == Calculus::ito)
+    out += c;
+  else
+    out -= c;
+}
+
+MatX lie_exp(const MatX& A) {
+  if (A.rows() == 3 && A.cols() == 3) {
+    const double scale = A.cwiseAbs().maxCoeff();
+    if ((A + A.transpose()).cwiseAbs().maxCoeff() <= 1e-14 * (1.0 + scale)) {
+      // Rodrigues: exp(Ŵ) = I + (sin θ/θ) Ŵ + ((1 − cos θ)/θ²) Ŵ².
+      const double wx = A(2, 1), wy = A(0, 2), wz = A(1, 0);
+      const double th2 = wx * wx + wy * wy + wz * wz;
+      const double th = std::sqrt(th2);
+      double a, b;
+      if (th < 1e-4) {
+        a = 1.0 - th2 / 6.0 + th2 * th2 / 120.0;
+        b = 0.5 - th2 / 24.0 + th2 * th2 / 720.0;
+      } else {
+        a = std::sin(th) / th;
+        b = (1.0 - std::cos(th)) / th2;
+      }
+      MatX W = 0.5 * (A - A.transpose());
+      return MatX::Identity(3, 3) + a * W + b * (W * W);
+    }
+  }
+  return A.exp();
+}
+
+double orthogonality_defect(const MatX& g) {
+  return (g.transpose() * g - MatX::Identity(g.cols(), g.cols())).norm();
+}
+
+std::vector<MatX> so3_basis() {
+  return {hat(1.0, 0.0, 0.0), hat(0.0, 1.0, 0.0), hat(0.0, 0.0, 1.0)};
+}
+
+}  // namespace nhdiff::stochastic
