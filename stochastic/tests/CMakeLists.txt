@@ -2,3 +2,6 @@
 nhdiff_add_test(stochastic_geometry_tests
   SOURCES test_frame_bm.cpp
   LIBS nhdiff::stochastic)
+nhdiff_add_test(stochastic_core_tests
+  SOURCES test_sde_core.cpp test_ensemble.cpp
+  LIBS nhdiff::stochastic)
