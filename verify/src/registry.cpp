@@ -9,6 +9,7 @@ void register_geometry_claims(Registry& r);
 void register_mechanics_claims(Registry& r);
 void register_stochastic_claims(Registry& r);
 void register_stochastic_geometry_claims(Registry& r);
+void register_kolmogorov_claims(Registry& r);
 
 const char* to_string(Kind k) { return k == Kind::identity ? "identity" : "statistical"; }
 
@@ -30,6 +31,7 @@ Registry& Registry::instance() {
     register_mechanics_claims(*reg);
     register_stochastic_claims(*reg);
     register_stochastic_geometry_claims(*reg);
+    register_kolmogorov_claims(*reg);
     return reg;
   }();
   return *r;

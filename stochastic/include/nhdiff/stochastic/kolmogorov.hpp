@@ -91,6 +91,7 @@ class TorusStationary {
   const TorusDiffusion& diffusion() const { return d_; }
 
  private:
+  void evaluate(const VecX& q, double* p, VecX* grad) const;
   TorusDiffusion d_;
   int K_;
   int n_;  // 2K+1

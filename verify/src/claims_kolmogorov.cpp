@@ -1,0 +1,308 @@
+// Checks of the Kolmogorov claims of Section 3 (`thm:Kol`, `epr`) on the
+// torus T² with random non-flat, non-diagonal metrics and three kinds of
+// drift b = μ^{-1}β:
+//   gradient      β = dU                       (reversible),
+//   harmonic      β = dU + h dq¹               (closed, not exact),
+//   rotational    β = dU + s sin(q²) dq¹       (not closed).
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <sstream>
+
+#include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/stochastic/kolmogorov.hpp"
+#include "nhdiff/verify/registry.hpp"
+
+namespace nhdiff::verify {
+namespace {
+
+using geometry::metric_inverse;
+using stochastic::TorusStationary;
+constexpr double kTwoPi = 2 * std::numbers::pi;
+
+struct TorusMetric {
+  double a1, a2, a3, c;
+  int dim() const { return 2; }
+  template <class S>
+  Mat<S> operator()(const Vec<S>& q) const {
+    using std::cos;
+    using std::sin;
+    Mat<S> m(2, 2);
+    m(0, 0) = 2.0 + a1 * cos(q(0)) + a2 * sin(q(1));
+    m(1, 1) = 2.0 + a3 * cos(q(1) - q(0));
+    m(0, 1) = c * sin(q(0) + q(1));
+    m(1, 0) = m(0, 1);
+    return m;
+  }
+};
+
+struct Potential {
+  double u1, u2, u3;
+  template <class S>
+  S operator()(const Vec<S>& q) const {
+    using std::cos;
+    using std::sin;
+    return u1 * sin(q(0)) + u2 * cos(q(1)) + u3 * sin(q(0) + q(1) + 0.3);
+  }
+};
+
+/// β = dU + h dq¹ + s sin(q²) dq¹ as a drift vector field b = μ^{-1}β.
+struct Drift {
+  TorusMetric g;
+  Potential U;
+  double h = 0, s = 0;
+  template <class S>
+  Vec<S> form(const Vec<S>& q) const {
+    using std::sin;
+    Vec<S> beta = ad::gradient([&](const auto& p) { return U(p); }, q);
+    beta(0) += h + s * sin(q(1));
+    return beta;
+  }
+  template <class S>
+  Vec<S> operator()(const Vec<S>& q) const {
+    Mat<S> mi = metric_inverse(g, q);
+    return mi * form(q);
+  }
+};
+
+struct Case {
+  TorusMetric g;
+  Potential U;
+};
+
+Case random_case(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-0.4, 0.4), w(-0.8, 0.8);
+  return Case{TorusMetric{u(rng), u(rng), u(rng), u(rng)}, Potential{w(rng), w(rng), w(rng)}};
+}
+
+/// Generator A f = ½Δf + ½ b·df at q, by automatic differentiation.
+template <class F>
+double generator(const TorusMetric& g, const Drift& b, const F& f, const VecX& q) {
+  VecX df = ad::gradient([&](const auto& p) { return f(p); }, q);
+  return 0.5 * geometry::laplace_beltrami(g, f, q) + 0.5 * b(q).dot(df);
+}
+
+struct TrigTest {
+  double c[6];
+  template <class S>
+  S operator()(const Vec<S>& q) const {
+    using std::cos;
+    using std::sin;
+    return c[0] * sin(q(0)) + c[1] * cos(q(1)) + c[2] * sin(q(0) - q(1)) +
+           c[3] * cos(2.0 * q(0) + q(1)) + c[4] * sin(2.0 * q(1)) + c[5] * cos(q(0));
+  }
+};
+
+/// Relative φ-symmetry defect of A on test functions f, g:
+/// |⟨Af, g⟩_φ − ⟨f, Ag⟩_φ| / (|⟨Af, g⟩_φ| + |⟨f, Ag⟩_φ|), n×n trapezoid rule.
+double symmetry_defect(const TorusMetric& g, const Drift& b, const TorusStationary& st,
+                       const TrigTest& f, const TrigTest& h, int n) {
+  double lhs = 0, rhs = 0;
+  VecX q(2);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      q << kTwoPi * i / n, kTwoPi * j / n;
+      const double p = st.lebesgue_density(q);  // φ vol = p dq
+      lhs += generator(g, b, f, q) * h(q) * p;
+      rhs += f(q) * generator(g, b, h, q) * p;
+    }
+  return std::abs(lhs - rhs) / (std::abs(lhs) + std::abs(rhs));
+}
+
+Result check_kolmogorov(const Context& ctx) {
+  std::mt19937_64 rng = ctx.rng();
+  const int ncases = ctx.quick ? 2 : 5;
+  const int K = 14, Kfine = 18, quad = 48;
+  // (2) b = grad log φ ⇒ A*φ = 0, pointwise by AD at random points, with
+  // A*φ = ½Δφ − ½div(φb) (adjoint w.r.t. vol).  Rounding of the second
+  // derivatives (a few hundred ulp of the terms' size) bounds the residual.
+  double r2 = 0;
+  int npts = 0;
+  // (4) Galerkin stationary density vs e^U/Z (gradient case).
+  double r4 = 0, trunc = 0;
+  // (1), (3): symmetry defect and current — ~0 for gradient, large otherwise.
+  double sym_grad = 0, cur_grad = 0, sym_other = 1e300, cur_other = 1e300;
+  double minp = 1e300;
+  std::uniform_real_distribution<double> ang(0, kTwoPi), cf(-1, 1);
+  for (int c = 0; c < ncases; ++c) {
+    Case cs = random_case(rng);
+    Drift grad{cs.g, cs.U, 0.0, 0.0};
+    auto phi = [&](const auto& q) {
+      using std::exp;
+      return exp(cs.U(q));
+    };
+    for (int k = 0; k < 50; ++k, ++npts) {
+      VecX q(2);
+      q << ang(rng), ang(rng);
+      const double lap = 0.5 * geometry::laplace_beltrami(cs.g, phi, q);
+      const double div = 0.5 * geometry::divergence(
+                                   cs.g,
+                                   [&](const auto& p) {
+                                     using std::exp;
+                                     return decltype(grad(p))(exp(cs.U(p)) * grad(p));
+                                   },
+                                   q);
+      r2 = std::max(r2, std::abs(lap - div) / (std::abs(lap) + std::abs(div) + 1e-300));
+    }
+    auto dg = stochastic::make_torus_diffusion(cs.g, grad);
+    TorusStationary st(dg, K), stf(dg, Kfine);
+    // Z = ∫ e^U vol.
+    const double Z = stochastic::torus_integral(
+        [&](const VecX& q) { return std::exp(cs.U(q)) * geometry::volume_density(cs.g, q); },
+        quad);
+    for (int k = 0; k < 50; ++k) {
+      VecX q(2);
+      q << ang(rng), ang(rng);
+      const double exact = std::exp(cs.U(q)) / Z;
+      r4 = std::max(r4, std::abs(st.density(q) - exact) / exact);
+      trunc = std::max(trunc, std::abs(st.density(q) - stf.density(q)) / exact);
+    }
+    TrigTest f{}, h{};
+    for (double& x : f.c) x = cf(rng);
+    for (double& x : h.c) x = cf(rng);
+    sym_grad = std::max(sym_grad, symmetry_defect(cs.g, grad, st, f, h, quad));
+    cur_grad = std::max(cur_grad, st.max_current(24));
+    for (int kind = 0; kind < 2; ++kind) {
+      Drift other{cs.g, cs.U, kind == 0 ? 0.6 : 0.0, kind == 1 ? 0.8 : 0.0};
+      TorusStationary so(stochastic::make_torus_diffusion(cs.g, other), K);
+      minp = std::min(minp, so.min_density(32));
+      sym_other = std::min(sym_other, symmetry_defect(cs.g, other, so, f, h, quad));
+      cur_other = std::min(cur_other, so.max_current(24));
+    }
+  }
+  // Tolerances.  (2): 1e-11 relative — the two sides are sums of O(1) terms
+  // from second-order AD; rounding is ~1e-15 per operation over a few
+  // hundred operations.  (4),(1),(3) in the gradient case: the Galerkin
+  // truncation error, estimated by the change from K=14 to K=18 (the
+  // scheme converges exponentially, so the K=14 error is below that
+  // change), times 10, plus 1e-12 for quadrature rounding; the trapezoid
+  // rule on 48² points is exact up to the same spectral order.
+  const double tol_trunc = 10 * trunc + 1e-12;
+  const double tol_2 = 1e-11;
+  const double residual = std::max({r2 / tol_2 * tol_trunc, r4, sym_grad, cur_grad});
+  // Power: the non-gradient drifts must violate symmetry and detailed
+  // balance by at least 1000× the gradient-case tolerance.
+  const bool power = sym_other > 1000 * tol_trunc && cur_other > 1000 * tol_trunc && minp > 0;
+  std::ostringstream os;
+  os << ncases << " random torus metrics/potentials (seed " << ctx.seed << "), Galerkin K=" << K
+     << " vs " << Kfine << " (truncation change " << trunc << ")"
+     << "; (2) max rel |A*e^U| = " << r2 << " at " << npts << " points (tol " << tol_2 << ")"
+     << "; (4) max rel |φ_Galerkin − e^U/Z| = " << r4 << "; (1) φ-symmetry defect gradient "
+     << sym_grad << " vs non-gradient min " << sym_other << "; (3) max |J|/max φ gradient "
+     << cur_grad << " vs non-gradient min " << cur_other << "; min stationary p " << minp
+     << "; tolerance 10×truncation change + 1e-12"
+     << (power ? "" : "; POWER CHECK FAILED (non-gradient drift looked symmetric)");
+  Result r = identity_result(residual, tol_trunc, os.str());
+  if (r2 > tol_2 || !power) r.verdict = Verdict::failed;
+  return r;
+}
+
+// ---- entropy production --------------------------------------------------
+
+/// Monte Carlo estimate of e_p from stationary paths: (1/T) E ∫ (β − d log φ)(∘dX),
+/// X simulated by Euler–Maruyama in coordinates (dX = c dt + σ dW, σσᵀ = μ^{-1}),
+/// the Stratonovich integral by the midpoint rule, X₀ drawn from p by rejection.
+struct EprEstimate {
+  double mean, se;
+};
+
+EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusStationary& st,
+                            int paths, int steps, double T, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::normal_distribution<double> N01;
+  std::uniform_real_distribution<double> U01(0, 1), ang(0, kTwoPi);
+  const auto& d = st.diffusion();
+  double pmax = 0;
+  {
+    VecX q(2);
+    for (int i = 0; i < 64; ++i)
+      for (int j = 0; j < 64; ++j) {
+        q << kTwoPi * i / 64, kTwoPi * j / 64;
+        pmax = std::max(pmax, st.lebesgue_density(q));
+      }
+    pmax *= 1.2;  // margin over the grid maximum of a smooth density
+  }
+  const double h = T / steps;
+  double sum = 0, sum2 = 0;
+  auto w = [&](const VecX& q) {  // β − d log φ
+    return VecX(b.form(q) - st.dlog_density(q));
+  };
+  for (int p = 0; p < paths; ++p) {
+    VecX x(2);
+    do {
+      x << ang(rng), ang(rng);
+    } while (U01(rng) * pmax > st.lebesgue_density(x));
+    double S = 0;
+    for (int s = 0; s < steps; ++s) {
+      MatX a = geometry::metric_inverse(g, x);
+      Eigen::LLT<MatX> llt(a);
+      VecX dW(2);
+      dW << N01(rng), N01(rng);
+      VecX dx = d.ito_drift(x) * h + llt.matrixL() * dW * std::sqrt(h);
+      VecX mid = x + 0.5 * dx;
+      S += w(mid).dot(dx);
+      x += dx;
+    }
+    S /= T;
+    sum += S;
+    sum2 += S * S;
+  }
+  const double mean = sum / paths;
+  const double var = (sum2 - paths * mean * mean) / (paths - 1);
+  return {mean, std::sqrt(var / paths)};
+}
+
+Result check_epr(const Context& ctx) {
+  std::mt19937_64 rng = ctx.rng();
+  Case cs = random_case(rng);
+  Drift grad{cs.g, cs.U, 0.0, 0.0};
+  Drift rot{cs.g, cs.U, 1.0, 1.5};
+  TorusStationary sg(stochastic::make_torus_diffusion(cs.g, grad), 14);
+  TorusStationary sr(stochastic::make_torus_diffusion(cs.g, rot), 14);
+  TorusStationary srf(stochastic::make_torus_diffusion(cs.g, rot), 18);
+  const double ep_grad = sg.entropy_production(48);
+  const double ep_rot = sr.entropy_production(48);
+  const double ep_rot_fine = srf.entropy_production(64);
+  // Monte Carlo at h and h/2 (bias budget measured, Euler–Maruyama is weak order 1).
+  const int paths = ctx.quick ? 3000 : 20000;
+  const double T = 1.0;
+  const int steps = ctx.quick ? 20 : 50;
+  EprEstimate mc1 = epr_monte_carlo(cs.g, rot, sr, paths, steps, T, ctx.seed ^ 0x11);
+  EprEstimate mc2 = epr_monte_carlo(cs.g, rot, sr, paths, 2 * steps, T, ctx.seed ^ 0x22);
+  EprEstimate mc0 = epr_monte_carlo(cs.g, grad, sg, paths, 2 * steps, T, ctx.seed ^ 0x33);
+  // Bias budget: weak order 1 ⇒ bias(h/2) ≈ |m(h) − m(h/2)|; its own
+  // uncertainty is added (stderrs of both runs in quadrature, 2σ).
+  const double bias = std::abs(mc1.mean - mc2.mean) + 2 * std::hypot(mc1.se, mc2.se);
+  const double k = 4.0;  // two-sided 4σ: false-failure probability 6e-5
+  std::ostringstream os;
+  os << "seed " << ctx.seed << "; quadrature e_p: gradient " << ep_grad << ", non-gradient "
+     << ep_rot << " (K=18: " << ep_rot_fine << "); Monte Carlo (midpoint Stratonovich sum of "
+     << "(β − d log φ)(dX), Euler–Maruyama, stationary start by rejection) " << paths
+     << " paths, T=" << T << ": h=" << T / steps << " → " << mc1.mean << " ± " << mc1.se
+     << ", h/2 → " << mc2.mean << " ± " << mc2.se << ", bias budget " << bias
+     << "; gradient drift MC " << mc0.mean << " ± " << mc0.se << "; rule |MC(h/2) − e_p| ≤ "
+     << k << "σ + bias";
+  Result r = statistical_result(mc2.mean, ep_rot, mc2.se, k, bias, os.str());
+  // Identity parts: e_p = 0 exactly for the reversible (gradient) case up to
+  // Galerkin truncation (1e-9 here), stable under refinement, and the
+  // reversible-case path estimate is consistent with 0.
+  const bool identity_ok = std::abs(ep_grad) < 1e-9 && std::abs(ep_rot - ep_rot_fine) < 1e-8 &&
+                           std::abs(mc0.mean) < k * mc0.se + 1e-3;
+  // Power: the null hypothesis "e_p = 0" (reversible) is rejected for the
+  // non-gradient drift by a wide margin (≥ 2k σ = 8σ).
+  const bool power = mc2.mean > 2 * k * mc2.se;
+  if (!identity_ok || !power) {
+    r.verdict = Verdict::failed;
+    r.detail += !identity_ok ? "; identity part FAILED" : "; POWER CHECK FAILED";
+  }
+  return r;
+}
+
+}  // namespace
+
+void register_kolmogorov_claims(Registry& r) {
+  r.add_check("thm:Kol", Kind::identity, check_kolmogorov, __FILE__);
+  r.add_check("epr", Kind::statistical, check_epr, __FILE__);
+}
+
+}  // namespace nhdiff::verify
