@@ -111,7 +111,9 @@ double frame_reorthonormalize(const M& g, FramePoint<N>& x) {
 /// Which reading of δΓ = Σ L_i δW^i one step uses.
 enum class FrameScheme {
   heun,           ///< Stratonovich Euler–Heun (the correct reading, weak order 1)
-  ito_euler       ///< Euler–Maruyama, i.e. the Itô reading (negative control)
+  ito_euler,      ///< Euler–Maruyama, i.e. the Itô reading (negative control)
+  no_connection,  ///< Heun with the connection term −Γ̃(e_i)e dropped (negative control)
+  flipped_connection  ///< Heun with the connection term's sign flipped (negative control)
 };
 
 /// One step of δΓ = Σ L_i δW^i (no drift), increments dW ~ N(0, h I).
@@ -120,6 +122,10 @@ void frame_step(const M& g, FramePoint<N>& x, const VecN<N>& dW,
                 FrameScheme scheme = FrameScheme::heun) {
   std::array<FramePoint<N>, N> L0;
   frame_fields<N>(g, x, L0);
+  if (scheme == FrameScheme::no_connection)
+    for (auto& l : L0) l.e.setZero();
+  if (scheme == FrameScheme::flipped_connection)
+    for (auto& l : L0) l.e = -l.e;
   FramePoint<N> pred = x;
   for (int i = 0; i < N; ++i) {
     pred.q += L0[i].q * dW(i);
@@ -131,6 +137,10 @@ void frame_step(const M& g, FramePoint<N>& x, const VecN<N>& dW,
   }
   std::array<FramePoint<N>, N> L1;
   frame_fields<N>(g, pred, L1);
+  if (scheme == FrameScheme::no_connection)
+    for (auto& l : L1) l.e.setZero();
+  if (scheme == FrameScheme::flipped_connection)
+    for (auto& l : L1) l.e = -l.e;
   for (int i = 0; i < N; ++i) {
     x.q += 0.5 * (L0[i].q + L1[i].q) * dW(i);
     x.e += 0.5 * (L0[i].e + L1[i].e) * dW(i);

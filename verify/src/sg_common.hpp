@@ -1,0 +1,146 @@
+#pragma once
+// Private helpers of the stochastic-geometry claim checks (claims_sg_*.cpp):
+// counter-based normals, running statistics, and the rule that folds
+// several sub-checks of one claim into one Result.
+#include <Random123/philox.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "nhdiff/verify/registry.hpp"
+
+namespace nhdiff::verify::sg {
+
+/// Standard normals that are a pure function of (seed, path, step, slot):
+/// Philox4x64-10 keyed by (seed, path), counter (step, slot/4), Box–Muller.
+class PathNormals {
+ public:
+  PathNormals(std::uint64_t seed, std::uint64_t path) : key_{{seed, path}} {}
+  /// Fill out[0..k) with the normals of step `step`.
+  void draw(std::uint64_t step, double* out, int k) const {
+    for (int base = 0; base < k; base += 4) {
+      r123::Philox4x64::ctr_type c{{step, static_cast<std::uint64_t>(base / 4), 0, 0}};
+      auto r = gen_(c, key_);
+      double u[4];
+      for (int j = 0; j < 4; ++j) u[j] = (static_cast<double>(r[j] >> 11) + 0.5) * 0x1.0p-53;
+      for (int j = 0; j < 4 && base + j < k; j += 2) {
+        const double rad = std::sqrt(-2.0 * std::log(u[j]));
+        const double ang = 6.283185307179586 * u[j + 1];
+        out[base + j] = rad * std::cos(ang);
+        if (base + j + 1 < k) out[base + j + 1] = rad * std::sin(ang);
+      }
+    }
+  }
+
+ private:
+  r123::Philox4x64::key_type key_;
+  r123::Philox4x64 gen_;
+};
+
+/// Mean and variance by Welford's update.
+struct Running {
+  long n = 0;
+  double mean = 0, m2 = 0;
+  void add(double x) {
+    ++n;
+    const double d = x - mean;
+    mean += d / double(n);
+    m2 += d * (x - mean);
+  }
+  double var() const { return n > 1 ? m2 / double(n - 1) : 0.0; }
+  double se() const { return n > 0 ? std::sqrt(var() / double(n)) : 0.0; }
+};
+
+/// One part of a claim check.
+struct Sub {
+  std::string name;
+  double residual = 0, tolerance = 0, stderr_ = std::nan("");
+  bool ok = false;
+  std::string text;
+};
+
+inline Sub identity_sub(std::string name, double residual, double tol, std::string text) {
+  Sub s;
+  s.name = std::move(name);
+  s.residual = residual;
+  s.tolerance = tol;
+  s.ok = std::isfinite(residual) && residual <= tol;
+  s.text = std::move(text);
+  return s;
+}
+
+/// Statistical part: |est − expected| ≤ k·se + bias.
+inline Sub stat_sub(std::string name, double est, double expected, double se, double k,
+                    double bias, std::string text) {
+  Sub s;
+  s.name = std::move(name);
+  s.residual = std::abs(est - expected);
+  s.stderr_ = se;
+  s.tolerance = k * se + bias;
+  s.ok = std::isfinite(s.residual) && std::isfinite(se) && s.residual <= s.tolerance;
+  std::ostringstream os;
+  os.precision(6);
+  os << text << " [estimate " << est << ", expected " << expected << ", se " << se << ", bias budget "
+     << bias << ", k " << k << "]";
+  s.text = os.str();
+  return s;
+}
+
+/// A power test: the wrong alternative must miss by more than `factor`
+/// times the tolerance of the correct estimate.
+inline Sub power_sub(std::string name, double alt_est, double expected, double tol,
+                     double factor, std::string text) {
+  Sub s;
+  s.name = std::move(name);
+  s.residual = std::abs(alt_est - expected);
+  s.tolerance = factor * tol;
+  s.ok = std::isfinite(s.residual) && s.residual > s.tolerance;
+  std::ostringstream os;
+  os.precision(6);
+  os << text << " [wrong alternative gives " << alt_est << ", misses by " << s.residual
+     << " > " << factor << " x tolerance " << tol << ": " << (s.ok ? "rejected" : "NOT rejected")
+     << "]";
+  s.text = os.str();
+  return s;
+}
+
+/// Fold sub-checks into one Result: the headline residual/tolerance is the
+/// sub-check (among the non-power ones) with the largest residual/tolerance;
+/// the verdict fails if any sub-check (power tests included) fails.
+inline Result combine(const std::vector<Sub>& subs, const std::string& head, bool corrected = false) {
+  Result r;
+  std::ostringstream os;
+  os << head;
+  bool all = true;
+  double worst = -1;
+  for (const auto& s : subs) {
+    const bool info = s.name.rfind("info", 0) == 0;  // reported, no influence on the verdict
+    if (!info) all = all && s.ok;
+    os << " | " << s.name << (info ? "" : (s.ok ? " ok" : " FAILED")) << ": " << s.text;
+    const bool power = s.name.rfind("power", 0) == 0;
+    if (power || info) continue;
+    const double ratio = s.tolerance > 0 ? s.residual / s.tolerance : (s.residual > 0 ? 1e300 : 0);
+    if (ratio > worst) {
+      worst = ratio;
+      r.residual = s.residual;
+      r.tolerance = s.tolerance;
+      r.stderr_ = s.stderr_;
+    }
+  }
+  r.detail = os.str();
+  r.verdict = all ? (corrected ? Verdict::corrected : Verdict::confirmed) : Verdict::failed;
+  return r;
+}
+
+inline std::string fmt_num(double x, int prec = 4) {
+  std::ostringstream os;
+  os.precision(prec);
+  os << x;
+  return os.str();
+}
+
+}  // namespace nhdiff::verify::sg
