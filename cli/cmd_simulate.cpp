@@ -1,6 +1,194 @@
 // nhdiff simulate — owned by the stochastic layer.
+// Contract (DESIGN.md):
+//   simulate SYSTEM [--param k=v ...] [--paths M] [--steps N] [--t-end T]
+//            [--scheme NAME] [--seed N] [--threads K] [--times t1,t2,...]
+//            [--out FILE] [--json]
+// JSON: {"system","scheme","params":{...},"paths","steps","dt","seed",
+//        "times":[...],"mean":[[...]...],"stderr":[[...]...],"coords":[...],
+//        "exploded":[...], ...}.  Results do not depend on --threads.
+#include <unistd.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <sstream>
+
 #include "commands.hpp"
+#include "nhdiff/geometry/types.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/mechanics/systems/wheels.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 
 namespace nhdiff::cli {
-void add_simulate_command(CLI::App& app, int& exit_code) { (void)app; (void)exit_code; }
+namespace {
+
+struct SimArgs {
+  std::string system;
+  std::vector<std::string> params;
+  long long paths = 10000;
+  int steps = 1000;
+  double t_end = std::numeric_limits<double>::quiet_NaN();
+  std::string scheme;
+  unsigned long long seed = 1;
+  int threads = 1;
+  std::string times;
+  std::string out;
+  bool json = false;
+};
+
+std::vector<double> parse_times(const std::string& s) {
+  std::vector<double> out;
+  std::stringstream ss(s);
+  std::string item;
+  while (std::getline(ss, item, ',')) {
+    char* end = nullptr;
+    const double v = std::strtod(item.c_str(), &end);
+    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v))
+      throw InputError("--times: '" + item + "' is not a number");
+    out.push_back(v);
+  }
+  if (out.empty()) throw InputError("--times: empty list");
+  return out;
+}
+
+const mechanics::SystemInfo& find_info(const mechanics::SystemRegistry& own,
+                                       const std::string& name) {
+  if (const auto* s = mechanics::system_registry().find(name)) return *s;
+  if (const auto* s = own.find(name)) return *s;
+  throw InputError("simulate: unknown system '" + name + "' (simulate knows: wheels, sphere)");
+}
+
+int run_simulate(const SimArgs& a) {
+  mechanics::SystemRegistry own;
+  mechanics::add_wheels_systems(own);
+  const mechanics::SystemInfo& info = find_info(own, a.system);
+  mechanics::ParamMap params = mechanics::resolve_params(info, a.params);
+  mechanics::SimulationSpec spec = mechanics::simulation_for(a.system, params);
+  if (a.paths < 1) throw InputError("--paths must be ≥ 1");
+  if (a.steps < 1) throw InputError("--steps must be ≥ 1");
+  if (a.threads < 1) throw InputError("--threads must be ≥ 1");
+  const double t_end = std::isnan(a.t_end) ? spec.t_end : a.t_end;
+  if (!(t_end > 0) || !std::isfinite(t_end)) throw InputError("--t-end must be positive");
+  const std::string scheme_name = a.scheme.empty() ? spec.default_scheme : a.scheme;
+  auto scheme = stochastic::make_scheme(scheme_name);
+  scheme->check(spec.system);  // one-line refusal naming the noise class
+
+  stochastic::EnsembleOptions o;
+  o.paths = a.paths;
+  o.steps = a.steps;
+  o.t0 = 0.0;
+  o.t_end = t_end;
+  if (!a.times.empty()) o.times = parse_times(a.times);
+  for (double t : o.times)
+    if (!(t > 0) || t > t_end)
+      throw InputError("--times: " + std::to_string(t) + " is outside (0, t-end]");
+  o.seed = a.seed;
+  o.threads = a.threads;
+  o.observe = spec.observe;
+  o.observe_dim = spec.observe_dim;
+  o.progress = isatty(2) && static_cast<double>(a.paths) * a.steps > 2e7;
+  stochastic::EnsembleResult r = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
+
+  nlohmann::json j;
+  j["system"] = a.system;
+  j["scheme"] = scheme->name();
+  j["noise_class"] = stochastic::to_string(spec.system.noise_class);
+  nlohmann::json pj = nlohmann::json::object();
+  for (const auto& p : info.params) pj[p.name] = params.at(p.name);
+  j["params"] = pj;
+  j["paths"] = a.paths;
+  j["steps"] = a.steps;
+  j["grid_steps"] = static_cast<int>(r.grid.size()) - 1;
+  j["dt"] = t_end / a.steps;
+  j["t_end"] = t_end;
+  j["seed"] = a.seed;
+  j["threads"] = a.threads;
+  j["times"] = r.times;
+  j["coords"] = spec.coords;
+  nlohmann::json mean = nlohmann::json::array(), se = nlohmann::json::array();
+  for (int i = 0; i < r.mean.rows(); ++i) {
+    nlohmann::json m = nlohmann::json::array(), s = nlohmann::json::array();
+    for (int c = 0; c < r.mean.cols(); ++c) {
+      m.push_back(r.mean(i, c));
+      s.push_back(r.stderr_(i, c));
+    }
+    mean.push_back(m);
+    se.push_back(s);
+  }
+  j["mean"] = mean;
+  j["stderr"] = se;
+  j["exploded"] = std::vector<double>(r.p_stopped.data(), r.p_stopped.data() + r.p_stopped.size());
+  j["exploded_stderr"] = std::vector<double>(r.p_stopped_stderr.data(),
+                                             r.p_stopped_stderr.data() + r.p_stopped_stderr.size());
+  j["survivors"] = r.survivors;
+  j["angles"] = "means of angle coordinates are of unwrapped values";
+
+  if (!a.out.empty()) {
+    std::ofstream f(a.out);
+    if (!f) throw InputError("--out: cannot write '" + a.out + "'");
+    const bool csv = a.out.size() > 4 && a.out.substr(a.out.size() - 4) == ".csv";
+    if (csv) {
+      f << "t";
+      for (const auto& c : spec.coords) f << "," << c << "," << c << "_stderr";
+      f << ",exploded\n";
+      char buf[64];
+      for (int i = 0; i < r.mean.rows(); ++i) {
+        std::snprintf(buf, sizeof buf, "%.17g", r.times[i]);
+        f << buf;
+        for (int c = 0; c < r.mean.cols(); ++c) {
+          std::snprintf(buf, sizeof buf, ",%.17g,%.17g", r.mean(i, c), r.stderr_(i, c));
+          f << buf;
+        }
+        std::snprintf(buf, sizeof buf, ",%.17g\n", r.p_stopped(i));
+        f << buf;
+      }
+    } else {
+      f << j.dump(2) << "\n";
+    }
+  }
+  if (a.json) {
+    std::cout << j.dump() << "\n";
+    return 0;
+  }
+  std::printf("%s: scheme %s (%s noise), %lld paths, %d steps (dt %.6g, grid %d), seed %llu\n",
+              a.system.c_str(), scheme->name().c_str(),
+              stochastic::to_string(spec.system.noise_class), a.paths, a.steps, t_end / a.steps,
+              static_cast<int>(r.grid.size()) - 1, a.seed);
+  std::printf("%-12s", "t");
+  for (const auto& c : spec.coords) std::printf(" %27s", (c + " (mean ± stderr)").c_str());
+  std::printf(" %10s\n", "exploded");
+  for (int i = 0; i < r.mean.rows(); ++i) {
+    std::printf("%-12.6g", r.times[i]);
+    for (int c = 0; c < r.mean.cols(); ++c)
+      std::printf(" %15.9g ± %9.3g", r.mean(i, c), r.stderr_(i, c));
+    std::printf(" %10.4g\n", r.p_stopped(i));
+  }
+  return 0;
+}
+
+}  // namespace
+
+void add_simulate_command(CLI::App& app, int& exit_code) {
+  auto args = std::make_shared<SimArgs>();
+  CLI::App* sub = app.add_subcommand("simulate", "Monte Carlo ensemble of a built-in stochastic system");
+  sub->add_option("SYSTEM", args->system, "system name (wheels, sphere)")->required();
+  sub->add_option("--param", args->params, "parameter k=v (repeatable)");
+  sub->add_option("--paths", args->paths, "number of paths")->capture_default_str();
+  sub->add_option("--steps", args->steps, "uniform steps of [0, t-end] (grid adds --times and control jumps)")
+      ->capture_default_str();
+  sub->add_option("--t-end", args->t_end, "final time (default: the system's, wheels: 3π/2 + √(π/2))");
+  sub->add_option("--scheme", args->scheme,
+                  "euler-heun (default), euler-maruyama, milstein, srk15, weak2, lie-euler, rkmk");
+  sub->add_option("--seed", args->seed, "seed of the Philox streams")->capture_default_str();
+  sub->add_option("--threads", args->threads, "worker threads (results do not depend on it)")
+      ->capture_default_str();
+  sub->add_option("--times", args->times, "output times t1,t2,... (default: t-end)");
+  sub->add_option("--out", args->out, "also write the result to FILE (JSON, or CSV for *.csv)");
+  sub->add_flag("--json", args->json, "print JSON only");
+  sub->callback([args, &exit_code] { exit_code = run_simulate(*args); });
+}
+
 }  // namespace nhdiff::cli

@@ -1,5 +1,5 @@
 nhdiff_add_layer(mechanics
-  SOURCES src/mechanics.cpp
+  SOURCES src/mechanics.cpp src/wheels.cpp
   DEPENDS nhdiff::geometry nhdiff::stochastic)
 if(NHDIFF_BUILD_TESTS)
   add_subdirectory(tests)

@@ -15,6 +15,11 @@ Orders refused() { return Orders{}; }
 
 bool is_commutative(NoiseClass c) { return c != NoiseClass::general; }
 
+// Stages at the end of a step see the coefficients' left limit there (the
+// largest double below t + h): a control that jumps at a grid point then
+// acts with its left value on the step before and its right value after.
+double end_time(double t, double h) { return std::nextafter(t + h, t); }
+
 // ---- Euler–Maruyama (Itô) ------------------------------------------------
 class EulerMaruyama final : public Scheme {
  public:
@@ -50,11 +55,12 @@ class EulerHeun final : public Scheme {
       else
         sys.drift_for(Calculus::stratonovich, tt, xx, out);
     };
+    const double te = end_time(t, h);
     drift(t, x, ws.a);
     sys.noise(t, x, ws.B);
     ws.y = x + h * ws.a + ws.B * inc.dW;
-    drift(t + h, ws.y, ws.a2);
-    sys.noise(t + h, ws.y, ws.B2);
+    drift(te, ws.y, ws.a2);
+    sys.noise(te, ws.y, ws.B2);
     x += 0.5 * h * (ws.a + ws.a2) + 0.5 * (ws.B + ws.B2) * inc.dW;
   }
 };
@@ -106,7 +112,7 @@ class Srk15 final : public Scheme {
       else
         sys.drift_for(Calculus::ito, tt, xx, out);
     };
-    const double sh = std::sqrt(h), t1 = t + h;
+    const double sh = std::sqrt(h), t1 = end_time(t, h);
     drift(t, x, ws.a);
     sys.noise(t, x, ws.B);
     VecX ybar = x + h * ws.a;
@@ -216,7 +222,7 @@ class Rkmk final : public Scheme {
     MatX xi0;
     algebra_increment(L, t, ws.g, h, inc, xi0, ws.xi, ws.om);
     ws.g2 = ws.g * L.exp(ws.om);
-    algebra_increment(L, t + h, ws.g2, h, inc, xi0, ws.xi2, ws.om2);
+    algebra_increment(L, end_time(t, h), ws.g2, h, inc, xi0, ws.xi2, ws.om2);
     ws.g2 = ws.g * L.exp(0.5 * (ws.om + ws.om2));
     x = Eigen::Map<const VecX>(ws.g2.data(), L.N * L.N);
   }

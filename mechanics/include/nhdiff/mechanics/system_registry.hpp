@@ -92,5 +92,6 @@ std::vector<ParamMap> parse_at_points(const SystemInfo& info, const std::vector<
 
 /// Registration functions (one per file that defines systems).
 void add_mechanics_systems(SystemRegistry& reg);  // robot, rolling_disk, chaplygin_ball, ...
+void add_wheels_systems(SystemRegistry& reg);     // wheels, sphere (systems/wheels.hpp)
 
 }  // namespace nhdiff::mechanics

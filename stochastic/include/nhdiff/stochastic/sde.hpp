@@ -286,7 +286,9 @@ struct System {
 
 /// Build the type-erased system; the AD-derived members are filled in.
 /// Instantiate in a .cpp (nested duals of the user functors compile once).
-template <class D, class N>
+/// erase<false>(sde, name) leaves weak2_terms empty (saves compiling the
+/// third-order nested duals; the weak2 scheme then refuses the system).
+template <bool Weak2 = true, class D, class N>
 System erase(const Sde<D, N>& sde, std::string name = "sde");
 
 /// Numerically measured noise class at the given points: additive if all

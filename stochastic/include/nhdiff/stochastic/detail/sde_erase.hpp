@@ -27,7 +27,7 @@ VecX transport(const F& f, double t, const VecX& x, const VecX& u, double tw) {
 }
 }  // namespace detail
 
-template <class D, class N>
+template <bool Weak2, class D, class N>
 System erase(const Sde<D, N>& sde, std::string name) {
   System s;
   s.name = std::move(name);
@@ -52,7 +52,7 @@ System erase(const Sde<D, N>& sde, std::string name) {
         for (int i = 0; i < d; ++i) out[j](i, k) = B(i, j).d;
     }
   };
-  s.weak2_terms = [sde](double t, const VecX& x, Weak2Terms& w) {
+  if constexpr (Weak2) s.weak2_terms = [sde](double t, const VecX& x, Weak2Terms& w) {
     auto a_fn = [&sde](const auto& tt, const auto& xx) { return ito_drift(sde, tt, xx); };
     const int k = sde.noise_dim;
     w.a = a_fn(t, x);

@@ -1,0 +1,216 @@
+// The stochastic built-in systems: wheels (Section 5.2) and sphere (e:SL).
+#include "nhdiff/mechanics/systems/wheels.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/geometry/standard_metrics.hpp"
+#include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/stochastic/frame_bm.hpp"
+
+namespace nhdiff::mechanics {
+
+double wheels_t1() { return std::sqrt(M_PI / 2); }
+double wheels_T() { return 1.5 * M_PI + wheels_t1(); }
+
+namespace {
+template <class S>
+S lambda_of(const S& t) {
+  const double t1 = wheels_t1(), T = wheels_T();
+  if (t < t1) return S(2.0) * t;
+  if (t <= T) return S(2.0) * (t - T) / (t1 - T);
+  return S(0.0);
+}
+
+struct WheelsDrift {
+  WheelsParams w;
+  RobotParams rp;
+  template <class S>
+  Vec<S> operator()(const S& t, const Vec<S>& q) const {
+    const S lam = lambda_of(t);
+    return -lam * ((w.rho + w.c) / w.R * robot_xi1(rp, q) + (w.rho - w.c) / w.R * robot_xi2(rp, q));
+  }
+};
+struct WheelsNoise {
+  WheelsParams w;
+  RobotParams rp;
+  template <class S>
+  Mat<S> operator()(const S&, const Vec<S>& q) const {
+    Mat<S> B(5, 2);
+    B.col(0) = std::sqrt(w.D1) * robot_xi1(rp, q);
+    B.col(1) = std::sqrt(w.D2) * robot_xi2(rp, q);
+    return B;
+  }
+};
+
+RobotParams robot_of(const WheelsParams& p) {
+  RobotParams rp;
+  rp.R = p.R;
+  rp.c = p.c;
+  return rp;
+}
+
+// ---- sphere: frame-bundle Brownian motion in a stereographic chart ----
+struct SphereNoise {
+  template <class S>
+  Mat<S> operator()(const S&, const Vec<S>& x) const {
+    geometry::SphereStereographic g{+1};  // same metric in both charts
+    Vec<S> u = x.head(2);
+    Mat<S> e(2, 2);
+    e << x(2), x(4), x(3), x(5);
+    auto G = geometry::christoffel(g, u);
+    Mat<S> B = Mat<S>::Zero(7, 2);
+    for (int i = 0; i < 2; ++i) {
+      Vec<S> ei = e.col(i);
+      Mat<S> de = -(geometry::contract_first(G, ei) * e);
+      B(0, i) = ei(0);
+      B(1, i) = ei(1);
+      B(2, i) = de(0, 0);
+      B(3, i) = de(1, 0);
+      B(4, i) = de(0, 1);
+      B(5, i) = de(1, 1);
+    }
+    return B;
+  }
+};
+struct ZeroDrift7 {
+  template <class S>
+  Vec<S> operator()(const S&, const Vec<S>&) const {
+    return Vec<S>::Zero(7);
+  }
+};
+
+stochastic::SphereFrameState to_state(const VecX& x) {
+  stochastic::SphereFrameState s;
+  s.pole = x(6) >= 0 ? +1 : -1;
+  s.x.q << x(0), x(1);
+  s.x.e << x(2), x(4), x(3), x(5);
+  return s;
+}
+void from_state(const stochastic::SphereFrameState& s, VecX& x) {
+  x << s.x.q(0), s.x.q(1), s.x.e(0, 0), s.x.e(1, 0), s.x.e(0, 1), s.x.e(1, 1), double(s.pole);
+}
+
+double param(const ParamMap& m, const char* k) {
+  auto it = m.find(k);
+  if (it == m.end()) throw InputError(std::string("missing parameter ") + k);
+  return it->second;
+}
+void positive(double v, const char* k) {
+  if (!(v > 0) || !std::isfinite(v)) {
+    std::ostringstream os;
+    os << "--param " << k << " = " << v << " must be positive";
+    throw InputError(os.str());
+  }
+}
+}  // namespace
+
+double wheels_lambda(double t) { return lambda_of(t); }
+
+double wheels_theta_mean(double t) {
+  const double t1 = wheels_t1(), T = wheels_T();
+  if (t < t1) return t * t + M_PI / 2;
+  if (t <= T) return (t - T) * (t - T) / (t1 - T) + 2.5 * M_PI;
+  return 2.5 * M_PI;
+}
+
+double wheels_theta_variance(const WheelsParams& p, double t) {
+  return (p.D1 + p.D2) * p.R * p.R * t / (4 * p.c * p.c);
+}
+
+stochastic::System wheels_system(const WheelsParams& p) {
+  using namespace stochastic;
+  const RobotParams rp = robot_of(p);
+  auto sde = make_sde(5, 2, NoiseClass::general, Calculus::stratonovich, WheelsDrift{p, rp},
+                      WheelsNoise{p, rp});
+  sde.breakpoints = {wheels_t1(), wheels_T()};
+  return erase(sde, "wheels");
+}
+
+SimulationSpec wheels_simulation(const ParamMap& params) {
+  WheelsParams p;
+  p.rho = param(params, "rho");
+  p.D1 = param(params, "D1");
+  p.D2 = param(params, "D2");
+  p.R = param(params, "R");
+  p.c = param(params, "c");
+  if (!(p.rho >= 0) || !std::isfinite(p.rho)) throw InputError("--param rho must be ≥ 0");
+  positive(p.D1, "D1");
+  positive(p.D2, "D2");
+  positive(p.R, "R");
+  positive(p.c, "c");
+  SimulationSpec s;
+  s.system = wheels_system(p);
+  s.x0 = VecX(5);
+  s.x0 << 0.0, 0.0, p.rho, 0.0, M_PI / 2;
+  s.t_end = wheels_T();
+  s.coords = {"psi1", "psi2", "x", "y", "theta"};
+  return s;
+}
+
+SimulationSpec sphere_simulation(const ParamMap& params) {
+  using namespace stochastic;
+  Eigen::Vector3d X0(param(params, "x0"), param(params, "y0"), param(params, "z0"));
+  if (!(std::abs(X0.norm() - 1.0) <= 1e-12))
+    throw InputError("--param x0 y0 z0 must be a unit vector (|X0| = 1)");
+  auto sde = make_sde(7, 2, NoiseClass::general, Calculus::stratonovich, ZeroDrift7{},
+                      SphereNoise{});
+  SimulationSpec s;
+  s.system = erase<false>(sde, "sphere");
+  s.system.post_step = [](double, VecX& x) {
+    SphereFrameState st = to_state(x);
+    geometry::SphereStereographic g{st.pole};
+    frame_reorthonormalize<2>(g, st.x);
+    if (st.x.q.norm() > 1.5) sphere_switch_chart(st);
+    from_state(st, x);
+  };
+  SphereFrameState st = sphere_bm_start(X0);
+  s.x0 = VecX(7);
+  from_state(st, s.x0);
+  s.t_end = 1.0;
+  s.coords = {"x", "y", "z"};
+  s.observe_dim = 3;
+  s.observe = [](double, const VecX& x, VecX& y) {
+    y = sphere_bm_embed(to_state(x));
+  };
+  return s;
+}
+
+SimulationSpec simulation_for(const std::string& system, const ParamMap& params) {
+  if (system == "wheels") return wheels_simulation(params);
+  if (system == "sphere") return sphere_simulation(params);
+  throw InputError("simulate: system '" + system +
+                   "' has no stochastic model (simulate knows: wheels, sphere)");
+}
+
+void add_wheels_systems(SystemRegistry& reg) {
+  SystemInfo w;
+  w.name = "wheels";
+  w.description =
+      "noisy two-wheeled robot steered around a circle (Section 5.2), Stratonovich noise on the "
+      "wheels lifted by xi1, xi2";
+  const WheelsParams d;
+  w.params = {{"rho", d.rho, "radius of the nominal circle"},
+              {"D1", d.D1, "noise intensity of wheel 1"},
+              {"D2", d.D2, "noise intensity of wheel 2"},
+              {"R", d.R, "wheel radius"},
+              {"c", d.c, "half the distance between the wheels"}};
+  w.coords = {"psi1", "psi2", "x", "y", "theta"};
+  w.base_coords = {"psi1", "psi2"};
+  w.base = "T^2";
+  w.group = "SE(2)";
+  reg.add(std::move(w));
+  SystemInfo s;
+  s.name = "sphere";
+  s.description = "Brownian motion on the unit sphere S^2 through the orthonormal frame bundle "
+                  "(e:SL), stereographic atlas with chart switching";
+  s.params = {{"x0", 0.0, "start point x"}, {"y0", 0.0, "start point y"},
+              {"z0", 1.0, "start point z"}};
+  s.coords = {"x", "y", "z"};
+  s.base = "S^2";
+  s.group = "";
+  reg.add(std::move(s));
+}
+
+}  // namespace nhdiff::mechanics
