@@ -203,7 +203,9 @@ Result check_kolmogorov(const Context& ctx) {
 /// X simulated by Euler–Maruyama in coordinates (dX = c dt + σ dW, σσᵀ = μ^{-1}),
 /// the Stratonovich integral by the midpoint rule, X₀ drawn from p by rejection.
 struct EprEstimate {
-  double mean, se;
+  double fine, fine_se;      // step h/2
+  double coarse, coarse_se;  // step h, same Brownian path
+  double diff, diff_se;      // coarse − fine, paired
 };
 
 EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusStationary& st,
@@ -222,34 +224,48 @@ EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusSta
       }
     pmax *= 1.2;  // margin over the grid maximum of a smooth density
   }
-  const double h = T / steps;
-  double sum = 0, sum2 = 0;
   auto w = [&](const VecX& q) {  // β − d log φ
     return VecX(b.form(q) - st.dlog_density(q));
   };
+  auto step = [&](VecX& x, const VecX& dW, double h, double& S) {
+    MatX a = geometry::metric_inverse(g, x);
+    Eigen::LLT<MatX> llt(a);
+    VecX dx = d.ito_drift(x) * h + llt.matrixL() * dW;
+    S += w(VecX(x + 0.5 * dx)).dot(dx);
+    x += dx;
+  };
+  const double h = T / steps;
+  double sf = 0, sf2 = 0, sc = 0, sc2 = 0, sd = 0, sd2 = 0;
   for (int p = 0; p < paths; ++p) {
-    VecX x(2);
+    VecX x0(2);
     do {
-      x << ang(rng), ang(rng);
-    } while (U01(rng) * pmax > st.lebesgue_density(x));
-    double S = 0;
+      x0 << ang(rng), ang(rng);
+    } while (U01(rng) * pmax > st.lebesgue_density(x0));
+    VecX xf = x0, xc = x0;
+    double Sf = 0, Sc = 0;
     for (int s = 0; s < steps; ++s) {
-      MatX a = geometry::metric_inverse(g, x);
-      Eigen::LLT<MatX> llt(a);
-      VecX dW(2);
-      dW << N01(rng), N01(rng);
-      VecX dx = d.ito_drift(x) * h + llt.matrixL() * dW * std::sqrt(h);
-      VecX mid = x + 0.5 * dx;
-      S += w(mid).dot(dx);
-      x += dx;
+      VecX d1(2), d2(2);
+      d1 << N01(rng), N01(rng);
+      d2 << N01(rng), N01(rng);
+      d1 *= std::sqrt(h / 2);
+      d2 *= std::sqrt(h / 2);
+      step(xf, d1, h / 2, Sf);
+      step(xf, d2, h / 2, Sf);
+      step(xc, VecX(d1 + d2), h, Sc);
     }
-    S /= T;
-    sum += S;
-    sum2 += S * S;
+    Sf /= T;
+    Sc /= T;
+    sf += Sf, sf2 += Sf * Sf, sc += Sc, sc2 += Sc * Sc, sd += Sc - Sf, sd2 += (Sc - Sf) * (Sc - Sf);
   }
-  const double mean = sum / paths;
-  const double var = (sum2 - paths * mean * mean) / (paths - 1);
-  return {mean, std::sqrt(var / paths)};
+  auto ms = [&](double s1, double s2, double& m, double& se) {
+    m = s1 / paths;
+    se = std::sqrt(std::max(0.0, (s2 - paths * m * m) / (paths - 1)) / paths);
+  };
+  EprEstimate e{};
+  ms(sf, sf2, e.fine, e.fine_se);
+  ms(sc, sc2, e.coarse, e.coarse_se);
+  ms(sd, sd2, e.diff, e.diff_se);
+  return e;
 }
 
 Result check_epr(const Context& ctx) {
@@ -267,30 +283,31 @@ Result check_epr(const Context& ctx) {
   const int paths = ctx.quick ? 3000 : 20000;
   const double T = 1.0;
   const int steps = ctx.quick ? 20 : 50;
-  EprEstimate mc1 = epr_monte_carlo(cs.g, rot, sr, paths, steps, T, ctx.seed ^ 0x11);
-  EprEstimate mc2 = epr_monte_carlo(cs.g, rot, sr, paths, 2 * steps, T, ctx.seed ^ 0x22);
-  EprEstimate mc0 = epr_monte_carlo(cs.g, grad, sg, paths, 2 * steps, T, ctx.seed ^ 0x33);
-  // Bias budget: weak order 1 ⇒ bias(h/2) ≈ |m(h) − m(h/2)|; its own
-  // uncertainty is added (stderrs of both runs in quadrature, 2σ).
-  const double bias = std::abs(mc1.mean - mc2.mean) + 2 * std::hypot(mc1.se, mc2.se);
+  EprEstimate mc = epr_monte_carlo(cs.g, rot, sr, paths, steps, T, ctx.seed ^ 0x11);
+  EprEstimate mc0 = epr_monte_carlo(cs.g, grad, sg, paths / 4, steps, T, ctx.seed ^ 0x33);
+  // Bias budget, measured: Euler–Maruyama is weak order 1, so the bias at
+  // h/2 is about the paired difference m(h) − m(h/2) on the same Brownian
+  // paths; its own uncertainty (2 paired standard errors) is added.
+  const double bias = std::abs(mc.diff) + 2 * mc.diff_se;
   const double k = 4.0;  // two-sided 4σ: false-failure probability 6e-5
   std::ostringstream os;
   os << "seed " << ctx.seed << "; quadrature e_p: gradient " << ep_grad << ", non-gradient "
      << ep_rot << " (K=18: " << ep_rot_fine << "); Monte Carlo (midpoint Stratonovich sum of "
      << "(β − d log φ)(dX), Euler–Maruyama, stationary start by rejection) " << paths
-     << " paths, T=" << T << ": h=" << T / steps << " → " << mc1.mean << " ± " << mc1.se
-     << ", h/2 → " << mc2.mean << " ± " << mc2.se << ", bias budget " << bias
-     << "; gradient drift MC " << mc0.mean << " ± " << mc0.se << "; rule |MC(h/2) − e_p| ≤ "
+     << " paths, T=" << T << ": h=" << T / steps << " → " << mc.coarse << " ± " << mc.coarse_se
+     << ", h/2 → " << mc.fine << " ± " << mc.fine_se << " (same paths; paired difference "
+     << mc.diff << " ± " << mc.diff_se << "), bias budget " << bias
+     << "; gradient drift MC " << mc0.fine << " ± " << mc0.fine_se << "; rule |MC(h/2) − e_p| ≤ "
      << k << "σ + bias";
-  Result r = statistical_result(mc2.mean, ep_rot, mc2.se, k, bias, os.str());
+  Result r = statistical_result(mc.fine, ep_rot, mc.fine_se, k, bias, os.str());
   // Identity parts: e_p = 0 exactly for the reversible (gradient) case up to
   // Galerkin truncation (1e-9 here), stable under refinement, and the
   // reversible-case path estimate is consistent with 0.
   const bool identity_ok = std::abs(ep_grad) < 1e-9 && std::abs(ep_rot - ep_rot_fine) < 1e-8 &&
-                           std::abs(mc0.mean) < k * mc0.se + 1e-3;
+                           std::abs(mc0.fine) < k * mc0.fine_se + 1e-12;
   // Power: the null hypothesis "e_p = 0" (reversible) is rejected for the
   // non-gradient drift by a wide margin (≥ 2k σ = 8σ).
-  const bool power = mc2.mean > 2 * k * mc2.se;
+  const bool power = mc.fine > 2 * k * mc.fine_se;
   if (!identity_ok || !power) {
     r.verdict = Verdict::failed;
     r.detail += !identity_ok ? "; identity part FAILED" : "; POWER CHECK FAILED";
