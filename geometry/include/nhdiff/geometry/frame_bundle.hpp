@@ -152,18 +152,20 @@ Vec<S> frame_right_action(const Vec<S>& x, const TG& G) {
   return frame_join<S>(f.q, Mat<S>(f.e * Gs));
 }
 
-/// A random orthonormal frame at q: a Gaussian matrix made μ-orthonormal by
-/// the μ-polar projection (both orientations occur).
+/// A random orthogonal matrix (Haar on O(d) via QR with sign fix).
+inline MatX random_orthogonal(int d, std::mt19937_64& rng);
+
+/// A random orthonormal frame at q: e = L^{-T} O with μ(q) = L Lᵀ (Cholesky)
+/// and O Haar-random in O(d), so eᵀμe = I to rounding and both orientations
+/// occur.
 template <class M>
 MatX random_frame(const M& g, const VecX& q, std::mt19937_64& rng) {
   const int n = g.dim();
-  std::normal_distribution<double> N01(0.0, 1.0);
-  MatX A(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) A(i, j) = N01(rng);
   MatX mu = metric_matrix(g, q);
-  MatX Gm = A.transpose() * mu * A;
-  return A * spd_inverse_sqrt<double>(Gm);
+  Eigen::LLT<MatX> llt(mu);
+  MatX O = random_orthogonal(n, rng);
+  MatX LT = llt.matrixU();  // Lᵀ
+  return LT.triangularView<Eigen::Upper>().solve(O);
 }
 
 /// A random orthogonal matrix (Haar on O(d) via QR with sign fix).

@@ -65,4 +65,56 @@ struct RandomMetric {
   }
 };
 
+/// A seeded random smooth vector field on R^n,
+///     X^i(q) = α_i + Σ_j β_ij sin(κ_ij·q + ψ_ij),
+/// with O(1) coefficients: non-constant, all components coupled.
+struct RandomVectorField {
+  int n = 0;
+  VecX alpha;
+  MatX beta, psi;
+  std::vector<VecX> kappa;  // kappa[i*n+j] ∈ R^n
+
+  int dim() const { return n; }
+
+  static RandomVectorField sample(int n, std::mt19937_64& rng) {
+    if (n < 1) throw InputError("RandomVectorField::sample: dimension n must be >= 1");
+    std::normal_distribution<double> N01(0.0, 1.0);
+    std::uniform_real_distribution<double> Uphase(0.0, 6.283185307179586);
+    RandomVectorField X;
+    X.n = n;
+    X.alpha.resize(n);
+    X.beta.resize(n, n);
+    X.psi.resize(n, n);
+    X.kappa.assign(static_cast<size_t>(n) * n, VecX());
+    for (int i = 0; i < n; ++i) {
+      X.alpha(i) = N01(rng);
+      for (int j = 0; j < n; ++j) {
+        X.beta(i, j) = 0.5 * N01(rng);
+        X.psi(i, j) = Uphase(rng);
+        VecX kk(n);
+        for (int l = 0; l < n; ++l) kk(l) = N01(rng);
+        X.kappa[static_cast<size_t>(i) * n + j] = kk;
+      }
+    }
+    return X;
+  }
+
+  template <class S>
+  Vec<S> operator()(const Vec<S>& q) const {
+    using std::sin;
+    Vec<S> out(n);
+    for (int i = 0; i < n; ++i) {
+      S s = S(alpha(i));
+      for (int j = 0; j < n; ++j) {
+        const VecX& kk = kappa[static_cast<size_t>(i) * n + j];
+        S arg = S(psi(i, j));
+        for (int l = 0; l < n; ++l) arg += kk(l) * q(l);
+        s += beta(i, j) * sin(arg);
+      }
+      out(i) = s;
+    }
+    return out;
+  }
+};
+
 }  // namespace nhdiff::geometry

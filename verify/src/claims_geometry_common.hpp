@@ -1,0 +1,85 @@
+#pragma once
+// Helpers shared by the geometry claim checks (claims_geometry*.cpp).
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <random>
+
+#include "nhdiff/geometry/random_metric.hpp"
+#include "nhdiff/geometry/standard_metrics.hpp"
+#include "nhdiff/verify/registry.hpp"
+
+namespace nhdiff::verify::geo {
+
+inline constexpr double kEps = 2.220446049250313e-16;
+inline constexpr int kMinDim = 2;
+inline constexpr int kMaxDim = 6;
+
+/// Dimension of the i-th sample: cycles through 2..6.
+inline int sample_dim(int i) { return kMinDim + i % (kMaxDim - kMinDim + 1); }
+
+/// Points per claim: ≥ 100 in quick mode, 500 in full mode.
+inline int n_points(const Context& ctx) { return ctx.quick ? 100 : 500; }
+
+/// A random base point and velocity of TQ for metric dimension n: q in
+/// [−1, 1]^n, v standard normal.
+struct TQPoint {
+  geometry::RandomMetric g;
+  VecX q, v;
+};
+inline TQPoint sample_tq(int n, std::mt19937_64& rng) {
+  TQPoint p;
+  p.g = geometry::RandomMetric::sample(n, rng);
+  p.q = geometry::random_point(n, rng);
+  p.v = geometry::random_vector(n, rng);
+  return p;
+}
+
+/// Max-abs scale of a matrix plus one (so that residuals are relative for
+/// large entries and absolute for small ones).
+inline double scale_of(const MatX& A) { return 1.0 + A.cwiseAbs().maxCoeff(); }
+
+/// Running maximum of residual/scale, with the place where it occurred.
+struct MaxTracker {
+  double worst = 0.0;
+  int at = -1;
+  void add(double r, int i) {
+    if (!(r <= worst)) {  // NaN propagates as worst
+      worst = r;
+      at = i;
+    }
+  }
+};
+
+}  // namespace nhdiff::verify::geo
+
+namespace nhdiff::verify::geo {
+
+/// One sub-check of a claim: its worst residual and its tolerance.
+struct SubCheck {
+  std::string name;
+  double residual = 0.0;
+  double tol = 0.0;
+};
+
+/// Combine sub-checks: the reported residual/tolerance is that of the
+/// sub-check closest to (or furthest beyond) its tolerance; the detail lists
+/// them all.
+inline Result combine(const std::vector<SubCheck>& subs, const std::string& head,
+                      const std::string& tail) {
+  std::string d = head + " Sub-checks (residual / tolerance):";
+  size_t worst = 0;
+  double wr = -1.0;
+  for (size_t i = 0; i < subs.size(); ++i) {
+    const double ratio = subs[i].residual / subs[i].tol;
+    d += fmt::format(" [{}] {:.3g} / {:.3g};", subs[i].name, subs[i].residual, subs[i].tol);
+    if (!(ratio <= wr)) {
+      wr = ratio;
+      worst = i;
+    }
+  }
+  d += fmt::format(" Reported: [{}]. ", subs[worst].name) + tail;
+  return identity_result(subs[worst].residual, subs[worst].tol, d);
+}
+
+}  // namespace nhdiff::verify::geo

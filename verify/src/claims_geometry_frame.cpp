@@ -1,0 +1,126 @@
+// Check of `e:hor-om-coord`: the horizontal lift on the orthonormal frame
+// bundle in coordinates against its definition (a frame parallel along a
+// curve, obtained by integrating the transport ODE, and the connection form
+// annihilating horizontal vectors), tangency of the L_i to F, and the
+// O(d)-equivariance of the canonical horizontal fields L_i (`e:L`).
+#include <cmath>
+
+#include "claims_geometry_common.hpp"
+#include "nhdiff/geometry/frame_bundle.hpp"
+#include "nhdiff/geometry/parallel_transport.hpp"
+
+namespace nhdiff::verify {
+namespace {
+using namespace nhdiff::geometry;
+
+Result check_hor_om(const Context& ctx) {
+  auto rng = ctx.rng();
+  const int N = geo::n_points(ctx);
+  OdeOptions opt;
+  opt.abs_tol = 1e-12;
+  opt.rel_tol = 1e-12;
+  const double ode_tol = 100 * opt.abs_tol + 1e-12;
+  double r_flow = 0, r_defect = 0, r_omega_h = 0, r_omega_v = 0, r_tangent = 0, r_eq_L = 0,
+         r_eq_hl = 0, power = 1e300;
+  for (int it = 0; it < N; ++it) {
+    const int n = geo::sample_dim(it);
+    RandomMetric g = RandomMetric::sample(n, rng);
+    VecX q = random_point(n, rng);
+    MatX e = random_frame(g, q, rng);
+    VecX x = frame_join<double>(q, e);
+    const int D = n + n * n;
+    VecX w = random_vector(n, rng);
+    VecX hw = frame_horizontal_lift(g, q, e, w);
+    MatX L = canonical_horizontal_fields(g, x);
+    const double sc = 1.0 + L.cwiseAbs().maxCoeff();
+    // Connection form: kills horizontal vectors, reproduces A on the
+    // fundamental field (0, eA) of A ∈ so(d).
+    r_omega_h = std::max(r_omega_h, frame_connection_form(g, x, hw).cwiseAbs().maxCoeff() / sc);
+    for (int i = 0; i < n; ++i)
+      r_omega_h = std::max(
+          r_omega_h, frame_connection_form(g, x, VecX(L.col(i))).cwiseAbs().maxCoeff() / sc);
+    MatX Araw = MatX::Random(n, n);
+    MatX Askew = Araw - Araw.transpose();
+    VecX fund = frame_join<double>(VecX::Zero(n), MatX(e * Askew));
+    r_omega_v = std::max(
+        r_omega_v, (frame_connection_form(g, x, fund) - Askew).cwiseAbs().maxCoeff() / sc);
+    // L_i tangent to F: the derivative of eᵀμ(q)e along L_i vanishes (AD).
+    auto gram = [&g, n](const auto& y) {
+      using T = typename std::decay_t<decltype(y)>::Scalar;
+      Frame<T> f = frame_split(y);
+      Mat<T> M = f.e.transpose() * g(f.q) * f.e;
+      return Vec<T>(Eigen::Map<const Vec<T>>(M.data(), n * n));
+    };
+    MatX Jg = ad::jacobian(gram, x);
+    r_tangent = std::max(r_tangent, (Jg * L).cwiseAbs().maxCoeff() / sc);
+    {  // power: the lift with the sign of Γ flipped leaves F
+      MatX Lf = L;
+      for (int c = 0; c < n; ++c) {
+        VecX col = L.col(c);
+        VecX hlw = col;
+        hlw.tail(n * n) = -col.tail(n * n);
+        Lf.col(c) = hlw;
+      }
+      power = std::min(power, (Jg * Lf).cwiseAbs().maxCoeff() / sc);
+    }
+    // O(d)-equivariance: T R_G · L_i(x) = Σ_j G_ij L_j(x·G), and
+    // T R_G · hl_x(w) = hl_{x·G}(w).  T R_G by AD of the action.
+    MatX Gm = random_orthogonal(n, rng);
+    MatX JR = ad::jacobian([&Gm](const auto& y) { return frame_right_action(y, Gm); }, x);
+    VecX xG = frame_right_action(x, Gm);
+    MatX LG = canonical_horizontal_fields(g, xG);
+    r_eq_L = std::max(r_eq_L, (JR * L - LG * Gm.transpose()).cwiseAbs().maxCoeff() / sc);
+    Frame<double> fG = frame_split(xG);
+    r_eq_hl = std::max(r_eq_hl,
+                       (JR * hw - frame_horizontal_lift(g, fG.q, fG.e, w)).cwiseAbs().maxCoeff() / sc);
+    // Definition: the horizontal space is spanned by velocities of frames
+    // parallel along curves.  Transport e along c(t) = q + tA + ½t²Z by the
+    // ODE (parallel_transport, column by column) and compare with the flow
+    // of the vector field (q, e) ↦ hl_(q,e)(ċ(t)) of e:hor-om-coord.
+    VecX A = 0.5 * random_vector(n, rng), Z = 0.5 * random_vector(n, rng);
+    auto curve = [q, A, Z](const auto& t) {
+      using S = std::decay_t<decltype(t)>;
+      Vec<S> c(q.size());
+      for (int k = 0; k < q.size(); ++k) c(k) = q(k) + t * A(k) + 0.5 * t * t * Z(k);
+      return c;
+    };
+    MatX E1 = parallel_transport(g, curve, 0.0, 1.0, e, opt);
+    auto flow = [&](double t, const VecX& y) {
+      Frame<double> f = frame_split(y);
+      return frame_horizontal_lift(g, f.q, f.e, curve_velocity(curve, t));
+    };
+    VecX y1 = integrate_ode(flow, x, 0.0, 1.0, opt);
+    VecX ref = frame_join<double>(curve(1.0), E1);
+    const double s1 = 1.0 + ref.cwiseAbs().maxCoeff();
+    r_flow = std::max(r_flow, (y1 - ref).cwiseAbs().maxCoeff() / s1);
+    r_defect = std::max(r_defect, frame_defect(g, y1));
+    (void)D;
+  }
+  const double tol_alg = 1e-12;  // n³κε, n ≤ 6, κ(μ) ≤ 20, frames O(1)
+  std::vector<geo::SubCheck> subs = {
+      {"omega(hl(w)) = 0 and omega(L_i) = 0", r_omega_h, tol_alg},
+      {"omega(0, eA) = A for A in so(d)", r_omega_v, tol_alg},
+      {"L_i tangent to F: d(e'mu e)(L_i) = 0", r_tangent, tol_alg},
+      {"T R_G L(x) = L(xG) G^T", r_eq_L, tol_alg},
+      {"T R_G hl_x(w) = hl_xG(w)", r_eq_hl, tol_alg},
+      {"flow of e:hor-om-coord lift vs ODE parallel frame", r_flow, ode_tol},
+      {"frame defect |e'mu e - I| after the flow", r_defect, ode_tol},
+      {"power: lift with flipped Gamma sign leaves F (1/smallest defect rate)", 1.0 / power, 1.0 / (1e3 * tol_alg)}};
+  return geo::combine(
+      subs,
+      fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, random mu-orthonormal "
+                  "frames (both orientations), Haar-random G in O(d), T R_G by AD; parallel "
+                  "frames along quadratic curves over [0,1] by RKF78 (abs=rel=1e-12). Power: the lift "
+                  "with the sign of Gamma flipped has d(e'mu e)(L) >= {:.3g} at every point.",
+                  N, ctx.seed, power),
+      "Tolerances: algebraic 1e-12 = n^3 kappa eps (n<=6, kappa<=20); ODE 100 x requested "
+      "tolerance (safety factor 100 for the global error) + 1e-12 rounding.");
+}
+
+}  // namespace
+
+void register_geometry_frame_claim(Registry& r) {
+  r.add_check("e:hor-om-coord", Kind::identity, check_hor_om, __FILE__);
+}
+
+}  // namespace nhdiff::verify
