@@ -1,1 +1,4 @@
-# mechanics layer unit tests are added here
+# mechanics layer unit tests
+nhdiff_add_test(mechanics_tests
+  SOURCES test_chaplygin.cpp
+  LIBS nhdiff::mechanics)

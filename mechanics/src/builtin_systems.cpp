@@ -1,0 +1,123 @@
+// The mechanics layer's entries of the built-in system list.
+#include <cmath>
+#include <functional>
+
+#include "nhdiff/mechanics/measure.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/mechanics/systems/random_chaplygin.hpp"
+#include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/mechanics/systems/rolling_disk.hpp"
+
+namespace nhdiff::mechanics {
+
+namespace {
+
+using ModelFactory = std::function<std::unique_ptr<ChaplyginModel>(const ParamMap&)>;
+
+VecX point_from(const SystemInfo& info, const ParamMap& at) {
+  VecX x(static_cast<int>(info.at_coords.size()));
+  for (size_t i = 0; i < info.at_coords.size(); ++i) x(static_cast<int>(i)) = at.at(info.at_coords[i]);
+  return x;
+}
+
+/// Drift and measure hooks for a Chaplygin system on a torus base.
+void attach_torus_hooks(SystemInfo& info, ModelFactory make) {
+  auto coords = info.base_coords;
+  info.drift = [info, make](const ParamMap& params, const ParamMap& at) {
+    auto model = make(params);
+    VecX x = point_from(info, at);
+    DriftResult d;
+    d.coords = info.base_coords;
+    d.b = model->drift(x);
+    d.b_from_beta = model->drift_from_beta(x);
+    return d;
+  };
+  info.measure = [info, make](const ParamMap& params, const std::vector<ParamMap>& at) {
+    auto model = make(params);
+    std::vector<VecX> pts;
+    for (const auto& p : at) pts.push_back(point_from(info, p));
+    MeasureResult r = measure_on_torus(*model, pts);
+    r.points = at;
+    return r;
+  };
+}
+
+RobotParams robot_params(const ParamMap& p) {
+  RobotParams r;
+  r.m0 = p.at("m0");
+  r.mw = p.at("mw");
+  r.Jw = p.at("Jw");
+  r.J0 = p.at("J0");
+  r.l = p.at("l");
+  r.R = p.at("R");
+  r.c = p.at("c");
+  validate(r);
+  return r;
+}
+
+}  // namespace
+
+void add_mechanics_systems(SystemRegistry& reg) {
+  {
+    RobotParams d;
+    SystemInfo s;
+    s.name = "robot";
+    s.description = "two-wheeled robot (paper Section 5.1): G = SE(2) on the left, M = T^2";
+    s.params = {{"m0", d.m0, "mass of the body without wheels"},
+                {"mw", d.mw, "mass of one wheel"},
+                {"Jw", d.Jw, "moment of inertia of a wheel about its axle"},
+                {"J0", d.J0, "moment of inertia of the body about the vertical axis"},
+                {"l", d.l, "distance centre of mass - axle midpoint"},
+                {"R", d.R, "wheel radius"},
+                {"c", d.c, "half the distance between the wheels"}};
+    s.coords = robot_coord_names();
+    s.base_coords = {"psi1", "psi2"};
+    s.at_coords = {"psi1", "psi2"};
+    s.base = "T^2";
+    s.group = "SE(2)";
+    attach_torus_hooks(s, [](const ParamMap& p) { return make_robot_model(robot_params(p)); });
+    reg.add(std::move(s));
+  }
+  {
+    RollingDiskParams d;
+    SystemInfo s;
+    s.name = "rolling_disk";
+    s.description = "vertical rolling disk: G = R^2 translations, M = T^2 (theta, phi); beta = 0";
+    s.params = {{"m", d.m, "mass"},
+                {"R", d.R, "radius"},
+                {"I", d.I, "moment of inertia about the axle"},
+                {"J", d.J, "moment of inertia about the vertical diameter"}};
+    s.coords = {"theta", "phi", "x", "y"};
+    s.base_coords = {"theta", "phi"};
+    s.at_coords = {"theta", "phi"};
+    s.base = "T^2";
+    s.group = "R^2";
+    attach_torus_hooks(s, [](const ParamMap& p) {
+      RollingDiskParams r{p.at("m"), p.at("R"), p.at("I"), p.at("J")};
+      return make_rolling_disk_model(r);
+    });
+    reg.add(std::move(s));
+  }
+  {
+    SystemInfo s;
+    s.name = "random_chaplygin";
+    s.description =
+        "seeded random abelian Chaplygin system on T^2 x R^2 (generic data; beta not closed)";
+    s.params = {{"seed", 1.0, "seed of the random data (integer)"},
+                {"eps", 0.4, "amplitude of the x-dependence of metric and connection, in [0, 0.8]"}};
+    s.coords = {"x1", "x2", "f1", "f2"};
+    s.base_coords = {"x1", "x2"};
+    s.at_coords = {"x1", "x2"};
+    s.base = "T^2";
+    s.group = "R^2";
+    attach_torus_hooks(s, [](const ParamMap& p) {
+      double sd = p.at("seed");
+      if (!(sd >= 0.0) || sd != std::floor(sd))
+        throw InputError("random_chaplygin: parameter seed must be a non-negative integer");
+      return make_random_chaplygin_model(static_cast<std::uint64_t>(sd), p.at("eps"));
+    });
+    reg.add(std::move(s));
+  }
+}
+
+}  // namespace nhdiff::mechanics

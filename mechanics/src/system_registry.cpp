@@ -1,0 +1,117 @@
+// The built-in system list (system_registry.hpp).
+#include "nhdiff/mechanics/system_registry.hpp"
+
+#include <cstdlib>
+#include <sstream>
+#include <stdexcept>
+
+namespace nhdiff::mechanics {
+
+void SystemRegistry::add(SystemInfo info) {
+  if (find(info.name)) throw std::logic_error("system registry: duplicate system " + info.name);
+  systems_.push_back(std::move(info));
+}
+
+const SystemInfo* SystemRegistry::find(const std::string& name) const {
+  for (const auto& s : systems_)
+    if (s.name == name) return &s;
+  return nullptr;
+}
+
+const SystemInfo& SystemRegistry::at(const std::string& name) const {
+  if (const SystemInfo* s = find(name)) return *s;
+  std::ostringstream os;
+  os << "unknown system '" << name << "' (known:";
+  for (const auto& s : systems_) os << " " << s.name;
+  os << ")";
+  throw InputError(os.str());
+}
+
+namespace {
+SystemRegistry build_registry() {
+  SystemRegistry reg;
+  // One line per file that defines systems:
+  add_mechanics_systems(reg);
+  add_wheels_systems(reg);  // wheels, sphere (mechanics/src/wheels.cpp)
+  return reg;
+}
+
+double parse_number(const std::string& text, const std::string& what) {
+  const char* s = text.c_str();
+  char* end = nullptr;
+  double v = std::strtod(s, &end);
+  if (text.empty() || end == s || *end != '\0') throw InputError(what + ": '" + text + "' is not a number");
+  return v;
+}
+}  // namespace
+
+const SystemRegistry& system_registry() {
+  static const SystemRegistry reg = build_registry();
+  return reg;
+}
+
+ParamMap resolve_params(const SystemInfo& info, const std::vector<std::string>& kv) {
+  ParamMap out;
+  for (const auto& p : info.params) out[p.name] = p.default_value;
+  for (const auto& item : kv) {
+    auto eq = item.find('=');
+    if (eq == std::string::npos)
+      throw InputError("--param '" + item + "': expected k=v");
+    std::string k = item.substr(0, eq);
+    if (!out.count(k)) {
+      std::ostringstream os;
+      os << "--param: unknown parameter '" << k << "' of system " << info.name << " (known:";
+      for (const auto& p : info.params) os << " " << p.name;
+      os << ")";
+      throw InputError(os.str());
+    }
+    out[k] = parse_number(item.substr(eq + 1), "--param " + k);
+  }
+  return out;
+}
+
+std::vector<ParamMap> parse_at_points(const SystemInfo& info, const std::vector<std::string>& at) {
+  std::vector<ParamMap> points;
+  ParamMap cur;
+  std::vector<double> bare;
+  auto known = [&](const std::string& k) {
+    for (const auto& c : info.at_coords)
+      if (c == k) return true;
+    return false;
+  };
+  auto finish = [&](ParamMap& p) {
+    for (const auto& c : info.at_coords)
+      if (!p.count(c))
+        throw InputError("--at: coordinate '" + c + "' missing for system " + info.name);
+    points.push_back(p);
+    p.clear();
+  };
+  for (const auto& item : at) {
+    auto eq = item.find('=');
+    if (eq == std::string::npos) {
+      bare.push_back(parse_number(item, "--at"));
+      if (static_cast<int>(bare.size()) == static_cast<int>(info.at_coords.size())) {
+        ParamMap p;
+        for (size_t i = 0; i < bare.size(); ++i) p[info.at_coords[i]] = bare[i];
+        finish(p);
+        bare.clear();
+      }
+      continue;
+    }
+    std::string k = item.substr(0, eq);
+    if (!known(k)) {
+      std::ostringstream os;
+      os << "--at: unknown coordinate '" << k << "' of system " << info.name << " (known:";
+      for (const auto& c : info.at_coords) os << " " << c;
+      os << ")";
+      throw InputError(os.str());
+    }
+    if (cur.count(k)) finish(cur);
+    cur[k] = parse_number(item.substr(eq + 1), "--at " + k);
+  }
+  if (!bare.empty()) throw InputError("--at: incomplete list of bare coordinates");
+  if (!cur.empty()) finish(cur);
+  return points;
+}
+
+}  // namespace nhdiff::mechanics

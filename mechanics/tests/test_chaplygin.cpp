@@ -1,0 +1,173 @@
+// Unit tests of the G-Chaplygin machinery on the robot, the rolling disk and
+// seeded random abelian Chaplygin systems.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "nhdiff/mechanics/chaplygin_model.hpp"
+#include "nhdiff/mechanics/measure.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/mechanics/systems/random_chaplygin.hpp"
+#include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/mechanics/systems/rolling_disk.hpp"
+
+using namespace nhdiff;
+using namespace nhdiff::mechanics;
+
+namespace {
+VecX rand_vec(std::mt19937_64& rng, int n, double a) {
+  std::uniform_real_distribution<double> U(-a, a);
+  VecX v(n);
+  for (int i = 0; i < n; ++i) v(i) = U(rng);
+  return v;
+}
+RobotParams rand_robot(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(0.5, 1.5);
+  RobotParams p;
+  p.m0 *= U(rng);
+  p.mw *= U(rng);
+  p.Jw *= U(rng);
+  p.J0 *= U(rng);
+  p.l *= 2 * U(rng) - 2.0;
+  p.R *= U(rng);
+  p.c *= U(rng);
+  return p;
+}
+}  // namespace
+
+TEST(Chaplygin, RobotHorizontalLiftIsXi) {
+  // D = ker A is spanned by ξ1, ξ2 and hl(∂ψi) = ξi exactly; entries are
+  // O(1) and computed in a few flops, so 1e-13 is rounding.
+  std::mt19937_64 rng(1);
+  for (int s = 0; s < 20; ++s) {
+    RobotParams p = rand_robot(rng);
+    auto m = make_robot_model(p);
+    VecX q = rand_vec(rng, 5, 3.0);
+    MatX H = m->horizontal_lift(q);
+    EXPECT_LT((H.col(0) - robot_xi1(p, q)).norm(), 1e-13);
+    EXPECT_LT((H.col(1) - robot_xi2(p, q)).norm(), 1e-13);
+    EXPECT_LT((m->connection(q) * m->generators(q) - MatX::Identity(3, 3)).norm(), 1e-13);
+  }
+}
+
+TEST(Chaplygin, CurvatureMatchesFiniteDifferenceBracket) {
+  // Curv(∂i^h, ∂j^h) = −A([H_i, H_j]) with the bracket by central finite
+  // differences (h = 1e-5: truncation O(h²) ≈ 1e-10, rounding ≈ 1e-11).
+  auto m = make_random_chaplygin_model(7);
+  std::mt19937_64 rng(2);
+  for (int s = 0; s < 5; ++s) {
+    VecX q = rand_vec(rng, 4, 3.0);
+    auto C = m->curvature(q);
+    const double h = 1e-5;
+    auto dH = [&](int l) {
+      VecX e = VecX::Zero(4);
+      e(l) = h;
+      return MatX((m->horizontal_lift(q + e) - m->horizontal_lift(q - e)) / (2 * h));
+    };
+    MatX H = m->horizontal_lift(q);
+    VecX br = VecX::Zero(4);
+    for (int l = 0; l < 4; ++l) {
+      MatX d = dH(l);
+      br += d.col(1) * H(l, 0) - d.col(0) * H(l, 1);
+    }
+    VecX c = -m->connection(q) * br;
+    for (int a = 0; a < 2; ++a) EXPECT_NEAR(C[a](0, 1), c(a), 1e-8);
+  }
+}
+
+TEST(Chaplygin, ReducedMetricIndependentOfFibrePoint) {
+  // μ0 = Hᵀ μ H at (x, f) for different f (sec2:mu0-isometry); rounding.
+  std::mt19937_64 rng(3);
+  RobotParams p = rand_robot(rng);
+  auto rob = make_robot_model(p);
+  auto rnd = make_random_chaplygin_model(11);
+  for (int s = 0; s < 10; ++s) {
+    VecX x = rand_vec(rng, 2, 3.0);
+    VecX f1 = rand_vec(rng, 3, 5.0), f2 = rand_vec(rng, 3, 5.0);
+    MatX a = rob->reduced_metric(lift_point<double>(x, f1));
+    MatX b = rob->reduced_metric(lift_point<double>(x, f2));
+    EXPECT_LT((a - b).norm(), 1e-12 * a.norm());
+    VecX g1 = rand_vec(rng, 2, 5.0), g2 = rand_vec(rng, 2, 5.0);
+    a = rnd->reduced_metric(lift_point<double>(x, g1));
+    b = rnd->reduced_metric(lift_point<double>(x, g2));
+    EXPECT_LT((a - b).norm(), 1e-12 * a.norm());
+  }
+}
+
+TEST(Chaplygin, BetaFormulasAndDriftAgreeOnRandomSystems) {
+  // e:beta1 (−div_σ X by AD) = e:beta2 (frame formula), and the
+  // convention-free drift of e:AM equals μ0^{-1}β (lem:b).  Both sides are
+  // AD computations of O(1) quantities through ~10^3 flops: 1e-10.
+  std::mt19937_64 rng(4);
+  for (int sd = 0; sd < 4; ++sd) {
+    auto m = make_random_chaplygin_model(100 + sd);
+    for (int s = 0; s < 3; ++s) {
+      VecX x = rand_vec(rng, 2, 3.0);
+      VecX b1 = m->beta(x), b2 = m->beta_by_divergence(x);
+      EXPECT_GT(b1.norm(), 1e-3);  // generic data: β is not zero
+      EXPECT_LT((b1 - b2).norm(), 1e-10 * (1 + b1.norm()));
+      VecX d1 = m->drift(x), d2 = m->drift_from_beta(x);
+      EXPECT_LT((d1 - d2).norm(), 1e-10 * (1 + d1.norm()));
+    }
+  }
+}
+
+TEST(Chaplygin, RobotDriftClosedForm) {
+  // Closed form derived independently with sympy from the same metric and
+  // constraints (∇^{μ0}u u = 0 since μ0 is constant):
+  //   b = −l m0 R³ / (Jw(4c²Jw + 2c²mR² + 2J0R²) + mJ0R⁴) (∂ψ1 + ∂ψ2).
+  std::mt19937_64 rng(5);
+  for (int s = 0; s < 10; ++s) {
+    RobotParams p = rand_robot(rng);
+    auto m = make_robot_model(p);
+    m->set_fibre_point(rand_vec(rng, 3, 2.0));
+    VecX x = rand_vec(rng, 2, 3.0);
+    const double M = p.m();
+    const double bb = -p.l * p.m0 * std::pow(p.R, 3) /
+                      (p.Jw * (4 * p.c * p.c * p.Jw + 2 * p.c * p.c * M * p.R * p.R + 2 * p.J0 * p.R * p.R) +
+                       M * p.J0 * std::pow(p.R, 4));
+    VecX b = m->drift(x);
+    EXPECT_NEAR(b(0), bb, 1e-11 * (1 + std::abs(bb)));
+    EXPECT_NEAR(b(1), bb, 1e-11 * (1 + std::abs(bb)));
+  }
+}
+
+TEST(Chaplygin, MeasureVerdicts) {
+  RobotParams p;
+  auto rob = make_robot_model(p);
+  MeasureResult r = measure_on_torus(*rob, {});
+  EXPECT_TRUE(r.beta_closed);
+  EXPECT_FALSE(r.beta_exact);
+  EXPECT_FALSE(r.preserved_measure);
+  EXPECT_GT(std::abs(r.periods[0]), 1e-3);
+  p.l = 0.0;
+  auto rob0 = make_robot_model(p);
+  r = measure_on_torus(*rob0, {VecX::Zero(2)});
+  EXPECT_TRUE(r.preserved_measure);
+  ASSERT_TRUE(r.div_residual.has_value());
+  EXPECT_LT(*r.div_residual, 1e-10);
+  auto disk = make_rolling_disk_model(RollingDiskParams{});
+  r = measure_on_torus(*disk, {VecX::Zero(2)});
+  EXPECT_TRUE(r.preserved_measure);
+  EXPECT_LT(*r.div_residual, 1e-10);
+  auto rnd = make_random_chaplygin_model(5);
+  r = measure_on_torus(*rnd, {});
+  EXPECT_FALSE(r.beta_closed);
+  EXPECT_FALSE(r.preserved_measure);
+}
+
+TEST(Registry, ParsesAndRejects) {
+  const auto& reg = system_registry();
+  const SystemInfo& rob = reg.at("robot");
+  ParamMap p = resolve_params(rob, {"l=0.5"});
+  EXPECT_DOUBLE_EQ(p.at("l"), 0.5);
+  EXPECT_THROW(resolve_params(rob, {"nope=1"}), InputError);
+  EXPECT_THROW(resolve_params(rob, {"l=abc"}), InputError);
+  EXPECT_THROW(reg.at("nosuch"), InputError);
+  auto pts = parse_at_points(rob, {"psi1=1", "psi2=2", "psi1=3", "psi2=4"});
+  ASSERT_EQ(pts.size(), 2u);
+  EXPECT_DOUBLE_EQ(pts[1].at("psi2"), 4.0);
+  EXPECT_THROW(parse_at_points(rob, {"theta=1"}), InputError);
+  EXPECT_THROW(rob.drift(resolve_params(rob, {"J0=0.001", "l=1"}), pts[0]), InputError);
+}
