@@ -1,0 +1,230 @@
+// Claim e:mot-G — Hamiltonian construction on a Lie group with a
+// left-invariant metric.  The base process of δΓ = Σ X_{h^i} δW^i is
+// δg = Σ u_i(g) δW^i (u_i left-invariant, orthonormal), generator
+// ½ Σ u_i u_i = ½Δ + ½ Σ ∇_{u_i} u_i.  Derivation used below: for
+// left-invariant fields ∇_X Y = ½([X,Y] − ad*_X Y − ad*_Y X), so
+// ∇_{u_i} u_i = −ad*_{u_i} u_i and ⟨Σ_i ∇_{u_i} u_i, Z⟩ = −Σ_i ⟨u_i, [u_i, Z]⟩
+// = tr(ad_Z): the sum is the modular vector V, zero iff G is unimodular.
+// A single u_i is a geodesic field iff ⟨u_i, [u_i, Z]⟩ = 0 for all Z, which
+// fails for a generic orthonormal basis of a non-bi-invariant metric even on
+// the unimodular SO(3): the paper's reason ("u_i auto-parallel") is
+// sufficient but not what holds; what holds is Σ_i ∇_{u_i} u_i = 0.
+#include <cmath>
+#include <random>
+
+#include "nhdiff/geometry/frame_bundle.hpp"
+#include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/stochastic/frame_bm.hpp"
+#include "nhdiff/stochastic/lie_group_bm.hpp"
+#include "sg_common.hpp"
+
+namespace nhdiff::verify::sg {
+
+namespace {
+
+template <class S, class FX, class FF>
+S apply_field(const FX& X, const FF& F, const Vec<S>& x) {
+  using D = ad::Dual<S>;
+  Vec<S> v = X(x);
+  Vec<D> xd(x.size());
+  for (int i = 0; i < x.size(); ++i) xd(i) = D(x(i), v(i));
+  return F(xd).d;
+}
+
+MatX random_spd(int k, std::mt19937_64& rng) {
+  std::normal_distribution<double> N01;
+  MatX A = MatX::NullaryExpr(k, k, [&]() { return N01(rng); });
+  return MatX(0.5 * MatX::Identity(k, k) + 0.4 * A * A.transpose() / double(k));
+}
+
+struct GroupIdentityStats {
+  double gen = 0, nabla = 0, max_V = 0, min_auto = 1e300, max_auto = 0, principal_auto = 0;
+  int count = 0;
+};
+
+/// Generator identity ½Σu_iu_i f = ½Δf + ½V f and Σ∇_{u_i}u_i = V at random
+/// points, metrics, orthonormal bases and test functions.
+template <class Chart>
+GroupIdentityStats group_identities(const geometry::lie::MatrixGroup& grp, Chart chart, int reps,
+                                    double qradius, std::mt19937_64& rng) {
+  GroupIdentityStats st;
+  const int k = grp.dof();
+  std::normal_distribution<double> N01;
+  for (int r = 0; r < reps; ++r) {
+    auto G = stochastic::make_left_invariant_group(grp, random_spd(k, rng), chart);
+    MatX O = geometry::random_orthogonal(k, rng);
+    MatX C = G.orthonormal_basis(O);
+    VecX q = geometry::random_point(k, rng, qradius);
+    VecX a = geometry::random_vector(k, rng), w = geometry::random_vector(k, rng);
+    auto f = [&](const auto& p) {
+      using std::sin;
+      using Sc = typename std::decay_t<decltype(p)>::Scalar;
+      Sc s = sin(p.dot(w.cast<Sc>()) + 0.3);
+      for (int i = 0; i < k; ++i) s += a(i) * p(i) * p(i);
+      return s;
+    };
+    double lhs = 0;
+    VecX sumnab = VecX::Zero(k);
+    double auto_max = 0;
+    for (int i = 0; i < k; ++i) {
+      VecX ci = C.col(i);
+      auto ui = [&](const auto& p) { return G.left_field(p, ci); };
+      auto uif = [&](const auto& p) { return apply_field(ui, f, p); };
+      lhs += 0.5 * apply_field(ui, uif, q);
+      VecX nab = geometry::covariant_derivative(G, ui, ui, q);
+      sumnab += nab;
+      MatX mu = G(q);
+      auto_max = std::max(auto_max, std::sqrt(nab.dot(mu * nab)));
+    }
+    VecX Vc = G.left_field(q, G.modular_vector());
+    VecX df = ad::gradient(f, q);
+    const double rhs = 0.5 * geometry::laplace_beltrami(G, f, q) + 0.5 * Vc.dot(df);
+    const double scale = 1.0 + std::abs(lhs) + df.cwiseAbs().maxCoeff();
+    st.gen = std::max(st.gen, std::abs(lhs - rhs) / scale);
+    st.nabla = std::max(st.nabla, (sumnab - Vc).cwiseAbs().maxCoeff() / (1.0 + Vc.cwiseAbs().maxCoeff()));
+    st.max_V = std::max(st.max_V, G.modular_vector().norm());
+    st.min_auto = std::min(st.min_auto, auto_max);
+    st.max_auto = std::max(st.max_auto, auto_max);
+    // Principal basis (eigenvectors of Gm): each u_i is a geodesic field.
+    Eigen::SelfAdjointEigenSolver<MatX> es(G.Gm);
+    MatX Cp = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
+    for (int i = 0; i < k; ++i) {
+      VecX ci = Cp.col(i);
+      auto ui = [&](const auto& p) { return G.left_field(p, ci); };
+      VecX nab = geometry::covariant_derivative(G, ui, ui, q);
+      MatX mu = G(q);
+      st.principal_auto = std::max(st.principal_auto, std::sqrt(nab.dot(mu * nab)));
+    }
+    ++st.count;
+  }
+  return st;
+}
+
+Result check_motG(const Context& ctx) {
+  std::vector<Sub> subs;
+  std::mt19937_64 rng(ctx.seed);
+  const int reps = 50;
+  auto so3 = group_identities(stochastic::so3_matrix_group(), stochastic::SO3ExpChart{}, reps, 1.2, rng);
+  auto aff = group_identities(stochastic::affine_matrix_group(), stochastic::AffineChart{}, reps, 1.0, rng);
+  // Exact AD derivatives in double through a matrix exponential / inverse:
+  // rounding of O(10⁴) flops on O(1) numbers, condition of μ ≤ ~50.
+  const double tol = 1e-10;
+  subs.push_back(identity_sub(
+      "SO(3) generator", so3.gen, tol,
+      std::to_string(so3.count) + " random non-bi-invariant left-invariant metrics, orthonormal bases, points "
+      "(rotation-vector chart) and test functions: max |½Σu_iu_i f − ½Δf − ½Vf| relative = " + fmt_num(so3.gen) +
+      "; V = modular vector, |V| = " + fmt_num(so3.max_V) + " (unimodular: Brownian motion)"));
+  subs.push_back(identity_sub("SO(3) Σ∇u_iu_i = V", so3.nabla, tol,
+                              "Levi-Civita covariant derivative by AD vs V: " + fmt_num(so3.nabla)));
+  subs.push_back(identity_sub(
+      "ax+b generator", aff.gen, tol,
+      std::to_string(aff.count) + " random left-invariant metrics on ax+b (chart a = e^s): max residual " +
+          fmt_num(aff.gen) + "; |V| up to " + fmt_num(aff.max_V) + " ≠ 0 (not unimodular: extra drift ½V)"));
+  subs.push_back(identity_sub("ax+b Σ∇u_iu_i = V", aff.nabla, tol, fmt_num(aff.nabla)));
+  subs.push_back(power_sub("power ax+b drift", aff.max_V, 0.0, tol, 1e6,
+                           "the non-unimodular group's drift ½Σ∇u_iu_i is far from 0"));
+  // What the paper's wording gets right: individual u_i are NOT geodesic
+  // for a generic orthonormal basis; only the sum vanishes.
+  subs.push_back(power_sub(
+      "power SO(3) u_i not auto-parallel", so3.min_auto, 0.0, tol, 1e6,
+      "min over samples of max_i |∇_{u_i}u_i|_μ for a random orthonormal basis = " + fmt_num(so3.min_auto) +
+          " (max " + fmt_num(so3.max_auto) + "), while for the principal-axes basis it is " +
+          fmt_num(so3.principal_auto) + ": 'u_i auto-parallel' holds only for eigenbases of the inertia"));
+  subs.push_back(identity_sub("SO(3) principal basis auto-parallel", so3.principal_auto, tol,
+                              "max |∇_{u_i}u_i| for the principal-axes basis"));
+
+  // ---------- simulation on ax+b: Hamiltonian (group) construction vs
+  // Eells–Elworthy–Malliavin Brownian motion of the same metric.
+  {
+    MatX Gm(2, 2);
+    Gm << 0.8, 0.3, 0.3, 1.1;
+    auto G = stochastic::make_left_invariant_group(stochastic::affine_matrix_group(), Gm,
+                                                   stochastic::AffineChart{});
+    MatX C = G.orthonormal_basis(geometry::random_orthogonal(2, rng));
+    VecX q0(2);
+    q0 << 0.2, -0.1;
+    auto s_fun = [](const auto& p) { return p(0); };
+    // Predicted drifts of s = log a from the general machinery:
+    // group construction ½Σu_iu_i s, Brownian motion ½Δs.
+    double gen_group = 0;
+    for (int i = 0; i < 2; ++i) {
+      VecX ci = C.col(i);
+      auto ui = [&](const auto& p) { return G.left_field(p, ci); };
+      auto uis = [&](const auto& p) { return apply_field(ui, s_fun, p); };
+      gen_group += 0.5 * apply_field(ui, uis, q0);
+    }
+    const double gen_bm = 0.5 * geometry::laplace_beltrami(G, s_fun, q0);
+    const double t = 1.0;
+    const long paths = ctx.quick ? 20000 : 200000;
+    const int n_fine = 20;
+    const double h = t / n_fine, sh = std::sqrt(h);
+    Running grp, bm_f, bm_c, diff;
+    Eigen::SelfAdjointEigenSolver<MatX> es(G(q0));
+    MatX e0 = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
+    const auto grpM = stochastic::affine_matrix_group();
+    for (long p = 0; p < paths; ++p) {
+      PathNormals rn(ctx.seed ^ 0xAFF, static_cast<std::uint64_t>(p));
+      MatX g = stochastic::AffineChart{}(q0);
+      stochastic::FramePoint<2> xf, xc;
+      xf.q = q0;
+      xf.e = e0;
+      xc = xf;
+      double w[4];
+      for (int s = 0; s < n_fine; s += 2) {
+        rn.draw(static_cast<std::uint64_t>(s), w, 4);
+        VecX d1(2), d2(2);
+        d1 << sh * w[0], sh * w[1];
+        d2 << sh * w[2], sh * w[3];
+        g = stochastic::group_bm_step(grpM, C, g, d1);
+        g = stochastic::group_bm_step(grpM, C, g, d2);
+        stochastic::frame_step<2>(G, xf, Eigen::Vector2d(d1(0), d1(1)));
+        stochastic::frame_reorthonormalize<2>(G, xf);
+        stochastic::frame_step<2>(G, xf, Eigen::Vector2d(d2(0), d2(1)));
+        stochastic::frame_reorthonormalize<2>(G, xf);
+        stochastic::frame_step<2>(G, xc, Eigen::Vector2d(d1(0) + d2(0), d1(1) + d2(1)));
+        stochastic::frame_reorthonormalize<2>(G, xc);
+      }
+      grp.add(std::log(g(0, 0)));
+      bm_f.add(xf.q(0));
+      bm_c.add(xc.q(0));
+      diff.add(xc.q(0) - xf.q(0));
+    }
+    const double k = 4.0;
+    const double bias = std::abs(diff.mean) + 3 * diff.se();
+    const double exp_group = q0(0) + t * gen_group, exp_bm = q0(0) + t * gen_bm;
+    std::string common = std::to_string(paths) + " paths to t = " + fmt_num(t) + ", seed " +
+                         std::to_string(ctx.seed ^ 0xAFF) + "; ½Σu_iu_i s = " + fmt_num(gen_group) +
+                         ", ½Δs = " + fmt_num(gen_bm) + " (AD)";
+    // Lie–Euler moves s by exactly Σ c_i^1 ΔW^i: no discretisation bias.
+    subs.push_back(stat_sub("ax+b group construction E s_t", grp.mean, exp_group, grp.se(), k, 0.0,
+                            common + "; Lie–Euler on the group (exact for s)"));
+    const double tolg = k * grp.se();
+    subs.push_back(stat_sub("ax+b Brownian motion (frame bundle) E s_t", bm_f.mean, exp_bm, bm_f.se(), k, bias,
+                            std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(bm_c.mean, 6)));
+    subs.push_back(power_sub("power ax+b group ≠ Brownian motion", grp.mean, exp_bm, tolg, 3.0,
+                             "the group construction's mean vs the Brownian-motion prediction (drift ½V)"));
+  }
+  return combine(subs,
+                 std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+                     ". Verdict corrected: the Brownian-motion conclusion holds for unimodular G, but the "
+                     "printed reason 'u_i is auto-parallel' is false for a generic orthonormal basis; the "
+                     "correct reason is Σ_i∇_{u_i}u_i = V = 0 (tr ad = 0)",
+                 true);
+}
+
+}  // namespace
+
+void register_group_claims(Registry& r) {
+  r.add_check("e:mot-G", Kind::identity, check_motG, __FILE__,
+              Erratum{"Section 1 after e:mot-G: since u_i is auto-parallel for the Levi-Civita connection, "
+                      "δΓ = Σ X_{h^i}(Γ) δW^i yields Brownian motion",
+                      "The base process has generator ½Σu_iu_i = ½Δ + ½Σ_i∇_{u_i}u_i with Σ_i∇_{u_i}u_i = V, "
+                      "⟨V, Z⟩ = tr(ad_Z). It is Brownian motion iff G is unimodular (true for SO(3)×R²), "
+                      "whatever the orthonormal basis; individual u_i need not be geodesic (only for a "
+                      "principal-axes basis). For non-unimodular G (ax+b) there is the extra drift ½V.",
+                      "claim e:mot-G check: AD identities on SO(3) and ax+b at random metrics/bases; "
+                      "max_i|∇_{u_i}u_i| ≠ 0 on SO(3) for random bases while the sum vanishes; ax+b "
+                      "simulation: group construction vs frame-bundle Brownian motion differ by ½Vt"});
+}
+
+}  // namespace nhdiff::verify::sg
