@@ -35,8 +35,10 @@ class ChaplyginModel {
   virtual std::vector<MatX> curvature(const VecX& q) const = 0;
   virtual VecX momentum(const VecX& q, const VecX& v) const = 0;
   virtual MatX correction(const VecX& q, const VecX& u) const = 0;  // Ξ, 2m×2m
-  /// Christoffel symbols of μ on Q and ∇^μ_X Y for X = hl(U·e_a) fields.
+  /// Christoffel symbols of μ on Q.
   virtual Tensor3<double> christoffel_q(const VecX& q) const = 0;
+  /// ∂_l A(q) for l = 0..n−1 (k×n each), by AD.
+  virtual std::vector<MatX> connection_derivative(const VecX& q) const = 0;
 
   // --- base-level objects (section f0) --------------------------------------
   virtual MatX reduced_metric_base(const VecX& x) const = 0;
@@ -58,6 +60,28 @@ class ChaplyginModel {
   virtual double potential(const VecX& x, const VecX& x0) const = 0;
   /// div_σ(N X)(z) for N = exp(F(·; x0)) with F as in potential().
   virtual double density_divergence(const VecX& z, const VecX& x0) const = 0;
+  /// A trigonometric test density N(x) = exp(Σ_r a_r sin(k_r·x + φ_r)); row r
+  /// of `modes` is (a_r, φ_r, k_r).  Returns div_σ(N X)(z) by AD of N X.
+  virtual double trig_density_divergence(const VecX& z, const MatX& modes) const = 0;
+
+  static double trig_log_density(const VecX& x, const MatX& modes) {
+    return trig_log_density_t<double>(x, modes);
+  }
+  /// d log N by AD.
+  static VecX trig_log_density_gradient(const VecX& x, const MatX& modes) {
+    return ad::gradient([&](const auto& y) { return trig_log_density_t(y, modes); }, x);
+  }
+  template <class S>
+  static S trig_log_density_t(const Vec<S>& x, const MatX& modes) {
+    using std::sin;
+    S out(0.0);
+    for (int r = 0; r < modes.rows(); ++r) {
+      S arg(modes(r, 1));
+      for (int i = 0; i < x.size(); ++i) arg += modes(r, 2 + i) * x(i);
+      out += modes(r, 0) * sin(arg);
+    }
+    return out;
+  }
 
  protected:
   VecX f0_;
@@ -86,6 +110,12 @@ class ChaplyginModelImpl : public ChaplyginModel {
   }
   Tensor3<double> christoffel_q(const VecX& q) const override {
     return geometry::christoffel(SystemMetric<Sys>{sys_}, q);
+  }
+  std::vector<MatX> connection_derivative(const VecX& q) const override {
+    std::vector<MatX> out;
+    for (int l = 0; l < q.size(); ++l)
+      out.push_back(ad::partial_matrix([&](const auto& p) { return sys_.connection(p); }, q, l));
+    return out;
   }
 
   MatX reduced_metric_base(const VecX& x) const override {
@@ -136,6 +166,19 @@ class ChaplyginModelImpl : public ChaplyginModel {
       using std::exp;
       Vec<T> xx = y.head(m);
       T F = line_integral_potential([&](const auto& w) { return beta_form(sys_, f0_, w); }, x0, xx);
+      return Vec<T>(exp(F) * mechanics::nonholonomic_field(sys_, f0_, Vec<T>(y)));
+    };
+    return geometry::divergence(sig, NX, z);
+  }
+  double trig_density_divergence(const VecX& z, const MatX& modes) const override {
+    const int m = sys_.dim_base();
+    ReducedMetric<Sys> g0{sys_, f0_};
+    geometry::SasakiMetric<ReducedMetric<Sys>> sig{g0};
+    auto NX = [&](const auto& y) {
+      using T = detail::scalar_of<decltype(y)>;
+      using std::exp;
+      Vec<T> xx = y.head(m);
+      T F = trig_log_density_t(xx, modes);
       return Vec<T>(exp(F) * mechanics::nonholonomic_field(sys_, f0_, Vec<T>(y)));
     };
     return geometry::divergence(sig, NX, z);
