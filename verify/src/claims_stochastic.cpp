@@ -1,8 +1,285 @@
-// Checks of the claims owned by the stochastic layer.
+// Checks of the claims owned by the stochastic layer:
+//   e:A-thm        — the diffusion of a Stratonovich equation has generator
+//                    A = X_0 + ½ Σ X_i X_i;
+//   sec3:strat-ito — Stratonovich ↔ Itô conversion (correction
+//                    ½ Σ (DX_i) X_i) agrees with simulation.
+#include <array>
+#include <cmath>
+#include <random>
+#include <sstream>
+
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
+namespace {
 
-void register_stochastic_claims(Registry& r) { (void)r; }
+using namespace nhdiff::stochastic;
+
+// A random family of smooth systems on R² with two non-commuting noise
+// fields (general noise); c[] are the coefficients.
+struct TrigDrift {
+  std::array<double, 6> c;
+  template <class S>
+  Vec<S> operator()(const S& t, const Vec<S>& x) const {
+    using std::cos;
+    using std::sin;
+    Vec<S> v(2);
+    v(0) = c[0] * sin(x(1)) + c[1] * x(0) + 0.1 * t;
+    v(1) = c[2] * cos(x(0)) + c[3] * x(1) + c[4] * x(0) * x(1) * 0.1 + c[5];
+    return v;
+  }
+};
+struct TrigNoise {
+  std::array<double, 8> c;
+  template <class S>
+  Mat<S> operator()(const S&, const Vec<S>& x) const {
+    using std::cos;
+    using std::sin;
+    Mat<S> B(2, 2);
+    B(0, 0) = c[0] * cos(x(1)) + c[1];
+    B(1, 0) = c[2] * x(0) + c[3];
+    B(0, 1) = c[4] * sin(x(0) + x(1)) + c[5];
+    B(1, 1) = c[6] * sin(x(0)) + c[7];
+    return B;
+  }
+};
+
+Sde<TrigDrift, TrigNoise> random_trig(std::mt19937_64& g, Calculus calc) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  TrigDrift d;
+  TrigNoise n;
+  for (auto& v : d.c) v = U(g);
+  for (auto& v : n.c) v = 0.8 * U(g);
+  // keep the fields away from degenerate (additive) cases
+  n.c[0] = 0.6 + 0.3 * U(g);
+  n.c[6] = 0.6 + 0.3 * U(g);
+  return Sde<TrigDrift, TrigNoise>{2, 2, NoiseClass::general, calc, d, n, {}, {}};
+}
+
+// Test functions f(y) = sin(a0 y0 + a1 y1) + a2 y0² y1 + a3 cos(y1).
+struct TestFn {
+  std::array<double, 4> a;
+  template <class V>
+  auto operator()(const V& y) const {
+    using std::cos;
+    using std::sin;
+    return sin(a[0] * y(0) + a[1] * y(1)) + a[2] * y(0) * y(0) * y(1) + a[3] * cos(y(1));
+  }
+};
+TestFn random_fn(std::mt19937_64& g) {
+  std::uniform_real_distribution<double> U(-1.0, 1.0);
+  return TestFn{{U(g), U(g), 0.5 * U(g), U(g)}};
+}
+
+std::string fmt(double x) {
+  std::ostringstream os;
+  os.precision(4);
+  os << x;
+  return os.str();
+}
+
+// ---- e:A-thm ---------------------------------------------------------------
+Result check_generator(const Context& ctx) {
+  std::mt19937_64 g = ctx.rng();
+  std::uniform_real_distribution<double> U(-1.5, 1.5);
+  // (1) algebra at 200 random (system, point, f): nested-AD Lie derivatives
+  //     X_0 f + ½ΣX_i(X_i f) against a_Itô·∇f + ½ΣX_iᵀ∇²f X_i with a_Itô from
+  //     the AD correction.  Both exact; rounding of ~50 terms of size ≤ 10:
+  //     tolerance 1e-12 relative to 1 + |A f| (≈ 50·10·eps·10).
+  double id_res = 0.0;
+  for (int n = 0; n < 200; ++n) {
+    auto sde = random_trig(g, Calculus::stratonovich);
+    TestFn f = random_fn(g);
+    VecX x(2);
+    x << U(g), U(g);
+    const double t = 0.5 * (U(g) + 1.5);
+    const double a = generator(sde, f, t, x), b = generator_ito_form(sde, f, t, x);
+    id_res = std::max(id_res, std::abs(a - b) / (1.0 + std::abs(a)));
+  }
+  const double id_tol = 1e-12;
+
+  // (2) Monte Carlo: Q(h) = (E f(X_h) − f(x))/h → A f(x) as h → 0, with X
+  //     simulated by Euler–Heun (a Stratonovich scheme that uses no
+  //     conversion), on the same Brownian paths at h and h/2 (bridge).
+  const int M = ctx.quick ? 60000 : 600000;
+  const double h = 0.01;
+  const int n = 8;  // steps per h at level 0; level 1 halves them
+  auto heun = make_scheme("euler-heun");
+  Philox rng(ctx.seed);
+  std::ostringstream det;
+  det << "identity: max rel |X0f+½ΣXiXif − (a_Ito·∇f+½ΣXiᵀ∇²fXi)| over 200 random systems/points/f = "
+      << fmt(id_res) << " (tol " << id_tol << ", rounding). Monte Carlo: " << M
+      << " paths per case, Euler–Heun with " << n << " steps on [0,h] (h=" << h
+      << ") and, on the bridge-refined same paths, " << n << " steps on [0,h/2]; control variate ∇f(x)·B(x)W "
+      << "(mean exactly 0); seed " << ctx.seed
+      << "; estimate R = 2Q(h/2) − Q(h) (Richardson), bias budget |Q(h) − Q(h/2)| (measured), "
+         "4-sigma rule, 3 cases.";
+  double worst_ratio = -1, w_est = 0, w_exp = 0, w_se = 0, w_bias = 0;
+  double min_power = 1e300;
+  for (int c = 0; c < 3; ++c) {
+    // Random cases, redrawn (seeded) until the wrong alternative differs
+    // from A f by ≥ 0.4, so that the power test is meaningful.
+    auto sde = random_trig(g, Calculus::stratonovich);
+    TestFn f = random_fn(g);
+    VecX x0(2);
+    double Af = 0, wrong = 0;
+    for (int tries = 0;; ++tries) {
+      sde = random_trig(g, Calculus::stratonovich);
+      f = random_fn(g);
+      x0 << U(g), U(g);
+      Af = generator(sde, f, 0.0, x0);
+      // wrong alternative: the Stratonovich drift read as an Itô drift
+      auto ito_reading = sde;
+      ito_reading.calculus = Calculus::ito;
+      wrong = generator_ito_form(ito_reading, f, 0.0, x0);
+      if (std::abs(Af - wrong) >= 0.4 || tries > 1000) break;
+    }
+    System sys = erase<false>(sde, "trig");
+    const double f0 = f(x0);
+    const VecX grad = ad::gradient(f, x0);
+    MatX B0 = sde.noise(0.0, x0);
+    RunningStats st(2);
+    VecX y(2);
+    for (int p = 0; p < M; ++p) {
+      BrownianPath path(rng, static_cast<std::uint64_t>(p) + 1000000ull * c, 2, 0.0, h, n);
+      path.refine();
+      VecX xh = solve_on_path(sys, *heun, {}, x0, path, 0, 0.0);
+      // level 1 to h/2 (first n of its 2n steps)
+      VecX xm = x0;
+      Workspace ws;
+      Increment inc;
+      VecX W = VecX::Zero(2);
+      const double dt = path.h(1);
+      for (int s = 0; s < n; ++s) {
+        path.increment(1, s, inc);
+        W += inc.dW;
+        heun->step(sys, {}, s * dt, dt, inc, xm, ws);
+      }
+      const VecX Wh = path.total(0);
+      y(0) = (f(xm) - f0 - grad.dot(B0 * W)) / (0.5 * h);
+      y(1) = (f(xh) - f0 - grad.dot(B0 * Wh)) / h;
+      st.add(y);
+    }
+    const MatX C = st.covariance();
+    // Richardson R = 2Q(h/2) − Q(h) removes the O(h) bias; its stderr from
+    // the paired covariance; the budget |Q(h) − Q(h/2)| (the measured
+    // first-order bias of Q(h/2)) bounds the O(h²) remainder generously.
+    const double est = 2 * st.mean()(0) - st.mean()(1);
+    const double se = std::sqrt((4 * C(0, 0) - 4 * C(0, 1) + C(1, 1)) / M);
+    const double bias = std::abs(st.mean()(1) - st.mean()(0));
+    const double tol = 4 * se + bias;
+    const double ratio = std::abs(est - Af) / tol;
+    const double power = std::abs(est - wrong) / tol;
+    min_power = std::min(min_power, power);
+    det << " Case " << c << ": Af=" << fmt(Af) << ", R=2Q(h/2)−Q(h)=" << fmt(est) << "±" << fmt(se)
+        << ", Q(h/2)=" << fmt(st.mean()(0)) << ", Q(h)=" << fmt(st.mean()(1)) << ", budget " << fmt(bias) << ", Itô-reading "
+        << fmt(wrong) << " (off by " << fmt(power) << " tolerances).";
+    if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      w_est = est;
+      w_exp = Af;
+      w_se = se;
+      w_bias = bias;
+    }
+  }
+  det << " Reported: the worst case. Power: the Itô reading is rejected by ≥ " << fmt(min_power)
+      << " tolerances (required ≥ 3).";
+  Result r = statistical_result(w_est, w_exp, w_se, 4.0, w_bias, det.str());
+  if (!(id_res <= id_tol) || !(min_power >= 3.0)) r.verdict = Verdict::failed;
+  return r;
+}
+
+// ---- sec3:strat-ito ----------------------------------------------------------
+Result check_strat_ito(const Context& ctx) {
+  std::mt19937_64 g = ctx.rng();
+  const int M = ctx.quick ? 12000 : 120000;
+  const int N = 32;
+  const double T = 1.0;
+  auto heun = make_scheme("euler-heun");
+  auto em = make_scheme("euler-maruyama");
+  SchemeOptions raw;
+  raw.raw_drift = true;
+  Philox rng(ctx.seed);
+  std::ostringstream det;
+  det << M << " paths, T=" << T << ", Euler–Heun and Euler–Maruyama on the same Brownian paths with "
+      << N << " and (bridge-refined) " << 2 * N << " steps; seed " << ctx.seed
+      << ". D(h) = E[φ(X^Heun_T) − φ(X^EM_T)], φ = each coordinate; estimate 2D(h/2) − D(h) (Richardson; "
+         "zero if the conversion is right), bias budget |D(h) − D(h/2)| (measured), 4-sigma rule. "
+         "Power: the unconverted drift (the other calculus' drift read as-is) must be off by ≥ 3 "
+         "tolerances in some coordinate, for each direction.";
+  double worst_ratio = -1, w_est = 0, w_se = 0, w_bias = 0, min_power = 1e300;
+  // Direction 0: a Stratonovich system S; EM runs on to_ito(S).
+  // Direction 1: an Itô system I; Heun runs on to_stratonovich(I).
+  for (int dir = 0; dir < 2; ++dir) {
+    // Random system, redrawn (seeded) until the correction ½Σ(DX_i)X_i at
+    // the start has norm ≥ 0.4 so that the power test is meaningful.
+    VecX x0(2);
+    x0 << 0.3, -0.4;
+    auto base = random_trig(g, dir == 0 ? Calculus::stratonovich : Calculus::ito);
+    for (int tries = 0; tries < 1000; ++tries) {
+      if (stratonovich_correction(base, 0.0, x0).norm() >= 0.4) break;
+      base = random_trig(g, dir == 0 ? Calculus::stratonovich : Calculus::ito);
+    }
+    System strat_sys = dir == 0 ? erase<false>(base, "S") : erase<false>(to_stratonovich(base), "conv");
+    System ito_sys = dir == 0 ? erase<false>(to_ito(base), "conv") : erase<false>(base, "I");
+    // The converted system is declared in the scheme's calculus, so no
+    // conversion happens inside the schemes: drift_for is the identity.
+    // Unconverted alternative: the other scheme's drift read as-is.
+    System wrong_sys = dir == 0 ? erase<false>(base, "S") : erase<false>(base, "I");
+    RunningStats st(6);  // D(h) x, y; D(h/2) x, y; Dwrong(h/2) x, y
+    VecX y(6);
+    for (int p = 0; p < M; ++p) {
+      BrownianPath path(rng, static_cast<std::uint64_t>(p) + 1000000ull * dir, 2, 0.0, T, N);
+      path.refine();
+      VecX a0 = solve_on_path(strat_sys, *heun, raw, x0, path, 0, 0.0);
+      VecX b0 = solve_on_path(ito_sys, *em, raw, x0, path, 0, 0.0);
+      VecX a1 = solve_on_path(strat_sys, *heun, raw, x0, path, 1, 0.0);
+      VecX b1 = solve_on_path(ito_sys, *em, raw, x0, path, 1, 0.0);
+      VecX w1 = dir == 0 ? solve_on_path(wrong_sys, *em, raw, x0, path, 1, 0.0)
+                         : solve_on_path(wrong_sys, *heun, raw, x0, path, 1, 0.0);
+      y.segment(0, 2) = a0 - b0;
+      y.segment(2, 2) = a1 - b1;
+      y.segment(4, 2) = dir == 0 ? VecX(a1 - w1) : VecX(w1 - b1);
+      st.add(y);
+    }
+    const MatX C = st.covariance();
+    double dir_power = 0;
+    for (int c = 0; c < 2; ++c) {
+      // Richardson 2D(h/2) − D(h) with paired stderr; budget |D(h) − D(h/2)|.
+      const double est = 2 * st.mean()(2 + c) - st.mean()(c);
+      const double se = std::sqrt((4 * C(2 + c, 2 + c) - 4 * C(2 + c, c) + C(c, c)) / M);
+      const double bias = std::abs(st.mean()(c) - st.mean()(2 + c));
+      const double tol = 4 * se + bias;
+      const double wr = st.mean()(4 + c), wse = std::sqrt(C(4 + c, 4 + c) / M);
+      const double power = std::abs(wr) / (tol + 4 * wse);
+      dir_power = std::max(dir_power, power);
+      det << " " << (dir == 0 ? "S→Itô" : "Itô→S") << " coord " << c << ": 2D(h/2)−D(h)=" << fmt(est)
+          << "±" << fmt(se) << ", D(h/2)=" << fmt(st.mean()(2 + c)) << ", D(h)=" << fmt(st.mean()(c)) << ", budget " << fmt(bias)
+          << "; unconverted " << fmt(wr) << "±" << fmt(wse) << " (" << fmt(power)
+          << " tolerances).";
+      const double ratio = std::abs(est) / tol;
+      if (ratio > worst_ratio) {
+        worst_ratio = ratio;
+        w_est = est;
+        w_se = se;
+        w_bias = bias;
+      }
+    }
+    min_power = std::min(min_power, dir_power);
+  }
+  det << " Reported: the worst coordinate. Power: unconverted runs rejected by ≥ " << fmt(min_power)
+      << " tolerances (required ≥ 3).";
+  Result r = statistical_result(w_est, 0.0, w_se, 4.0, w_bias, det.str());
+  if (!(min_power >= 3.0)) r.verdict = Verdict::failed;
+  return r;
+}
+
+}  // namespace
+
+void register_stochastic_claims(Registry& r) {
+  r.add_check("e:A-thm", Kind::statistical, check_generator, __FILE__);
+  r.add_check("sec3:strat-ito", Kind::statistical, check_strat_ito, __FILE__);
+}
 
 }  // namespace nhdiff::verify
