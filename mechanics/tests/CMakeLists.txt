@@ -2,3 +2,6 @@
 nhdiff_add_test(mechanics_tests
   SOURCES test_chaplygin.cpp
   LIBS nhdiff::mechanics)
+nhdiff_add_test(wheels_tests
+  SOURCES test_wheels.cpp
+  LIBS nhdiff::mechanics)

@@ -1,0 +1,100 @@
+// The noisy wheels of Section 5.2 as simulated by `nhdiff simulate wheels`.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <random>
+
+#include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/mechanics/systems/wheels.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
+
+using namespace nhdiff;
+using namespace nhdiff::mechanics;
+using namespace nhdiff::stochastic;
+
+namespace {
+ParamMap defaults() {
+  return {{"rho", 1.0}, {"D1", 1.2}, {"D2", 0.8}, {"R", 0.3}, {"c", 0.1}};
+}
+}  // namespace
+
+TEST(Wheels, FieldsAreTheConstraintDistributionAndNoiseIsNonCommutative) {
+  // ξ1, ξ2 (from robot.hpp) span ker A of Section 5.1 and [ξ1, ξ2] ≠ 0.
+  RobotParams rp;
+  rp.R = 0.3;
+  rp.c = 0.1;
+  std::mt19937_64 g(1);
+  std::uniform_real_distribution<double> U(-3, 3);
+  double worst = 0, bracket = 0;
+  for (int n = 0; n < 100; ++n) {
+    VecX q(5);
+    for (int i = 0; i < 5; ++i) q(i) = U(g);
+    MatX A = robot_connection(rp, q);
+    worst = std::max(worst, (A * robot_xi1(rp, q)).norm() + (A * robot_xi2(rp, q)).norm());
+    auto x1 = [&](const auto& t, const auto& y) { (void)t; return robot_xi1(rp, y); };
+    auto x2 = [&](const auto& t, const auto& y) { (void)t; return robot_xi2(rp, y); };
+    bracket = std::max(bracket, lie_bracket(x1, x2, 0.0, q).norm());
+  }
+  EXPECT_LT(worst, 1e-14);   // exact cancellations up to rounding of O(1) terms
+  EXPECT_GT(bracket, 0.1);   // |[ξ1, ξ2]| = R²/(2c)·|(−sinθ, cosθ)| = 0.45
+  SimulationSpec s = wheels_simulation(defaults());
+  EXPECT_EQ(s.system.noise_class, NoiseClass::general);
+  EXPECT_THROW(make_scheme("milstein")->check(s.system), InputError);
+  EXPECT_THROW(make_scheme("srk15")->check(s.system), InputError);
+  // grid contains t1 = √(π/2) (λ jumps from 2t1 to 2 there)
+  auto grid = make_grid(0.0, s.t_end, 100, s.system.breakpoints);
+  bool has = false;
+  for (double t : grid) has = has || t == wheels_t1();
+  EXPECT_TRUE(has);
+  EXPECT_NEAR(wheels_lambda(wheels_t1() - 1e-12), 2 * wheels_t1(), 1e-9);
+  EXPECT_EQ(wheels_lambda(wheels_t1()), 2.0);
+}
+
+TEST(Wheels, ThetaIsExactlyGaussian) {
+  // The θ-row of the drift is −λ((ρ+c)/R·(−R/2c) + (ρ−c)/R·(R/2c)) = λ(t) and of
+  // the noise (−√D1, √D2)·R/(2c): both independent of the state.  Hence
+  //   θ_t = π/2 + ∫_0^t λ + (R/2c)(√D2 W²_t − √D1 W¹_t),
+  // Gaussian with mean θ(t) (the paper's θ(t)) and variance (D1+D2)R²t/(4c²).
+  // Euler–Heun integrates the piecewise-linear λ exactly by the trapezoid rule
+  // (the grid contains t1 and end stages use left limits) and adds the
+  // increments exactly, so no discretisation bias: pure Monte Carlo error.
+  SimulationSpec s = wheels_simulation(defaults());
+  EnsembleOptions o;
+  o.paths = 20000;
+  o.steps = 120;
+  o.t_end = s.t_end;
+  o.times = {0.5, wheels_t1(), 3.0, s.t_end};
+  o.seed = 77;
+  o.threads = 2;
+  auto r = run_ensemble(s.system, *make_scheme("euler-heun"), s.x0, o);
+  WheelsParams p;
+  for (std::size_t i = 0; i < o.times.size(); ++i) {
+    const double t = o.times[i];
+    const double mean = wheels_theta_mean(t), var = wheels_theta_variance(p, t);
+    // 4.5 standard errors (Bonferroni over 8 comparisons at ≈ 7e-6 each).
+    EXPECT_NEAR(r.mean(i, 4), mean, 4.5 * std::sqrt(var / o.paths)) << "t=" << t;
+    // sample variance of a Gaussian: sd = var·sqrt(2/(M−1))
+    EXPECT_NEAR(r.cov[i](4, 4), var, 4.5 * var * std::sqrt(2.0 / (o.paths - 1))) << "t=" << t;
+  }
+  EXPECT_NEAR(wheels_theta_mean(s.t_end), 2.5 * M_PI, 1e-12);  // one full turn
+  // power: the wrong variance (D1+D2)R²t/(8c²) is rejected at T
+  const double wrong = 0.5 * wheels_theta_variance(p, s.t_end);
+  EXPECT_GT(std::abs(r.cov[3](4, 4) - wrong), 20 * wheels_theta_variance(p, s.t_end) *
+                                                 std::sqrt(2.0 / (o.paths - 1)));
+}
+
+TEST(Wheels, ThreadCountDoesNotChangeNumbers) {
+  SimulationSpec s = wheels_simulation(defaults());
+  EnsembleOptions o;
+  o.paths = 700;
+  o.steps = 60;
+  o.t_end = s.t_end;
+  o.seed = 3;
+  o.threads = 1;
+  auto a = run_ensemble(s.system, *make_scheme("euler-heun"), s.x0, o);
+  o.threads = 2;
+  auto b = run_ensemble(s.system, *make_scheme("euler-heun"), s.x0, o);
+  EXPECT_EQ(std::memcmp(a.mean.data(), b.mean.data(), sizeof(double) * a.mean.size()), 0);
+  EXPECT_EQ(std::memcmp(a.stderr_.data(), b.stderr_.data(), sizeof(double) * a.stderr_.size()), 0);
+}
