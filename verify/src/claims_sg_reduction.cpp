@@ -1,0 +1,334 @@
+// Claims prop:S-equiv (equivariant reduction; Bessel process as the radial
+// part of Brownian motion in R^n, plus the frame-bundle operator of e:SL)
+// and sec3:calogero-moser (Brownian motion on u(n) ≅ i·Herm(n) reduced by
+// the adjoint action: Dyson-type eigenvalue diffusion).
+#include <cmath>
+#include <random>
+
+#include "nhdiff/geometry/frame_bundle.hpp"
+#include "nhdiff/geometry/random_metric.hpp"
+#include "nhdiff/geometry/standard_metrics.hpp"
+#include "nhdiff/stochastic/reduction.hpp"
+#include "sg_common.hpp"
+
+namespace nhdiff::verify::sg {
+
+namespace {
+
+/// Fields of Brownian motion in flat coordinates: drift 0, noise e_i.
+struct FlatBM {
+  int n;
+  template <class S>
+  Mat<S> operator()(const Vec<S>& x) const {
+    Mat<S> F = Mat<S>::Zero(x.size(), n + 1);
+    for (int i = 0; i < n; ++i) F(i, i + 1) = S(1.0);
+    return F;
+  }
+};
+
+// ------------------------------------------------------------ prop:S-equiv
+Result check_S_equiv(const Context& ctx) {
+  std::vector<Sub> subs;
+  std::mt19937_64 rng(ctx.seed);
+  std::normal_distribution<double> N01;
+  // (1) e:S-equiv for Brownian motion in R^n with O(n) and ρ = id, and for
+  // the frame-bundle operator of e:SL with the right O(d)-action (turned
+  // left by inversion: G·(q, e) = (q, e G⁻¹), ρ(G) = G).
+  double eq_flat = 0, eq_frame = 0, eq_frame_wrong = 1e300;
+  for (int r = 0; r < 100; ++r) {
+    const int n = 2 + r % 3;
+    MatX g = geometry::random_orthogonal(n, rng);
+    VecX x = geometry::random_vector(n, rng);
+    auto act = [](const MatX& G, const auto& y) {
+      using Sc = typename std::decay_t<decltype(y)>::Scalar;
+      return Vec<Sc>(G.cast<Sc>() * y);
+    };
+    eq_flat = std::max(eq_flat, stochastic::equivariance_residual(FlatBM{n}, act, g, g, x));
+    // frame bundle of a random metric
+    const int d = 2 + r % 2;
+    auto met = geometry::RandomMetric::sample(d, rng);
+    VecX q = geometry::random_point(d, rng);
+    VecX fx = geometry::frame_join<double>(q, geometry::random_frame(met, q, rng));
+    MatX G = geometry::random_orthogonal(d, rng);
+    auto fields = [&](const VecX& y) {
+      MatX L = geometry::canonical_horizontal_fields(met, y);
+      MatX F(y.size(), d + 1);
+      F.col(0).setZero();
+      F.rightCols(d) = L;
+      return F;
+    };
+    auto fact = [](const MatX& H, const auto& y) {
+      return geometry::frame_right_action(y, MatX(H.transpose()));  // e ↦ e H⁻¹
+    };
+    eq_frame = std::max(eq_frame, stochastic::equivariance_residual(fields, fact, G, G, fx));
+    // the same with the trivial representation (an invariant, projectable
+    // operator in the sense of LO08a) must fail: S is equivariant, not invariant
+    eq_frame_wrong = std::min(eq_frame_wrong,
+                              stochastic::equivariance_residual(fields, fact, G, MatX::Identity(d, d), fx));
+  }
+  // Matrix products of O(1) numbers: rounding ~1e-15; the frame fields go
+  // through Christoffel symbols (condition ≤ ~20): 1e-12.
+  subs.push_back(identity_sub("e:S-equiv flat BM, O(n)", eq_flat, 1e-13,
+                              "100 random (g, x), n = 2..4: " + fmt_num(eq_flat)));
+  subs.push_back(identity_sub("e:S-equiv frame bundle, O(d)", eq_frame, 1e-12,
+                              "100 random metrics/frames/G, d = 2, 3: " + fmt_num(eq_frame)));
+  subs.push_back(power_sub("power frame bundle trivial ρ", eq_frame_wrong, 0.0, 1e-12, 1e6,
+                           "min over samples of the e:S-equiv residual with ρ = id (the operator is not invariant)"));
+
+  // (2) e:A_0 for the radial projection π(x) = |x|: A(π*f)(x) = (A_0 f)(|x|)
+  // with A_0 = ½ f'' + (n−1)/(2r) f', and A(π*f) is G-invariant.
+  double gen = 0, inv = 0, wrong = 1e300;
+  int count = 0;
+  for (int r = 0; r < 120; ++r) {
+    const int n = 2 + r % 4;
+    VecX x = geometry::random_vector(n, rng);
+    const double a = N01(rng), b = N01(rng), c = 0.5 + std::abs(N01(rng));
+    auto f = [=](const auto& s) {
+      using std::cos;
+      return a * s * s + b * cos(c * s) + 0.3 * s * s * s * s;
+    };
+    auto pif = [&](const auto& y) {
+      using std::sqrt;
+      return f(sqrt(y.dot(y)));
+    };
+    const double lhs = stochastic::generator_apply(FlatBM{n}, n, pif, x);
+    const double rad = x.norm();
+    const double rhs = stochastic::bessel_generator(n, f, rad);
+    MatX g = geometry::random_orthogonal(n, rng);
+    const double lhs_g = stochastic::generator_apply(FlatBM{n}, n, pif, VecX(g * x));
+    auto fw = [&](const auto& s) { return f(s); };
+    // wrong A_0: drift (n−1)/r (twice the right one)
+    using D = ad::Dual<double>;
+    D s1(rad, 1.0);
+    const double f1 = fw(s1).d;
+    const double wrong_rhs = rhs + (n - 1) / (2.0 * rad) * f1;
+    const double scale = 1.0 + std::abs(rhs);
+    gen = std::max(gen, std::abs(lhs - rhs) / scale);
+    inv = std::max(inv, std::abs(lhs_g - lhs) / scale);
+    wrong = std::min(wrong, std::abs(lhs - wrong_rhs) / scale + (std::abs(f1) < 1e-3 ? 1e300 : 0.0));
+    ++count;
+  }
+  subs.push_back(identity_sub("e:A_0 Bessel generator", gen, 1e-12,
+                              std::to_string(count) + " random x ∈ R^n (n = 2..5) and radial test functions: "
+                              "max |A(π*f) − π*(A_0 f)| relative = " + fmt_num(gen) + " (AD, rounding)"));
+  subs.push_back(identity_sub("A preserves invariant functions", inv, 1e-12,
+                              "max |A(π*f)(gx) − A(π*f)(x)| relative = " + fmt_num(inv)));
+  subs.push_back(power_sub("power wrong A_0 drift (n−1)/r", wrong, 0.0, 1e-12, 1e6,
+                           "min relative residual with the doubled drift"));
+
+  // (3) projected process |x₀ + W_t| (exact sampling) vs the A_0-diffusion
+  // (drift-implicit Euler of dR = dB + (n−1)/(2R)dt).
+  // Moments from A_0 by AD: A_0 r² = n, A_0 r⁴ = (2n+4) r², so
+  // E R² = r₀² + n t, E R⁴ = r₀⁴ + (2n+4)(r₀² t + n t²/2).
+  {
+    const int n = 3;
+    const double r0 = 1.0, t = 0.5;
+    auto r2 = [](const auto& s) { return s * s; };
+    auto r4 = [](const auto& s) { return s * s * s * s; };
+    double rec = std::abs(stochastic::bessel_generator(n, r2, 0.7) - n) +
+                 std::abs(stochastic::bessel_generator(n, r4, 0.7) - (2 * n + 4) * 0.49);
+    subs.push_back(identity_sub("A_0 moment recursion", rec, 1e-13, "A_0 r² = n, A_0 r⁴ = (2n+4)r² at r = 0.7 by AD"));
+    const double m2 = r0 * r0 + n * t;
+    const double m4 = std::pow(r0, 4) + (2 * n + 4) * (r0 * r0 * t + n * t * t / 2);
+    const long paths = ctx.quick ? 40000 : 400000;
+    const int n_fine = 200;
+    const double h = t / n_fine, sh = std::sqrt(h);
+    Running p2, p4, b2, b4, c2, c4, d2, d4, w2;
+    for (long p = 0; p < paths; ++p) {
+      PathNormals rn(ctx.seed ^ 0xBE55, static_cast<std::uint64_t>(p));
+      double w[4];
+      rn.draw(1u << 30, w, 4);
+      VecX X(3);
+      X << r0 + std::sqrt(t) * w[0], std::sqrt(t) * w[1], std::sqrt(t) * w[2];
+      const double R2 = X.squaredNorm();
+      p2.add(R2);
+      p4.add(R2 * R2);
+      double Rf = r0, Rc = r0, Rw = r0;
+      for (int s = 0; s < n_fine; s += 2) {
+        rn.draw(static_cast<std::uint64_t>(s), w, 2);
+        Rf = stochastic::bessel_implicit_step(n, Rf, sh * w[0], h);
+        Rf = stochastic::bessel_implicit_step(n, Rf, sh * w[1], h);
+        Rc = stochastic::bessel_implicit_step(n, Rc, sh * (w[0] + w[1]), 2 * h);
+        Rw = stochastic::bessel_em_step(n, Rw, sh * w[0], h, -1.0);
+        Rw = stochastic::bessel_em_step(n, Rw, sh * w[1], h, -1.0);
+      }
+      b2.add(Rf * Rf);
+      b4.add(std::pow(Rf, 4));
+      c2.add(Rc * Rc);
+      c4.add(std::pow(Rc, 4));
+      d2.add(Rc * Rc - Rf * Rf);
+      d4.add(std::pow(Rc, 4) - std::pow(Rf, 4));
+      w2.add(Rw * Rw);
+    }
+    const double k = 4.0;
+    std::string common = std::to_string(paths) + " paths, n = 3, r0 = 1, t = 0.5, seed " +
+                         std::to_string(ctx.seed ^ 0xBE55);
+    subs.push_back(stat_sub("projected |x0+W_t|: E R^2", p2.mean, m2, p2.se(), k, 0.0, common + " (exact sampling)"));
+    subs.push_back(stat_sub("projected |x0+W_t|: E R^4", p4.mean, m4, p4.se(), k, 0.0, "same samples"));
+    const double bb2 = std::abs(d2.mean) + 3 * d2.se(), bb4 = std::abs(d4.mean) + 3 * d4.se();
+    subs.push_back(stat_sub("A_0-diffusion E R^2", b2.mean, m2, b2.se(), k, bb2,
+                            std::to_string(n_fine) + " drift-implicit Euler steps (h = " + fmt_num(h) +
+                                "), bias budget from the coupled run at 2h (" + fmt_num(c2.mean, 6) + ")"));
+    subs.push_back(stat_sub("A_0-diffusion E R^4", b4.mean, m4, b4.se(), k, bb4,
+                            "at 2h " + fmt_num(c4.mean, 6)));
+    subs.push_back(power_sub("power sign-flipped Bessel drift E R^2", w2.mean, m2, k * b2.se() + bb2, 3.0,
+                             "dR = dB − (n−1)/(2R)dt (explicit Euler–Maruyama, reflected at 0), same noise"));
+  }
+  return combine(subs, std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+                           "; k = 4 standard errors plus the measured bias budget");
+}
+
+// ----------------------------------------------------- Calogero–Moser
+Result check_calogero(const Context& ctx) {
+  std::vector<Sub> subs;
+  std::mt19937_64 rng(ctx.seed);
+  std::normal_distribution<double> N01;
+  // (1) e:S-equiv for Brownian motion on Herm(n) under conjugation, ρ = Ad_U
+  // in the orthonormal basis (its matrix by AD of the linear map).
+  double eq = 0, ortho = 0;
+  for (int r = 0; r < 30; ++r) {
+    const int n = 2 + r % 3;
+    stochastic::HermitianBasis B(n);
+    // random unitary: exp(i K) with K Hermitian, via the real form
+    MatX Ar = MatX::NullaryExpr(n, n, [&]() { return N01(rng); });
+    MatX Ai = MatX::NullaryExpr(n, n, [&]() { return N01(rng); });
+    Eigen::MatrixXcd Z(n, n);
+    Z.real() = Ar;
+    Z.imag() = Ai;
+    Eigen::HouseholderQR<Eigen::MatrixXcd> qr(Z);
+    Eigen::MatrixXcd U = qr.householderQ();
+    MatX Ur = U.real(), Ui = U.imag();
+    VecX x = geometry::random_vector(B.size(), rng);
+    auto act = [&](int, const auto& y) { return B.conjugate(Ur, Ui, y); };
+    MatX rho = ad::jacobian([&](const auto& y) { return B.conjugate(Ur, Ui, y); }, x);
+    ortho = std::max(ortho, (rho.transpose() * rho - MatX::Identity(B.size(), B.size())).cwiseAbs().maxCoeff());
+    eq = std::max(eq, stochastic::equivariance_residual(FlatBM{B.size()}, act, 0, rho, x));
+  }
+  subs.push_back(identity_sub("Ad_U orthogonal for the trace form", ortho, 1e-13, fmt_num(ortho)));
+  subs.push_back(identity_sub("e:S-equiv for Ad(U(n))", eq, 1e-13, "30 random U, H, n = 2..4: " + fmt_num(eq)));
+
+  // (2) e:A_0 on symmetric functions: A tr(H^k) = A_0 p_k(λ(H)), k = 2, 3, 4.
+  double gen = 0, wrong_half = 1e300, wrong_sign = 1e300;
+  int count = 0;
+  for (int r = 0; r < 60; ++r) {
+    const int n = 2 + r % 3;
+    const int kp = 2 + (r / 3) % 3;
+    stochastic::HermitianBasis B(n);
+    VecX x = geometry::random_vector(B.size(), rng);
+    VecX lam = B.eigenvalues(x);
+    double gap = 1e300;
+    for (int i = 0; i + 1 < n; ++i) gap = std::min(gap, lam(i + 1) - lam(i));
+    if (gap < 0.05) continue;  // keep 1/(λ_i − λ_j) well conditioned
+    auto trHk = [&](const auto& y) {
+      using Sc = typename std::decay_t<decltype(y)>::Scalar;
+      Mat<Sc> M = B.real_form(y);
+      Mat<Sc> P = M;
+      for (int j = 1; j < kp; ++j) P = Mat<Sc>(P * M);
+      return Sc(0.5 * P.trace());  // the real form doubles every eigenvalue
+    };
+    auto pk = [&](const auto& l) {
+      using Sc = typename std::decay_t<decltype(l)>::Scalar;
+      Sc s(0.0);
+      for (int i = 0; i < l.size(); ++i) {
+        Sc v = l(i);
+        for (int j = 1; j < kp; ++j) v = v * l(i);
+        s += v;
+      }
+      return s;
+    };
+    const double lhs = stochastic::generator_apply(FlatBM{B.size()}, B.size(), trHk, x);
+    const double rhs = stochastic::calogero_generator(pk, lam);
+    const double scale = (1.0 + std::abs(rhs) + std::pow(lam.cwiseAbs().maxCoeff(), kp)) / std::min(1.0, gap);
+    gen = std::max(gen, std::abs(lhs - rhs) / scale);
+    wrong_half = std::min(wrong_half, std::abs(lhs - stochastic::calogero_generator(pk, lam, 0.5)) / scale);
+    wrong_sign = std::min(wrong_sign, std::abs(lhs - stochastic::calogero_generator(pk, lam, -1.0)) / scale);
+    ++count;
+  }
+  // Eigenvalues from a Hermitian eigensolver carry ~1e-15·|H| error, which
+  // 1/(λ_i − λ_j) amplifies by 1/gap (in the scale); AD itself is exact.
+  subs.push_back(identity_sub("e:A_0 on power sums", gen, 1e-11,
+                              std::to_string(count) + " random H (n = 2..4, gaps ≥ 0.05), k = 2, 3, 4: "
+                              "max |A tr(H^k) − A_0 p_k(λ)| / ((1+|A_0p_k|+max|λ|^k)/min(1,gap)) = " +
+                              fmt_num(gen)));
+  subs.push_back(power_sub("power interaction ½ (β = 1 form)", wrong_half, 0.0, 1e-11, 1e3,
+                           "A_0 with Σ_{j≠i} ½/(λ_i − λ_j)"));
+  subs.push_back(power_sub("power sign-flipped interaction", wrong_sign, 0.0, 1e-11, 1e3,
+                           "A_0 with −Σ_{j≠i} 1/(λ_i − λ_j)"));
+
+  // (3) simulation, n = 3: exact matrix Brownian motion H_t = H_0 + W_t
+  // (W_t = Σ √t N_a T_a) vs the eigenvalue SDE by Euler–Maruyama.
+  {
+    const int n = 3;
+    stochastic::HermitianBasis B(n);
+    VecX lam0(3);
+    lam0 << -1.0, 0.2, 1.3;
+    VecX x0 = VecX::Zero(B.size());
+    for (int i = 0; i < n; ++i) x0(i) = lam0(i);  // H_0 = diag(λ0)
+    const double t = 0.5;
+    const long paths = ctx.quick ? 20000 : 200000;
+    const int n_fine = ctx.quick ? 100 : 200;
+    const double h = t / n_fine, sh = std::sqrt(h);
+    const double m2 = lam0.squaredNorm() + n * n * t;
+    Running mp2, mp4, ef2, ef4, ec2, ed2, ed4, ew2;
+    long stopped = 0;
+    std::vector<double> w(12);
+    for (long p = 0; p < paths; ++p) {
+      PathNormals rn(ctx.seed ^ 0xCA10, static_cast<std::uint64_t>(p));
+      rn.draw(1u << 30, w.data(), B.size());
+      VecX x = x0;
+      for (int a = 0; a < B.size(); ++a) x(a) += std::sqrt(t) * w[a];
+      VecX lm = B.eigenvalues(x);
+      mp2.add(lm.squaredNorm());
+      mp4.add(lm.array().pow(4).sum());
+      VecX lf = lam0, lc = lam0, lw = lam0;
+      for (int s = 0; s < n_fine; s += 2) {
+        rn.draw(static_cast<std::uint64_t>(s), w.data(), 6);
+        VecX d1(3), d2(3);
+        d1 << sh * w[0], sh * w[1], sh * w[2];
+        d2 << sh * w[3], sh * w[4], sh * w[5];
+        stochastic::calogero_implicit_step(lf, d1, h);
+        stochastic::calogero_implicit_step(lf, d2, h);
+        stochastic::calogero_implicit_step(lc, VecX(d1 + d2), 2 * h);
+        stochastic::calogero_em_step(lw, d1, h, -1.0);
+        stochastic::calogero_em_step(lw, d2, h, -1.0);
+      }
+      if (!lf.allFinite() || !lc.allFinite()) {
+        ++stopped;
+        continue;
+      }
+      ef2.add(lf.squaredNorm());
+      ef4.add(lf.array().pow(4).sum());
+      ec2.add(lc.squaredNorm());
+      ed2.add(lc.squaredNorm() - lf.squaredNorm());
+      ed4.add(lc.array().pow(4).sum() - lf.array().pow(4).sum());
+      if (lw.allFinite()) ew2.add(lw.squaredNorm());
+    }
+    const double k = 4.0;
+    std::string common = std::to_string(paths) + " paths, n = 3, λ0 = (−1, 0.2, 1.3), t = 0.5, seed " +
+                         std::to_string(ctx.seed ^ 0xCA10) +
+                         "; normalisation: ⟨A, B⟩ = −tr(AB) on u(n) (= tr on Herm(n)), so E Σλ² grows by n²t "
+                         "(for ⟨A,B⟩ = −c tr(AB): dλ = c^{-1/2}dB + c^{-1}Σdt/(λ_i−λ_j), growth n²t/c; the paper "
+                         "fixes no normalisation)";
+    subs.push_back(stat_sub("matrix BM E Σλ²", mp2.mean, m2, mp2.se(), k, 0.0, common + " (exact sampling of H_t)"));
+    const double bb2 = std::abs(ed2.mean) + 3 * ed2.se(), bb4 = std::abs(ed4.mean) + 3 * ed4.se();
+    subs.push_back(stat_sub("eigenvalue SDE E Σλ²", ef2.mean, m2, ef2.se(), k, bb2,
+                            std::to_string(n_fine) + " drift-implicit Euler steps (ordering kept), bias budget from 2h (" +
+                                fmt_num(ec2.mean, 6) + "); " + std::to_string(stopped) + " paths stopped"));
+    const double se4 = std::sqrt(ef4.se() * ef4.se() + mp4.se() * mp4.se());
+    subs.push_back(stat_sub("eigenvalue SDE E Σλ⁴ vs matrix BM", ef4.mean, mp4.mean, se4, k, bb4,
+                            "two-sample comparison (independent noise), se combined"));
+    subs.push_back(power_sub("power sign-flipped repulsion E Σλ²", ew2.mean, m2, k * ef2.se() + bb2, 3.0,
+                             "dλ_i = dB_i − Σ dt/(λ_i − λ_j) (explicit Euler–Maruyama: attraction), same noise"));
+  }
+  return combine(subs, std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+                           "; k = 4 standard errors plus the measured bias budget");
+}
+
+}  // namespace
+
+void register_reduction_claims(Registry& r) {
+  r.add_check("prop:S-equiv", Kind::statistical, check_S_equiv, __FILE__);
+  r.add_check("sec3:calogero-moser", Kind::statistical, check_calogero, __FILE__);
+}
+
+}  // namespace nhdiff::verify::sg
