@@ -1,1 +1,19 @@
-# benchmarks
+# benchmarks (built when NHDIFF_BUILD_BENCH)
+# Convergence-order study (no Google Benchmark needed): bench/orders.
+add_executable(orders orders.cpp)
+target_link_libraries(orders PRIVATE nhdiff::stochastic nhdiff_dev)
+set_target_properties(orders PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+if(NHDIFF_BUILD_TESTS)
+  add_test(NAME orders_quick COMMAND orders --quick)
+  set_tests_properties(orders_quick PROPERTIES TIMEOUT 300)
+endif()
+
+find_package(benchmark QUIET)
+if(benchmark_FOUND)
+  add_executable(nhdiff_bench bench_schemes.cpp)
+  target_link_libraries(nhdiff_bench PRIVATE nhdiff::mechanics nhdiff::stochastic
+                                             benchmark::benchmark nhdiff_dev)
+  set_target_properties(nhdiff_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+else()
+  message(STATUS "Google Benchmark not found: nhdiff_bench not built")
+endif()
