@@ -30,5 +30,8 @@ report: build
 bench: build
 	$(BUILD)/bench/nhdiff_bench
 
+orders: build
+	$(BUILD)/bench/orders --out papers/orders.md
+
 clean:
 	rm -rf $(BUILD)

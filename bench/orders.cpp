@@ -583,6 +583,42 @@ int main(int argc, char** argv) {
     if (!r.pass) ++failed;
   }
   md << "\n" << (failed ? std::to_string(failed) + " pair(s) FAILED\n" : "all pairs pass\n");
+
+  // --- staying on the group: ‖RᵀR − I‖_F after many steps ---
+  {
+    LieSde<So3Drift, So3Noise> l;
+    l.N = 3;
+    l.noise_dim = 3;
+    l.noise_class = NoiseClass::general;
+    l.noise = So3Noise{0.8};
+    System sys = erase_lie(l, "so3");
+    const int steps = quick ? 100000 : 1000000;
+    const double h = 1e-3;
+    md << "\n## Staying on SO(3)\n\n‖RᵀR − I‖_F after " << steps
+       << " steps (h = 1e-3, σ = 0.8, one path, seed " << seed << "); bound 1e-11 at 10⁶ steps.\n\n"
+       << "| scheme | steps | defect |\n|---|---|---|\n";
+    Philox rng(seed);
+    for (const char* name : {"lie-euler", "rkmk", "euler-maruyama"}) {
+      auto sch = make_scheme(name);
+      VecX x = Eigen::Map<const VecX>(MatX::Identity(3, 3).eval().data(), 9);
+      Workspace ws;
+      Increment inc;
+      const int n = std::string(name) == "euler-maruyama" ? 1000 : steps;
+      for (int s = 0; s < n; ++s) {
+        draw_increment(rng, RandomKind::gaussian, 0, s, h, 3, inc);
+        sch->step(sys, {}, s * h, h, inc, x, ws);
+      }
+      const double def = orthogonality_defect(Eigen::Map<const MatX>(x.data(), 3, 3));
+      std::snprintf(buf, sizeof buf, "| %s%s | %d | %.3e |\n", name,
+                    std::string(name) == "euler-maruyama" ? " (embedding, negative control)" : "", n,
+                    def);
+      md << buf;
+      if (std::string(name) != "euler-maruyama" && !(def <= 1e-11)) {
+        md << "**defect above 1e-11**\n";
+        ++failed;
+      }
+    }
+  }
   std::cout << md.str();
   if (!out.empty()) {
     std::ofstream f(out);
