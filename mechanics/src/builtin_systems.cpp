@@ -7,6 +7,7 @@
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
+#include "nhdiff/mechanics/systems/snakeboard.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -96,6 +97,30 @@ void add_mechanics_systems(SystemRegistry& reg) {
       RollingDiskParams r{p.at("m"), p.at("R"), p.at("I"), p.at("J")};
       return make_rolling_disk_model(r);
     });
+    reg.add(std::move(s));
+  }
+  {
+    SnakeboardParams d;
+    SystemInfo s;
+    s.name = "snakeboard";
+    s.description =
+        "snakeboard (paper Section 5.3; not G-Chaplygin; D drops rank on the singular set cos(phi) = 0)";
+    s.params = {{"m", d.m, "mass of the board"},
+                {"J0", d.J0, "moment of inertia of the board (not in the Bullo-Lewis metric)"},
+                {"Jphi", d.Jphi, "moment of inertia for the axle angle phi"},
+                {"Jpsi", d.Jpsi, "moment of inertia of the rotor psi"},
+                {"Jtheta", d.Jtheta, "moment of inertia for the heading theta"},
+                {"r", d.r, "half the distance between the axles"},
+                {"sigma", d.sigma, "noise strength"},
+                {"a_phi", d.a_phi, "gait amplitude of phi"},
+                {"w_phi", d.w_phi, "gait frequency of phi"},
+                {"a_psi", d.a_psi, "gait amplitude of psi"},
+                {"w_psi", d.w_psi, "gait frequency of psi"}};
+    s.coords = snakeboard_coord_names();
+    s.base_coords = {"phi", "psi"};
+    s.at_coords = {"phi", "psi"};
+    s.base = "T^2";
+    s.group = "SE(2)";
     reg.add(std::move(s));
   }
   {

@@ -1,0 +1,153 @@
+#pragma once
+// The snakeboard of the paper's Section 5.3 (metric of Bullo–Lewis, front
+// axle angle = −back axle angle): a non-holonomic system that is not
+// G-Chaplygin.  Q = T² × SE(2), coordinates q = (phi, psi, x, y, theta)
+// (indices 0..4).
+//   ω1 = −sin(θ+φ) dx + cos(θ+φ) dy − r cos φ dθ
+//   ω2 = −sin(θ−φ) dx + cos(θ−φ) dy + r cos φ dθ,   D = ker(ω1, ω2)
+// NOTE: the paper prints ω2 with "− r cos φ dθ".  With that sign the printed
+// field s is NOT in ker ω2 and ker(ω1, ω2) is integrable (the board could
+// not move by gait); the sign used here is the one for which the printed s,
+// u1, u2, u3 span D, and the one the rolling constraints of two axles at ±r
+// along the heading with steering angles ±φ give (claim e:sb_cbm).
+//   μ = m(dx² + dy²) + K dθ² + Jφ dφ² + Jψ dψ² + 2 Jψ dψ·dθ,  K = Jθ + Jψ + Jφ.
+// SINGULAR SET: cos φ = 0, where ω1 = ±ω2 and D jumps from rank 3 to rank 4
+// (and the printed field s vanishes).  `snakeboard_singular_distance`
+// measures |cos φ|; the rank check of nonholonomic.hpp reports a point of
+// the singular set as a DomainError.
+#include <cmath>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "nhdiff/geometry/types.hpp"
+
+namespace nhdiff::mechanics {
+
+/// Parameters (DESIGN.md names).  J0 is the board's own moment of inertia
+/// (listed by the paper, it does not enter the Bullo–Lewis metric); sigma
+/// the noise strength; (a_phi, w_phi), (a_psi, w_psi) the gait
+/// u_φ = a_φ sin(ω_φ t), u_ψ = a_ψ sin(ω_ψ t).  Defaults: our choice.
+struct SnakeboardParams {
+  double m = 1.0;
+  double J0 = 0.5;
+  double Jphi = 0.2;
+  double Jpsi = 0.3;
+  double Jtheta = 0.4;
+  double r = 0.5;
+  double sigma = 0.1;
+  double a_phi = 0.5;
+  double w_phi = 1.0;
+  double a_psi = 0.5;
+  double w_psi = 1.0;
+  double K() const { return Jtheta + Jpsi + Jphi; }
+};
+
+inline std::vector<std::string> snakeboard_param_names() {
+  return {"m", "J0", "Jphi", "Jpsi", "Jtheta", "r", "sigma", "a_phi", "w_phi", "a_psi", "w_psi"};
+}
+inline std::vector<std::string> snakeboard_coord_names() { return {"phi", "psi", "x", "y", "theta"}; }
+
+inline void validate(const SnakeboardParams& p) {
+  auto pos = [](double v, const char* name) {
+    if (!(v > 0.0) || !std::isfinite(v)) {
+      std::ostringstream os;
+      os << "snakeboard: parameter " << name << " = " << v << " must be positive (metric singular)";
+      throw InputError(os.str());
+    }
+  };
+  pos(p.m, "m");
+  pos(p.Jphi, "Jphi");
+  pos(p.Jpsi, "Jpsi");
+  pos(p.r, "r");
+  // The (ψ, θ) block [[Jψ, Jψ], [Jψ, K]] is positive definite iff K > Jψ, i.e. Jθ + Jφ > 0.
+  if (!(p.Jtheta + p.Jphi > 0.0))
+    throw InputError("snakeboard: parameters Jtheta + Jphi must be positive (metric singular)");
+  if (!(p.sigma >= 0.0)) throw InputError("snakeboard: parameter sigma must be non-negative");
+}
+
+/// Distance-like measure of the singular set: |cos φ|.
+inline double snakeboard_singular_distance(const VecX& q) { return std::abs(std::cos(q(0))); }
+
+struct SnakeboardMetric {
+  SnakeboardParams p;
+  int dim() const { return 5; }
+  template <class S>
+  Mat<S> operator()(const Vec<S>&) const {
+    Mat<S> mu = Mat<S>::Zero(5, 5);
+    mu(0, 0) = S(p.Jphi);
+    mu(1, 1) = S(p.Jpsi);
+    mu(2, 2) = S(p.m);
+    mu(3, 3) = S(p.m);
+    mu(4, 4) = S(p.K());
+    mu(1, 4) = mu(4, 1) = S(p.Jpsi);
+    return mu;
+  }
+};
+
+/// The constraint forms (ω1; ω2) as a 2×5 matrix; `printed_sign` = true
+/// gives the paper's printed ω2 (− r cos φ dθ), false the corrected one.
+template <class S>
+Mat<S> snakeboard_forms(const SnakeboardParams& p, const Vec<S>& q, bool printed_sign = false) {
+  using std::cos;
+  using std::sin;
+  const S ph = q(0), th = q(4);
+  Mat<S> W = Mat<S>::Zero(2, 5);
+  W(0, 2) = -sin(th + ph);
+  W(0, 3) = cos(th + ph);
+  W(0, 4) = -p.r * cos(ph);
+  W(1, 2) = -sin(th - ph);
+  W(1, 3) = cos(th - ph);
+  W(1, 4) = (printed_sign ? -p.r : p.r) * cos(ph);
+  return W;
+}
+
+/// The printed field s = a ∂x + b ∂y + c ∂θ.
+template <class S>
+Vec<S> snakeboard_s(const SnakeboardParams& p, const Vec<S>& q) {
+  using std::cos;
+  using std::sin;
+  const S ph = q(0), th = q(4);
+  Vec<S> s = Vec<S>::Zero(5);
+  s(2) = -p.r * (cos(ph) * cos(th - ph) + cos(ph) * cos(th + ph));
+  s(3) = -p.r * (cos(ph) * sin(th - ph) + cos(ph) * sin(th + ph));
+  s(4) = sin(2.0 * ph);
+  return s;
+}
+
+/// The printed frame u1, u2, u3 of D (columns of a 5×3 matrix):
+/// u1 = Jφ^{-1/2}∂φ, u2 = η^{-1/2}(∂ψ − Jψ (c/ε) s), u3 = ε^{-1/2} s with
+/// ε = m(a² + b²) + K c², η = Jψ(1 − Jψ c²/ε).
+template <class S>
+Mat<S> snakeboard_frame_printed(const SnakeboardParams& p, const Vec<S>& q) {
+  using std::sqrt;
+  Vec<S> s = snakeboard_s(p, q);
+  const S a = s(2), b = s(3), c = s(4);
+  const S eps = p.m * (a * a + b * b) + p.K() * c * c;
+  const S eta = p.Jpsi * (1.0 - p.Jpsi * c * c / eps);
+  Mat<S> U = Mat<S>::Zero(5, 3);
+  U(0, 0) = S(1.0 / std::sqrt(p.Jphi));
+  Vec<S> u2 = -p.Jpsi * (c / eps) * s;
+  u2(1) += S(1.0);
+  U.col(1) = u2 / sqrt(eta);
+  U.col(2) = s / sqrt(eps);
+  return U;
+}
+
+/// The snakeboard as a non-holonomic system for nonholonomic.hpp.
+struct SnakeboardSystem {
+  SnakeboardParams p;
+  bool printed_sign = false;  // true: the paper's printed ω2 (for the erratum check)
+  int dim_q() const { return 5; }
+  int rank() const { return 3; }
+  template <class S>
+  Mat<S> metric(const Vec<S>& q) const {
+    return SnakeboardMetric{p}(q);
+  }
+  template <class S>
+  Mat<S> constraint_forms(const Vec<S>& q) const {
+    return snakeboard_forms(p, q, printed_sign);
+  }
+};
+
+}  // namespace nhdiff::mechanics
