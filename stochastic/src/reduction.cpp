@@ -40,32 +40,43 @@ void calogero_implicit_step(VecX& lam, const VecX& dB, double h, double coef) {
   std::sort(l.data(), l.data() + n);
   const double minsep = std::sqrt(c);
   for (int i = 1; i < n; ++i) l(i) = std::max(l(i), l(i - 1) + minsep);
+  auto gradient = [&](const VecX& v) {
+    VecX g = v - y;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (j != i) g(i) -= c / (v(i) - v(j));
+    return g;
+  };
   double f = cm_objective(l, y, c);
   for (int it = 0; it < 100; ++it) {
-    VecX g = l - y;
+    const VecX g = gradient(l);
+    const double gn = g.cwiseAbs().maxCoeff();
+    if (gn < 1e-14 * (1.0 + l.cwiseAbs().maxCoeff())) break;  // implicit equation solved to rounding
     MatX H = MatX::Identity(n, n);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
         const double d = l(i) - l(j);
-        g(i) -= c / d;
         H(i, i) += c / (d * d);
         H(i, j) -= c / (d * d);
       }
-    VecX step = H.llt().solve(g);
+    const VecX step = H.llt().solve(g);
+    // Damped Newton: halve until the objective does not increase, or (near
+    // the solution, where f is flat to rounding) the gradient decreases.
     double a = 1.0;
-    VecX cand;
-    double fc = INFINITY;
+    bool accepted = false;
     for (int ls = 0; ls < 60; ++ls, a *= 0.5) {
-      cand = l - a * step;
-      fc = cm_objective(cand, y, c);
-      if (fc <= f) break;
+      const VecX cand = l - a * step;
+      const double fc = cm_objective(cand, y, c);
+      if (!std::isfinite(fc)) continue;
+      if (fc <= f || gradient(cand).cwiseAbs().maxCoeff() < gn) {
+        l = cand;
+        f = fc;
+        accepted = true;
+        break;
+      }
     }
-    if (!(fc <= f)) break;
-    l = cand;
-    const bool done = std::abs(f - fc) <= 1e-16 * (1.0 + std::abs(f)) || step.norm() < 1e-15 * (1.0 + l.norm());
-    f = fc;
-    if (done) break;
+    if (!accepted) break;
   }
   lam = l;
 }

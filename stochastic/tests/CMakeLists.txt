@@ -1,6 +1,6 @@
 # stochastic layer unit tests are added here
 nhdiff_add_test(stochastic_geometry_tests
-  SOURCES test_frame_bm.cpp
+  SOURCES test_frame_bm.cpp test_reduction.cpp test_reconstruction.cpp
   LIBS nhdiff::stochastic)
 nhdiff_add_test(stochastic_core_tests
   SOURCES test_sde_core.cpp test_ensemble.cpp

@@ -109,7 +109,7 @@ inline Sub power_sub(std::string name, double alt_est, double expected, double t
 }
 
 /// Fold sub-checks into one Result: the headline residual/tolerance is the
-/// sub-check (among the non-power ones) with the largest residual/tolerance;
+/// sub-check (among those not named power…/order…) with the largest residual/tolerance;
 /// the verdict fails if any sub-check (power tests included) fails.
 inline Result combine(const std::vector<Sub>& subs, const std::string& head, bool corrected = false) {
   Result r;
@@ -121,7 +121,8 @@ inline Result combine(const std::vector<Sub>& subs, const std::string& head, boo
     const bool info = s.name.rfind("info", 0) == 0;  // reported, no influence on the verdict
     if (!info) all = all && s.ok;
     os << " | " << s.name << (info ? "" : (s.ok ? " ok" : " FAILED")) << ": " << s.text;
-    const bool power = s.name.rfind("power", 0) == 0;
+    // power tests and order criteria decide the verdict but are not the headline
+    const bool power = s.name.rfind("power", 0) == 0 || s.name.rfind("order", 0) == 0;
     if (power || info) continue;
     const double ratio = s.tolerance > 0 ? s.residual / s.tolerance : (s.residual > 0 ? 1e300 : 0);
     if (ratio > worst) {

@@ -1,0 +1,257 @@
+// Claims e:re (reconstruction Γ_t = g_t · x^h_t path by path) and
+// prop:mean-re (the mean of g conditional on the horizontal path solves
+// c' = c (b + ½ Σ a_α²) in GL(N)) on Q = R² × SO(3) with a non-flat
+// connection (stochastic/reconstruction.hpp gives the model and derivation).
+#include <cmath>
+#include <vector>
+
+#include "nhdiff/stochastic/reconstruction.hpp"
+#include "sg_common.hpp"
+
+namespace nhdiff::verify::sg {
+
+namespace {
+
+using stochastic::Mat3;
+using stochastic::ReconIncrements;
+using stochastic::ReconstructionModel;
+using stochastic::Vec2;
+using Coef = std::array<Mat3, ReconstructionModel::k + 1>;
+
+/// Increments of the finest grid (2^levels · n0 steps) for one path.
+std::vector<ReconIncrements> fine_increments(std::uint64_t seed, std::uint64_t path, int n, double t) {
+  PathNormals rn(seed, path);
+  std::vector<ReconIncrements> inc(n);
+  const double h = t / n, sh = std::sqrt(h);
+  double w[4];
+  for (int s = 0; s < n; ++s) {
+    rn.draw(static_cast<std::uint64_t>(s), w, 4);
+    inc[s].h = h;
+    inc[s].dW = {sh * w[0], sh * w[1]};
+    inc[s].dB = {sh * w[2], sh * w[3]};
+  }
+  return inc;
+}
+
+/// Sum consecutive blocks of `factor` increments (the same Brownian path on a
+/// coarser grid).
+std::vector<ReconIncrements> coarsen(const std::vector<ReconIncrements>& f, int factor) {
+  std::vector<ReconIncrements> c(f.size() / factor);
+  for (size_t i = 0; i < c.size(); ++i) {
+    ReconIncrements s{0.0, {0, 0}, {0, 0}};
+    for (int j = 0; j < factor; ++j) {
+      const auto& d = f[i * factor + j];
+      s.h += d.h;
+      for (int a = 0; a < 2; ++a) {
+        s.dW[a] += d.dW[a];
+        s.dB[a] += d.dB[a];
+      }
+    }
+    c[i] = s;
+  }
+  return c;
+}
+
+struct Integrated {
+  Mat3 R, gK, Kg;
+};
+
+Integrated integrate(const ReconstructionModel& mod, const std::vector<ReconIncrements>& inc) {
+  Vec2 x0(0.2, -0.1);
+  Vec2 xf = x0, xh = x0;
+  Mat3 R = Mat3::Identity(), K = Mat3::Identity(), g = Mat3::Identity();
+  for (const auto& d : inc) {
+    stochastic::recon_full_step(mod, xf, R, d);
+    Coef c0 = stochastic::recon_coefficients(mod, xh, K);
+    stochastic::recon_horizontal_step(mod, xh, K, d);
+    Coef c1 = stochastic::recon_coefficients(mod, xh, K);
+    stochastic::recon_vertical_step(g, c0, c1, d.h, d.dB);
+  }
+  return {R, g * K, K * g};
+}
+
+Result check_re(const Context& ctx) {
+  ReconstructionModel mod;
+  const int paths = ctx.quick ? 100 : 1000;
+  const double t = 1.0;
+  const int levels[] = {16, 32, 64, 128, 256};
+  const int n_ref = 2048;
+  const int L = 5;
+  std::vector<double> d2(L, 0), e2(L, 0), w2(L, 0);
+  for (int p = 0; p < paths; ++p) {
+    auto fine = fine_increments(ctx.seed, static_cast<std::uint64_t>(p), n_ref, t);
+    const Mat3 Rref = integrate(mod, fine).R;
+    for (int l = 0; l < L; ++l) {
+      auto inc = coarsen(fine, n_ref / levels[l]);
+      Integrated r = integrate(mod, inc);
+      d2[l] += (r.R - r.gK).squaredNorm();
+      e2[l] += (r.R - Rref).squaredNorm();
+      w2[l] += (r.R - r.Kg).squaredNorm();
+    }
+  }
+  std::vector<double> d(L), e(L), w(L);
+  for (int l = 0; l < L; ++l) {
+    d[l] = std::sqrt(d2[l] / paths);
+    e[l] = std::sqrt(e2[l] / paths);
+    w[l] = std::sqrt(w2[l] / paths);
+  }
+  // least-squares slope of log d against log h
+  auto slope = [&](const std::vector<double>& y) {
+    double sx = 0, sy = 0, sxx = 0, sxy = 0;
+    for (int l = 0; l < L; ++l) {
+      const double X = std::log(t / levels[l]), Y = std::log(y[l]);
+      sx += X;
+      sy += Y;
+      sxx += X * X;
+      sxy += X * Y;
+    }
+    return (L * sxy - sx * sy) / (L * sxx - sx * sx);
+  };
+  const double sd = slope(d), se_ = slope(e), sw = slope(w);
+  std::string table;
+  for (int l = 0; l < L; ++l)
+    table += " h=1/" + std::to_string(levels[l]) + ": RMS|R−gK| " + fmt_num(d[l], 3) + ", RMS|R−R_ref| " +
+             fmt_num(e[l], 3) + ", RMS|R−Kg| " + fmt_num(w[l], 3) + ";";
+  std::vector<Sub> subs;
+  std::string head = std::to_string(paths) + " paths, t = 1, seed " + std::to_string(ctx.seed) +
+                     ", the same Brownian path (W, B) summed onto grids h = 1/16..1/256, reference h = 1/2048."
+                     " Both integrations are Heun/Lie–exp schemes of strong order ½ (non-commutative noise)." +
+                     table;
+  // (1) at the finest level the two integrations agree within the scheme's
+  // measured strong error of the full process (factor 2 for the two
+  // independent discretisation errors);
+  subs.push_back(identity_sub("agreement at h = 1/256", d[L - 1], 2.0 * e[L - 1],
+                              "RMS|R − g·K| ≤ 2·RMS|R − R_ref| (the strong error of one integration)"));
+  // (2) the difference converges: fitted order ≥ 0.35 (declared ½ with a
+  // pre-asymptotic allowance 0.15);
+  subs.push_back(identity_sub("order of R − gK", 0.35, sd,
+                              "fitted slope " + fmt_num(sd) + " (strong error slope of R: " + fmt_num(se_) +
+                                  "); must be ≥ 0.35"));
+  // (3) power: the wrong order K·g does not converge.
+  subs.push_back(power_sub("power wrong order x^h·g", w[L - 1], 0.0, d[L - 1], 10.0,
+                           "RMS|R − K·g| at h = 1/256 (slope " + fmt_num(sw) + ") stays O(1)"));
+  return combine(subs, head +
+                           " e:g^w is read as δg = T_eR_g(A v_0 δt + Σ A v_α δB^α); the printed display omits "
+                           "the differentials δt, δB^α and writes x^w_t for w_t (typographical).");
+}
+
+/// Coefficients of the frozen horizontal path at the grid points.
+std::vector<Coef> frozen_path(const ReconstructionModel& mod, std::uint64_t seed, int n, double t) {
+  auto inc = fine_increments(seed, 0, n, t);
+  Vec2 x(0.2, -0.1);
+  Mat3 K = Mat3::Identity();
+  std::vector<Coef> c;
+  c.push_back(stochastic::recon_coefficients(mod, x, K));
+  for (const auto& d : inc) {
+    stochastic::recon_horizontal_step(mod, x, K, d);
+    c.push_back(stochastic::recon_coefficients(mod, x, K));
+  }
+  return c;
+}
+
+/// Linear interpolation of the grid coefficients at sub-steps (sub = 1, 2).
+std::vector<Coef> refine(const std::vector<Coef>& c, int sub) {
+  if (sub == 1) return c;
+  std::vector<Coef> r;
+  for (size_t i = 0; i + 1 < c.size(); ++i) {
+    for (int s = 0; s < sub; ++s) {
+      Coef m;
+      const double th = double(s) / sub;
+      for (size_t a = 0; a < m.size(); ++a) m[a] = (1 - th) * c[i][a] + th * c[i + 1][a];
+      r.push_back(m);
+    }
+  }
+  r.push_back(c.back());
+  return r;
+}
+
+Mat3 mean_ode(const std::vector<Coef>& c, double h, double s) {
+  Mat3 m = Mat3::Identity();
+  for (size_t i = 0; i + 1 < c.size(); ++i) stochastic::recon_mean_ode_step(m, c[i], c[i + 1], h, s);
+  return m;
+}
+
+Result check_mean_re(const Context& ctx) {
+  ReconstructionModel mod;
+  const double t = 1.0;
+  const int n = 50;  // the horizontal path's grid
+  auto c1 = frozen_path(mod, ctx.seed ^ 0x4E, n, t);
+  auto c2 = refine(c1, 2);
+  const double h = t / n;
+  const Mat3 ode = mean_ode(c1, h, 1.0), ode2 = mean_ode(c2, h / 2, 1.0);
+  const Mat3 ode_ito = mean_ode(c1, h, 0.0), ode_flip = mean_ode(c1, h, -1.0);
+  const long paths = ctx.quick ? 20000 : 200000;
+  std::array<Running, 9> mc1, dif;
+  for (long p = 0; p < paths; ++p) {
+    PathNormals rn(ctx.seed ^ 0x8E, static_cast<std::uint64_t>(p));
+    Mat3 g1 = Mat3::Identity(), g2 = Mat3::Identity();
+    const double sh = std::sqrt(h / 2);
+    double w[4];
+    for (int s = 0; s < n; ++s) {
+      rn.draw(static_cast<std::uint64_t>(s), w, 4);
+      std::array<double, 2> a{sh * w[0], sh * w[1]}, b{sh * w[2], sh * w[3]};
+      std::array<double, 2> ab{a[0] + b[0], a[1] + b[1]};
+      stochastic::recon_vertical_step(g1, c1[s], c1[s + 1], h, ab);
+      stochastic::recon_vertical_step(g2, c2[2 * s], c2[2 * s + 1], h / 2, a);
+      stochastic::recon_vertical_step(g2, c2[2 * s + 1], c2[2 * s + 2], h / 2, b);
+    }
+    for (int i = 0; i < 9; ++i) {
+      mc1[i].add(g2(i % 3, i / 3));
+      dif[i].add((g1 - ode)(i % 3, i / 3) - (g2 - ode2)(i % 3, i / 3));
+    }
+  }
+  // The headline: the entry with the largest |E g − c| / tolerance, the
+  // estimate at the half grid (h/2) against the ODE at h/2; the bias budget
+  // is the measured change of (MC − ODE) from h to h/2 plus 3 se.
+  const double k = 4.0;
+  std::vector<Sub> subs;
+  double worst = -1;
+  Sub headline;
+  double max_se = 0;
+  for (int i = 0; i < 9; ++i) {
+    const double est = mc1[i].mean, exp_ = ode2(i % 3, i / 3);
+    const double bias = std::abs(dif[i].mean) + 3 * dif[i].se();
+    Sub s = stat_sub("entry (" + std::to_string(i % 3) + "," + std::to_string(i / 3) + ")", est, exp_,
+                     mc1[i].se(), k, bias, "");
+    max_se = std::max(max_se, s.tolerance);
+    const double ratio = s.residual / s.tolerance;
+    if (ratio > worst) {
+      worst = ratio;
+      headline = s;
+    }
+    if (!s.ok) subs.push_back(s);
+  }
+  headline.name = "worst matrix entry of E[g_t given x^h] vs c(t)";
+  subs.insert(subs.begin(), headline);
+  const double defect = (ode.transpose() * ode - Mat3::Identity()).norm();
+  subs.push_back(power_sub("power (property) c(t) leaves SO(3)", defect, 0.0, 1e-12, 1e6,
+                           "‖cᵀc − I‖_F = " + fmt_num(defect) + ", det c = " + fmt_num(ode.determinant()) +
+                               ": the mean lives in GL(3), not in SO(3)"));
+  auto maxdiff = [&](const Mat3& m) {
+    double r = 0;
+    for (int i = 0; i < 9; ++i) r = std::max(r, std::abs(mc1[i].mean - m(i % 3, i / 3)));
+    return r;
+  };
+  subs.push_back(power_sub("power Itô reading c' = c b", maxdiff(ode_ito), 0.0, max_se, 3.0,
+                           "dropping ½Σa_α² (the mean of the Itô equation with the same coefficients)"));
+  subs.push_back(power_sub("power sign-flipped c' = c(b − ½Σa²)", maxdiff(ode_flip), 0.0, max_se, 3.0, ""));
+  std::string head = std::string(ctx.quick ? "quick" : "full") + " mode: one horizontal path frozen (" +
+                     std::to_string(n) + " Heun steps, t = 1, seed " + std::to_string(ctx.seed ^ 0x4E) + "), " +
+                     std::to_string(paths) + " Monte Carlo paths over the vertical noise B only (seed " +
+                     std::to_string(ctx.seed ^ 0x8E) +
+                     "), Lie–exp steps on the grid and on its halving (coefficients interpolated linearly); "
+                     "the ODE c' = c(b + ½Σa_α²) (derived from the Itô form of δg = g(b dt + a_α δB^α)) by "
+                     "matrix exponentials on the same grids; k = 4 and the bias budget per entry from h vs h/2. "
+                     "The printed ODE agrees (with ∇ the flat connection of R^{N²}, ∇_{L_*a}L_*a(e) = a²).";
+  Result r = combine(subs, head);
+  return r;
+}
+
+}  // namespace
+
+void register_reconstruction_claims(Registry& r) {
+  r.add_check("e:re", Kind::identity, check_re, __FILE__);
+  r.add_check("prop:mean-re", Kind::statistical, check_mean_re, __FILE__);
+}
+
+}  // namespace nhdiff::verify::sg
