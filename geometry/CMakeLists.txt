@@ -1,5 +1,5 @@
 nhdiff_add_layer(geometry
-  SOURCES src/format.cpp
+  SOURCES src/format.cpp src/random_metric_instances.cpp
   DEPENDS Eigen3::Eigen Boost::boost)
 foreach(dir ${NHDIFF_CERES_INCLUDE_DIR} ${NHDIFF_RANDOM123_INCLUDE_DIR})
   if(NOT dir STREQUAL "/usr/include")

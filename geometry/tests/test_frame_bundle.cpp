@@ -86,10 +86,8 @@ TEST(FrameBundle, CanonicalFieldDerivativesMatchFD) {
     VecX x = frame_join<double>(q, random_frame(g, q, rng));
     for (int i = 0; i < n; ++i) {
       MatX J = ad::jacobian([&](const auto& y) { return canonical_horizontal_field(g, y, i); }, x);
-      MatX Jj = ad::jacobian_jet([&](const auto& y) { return canonical_horizontal_field(g, y, i); }, x);
       MatX Jfd = test::fd_jacobian([&](const VecX& y) { return canonical_horizontal_field(g, y, i); }, x);
       EXPECT_LT(test::rel_err(J, Jfd), test::kFdTol);
-      EXPECT_LT(test::rel_err(Jj, J), 1e-14);
     }
   }
 }

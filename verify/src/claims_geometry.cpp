@@ -22,10 +22,7 @@ using geo::kEps;
 // the scale (1 + max |entry|).
 constexpr double kAlgTol = 1e-12;
 
-double cond(const MatX& mu) {
-  Eigen::SelfAdjointEigenSolver<MatX> es(mu, Eigen::EigenvaluesOnly);
-  return es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
-}
+using geo::cond;
 
 // ---------------------------------------------------------------- hv_dec
 Result check_hv_dec(const Context& ctx) {
@@ -106,7 +103,8 @@ Result check_hv_dec(const Context& ctx) {
       {"projector/kernel identities", alg, kAlgTol},
       {"flow of hv_dec hor part vs ODE parallel transport (v, w)", ode_pt, ode_tol},
       {"base curve of that flow", ode_flow_q, ode_tol},
-      {"mu(v,w) conserved by ODE transport", metric_pres, ode_tol}};
+      {"mu(v,w) conserved by ODE transport", metric_pres, ode_tol},
+      {"cond(mu) within the bound the tolerance assumes", kmax, geo::kCondBound, true}};
   return geo::combine(
       subs,
       fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6 (max cond {:.3g}); "
@@ -163,7 +161,8 @@ Result check_omega(const Context& ctx) {
       {"Omega_expression(X,Y) vs riemannian_omega", r_expr, kAlgTol},
       {"Omega_expression on basis vs riemannian_omega matrix", r_basis, kAlgTol},
       {"formula (A,B,C,D) vs riemannian_omega", r_formula, kAlgTol},
-      {"riemannian_omega vs -d(theta) by AD", r_dtheta, kAlgTol}};
+      {"riemannian_omega vs -d(theta) by AD", r_dtheta, kAlgTol},
+      {"cond(mu) within the bound the tolerance assumes", kmax, geo::kCondBound, true}};
   return geo::combine(
       subs,
       fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6 (max cond {:.3g}), "

@@ -35,6 +35,16 @@ inline TQPoint sample_tq(int n, std::mt19937_64& rng) {
   return p;
 }
 
+/// Spectral condition number of an SPD matrix.
+inline double cond(const MatX& mu) {
+  Eigen::SelfAdjointEigenSolver<MatX> es(mu, Eigen::EigenvaluesOnly);
+  return es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
+}
+
+/// The algebraic tolerances assume κ(μ) ≤ kCondBound (n³κε ≤ 1e-12); each
+/// claim reports the largest κ met as a sub-check against this bound.
+inline constexpr double kCondBound = 20.0;
+
 /// Max-abs scale of a matrix plus one (so that residuals are relative for
 /// large entries and absolute for small ones).
 inline double scale_of(const MatX& A) { return 1.0 + A.cwiseAbs().maxCoeff(); }
@@ -60,6 +70,9 @@ struct SubCheck {
   std::string name;
   double residual = 0.0;
   double tol = 0.0;
+  /// A guard (e.g. "κ(μ) within the bound the tolerance assumes") is listed
+  /// but reported only when violated.
+  bool guard = false;
 };
 
 /// Combine sub-checks: the reported residual/tolerance is that of the
@@ -73,8 +86,10 @@ inline Result combine(const std::vector<SubCheck>& subs, const std::string& head
   for (size_t i = 0; i < subs.size(); ++i) {
     const double ratio = subs[i].residual / subs[i].tol;
     d += fmt::format(" [{}] {:.3g} / {:.3g};", subs[i].name, subs[i].residual, subs[i].tol);
-    if (!(ratio <= wr)) {
-      wr = ratio;
+    // Guards compete only when violated (ratio > 1 or NaN).
+    const double eff = subs[i].guard && ratio <= 1.0 ? -0.5 : ratio;
+    if (!(eff <= wr)) {
+      wr = eff;
       worst = i;
     }
   }

@@ -21,11 +21,12 @@ Result check_hor_om(const Context& ctx) {
   opt.rel_tol = 1e-12;
   const double ode_tol = 100 * opt.abs_tol + 1e-12;
   double r_flow = 0, r_defect = 0, r_omega_h = 0, r_omega_v = 0, r_tangent = 0, r_eq_L = 0,
-         r_eq_hl = 0, power = 1e300;
+         r_eq_hl = 0, power = 1e300, kmu = 0;
   for (int it = 0; it < N; ++it) {
     const int n = geo::sample_dim(it);
     RandomMetric g = RandomMetric::sample(n, rng);
     VecX q = random_point(n, rng);
+    kmu = std::max(kmu, geo::cond(g(q)));
     MatX e = random_frame(g, q, rng);
     VecX x = frame_join<double>(q, e);
     const int D = n + n * n;
@@ -105,6 +106,7 @@ Result check_hor_om(const Context& ctx) {
       {"T R_G hl_x(w) = hl_xG(w)", r_eq_hl, tol_alg},
       {"flow of e:hor-om-coord lift vs ODE parallel frame", r_flow, ode_tol},
       {"frame defect |e'mu e - I| after the flow", r_defect, ode_tol},
+      {"cond(mu) within the bound the algebraic tolerance assumes", kmu, geo::kCondBound, true},
       {"power: lift with flipped Gamma sign leaves F (1/smallest defect rate)", 1.0 / power, 1.0 / (1e3 * tol_alg)}};
   return geo::combine(
       subs,

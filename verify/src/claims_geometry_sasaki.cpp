@@ -17,7 +17,7 @@ Result check_sasaki(const Context& ctx) {
   auto rng = ctx.rng();
   const int N = geo::n_points(ctx);
   double r_block = 0, r_def = 0, r_i = 0, r_ii = 0, r_iii = 0, r_hh = 0, r_hv = 0, r_vh = 0,
-         r_vv = 0, min_off = 1e300, kmax = 0, power = 0;
+         r_vv = 0, min_off = 1e300, kmax = 0, power = 0, kmu = 0;
   for (int it = 0; it < N; ++it) {
     const int n = geo::sample_dim(it);
     geo::TQPoint p = geo::sample_tq(n, rng);
@@ -25,6 +25,7 @@ Result check_sasaki(const Context& ctx) {
     const VecX& q = p.q;
     const VecX& v = p.v;
     MatX mu = g(q);
+    kmu = std::max(kmu, geo::cond(mu));
     Tensor3<double> G = christoffel(g, q);
     MatX Gt = contract_first(G, v);  // Γ̃^i_k = Γ^i_jk v^j
     MatX sig = sasaki_metric(g, q, v);
@@ -113,6 +114,7 @@ Result check_sasaki(const Context& ctx) {
       {"nabla_{X^h}Y^v = (nabla_X Y)^v + 1/2 (R(v,Y)X)^h", r_hv, tol_kow},
       {"nabla_{X^v}Y^h = 1/2 (R(v,X)Y)^h", r_vh, tol_kow},
       {"nabla_{X^v}Y^v = 0", r_vv, tol_kow},
+      {"cond(mu) within the bound the algebraic tolerance assumes", kmu, geo::kCondBound, true},
       {"power: sign-flipped curvature terms must be rejected (1/residual)", 1.0 / power, 1.0 / (1e3 * tol_kow)}};
   return geo::combine(
       subs,

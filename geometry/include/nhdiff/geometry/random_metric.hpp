@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/geometry/types.hpp"
 
 namespace nhdiff::geometry {
@@ -48,22 +49,27 @@ struct RandomMetric {
     return m;
   }
 
+  /// μ(q) for any scalar (defined below, out of class so that the common
+  /// scalars can be instantiated once in the library).
   template <class S>
-  Mat<S> operator()(const Vec<S>& q) const {
-    using std::sin;
-    Mat<S> B(n, n);
-    for (int i = 0; i < n; ++i)
-      for (int j = 0; j < n; ++j) {
-        const VecX& kk = k[static_cast<size_t>(i) * n + j];
-        S arg = S(phi(i, j));
-        for (int l = 0; l < n; ++l) arg += kk(l) * q(l);
-        B(i, j) = S(a(i, j)) + b(i, j) * sin(arg);
-      }
-    Mat<S> mu = B.transpose() * B;
-    for (int i = 0; i < n; ++i) mu(i, i) += S(c);
-    return mu;
-  }
+  Mat<S> operator()(const Vec<S>& q) const;
 };
+
+template <class S>
+Mat<S> RandomMetric::operator()(const Vec<S>& q) const {
+  using std::sin;
+  Mat<S> B(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      const VecX& kk = k[static_cast<size_t>(i) * n + j];
+      S arg = S(phi(i, j));
+      for (int l = 0; l < n; ++l) arg += kk(l) * q(l);
+      B(i, j) = S(a(i, j)) + b(i, j) * sin(arg);
+    }
+  Mat<S> mu = B.transpose() * B;
+  for (int i = 0; i < n; ++i) mu(i, i) += S(c);
+  return mu;
+}
 
 /// A seeded random smooth vector field on R^n,
 ///     X^i(q) = α_i + Σ_j β_ij sin(κ_ij·q + ψ_ij),
@@ -117,4 +123,25 @@ struct RandomVectorField {
   }
 };
 
+}  // namespace nhdiff::geometry
+
+// The metric machinery for RandomMetric at the common scalars is compiled
+// once in the library (src/random_metric_instances.cpp); translation units
+// that use it link those instead of re-instantiating (compile time).
+#include "nhdiff/geometry/metric.hpp"
+
+namespace nhdiff::geometry {
+#define NHDIFF_RM_OP(S) extern template Mat<S> RandomMetric::operator()<S>(const Vec<S>&) const;
+#define NHDIFF_RM_METRIC(S)                                                                   \
+  extern template Mat<S> metric_matrix<S, RandomMetric>(const RandomMetric&, const Vec<S>&);  \
+  extern template Mat<S> metric_inverse<S, RandomMetric>(const RandomMetric&, const Vec<S>&); \
+  extern template Tensor3<S> metric_derivatives<S, RandomMetric>(const RandomMetric&,         \
+                                                                 const Vec<S>&);
+#define NHDIFF_RM_CHRISTOFFEL(S) \
+  extern template Tensor3<S> christoffel<S, RandomMetric>(const RandomMetric&, const Vec<S>&);
+#include "nhdiff/geometry/detail/random_metric_instances.inc"
+#undef NHDIFF_RM_OP
+#undef NHDIFF_RM_METRIC
+#undef NHDIFF_RM_CHRISTOFFEL
+extern template Tensor4<double> riemann<double, RandomMetric>(const RandomMetric&, const VecX&);
 }  // namespace nhdiff::geometry

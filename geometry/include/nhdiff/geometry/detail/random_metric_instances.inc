@@ -1,0 +1,15 @@
+// Scalar list of the RandomMetric instantiations (included with the macros
+// NHDIFF_RM_OP, NHDIFF_RM_METRIC, NHDIFF_RM_CHRISTOFFEL defined).
+NHDIFF_RM_OP(double)
+NHDIFF_RM_OP(::nhdiff::ad::Dual<double>)
+NHDIFF_RM_OP(::nhdiff::ad::Dual<::nhdiff::ad::Dual<double>>)
+NHDIFF_RM_OP(::nhdiff::ad::Dual<::nhdiff::ad::Dual<::nhdiff::ad::Dual<double>>>)
+NHDIFF_RM_OP(::nhdiff::ad::Jet)
+NHDIFF_RM_OP(::nhdiff::ad::Dual<::nhdiff::ad::Jet>)
+NHDIFF_RM_METRIC(double)
+NHDIFF_RM_METRIC(::nhdiff::ad::Dual<double>)
+NHDIFF_RM_METRIC(::nhdiff::ad::Dual<::nhdiff::ad::Dual<double>>)
+NHDIFF_RM_METRIC(::nhdiff::ad::Jet)
+NHDIFF_RM_CHRISTOFFEL(double)
+NHDIFF_RM_CHRISTOFFEL(::nhdiff::ad::Dual<double>)
+NHDIFF_RM_CHRISTOFFEL(::nhdiff::ad::Jet)
