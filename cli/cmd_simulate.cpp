@@ -89,7 +89,7 @@ int run_simulate(const SimArgs& a) {
   o.threads = a.threads;
   o.observe = spec.observe;
   o.observe_dim = spec.observe_dim;
-  o.progress = isatty(2) && static_cast<double>(a.paths) * a.steps > 2e7;
+  o.progress = isatty(2) && static_cast<double>(a.paths) * a.steps > 3e6;  // ≳ 3 s
   stochastic::EnsembleResult r = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
 
   nlohmann::json j;

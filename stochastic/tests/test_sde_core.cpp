@@ -162,6 +162,26 @@ TEST(Schemes, RefuseWithOneLineNamingTheClass) {
   ov.override_noise_class = true;
   EXPECT_NO_THROW(mil->check(gen, ov));
   EXPECT_THROW(make_scheme("nope"), InputError);
+  // missing AD-derived members are refused too, one line each
+  System bare = gen;
+  bare.correction = nullptr;
+  bare.noise_jacobians = nullptr;
+  bare.weak2_terms = nullptr;
+  EXPECT_THROW(make_scheme("euler-maruyama")->check(bare), InputError);  // needs the Itô drift
+  EXPECT_NO_THROW(make_scheme("euler-heun")->check(bare));               // native Stratonovich
+  EXPECT_THROW(make_scheme("weak2")->check(bare), InputError);
+  System bare_comm = comm;
+  bare_comm.noise_jacobians = nullptr;
+  EXPECT_THROW(mil->check(bare_comm), InputError);
+  // declared orders per class, as documented in schemes.hpp
+  EXPECT_EQ(make_scheme("euler-maruyama")->orders(NoiseClass::additive).strong, 1.0);
+  EXPECT_EQ(make_scheme("euler-maruyama")->orders(NoiseClass::general).strong, 0.5);
+  EXPECT_EQ(make_scheme("euler-heun")->orders(NoiseClass::commutative).strong, 1.0);
+  EXPECT_EQ(make_scheme("euler-heun")->orders(NoiseClass::general).strong, 0.5);
+  EXPECT_FALSE(mil->orders(NoiseClass::general).supported);
+  EXPECT_EQ(srk->orders(NoiseClass::diagonal).strong, 1.5);
+  EXPECT_FALSE(srk->orders(NoiseClass::commutative).supported);
+  EXPECT_EQ(make_scheme("weak2")->orders(NoiseClass::general).weak, 2.0);
   for (const auto& n : scheme_names()) EXPECT_EQ(make_scheme(n)->name(), n);
 }
 
