@@ -10,6 +10,7 @@ void register_mechanics_claims(Registry& r);
 void register_stochastic_claims(Registry& r);
 void register_stochastic_geometry_claims(Registry& r);
 void register_kolmogorov_claims(Registry& r);
+void register_constrained_claims(Registry& r);
 
 const char* to_string(Kind k) { return k == Kind::identity ? "identity" : "statistical"; }
 
@@ -32,6 +33,7 @@ Registry& Registry::instance() {
     register_stochastic_claims(*reg);
     register_stochastic_geometry_claims(*reg);
     register_kolmogorov_claims(*reg);
+    register_constrained_claims(*reg);
     return reg;
   }();
   return *r;
