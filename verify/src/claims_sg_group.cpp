@@ -10,9 +10,11 @@
 // the unimodular SO(3): the paper's reason ("u_i auto-parallel") is
 // sufficient but not what holds; what holds is Σ_i ∇_{u_i} u_i = 0.
 #include <cmath>
+#include <array>
 #include <random>
 
 #include "nhdiff/geometry/frame_bundle.hpp"
+#include "nhdiff/geometry/lie_group.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/stochastic/frame_bm.hpp"
 #include "nhdiff/stochastic/lie_group_bm.hpp"
@@ -203,6 +205,109 @@ Result check_motG(const Context& ctx) {
                             std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(bm_c.mean, 6)));
     subs.push_back(power_sub("power ax+b group ≠ Brownian motion", grp.mean, exp_bm, tolg, 3.0,
                              "the group construction's mean vs the Brownian-motion prediction (drift ½V)"));
+  }
+  // ---------- simulation on SO(3) with a non-bi-invariant metric: group
+  // construction and frame-bundle Brownian motion (rotation-vector chart)
+  // against E[R_t] = R_0 exp(t M), M = ½Σĉ_i² — the generator acts on the
+  // matrix entries as A R = R M (½Σu_iu_i R = R ½Σĉ_i², and V = 0).
+  {
+    MatX Gm(3, 3);
+    Gm << 1.0, 0.25, -0.1, 0.25, 0.6, 0.15, -0.1, 0.15, 1.4;
+    auto G = stochastic::make_left_invariant_group(stochastic::so3_matrix_group(), Gm,
+                                                   stochastic::SO3ExpChart{});
+    MatX C = G.orthonormal_basis(geometry::random_orthogonal(3, rng));
+    const auto grpM = stochastic::so3_matrix_group();
+    MatX Msum = MatX::Zero(3, 3);
+    for (int i = 0; i < 3; ++i) {
+      MatX ch = grpM.hat<double>(VecX(C.col(i)));
+      Msum += 0.5 * ch * ch;
+    }
+    VecX q0(3);
+    q0 << 0.3, -0.2, 0.1;
+    const MatX R0 = stochastic::SO3ExpChart{}(q0);
+    const double t = 0.3;
+    MatX Mt = Msum * t;
+    const MatX ER = R0 * geometry::lie::matrix_exp<double>(Mt);
+    const long paths = ctx.quick ? 3000 : 30000;
+    const int n_fine = 12;
+    const double h = t / n_fine, sh = std::sqrt(h);
+    std::array<Running, 9> grp, grd, bmf, bmd, ito;
+    long stopped = 0;
+    Eigen::SelfAdjointEigenSolver<MatX> es(G(q0));
+    MatX e0 = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
+    for (long p = 0; p < paths; ++p) {
+      PathNormals rn(ctx.seed ^ 0x503, static_cast<std::uint64_t>(p));
+      MatX g = R0, gc = R0, gi = R0;
+      stochastic::FramePoint<3> xf, xc;
+      xf.q = q0;
+      xf.e = e0;
+      xc = xf;
+      double w[8];
+      bool bad = false;
+      for (int s = 0; s < n_fine; s += 2) {
+        rn.draw(static_cast<std::uint64_t>(s), w, 6);
+        VecX d1(3), d2(3);
+        d1 << sh * w[0], sh * w[1], sh * w[2];
+        d2 << sh * w[3], sh * w[4], sh * w[5];
+        g = stochastic::group_bm_step(grpM, C, g, d1);
+        g = stochastic::group_bm_step(grpM, C, g, d2);
+        gc = stochastic::group_bm_step(grpM, C, gc, VecX(d1 + d2));
+        gi = gi * (MatX::Identity(3, 3) + grpM.hat<double>(VecX(C * d1)));
+        gi = gi * (MatX::Identity(3, 3) + grpM.hat<double>(VecX(C * d2)));
+        stochastic::frame_step<3>(G, xf, Eigen::Vector3d(d1(0), d1(1), d1(2)));
+        stochastic::frame_reorthonormalize<3>(G, xf);
+        stochastic::frame_step<3>(G, xf, Eigen::Vector3d(d2(0), d2(1), d2(2)));
+        stochastic::frame_reorthonormalize<3>(G, xf);
+        const VecX d12 = d1 + d2;
+        stochastic::frame_step<3>(G, xc, Eigen::Vector3d(d12(0), d12(1), d12(2)));
+        stochastic::frame_reorthonormalize<3>(G, xc);
+        if (xf.q.norm() > 2.8 || xc.q.norm() > 2.8) bad = true;  // leave the chart's safe zone
+      }
+      if (bad) {
+        ++stopped;
+        continue;
+      }
+      const MatX Rf = stochastic::SO3ExpChart{}(VecX(xf.q));
+      const MatX Rc = stochastic::SO3ExpChart{}(VecX(xc.q));
+      for (int i = 0; i < 9; ++i) {
+        grp[i].add(g(i % 3, i / 3));
+        grd[i].add(gc(i % 3, i / 3) - g(i % 3, i / 3));
+        bmf[i].add(Rf(i % 3, i / 3));
+        bmd[i].add(Rc(i % 3, i / 3) - Rf(i % 3, i / 3));
+        ito[i].add(gi(i % 3, i / 3));
+      }
+    }
+    const double k = 4.0;
+    // worst entries
+    Sub worst_g, worst_b;
+    double rg = -1, rb = -1, tol_g = 0, ito_miss = 0;
+    for (int i = 0; i < 9; ++i) {
+      const double ex = ER(i % 3, i / 3);
+      // both schemes are weak order 1: bias budgets from their own runs at h vs 2h
+      const double bias = std::abs(bmd[i].mean) + 3 * bmd[i].se();
+      const double biasg = std::abs(grd[i].mean) + 3 * grd[i].se();
+      Sub sg = stat_sub("SO(3) group construction E R_t", grp[i].mean, ex, grp[i].se(), k, biasg, "");
+      Sub sb = stat_sub("SO(3) frame-bundle Brownian motion E R_t", bmf[i].mean, ex, bmf[i].se(), k, bias, "");
+      if (sg.residual / sg.tolerance > rg) {
+        rg = sg.residual / sg.tolerance;
+        worst_g = sg;
+      }
+      if (sb.residual / sb.tolerance > rb) {
+        rb = sb.residual / sb.tolerance;
+        worst_b = sb;
+      }
+      tol_g = std::max(tol_g, sg.tolerance);
+      ito_miss = std::max(ito_miss, std::abs(ito[i].mean - ex));
+    }
+    const std::string d = std::to_string(paths) + " paths, " + std::to_string(n_fine) + " steps to t = " +
+                          fmt_num(t) + " from R(0.3,−0.2,0.1), non-diagonal inertia Gm, random orthonormal basis; " +
+                          std::to_string(stopped) + " paths left |q| < 2.8 and were dropped; worst of 9 entries, "
+                          "bias budgets from coupled runs at h vs 2h; Lie–Euler on the group, Heun + re-orthonormalisation on the frame bundle";
+    worst_g.text = d + worst_g.text;
+    subs.push_back(worst_g);
+    subs.push_back(worst_b);
+    subs.push_back(power_sub("power SO(3) Itô reading", ito_miss, 0.0, tol_g, 3.0,
+                             "Euler–Maruyama in the embedding, R ← R(I + Σĉ_iΔW^i): E R_t stays R_0"));
   }
   return combine(subs,
                  std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
