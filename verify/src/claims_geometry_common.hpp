@@ -18,8 +18,8 @@ inline constexpr int kMaxDim = 6;
 /// Dimension of the i-th sample: cycles through 2..6.
 inline int sample_dim(int i) { return kMinDim + i % (kMaxDim - kMinDim + 1); }
 
-/// Points per claim: ≥ 100 in quick mode, 500 in full mode.
-inline int n_points(const Context& ctx) { return ctx.quick ? 100 : 500; }
+/// Points per claim: 100 in quick mode (ctest/CI), 2000 in full mode.
+inline int n_points(const Context& ctx) { return ctx.quick ? 100 : 2000; }
 
 /// A random base point and velocity of TQ for metric dimension n: q in
 /// [−1, 1]^n, v standard normal.
