@@ -1,9 +1,11 @@
 // The mechanics layer's entries of the built-in system list.
 #include <cmath>
 #include <functional>
+#include <random>
 
 #include "nhdiff/mechanics/measure.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
@@ -56,6 +58,66 @@ RobotParams robot_params(const ParamMap& p) {
   return r;
 }
 
+ChaplyginBallParams ball_params(const ParamMap& p) {
+  ChaplyginBallParams b;
+  b.m = p.at("m");
+  b.r = p.at("r");
+  b.I1 = p.at("I1");
+  b.I2 = p.at("I2");
+  b.I3 = p.at("I3");
+  validate(b);
+  return b;
+}
+
+Eigen::Quaterniond quaternion_from(const ParamMap& at) {
+  Eigen::Quaterniond q(at.at("w"), at.at("x"), at.at("y"), at.at("z"));
+  const double n = q.norm();
+  if (!(n > 1e-12) || !std::isfinite(n))
+    throw InputError("--at: the quaternion (w, x, y, z) must be non-zero");
+  if (std::abs(n - 1.0) > 1e-6)
+    throw InputError("--at: the quaternion (w, x, y, z) must be a unit quaternion (|q| = " + std::to_string(n) +
+                     ")");
+  return q.normalized();
+}
+
+/// Measure verdict on the base SO(3): H1(SO(3); R) = 0, so closed = exact.
+MeasureResult measure_on_so3(const ChaplyginBallParams& p, const std::vector<ParamMap>& at) {
+  MeasureResult r;
+  auto m = make_chaplygin_ball_model(p, Eigen::Quaterniond::Identity());
+  std::mt19937_64 rng(12345);
+  std::uniform_real_distribution<double> U(-1.5, 1.5);
+  double dmax = 0.0, scale = 1.0;
+  for (int s = 0; s < 12; ++s) {
+    VecX x(3);
+    for (int i = 0; i < 3; ++i) x(i) = U(rng);
+    scale = std::max(scale, m->beta(x).cwiseAbs().maxCoeff());
+    dmax = std::max(dmax, m->dbeta(x).cwiseAbs().maxCoeff());
+  }
+  r.closed_residual = dmax;
+  r.beta_closed = dmax <= 1e-9 * scale;
+  r.beta_exact = r.beta_closed;  // H1(SO(3); R) = 0: no periods to check
+  r.preserved_measure = r.beta_exact;
+  if (r.beta_exact) {
+    std::vector<double> logN;
+    for (const auto& a : at) logN.push_back(ball_potential(p, quaternion_from(a)));
+    r.log_density = logN;
+    double dres = 0.0;
+    for (int s = 0; s < 6; ++s) {
+      VecX z(6);
+      for (int i = 0; i < 6; ++i) z(i) = U(rng);
+      dres = std::max(dres, std::abs(m->density_divergence(z, VecX::Zero(3))));
+    }
+    r.div_residual = dres;
+    r.density =
+        "N = exp(F), F = line integral of beta from the identity (density w.r.t. the Liouville volume of mu0); "
+        "ex:chaplygin-ball checks N against Chaplygin's density";
+  } else {
+    r.density = "none: beta is not closed";
+  }
+  r.points = at;
+  return r;
+}
+
 }  // namespace
 
 void add_mechanics_systems(SystemRegistry& reg) {
@@ -97,6 +159,37 @@ void add_mechanics_systems(SystemRegistry& reg) {
       RollingDiskParams r{p.at("m"), p.at("R"), p.at("I"), p.at("J")};
       return make_rolling_disk_model(r);
     });
+    reg.add(std::move(s));
+  }
+  {
+    ChaplyginBallParams d;
+    SystemInfo s;
+    s.name = "chaplygin_ball";
+    s.description =
+        "Chaplygin's ball (asymmetric inertia, centre of mass at the centre) rolling on a plane: G = R^2, "
+        "M = SO(3) (Gibbs-chart atlas; --at takes a unit quaternion w x y z, b in the left-invariant frame)";
+    s.params = {{"m", d.m, "mass"},
+                {"r", d.r, "radius"},
+                {"I1", d.I1, "principal moment of inertia 1"},
+                {"I2", d.I2, "principal moment of inertia 2"},
+                {"I3", d.I3, "principal moment of inertia 3"}};
+    s.coords = {"phi1", "phi2", "phi3", "a", "b"};
+    s.base_coords = {"e1", "e2", "e3"};
+    s.at_coords = {"w", "x", "y", "z"};
+    s.base = "SO(3)";
+    s.group = "R^2";
+    s.drift = [](const ParamMap& params, const ParamMap& at) {
+      ChaplyginBallParams p = ball_params(params);
+      auto m = make_chaplygin_ball_model(p, quaternion_from(at));
+      DriftResult d;
+      d.coords = {"e1", "e2", "e3"};
+      d.b = m->drift(VecX::Zero(3));
+      d.b_from_beta = m->drift_from_beta(VecX::Zero(3));
+      return d;
+    };
+    s.measure = [](const ParamMap& params, const std::vector<ParamMap>& at) {
+      return measure_on_so3(ball_params(params), at);
+    };
     reg.add(std::move(s));
   }
   {

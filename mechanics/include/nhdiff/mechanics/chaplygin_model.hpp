@@ -49,6 +49,9 @@ class ChaplyginModel {
   virtual MatX omega_nh(const VecX& z) const = 0;            // Ω_M − Ξ, 2m×2m
   virtual double sasaki_divergence(const VecX& z) const = 0; // div_σ X
   virtual MatX sasaki_metric_base(const VecX& z) const = 0;
+  /// Coefficient of the Liouville volume Ω_M^m/m! of μ0 on
+  /// dx¹∧du¹∧…∧dx^m∧du^m at z (geometry's liouville_volume_density).
+  virtual double liouville_density(const VecX& z) const = 0;
   virtual VecX beta(const VecX& x) const = 0;                // e:beta2
   virtual VecX beta_by_divergence(const VecX& x) const = 0;  // e:beta1
   virtual MatX dbeta(const VecX& x) const = 0;
@@ -146,6 +149,11 @@ class ChaplyginModelImpl : public ChaplyginModel {
     const int m = sys_.dim_base();
     ReducedMetric<Sys> g0{sys_, f0_};
     return geometry::sasaki_metric(g0, VecX(z.head(m)), VecX(z.tail(m)));
+  }
+  double liouville_density(const VecX& z) const override {
+    const int m = sys_.dim_base();
+    ReducedMetric<Sys> g0{sys_, f0_};
+    return geometry::liouville_volume_density(g0, VecX(z.head(m)), VecX(z.tail(m)));
   }
   VecX beta(const VecX& x) const override { return beta_form(sys_, f0_, x); }
   VecX beta_by_divergence(const VecX& x) const override {
