@@ -254,20 +254,7 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
   // f∘ρ), leaving a remainder of variance O(t³).
   VecX df0 = ad::gradient([&](const auto& z) { return f(z); }, s.q);
   VecX c0 = F0.topRows(n).transpose() * df0;
-  MatX LL(n, n);  // LL(i, j) = L_i L_j (f∘ρ)(x₀)
-  for (int j = 0; j < n; ++j) {
-    auto Ljf = [&](const auto& y) {
-      using S = typename std::decay_t<decltype(y)>::Scalar;
-      auto fr = [&](const auto& z) {
-        using T = typename std::decay_t<decltype(z)>::Scalar;
-        return f(Vec<T>(z.head(n)));
-      };
-      Vec<S> d = ad::gradient(fr, y);
-      return constrained_frame_field(s.g, s.alpha, y, j).dot(d);
-    };
-    VecX gj = ad::gradient(Ljf, x0);
-    for (int i = 0; i < n; ++i) LL(i, j) = F0.col(i).dot(gj);
-  }
+  const MatX LL = constrained_frame_second_derivatives(s.g, s.alpha, f, x0);
   auto control = [&](const VecX& W, const MatX& area, double t) {
     double z = c0.dot(W);
     for (int i = 0; i < n; ++i)

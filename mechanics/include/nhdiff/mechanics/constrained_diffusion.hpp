@@ -165,25 +165,33 @@ Vec<S> constrained_frame_field(const M& g, const C& alpha, const Vec<S>& x, int 
   return geometry::frame_horizontal_lift<S>(g, fr.q, fr.e, Vec<S>(P * Vec<S>(fr.e.col(i))));
 }
 
-/// Generator on the frame bundle applied to f∘ρ:
-/// ½ Σ (Π_F L_i)(Π_F L_i)(f∘ρ) at x, by automatic differentiation.
+/// Second derivatives along the constrained frame fields, by automatic
+/// differentiation: LL(i, j) = (Π_F L_i)(Π_F L_j)(f∘ρ)(x).
 template <class M, class C, class F>
-double constrained_generator_frame_bundle(const M& g, const C& alpha, const F& f, const VecX& x) {
+MatX constrained_frame_second_derivatives(const M& g, const C& alpha, const F& f, const VecX& x) {
   const int n = g.dim();
-  double A = 0;
-  for (int i = 0; i < n; ++i) {
-    auto Lf = [&](const auto& y) {
+  MatX LL(n, n);
+  for (int j = 0; j < n; ++j) {
+    auto Ljf = [&](const auto& y) {
       using S = typename std::decay_t<decltype(y)>::Scalar;
       auto fr = [&](const auto& z) {
         using T = typename std::decay_t<decltype(z)>::Scalar;
         return f(Vec<T>(z.head(n)));
       };
       Vec<S> d = ad::gradient(fr, y);
-      return constrained_frame_field(g, alpha, y, i).dot(d);
+      return constrained_frame_field(g, alpha, y, j).dot(d);
     };
-    A += 0.5 * constrained_frame_field(g, alpha, x, i).dot(ad::gradient(Lf, x));
+    VecX gj = ad::gradient(Ljf, x);
+    for (int i = 0; i < n; ++i) LL(i, j) = constrained_frame_field(g, alpha, x, i).dot(gj);
   }
-  return A;
+  return LL;
+}
+
+/// Generator on the frame bundle applied to f∘ρ:
+/// ½ Σ (Π_F L_i)(Π_F L_i)(f∘ρ)(x) = ½ tr LL.
+template <class M, class C, class F>
+double constrained_generator_frame_bundle(const M& g, const C& alpha, const F& f, const VecX& x) {
+  return 0.5 * constrained_frame_second_derivatives(g, alpha, f, x).trace();
 }
 
 }  // namespace nhdiff::mechanics
