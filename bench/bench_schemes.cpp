@@ -105,8 +105,8 @@ VecX wheels_x0() {
 }
 VecX so3_x0() { return Eigen::Map<const VecX>(MatX::Identity(3, 3).eval().data(), 9); }
 
-#define NHDIFF_BENCH(NAME, SYS, SCHEME, X0)                                        \
-  void NAME(benchmark::State& s) { run(s, SYS(), SCHEME, X0()); }                 \
+#define NHDIFF_BENCH(NAME, SYS, SCHEME, X0)                       \
+  void NAME(benchmark::State& s) { run(s, SYS(), SCHEME, X0()); } \
   BENCHMARK(NAME)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->UseRealTime()
 
 NHDIFF_BENCH(trig5_euler_maruyama, trig5, "euler-maruyama", trig5_x0);

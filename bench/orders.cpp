@@ -105,8 +105,14 @@ struct LinNoise {
   }
 };
 Sde<LinDrift, LinNoise> linear(const MatX& A, const std::vector<MatX>& B, NoiseClass nc) {
-  return Sde<LinDrift, LinNoise>{static_cast<int>(A.rows()), static_cast<int>(B.size()), nc,
-                                 Calculus::ito, LinDrift{A}, LinNoise{B}, {}, {}};
+  return Sde<LinDrift, LinNoise>{static_cast<int>(A.rows()),
+                                 static_cast<int>(B.size()),
+                                 nc,
+                                 Calculus::ito,
+                                 LinDrift{A},
+                                 LinNoise{B},
+                                 {},
+                                 {}};
 }
 
 // additive scalar nonlinear: dX = −sin(X) dt + σ dW (Itô = Stratonovich)
@@ -182,7 +188,8 @@ Row strong_row(const StrongCase& c, const std::string& scheme_name, double decla
     BrownianPath path(rng, p, c.sys.noise_dim, 0.0, c.T, c.base_steps);
     const int top = kLevels - 1 + c.ref_extra;
     for (int l = 0; l < top; ++l) path.refine();
-    VecX xr = c.ref_extra > 0 ? solve_on_path(c.sys, *ref, {}, c.x0, path, top, 0.0) : c.exact(path);
+    VecX xr =
+        c.ref_extra > 0 ? solve_on_path(c.sys, *ref, {}, c.x0, path, top, 0.0) : c.exact(path);
     for (int l = 0; l < kLevels; ++l) {
       VecX x = solve_on_path(c.sys, *sch, opt, c.x0, path, l, 0.0);
       e2[p][l] = (x - xr).squaredNorm();
@@ -220,9 +227,10 @@ Row strong_row(const StrongCase& c, const std::string& scheme_name, double decla
   r.hi = bs[static_cast<std::size_t>(std::ceil(0.9995 * (B - 1)))];
   std::ostringstream os;
   os << M << " paths, levels " << c.base_steps << ".." << (c.base_steps << (kLevels - 1))
-     << " steps, " << (c.ref_extra > 0 ? "reference " + c.ref_scheme + " at +" +
-                                             std::to_string(c.ref_extra) + " levels"
-                                       : std::string("exact solution"))
+     << " steps, "
+     << (c.ref_extra > 0
+             ? "reference " + c.ref_scheme + " at +" + std::to_string(c.ref_extra) + " levels"
+             : std::string("exact solution"))
      << ", bootstrap B=" << B;
   r.note = os.str();
   judge(r);
@@ -408,7 +416,8 @@ Row weak_so3_row(const std::string& scheme_name, double sigma, double T, int bas
         }
     // the embedding Euler–Maruyama step is affine in x: E[x_{n+1}] = E[M] applied linearly
     MatX ER = EM.pow(static_cast<double>(n));
-    lg[lev] = std::log2((ER - std::exp(-sigma * sigma * T) * MatX::Identity(3, 3)).cwiseAbs().maxCoeff());
+    lg[lev] =
+        std::log2((ER - std::exp(-sigma * sigma * T) * MatX::Identity(3, 3)).cwiseAbs().maxCoeff());
   }
   Row r;
   r.scheme = sch->name();
@@ -464,7 +473,8 @@ int main(int argc, char** argv) {
     StrongCase c;
     c.problem = "GBM dX = 0.6X dt + 0.7X dW (exact)";
     c.noise = "scalar";
-    c.sys = erase(linear(MatX::Constant(1, 1, mu), {MatX::Constant(1, 1, sg)}, NoiseClass::scalar), "gbm");
+    c.sys = erase(linear(MatX::Constant(1, 1, mu), {MatX::Constant(1, 1, sg)}, NoiseClass::scalar),
+                  "gbm");
     c.x0 = VecX::Constant(1, 1.0);
     c.T = T;
     c.base_steps = 4;
@@ -515,7 +525,8 @@ int main(int argc, char** argv) {
     StrongCase c;
     c.problem = "trigonometric 2D, [X1, X2] ≠ 0 (reference)";
     c.noise = "general";
-    auto sde = make_sde(2, 2, NoiseClass::general, Calculus::stratonovich, TrigDrift{}, TrigNoise{});
+    auto sde =
+        make_sde(2, 2, NoiseClass::general, Calculus::stratonovich, TrigDrift{}, TrigNoise{});
     c.sys = erase(sde, "trig-general");
     c.x0 = VecX(2);
     c.x0 << 0.2, -0.3;
@@ -534,13 +545,16 @@ int main(int argc, char** argv) {
     MatX A = MatX::Constant(1, 1, 0.6), S = MatX::Constant(1, 1, 0.7);
     VecX x0 = VecX::Constant(1, 1.0);
     const std::string P = "GBM, E X_T and E X_T² (exact moments)";
-    for (auto [n, o] : std::vector<std::pair<std::string, double>>{
-             {"euler-maruyama", 1.0}, {"euler-heun", 1.0}, {"milstein", 1.0}, {"srk15", 2.0}, {"weak2", 2.0}})
-      rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, n, o, "order",
-                                     false, 8));
+    for (auto [n, o] : std::vector<std::pair<std::string, double>>{{"euler-maruyama", 1.0},
+                                                                   {"euler-heun", 1.0},
+                                                                   {"milstein", 1.0},
+                                                                   {"srk15", 2.0},
+                                                                   {"weak2", 2.0}})
+      rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, n, o,
+                                     "order", false, 8));
     // negative control: Euler–Heun on the Itô GBM with the drift unconverted
-    rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "euler-heun", 0.0,
-                                   "zero", true, 8));
+    rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "euler-heun",
+                                   0.0, "zero", true, 8));
   }
   {
     MatX A(2, 2), B1(2, 2), B2(2, 2);
@@ -568,17 +582,18 @@ int main(int argc, char** argv) {
         "interval ± 0.15 (pre-asymptotic allowance) contains the declared order and its lower end "
         "exceeds declared − 0.5; negative controls as marked.  Expected false-failure rate over "
         "all pairs ≤ 1 % (10 Monte Carlo pairs × 0.1 %; weak pairs deterministic).\n\n"
-     << "| scheme | noise class | problem | kind | declared | measured | interval | pass | notes |\n"
+     << "| scheme | noise class | problem | kind | declared | measured | interval | pass | notes "
+        "|\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
   int failed = 0;
   char buf[512];
   for (const Row& r : rows) {
-    std::string decl = r.rule == "order" ? std::to_string(r.declared).substr(0, 4)
+    std::string decl = r.rule == "order"  ? std::to_string(r.declared).substr(0, 4)
                        : r.rule == "zero" ? "wrong limit (slope 0)"
                                           : "½ (must exclude 1)";
     std::snprintf(buf, sizeof buf, "| %s | %s | %s | %s | %s | %.3f | [%.3f, %.3f] | %s | %s |\n",
-                  r.scheme.c_str(), r.noise.c_str(), r.problem.c_str(), r.kind.c_str(), decl.c_str(),
-                  r.measured, r.lo, r.hi, r.pass ? "yes" : "**NO**", r.note.c_str());
+                  r.scheme.c_str(), r.noise.c_str(), r.problem.c_str(), r.kind.c_str(),
+                  decl.c_str(), r.measured, r.lo, r.hi, r.pass ? "yes" : "**NO**", r.note.c_str());
     md << buf;
     if (!r.pass) ++failed;
   }
@@ -610,8 +625,8 @@ int main(int argc, char** argv) {
       }
       const double def = orthogonality_defect(Eigen::Map<const MatX>(x.data(), 3, 3));
       std::snprintf(buf, sizeof buf, "| %s%s | %d | %.3e |\n", name,
-                    std::string(name) == "euler-maruyama" ? " (embedding, negative control)" : "", n,
-                    def);
+                    std::string(name) == "euler-maruyama" ? " (embedding, negative control)" : "",
+                    n, def);
       md << buf;
       if (std::string(name) != "euler-maruyama" && !(def <= 1e-11)) {
         md << "**defect above 1e-11**\n";

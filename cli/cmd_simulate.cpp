@@ -173,13 +173,16 @@ int run_simulate(const SimArgs& a) {
 
 void add_simulate_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SimArgs>();
-  CLI::App* sub = app.add_subcommand("simulate", "Monte Carlo ensemble of a built-in stochastic system");
+  CLI::App* sub =
+      app.add_subcommand("simulate", "Monte Carlo ensemble of a built-in stochastic system");
   sub->add_option("SYSTEM", args->system, "system name (wheels, sphere)")->required();
   sub->add_option("--param", args->params, "parameter k=v (repeatable)");
   sub->add_option("--paths", args->paths, "number of paths")->capture_default_str();
-  sub->add_option("--steps", args->steps, "uniform steps of [0, t-end] (grid adds --times and control jumps)")
+  sub->add_option("--steps", args->steps,
+                  "uniform steps of [0, t-end] (grid adds --times and control jumps)")
       ->capture_default_str();
-  sub->add_option("--t-end", args->t_end, "final time (default: the system's, wheels: 3π/2 + √(π/2))");
+  sub->add_option("--t-end", args->t_end,
+                  "final time (default: the system's, wheels: 3π/2 + √(π/2))");
   sub->add_option("--scheme", args->scheme,
                   "euler-heun (default), euler-maruyama, milstein, srk15, weak2, lie-euler, rkmk");
   sub->add_option("--seed", args->seed, "seed of the Philox streams")->capture_default_str();

@@ -154,8 +154,8 @@ SimulationSpec sphere_simulation(const ParamMap& params) {
   Eigen::Vector3d X0(param(params, "x0"), param(params, "y0"), param(params, "z0"));
   if (!(std::abs(X0.norm() - 1.0) <= 1e-12))
     throw InputError("--param x0 y0 z0 must be a unit vector (|X0| = 1)");
-  auto sde = make_sde(7, 2, NoiseClass::general, Calculus::stratonovich, ZeroDrift7{},
-                      SphereNoise{});
+  auto sde =
+      make_sde(7, 2, NoiseClass::general, Calculus::stratonovich, ZeroDrift7{}, SphereNoise{});
   SimulationSpec s;
   s.system = erase<false>(sde, "sphere");
   s.system.post_step = [](double, VecX& x) {
@@ -171,9 +171,7 @@ SimulationSpec sphere_simulation(const ParamMap& params) {
   s.t_end = 1.0;
   s.coords = {"x", "y", "z"};
   s.observe_dim = 3;
-  s.observe = [](double, const VecX& x, VecX& y) {
-    y = sphere_bm_embed(to_state(x));
-  };
+  s.observe = [](double, const VecX& x, VecX& y) { y = sphere_bm_embed(to_state(x)); };
   return s;
 }
 
@@ -203,10 +201,11 @@ void add_wheels_systems(SystemRegistry& reg) {
   reg.add(std::move(w));
   SystemInfo s;
   s.name = "sphere";
-  s.description = "Brownian motion on the unit sphere S^2 through the orthonormal frame bundle "
-                  "(e:SL), stereographic atlas with chart switching";
-  s.params = {{"x0", 0.0, "start point x"}, {"y0", 0.0, "start point y"},
-              {"z0", 1.0, "start point z"}};
+  s.description =
+      "Brownian motion on the unit sphere S^2 through the orthonormal frame bundle "
+      "(e:SL), stereographic atlas with chart switching";
+  s.params = {
+      {"x0", 0.0, "start point x"}, {"y0", 0.0, "start point y"}, {"z0", 1.0, "start point z"}};
   s.coords = {"x", "y", "z"};
   s.base = "S^2";
   s.group = "";

@@ -14,9 +14,7 @@ using namespace nhdiff::mechanics;
 using namespace nhdiff::stochastic;
 
 namespace {
-ParamMap defaults() {
-  return {{"rho", 1.0}, {"D1", 1.2}, {"D2", 0.8}, {"R", 0.3}, {"c", 0.1}};
-}
+ParamMap defaults() { return {{"rho", 1.0}, {"D1", 1.2}, {"D2", 0.8}, {"R", 0.3}, {"c", 0.1}}; }
 }  // namespace
 
 TEST(Wheels, FieldsAreTheConstraintDistributionAndNoiseIsNonCommutative) {
@@ -32,12 +30,18 @@ TEST(Wheels, FieldsAreTheConstraintDistributionAndNoiseIsNonCommutative) {
     for (int i = 0; i < 5; ++i) q(i) = U(g);
     MatX A = robot_connection(rp, q);
     worst = std::max(worst, (A * robot_xi1(rp, q)).norm() + (A * robot_xi2(rp, q)).norm());
-    auto x1 = [&](const auto& t, const auto& y) { (void)t; return robot_xi1(rp, y); };
-    auto x2 = [&](const auto& t, const auto& y) { (void)t; return robot_xi2(rp, y); };
+    auto x1 = [&](const auto& t, const auto& y) {
+      (void)t;
+      return robot_xi1(rp, y);
+    };
+    auto x2 = [&](const auto& t, const auto& y) {
+      (void)t;
+      return robot_xi2(rp, y);
+    };
     bracket = std::max(bracket, lie_bracket(x1, x2, 0.0, q).norm());
   }
-  EXPECT_LT(worst, 1e-14);   // exact cancellations up to rounding of O(1) terms
-  EXPECT_GT(bracket, 0.1);   // |[ξ1, ξ2]| = R²/(2c)·|(−sinθ, cosθ)| = 0.45
+  EXPECT_LT(worst, 1e-14);  // exact cancellations up to rounding of O(1) terms
+  EXPECT_GT(bracket, 0.1);  // |[ξ1, ξ2]| = R²/(2c)·|(−sinθ, cosθ)| = 0.45
   SimulationSpec s = wheels_simulation(defaults());
   EXPECT_EQ(s.system.noise_class, NoiseClass::general);
   EXPECT_THROW(make_scheme("milstein")->check(s.system), InputError);
@@ -80,8 +84,8 @@ TEST(Wheels, ThetaIsExactlyGaussian) {
   EXPECT_NEAR(wheels_theta_mean(s.t_end), 2.5 * M_PI, 1e-12);  // one full turn
   // power: the wrong variance (D1+D2)R²t/(8c²) is rejected at T
   const double wrong = 0.5 * wheels_theta_variance(p, s.t_end);
-  EXPECT_GT(std::abs(r.cov[3](4, 4) - wrong), 20 * wheels_theta_variance(p, s.t_end) *
-                                                 std::sqrt(2.0 / (o.paths - 1)));
+  EXPECT_GT(std::abs(r.cov[3](4, 4) - wrong),
+            20 * wheels_theta_variance(p, s.t_end) * std::sqrt(2.0 / (o.paths - 1)));
 }
 
 TEST(Wheels, ThreadCountDoesNotChangeNumbers) {

@@ -1,8 +1,8 @@
 // Philox increments and the Brownian bridge of (ΔW, ΔZ).
 #include "nhdiff/stochastic/brownian.hpp"
 
-#include <Random123/boxmuller.hpp>
 #include <Random123/philox.h>
+#include <Random123/boxmuller.hpp>
 #include <Random123/uniform.hpp>
 #include <cmath>
 
@@ -46,8 +46,8 @@ void Increment::resize(int k, bool area, bool pairs) {
   if (V.size() != np) V.resize(np);
 }
 
-void brownian_increment(const Philox& rng, std::uint64_t path, std::uint64_t step, double h,
-                        int k, bool area, Increment& inc) {
+void brownian_increment(const Philox& rng, std::uint64_t path, std::uint64_t step, double h, int k,
+                        bool area, Increment& inc) {
   inc.resize(k, area, false);
   double z[64];
   double* buf = z;

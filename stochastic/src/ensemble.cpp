@@ -63,7 +63,7 @@ std::vector<double> make_grid(double t0, double t_end, int steps,
 
 namespace {
 struct BlockStats {
-  std::vector<RunningStats> at;     // per output time
+  std::vector<RunningStats> at;       // per output time
   std::vector<std::int64_t> stopped;  // per output time
   double max_defect = 0.0;
 };
@@ -178,8 +178,9 @@ EnsembleResult run_ensemble(const System& sys, const Scheme& scheme, const VecX&
     blocks[static_cast<std::size_t>(b)] = std::move(bs);
   };
 
-  int nthreads = opt.threads > 0 ? opt.threads
-                                 : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  int nthreads = opt.threads > 0
+                     ? opt.threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   nthreads = static_cast<int>(std::min<std::int64_t>(nthreads, nblocks));
   std::atomic<std::int64_t> next{0}, done{0};
   std::exception_ptr error;
@@ -207,8 +208,8 @@ EnsembleResult run_ensemble(const System& sys, const Scheme& scheme, const VecX&
       std::this_thread::sleep_for(std::chrono::milliseconds(200));
       const double el =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "\rsimulate: %lld/%lld blocks, %.1f s", static_cast<long long>(done.load()),
-                   static_cast<long long>(nblocks), el);
+      std::fprintf(stderr, "\rsimulate: %lld/%lld blocks, %.1f s",
+                   static_cast<long long>(done.load()), static_cast<long long>(nblocks), el);
     }
     std::fprintf(stderr, "\n");
     w0.join();

@@ -8,11 +8,16 @@ namespace nhdiff::stochastic {
 
 const char* to_string(NoiseClass c) {
   switch (c) {
-    case NoiseClass::additive: return "additive";
-    case NoiseClass::scalar: return "scalar";
-    case NoiseClass::diagonal: return "diagonal";
-    case NoiseClass::commutative: return "commutative";
-    case NoiseClass::general: return "general";
+    case NoiseClass::additive:
+      return "additive";
+    case NoiseClass::scalar:
+      return "scalar";
+    case NoiseClass::diagonal:
+      return "diagonal";
+    case NoiseClass::commutative:
+      return "commutative";
+    case NoiseClass::general:
+      return "general";
   }
   return "?";
 }

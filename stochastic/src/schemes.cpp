@@ -300,8 +300,8 @@ VecX solve_on_path(const System& sys, const Scheme& scheme, const SchemeOptions&
     scheme.step(sys, opt, t, h, inc, x, ws);
     if (sys.post_step) sys.post_step(t + h, x);
     if (!x.allFinite() || (sys.in_domain && !sys.in_domain(t + h, x)))
-      throw DomainError("solve_on_path: path left the domain of " + sys.name + " at t = " +
-                        std::to_string(t + h));
+      throw DomainError("solve_on_path: path left the domain of " + sys.name +
+                        " at t = " + std::to_string(t + h));
   }
   return x;
 }

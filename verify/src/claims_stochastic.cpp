@@ -108,10 +108,12 @@ Result check_generator(const Context& ctx) {
   auto heun = make_scheme("euler-heun");
   Philox rng(ctx.seed);
   std::ostringstream det;
-  det << "identity: max rel |X0f+½ΣXiXif − (a_Ito·∇f+½ΣXiᵀ∇²fXi)| over 200 random systems/points/f = "
+  det << "identity: max rel |X0f+½ΣXiXif − (a_Ito·∇f+½ΣXiᵀ∇²fXi)| over 200 random systems/points/f "
+         "= "
       << fmt(id_res) << " (tol " << id_tol << ", rounding). Monte Carlo: " << M
       << " paths per case, Euler–Heun with " << n << " steps on [0,h] (h=" << h
-      << ") and, on the bridge-refined same paths, " << n << " steps on [0,h/2]; control variate ∇f(x)·B(x)W "
+      << ") and, on the bridge-refined same paths, " << n
+      << " steps on [0,h/2]; control variate ∇f(x)·B(x)W "
       << "(mean exactly 0); seed " << ctx.seed
       << "; estimate R = 2Q(h/2) − Q(h) (Richardson), bias budget |Q(h) − Q(h/2)| (measured), "
          "4-sigma rule, 3 cases.";
@@ -173,8 +175,9 @@ Result check_generator(const Context& ctx) {
     const double power = std::abs(est - wrong) / tol;
     min_power = std::min(min_power, power);
     det << " Case " << c << ": Af=" << fmt(Af) << ", R=2Q(h/2)−Q(h)=" << fmt(est) << "±" << fmt(se)
-        << ", Q(h/2)=" << fmt(st.mean()(0)) << ", Q(h)=" << fmt(st.mean()(1)) << ", budget " << fmt(bias) << ", Itô-reading "
-        << fmt(wrong) << " (off by " << fmt(power) << " tolerances).";
+        << ", Q(h/2)=" << fmt(st.mean()(0)) << ", Q(h)=" << fmt(st.mean()(1)) << ", budget "
+        << fmt(bias) << ", Itô-reading " << fmt(wrong) << " (off by " << fmt(power)
+        << " tolerances).";
     if (ratio > worst_ratio) {
       worst_ratio = ratio;
       w_est = est;
@@ -202,9 +205,11 @@ Result check_strat_ito(const Context& ctx) {
   raw.raw_drift = true;
   Philox rng(ctx.seed);
   std::ostringstream det;
-  det << M << " paths, T=" << T << ", Euler–Heun and Euler–Maruyama on the same Brownian paths with "
-      << N << " and (bridge-refined) " << 2 * N << " steps; seed " << ctx.seed
-      << ". D(h) = E[φ(X^Heun_T) − φ(X^EM_T)], φ = each coordinate; estimate 2D(h/2) − D(h) (Richardson; "
+  det << M << " paths, T=" << T
+      << ", Euler–Heun and Euler–Maruyama on the same Brownian paths with " << N
+      << " and (bridge-refined) " << 2 * N << " steps; seed " << ctx.seed
+      << ". D(h) = E[φ(X^Heun_T) − φ(X^EM_T)], φ = each coordinate; estimate 2D(h/2) − D(h) "
+         "(Richardson; "
          "zero if the conversion is right), bias budget |D(h) − D(h/2)| (measured), 4-sigma rule. "
          "Power: the unconverted drift (the other calculus' drift read as-is) must be off by ≥ 3 "
          "tolerances in some coordinate, for each direction.";
@@ -221,7 +226,8 @@ Result check_strat_ito(const Context& ctx) {
       if (stratonovich_correction(base, 0.0, x0).norm() >= 0.4) break;
       base = random_trig(g, dir == 0 ? Calculus::stratonovich : Calculus::ito);
     }
-    System strat_sys = dir == 0 ? erase<false>(base, "S") : erase<false>(to_stratonovich(base), "conv");
+    System strat_sys =
+        dir == 0 ? erase<false>(base, "S") : erase<false>(to_stratonovich(base), "conv");
     System ito_sys = dir == 0 ? erase<false>(to_ito(base), "conv") : erase<false>(base, "I");
     // The converted system is declared in the scheme's calculus, so no
     // conversion happens inside the schemes: drift_for is the identity.
@@ -254,10 +260,10 @@ Result check_strat_ito(const Context& ctx) {
       const double wr = st.mean()(4 + c), wse = std::sqrt(C(4 + c, 4 + c) / M);
       const double power = std::abs(wr) / (tol + 4 * wse);
       dir_power = std::max(dir_power, power);
-      det << " " << (dir == 0 ? "S→Itô" : "Itô→S") << " coord " << c << ": 2D(h/2)−D(h)=" << fmt(est)
-          << "±" << fmt(se) << ", D(h/2)=" << fmt(st.mean()(2 + c)) << ", D(h)=" << fmt(st.mean()(c)) << ", budget " << fmt(bias)
-          << "; unconverted " << fmt(wr) << "±" << fmt(wse) << " (" << fmt(power)
-          << " tolerances).";
+      det << " " << (dir == 0 ? "S→Itô" : "Itô→S") << " coord " << c
+          << ": 2D(h/2)−D(h)=" << fmt(est) << "±" << fmt(se) << ", D(h/2)=" << fmt(st.mean()(2 + c))
+          << ", D(h)=" << fmt(st.mean()(c)) << ", budget " << fmt(bias) << "; unconverted "
+          << fmt(wr) << "±" << fmt(wse) << " (" << fmt(power) << " tolerances).";
       const double ratio = std::abs(est) / tol;
       if (ratio > worst_ratio) {
         worst_ratio = ratio;

@@ -25,10 +25,10 @@ namespace nhdiff::stochastic {
 
 /// Streams (the last counter word) used by the library.
 enum class Stream : std::uint64_t {
-  increment = 0,    ///< ΔW, ΔZ of the ensemble grid
-  bridge = 1,       ///< Brownian bridge refinements
-  discrete = 2,     ///< uniforms for discrete (weak) increments
-  user = 1000,      ///< first value free for users
+  increment = 0,  ///< ΔW, ΔZ of the ensemble grid
+  bridge = 1,     ///< Brownian bridge refinements
+  discrete = 2,   ///< uniforms for discrete (weak) increments
+  user = 1000,    ///< first value free for users
 };
 
 class Philox {
@@ -58,8 +58,8 @@ struct Increment {
 };
 
 /// ΔW (and ΔZ when area) of step `step` of path `path` with length h.
-void brownian_increment(const Philox& rng, std::uint64_t path, std::uint64_t step, double h,
-                        int k, bool area, Increment& inc);
+void brownian_increment(const Philox& rng, std::uint64_t path, std::uint64_t step, double h, int k,
+                        bool area, Increment& inc);
 
 /// One path on a dyadic family of grids of [t0, t0 + T].
 class BrownianPath {

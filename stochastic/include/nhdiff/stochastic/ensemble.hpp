@@ -85,8 +85,8 @@ struct EnsembleResult {
   std::vector<double> times;
   std::vector<double> grid;  ///< the step grid actually used
   std::int64_t paths = 0;
-  MatX mean;      ///< times × observables (conditional on survival)
-  MatX stderr_;   ///< times × observables
+  MatX mean;     ///< times × observables (conditional on survival)
+  MatX stderr_;  ///< times × observables
   std::vector<MatX> cov;
   std::vector<std::int64_t> survivors;
   VecX p_stopped, p_stopped_stderr;  ///< P(τ ≤ t_i) and its standard error

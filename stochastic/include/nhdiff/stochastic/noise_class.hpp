@@ -45,7 +45,7 @@ struct Orders {
 };
 
 inline constexpr NoiseClass kAllNoiseClasses[] = {NoiseClass::additive, NoiseClass::scalar,
-                                                   NoiseClass::diagonal, NoiseClass::commutative,
-                                                   NoiseClass::general};
+                                                  NoiseClass::diagonal, NoiseClass::commutative,
+                                                  NoiseClass::general};
 
 }  // namespace nhdiff::stochastic

@@ -5,10 +5,10 @@
 //   euler-maruyama  Itô       additive 1, otherwise ½               1
 //   euler-heun      Strat.    additive/scalar/diagonal/commutative 1, general ½   1
 //   milstein        Strat.    additive/scalar/diagonal/commutative 1; general REFUSED  1
-//   srk15           Itô       additive/scalar/diagonal 1.5; commutative/general REFUSED 2 (additive, scalar, diagonal)
-//   weak2           Itô       (not a strong scheme: discrete increments)  2, all classes
-//   lie-euler       Strat.    Lie systems only: commutative 1, general ½   1
-//   rkmk            Strat.    Lie systems only (Lie–Heun / RKMK2):
+//   srk15           Itô       additive/scalar/diagonal 1.5; commutative/general REFUSED 2
+//   (additive, scalar, diagonal) weak2           Itô       (not a strong scheme: discrete
+//   increments)  2, all classes lie-euler       Strat.    Lie systems only: commutative 1, general
+//   ½   1 rkmk            Strat.    Lie systems only (Lie–Heun / RKMK2):
 //                             commutative 1, general ½                    1
 //
 // `calculus` is the solution a scheme converges to; a system declared in

@@ -30,7 +30,8 @@
 // Example (geometric Brownian motion dX = μX dt + σX ∘ dW, Stratonovich):
 //   auto sde = make_sde(1, 1, NoiseClass::scalar, Calculus::stratonovich,
 //       [](const auto& t, const auto& x) { (void)t; return decltype(x.eval())(0.1 * x); },
-//       [](const auto& t, const auto& x) { (void)t; using S = typename std::decay_t<decltype(x)>::Scalar;
+//       [](const auto& t, const auto& x) { (void)t; using S = typename
+//       std::decay_t<decltype(x)>::Scalar;
 //                                          Mat<S> B(1, 1); B(0, 0) = 0.4 * x(0); return B; });
 //   System sys = erase(sde, "gbm");
 #include <functional>
@@ -69,11 +70,10 @@ struct Sde {
 
 template <class Drift, class Noise>
 Sde<std::decay_t<Drift>, std::decay_t<Noise>> make_sde(int dim, int noise_dim, NoiseClass nc,
-                                                        Calculus calc, Drift&& drift,
-                                                        Noise&& noise) {
-  Sde<std::decay_t<Drift>, std::decay_t<Noise>> s{dim,  noise_dim, nc, calc,
-                                                  std::forward<Drift>(drift),
-                                                  std::forward<Noise>(noise), {}, {}};
+                                                       Calculus calc, Drift&& drift,
+                                                       Noise&& noise) {
+  Sde<std::decay_t<Drift>, std::decay_t<Noise>> s{
+      dim, noise_dim, nc, calc, std::forward<Drift>(drift), std::forward<Noise>(noise), {}, {}};
   return s;
 }
 
@@ -173,17 +173,27 @@ struct ConvertedDrift {
 /// The same diffusion written as an Itô equation (drift + ½Σ(DX_i)X_i).
 template <class D, class N>
 Sde<ConvertedDrift<D, N>, N> to_ito(const Sde<D, N>& sde) {
-  Sde<ConvertedDrift<D, N>, N> out{sde.dim, sde.noise_dim, sde.noise_class, Calculus::ito,
-                                   ConvertedDrift<D, N>{sde, Calculus::ito}, sde.noise,
-                                   sde.in_domain, sde.breakpoints};
+  Sde<ConvertedDrift<D, N>, N> out{sde.dim,
+                                   sde.noise_dim,
+                                   sde.noise_class,
+                                   Calculus::ito,
+                                   ConvertedDrift<D, N>{sde, Calculus::ito},
+                                   sde.noise,
+                                   sde.in_domain,
+                                   sde.breakpoints};
   return out;
 }
 /// The same diffusion written as a Stratonovich equation.
 template <class D, class N>
 Sde<ConvertedDrift<D, N>, N> to_stratonovich(const Sde<D, N>& sde) {
-  Sde<ConvertedDrift<D, N>, N> out{sde.dim, sde.noise_dim, sde.noise_class, Calculus::stratonovich,
-                                   ConvertedDrift<D, N>{sde, Calculus::stratonovich}, sde.noise,
-                                   sde.in_domain, sde.breakpoints};
+  Sde<ConvertedDrift<D, N>, N> out{sde.dim,
+                                   sde.noise_dim,
+                                   sde.noise_class,
+                                   Calculus::stratonovich,
+                                   ConvertedDrift<D, N>{sde, Calculus::stratonovich},
+                                   sde.noise,
+                                   sde.in_domain,
+                                   sde.breakpoints};
   return out;
 }
 
@@ -262,9 +272,9 @@ struct System {
   int dim = 0;
   int noise_dim = 0;
   NoiseClass noise_class = NoiseClass::general;
-  Calculus calculus = Calculus::stratonovich;  ///< how `drift` is to be read
-  std::function<void(double t, const VecX& x, VecX& out)> drift;   ///< X_0 as declared
-  std::function<void(double t, const VecX& x, MatX& out)> noise;   ///< dim × k
+  Calculus calculus = Calculus::stratonovich;                     ///< how `drift` is to be read
+  std::function<void(double t, const VecX& x, VecX& out)> drift;  ///< X_0 as declared
+  std::function<void(double t, const VecX& x, MatX& out)> noise;  ///< dim × k
   /// ½ Σ (DX_i) X_i (AD); needed to run a scheme of the other calculus.
   std::function<void(double t, const VecX& x, VecX& out)> correction;
   /// out[j] = DX_j (dim × dim Jacobian of noise field j) — Milstein.
@@ -312,8 +322,8 @@ struct LieSde {
   NoiseClass noise_class = NoiseClass::general;
   Drift drift;
   Noise noise;
-  std::function<MatX(const MatX&)> exp;          ///< empty = lie_exp
-  std::function<double(const MatX&)> defect;     ///< empty = orthogonality_defect
+  std::function<MatX(const MatX&)> exp;       ///< empty = lie_exp
+  std::function<double(const MatX&)> defect;  ///< empty = orthogonality_defect
 };
 
 /// The flattened Stratonovich Sde on R^{N²} of a LieSde (X_i(vec g) = vec(g ξ_i)).
@@ -348,11 +358,14 @@ struct LieFlatNoise {
 
 template <class D, class N>
 Sde<LieFlatDrift<D, N>, LieFlatNoise<D, N>> flatten(const LieSde<D, N>& l) {
-  Sde<LieFlatDrift<D, N>, LieFlatNoise<D, N>> s{l.N * l.N, l.noise_dim, l.noise_class,
+  Sde<LieFlatDrift<D, N>, LieFlatNoise<D, N>> s{l.N * l.N,
+                                                l.noise_dim,
+                                                l.noise_class,
                                                 Calculus::stratonovich,
                                                 LieFlatDrift<D, N>{l.drift, l.N},
                                                 LieFlatNoise<D, N>{l.noise, l.N, l.noise_dim},
-                                                {}, {}};
+                                                {},
+                                                {}};
   return s;
 }
 

@@ -52,29 +52,30 @@ System erase(const Sde<D, N>& sde, std::string name) {
         for (int i = 0; i < d; ++i) out[j](i, k) = B(i, j).d;
     }
   };
-  if constexpr (Weak2) s.weak2_terms = [sde](double t, const VecX& x, Weak2Terms& w) {
-    auto a_fn = [&sde](const auto& tt, const auto& xx) { return ito_drift(sde, tt, xx); };
-    const int k = sde.noise_dim;
-    w.a = a_fn(t, x);
-    w.b = sde.noise(t, x);
-    w.L0a = detail::transport(a_fn, t, x, w.a, 1.0);
-    w.L0b.resize(x.size(), k);
-    w.Lja.resize(x.size(), k);
-    w.Lb.assign(k, MatX(x.size(), k));
-    for (int j = 0; j < k; ++j) {
-      NoiseColumn<N> bj{&sde.noise, j};
-      VecX uj = w.b.col(j);
-      w.L0a += 0.5 * detail::second_directional(a_fn, t, x, uj);
-      w.L0b.col(j) = detail::transport(bj, t, x, w.a, 1.0);
-      w.Lja.col(j) = detail::transport(a_fn, t, x, uj, 0.0);
-      for (int r = 0; r < k; ++r) {
-        VecX ur = w.b.col(r);
-        w.L0b.col(j) += 0.5 * detail::second_directional(bj, t, x, ur);
-        // L^{r} b_j = (D b_j) b_r stored in Lb[r].col(j).
-        w.Lb[r].col(j) = detail::transport(bj, t, x, ur, 0.0);
+  if constexpr (Weak2)
+    s.weak2_terms = [sde](double t, const VecX& x, Weak2Terms& w) {
+      auto a_fn = [&sde](const auto& tt, const auto& xx) { return ito_drift(sde, tt, xx); };
+      const int k = sde.noise_dim;
+      w.a = a_fn(t, x);
+      w.b = sde.noise(t, x);
+      w.L0a = detail::transport(a_fn, t, x, w.a, 1.0);
+      w.L0b.resize(x.size(), k);
+      w.Lja.resize(x.size(), k);
+      w.Lb.assign(k, MatX(x.size(), k));
+      for (int j = 0; j < k; ++j) {
+        NoiseColumn<N> bj{&sde.noise, j};
+        VecX uj = w.b.col(j);
+        w.L0a += 0.5 * detail::second_directional(a_fn, t, x, uj);
+        w.L0b.col(j) = detail::transport(bj, t, x, w.a, 1.0);
+        w.Lja.col(j) = detail::transport(a_fn, t, x, uj, 0.0);
+        for (int r = 0; r < k; ++r) {
+          VecX ur = w.b.col(r);
+          w.L0b.col(j) += 0.5 * detail::second_directional(bj, t, x, ur);
+          // L^{r} b_j = (D b_j) b_r stored in Lb[r].col(j).
+          w.Lb[r].col(j) = detail::transport(bj, t, x, ur, 0.0);
+        }
       }
-    }
-  };
+    };
   return s;
 }
 
