@@ -301,7 +301,7 @@ Result check_motG(const Context& ctx) {
     }
     const std::string d = std::to_string(paths) + " paths, " + std::to_string(n_fine) + " steps to t = " +
                           fmt_num(t) + " from R(0.3,−0.2,0.1), non-diagonal inertia Gm, random orthonormal basis; " +
-                          std::to_string(stopped) + " paths left |q| < 2.8 and were dropped; worst of 9 entries, "
+                          std::to_string(stopped) + " paths reached |q| > 2.8 (edge of the rotation-vector chart) and were dropped; worst of 9 entries, "
                           "bias budgets from coupled runs at h vs 2h; Lie–Euler on the group, Heun + re-orthonormalisation on the frame bundle";
     worst_g.text = d + worst_g.text;
     subs.push_back(worst_g);

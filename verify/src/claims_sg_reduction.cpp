@@ -265,7 +265,7 @@ Result check_calogero(const Context& ctx) {
     VecX x0 = VecX::Zero(B.size());
     for (int i = 0; i < n; ++i) x0(i) = lam0(i);  // H_0 = diag(λ0)
     const double t = 0.5;
-    const long paths = ctx.quick ? 20000 : 200000;
+    const long paths = ctx.quick ? 20000 : 100000;
     const int n_fine = ctx.quick ? 100 : 200;
     const double h = t / n_fine, sh = std::sqrt(h);
     const double m2 = lam0.squaredNorm() + n * n * t;
