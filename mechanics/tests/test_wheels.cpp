@@ -102,3 +102,40 @@ TEST(Wheels, ThreadCountDoesNotChangeNumbers) {
   EXPECT_EQ(std::memcmp(a.mean.data(), b.mean.data(), sizeof(double) * a.mean.size()), 0);
   EXPECT_EQ(std::memcmp(a.stderr_.data(), b.stderr_.data(), sizeof(double) * a.stderr_.size()), 0);
 }
+
+TEST(Sphere, SimulatedMomentsMatchHalfLaplacian) {
+  // simulate sphere: frame-bundle Brownian motion with chart switching.  For
+  // the generator ½Δ on the unit S², Δz = −2z and Δz² = 2 − 6z², hence
+  // E z_t = z0 e^{−t}, E z_t² = 1/3 + (z0² − 1/3) e^{−3t}.  Budget: the
+  // difference of the estimates at 50 and 100 steps (Euler–Heun is weak
+  // order 1); 4.5 standard errors (4 comparisons).
+  SimulationSpec s = sphere_simulation({{"x0", 0.6}, {"y0", 0.0}, {"z0", 0.8}});
+  EnsembleOptions o;
+  o.paths = 4000;
+  o.t_end = 1.0;
+  o.times = {0.5, 1.0};
+  o.seed = 11;
+  o.threads = 2;
+  o.observe_dim = 4;
+  o.observe = [&](double t, const VecX& x, VecX& y) {
+    VecX X;
+    s.observe(t, x, X);
+    y.resize(4);
+    y << X(0), X(1), X(2), X(2) * X(2);
+  };
+  o.steps = 50;
+  auto a = run_ensemble(s.system, *make_scheme("euler-heun"), s.x0, o);
+  o.steps = 100;
+  auto b = run_ensemble(s.system, *make_scheme("euler-heun"), s.x0, o);
+  const double z0 = 0.8;
+  for (int i = 0; i < 2; ++i) {
+    const double t = o.times[i];
+    const double ez = z0 * std::exp(-t), ez2 = 1.0 / 3 + (z0 * z0 - 1.0 / 3) * std::exp(-3 * t);
+    const double bz = std::abs(a.mean(i, 2) - b.mean(i, 2)),
+                 bz2 = std::abs(a.mean(i, 3) - b.mean(i, 3));
+    EXPECT_NEAR(b.mean(i, 2), ez, 4.5 * b.stderr_(i, 2) + bz) << "t=" << t;
+    EXPECT_NEAR(b.mean(i, 3), ez2, 4.5 * b.stderr_(i, 3) + bz2) << "t=" << t;
+    // power: generator Δ (twice too fast) is rejected
+    EXPECT_GT(std::abs(b.mean(i, 2) - z0 * std::exp(-2 * t)), 3 * (4.5 * b.stderr_(i, 2) + bz));
+  }
+}
