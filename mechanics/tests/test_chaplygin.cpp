@@ -51,6 +51,23 @@ TEST(Chaplygin, RobotHorizontalLiftIsXi) {
   }
 }
 
+TEST(Chaplygin, ConnectionBuiltFromDistributionIsThePrintedOne) {
+  // A from D = span{ξ1, ξ2} and the SE(2) action alone equals the paper's
+  // se(2)-valued form A (Section 5.1); 4×4 inverse of O(1) entries: 1e-12.
+  std::mt19937_64 rng(21);
+  for (int s = 0; s < 10; ++s) {
+    RobotParams p = rand_robot(rng);
+    ConnectionFromDistribution<RobotSystem> built(RobotSystem{p});
+    VecX q = rand_vec(rng, 5, 3.0);
+    EXPECT_LT((built.connection(q) - robot_connection(p, q)).cwiseAbs().maxCoeff(), 1e-12);
+    // and the machinery gives the same drift with either connection
+    auto m1 = make_chaplygin_model(built);
+    auto m2 = make_robot_model(p);
+    VecX x = rand_vec(rng, 2, 3.0);
+    EXPECT_LT((m1->drift(x) - m2->drift(x)).norm(), 1e-10);
+  }
+}
+
 TEST(Chaplygin, CurvatureMatchesFiniteDifferenceBracket) {
   // Curv(∂i^h, ∂j^h) = −A([H_i, H_j]) with the bracket by central finite
   // differences (h = 1e-5: truncation O(h²) ≈ 1e-10, rounding ≈ 1e-11).

@@ -11,6 +11,7 @@
 
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/measure.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
@@ -488,8 +489,21 @@ Result check_prop_pm(const Context& ctx) {
     ++n_without;
     min_dbeta = std::min(min_dbeta, r.closed_residual);
   }
+  // A system with an exact, NON-zero beta: Chaplygin's ball (base SO(3)).
+  double ball_div = 1.0;
+  {
+    const SystemInfo& ball = system_registry().at("chaplygin_ball");
+    MeasureResult r = ball.measure(resolve_params(ball, {}), {});
+    if (!r.preserved_measure) ++wrong;
+    ++n_with;
+    ball_div = r.div_residual.value_or(1.0);
+    div_res = std::max(div_res, ball_div);
+  }
   std::ostringstream os;
-  os << seed_str(ctx) << "; " << n_with << " systems with beta exact (robot l = 0, rolling disk): max |div(N X)| "
+  os << seed_str(ctx) << "; " << n_with
+     << " systems with beta exact (robot l = 0, rolling disk: beta = 0; Chaplygin ball: beta != 0, N non-constant,"
+        " max |div(N X)| "
+     << ball_div << "): max |div(N X)| "
      << div_res << " at sampled points of TM (tolerance 1e-10, AD); " << n_without
      << " without (robot l != 0: beta closed, smallest max period " << min_period
      << "; random Chaplygin systems: smallest max |d beta| " << min_dbeta

@@ -200,7 +200,11 @@ Result check_chaplygin_ball(const Context& ctx) {
         " an analytic integrand). Power: rho taken against d^3omega instead of d^3M gives half-spread >= "
      << res_alt << ", beta with flipped sign >= " << res_flip
      << " (both must exceed 1e-3). max |div(N X)| at sampled points of TM " << div_max
-     << " (tolerance 1e-8). N_ref = rho exactly since the Jacobian |det E||det dM/dphidot|/L is 1 (computed).";
+     << " (tolerance 1e-8). The Jacobian |det E||det dM/dphidot|/L to the Liouville volume deviates from 1 by at"
+        " most "
+     << jac_dev
+     << " (L = det mu0 = det(E)^2 det I(gamma)), so N = rho = (1 - D<gamma,(I+D)^-1 gamma>)^(-1/2) relative to the"
+        " Liouville volume of mu0, up to a constant.";
   if (!(res_alt > 1e-3) || !(res_flip > 1e-3) || !(beta_max > 1e-3) || dbeta_max > 1e-9 || div_max > 1e-8)
     return identity_result(std::max(res, 1.0), 1e-8, os.str() + " — power/auxiliary test failed");
   return identity_result(res, 1e-8, os.str());

@@ -45,6 +45,33 @@ template <class V>
 using scalar_of = typename std::decay_t<V>::Scalar;
 }  // namespace detail
 
+/// A Chaplygin system whose connection is BUILT from the constraint
+/// distribution and the action: Base provides metric, generators, dims and
+/// `constraint_fields` (n×r, r = n − k spanning D).  When D is a complement
+/// of the vertical space, T_qQ = D_q ⊕ V_q and A(q) is the V-component in
+/// the generator basis: the last k rows of [B | Z]^{-1}.  A singular
+/// [B | Z] (D meets the vertical space) is a DomainError naming the point.
+template <class Base>
+struct ConnectionFromDistribution : Base {
+  explicit ConnectionFromDistribution(Base b) : Base(std::move(b)) {}
+  template <class S>
+  Mat<S> connection(const Vec<S>& q) const {
+    const int n = this->dim_q(), k = this->dim_group();
+    Mat<S> M(n, n);
+    M << this->template constraint_fields<S>(q), this->template generators<S>(q);
+    MatX Mv(n, n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) Mv(i, j) = ad::value(M(i, j));
+    Eigen::FullPivLU<MatX> lu(Mv);
+    if (lu.rank() < n) {
+      VecX qv(q.size());
+      for (int i = 0; i < q.size(); ++i) qv(i) = ad::value(q(i));
+      throw DomainError("connection: D is not a complement of the vertical space at q = " + format_point(qv));
+    }
+    return Mat<S>(M.inverse().bottomRows(k));
+  }
+};
+
 /// μ of a system as a geometry::Metric object on Q.
 template <class Sys>
 struct SystemMetric {
