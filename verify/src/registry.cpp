@@ -11,6 +11,7 @@ void register_stochastic_claims(Registry& r);
 void register_stochastic_geometry_claims(Registry& r);
 void register_kolmogorov_claims(Registry& r);
 void register_constrained_claims(Registry& r);
+void register_chaplygin_diffusion_claims(Registry& r);
 
 const char* to_string(Kind k) { return k == Kind::identity ? "identity" : "statistical"; }
 
@@ -34,6 +35,7 @@ Registry& Registry::instance() {
     register_stochastic_geometry_claims(*reg);
     register_kolmogorov_claims(*reg);
     register_constrained_claims(*reg);
+    register_chaplygin_diffusion_claims(*reg);
     return reg;
   }();
   return *r;
