@@ -2,6 +2,10 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
+# CI (CI=true) builds with warnings as errors, as DESIGN.md asks.
+ifeq ($(CI),true)
+CMAKE_ARGS += -DNHDIFF_WERROR=ON
+endif
 
 .PHONY: all deps configure build verify test report bench orders clean
 
