@@ -58,7 +58,9 @@ void Registry::add_check(const std::string& id, Kind kind, CheckFn fn, const std
     if (c.check) throw std::logic_error("claim " + id + " already has a check");
     c.kind = kind;
     c.check = std::move(fn);
-    c.where = where;
+    // Keep the path relative to the project (__FILE__ is absolute).
+    const auto pos = where.rfind("/verify/src/");
+    c.where = pos == std::string::npos ? where : where.substr(pos + 1);
     c.erratum = std::move(erratum);
     return;
   }
