@@ -12,6 +12,7 @@ void register_stochastic_geometry_claims(Registry& r);
 void register_kolmogorov_claims(Registry& r);
 void register_constrained_claims(Registry& r);
 void register_chaplygin_diffusion_claims(Registry& r);
+void register_robot_drift_claims(Registry& r);
 
 const char* to_string(Kind k) { return k == Kind::identity ? "identity" : "statistical"; }
 
@@ -36,6 +37,7 @@ Registry& Registry::instance() {
     register_kolmogorov_claims(*reg);
     register_constrained_claims(*reg);
     register_chaplygin_diffusion_claims(*reg);
+    register_robot_drift_claims(*reg);
     return reg;
   }();
   return *r;
