@@ -186,4 +186,23 @@ double TorusStationary::max_current(int n) const {
   return m / pmax;
 }
 
+double TorusStationary::symmetry_defect(const std::function<double(const VecX&)>& f,
+                                       const std::function<double(const VecX&)>& Af,
+                                       const std::function<double(const VecX&)>& h,
+                                       const std::function<double(const VecX&)>& Ah,
+                                       int n) const {
+  double lhs = 0, rhs = 0, nAf = 0, nh = 0, nf = 0, nAh = 0;
+  VecX q(2);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) {
+      q << kTwoPi * i / n, kTwoPi * j / n;
+      const double p = lebesgue_density(q);  // φ vol = p dq
+      const double fv = f(q), hv = h(q), afv = Af(q), ahv = Ah(q);
+      lhs += afv * hv * p;
+      rhs += fv * ahv * p;
+      nAf += afv * afv * p, nh += hv * hv * p, nf += fv * fv * p, nAh += ahv * ahv * p;
+    }
+  return std::abs(lhs - rhs) / (std::sqrt(nAf * nh) + std::sqrt(nf * nAh));
+}
+
 }  // namespace nhdiff::stochastic

@@ -204,8 +204,6 @@ BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> ang(0, kTwoPi);
   const int quad = 40;
   // Symmetry defect with respect to the stationary density φ.
-  // Relative to the Cauchy–Schwarz scale ‖Af‖‖h‖ + ‖f‖‖Ah‖ in L²(φ vol),
-  // which cannot vanish (⟨Af, h⟩ itself may, for orthogonal modes).
   // h shares f's modes (new amplitudes and phases), so that ⟨Af, h⟩ is not
   // zero merely by orthogonality of Fourier modes.
   TorusTest f = TorusTest::sample(rng), h = TorusTest::sample(rng);
@@ -213,18 +211,11 @@ BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
     h.k[r][0] = f.k[r][0];
     h.k[r][1] = f.k[r][1];
   }
-  double lhs = 0, rhs = 0, nAf = 0, nh = 0, nf = 0, nAh = 0;
+  bf.sym_defect = st.symmetry_defect([&](const VecX& y) { return f(y); },
+                                     [&](const VecX& y) { return base_generator(m, f, y); },
+                                     [&](const VecX& y) { return h(y); },
+                                     [&](const VecX& y) { return base_generator(m, h, y); }, quad);
   VecX x(2);
-  for (int i = 0; i < quad; ++i)
-    for (int j = 0; j < quad; ++j) {
-      x << kTwoPi * i / quad, kTwoPi * j / quad;
-      const double p = st.lebesgue_density(x);
-      const double Af = base_generator(m, f, x), Ah = base_generator(m, h, x);
-      lhs += Af * h(x) * p;
-      rhs += f(x) * Ah * p;
-      nAf += Af * Af * p, nh += h(x) * h(x) * p, nf += f(x) * f(x) * p, nAh += Ah * Ah * p;
-    }
-  bf.sym_defect = std::abs(lhs - rhs) / (std::sqrt(nAf * nh) + std::sqrt(nf * nAh));
   bf.ep = st.entropy_production(quad);
   bf.current = st.max_current(20);
   for (int k = 0; k < 20; ++k) {

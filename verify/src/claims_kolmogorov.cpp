@@ -93,20 +93,13 @@ struct TrigTest {
   }
 };
 
-/// Relative φ-symmetry defect of A on test functions f, g:
-/// |⟨Af, g⟩_φ − ⟨f, Ag⟩_φ| / (|⟨Af, g⟩_φ| + |⟨f, Ag⟩_φ|), n×n trapezoid rule.
+/// φ-symmetry defect of A = ½Δ + ½b on test functions f, h (Kolmogorov tools).
 double symmetry_defect(const TorusMetric& g, const Drift& b, const TorusStationary& st,
                        const TrigTest& f, const TrigTest& h, int n) {
-  double lhs = 0, rhs = 0;
-  VecX q(2);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) {
-      q << kTwoPi * i / n, kTwoPi * j / n;
-      const double p = st.lebesgue_density(q);  // φ vol = p dq
-      lhs += generator(g, b, f, q) * h(q) * p;
-      rhs += f(q) * generator(g, b, h, q) * p;
-    }
-  return std::abs(lhs - rhs) / (std::abs(lhs) + std::abs(rhs));
+  return st.symmetry_defect([&](const VecX& q) { return f(q); },
+                            [&](const VecX& q) { return generator(g, b, f, q); },
+                            [&](const VecX& q) { return h(q); },
+                            [&](const VecX& q) { return generator(g, b, h, q); }, n);
 }
 
 Result check_kolmogorov(const Context& ctx) {
@@ -284,7 +277,6 @@ Result check_epr(const Context& ctx) {
   const double T = 1.0;
   const int steps = ctx.quick ? 20 : 50;
   EprEstimate mc = epr_monte_carlo(cs.g, rot, sr, paths, steps, T, ctx.seed ^ 0x11);
-  EprEstimate mc0 = epr_monte_carlo(cs.g, grad, sg, paths / 4, steps, T, ctx.seed ^ 0x33);
   // Bias budget, measured: Euler–Maruyama is weak order 1, so the bias at
   // h/2 is about the paired difference m(h) − m(h/2) on the same Brownian
   // paths; its own uncertainty (2 paired standard errors) is added.
@@ -297,14 +289,14 @@ Result check_epr(const Context& ctx) {
      << " paths, T=" << T << ": h=" << T / steps << " → " << mc.coarse << " ± " << mc.coarse_se
      << ", h/2 → " << mc.fine << " ± " << mc.fine_se << " (same paths; paired difference "
      << mc.diff << " ± " << mc.diff_se << "), bias budget " << bias
-     << "; gradient drift MC " << mc0.fine << " ± " << mc0.fine_se << "; rule |MC(h/2) − e_p| ≤ "
+     << "; rule |MC(h/2) − e_p| ≤ "
      << k << "σ + bias";
   Result r = statistical_result(mc.fine, ep_rot, mc.fine_se, k, bias, os.str());
-  // Identity parts: e_p = 0 exactly for the reversible (gradient) case up to
-  // Galerkin truncation (1e-9 here), stable under refinement, and the
-  // reversible-case path estimate is consistent with 0.
-  const bool identity_ok = std::abs(ep_grad) < 1e-9 && std::abs(ep_rot - ep_rot_fine) < 1e-8 &&
-                           std::abs(mc0.fine) < k * mc0.fine_se + 1e-12;
+  // Identity parts: e_p = 0 for the reversible (gradient) case up to
+  // Galerkin truncation (1e-9 here), and stable under refinement K=14 → 18.
+  // (No path estimate for the gradient case: there β − d log φ ≡ 0, so it
+  // would vanish identically and test nothing.)
+  const bool identity_ok = std::abs(ep_grad) < 1e-9 && std::abs(ep_rot - ep_rot_fine) < 1e-8;
   // Power: the null hypothesis "e_p = 0" (reversible) is rejected for the
   // non-gradient drift by a wide margin (≥ 2k σ = 8σ).
   const bool power = mc.fine > 2 * k * mc.fine_se;

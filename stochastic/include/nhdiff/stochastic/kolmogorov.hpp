@@ -87,6 +87,15 @@ class TorusStationary {
   double entropy_production(int n) const;
   /// max over the grid of |J|_μ / max φ: zero iff detailed balance.
   double max_current(int n) const;
+  /// φ-symmetry defect of a generator A on test functions f, h:
+  /// |⟨Af, h⟩_φ − ⟨f, Ah⟩_φ| / (‖Af‖‖h‖ + ‖f‖‖Ah‖) in L²(φ vol), n×n
+  /// trapezoid rule.  The Cauchy–Schwarz scale cannot vanish, whereas
+  /// ⟨Af, h⟩ itself may (orthogonal Fourier modes).  Af, Ah: values of A
+  /// applied to f, h at a point.
+  double symmetry_defect(const std::function<double(const VecX&)>& f,
+                         const std::function<double(const VecX&)>& Af,
+                         const std::function<double(const VecX&)>& h,
+                         const std::function<double(const VecX&)>& Ah, int n) const;
 
   const TorusDiffusion& diffusion() const { return d_; }
 
