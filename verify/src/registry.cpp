@@ -1,6 +1,12 @@
 #include "nhdiff/verify/registry.hpp"
 
+#include <cmath>
+#include <initializer_list>
+#include <sstream>
 #include <stdexcept>
+#include <utility>
+
+#include "nhdiff/verify/aggregate.hpp"
 
 namespace nhdiff::verify {
 
@@ -98,12 +104,33 @@ Result Registry::run(const Claim& c, std::uint64_t global_seed, bool quick) cons
   Context ctx;
   ctx.seed = claim_seed(global_seed, c.id);
   ctx.quick = quick;
+  // The scope lets every sample stream of the check report non-finite
+  // samples to this run (and arms the NaN injection when asked for).
+  detail::ClaimScope scope(c.id);
   try {
     r = c.check(ctx);
   } catch (const std::exception& e) {
     r = Result{};
     r.verdict = Verdict::failed;
     r.detail = std::string("check threw: ") + e.what();
+  }
+  if (const std::string nf = scope.nonfinite_note(); !nf.empty()) {
+    r.verdict = Verdict::failed;
+    r.detail += " [non-finite samples: " + nf + "]";
+  }
+  // Whatever the check computed, a verdict other than `failed` needs finite
+  // headline numbers.  stderr is NaN by convention for an identity (no
+  // standard error); a statistical claim must have a finite one.
+  if (r.verdict == Verdict::confirmed || r.verdict == Verdict::corrected) {
+    std::string bad;
+    if (!std::isfinite(r.residual)) bad += " residual";
+    if (!std::isfinite(r.tolerance)) bad += " tolerance";
+    if (c.kind == Kind::statistical ? !std::isfinite(r.stderr_) : std::isinf(r.stderr_))
+      bad += " stderr";
+    if (!bad.empty()) {
+      r.verdict = Verdict::failed;
+      r.detail += " [non-finite" + bad + "]";
+    }
   }
   if (r.verdict == Verdict::corrected && !c.erratum) {
     r.verdict = Verdict::failed;
@@ -112,12 +139,30 @@ Result Registry::run(const Claim& c, std::uint64_t global_seed, bool quick) cons
   return r;
 }
 
+namespace {
+// " [non-finite residual (nan), tolerance (inf)]" for the arguments that are
+// not finite, "" when all are.
+std::string nonfinite_args(std::initializer_list<std::pair<const char*, double>> args) {
+  std::ostringstream os;
+  bool any = false;
+  for (const auto& [name, x] : args) {
+    if (std::isfinite(x)) continue;
+    os << (any ? ", " : " [non-finite ") << name << " (" << x << ")";
+    any = true;
+  }
+  if (any) os << "]";
+  return os.str();
+}
+}  // namespace
+
 Result identity_result(double residual, double tolerance, std::string detail, bool corrected) {
   Result r;
   r.residual = residual;
   r.tolerance = tolerance;
   r.detail = std::move(detail);
-  const bool ok = std::isfinite(residual) && residual <= tolerance;
+  const std::string nf = nonfinite_args({{"residual", residual}, {"tolerance", tolerance}});
+  const bool ok = nf.empty() && residual <= tolerance;
+  r.detail += nf;
   r.verdict = ok ? (corrected ? Verdict::corrected : Verdict::confirmed) : Verdict::failed;
   return r;
 }
@@ -129,7 +174,14 @@ Result statistical_result(double estimate, double expected, double stderr_, doub
   r.stderr_ = stderr_;
   r.tolerance = k * stderr_ + bias_budget;
   r.detail = std::move(detail);
-  const bool ok = std::isfinite(r.residual) && std::isfinite(stderr_) && r.residual <= r.tolerance;
+  const std::string nf = nonfinite_args({{"estimate", estimate},
+                                         {"expected value", expected},
+                                         {"stderr", stderr_},
+                                         {"k", k},
+                                         {"bias budget", bias_budget},
+                                         {"tolerance", r.tolerance}});
+  const bool ok = nf.empty() && r.residual <= r.tolerance;
+  r.detail += nf;
   r.verdict = ok ? (corrected ? Verdict::corrected : Verdict::confirmed) : Verdict::failed;
   return r;
 }
