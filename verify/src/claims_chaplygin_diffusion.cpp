@@ -19,6 +19,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/stochastic/kolmogorov.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -126,7 +127,7 @@ std::vector<Named> models(std::uint64_t seed) {
 // ---- e:AM --------------------------------------------------------------
 template <class Sys>
 void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& rng, int npts,
-                 double& res, double& fibre_spread) {
+                 Extremum& res, Extremum& fibre_spread) {
   const int n = sys.dim_q();
   SystemMetric<Sys> g{sys};
   SysConstraint<Sys> alpha{sys};
@@ -148,11 +149,11 @@ void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& r
       for (int i = 2; i < n; ++i) q(i) = N01(rng);
       MatX u = orthonormal_frame_field(g, q, MatX::Identity(n, n));
       const double AQ = constrained_generator_hessian(g, alpha, fQ, q, u);
-      res = std::max(res, std::abs(AQ - AM) / (1 + std::abs(AM)));
+      res.add(std::abs(AQ - AM) / (1 + std::abs(AM)));
       if (fib == 0)
         first = AQ;
       else
-        fibre_spread = std::max(fibre_spread, std::abs(AQ - first) / (1 + std::abs(AM)));
+        fibre_spread.add(std::abs(AQ - first) / (1 + std::abs(AM)));
     }
   }
 }
@@ -160,7 +161,8 @@ void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& r
 Result check_am(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int npts = ctx.quick ? 25 : 100;
-  double res = 0, spread = 0;
+  auto res = Extremum::max("Q-side vs base generator residual");
+  auto spread = Extremum::max("fibre dependence of the Q-side generator");
   RobotParams r0;
   r0.l = 0.0;
   RobotParams r1;
@@ -180,7 +182,7 @@ Result check_am(const Context& ctx) {
      << ": generator of constrained BM on Q applied to f∘π vs ½Δ^{μ0}f + ½b·df with b the "
         "mechanics layer's convention-free drift; max rel difference "
      << res << ", dependence on the fibre point " << spread << "; tolerance 1e-10 (rounding)";
-  return identity_result(std::max(res, spread), 1e-10, os.str());
+  return identity_result(max_of({res, spread}), 1e-10, os.str());
 }
 
 // ---- thm:chap-diff and thm:main -----------------------------------------
@@ -218,10 +220,12 @@ BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
   VecX x(2);
   bf.ep = st.entropy_production(quad);
   bf.current = st.max_current(20);
+  auto trunc = Extremum::max("Galerkin change of the density (" + bf.name + ")");
   for (int k = 0; k < 20; ++k) {
     x << ang(rng), ang(rng);
-    bf.trunc = std::max(bf.trunc, std::abs(st.density(x) - stf.density(x)) / stf.density(x));
+    trunc.add(std::abs(st.density(x) - stf.density(x)) / stf.density(x));
   }
+  bf.trunc = trunc;
   if (bf.preserved) {
     VecX x0 = VecX::Zero(2);
     auto N = [&](const VecX& y) { return std::exp(m.potential(y, x0)); };
@@ -230,10 +234,12 @@ BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
           return N(y) * std::sqrt(m.reduced_metric_base(y).determinant());
         },
         quad);
+    auto density_err = Extremum::max("|phi/(N/Z) - 1| (" + bf.name + ")");
     for (int k = 0; k < 20; ++k) {
       x << ang(rng), ang(rng);
-      bf.density_err = std::max(bf.density_err, std::abs(st.density(x) * Z / N(x) - 1));
+      density_err.add(std::abs(st.density(x) * Z / N(x) - 1));
     }
+    bf.density_err = density_err;
   }
   return bf;
 }
@@ -256,14 +262,16 @@ Result check_chap_diff(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
   for (const auto& nm : models(ctx.seed % 1000003)) facts.push_back(base_facts(nm, rng));
-  double residual = 0, tol = 0;
+  auto residual = Extremum::max("symmetry defect / density error (preserved measure)");
+  auto tol = Extremum::max("zero level");
   bool ok = true, seen_yes = false, seen_no = false;
   for (const auto& b : facts) {
     const double z = zero_level(b);
-    tol = std::max(tol, z);
+    tol.add(z);
     if (b.preserved) {
       seen_yes = true;
-      residual = std::max({residual, b.sym_defect, b.density_err});
+      residual.add(b.sym_defect);
+      residual.add(b.density_err);
       ok = ok && b.sym_defect <= z && b.density_err <= z;
     } else {
       seen_no = true;
@@ -284,14 +292,19 @@ Result check_main(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
   for (const auto& nm : models(ctx.seed % 1000003)) facts.push_back(base_facts(nm, rng));
-  double residual = 0, tol = 0;
+  auto residual = Extremum::max("current / entropy production / density error (preserved measure)");
+  auto tol = Extremum::max("zero level");
   bool ok = true;
   for (const auto& b : facts) {
     const double z = zero_level(b);
-    tol = std::max(tol, z);
+    tol.add(z);
     const bool reversible = b.current <= z && b.sym_defect <= z;
     const bool zero_ep = std::abs(b.ep) <= z;
-    if (b.preserved) residual = std::max({residual, b.current, std::abs(b.ep), b.density_err});
+    if (b.preserved) {
+      residual.add(b.current);
+      residual.add(std::abs(b.ep));
+      residual.add(b.density_err);
+    }
     // The three statements must agree, with a wide gap when they are false.
     ok = ok && (b.preserved == reversible) && (b.preserved == zero_ep);
     if (!b.preserved) ok = ok && b.ep > 100 * z && b.current > 100 * z;

@@ -10,6 +10,7 @@
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -109,7 +110,8 @@ MatX random_rotation(int n, std::mt19937_64& rng) { return geometry::random_orth
 Result check_nabla_nh(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = 100;
-  double res = 0, res_in_D = 0;
+  auto res = Extremum::max("|nabla^nh_X Y - Pi nabla_X Y|");
+  auto res_in_D = Extremum::max("|alpha(nabla^nh_X Y)|");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     auto X = geometry::RandomVectorField::sample(s.g.dim(), rng);
@@ -123,8 +125,8 @@ Result check_nabla_nh(const Context& ctx) {
     VecX rhs = orthogonal_projection(s.g, s.alpha, s.q) *
                geometry::covariant_derivative(s.g, Xf, Y, s.q);
     const double scale = 1 + geometry::covariant_derivative(s.g, Xf, Y, s.q).norm();
-    res = std::max(res, (lhs - rhs).norm() / scale);
-    res_in_D = std::max(res_in_D, (s.alpha(s.q) * lhs).norm() / scale);
+    res.add((lhs - rhs).norm() / scale);
+    res_in_D.add((s.alpha(s.q) * lhs).norm() / scale);
   }
   // Both sides are sums of O(10²) products of O(1) AD quantities: rounding
   // stays below 1e-13 relative; 1e-11 leaves a factor 100 for conditioning
@@ -134,7 +136,7 @@ Result check_nabla_nh(const Context& ctx) {
   os << N << " random (μ, D, X, Y=ΠZ) in dims 3–4 with 1–2 constraints, seed " << ctx.seed
      << "; max |∇^nh_X Y − Π∇_X Y|/(1+|∇_X Y|) = " << res
      << ", max |α(∇^nh_X Y)| (stays in D) = " << res_in_D << "; tolerance 1e-11 (rounding)";
-  return identity_result(std::max(res, res_in_D), tol, os.str());
+  return identity_result(max_of({res, res_in_D}), tol, os.str());
 }
 
 // ---- prop:Gamma-nh (identity part) and cor:nh-diff ------------------------
@@ -202,12 +204,12 @@ GeneratorForms generator_forms(const Sample& s, const TestFunction& f, std::mt19
 Result check_cor_nh_diff(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = 100;
-  double res = 0;
+  auto res = Extremum::max("nh Hessian vs Hessian form residual");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     TestFunction f = TestFunction::sample(s.g.dim(), rng);
     GeneratorForms gf = generator_forms(s, f, rng);
-    res = std::max(res, std::abs(gf.nh_hessian - gf.hessian) / (1 + std::abs(gf.hessian)));
+    res.add(std::abs(gf.nh_hessian - gf.hessian) / (1 + std::abs(gf.hessian)));
   }
   // Third-order AD through Π's inverse Gram matrix: rounding ~1e-13
   // relative; 1e-10 allows the O(100) conditioning of nested derivatives.
@@ -267,10 +269,7 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
   std::mt19937_64 rng(seed);
   std::normal_distribution<double> N01;
   const double f0 = f(s.q);
-  struct Acc {
-    double s1 = 0, s2 = 0;
-    void add(double v) { s1 += v, s2 += v * v; }
-  } est, tb, hb;
+  Moments est("frame-bundle estimate R"), tb("t-remainder"), hb("h-bias");
   auto heun = [&](VecX& x, const VecX& dW) {
     MatX Fa = fields(x);
     VecX xp = x + Fa * dW;
@@ -308,10 +307,7 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
     tb.add(Rf2 - Rf);
     hb.add(Rc - Rf);
   }
-  auto ms = [&](const Acc& a, double& m, double& se) {
-    m = a.s1 / paths;
-    se = std::sqrt(std::max(0.0, (a.s2 - paths * m * m) / (paths - 1)) / paths);
-  };
+  auto ms = [&](const Moments& a, double& m, double& se) { a.mean_se(paths, m, se); };
   McOut o{};
   ms(est, o.estimate, o.se);
   ms(tb, o.t_bias, o.t_bias_se);
@@ -322,15 +318,17 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
 Result check_gamma_nh(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = ctx.quick ? 40 : 100;
-  double r_frames = 0, r_hess = 0, r_fb = 0;
+  auto r_frames = Extremum::max("paper form in two frames");
+  auto r_hess = Extremum::max("paper form vs Hessian form");
+  auto r_fb = Extremum::max("frame-bundle generator vs Hessian form");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     TestFunction f = TestFunction::sample(s.g.dim(), rng);
     GeneratorForms gf = generator_forms(s, f, rng);
     const double sc = 1 + std::abs(gf.hessian);
-    r_frames = std::max(r_frames, std::abs(gf.paper_R1 - gf.paper_R2) / sc);
-    r_hess = std::max(r_hess, std::abs(gf.paper_R1 - gf.hessian) / sc);
-    r_fb = std::max(r_fb, std::abs(gf.frame_bundle - gf.hessian) / sc);
+    r_frames.add(std::abs(gf.paper_R1 - gf.paper_R2) / sc);
+    r_hess.add(std::abs(gf.paper_R1 - gf.hessian) / sc);
+    r_fb.add(std::abs(gf.frame_bundle - gf.hessian) / sc);
   }
   const double tol_id = 1e-10;  // rounding of third-order AD (see cor:nh-diff)
   // Simulation on the frame bundle at one random system/point/frame.
@@ -388,7 +386,7 @@ Result check_gamma_nh(const Context& ctx) {
 Result check_equ(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = 100;
-  double res = 0;
+  auto res = Extremum::max("|S^DF(u k, w) - S^DF(u, k w) k|");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     const int n = s.g.dim();
@@ -409,7 +407,7 @@ Result check_equ(const Context& ctx) {
     }
     geometry::Frame<double> d = geometry::frame_split(rhs0);
     VecX rhs = geometry::frame_join<double>(d.q, MatX(d.e * k));
-    res = std::max(res, (lhs - rhs).norm() / (1 + lhs.norm()));
+    res.add((lhs - rhs).norm() / (1 + lhs.norm()));
   }
   std::ostringstream os;
   os << N << " random (μ, D, frame u, k ∈ O(d) incl. reflections, w) in dims 3–4, seed "
@@ -422,7 +420,8 @@ Result check_equ(const Context& ctx) {
 Result check_pi_pi(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = 100;
-  double res = 0, res_bad = 1e300;
+  auto res = Extremum::max("|Pi T rho xi - T rho Pi_F xi|");
+  auto res_bad = Extremum::min("defect with Hor and Ver coupled", 1e300);
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     const int n = s.g.dim();
@@ -475,9 +474,9 @@ Result check_pi_pi(const Context& ctx) {
       VecX xi = E * cvec, xiP = E * (PF * cvec);
       const double d = (P * xi.head(n) - xiP.head(n)).norm() / (1 + xi.head(n).norm());
       if (variant == 0)
-        res = std::max(res, d);
+        res.add(d);
       else
-        res_bad = std::min(res_bad, d);
+        res_bad.add(d);
     }
   }
   std::ostringstream os;

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "claims_geometry_common.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/geometry/parallel_transport.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
 
@@ -35,19 +36,23 @@ Result check_hv_dec(const Context& ctx) {
   // each with local error ≤ tol·(1+|x|)): bounded by 100·tol (safety factor
   // 100) relative to the scale, plus rounding of the O(n³) right-hand side.
   const double ode_tol = 100 * opt.abs_tol + 1e-12;
-  double alg = 0, ode_pt = 0, ode_flow_q = 0, metric_pres = 0, kmax = 0;
+  auto alg = Extremum::max("projector/kernel identity residual");
+  auto ode_pt = Extremum::max("ODE parallel transport residual");
+  auto ode_flow_q = Extremum::max("base curve residual");
+  auto metric_pres = Extremum::max("mu(v,w) conservation residual");
+  auto kmax = Extremum::max("cond(mu)");
   for (int i = 0; i < N; ++i) {
     const int n = geo::sample_dim(i);
     geo::TQPoint p = geo::sample_tq(n, rng);
     const auto& g = p.g;
-    kmax = std::max(kmax, cond(g(p.q)));
+    kmax.add(cond(g(p.q)));
     VecX A = random_vector(n, rng), B = random_vector(n, rng), w = random_vector(n, rng);
     VecX X = join<double>(A, B);
     HVSplit<double> hv = hv_dec(g, p.q, p.v, X);
     MatX Ph = horizontal_projector(g, p.q, p.v), Pv = vertical_projector(g, p.q, p.v);
     MatX I = MatX::Identity(2 * n, 2 * n);
     const double sc = geo::scale_of(Ph);
-    auto upd = [&](double r) { alg = std::max(alg, r / sc); };
+    auto upd = [&](double r) { alg.add(r / sc); };
     upd((hv.hor + hv.ver - X).cwiseAbs().maxCoeff());
     upd((Ph * Ph - Ph).cwiseAbs().maxCoeff());
     upd((Pv * Pv - Pv).cwiseAbs().maxCoeff());
@@ -89,15 +94,15 @@ Result check_hv_dec(const Context& ctx) {
     x0 << p.q, p.v, w;
     VecX x1 = integrate_ode(flow, x0, 0.0, 1.0, opt);
     const double s1 = 1.0 + V1.cwiseAbs().maxCoeff();
-    ode_flow_q = std::max(ode_flow_q, (x1.head(n) - curve(1.0)).cwiseAbs().maxCoeff() / s1);
-    ode_pt = std::max(ode_pt, (x1.segment(n, n) - V1.col(0)).cwiseAbs().maxCoeff() / s1);
-    ode_pt = std::max(ode_pt, (x1.segment(2 * n, n) - V1.col(1)).cwiseAbs().maxCoeff() / s1);
+    ode_flow_q.add((x1.head(n) - curve(1.0)).cwiseAbs().maxCoeff() / s1);
+    ode_pt.add((x1.segment(n, n) - V1.col(0)).cwiseAbs().maxCoeff() / s1);
+    ode_pt.add((x1.segment(2 * n, n) - V1.col(1)).cwiseAbs().maxCoeff() / s1);
     // Metric compatibility along the transport: μ(v, w) is conserved.
     MatX mu0 = g(p.q), mu1 = g(curve(1.0));
     const VecX v1 = V1.col(0), w1 = V1.col(1);
     const double ip_sc = 1.0 + std::abs(p.v.dot(mu0 * p.v)) + std::abs(w.dot(mu0 * w));
-    metric_pres = std::max(metric_pres, std::abs(v1.dot(mu1 * w1) - p.v.dot(mu0 * w)) / ip_sc);
-    metric_pres = std::max(metric_pres, std::abs(v1.dot(mu1 * v1) - p.v.dot(mu0 * p.v)) / ip_sc);
+    metric_pres.add(std::abs(v1.dot(mu1 * w1) - p.v.dot(mu0 * w)) / ip_sc);
+    metric_pres.add(std::abs(v1.dot(mu1 * v1) - p.v.dot(mu0 * p.v)) / ip_sc);
   }
   std::vector<geo::SubCheck> subs = {
       {"projector/kernel identities", alg, kAlgTol},
@@ -112,7 +117,7 @@ Result check_hv_dec(const Context& ctx) {
                   "K(vl w)=w; then v, w transported along a quadratic curve over [0,1] by "
                   "horiz_cond (RKF78, abs=rel=1e-12) vs the flow of the hv_dec horizontal part "
                   "with t-dependent vertical junk added.",
-                  N, ctx.seed, kmax),
+                  N, ctx.seed, kmax.value()),
       "Tolerances: algebraic = n^3 kappa eps with n<=6, kappa<=20 (1e-12, relative to "
       "1+max|P|); ODE = 100 x requested tolerance (safety factor 100 for the global error "
       "of <= ~50 controlled steps) + 1e-12 rounding.");
@@ -122,16 +127,20 @@ Result check_hv_dec(const Context& ctx) {
 Result check_omega(const Context& ctx) {
   auto rng = ctx.rng();
   const int N = geo::n_points(ctx);
-  double r_expr = 0, r_dtheta = 0, r_formula = 0, r_basis = 0, kmax = 0;
+  auto r_expr = Extremum::max("Omega_expression(X,Y) residual");
+  auto r_dtheta = Extremum::max("-d(theta) residual");
+  auto r_formula = Extremum::max("(A,B,C,D) formula residual");
+  auto r_basis = Extremum::max("Omega_expression basis residual");
+  auto kmax = Extremum::max("cond(mu)");
   for (int i = 0; i < N; ++i) {
     const int n = geo::sample_dim(i);
     geo::TQPoint p = geo::sample_tq(n, rng);
     const auto& g = p.g;
-    kmax = std::max(kmax, cond(g(p.q)));
+    kmax.add(cond(g(p.q)));
     MatX W = riemannian_omega(g, p.q, p.v);
     MatX Wd = omega_by_exterior_derivative(g, p.q, p.v);
     const double sc = geo::scale_of(W);
-    r_dtheta = std::max(r_dtheta, (W - Wd).cwiseAbs().maxCoeff() / sc);
+    r_dtheta.add((W - Wd).cwiseAbs().maxCoeff() / sc);
     VecX X = random_vector(2 * n, rng), Y = random_vector(2 * n, rng);
     const double e_expr = omega_expression(g, p.q, p.v, X, Y);
     const double e_coord = X.dot(W * Y);
@@ -147,15 +156,15 @@ Result check_omega(const Context& ctx) {
         e_form += c * (A(ii) * C(j) - A(j) * C(ii)) + mu(ii, j) * (A(ii) * D(j) - C(ii) * B(j));
       }
     const double s2 = sc * (1.0 + X.cwiseAbs().maxCoeff()) * (1.0 + Y.cwiseAbs().maxCoeff());
-    r_expr = std::max(r_expr, std::abs(e_expr - e_coord) / s2);
-    r_formula = std::max(r_formula, std::abs(e_form - e_coord) / s2);
+    r_expr.add(std::abs(e_expr - e_coord) / s2);
+    r_formula.add(std::abs(e_form - e_coord) / s2);
     // Omega_expression on coordinate basis vectors rebuilds the whole matrix.
     MatX We(2 * n, 2 * n);
     for (int a = 0; a < 2 * n; ++a)
       for (int b = 0; b < 2 * n; ++b)
         We(a, b) = omega_expression(g, p.q, p.v, VecX(VecX::Unit(2 * n, a)),
                                     VecX(VecX::Unit(2 * n, b)));
-    r_basis = std::max(r_basis, (We - W).cwiseAbs().maxCoeff() / sc);
+    r_basis.add((We - W).cwiseAbs().maxCoeff() / sc);
   }
   std::vector<geo::SubCheck> subs = {
       {"Omega_expression(X,Y) vs riemannian_omega", r_expr, kAlgTol},
@@ -167,7 +176,7 @@ Result check_omega(const Context& ctx) {
       subs,
       fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6 (max cond {:.3g}), "
                   "random X, Y in T(TQ); Omega = -d theta, wedge and d without 1/2.",
-                  N, ctx.seed, kmax),
+                  N, ctx.seed, kmax.value()),
       "Tolerance n^3 kappa eps (n<=6, kappa<=20) = 1e-12 relative to "
       "(1+max|Omega|)(1+|X|)(1+|Y|).");
 }
@@ -176,7 +185,11 @@ Result check_omega(const Context& ctx) {
 Result check_sigma_volume(const Context& ctx) {
   auto rng = ctx.rng();
   const int N = geo::n_points(ctx);
-  double r_sd_pf = 0, r_pf_det = 0, min_pf = 1e300, max_offdiag = 0, max_qq_dev = 0;
+  auto r_sd_pf = Extremum::max("sqrt det sigma vs Pf residual");
+  auto r_pf_det = Extremum::max("Pf vs det mu residual");
+  auto min_pf = Extremum::min("Pf/det mu", 1e300);
+  auto max_offdiag = Extremum::max("off-diagonal block of sigma");
+  auto max_qq_dev = Extremum::max("qq block of sigma minus mu");
   for (int i = 0; i < N; ++i) {
     const int n = geo::sample_dim(i);
     geo::TQPoint p = geo::sample_tq(n, rng);
@@ -191,17 +204,17 @@ Result check_sigma_volume(const Context& ctx) {
     // Relative error of an LU determinant / Pfaffian of a 2n×2n matrix is
     // ≲ 2n·κ·ε; the residual below is divided by that factor.
     const double norm = 2.0 * n * ks;
-    r_sd_pf = std::max(r_sd_pf, std::abs(sd - pf) / std::abs(dm) / norm);
-    r_pf_det = std::max(r_pf_det, std::abs(pf - dm) / std::abs(dm) / norm);
-    min_pf = std::min(min_pf, pf / dm);
+    r_sd_pf.add(std::abs(sd - pf) / std::abs(dm) / norm);
+    r_pf_det.add(std::abs(pf - dm) / std::abs(dm) / norm);
+    min_pf.add(pf / dm);
     // The paper's proof asserts σ(∂q^i, ∂q̇^j) = 0 and σ(∂q^i, ∂q^j) = μ_ij
     // in coordinates: record how far from true that is.
-    max_offdiag = std::max(max_offdiag, sig.bottomLeftCorner(n, n).cwiseAbs().maxCoeff());
-    max_qq_dev = std::max(max_qq_dev, (sig.topLeftCorner(n, n) - mu).cwiseAbs().maxCoeff());
+    max_offdiag.add(sig.bottomLeftCorner(n, n).cwiseAbs().maxCoeff());
+    max_qq_dev.add((sig.topLeftCorner(n, n) - mu).cwiseAbs().maxCoeff());
   }
   // Orientation: Ω^m/m! must be a positive multiple of the σ-volume in the
   // symplectic ordering; a sign error shows as pf/det μ = −1.
-  const double orient = std::abs(std::min(0.0, min_pf));
+  const double orient = std::abs(min_of({0.0, min_pf}));
   std::vector<geo::SubCheck> subs = {
       {"sqrt det sigma vs Pf(Omega) in symplectic ordering (rel. / (2n cond sigma))", r_sd_pf,
        16 * kEps},
@@ -218,7 +231,7 @@ Result check_sigma_volume(const Context& ctx) {
                   "is mu + Gamma~^T mu Gamma~ (max deviation from mu {:.3g}); "
                   "det sigma = det(mu)^2 still holds because sigma = T^T diag(mu, mu) T with "
                   "T = [[I, 0], [Gamma~, I]] unimodular.",
-                  N, ctx.seed, max_offdiag, max_qq_dev),
+                  N, ctx.seed, max_offdiag.value(), max_qq_dev.value()),
       "Tolerance 16 eps on the relative error divided by 2n cond(sigma) (LU determinant and "
       "Parlett-Reid Pfaffian backward error).");
 }

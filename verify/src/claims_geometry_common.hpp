@@ -49,18 +49,6 @@ inline constexpr double kCondBound = 20.0;
 /// large entries and absolute for small ones).
 inline double scale_of(const MatX& A) { return 1.0 + A.cwiseAbs().maxCoeff(); }
 
-/// Running maximum of residual/scale, with the place where it occurred.
-struct MaxTracker {
-  double worst = 0.0;
-  int at = -1;
-  void add(double r, int i) {
-    if (!(r <= worst)) {  // NaN propagates as worst
-      worst = r;
-      at = i;
-    }
-  }
-};
-
 }  // namespace nhdiff::verify::geo
 
 namespace nhdiff::verify::geo {

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "claims_geometry_common.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/parallel_transport.hpp"
 
@@ -20,13 +21,20 @@ Result check_hor_om(const Context& ctx) {
   opt.abs_tol = 1e-12;
   opt.rel_tol = 1e-12;
   const double ode_tol = 100 * opt.abs_tol + 1e-12;
-  double r_flow = 0, r_defect = 0, r_omega_h = 0, r_omega_v = 0, r_tangent = 0, r_eq_L = 0,
-         r_eq_hl = 0, power = 1e300, kmu = 0;
+  auto r_flow = Extremum::max("parallel frame flow residual");
+  auto r_defect = Extremum::max("frame defect after the flow");
+  auto r_omega_h = Extremum::max("omega on horizontal vectors");
+  auto r_omega_v = Extremum::max("omega(0, eA) - A");
+  auto r_tangent = Extremum::max("d(e'mu e)(L_i)");
+  auto r_eq_L = Extremum::max("equivariance residual of L");
+  auto r_eq_hl = Extremum::max("equivariance residual of hl");
+  auto power = Extremum::min("defect rate of the flipped-sign lift", 1e300);
+  auto kmu = Extremum::max("cond(mu)");
   for (int it = 0; it < N; ++it) {
     const int n = geo::sample_dim(it);
     RandomMetric g = RandomMetric::sample(n, rng);
     VecX q = random_point(n, rng);
-    kmu = std::max(kmu, geo::cond(g(q)));
+    kmu.add(geo::cond(g(q)));
     MatX e = random_frame(g, q, rng);
     VecX x = frame_join<double>(q, e);
     const int D = n + n * n;
@@ -36,15 +44,13 @@ Result check_hor_om(const Context& ctx) {
     const double sc = 1.0 + L.cwiseAbs().maxCoeff();
     // Connection form: kills horizontal vectors, reproduces A on the
     // fundamental field (0, eA) of A ∈ so(d).
-    r_omega_h = std::max(r_omega_h, frame_connection_form(g, x, hw).cwiseAbs().maxCoeff() / sc);
+    r_omega_h.add(frame_connection_form(g, x, hw).cwiseAbs().maxCoeff() / sc);
     for (int i = 0; i < n; ++i)
-      r_omega_h = std::max(
-          r_omega_h, frame_connection_form(g, x, VecX(L.col(i))).cwiseAbs().maxCoeff() / sc);
+      r_omega_h.add(frame_connection_form(g, x, VecX(L.col(i))).cwiseAbs().maxCoeff() / sc);
     MatX Araw = MatX::Random(n, n);
     MatX Askew = Araw - Araw.transpose();
     VecX fund = frame_join<double>(VecX::Zero(n), MatX(e * Askew));
-    r_omega_v = std::max(
-        r_omega_v, (frame_connection_form(g, x, fund) - Askew).cwiseAbs().maxCoeff() / sc);
+    r_omega_v.add((frame_connection_form(g, x, fund) - Askew).cwiseAbs().maxCoeff() / sc);
     // L_i tangent to F: the derivative of eᵀμ(q)e along L_i vanishes (AD).
     auto gram = [&g, n](const auto& y) {
       using T = typename std::decay_t<decltype(y)>::Scalar;
@@ -53,7 +59,7 @@ Result check_hor_om(const Context& ctx) {
       return Vec<T>(Eigen::Map<const Vec<T>>(M.data(), n * n));
     };
     MatX Jg = ad::jacobian(gram, x);
-    r_tangent = std::max(r_tangent, (Jg * L).cwiseAbs().maxCoeff() / sc);
+    r_tangent.add((Jg * L).cwiseAbs().maxCoeff() / sc);
     {  // power: the lift with the sign of Γ flipped leaves F
       MatX Lf = L;
       for (int c = 0; c < n; ++c) {
@@ -62,7 +68,7 @@ Result check_hor_om(const Context& ctx) {
         hlw.tail(n * n) = -col.tail(n * n);
         Lf.col(c) = hlw;
       }
-      power = std::min(power, (Jg * Lf).cwiseAbs().maxCoeff() / sc);
+      power.add((Jg * Lf).cwiseAbs().maxCoeff() / sc);
     }
     // O(d)-equivariance: T R_G · L_i(x) = Σ_j G_ij L_j(x·G), and
     // T R_G · hl_x(w) = hl_{x·G}(w).  T R_G by AD of the action.
@@ -70,10 +76,9 @@ Result check_hor_om(const Context& ctx) {
     MatX JR = ad::jacobian([&Gm](const auto& y) { return frame_right_action(y, Gm); }, x);
     VecX xG = frame_right_action(x, Gm);
     MatX LG = canonical_horizontal_fields(g, xG);
-    r_eq_L = std::max(r_eq_L, (JR * L - LG * Gm.transpose()).cwiseAbs().maxCoeff() / sc);
+    r_eq_L.add((JR * L - LG * Gm.transpose()).cwiseAbs().maxCoeff() / sc);
     Frame<double> fG = frame_split(xG);
-    r_eq_hl = std::max(r_eq_hl,
-                       (JR * hw - frame_horizontal_lift(g, fG.q, fG.e, w)).cwiseAbs().maxCoeff() / sc);
+    r_eq_hl.add((JR * hw - frame_horizontal_lift(g, fG.q, fG.e, w)).cwiseAbs().maxCoeff() / sc);
     // Definition: the horizontal space is spanned by velocities of frames
     // parallel along curves.  Transport e along c(t) = q + tA + ½t²Z by the
     // ODE (parallel_transport, column by column) and compare with the flow
@@ -93,8 +98,8 @@ Result check_hor_om(const Context& ctx) {
     VecX y1 = integrate_ode(flow, x, 0.0, 1.0, opt);
     VecX ref = frame_join<double>(curve(1.0), E1);
     const double s1 = 1.0 + ref.cwiseAbs().maxCoeff();
-    r_flow = std::max(r_flow, (y1 - ref).cwiseAbs().maxCoeff() / s1);
-    r_defect = std::max(r_defect, frame_defect(g, y1));
+    r_flow.add((y1 - ref).cwiseAbs().maxCoeff() / s1);
+    r_defect.add(frame_defect(g, y1));
     (void)D;
   }
   const double tol_alg = 1e-12;  // n³κε, n ≤ 6, κ(μ) ≤ 20, frames O(1)
@@ -114,7 +119,7 @@ Result check_hor_om(const Context& ctx) {
                   "frames (both orientations), Haar-random G in O(d), T R_G by AD; parallel "
                   "frames along quadratic curves over [0,1] by RKF78 (abs=rel=1e-12). Power: the lift "
                   "with the sign of Gamma flipped has d(e'mu e)(L) >= {:.3g} at every point.",
-                  N, ctx.seed, power),
+                  N, ctx.seed, power.value()),
       "Tolerances: algebraic 1e-12 = n^3 kappa eps (n<=6, kappa<=20); ODE 100 x requested "
       "tolerance (safety factor 100 for the global error) + 1e-12 rounding.");
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "claims_geometry_common.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
 
 namespace nhdiff::verify {
@@ -16,8 +17,19 @@ using geo::kEps;
 Result check_sasaki(const Context& ctx) {
   auto rng = ctx.rng();
   const int N = geo::n_points(ctx);
-  double r_block = 0, r_def = 0, r_i = 0, r_ii = 0, r_iii = 0, r_hh = 0, r_hv = 0, r_vh = 0,
-         r_vv = 0, min_off = 1e300, kmax = 0, power = 0, kmu = 0;
+  auto r_block = Extremum::max("sasaki_metric block residual");
+  auto r_def = Extremum::max("sigma definition residual");
+  auto r_i = Extremum::max("(i) residual");
+  auto r_ii = Extremum::max("(ii) residual");
+  auto r_iii = Extremum::max("(iii) residual");
+  auto r_hh = Extremum::max("nabla hh residual");
+  auto r_hv = Extremum::max("nabla hv residual");
+  auto r_vh = Extremum::max("nabla vh residual");
+  auto r_vv = Extremum::max("nabla vv residual");
+  auto min_off = Extremum::min("max-entry of the off-diagonal block", 1e300);
+  auto kmax = Extremum::max("cond(sigma)");
+  auto power = Extremum::max("sign-flipped Kowalski residual");
+  auto kmu = Extremum::max("cond(mu)");
   for (int it = 0; it < N; ++it) {
     const int n = geo::sample_dim(it);
     geo::TQPoint p = geo::sample_tq(n, rng);
@@ -25,7 +37,7 @@ Result check_sasaki(const Context& ctx) {
     const VecX& q = p.q;
     const VecX& v = p.v;
     MatX mu = g(q);
-    kmu = std::max(kmu, geo::cond(mu));
+    kmu.add(geo::cond(mu));
     Tensor3<double> G = christoffel(g, q);
     MatX Gt = contract_first(G, v);  // Γ̃^i_k = Γ^i_jk v^j
     MatX sig = sasaki_metric(g, q, v);
@@ -33,14 +45,14 @@ Result check_sasaki(const Context& ctx) {
     // Explicit block form [[μ + Γ̃ᵀμΓ̃, Γ̃ᵀμ], [μΓ̃, μ]].
     MatX expl(2 * n, 2 * n);
     expl << mu + Gt.transpose() * mu * Gt, Gt.transpose() * mu, mu * Gt, mu;
-    r_block = std::max(r_block, (sig - expl).cwiseAbs().maxCoeff() / sc);
-    min_off = std::min(min_off, (mu * Gt).cwiseAbs().maxCoeff());
+    r_block.add((sig - expl).cwiseAbs().maxCoeff() / sc);
+    min_off.add((mu * Gt).cwiseAbs().maxCoeff());
     // Definition σ(X,Y) = μ(TτX,TτY) + μ(KX,KY) through connector().
     VecX X = random_vector(2 * n, rng), Y = random_vector(2 * n, rng);
     VecX KX = connector(g, q, v, X), KY = connector(g, q, v, Y);
     const double sdef = VecX(X.head(n)).dot(mu * VecX(Y.head(n))) + KX.dot(mu * KY);
     const double s2 = sc * (1 + X.cwiseAbs().maxCoeff()) * (1 + Y.cwiseAbs().maxCoeff());
-    r_def = std::max(r_def, std::abs(X.dot(sig * Y) - sdef) / s2);
+    r_def.add(std::abs(X.dot(sig * Y) - sdef) / s2);
     // (i) Tτ: (Hor, σ) → (TQ, μ) is an isometry; (ii) Hor ⊥σ Ver;
     // (iii) vl is an isometry onto Ver.
     VecX A = random_vector(n, rng), C = random_vector(n, rng), w = random_vector(n, rng),
@@ -49,10 +61,10 @@ Result check_sasaki(const Context& ctx) {
     VecX vw = vertical_lift(w), vz = vertical_lift(z);
     const double s3 = sc * (1 + A.cwiseAbs().maxCoeff() + w.cwiseAbs().maxCoeff()) *
                       (1 + C.cwiseAbs().maxCoeff() + z.cwiseAbs().maxCoeff());
-    r_i = std::max(r_i, std::abs(hA.dot(sig * hC) - A.dot(mu * C)) / s3);
-    r_ii = std::max(r_ii, std::abs(hA.dot(sig * vz)) / s3);
-    r_ii = std::max(r_ii, std::abs(vw.dot(sig * hC)) / s3);
-    r_iii = std::max(r_iii, std::abs(vw.dot(sig * vz) - w.dot(mu * z)) / s3);
+    r_i.add(std::abs(hA.dot(sig * hC) - A.dot(mu * C)) / s3);
+    r_ii.add(std::abs(hA.dot(sig * vz)) / s3);
+    r_ii.add(std::abs(vw.dot(sig * hC)) / s3);
+    r_iii.add(std::abs(vw.dot(sig * vz) - w.dot(mu * z)) / s3);
 
     // Kowalski's formulas at u = (q, v), vector fields X, Y on Q.
     RandomVectorField Xf = RandomVectorField::sample(n, rng), Yf = RandomVectorField::sample(n, rng);
@@ -86,16 +98,16 @@ Result check_sasaki(const Context& ctx) {
     VecX e_vh = 0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Xq, Yq));
     const double s4 = 1 + e_hh.cwiseAbs().maxCoeff() + e_hv.cwiseAbs().maxCoeff() +
                       e_vh.cwiseAbs().maxCoeff() + sc;
-    r_hh = std::max(r_hh, (hh - e_hh).cwiseAbs().maxCoeff() / s4);
-    r_hv = std::max(r_hv, (hv - e_hv).cwiseAbs().maxCoeff() / s4);
-    r_vh = std::max(r_vh, (vh - e_vh).cwiseAbs().maxCoeff() / s4);
-    r_vv = std::max(r_vv, vv.cwiseAbs().maxCoeff() / s4);
+    r_hh.add((hh - e_hh).cwiseAbs().maxCoeff() / s4);
+    r_hv.add((hv - e_hv).cwiseAbs().maxCoeff() / s4);
+    r_vh.add((vh - e_vh).cwiseAbs().maxCoeff() / s4);
+    r_vv.add(vv.cwiseAbs().maxCoeff() / s4);
     // Power: the same comparison with the curvature terms' signs flipped.
     VecX w_hh = horizontal_lift(g, q, v, nablaXY) + 0.5 * vertical_lift(riemann_apply(R, Xq, Yq, v));
     VecX w_vh = -0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Xq, Yq));
-    power = std::max(power, std::max((hh - w_hh).cwiseAbs().maxCoeff(), (vh - w_vh).cwiseAbs().maxCoeff()) / s4);
+    power.add(max_of({(hh - w_hh).cwiseAbs().maxCoeff(), (vh - w_vh).cwiseAbs().maxCoeff()}) / s4);
     Eigen::SelfAdjointEigenSolver<MatX> es(sig, Eigen::EigenvaluesOnly);
-    kmax = std::max(kmax, es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff());
+    kmax.add(es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff());
   }
   // Tolerances.  Algebraic parts: n³κ(μ)ε ≤ 1e-12 (n ≤ 6, κ(μ) ≤ 20).
   // Kowalski: Christoffel symbols of the 2n-dimensional σ use σ⁻¹ and ∂σ,
@@ -125,7 +137,7 @@ Result check_sasaki(const Context& ctx) {
                   "{:.3g}): sigma is not block-diagonal in (q, qdot). max cond(sigma) {:.3g}. Power: "
                   "with the signs of the curvature terms flipped the Kowalski residual is "
                   "{:.3g}, far above tolerance.",
-                  N, ctx.seed, min_off, kmax, power),
+                  N, ctx.seed, min_off.value(), kmax.value(), power.value()),
       "Tolerances: algebraic 1e-12 = n^3 kappa(mu) eps; Kowalski (2n)^3 kappa(sigma) eps with "
       "the largest kappa(sigma) met, relative to 1 + max|entries|.");
 }

@@ -11,6 +11,7 @@
 
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/stochastic/kolmogorov.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -109,13 +110,17 @@ Result check_kolmogorov(const Context& ctx) {
   // (2) b = grad log φ ⇒ A*φ = 0, pointwise by AD at random points, with
   // A*φ = ½Δφ − ½div(φb) (adjoint w.r.t. vol).  Rounding of the second
   // derivatives (a few hundred ulp of the terms' size) bounds the residual.
-  double r2 = 0;
+  auto r2 = Extremum::max("relative |A* e^U|");
   int npts = 0;
   // (4) Galerkin stationary density vs e^U/Z (gradient case).
-  double r4 = 0, trunc = 0;
+  auto r4 = Extremum::max("relative Galerkin density error");
+  auto trunc = Extremum::max("Galerkin truncation change");
   // (1), (3): symmetry defect and current — ~0 for gradient, large otherwise.
-  double sym_grad = 0, cur_grad = 0, sym_other = 1e300, cur_other = 1e300;
-  double minp = 1e300;
+  auto sym_grad = Extremum::max("symmetry defect, gradient drift");
+  auto cur_grad = Extremum::max("max current, gradient drift");
+  auto sym_other = Extremum::min("symmetry defect, non-gradient drift", 1e300);
+  auto cur_other = Extremum::min("max current, non-gradient drift", 1e300);
+  auto minp = Extremum::min("stationary density, non-gradient drift", 1e300);
   std::uniform_real_distribution<double> ang(0, kTwoPi), cf(-1, 1);
   for (int c = 0; c < ncases; ++c) {
     Case cs = random_case(rng);
@@ -135,7 +140,7 @@ Result check_kolmogorov(const Context& ctx) {
                                      return decltype(grad(p))(exp(cs.U(p)) * grad(p));
                                    },
                                    q);
-      r2 = std::max(r2, std::abs(lap - div) / (std::abs(lap) + std::abs(div) + 1e-300));
+      r2.add(std::abs(lap - div) / (std::abs(lap) + std::abs(div) + 1e-300));
     }
     auto dg = stochastic::make_torus_diffusion(cs.g, grad);
     TorusStationary st(dg, K), stf(dg, Kfine);
@@ -147,20 +152,20 @@ Result check_kolmogorov(const Context& ctx) {
       VecX q(2);
       q << ang(rng), ang(rng);
       const double exact = std::exp(cs.U(q)) / Z;
-      r4 = std::max(r4, std::abs(st.density(q) - exact) / exact);
-      trunc = std::max(trunc, std::abs(st.density(q) - stf.density(q)) / exact);
+      r4.add(std::abs(st.density(q) - exact) / exact);
+      trunc.add(std::abs(st.density(q) - stf.density(q)) / exact);
     }
     TrigTest f{}, h{};
     for (double& x : f.c) x = cf(rng);
     for (double& x : h.c) x = cf(rng);
-    sym_grad = std::max(sym_grad, symmetry_defect(cs.g, grad, st, f, h, quad));
-    cur_grad = std::max(cur_grad, st.max_current(24));
+    sym_grad.add(symmetry_defect(cs.g, grad, st, f, h, quad));
+    cur_grad.add(st.max_current(24));
     for (int kind = 0; kind < 2; ++kind) {
       Drift other{cs.g, cs.U, kind == 0 ? 0.6 : 0.0, kind == 1 ? 0.8 : 0.0};
       TorusStationary so(stochastic::make_torus_diffusion(cs.g, other), K);
-      minp = std::min(minp, so.min_density(32));
-      sym_other = std::min(sym_other, symmetry_defect(cs.g, other, so, f, h, quad));
-      cur_other = std::min(cur_other, so.max_current(24));
+      minp.add(so.min_density(32));
+      sym_other.add(symmetry_defect(cs.g, other, so, f, h, quad));
+      cur_other.add(so.max_current(24));
     }
   }
   // Tolerances.  (2): 1e-11 relative — the two sides are sums of O(1) terms
@@ -172,7 +177,7 @@ Result check_kolmogorov(const Context& ctx) {
   // rule on 48² points is exact up to the same spectral order.
   const double tol_trunc = 10 * trunc + 1e-12;
   const double tol_2 = 1e-11;
-  const double residual = std::max({r2 / tol_2 * tol_trunc, r4, sym_grad, cur_grad});
+  const double residual = max_of({r2 / tol_2 * tol_trunc, r4, sym_grad, cur_grad});
   // Power: the non-gradient drifts must violate symmetry and detailed
   // balance by at least 1000× the gradient-case tolerance.
   const bool power = sym_other > 1000 * tol_trunc && cur_other > 1000 * tol_trunc && minp > 0;
@@ -209,13 +214,14 @@ EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusSta
   const auto& d = st.diffusion();
   double pmax = 0;
   {
+    auto grid_max = Extremum::max("stationary density on the 64x64 grid");
     VecX q(2);
     for (int i = 0; i < 64; ++i)
       for (int j = 0; j < 64; ++j) {
         q << kTwoPi * i / 64, kTwoPi * j / 64;
-        pmax = std::max(pmax, st.lebesgue_density(q));
+        grid_max.add(st.lebesgue_density(q));
       }
-    pmax *= 1.2;  // margin over the grid maximum of a smooth density
+    pmax = grid_max * 1.2;  // margin over the grid maximum of a smooth density
   }
   auto w = [&](const VecX& q) {  // β − d log φ
     return VecX(b.form(q) - st.dlog_density(q));
@@ -228,7 +234,7 @@ EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusSta
     x += dx;
   };
   const double h = T / steps;
-  double sf = 0, sf2 = 0, sc = 0, sc2 = 0, sd = 0, sd2 = 0;
+  Moments sf("path e_p at h/2"), sc("path e_p at h"), sd("paired difference of path e_p");
   for (int p = 0; p < paths; ++p) {
     VecX x0(2);
     do {
@@ -248,16 +254,15 @@ EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusSta
     }
     Sf /= T;
     Sc /= T;
-    sf += Sf, sf2 += Sf * Sf, sc += Sc, sc2 += Sc * Sc, sd += Sc - Sf, sd2 += (Sc - Sf) * (Sc - Sf);
+    sf.add(Sf);
+    sc.add(Sc);
+    sd.add(Sc - Sf);
   }
-  auto ms = [&](double s1, double s2, double& m, double& se) {
-    m = s1 / paths;
-    se = std::sqrt(std::max(0.0, (s2 - paths * m * m) / (paths - 1)) / paths);
-  };
+  auto ms = [&](const Moments& a, double& m, double& se) { a.mean_se(paths, m, se); };
   EprEstimate e{};
-  ms(sf, sf2, e.fine, e.fine_se);
-  ms(sc, sc2, e.coarse, e.coarse_se);
-  ms(sd, sd2, e.diff, e.diff_se);
+  ms(sf, e.fine, e.fine_se);
+  ms(sc, e.coarse, e.coarse_se);
+  ms(sd, e.diff, e.diff_se);
   return e;
 }
 

@@ -15,6 +15,7 @@
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -112,18 +113,21 @@ Result check_xi_i(const Context& ctx) {
   // dimension 2), and the horizontal lift built from A alone reproduces ξ_i.
   auto rng = ctx.rng();
   const int npts = ctx.quick ? 200 : 2000;
-  double res = 0.0, min_sv = 1e300;
+  auto res = Extremum::max("|A xi_i|, |hl(d_psi_i) - xi_i|");
+  auto min_sv = Extremum::min("smallest singular value of A", 1e300);
   for (int s = 0; s < npts; ++s) {
     RobotParams p = rand_robot(rng, s);
     auto m = make_robot_model(p);
     VecX q = rand_vec(rng, 5, 4.0);
     MatX A = m->connection(q);
     VecX x1 = robot_xi1(p, q), x2 = robot_xi2(p, q);
-    res = std::max({res, (A * x1).cwiseAbs().maxCoeff(), (A * x2).cwiseAbs().maxCoeff()});
+    res.add((A * x1).cwiseAbs().maxCoeff());
+    res.add((A * x2).cwiseAbs().maxCoeff());
     MatX H = m->horizontal_lift(q);
-    res = std::max({res, (H.col(0) - x1).cwiseAbs().maxCoeff(), (H.col(1) - x2).cwiseAbs().maxCoeff()});
+    res.add((H.col(0) - x1).cwiseAbs().maxCoeff());
+    res.add((H.col(1) - x2).cwiseAbs().maxCoeff());
     Eigen::JacobiSVD<MatX> svd(A);
-    min_sv = std::min(min_sv, svd.singularValues()(2));
+    min_sv.add(svd.singularValues()(2));
   }
   std::ostringstream os;
   os << npts << " random (parameter set, q) pairs, " << seed_str(ctx)
@@ -139,7 +143,9 @@ Result check_robot_JK(const Context& ctx) {
   // computed by AD, against the printed m0 l R³/(4c²)(v² − v¹).
   auto rng = ctx.rng();
   const int npts = ctx.quick ? 200 : 2000;
-  double res_printed = 0.0, res_corr = 0.0, scale = 0.0;
+  auto res_printed = Extremum::max("printed <J, Curv> error");
+  auto res_corr = Extremum::max("corrected <J, Curv> residual");
+  auto scale = Extremum::max("|printed <J, Curv>|");
   for (int s = 0; s < npts; ++s) {
     RobotParams p = rand_robot(rng, s);
     auto m = make_robot_model(p);
@@ -150,9 +156,9 @@ Result check_robot_JK(const Context& ctx) {
     double pair = 0.0;
     for (int a = 0; a < 3; ++a) pair += J(a) * C[a](0, 1);
     const double printed = p.m0 * p.l * std::pow(p.R, 3) / (4 * p.c * p.c) * (v(1) - v(0));
-    res_printed = std::max(res_printed, std::abs(pair - printed));
-    res_corr = std::max(res_corr, std::abs(pair + printed));
-    scale = std::max(scale, std::abs(printed));
+    res_printed.add(std::abs(pair - printed));
+    res_corr.add(std::abs(pair + printed));
+    scale.add(std::abs(printed));
   }
   std::ostringstream os;
   os << npts << " random (parameters, q, v), 1 in 5 with l = 0, " << seed_str(ctx)
@@ -170,7 +176,7 @@ Result check_u_i(const Context& ctx) {
   // printed u1, u2 (e:u_i, e:u_i a).
   auto rng = ctx.rng();
   const int npts = ctx.quick ? 200 : 2000;
-  double res = 0.0;
+  auto res = Extremum::max("u_a residual");
   for (int s = 0; s < npts; ++s) {
     RobotParams p = rand_robot(rng, s);
     auto m = make_robot_model(p);
@@ -185,8 +191,8 @@ Result check_u_i(const Context& ctx) {
         (Jw * (Jw + M * R * R / 2 + J0 * R * R / (2 * c * c)) + M * J0 * std::pow(R, 4) / (4 * c * c)) / d1;
     const double k = (M * R * R / 4 - J0 * R * R / (4 * c * c)) / d1;
     u2 << -k / std::sqrt(n2), 1.0 / std::sqrt(n2);
-    res = std::max({res, (U.col(0) - u1).cwiseAbs().maxCoeff() * std::sqrt(d1),
-                    (U.col(1) - u2).cwiseAbs().maxCoeff() * std::sqrt(n2)});
+    res.add((U.col(0) - u1).cwiseAbs().maxCoeff() * std::sqrt(d1));
+    res.add((U.col(1) - u2).cwiseAbs().maxCoeff() * std::sqrt(n2));
   }
   std::ostringstream os;
   os << npts << " random (parameters, x, fibre point), " << seed_str(ctx)
@@ -201,14 +207,15 @@ Result check_lem_b(const Context& ctx) {
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 10 : 30, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 7 : 20;
-  double res = 0.0, scale = 0.0;
+  auto res = Extremum::max("b vs mu0^-1 beta residual");
+  auto scale = Extremum::max("|b|");
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
       VecX x = rand_vec(rng, 2, 4.0);
       VecX b = m->drift(x), bb = m->drift_from_beta(x);
-      res = std::max(res, (b - bb).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff()));
-      scale = std::max(scale, b.cwiseAbs().maxCoeff());
+      res.add((b - bb).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff()));
+      scale.add(b.cwiseAbs().maxCoeff());
       ++n;
     }
   std::ostringstream os;
@@ -226,7 +233,10 @@ Result check_b_rob(const Context& ctx) {
   // measure for l ≠ 0 (β closed with non-zero periods), b = 0 for l = 0.
   auto rng = ctx.rng();
   const int nsets = ctx.quick ? 100 : 500;
-  double res_printed = 0.0, res_corr = 0.0, b_l0 = 0.0, scale = 0.0;
+  auto res_printed = Extremum::max("printed b error");
+  auto res_corr = Extremum::max("corrected b residual");
+  auto b_l0 = Extremum::max("|b| at l = 0");
+  auto scale = Extremum::max("|printed b|");
   int verdict_errors = 0, n_measure = 0;
   for (int s = 0; s < nsets; ++s) {
     RobotParams p = rand_robot(rng, s);
@@ -236,11 +246,11 @@ Result check_b_rob(const Context& ctx) {
     VecX b = m->drift(x);
     const double pb = printed_b_rob(p);
     for (int i = 0; i < 2; ++i) {
-      res_printed = std::max(res_printed, std::abs(b(i) - pb) / (1 + std::abs(pb)));
-      res_corr = std::max(res_corr, std::abs(b(i) + pb) / (1 + std::abs(pb)));
+      res_printed.add(std::abs(b(i) - pb) / (1 + std::abs(pb)));
+      res_corr.add(std::abs(b(i) + pb) / (1 + std::abs(pb)));
     }
-    scale = std::max(scale, std::abs(pb));
-    if (p.l == 0.0) b_l0 = std::max(b_l0, b.cwiseAbs().maxCoeff());
+    scale.add(std::abs(pb));
+    if (p.l == 0.0) b_l0.add(b.cwiseAbs().maxCoeff());
     if (s < (ctx.quick ? 10 : 40)) {
       MeasureOptions mo;
       mo.closed_samples = 4;
@@ -266,14 +276,15 @@ Result check_beta2(const Context& ctx) {
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
-  double res = 0.0, scale = 0.0;
+  auto res = Extremum::max("beta1 vs beta2 residual");
+  auto scale = Extremum::max("|beta|");
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
       VecX x = rand_vec(rng, 2, 4.0);
       VecX b1 = m->beta_by_divergence(x), b2 = m->beta(x);
-      res = std::max(res, (b1 - b2).cwiseAbs().maxCoeff() / (1.0 + b2.cwiseAbs().maxCoeff()));
-      scale = std::max(scale, b2.cwiseAbs().maxCoeff());
+      res.add((b1 - b2).cwiseAbs().maxCoeff() / (1.0 + b2.cwiseAbs().maxCoeff()));
+      scale.add(b2.cwiseAbs().maxCoeff());
       ++n;
     }
   std::ostringstream os;
@@ -290,7 +301,9 @@ Result check_lem_div(const Context& ctx) {
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
-  double res_lin = 0.0, res_formula = 0.0, scale = 0.0;
+  auto res_lin = Extremum::max("fibre-linearity residual of div");
+  auto res_formula = Extremum::max("div formula residual");
+  auto scale = Extremum::max("|div|");
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
@@ -304,7 +317,7 @@ Result check_lem_div(const Context& ctx) {
         return m->sasaki_divergence(z);
       };
       const double du = div(u), dw = div(w), dmix = div(a * u + c * w);
-      res_lin = std::max(res_lin, std::abs(dmix - a * du - c * dw) / (1 + std::abs(dmix)));
+      res_lin.add(std::abs(dmix - a * du - c * dw) / (1 + std::abs(dmix)));
       // formula side
       VecX z(4);
       z << x, u;
@@ -319,8 +332,8 @@ Result check_lem_div(const Context& ctx) {
         uh.tail(2) = -geometry::contract(G, u, VecX(Ufr.col(i)));
         f -= X.dot(Xi * uh);
       }
-      res_formula = std::max(res_formula, std::abs(du - f) / (1 + std::abs(du)));
-      scale = std::max(scale, std::abs(du));
+      res_formula.add(std::abs(du - f) / (1 + std::abs(du)));
+      scale.add(std::abs(du));
       ++n;
     }
   std::ostringstream os;
@@ -329,7 +342,7 @@ Result check_lem_div(const Context& ctx) {
         " Xi(u_i)(X(u), u_i^h) with Xi from J and Curv; |div| up to "
      << scale << "; fibre-linearity residual " << res_lin << ", formula residual " << res_formula
      << ", both relative to 1+|div|, tolerance 1e-10 (AD, ~10^4 flops)";
-  return identity_result(std::max(res_lin, res_formula), 1e-10, os.str());
+  return identity_result(max_of({res_lin, res_formula}), 1e-10, os.str());
 }
 
 Result check_JK(const Context& ctx) {
@@ -340,7 +353,9 @@ Result check_JK(const Context& ctx) {
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
-  double res_fib = 0.0, res_ab = 0.0, scale = 0.0;
+  auto res_fib = Extremum::max("fibre-independence residual of Xi");
+  auto res_ab = Extremum::max("abelian-form residual of Xi");
+  auto scale = Extremum::max("|Xi|");
   int n = 0;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = pop.models[k];
@@ -350,8 +365,8 @@ Result check_JK(const Context& ctx) {
       VecX q1 = lift_point<double>(x, rand_vec(rng, kg, 4.0));
       VecX q2 = lift_point<double>(x, rand_vec(rng, kg, 4.0));
       MatX X1 = m->correction(q1, u), X2 = m->correction(q2, u);
-      res_fib = std::max(res_fib, (X1 - X2).cwiseAbs().maxCoeff() / (1 + X1.cwiseAbs().maxCoeff()));
-      scale = std::max(scale, X1.cwiseAbs().maxCoeff());
+      res_fib.add((X1 - X2).cwiseAbs().maxCoeff() / (1 + X1.cwiseAbs().maxCoeff()));
+      scale.add(X1.cwiseAbs().maxCoeff());
       if (pop.abelian[k]) {
         auto dA = m->connection_derivative(q1);  // dA[l](a, j) = ∂_l A^a_j
         MatX H = m->horizontal_lift(q1);
@@ -365,7 +380,7 @@ Result check_JK(const Context& ctx) {
                 for (int rr = 0; rr < nq; ++rr) c += (dA[l](a, rr) - dA[rr](a, l)) * H(l, i) * H(rr, j);
               Xab(i, j) += J(a) * c;
             }
-        res_ab = std::max(res_ab, (Xab - X1.topLeftCorner(mb, mb)).cwiseAbs().maxCoeff() /
+        res_ab.add((Xab - X1.topLeftCorner(mb, mb)).cwiseAbs().maxCoeff() /
                                       (1 + X1.cwiseAbs().maxCoeff()));
       }
       ++n;
@@ -377,7 +392,7 @@ Result check_JK(const Context& ctx) {
      << "; |Xi| up to " << scale << "; fibre-independence residual " << res_fib
      << ", abelian-form residual (J . dA(hl, hl)) " << res_ab
      << ", relative to 1+|Xi|, tolerance 1e-11 (AD first derivatives, ~10^3 flops)";
-  return identity_result(std::max(res_fib, res_ab), 1e-11, os.str());
+  return identity_result(max_of({res_fib, res_ab}), 1e-11, os.str());
 }
 
 Result check_mu0_isometry(const Context& ctx) {
@@ -387,7 +402,8 @@ Result check_mu0_isometry(const Context& ctx) {
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 10 : 30;
-  double res_iso = 0.0, res_well = 0.0;
+  auto res_iso = Extremum::max("mu0 isometry residual");
+  auto res_well = Extremum::max("mu0 well-definedness residual");
   int n = 0;
   for (auto& m : pop.models) {
     const int mb = m->dim_base(), kg = m->dim_group();
@@ -402,8 +418,8 @@ Result check_mu0_isometry(const Context& ctx) {
       VecX dx = d.head(mb);
       MatX mu0 = m->reduced_metric(q), mu0b = m->reduced_metric(q2);
       const double rhs = dx.dot(mu0 * dx);
-      res_iso = std::max(res_iso, std::abs(lhs - rhs) / (1 + std::abs(lhs)));
-      res_well = std::max(res_well, (mu0 - mu0b).cwiseAbs().maxCoeff() / (1 + mu0.cwiseAbs().maxCoeff()));
+      res_iso.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
+      res_well.add((mu0 - mu0b).cwiseAbs().maxCoeff() / (1 + mu0.cwiseAbs().maxCoeff()));
       ++n;
     }
   }
@@ -411,7 +427,7 @@ Result check_mu0_isometry(const Context& ctx) {
   os << n << " samples over " << pop.models.size() << " systems, " << seed_str(ctx)
      << "; isometry residual |mu(d,d) - mu0(Tpi d, Tpi d)| " << res_iso << ", well-definedness residual "
      << res_well << " (relative); tolerance 1e-12 (rounding of 5x5 products and an SVD)";
-  return identity_result(std::max(res_iso, res_well), 1e-12, os.str());
+  return identity_result(max_of({res_iso, res_well}), 1e-12, os.str());
 }
 
 Result check_N1(const Context& ctx) {
@@ -421,7 +437,8 @@ Result check_N1(const Context& ctx) {
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 6 : 20, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 9 : 20;
-  double res = 0.0, scale = 0.0;
+  auto res = Extremum::max("div(N X) residual");
+  auto scale = Extremum::max("|div(N X)|");
   int n = 0;
   std::uniform_real_distribution<double> U(-1, 1), P(0, 6.283185307179586);
   std::uniform_int_distribution<int> K(-2, 2);
@@ -437,8 +454,8 @@ Result check_N1(const Context& ctx) {
       VecX X = m->nonholonomic_field(z);
       const double rhs =
           N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(2)) + m->sasaki_divergence(z));
-      res = std::max(res, std::abs(lhs - rhs) / (1 + std::abs(lhs)));
-      scale = std::max(scale, std::abs(lhs));
+      res.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
+      scale.add(std::abs(lhs));
       ++n;
     }
   std::ostringstream os;
@@ -456,7 +473,9 @@ Result check_prop_pm(const Context& ctx) {
   auto rng = ctx.rng();
   const int nsets = ctx.quick ? 6 : 20;
   int wrong = 0, n_with = 0, n_without = 0;
-  double div_res = 0.0, min_period = 1e300, min_dbeta = 1e300;
+  auto div_res = Extremum::max("|div(N X)| with beta exact");
+  auto min_period = Extremum::min("max period of beta", 1e300);
+  auto min_dbeta = Extremum::min("max |d beta|", 1e300);
   MeasureOptions mo;
   mo.closed_samples = ctx.quick ? 6 : 24;
   mo.div_samples = ctx.quick ? 3 : 8;
@@ -469,10 +488,10 @@ Result check_prop_pm(const Context& ctx) {
     if (r.preserved_measure != expect || !r.beta_closed) ++wrong;
     if (r.preserved_measure) {
       ++n_with;
-      div_res = std::max(div_res, r.div_residual.value_or(1.0));
+      div_res.add(r.div_residual.value_or(1.0));
     } else {
       ++n_without;
-      min_period = std::min(min_period, std::max(std::abs(r.periods[0]), std::abs(r.periods[1])));
+      min_period.add(max_of({std::abs(r.periods[0]), std::abs(r.periods[1])}));
     }
   }
   {
@@ -480,14 +499,14 @@ Result check_prop_pm(const Context& ctx) {
     MeasureResult r = measure_on_torus(*d, {VecX::Zero(2)}, mo);
     if (!r.preserved_measure) ++wrong;
     ++n_with;
-    div_res = std::max(div_res, r.div_residual.value_or(1.0));
+    div_res.add(r.div_residual.value_or(1.0));
   }
   for (int s = 0; s < nsets; ++s) {
     auto m = make_random_chaplygin_model(rng());
     MeasureResult r = measure_on_torus(*m, {}, mo);
     if (r.preserved_measure || r.beta_closed) ++wrong;
     ++n_without;
-    min_dbeta = std::min(min_dbeta, r.closed_residual);
+    min_dbeta.add(r.closed_residual);
   }
   // A system with an exact, NON-zero beta: Chaplygin's ball (base SO(3)).
   double ball_div = 1.0;
@@ -497,7 +516,7 @@ Result check_prop_pm(const Context& ctx) {
     if (!r.preserved_measure) ++wrong;
     ++n_with;
     ball_div = r.div_residual.value_or(1.0);
-    div_res = std::max(div_res, ball_div);
+    div_res.add(ball_div);
   }
   std::ostringstream os;
   os << seed_str(ctx) << "; " << n_with
@@ -520,7 +539,8 @@ Result check_lm_nh_vf(const Context& ctx) {
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
-  double res_t = 0.0, res_v = 0.0;
+  auto res_t = Extremum::max("|T tau X - u|");
+  auto res_v = Extremum::max("vertical-part residual");
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
@@ -528,7 +548,8 @@ Result check_lm_nh_vf(const Context& ctx) {
       VecX z(4);
       z << x, u;
       VecX X = m->nonholonomic_field(z), X0 = m->hamiltonian_field(z);
-      res_t = std::max({res_t, (X.head(2) - u).cwiseAbs().maxCoeff(), (X0.head(2) - u).cwiseAbs().maxCoeff()});
+      res_t.add((X.head(2) - u).cwiseAbs().maxCoeff());
+      res_t.add((X0.head(2) - u).cwiseAbs().maxCoeff());
       Tensor3<double> G = m->christoffel_base(x);
       VecX D = X - X0;
       VecX K = D.tail(2) + geometry::contract(G, u, VecX(D.head(2)));
@@ -541,7 +562,7 @@ Result check_lm_nh_vf(const Context& ctx) {
         uh.tail(2) = -geometry::contract(G, u, VecX(Ufr.col(i)));
         rhs -= X.dot(Xi * uh) * Ufr.col(i);
       }
-      res_v = std::max(res_v, (K - rhs).cwiseAbs().maxCoeff() / (1 + K.cwiseAbs().maxCoeff()));
+      res_v.add((K - rhs).cwiseAbs().maxCoeff() / (1 + K.cwiseAbs().maxCoeff()));
       ++n;
     }
   std::ostringstream os;
@@ -550,7 +571,7 @@ Result check_lm_nh_vf(const Context& ctx) {
         " |T tau X - u| residual "
      << res_t << ", vertical-part residual " << res_v << " (relative); tolerance 1e-11 (linear solve of a"
         " 4x4 system of O(1) entries)";
-  return identity_result(std::max(res_t, res_v), 1e-11, os.str());
+  return identity_result(max_of({res_t, res_v}), 1e-11, os.str());
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "nhdiff/mechanics/nh_model.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -28,8 +29,13 @@ Result check_sb_cbm(const Context& ctx) {
   std::uniform_real_distribution<double> U(-3.2, 3.2), F(0.5, 2.0);
   const int npts = ctx.quick ? 150 : 1000;
   const double delta = 0.1;  // sample points keep |cos φ| ≥ δ
-  double res_span_printed = 0.0, res_span = 0.0, res_orth = 0.0, res_nab1 = 0.0, res_perp = 0.0,
-         res_closed = 0.0, res_pinab = 0.0;
+  auto res_span_printed = Extremum::max("printed |omega(u_a)|");
+  auto res_span = Extremum::max("|omega(u_a)|");
+  auto res_orth = Extremum::max("|u^T mu u - I|");
+  auto res_nab1 = Extremum::max("|nabla_u1 u1|");
+  auto res_perp = Extremum::max("|Pi nabla_ua ua|");
+  auto res_closed = Extremum::max("closed forms of nabla_ua ua vs AD");
+  auto res_pinab = Extremum::max("|Pi ua - ua|");
   int n = 0;
   for (int s = 0; s < npts; ++s) {
     SnakeboardParams p;
@@ -46,16 +52,16 @@ Result check_sb_cbm(const Context& ctx) {
     m->check_rank(q);  // rank D = 3 here (throws otherwise)
     MatX Up = snakeboard_frame_printed(p, q);
     MatX Wp = snakeboard_forms(p, q, /*printed_sign=*/true), W = snakeboard_forms(p, q);
-    res_span_printed = std::max(res_span_printed, (Wp * Up).cwiseAbs().maxCoeff());
-    res_span = std::max(res_span, (W * Up).cwiseAbs().maxCoeff());
+    res_span_printed.add((Wp * Up).cwiseAbs().maxCoeff());
+    res_span.add((W * Up).cwiseAbs().maxCoeff());
     MatX mu = m->metric(q);
-    res_orth = std::max(res_orth, (Up.transpose() * mu * Up - MatX::Identity(3, 3)).cwiseAbs().maxCoeff());
+    res_orth.add((Up.transpose() * mu * Up - MatX::Identity(3, 3)).cwiseAbs().maxCoeff());
     MatX Nab = snakeboard_frame_covariant(p, q);  // columns ∇_{u_a}u_a (geometry's covariant_derivative)
     MatX Pi = m->projection(q);
-    res_nab1 = std::max(res_nab1, Nab.col(0).cwiseAbs().maxCoeff());
-    res_perp = std::max(res_perp, (Pi * Nab).cwiseAbs().maxCoeff());
+    res_nab1.add(Nab.col(0).cwiseAbs().maxCoeff());
+    res_perp.add((Pi * Nab).cwiseAbs().maxCoeff());
     // Π∇_{Πu_a}u_a with Π u_a computed (not assumed equal to u_a).
-    res_pinab = std::max(res_pinab, ((Pi * Up) - Up).cwiseAbs().maxCoeff());
+    res_pinab.add(((Pi * Up) - Up).cwiseAbs().maxCoeff());
     // printed closed forms: ∇u2u2 = Jψ²c³/(η ε²)(∂θa ∂x + ∂θb ∂y), ∇u3u3 = (c/ε)(∂θa ∂x + ∂θb ∂y)
     VecX sv = snakeboard_s(p, q);
     MatX Ds = ad::jacobian([&](const auto& y) { return snakeboard_s(p, y); }, q);
@@ -66,8 +72,8 @@ Result check_sb_cbm(const Context& ctx) {
     dth(2) = Ds(2, 4);
     dth(3) = Ds(3, 4);
     VecX n2 = p.Jpsi * p.Jpsi * c * c * c / (eta * eps * eps) * dth, n3 = c / eps * dth;
-    res_closed = std::max({res_closed, (Nab.col(1) - n2).cwiseAbs().maxCoeff(),
-                           (Nab.col(2) - n3).cwiseAbs().maxCoeff()});
+    res_closed.add((Nab.col(1) - n2).cwiseAbs().maxCoeff());
+    res_closed.add((Nab.col(2) - n3).cwiseAbs().maxCoeff());
     ++n;
   }
   // The singular set: the rank check reports it, and the printed forms give
@@ -98,7 +104,7 @@ Result check_sb_cbm(const Context& ctx) {
      << " Pi nabla_{Pi ua} ua = 0, |Pi ua - ua| " << res_pinab << "); printed closed forms of nabla_u2 u2,"
      << " nabla_u3 u3 vs AD: " << res_closed << ". Singular set cos(phi) = 0 reported by the rank check: "
      << (reported ? "yes" : "NO") << ". Tolerance 1e-12 (O(1) trigonometric entries, AD first derivatives)";
-  const double res = std::max({res_span, res_orth, res_nab1, res_perp, res_closed, res_pinab});
+  const double res = max_of({res_span, res_orth, res_nab1, res_perp, res_closed, res_pinab});
   if (!reported || !(frob > 1e-3)) return identity_result(1.0, 0.0, os.str());
   return identity_result(res, 1e-12, os.str(), /*corrected=*/res_span_printed > 1e-6);
 }
@@ -126,8 +132,13 @@ Result check_chaplygin_ball(const Context& ctx) {
   auto rng = ctx.rng();
   const int nsets = ctx.quick ? 3 : 8, per = ctx.quick ? 12 : 30;
   std::uniform_real_distribution<double> U(0.5, 2.0), V(-1.0, 1.0);
-  double res = 0.0, res_alt = 1e300, res_flip = 1e300, beta_max = 0.0, dbeta_max = 0.0, div_max = 0.0,
-         jac_dev = 0.0;
+  auto res = Extremum::max("half-spread of log N - log N_ref");
+  auto res_alt = Extremum::min("half-spread with rho against d^3omega", 1e300);
+  auto res_flip = Extremum::min("half-spread with beta flipped", 1e300);
+  auto beta_max = Extremum::max("|beta|");
+  auto dbeta_max = Extremum::max("|d beta|");
+  auto div_max = Extremum::max("|div(N X)|");
+  auto jac_dev = Extremum::max("Jacobian deviation from 1");
   int n = 0;
   for (int k = 0; k < nsets; ++k) {
     ChaplyginBallParams p;
@@ -150,8 +161,8 @@ Result check_chaplygin_ball(const Context& ctx) {
       z << phi, phidot;
       // machinery
       const double F = ball_potential(p, q);
-      beta_max = std::max(beta_max, mc->beta(phi).cwiseAbs().maxCoeff());
-      dbeta_max = std::max(dbeta_max, mc->dbeta(phi).cwiseAbs().maxCoeff());
+      beta_max.add(mc->beta(phi).cwiseAbs().maxCoeff());
+      dbeta_max.add(mc->dbeta(phi).cwiseAbs().maxCoeff());
       // reference density and Jacobians
       MatX R = ball_rotation<double>(c, phi);
       MatX E = ball_body_jacobian<double>(c, phi);
@@ -166,7 +177,7 @@ Result check_chaplygin_ball(const Context& ctx) {
       MatX dM = ad::jacobian(Mmap, phidot);
       const double L = std::abs(mc->liouville_density(z));
       const double jac = std::abs(E.determinant()) * std::abs(dM.determinant()) / L;
-      jac_dev = std::max(jac_dev, std::abs(jac - 1.0));
+      jac_dev.add(std::abs(jac - 1.0));
       const double Nref = rho * jac;
       dlog.push_back(F - std::log(Nref));
       // wrong alternatives: ρ taken w.r.t. d³ω d²γ instead of d³M d²γ, and β with its sign flipped
@@ -176,21 +187,21 @@ Result check_chaplygin_ball(const Context& ctx) {
         auto m0 = make_chaplygin_ball_model(p, Eigen::Quaterniond::Identity());
         VecX zz(6);
         zz << V(rng), V(rng), V(rng), V(rng), V(rng), V(rng);
-        div_max = std::max(div_max, std::abs(m0->density_divergence(zz, VecX::Zero(3))));
+        div_max.add(std::abs(m0->density_divergence(zz, VecX::Zero(3))));
       }
       ++n;
     }
-    auto spread = [](const std::vector<double>& d) {
-      double lo = 1e300, hi = -1e300;
+    auto spread = [](const std::vector<double>& d, const char* label) {
+      auto lo = Extremum::min(label, 1e300), hi = Extremum::max(label, -1e300);
       for (double x : d) {
-        lo = std::min(lo, x);
-        hi = std::max(hi, x);
+        lo.add(x);
+        hi.add(x);
       }
       return 0.5 * (hi - lo);
     };
-    res = std::max(res, spread(dlog));
-    res_alt = std::min(res_alt, spread(dalt));
-    res_flip = std::min(res_flip, spread(dflip));
+    res.add(spread(dlog, "log N - log N_ref"));
+    res_alt.add(spread(dalt, "log N - log N_ref, rho against d^3omega"));
+    res_flip.add(spread(dflip, "log N - log N_ref, beta flipped"));
   }
   std::ostringstream os;
   os << nsets << " random ball parameter sets x " << per << " uniform random rotations (atlas of Gibbs charts), "
@@ -206,7 +217,7 @@ Result check_chaplygin_ball(const Context& ctx) {
      << " (L = det mu0 = det(E)^2 det I(gamma)), so N = rho = (1 - D<gamma,(I+D)^-1 gamma>)^(-1/2) relative to the"
         " Liouville volume of mu0, up to a constant.";
   if (!(res_alt > 1e-3) || !(res_flip > 1e-3) || !(beta_max > 1e-3) || dbeta_max > 1e-9 || div_max > 1e-8)
-    return identity_result(std::max(res, 1.0), 1e-8, os.str() + " — power/auxiliary test failed");
+    return identity_result(max_of({res, 1.0}), 1e-8, os.str() + " — power/auxiliary test failed");
   return identity_result(res, 1e-8, os.str());
 }
 

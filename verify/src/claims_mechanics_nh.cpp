@@ -15,6 +15,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -116,7 +117,9 @@ Result check_C(const Context& ctx) {
   auto rng = ctx.rng();
   NHPop pop = nh_population(rng, ctx.quick ? 4 : 12);
   const int per = ctx.quick ? 10 : 30;
-  double res = 0.0, min_trans = 1e300, min_nondeg = 1e300;
+  auto res = Extremum::max("|C^T Omega C^Omega|");
+  auto min_trans = Extremum::min("transversality of C and C^Omega", 1e300);
+  auto min_nondeg = Extremum::min("smallest singular value of Omega on C", 1e300);
   int n = 0, rank_errors = 0;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = *pop.models[k];
@@ -127,11 +130,11 @@ Result check_C(const Context& ctx) {
       MatX C = m.c_basis(q, v), CO = m.c_omega_basis(q, v), W = m.omega(q, v);
       Eigen::FullPivLU<MatX> luC(C);
       if (luC.rank() != 2 * r || CO.cols() != 2 * nq - 2 * r) ++rank_errors;
-      res = std::max(res, (C.transpose() * W * CO).cwiseAbs().maxCoeff() / (1 + W.cwiseAbs().maxCoeff()));
-      min_trans = std::min(min_trans, transversality(C, CO));
+      res.add((C.transpose() * W * CO).cwiseAbs().maxCoeff() / (1 + W.cwiseAbs().maxCoeff()));
+      min_trans.add(transversality(C, CO));
       MatX Qc = orth(C);
       auto sv = Eigen::JacobiSVD<MatX>(Qc.transpose() * W * Qc).singularValues();
-      min_nondeg = std::min(min_nondeg, sv(sv.size() - 1) / (1 + W.norm()));
+      min_nondeg.add(sv(sv.size() - 1) / (1 + W.norm()));
       ++n;
     }
   }
@@ -156,7 +159,8 @@ Result check_second_c(const Context& ctx) {
   auto rng = ctx.rng();
   NHPop pop = nh_population(rng, ctx.quick ? 4 : 12);
   const int per = ctx.quick ? 10 : 30;
-  double res = 0.0, res_printed = 0.0;
+  auto res = Extremum::max("|L C^Omega|");
+  auto res_printed = Extremum::max("printed |L C^Omega|");
   int n = 0, dim_errors = 0;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = *pop.models[k];
@@ -180,10 +184,10 @@ Result check_second_c(const Context& ctx) {
       L.topRows(nq) << Pi, MatX::Zero(nq, nq);
       L.bottomRows(r) << B.transpose() * mu * Gt - IIm, B.transpose() * mu;
       const double sc = 1 + mu.cwiseAbs().maxCoeff();
-      res = std::max(res, (L * CO).cwiseAbs().maxCoeff() / sc);
+      res.add((L * CO).cwiseAbs().maxCoeff() / sc);
       MatX Lp(r, 2 * nq);  // printed: μ(b_j, K X) = 0
       Lp << B.transpose() * mu * Gt, B.transpose() * mu;
-      res_printed = std::max(res_printed, (Lp * CO).cwiseAbs().maxCoeff() / sc);
+      res_printed.add((Lp * CO).cwiseAbs().maxCoeff() / sc);
       Eigen::FullPivLU<MatX> lu(L);
       lu.setThreshold(1e-10);
       if (2 * nq - lu.rank() != 2 * nq - 2 * r) ++dim_errors;
@@ -207,7 +211,7 @@ Result check_Pi(const Context& ctx) {
   auto rng = ctx.rng();
   NHPop pop = nh_population(rng, ctx.quick ? 4 : 12);
   const int per = ctx.quick ? 10 : 30;
-  double res = 0.0;
+  auto res = Extremum::max("P vs Pi residual");
   int n = 0;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = *pop.models[k];
@@ -218,7 +222,7 @@ Result check_Pi(const Context& ctx) {
       VecX X = rvec(rng, 2 * nq, 1.0);
       VecX lhs = (m.projection_P(q, v) * X).head(nq);
       VecX rhs = m.projection(q) * X.head(nq);
-      res = std::max(res, (lhs - rhs).cwiseAbs().maxCoeff() / (1 + rhs.cwiseAbs().maxCoeff()));
+      res.add((lhs - rhs).cwiseAbs().maxCoeff() / (1 + rhs.cwiseAbs().maxCoeff()));
       ++n;
     }
   }
@@ -236,7 +240,10 @@ Result check_nh_dynamics(const Context& ctx) {
   auto rng = ctx.rng();
   NHPop pop = nh_population(rng, ctx.quick ? 3 : 10);
   const int per = ctx.quick ? 12 : 40;
-  double res_field = 0.0, res_traj = 0.0, res_energy = 0.0, res_constr = 0.0;
+  auto res_field = Extremum::max("field residual |P X_H - (v, qddot)|");
+  auto res_traj = Extremum::max("trajectory difference");
+  auto res_energy = Extremum::max("relative energy drift");
+  auto res_constr = Extremum::max("constraint violation");
   int n = 0, ntraj = 0;
   const double tol = 1e-10;
   for (size_t k = 0; k < pop.models.size(); ++k) {
@@ -247,8 +254,8 @@ Result check_nh_dynamics(const Context& ctx) {
       sample_point(rng, m, pop.names[k], q, v);
       VecX XC = m.constrained_field(q, v);
       VecX a = m.multiplier_acceleration(q, v);
-      res_field = std::max({res_field, (XC.head(nq) - v).cwiseAbs().maxCoeff(),
-                            (XC.tail(nq) - a).cwiseAbs().maxCoeff() / (1 + a.cwiseAbs().maxCoeff())});
+      res_field.add((XC.head(nq) - v).cwiseAbs().maxCoeff());
+      res_field.add((XC.tail(nq) - a).cwiseAbs().maxCoeff() / (1 + a.cwiseAbs().maxCoeff()));
       ++n;
     }
     if (pop.names[k] == "snakeboard") continue;  // trajectories could reach cos(phi) = 0
@@ -260,9 +267,9 @@ Result check_nh_dynamics(const Context& ctx) {
     const double E0 = 0.5 * v.dot(m.metric(q) * v);
     for (size_t i = 0; i < A.size() && i < B.size(); ++i) {
       VecX qa = A[i].head(nq), va = A[i].tail(nq);
-      res_traj = std::max(res_traj, (A[i] - B[i]).cwiseAbs().maxCoeff());
-      res_energy = std::max(res_energy, std::abs(0.5 * va.dot(m.metric(qa) * va) - E0) / E0);
-      res_constr = std::max(res_constr, (m.constraint_forms(qa) * va).cwiseAbs().maxCoeff() / va.norm());
+      res_traj.add((A[i] - B[i]).cwiseAbs().maxCoeff());
+      res_energy.add(std::abs(0.5 * va.dot(m.metric(qa) * va) - E0) / E0);
+      res_constr.add((m.constraint_forms(qa) * va).cwiseAbs().maxCoeff() / va.norm());
     }
     ++ntraj;
   }
@@ -274,7 +281,7 @@ Result check_nh_dynamics(const Context& ctx) {
      << ": P X_H vs multiplier trajectory max difference " << res_traj << ", relative energy drift "
      << res_energy << ", constraint violation |Phi v|/|v| " << res_constr
      << " (tolerance 1e-7 = 1000 x the per-step tolerance, the number of accepted steps being O(100))";
-  const double worst = std::max({res_traj, res_energy, res_constr});
+  const double worst = max_of({res_traj, res_energy, res_constr});
   if (worst > 1e-7) return identity_result(worst, 1e-7, os.str());
   return identity_result(res_field, 1e-10, os.str());
 }
@@ -307,7 +314,8 @@ Result check_C_G(const Context& ctx) {
   auto rng = ctx.rng();
   auto pairs = chap_pairs(rng, ctx.quick ? 8 : 25);
   const int per = ctx.quick ? 12 : 30;
-  double res = 0.0, min_trans = 1e300;
+  auto res = Extremum::max("distance of ker and C");
+  auto min_trans = Extremum::min("transversality of C and V", 1e300);
   int n = 0, dim_err = 0;
   for (auto& pr : pairs) {
     const int nq = pr.nh->dim_q(), r = pr.nh->rank(), kg = pr.ch->dim_group();
@@ -321,7 +329,7 @@ Result check_C_G(const Context& ctx) {
       MatX ker = T * svd.matrixV().rightCols(T.cols() - kg);
       if (ker.cols() != 2 * r) ++dim_err;
       MatX C = pr.nh->c_basis(q, v);
-      res = std::max(res, subspace_distance(ker, C));
+      res.add(subspace_distance(ker, C));
       // lifted generators (ξ_Q, Dξ_Q v); Dξ_Q by central differences (the
       // generators of these actions are affine in q, so differences are exact
       // up to rounding).
@@ -336,7 +344,7 @@ Result check_C_G(const Context& ctx) {
         }
         V.col(a) << Z.col(a), dz;
       }
-      min_trans = std::min(min_trans, transversality(C, V));
+      min_trans.add(transversality(C, V));
       ++n;
     }
   }
@@ -357,7 +365,8 @@ Result check_prop_comp(const Context& ctx) {
   auto rng = ctx.rng();
   auto pairs = chap_pairs(rng, ctx.quick ? 8 : 25);
   const int per = ctx.quick ? 12 : 30;
-  double res_form = 0.0, res_field = 0.0;
+  auto res_form = Extremum::max("form residual");
+  auto res_field = Extremum::max("field residual");
   int n = 0;
   for (auto& pr : pairs) {
     const int nq = pr.nh->dim_q(), mb = pr.ch->dim_base(), kg = pr.ch->dim_group();
@@ -376,10 +385,10 @@ Result check_prop_comp(const Context& ctx) {
       TTpi.block(mb, nq, mb, mb).setIdentity();
       MatX lhs = C.transpose() * W * C;
       MatX rhs = (TTpi * C).transpose() * Wnh * (TTpi * C);
-      res_form = std::max(res_form, (lhs - rhs).cwiseAbs().maxCoeff() / (1 + lhs.cwiseAbs().maxCoeff()));
+      res_form.add((lhs - rhs).cwiseAbs().maxCoeff() / (1 + lhs.cwiseAbs().maxCoeff()));
       VecX XC = pr.nh->constrained_field(q, v);
       VecX Xnh = pr.ch->nonholonomic_field(z);
-      res_field = std::max(res_field, (TTpi * XC - Xnh).cwiseAbs().maxCoeff() / (1 + Xnh.cwiseAbs().maxCoeff()));
+      res_field.add((TTpi * XC - Xnh).cwiseAbs().maxCoeff() / (1 + Xnh.cwiseAbs().maxCoeff()));
       ++n;
     }
   }
@@ -388,7 +397,7 @@ Result check_prop_comp(const Context& ctx) {
      << "; Omega^C vs pull-back of Omega_nh = Omega_M - Xi (Xi by e:JK): residual " << res_form
      << "; T(T pi) X^C_H vs X^nh (reduced field from i_X Omega_nh = dh0): residual " << res_field
      << " (relative); tolerance 1e-10 (independent constructions on Q and on M, AD + linear solves)";
-  return identity_result(std::max(res_form, res_field), 1e-10, os.str());
+  return identity_result(max_of({res_form, res_field}), 1e-10, os.str());
 }
 
 }  // namespace

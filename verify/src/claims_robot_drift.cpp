@@ -15,6 +15,7 @@
 
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -47,7 +48,7 @@ Result check_backward_drift(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   std::uniform_real_distribution<double> ang(-3.0, 3.0);
   // (1) the identity.
-  double res1 = 0;
+  auto res1 = Extremum::max("|Σ_a u_a^h u_a^h q|");
   const int N = 100;
   for (int t = 0; t < N; ++t) {
     RobotSystem sys{random_params(rng, t)};
@@ -65,7 +66,7 @@ Result check_backward_drift(const Context& ctx) {
           q);
       acc += D * H.col(a);  // u_a^h(u_a^h q^i) = (D u_a^h · u_a^h)^i
     }
-    res1 = std::max(res1, acc.norm() / (1 + H.squaredNorm()));
+    res1.add(acc.norm() / (1 + H.squaredNorm()));
   }
   const double tol1 = 1e-12;  // O(10²) flops on O(1..10) entries: rounding
 
@@ -90,7 +91,7 @@ Result check_backward_drift(const Context& ctx) {
   std::normal_distribution<double> N01;
   // Estimator of E[x_T], E[y_T]: x_T − (Itô sum Σ (u_a^h x)(q_n) ΔW^a_n), whose
   // subtracted part has mean zero exactly; this removes the martingale noise.
-  double sx = 0, sx2 = 0, sy = 0, sy2 = 0, sxc = 0, sxc2 = 0;
+  Moments sx("estimator of E[x_T]"), sy("estimator of E[y_T]"), sxc("coarse - fine estimator of E[x_T]");
   for (int m = 0; m < paths; ++m) {
     VecX q = q0, qc = q0;  // fine (h) and coarse (2h) on the same path
     double mx = 0, my = 0, mxc = 0;
@@ -115,16 +116,15 @@ Result check_backward_drift(const Context& ctx) {
       }
     }
     const double ex = q(2) - mx, ey = q(3) - my, exc = qc(2) - mxc;
-    sx += ex, sx2 += ex * ex, sy += ey, sy2 += ey * ey, sxc += exc - ex, sxc2 += (exc - ex) * (exc - ex);
+    sx.add(ex);
+    sy.add(ey);
+    sxc.add(exc - ex);
   }
-  auto ms = [&](double a, double b2, double& m, double& se) {
-    m = a / paths;
-    se = std::sqrt(std::max(0.0, (b2 - paths * m * m) / (paths - 1)) / paths);
-  };
+  auto ms = [&](const Moments& a, double& m, double& se) { a.mean_se(paths, m, se); };
   double Ex, sex, Ey, sey, dx, sedx;
-  ms(sx, sx2, Ex, sex);
-  ms(sy, sy2, Ey, sey);
-  ms(sxc, sxc2, dx, sedx);
+  ms(sx, Ex, sex);
+  ms(sy, Ey, sey);
+  ms(sxc, dx, sedx);
   // Printed statement: E[q_t] follows ½ b^h along its own integral curve;
   // ½ b^h θ = 0 here, so θ̄ = θ0 and E[x_T] = x0 + ½ T dx(hl b)(q0).
   const VecX v0 = drift(q0);
@@ -135,10 +135,10 @@ Result check_backward_drift(const Context& ctx) {
   const double x_corr = q0(2) + damp * v0(2), y_corr = q0(3) + damp * v0(3);
   const double bias = std::abs(dx) + 2 * sedx;  // Heun weak bias at h ≈ coarse − fine
   const double k = 4.0;
-  const double se = std::max(sex, sey);
-  const double resid = std::max(std::abs(Ex - x_corr), std::abs(Ey - y_corr));
+  const double se = max_of({sex, sey});
+  const double resid = max_of({std::abs(Ex - x_corr), std::abs(Ey - y_corr)});
   const double band = k * se + bias;
-  const double gap_paper = std::max(std::abs(Ex - x_paper), std::abs(Ey - y_paper));
+  const double gap_paper = max_of({std::abs(Ex - x_paper), std::abs(Ey - y_paper)});
   const bool paper_rejected = gap_paper > 3 * band;
   std::ostringstream os;
   os << "(1) Σ_a u_a^h u_a^h q^i at " << N << " random points/parameter sets (l = 0 included): max "

@@ -71,9 +71,10 @@ S apply_field(const FX& X, const FF& F, const Vec<S>& x) {
 }
 
 struct MomentRun {
-  Running fine1, fine2, coarse1, coarse2, diff1, diff2;
+  Running fine1{"fine moment 1"}, fine2{"fine moment 2"}, coarse1{"coarse moment 1"},
+      coarse2{"coarse moment 2"}, diff1{"coupled difference 1"}, diff2{"coupled difference 2"};
   long switches = 0, stopped = 0;
-  double max_defect = 0;
+  Extremum max_defect = Extremum::max("frame defect per step");
 };
 
 /// Brownian motion on S² from z0 for time t with n_fine steps; the coarse
@@ -110,7 +111,7 @@ MomentRun run_sphere(std::uint64_t seed, long paths, int n_fine, double t, doubl
     out.diff1.add(zc - zf);
     out.diff2.add(zc * zc - zf * zf);
     out.switches += sf.switches;
-    out.max_defect = std::max(out.max_defect, sf.max_defect);
+    out.max_defect.add(sf.max_defect);
   }
   return out;
 }
@@ -141,7 +142,7 @@ MomentRun run_hyperbolic(std::uint64_t seed, long paths, int n_fine, double t,
     out.fine1.add(cf);
     out.coarse1.add(cc);
     out.diff1.add(cc - cf);
-    out.max_defect = std::max(out.max_defect, sf.max_defect);
+    out.max_defect.add(sf.max_defect);
   }
   return out;
 }
@@ -158,7 +159,8 @@ Result check_SL(const Context& ctx) {
   // ---------------------------------------------------------- (1) identity
   {
     const int reps = 60;  // per dimension, n = 2 and 3: 120 random points
-    double worst = 0, ito_gap_min = 1e300;
+    auto worst = Extremum::max("generator identity residual");
+    auto ito_gap_min = Extremum::min("Itô reading gap", 1e300);
     int count = 0;
     for (int n : {2, 3}) {
       for (int r = 0; r < reps; ++r) {
@@ -179,8 +181,8 @@ Result check_SL(const Context& ctx) {
         for (int i = 0; i < n; ++i) ito += 0.5 * e.col(i).dot(H * e.col(i));
         const double rhs = 0.5 * geometry::laplace_beltrami(g, f, q);
         const double scale = 1.0 + std::abs(rhs) + 0.5 * H.cwiseAbs().maxCoeff();
-        worst = std::max(worst, std::abs(lhs - rhs) / scale);
-        ito_gap_min = std::min(ito_gap_min, std::abs(ito - rhs) / scale);
+        worst.add(std::abs(lhs - rhs) / scale);
+        ito_gap_min.add(std::abs(ito - rhs) / scale);
         ++count;
       }
     }

@@ -40,7 +40,12 @@ MatX random_spd(int k, std::mt19937_64& rng) {
 }
 
 struct GroupIdentityStats {
-  double gen = 0, nabla = 0, max_V = 0, min_auto = 1e300, max_auto = 0, principal_auto = 0;
+  Extremum gen = Extremum::max("generator identity residual");
+  Extremum nabla = Extremum::max("sum of nabla_u_i u_i minus V");
+  Extremum max_V = Extremum::max("|V|");
+  Extremum min_auto = Extremum::min("max_i |nabla_u_i u_i|, smallest", 1e300);
+  Extremum max_auto = Extremum::max("max_i |nabla_u_i u_i|");
+  Extremum principal_auto = Extremum::max("|nabla_u_i u_i| in a principal basis");
   int count = 0;
 };
 
@@ -67,7 +72,7 @@ GroupIdentityStats group_identities(const geometry::lie::MatrixGroup& grp, Chart
     };
     double lhs = 0;
     VecX sumnab = VecX::Zero(k);
-    double auto_max = 0;
+    auto auto_max = Extremum::max("|nabla_u_i u_i|");
     for (int i = 0; i < k; ++i) {
       VecX ci = C.col(i);
       auto ui = [&](const auto& p) { return G.left_field(p, ci); };
@@ -76,17 +81,17 @@ GroupIdentityStats group_identities(const geometry::lie::MatrixGroup& grp, Chart
       VecX nab = geometry::covariant_derivative(G, ui, ui, q);
       sumnab += nab;
       MatX mu = G(q);
-      auto_max = std::max(auto_max, std::sqrt(nab.dot(mu * nab)));
+      auto_max.add(std::sqrt(nab.dot(mu * nab)));
     }
     VecX Vc = G.left_field(q, G.modular_vector());
     VecX df = ad::gradient(f, q);
     const double rhs = 0.5 * geometry::laplace_beltrami(G, f, q) + 0.5 * Vc.dot(df);
     const double scale = 1.0 + std::abs(lhs) + df.cwiseAbs().maxCoeff();
-    st.gen = std::max(st.gen, std::abs(lhs - rhs) / scale);
-    st.nabla = std::max(st.nabla, (sumnab - Vc).cwiseAbs().maxCoeff() / (1.0 + Vc.cwiseAbs().maxCoeff()));
-    st.max_V = std::max(st.max_V, G.modular_vector().norm());
-    st.min_auto = std::min(st.min_auto, auto_max);
-    st.max_auto = std::max(st.max_auto, auto_max);
+    st.gen.add(std::abs(lhs - rhs) / scale);
+    st.nabla.add((sumnab - Vc).cwiseAbs().maxCoeff() / (1.0 + Vc.cwiseAbs().maxCoeff()));
+    st.max_V.add(G.modular_vector().norm());
+    st.min_auto.add(auto_max);
+    st.max_auto.add(auto_max);
     // Principal basis (eigenvectors of Gm): each u_i is a geodesic field.
     Eigen::SelfAdjointEigenSolver<MatX> es(G.Gm);
     MatX Cp = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
@@ -95,7 +100,7 @@ GroupIdentityStats group_identities(const geometry::lie::MatrixGroup& grp, Chart
       auto ui = [&](const auto& p) { return G.left_field(p, ci); };
       VecX nab = geometry::covariant_derivative(G, ui, ui, q);
       MatX mu = G(q);
-      st.principal_auto = std::max(st.principal_auto, std::sqrt(nab.dot(mu * nab)));
+      st.principal_auto.add(std::sqrt(nab.dot(mu * nab)));
     }
     ++st.count;
   }
@@ -280,7 +285,10 @@ Result check_motG(const Context& ctx) {
     const double k = 4.0;
     // worst entries
     Sub worst_g, worst_b;
-    double rg = -1, rb = -1, tol_g = 0, ito_miss = 0;
+    auto rg = Extremum::max("residual/tolerance of E R_t (group construction)", -1);
+    auto rb = Extremum::max("residual/tolerance of E R_t (frame-bundle BM)", -1);
+    auto tol_g = Extremum::max("tolerance of E R_t (group construction)");
+    auto ito_miss = Extremum::max("miss of the Itô reading");
     for (int i = 0; i < 9; ++i) {
       const double ex = ER(i % 3, i / 3);
       // both schemes are weak order 1: bias budgets from their own runs at h vs 2h
@@ -288,16 +296,13 @@ Result check_motG(const Context& ctx) {
       const double biasg = std::abs(grd[i].mean) + 3 * grd[i].se();
       Sub sg = stat_sub("SO(3) group construction E R_t", grp[i].mean, ex, grp[i].se(), k, biasg, "");
       Sub sb = stat_sub("SO(3) frame-bundle Brownian motion E R_t", bmf[i].mean, ex, bmf[i].se(), k, bias, "");
-      if (sg.residual / sg.tolerance > rg) {
-        rg = sg.residual / sg.tolerance;
-        worst_g = sg;
-      }
-      if (sb.residual / sb.tolerance > rb) {
-        rb = sb.residual / sb.tolerance;
-        worst_b = sb;
-      }
-      tol_g = std::max(tol_g, sg.tolerance);
-      ito_miss = std::max(ito_miss, std::abs(ito[i].mean - ex));
+      // The worst entry is kept; a non-finite ratio is the worst.
+      rg.add(sg.residual / sg.tolerance, i);
+      if (rg.where() == i) worst_g = sg;
+      rb.add(sb.residual / sb.tolerance, i);
+      if (rb.where() == i) worst_b = sb;
+      tol_g.add(sg.tolerance);
+      ito_miss.add(std::abs(ito[i].mean - ex));
     }
     const std::string d = std::to_string(paths) + " paths, " + std::to_string(n_fine) + " steps to t = " +
                           fmt_num(t) + " from R(0.3,−0.2,0.1), non-diagonal inertia Gm, random orthonormal basis; " +

@@ -77,23 +77,30 @@ Result check_re(const Context& ctx) {
   const int levels[] = {16, 32, 64, 128, 256};
   const int n_ref = 2048;
   const int L = 5;
-  std::vector<double> d2(L, 0), e2(L, 0), w2(L, 0);
+  // Per level: sums over the paths of |R − gK|², |R − R_ref|², |R − Kg|².
+  std::vector<Moments> d2, e2, w2;
+  for (int l = 0; l < L; ++l) {
+    const std::string at = " at h = 1/" + std::to_string(levels[l]);
+    d2.emplace_back("|R - gK|^2" + at);
+    e2.emplace_back("|R - R_ref|^2" + at);
+    w2.emplace_back("|R - Kg|^2" + at);
+  }
   for (int p = 0; p < paths; ++p) {
     auto fine = fine_increments(ctx.seed, static_cast<std::uint64_t>(p), n_ref, t);
     const Mat3 Rref = integrate(mod, fine).R;
     for (int l = 0; l < L; ++l) {
       auto inc = coarsen(fine, n_ref / levels[l]);
       Integrated r = integrate(mod, inc);
-      d2[l] += (r.R - r.gK).squaredNorm();
-      e2[l] += (r.R - Rref).squaredNorm();
-      w2[l] += (r.R - r.Kg).squaredNorm();
+      d2[l].add((r.R - r.gK).squaredNorm());
+      e2[l].add((r.R - Rref).squaredNorm());
+      w2[l].add((r.R - r.Kg).squaredNorm());
     }
   }
   std::vector<double> d(L), e(L), w(L);
   for (int l = 0; l < L; ++l) {
-    d[l] = std::sqrt(d2[l] / paths);
-    e[l] = std::sqrt(e2[l] / paths);
-    w[l] = std::sqrt(w2[l] / paths);
+    d[l] = std::sqrt(d2[l].s1 / paths);
+    e[l] = std::sqrt(e2[l].s1 / paths);
+    w[l] = std::sqrt(w2[l].s1 / paths);
   }
   // least-squares slope of log d against log h
   auto slope = [&](const std::vector<double>& y) {
@@ -205,20 +212,18 @@ Result check_mean_re(const Context& ctx) {
   // is the measured change of (MC − ODE) from h to h/2 plus 3 se.
   const double k = 4.0;
   std::vector<Sub> subs;
-  double worst = -1;
+  auto worst = Extremum::max("residual/tolerance of a matrix entry", -1);
   Sub headline;
-  double max_se = 0;
+  auto max_se = Extremum::max("tolerance of a matrix entry");
   for (int i = 0; i < 9; ++i) {
     const double est = mc1[i].mean, exp_ = ode2(i % 3, i / 3);
     const double bias = std::abs(dif[i].mean) + 3 * dif[i].se();
     Sub s = stat_sub("entry (" + std::to_string(i % 3) + "," + std::to_string(i / 3) + ")", est, exp_,
                      mc1[i].se(), k, bias, "");
-    max_se = std::max(max_se, s.tolerance);
-    const double ratio = s.residual / s.tolerance;
-    if (ratio > worst) {
-      worst = ratio;
-      headline = s;
-    }
+    max_se.add(s.tolerance);
+    // The worst entry is the headline; a non-finite ratio is the worst.
+    worst.add(s.residual / s.tolerance, i);
+    if (worst.where() == i) headline = s;
     if (!s.ok) subs.push_back(s);
   }
   headline.name = "worst matrix entry of E[g_t given x^h] vs c(t)";
@@ -228,9 +233,9 @@ Result check_mean_re(const Context& ctx) {
                            "‖cᵀc − I‖_F = " + fmt_num(defect) + ", det c = " + fmt_num(ode.determinant()) +
                                ": the mean lives in GL(3), not in SO(3)"));
   auto maxdiff = [&](const Mat3& m) {
-    double r = 0;
-    for (int i = 0; i < 9; ++i) r = std::max(r, std::abs(mc1[i].mean - m(i % 3, i / 3)));
-    return r;
+    auto r = Extremum::max("miss of a wrong mean");
+    for (int i = 0; i < 9; ++i) r.add(std::abs(mc1[i].mean - m(i % 3, i / 3)));
+    return r.value();
   };
   subs.push_back(power_sub("power Itô reading c' = c b", maxdiff(ode_ito), 0.0, max_se, 3.0,
                            "dropping ½Σa_α² (the mean of the Itô equation with the same coefficients)"));

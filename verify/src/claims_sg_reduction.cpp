@@ -34,7 +34,9 @@ Result check_S_equiv(const Context& ctx) {
   // (1) e:S-equiv for Brownian motion in R^n with O(n) and ρ = id, and for
   // the frame-bundle operator of e:SL with the right O(d)-action (turned
   // left by inversion: G·(q, e) = (q, e G⁻¹), ρ(G) = G).
-  double eq_flat = 0, eq_frame = 0, eq_frame_wrong = 1e300;
+  auto eq_flat = Extremum::max("e:S-equiv residual, flat BM");
+  auto eq_frame = Extremum::max("e:S-equiv residual, frame bundle");
+  auto eq_frame_wrong = Extremum::min("e:S-equiv residual with trivial rho", 1e300);
   for (int r = 0; r < 100; ++r) {
     const int n = 2 + r % 3;
     MatX g = geometry::random_orthogonal(n, rng);
@@ -43,7 +45,7 @@ Result check_S_equiv(const Context& ctx) {
       using Sc = typename std::decay_t<decltype(y)>::Scalar;
       return Vec<Sc>(G.cast<Sc>() * y);
     };
-    eq_flat = std::max(eq_flat, stochastic::equivariance_residual(FlatBM{n}, act, g, g, x));
+    eq_flat.add(stochastic::equivariance_residual(FlatBM{n}, act, g, g, x));
     // frame bundle of a random metric
     const int d = 2 + r % 2;
     auto met = geometry::RandomMetric::sample(d, rng);
@@ -60,11 +62,10 @@ Result check_S_equiv(const Context& ctx) {
     auto fact = [](const MatX& H, const auto& y) {
       return geometry::frame_right_action(y, MatX(H.transpose()));  // e ↦ e H⁻¹
     };
-    eq_frame = std::max(eq_frame, stochastic::equivariance_residual(fields, fact, G, G, fx));
+    eq_frame.add(stochastic::equivariance_residual(fields, fact, G, G, fx));
     // the same with the trivial representation (an invariant, projectable
     // operator in the sense of LO08a) must fail: S is equivariant, not invariant
-    eq_frame_wrong = std::min(eq_frame_wrong,
-                              stochastic::equivariance_residual(fields, fact, G, MatX::Identity(d, d), fx));
+    eq_frame_wrong.add(stochastic::equivariance_residual(fields, fact, G, MatX::Identity(d, d), fx));
   }
   // Matrix products of O(1) numbers: rounding ~1e-15; the frame fields go
   // through Christoffel symbols (condition ≤ ~20): 1e-12.
@@ -77,7 +78,9 @@ Result check_S_equiv(const Context& ctx) {
 
   // (2) e:A_0 for the radial projection π(x) = |x|: A(π*f)(x) = (A_0 f)(|x|)
   // with A_0 = ½ f'' + (n−1)/(2r) f', and A(π*f) is G-invariant.
-  double gen = 0, inv = 0, wrong = 1e300;
+  auto gen = Extremum::max("Bessel generator residual");
+  auto inv = Extremum::max("invariance residual");
+  auto wrong = Extremum::min("miss of the wrong A_0", 1e300);
   int count = 0;
   for (int r = 0; r < 120; ++r) {
     const int n = 2 + r % 4;
@@ -103,9 +106,9 @@ Result check_S_equiv(const Context& ctx) {
     const double f1 = fw(s1).d;
     const double wrong_rhs = rhs + (n - 1) / (2.0 * rad) * f1;
     const double scale = 1.0 + std::abs(rhs);
-    gen = std::max(gen, std::abs(lhs - rhs) / scale);
-    inv = std::max(inv, std::abs(lhs_g - lhs) / scale);
-    wrong = std::min(wrong, std::abs(lhs - wrong_rhs) / scale + (std::abs(f1) < 1e-3 ? 1e300 : 0.0));
+    gen.add(std::abs(lhs - rhs) / scale);
+    inv.add(std::abs(lhs_g - lhs) / scale);
+    wrong.add(std::abs(lhs - wrong_rhs) / scale + (std::abs(f1) < 1e-3 ? 1e300 : 0.0));
     ++count;
   }
   subs.push_back(identity_sub("e:A_0 Bessel generator", gen, 1e-12,
@@ -185,7 +188,8 @@ Result check_calogero(const Context& ctx) {
   std::normal_distribution<double> N01;
   // (1) e:S-equiv for Brownian motion on Herm(n) under conjugation, ρ = Ad_U
   // in the orthonormal basis (its matrix by AD of the linear map).
-  double eq = 0, ortho = 0;
+  auto eq = Extremum::max("e:S-equiv residual for Ad(U(n))");
+  auto ortho = Extremum::max("|rho^T rho - I|");
   for (int r = 0; r < 30; ++r) {
     const int n = 2 + r % 3;
     stochastic::HermitianBasis B(n);
@@ -201,14 +205,16 @@ Result check_calogero(const Context& ctx) {
     VecX x = geometry::random_vector(B.size(), rng);
     auto act = [&](int, const auto& y) { return B.conjugate(Ur, Ui, y); };
     MatX rho = ad::jacobian([&](const auto& y) { return B.conjugate(Ur, Ui, y); }, x);
-    ortho = std::max(ortho, (rho.transpose() * rho - MatX::Identity(B.size(), B.size())).cwiseAbs().maxCoeff());
-    eq = std::max(eq, stochastic::equivariance_residual(FlatBM{B.size()}, act, 0, rho, x));
+    ortho.add((rho.transpose() * rho - MatX::Identity(B.size(), B.size())).cwiseAbs().maxCoeff());
+    eq.add(stochastic::equivariance_residual(FlatBM{B.size()}, act, 0, rho, x));
   }
   subs.push_back(identity_sub("Ad_U orthogonal for the trace form", ortho, 1e-13, fmt_num(ortho)));
   subs.push_back(identity_sub("e:S-equiv for Ad(U(n))", eq, 1e-13, "30 random U, H, n = 2..4: " + fmt_num(eq)));
 
   // (2) e:A_0 on symmetric functions: A tr(H^k) = A_0 p_k(λ(H)), k = 2, 3, 4.
-  double gen = 0, wrong_half = 1e300, wrong_sign = 1e300;
+  auto gen = Extremum::max("power-sum generator residual");
+  auto wrong_half = Extremum::min("miss of the half-coupling generator", 1e300);
+  auto wrong_sign = Extremum::min("miss of the sign-flipped generator", 1e300);
   int count = 0;
   for (int r = 0; r < 60; ++r) {
     const int n = 2 + r % 3;
@@ -216,8 +222,8 @@ Result check_calogero(const Context& ctx) {
     stochastic::HermitianBasis B(n);
     VecX x = geometry::random_vector(B.size(), rng);
     VecX lam = B.eigenvalues(x);
-    double gap = 1e300;
-    for (int i = 0; i + 1 < n; ++i) gap = std::min(gap, lam(i + 1) - lam(i));
+    auto gap = Extremum::min("eigenvalue gap", 1e300);
+    for (int i = 0; i + 1 < n; ++i) gap.add(lam(i + 1) - lam(i));
     if (gap < 0.05) continue;  // keep 1/(λ_i − λ_j) well conditioned
     auto trHk = [&](const auto& y) {
       using Sc = typename std::decay_t<decltype(y)>::Scalar;
@@ -238,10 +244,10 @@ Result check_calogero(const Context& ctx) {
     };
     const double lhs = stochastic::generator_apply(FlatBM{B.size()}, B.size(), trHk, x);
     const double rhs = stochastic::calogero_generator(pk, lam);
-    const double scale = (1.0 + std::abs(rhs) + std::pow(lam.cwiseAbs().maxCoeff(), kp)) / std::min(1.0, gap);
-    gen = std::max(gen, std::abs(lhs - rhs) / scale);
-    wrong_half = std::min(wrong_half, std::abs(lhs - stochastic::calogero_generator(pk, lam, 0.5)) / scale);
-    wrong_sign = std::min(wrong_sign, std::abs(lhs - stochastic::calogero_generator(pk, lam, -1.0)) / scale);
+    const double scale = (1.0 + std::abs(rhs) + std::pow(lam.cwiseAbs().maxCoeff(), kp)) / min_of({1.0, gap});
+    gen.add(std::abs(lhs - rhs) / scale);
+    wrong_half.add(std::abs(lhs - stochastic::calogero_generator(pk, lam, 0.5)) / scale);
+    wrong_sign.add(std::abs(lhs - stochastic::calogero_generator(pk, lam, -1.0)) / scale);
     ++count;
   }
   // Eigenvalues from a Hermitian eigensolver carry ~1e-15·|H| error, which

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -87,7 +88,7 @@ Result check_generator(const Context& ctx) {
   //     X_0 f + ½ΣX_i(X_i f) against a_Itô·∇f + ½ΣX_iᵀ∇²f X_i with a_Itô from
   //     the AD correction.  Both exact; rounding of ~50 terms of size ≤ 10:
   //     tolerance 1e-12 relative to 1 + |A f| (≈ 50·10·eps·10).
-  double id_res = 0.0;
+  auto id_res = Extremum::max("generator vs Itô-form residual");
   for (int n = 0; n < 200; ++n) {
     auto sde = random_trig(g, Calculus::stratonovich);
     TestFn f = random_fn(g);
@@ -95,7 +96,7 @@ Result check_generator(const Context& ctx) {
     x << U(g), U(g);
     const double t = 0.5 * (U(g) + 1.5);
     const double a = generator(sde, f, t, x), b = generator_ito_form(sde, f, t, x);
-    id_res = std::max(id_res, std::abs(a - b) / (1.0 + std::abs(a)));
+    id_res.add(std::abs(a - b) / (1.0 + std::abs(a)));
   }
   const double id_tol = 1e-12;
 
@@ -117,8 +118,9 @@ Result check_generator(const Context& ctx) {
       << "(mean exactly 0); seed " << ctx.seed
       << "; estimate R = 2Q(h/2) − Q(h) (Richardson), bias budget |Q(h) − Q(h/2)| (measured), "
          "4-sigma rule, 3 cases.";
-  double worst_ratio = -1, w_est = 0, w_exp = 0, w_se = 0, w_bias = 0;
-  double min_power = 1e300;
+  auto worst_ratio = Extremum::max("|R - Af|/tolerance", -1);
+  double w_est = 0, w_exp = 0, w_se = 0, w_bias = 0;
+  auto min_power = Extremum::min("power of the Itô reading", 1e300);
   for (int c = 0; c < 3; ++c) {
     // Random cases, redrawn (seeded) until the wrong alternative differs
     // from A f by ≥ 0.4, so that the power test is meaningful.
@@ -142,6 +144,7 @@ Result check_generator(const Context& ctx) {
     const VecX grad = ad::gradient(f, x0);
     MatX B0 = sde.noise(0.0, x0);
     RunningStats st(2);
+    FiniteCheck y_check("Monte Carlo sample (Q(h/2), Q(h))");
     VecX y(2);
     for (int p = 0; p < M; ++p) {
       BrownianPath path(rng, static_cast<std::uint64_t>(p) + 1000000ull * c, 2, 0.0, h, n);
@@ -161,6 +164,7 @@ Result check_generator(const Context& ctx) {
       const VecX Wh = path.total(0);
       y(0) = (f(xm) - f0 - grad.dot(B0 * W)) / (0.5 * h);
       y(1) = (f(xh) - f0 - grad.dot(B0 * Wh)) / h;
+      for (int i = 0; i < 2; ++i) y(i) = y_check.pass(y(i));
       st.add(y);
     }
     const MatX C = st.covariance();
@@ -173,13 +177,13 @@ Result check_generator(const Context& ctx) {
     const double tol = 4 * se + bias;
     const double ratio = std::abs(est - Af) / tol;
     const double power = std::abs(est - wrong) / tol;
-    min_power = std::min(min_power, power);
+    min_power.add(power);
     det << " Case " << c << ": Af=" << fmt(Af) << ", R=2Q(h/2)−Q(h)=" << fmt(est) << "±" << fmt(se)
         << ", Q(h/2)=" << fmt(st.mean()(0)) << ", Q(h)=" << fmt(st.mean()(1)) << ", budget "
         << fmt(bias) << ", Itô-reading " << fmt(wrong) << " (off by " << fmt(power)
         << " tolerances).";
-    if (ratio > worst_ratio) {
-      worst_ratio = ratio;
+    worst_ratio.add(ratio, c);
+    if (worst_ratio.where() == c) {
       w_est = est;
       w_exp = Af;
       w_se = se;
@@ -213,7 +217,9 @@ Result check_strat_ito(const Context& ctx) {
          "zero if the conversion is right), bias budget |D(h) − D(h/2)| (measured), 4-sigma rule. "
          "Power: the unconverted drift (the other calculus' drift read as-is) must be off by ≥ 3 "
          "tolerances in some coordinate, for each direction.";
-  double worst_ratio = -1, w_est = 0, w_se = 0, w_bias = 0, min_power = 1e300;
+  auto worst_ratio = Extremum::max("|2D(h/2) - D(h)|/tolerance", -1);
+  double w_est = 0, w_se = 0, w_bias = 0;
+  auto min_power = Extremum::min("power of the unconverted drift", 1e300);
   // Direction 0: a Stratonovich system S; EM runs on to_ito(S).
   // Direction 1: an Itô system I; Heun runs on to_stratonovich(I).
   for (int dir = 0; dir < 2; ++dir) {
@@ -234,6 +240,7 @@ Result check_strat_ito(const Context& ctx) {
     // Unconverted alternative: the other scheme's drift read as-is.
     System wrong_sys = dir == 0 ? erase<false>(base, "S") : erase<false>(base, "I");
     RunningStats st(6);  // D(h) x, y; D(h/2) x, y; Dwrong(h/2) x, y
+    FiniteCheck y_check("Monte Carlo sample (D(h), D(h/2), Dwrong(h/2))");
     VecX y(6);
     for (int p = 0; p < M; ++p) {
       BrownianPath path(rng, static_cast<std::uint64_t>(p) + 1000000ull * dir, 2, 0.0, T, N);
@@ -247,10 +254,11 @@ Result check_strat_ito(const Context& ctx) {
       y.segment(0, 2) = a0 - b0;
       y.segment(2, 2) = a1 - b1;
       y.segment(4, 2) = dir == 0 ? VecX(a1 - w1) : VecX(w1 - b1);
+      for (int i = 0; i < 6; ++i) y(i) = y_check.pass(y(i));
       st.add(y);
     }
     const MatX C = st.covariance();
-    double dir_power = 0;
+    auto dir_power = Extremum::max("power of the unconverted drift, per coordinate");
     for (int c = 0; c < 2; ++c) {
       // Richardson 2D(h/2) − D(h) with paired stderr; budget |D(h) − D(h/2)|.
       const double est = 2 * st.mean()(2 + c) - st.mean()(c);
@@ -259,20 +267,20 @@ Result check_strat_ito(const Context& ctx) {
       const double tol = 4 * se + bias;
       const double wr = st.mean()(4 + c), wse = std::sqrt(C(4 + c, 4 + c) / M);
       const double power = std::abs(wr) / (tol + 4 * wse);
-      dir_power = std::max(dir_power, power);
+      dir_power.add(power);
       det << " " << (dir == 0 ? "S→Itô" : "Itô→S") << " coord " << c
           << ": 2D(h/2)−D(h)=" << fmt(est) << "±" << fmt(se) << ", D(h/2)=" << fmt(st.mean()(2 + c))
           << ", D(h)=" << fmt(st.mean()(c)) << ", budget " << fmt(bias) << "; unconverted "
           << fmt(wr) << "±" << fmt(wse) << " (" << fmt(power) << " tolerances).";
       const double ratio = std::abs(est) / tol;
-      if (ratio > worst_ratio) {
-        worst_ratio = ratio;
+      worst_ratio.add(ratio, 2 * dir + c);
+      if (worst_ratio.where() == 2 * dir + c) {
         w_est = est;
         w_se = se;
         w_bias = bias;
       }
     }
-    min_power = std::min(min_power, dir_power);
+    min_power.add(dir_power);
   }
   det << " Reported: the worst coordinate. Power: unconverted runs rejected by ≥ " << fmt(min_power)
       << " tolerances (required ≥ 3).";

@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify::sg {
@@ -41,19 +42,9 @@ class PathNormals {
   r123::Philox4x64 gen_;
 };
 
-/// Mean and variance by Welford's update.
-struct Running {
-  long n = 0;
-  double mean = 0, m2 = 0;
-  void add(double x) {
-    ++n;
-    const double d = x - mean;
-    mean += d / double(n);
-    m2 += d * (x - mean);
-  }
-  double var() const { return n > 1 ? m2 / double(n - 1) : 0.0; }
-  double se() const { return n > 0 ? std::sqrt(var() / double(n)) : 0.0; }
-};
+/// Mean and variance by Welford's update; non-finite samples are counted
+/// and reported to the running claim (see nhdiff/verify/aggregate.hpp).
+using Running = Welford;
 
 /// One part of a claim check.
 struct Sub {
@@ -68,7 +59,7 @@ inline Sub identity_sub(std::string name, double residual, double tol, std::stri
   s.name = std::move(name);
   s.residual = residual;
   s.tolerance = tol;
-  s.ok = std::isfinite(residual) && residual <= tol;
+  s.ok = std::isfinite(residual) && std::isfinite(tol) && residual <= tol;
   s.text = std::move(text);
   return s;
 }
@@ -81,7 +72,8 @@ inline Sub stat_sub(std::string name, double est, double expected, double se, do
   s.residual = std::abs(est - expected);
   s.stderr_ = se;
   s.tolerance = k * se + bias;
-  s.ok = std::isfinite(s.residual) && std::isfinite(se) && s.residual <= s.tolerance;
+  s.ok = std::isfinite(s.residual) && std::isfinite(se) && std::isfinite(s.tolerance) &&
+         s.residual <= s.tolerance;
   std::ostringstream os;
   os.precision(6);
   os << text << " [estimate " << est << ", expected " << expected << ", se " << se << ", bias budget "
@@ -125,7 +117,10 @@ inline Result combine(const std::vector<Sub>& subs, const std::string& head, boo
     const bool power = s.name.rfind("power", 0) == 0 || s.name.rfind("order", 0) == 0;
     if (power || info) continue;
     const double ratio = s.tolerance > 0 ? s.residual / s.tolerance : (s.residual > 0 ? 1e300 : 0);
-    if (ratio > worst) {
+    // A NaN ratio (non-finite residual or tolerance) becomes the headline
+    // and stays it; otherwise the largest ratio wins.
+    const bool take = std::isnan(ratio) ? !std::isnan(worst) : ratio > worst;
+    if (take) {
       worst = ratio;
       r.residual = s.residual;
       r.tolerance = s.tolerance;
