@@ -53,17 +53,17 @@ Result check_hv_dec(const Context& ctx) {
     MatX I = MatX::Identity(2 * n, 2 * n);
     const double sc = geo::scale_of(Ph);
     auto upd = [&](double r) { alg.add(r / sc); };
-    upd((hv.hor + hv.ver - X).cwiseAbs().maxCoeff());
-    upd((Ph * Ph - Ph).cwiseAbs().maxCoeff());
-    upd((Pv * Pv - Pv).cwiseAbs().maxCoeff());
-    upd((Ph + Pv - I).cwiseAbs().maxCoeff());
-    upd((Ph * X - hv.hor).cwiseAbs().maxCoeff());
-    upd((Pv * X - hv.ver).cwiseAbs().maxCoeff());
-    upd(tangent_projection(hv.ver).cwiseAbs().maxCoeff());                 // Ver ⊂ ker Tτ
-    upd((tangent_projection(hv.hor) - A).cwiseAbs().maxCoeff());           // Tτ hor = Tτ X
-    upd((Pv * vertical_lift(w) - vertical_lift(w)).cwiseAbs().maxCoeff());  // ker Tτ ⊂ Ver
-    upd(connector(g, p.q, p.v, hv.hor).cwiseAbs().maxCoeff());             // K kills Hor
-    upd((connector(g, p.q, p.v, vertical_lift(w)) - w).cwiseAbs().maxCoeff());
+    upd(max_abs(hv.hor + hv.ver - X));
+    upd(max_abs(Ph * Ph - Ph));
+    upd(max_abs(Pv * Pv - Pv));
+    upd(max_abs(Ph + Pv - I));
+    upd(max_abs(Ph * X - hv.hor));
+    upd(max_abs(Pv * X - hv.ver));
+    upd(max_abs(tangent_projection(hv.ver)));                 // Ver ⊂ ker Tτ
+    upd(max_abs(tangent_projection(hv.hor) - A));           // Tτ hor = Tτ X
+    upd(max_abs(Pv * vertical_lift(w) - vertical_lift(w)));  // ker Tτ ⊂ Ver
+    upd(max_abs(connector(g, p.q, p.v, hv.hor)));             // K kills Hor
+    upd(max_abs(connector(g, p.q, p.v, vertical_lift(w)) - w));
 
     // Parallel transport along c(t) = q + tA' + ½t²Z by the ODE horiz_cond,
     // against the flow of the horizontal part of hv_dec applied to
@@ -93,10 +93,10 @@ Result check_hv_dec(const Context& ctx) {
     VecX x0(3 * n);
     x0 << p.q, p.v, w;
     VecX x1 = integrate_ode(flow, x0, 0.0, 1.0, opt);
-    const double s1 = 1.0 + V1.cwiseAbs().maxCoeff();
-    ode_flow_q.add((x1.head(n) - curve(1.0)).cwiseAbs().maxCoeff() / s1);
-    ode_pt.add((x1.segment(n, n) - V1.col(0)).cwiseAbs().maxCoeff() / s1);
-    ode_pt.add((x1.segment(2 * n, n) - V1.col(1)).cwiseAbs().maxCoeff() / s1);
+    const double s1 = 1.0 + max_abs(V1);
+    ode_flow_q.add(max_abs(x1.head(n) - curve(1.0)) / s1);
+    ode_pt.add(max_abs(x1.segment(n, n) - V1.col(0)) / s1);
+    ode_pt.add(max_abs(x1.segment(2 * n, n) - V1.col(1)) / s1);
     // Metric compatibility along the transport: μ(v, w) is conserved.
     MatX mu0 = g(p.q), mu1 = g(curve(1.0));
     const VecX v1 = V1.col(0), w1 = V1.col(1);
@@ -140,7 +140,7 @@ Result check_omega(const Context& ctx) {
     MatX W = riemannian_omega(g, p.q, p.v);
     MatX Wd = omega_by_exterior_derivative(g, p.q, p.v);
     const double sc = geo::scale_of(W);
-    r_dtheta.add((W - Wd).cwiseAbs().maxCoeff() / sc);
+    r_dtheta.add(max_abs(W - Wd) / sc);
     VecX X = random_vector(2 * n, rng), Y = random_vector(2 * n, rng);
     const double e_expr = omega_expression(g, p.q, p.v, X, Y);
     const double e_coord = X.dot(W * Y);
@@ -155,7 +155,7 @@ Result check_omega(const Context& ctx) {
         for (int k = 0; k < n; ++k) c += dmu(j, ii, k) * p.v(k);
         e_form += c * (A(ii) * C(j) - A(j) * C(ii)) + mu(ii, j) * (A(ii) * D(j) - C(ii) * B(j));
       }
-    const double s2 = sc * (1.0 + X.cwiseAbs().maxCoeff()) * (1.0 + Y.cwiseAbs().maxCoeff());
+    const double s2 = sc * (1.0 + max_abs(X)) * (1.0 + max_abs(Y));
     r_expr.add(std::abs(e_expr - e_coord) / s2);
     r_formula.add(std::abs(e_form - e_coord) / s2);
     // Omega_expression on coordinate basis vectors rebuilds the whole matrix.
@@ -164,7 +164,7 @@ Result check_omega(const Context& ctx) {
       for (int b = 0; b < 2 * n; ++b)
         We(a, b) = omega_expression(g, p.q, p.v, VecX(VecX::Unit(2 * n, a)),
                                     VecX(VecX::Unit(2 * n, b)));
-    r_basis.add((We - W).cwiseAbs().maxCoeff() / sc);
+    r_basis.add(max_abs(We - W) / sc);
   }
   std::vector<geo::SubCheck> subs = {
       {"Omega_expression(X,Y) vs riemannian_omega", r_expr, kAlgTol},
@@ -200,7 +200,7 @@ Result check_sigma_volume(const Context& ctx) {
     const double pf = liouville_volume_density(g, p.q, p.v);  // Ω^n/n! coefficient
     const double dm = mu.determinant();
     Eigen::SelfAdjointEigenSolver<MatX> es(sig, Eigen::EigenvaluesOnly);
-    const double ks = es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
+    const double ks = max_coeff(es.eigenvalues()) / min_coeff(es.eigenvalues());
     // Relative error of an LU determinant / Pfaffian of a 2n×2n matrix is
     // ≲ 2n·κ·ε; the residual below is divided by that factor.
     const double norm = 2.0 * n * ks;
@@ -209,8 +209,8 @@ Result check_sigma_volume(const Context& ctx) {
     min_pf.add(pf / dm);
     // The paper's proof asserts σ(∂q^i, ∂q̇^j) = 0 and σ(∂q^i, ∂q^j) = μ_ij
     // in coordinates: record how far from true that is.
-    max_offdiag.add(sig.bottomLeftCorner(n, n).cwiseAbs().maxCoeff());
-    max_qq_dev.add((sig.topLeftCorner(n, n) - mu).cwiseAbs().maxCoeff());
+    max_offdiag.add(max_abs(sig.bottomLeftCorner(n, n)));
+    max_qq_dev.add(max_abs(sig.topLeftCorner(n, n) - mu));
   }
   // Orientation: Ω^m/m! must be a positive multiple of the σ-volume in the
   // symplectic ordering; a sign error shows as pf/det μ = −1.

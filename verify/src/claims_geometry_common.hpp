@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <random>
 
+#include "eigen_reduce.hpp"
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -38,7 +39,7 @@ inline TQPoint sample_tq(int n, std::mt19937_64& rng) {
 /// Spectral condition number of an SPD matrix.
 inline double cond(const MatX& mu) {
   Eigen::SelfAdjointEigenSolver<MatX> es(mu, Eigen::EigenvaluesOnly);
-  return es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff();
+  return max_coeff(es.eigenvalues()) / min_coeff(es.eigenvalues());
 }
 
 /// The algebraic tolerances assume κ(μ) ≤ kCondBound (n³κε ≤ 1e-12); each
@@ -47,7 +48,7 @@ inline constexpr double kCondBound = 20.0;
 
 /// Max-abs scale of a matrix plus one (so that residuals are relative for
 /// large entries and absolute for small ones).
-inline double scale_of(const MatX& A) { return 1.0 + A.cwiseAbs().maxCoeff(); }
+inline double scale_of(const MatX& A) { return 1.0 + max_abs(A); }
 
 }  // namespace nhdiff::verify::geo
 

@@ -41,16 +41,16 @@ Result check_hor_om(const Context& ctx) {
     VecX w = random_vector(n, rng);
     VecX hw = frame_horizontal_lift(g, q, e, w);
     MatX L = canonical_horizontal_fields(g, x);
-    const double sc = 1.0 + L.cwiseAbs().maxCoeff();
+    const double sc = 1.0 + max_abs(L);
     // Connection form: kills horizontal vectors, reproduces A on the
     // fundamental field (0, eA) of A ∈ so(d).
-    r_omega_h.add(frame_connection_form(g, x, hw).cwiseAbs().maxCoeff() / sc);
+    r_omega_h.add(max_abs(frame_connection_form(g, x, hw)) / sc);
     for (int i = 0; i < n; ++i)
-      r_omega_h.add(frame_connection_form(g, x, VecX(L.col(i))).cwiseAbs().maxCoeff() / sc);
+      r_omega_h.add(max_abs(frame_connection_form(g, x, VecX(L.col(i)))) / sc);
     MatX Araw = MatX::Random(n, n);
     MatX Askew = Araw - Araw.transpose();
     VecX fund = frame_join<double>(VecX::Zero(n), MatX(e * Askew));
-    r_omega_v.add((frame_connection_form(g, x, fund) - Askew).cwiseAbs().maxCoeff() / sc);
+    r_omega_v.add(max_abs(frame_connection_form(g, x, fund) - Askew) / sc);
     // L_i tangent to F: the derivative of eᵀμ(q)e along L_i vanishes (AD).
     auto gram = [&g, n](const auto& y) {
       using T = typename std::decay_t<decltype(y)>::Scalar;
@@ -59,7 +59,7 @@ Result check_hor_om(const Context& ctx) {
       return Vec<T>(Eigen::Map<const Vec<T>>(M.data(), n * n));
     };
     MatX Jg = ad::jacobian(gram, x);
-    r_tangent.add((Jg * L).cwiseAbs().maxCoeff() / sc);
+    r_tangent.add(max_abs(Jg * L) / sc);
     {  // power: the lift with the sign of Γ flipped leaves F
       MatX Lf = L;
       for (int c = 0; c < n; ++c) {
@@ -68,7 +68,7 @@ Result check_hor_om(const Context& ctx) {
         hlw.tail(n * n) = -col.tail(n * n);
         Lf.col(c) = hlw;
       }
-      power.add((Jg * Lf).cwiseAbs().maxCoeff() / sc);
+      power.add(max_abs(Jg * Lf) / sc);
     }
     // O(d)-equivariance: T R_G · L_i(x) = Σ_j G_ij L_j(x·G), and
     // T R_G · hl_x(w) = hl_{x·G}(w).  T R_G by AD of the action.
@@ -76,9 +76,9 @@ Result check_hor_om(const Context& ctx) {
     MatX JR = ad::jacobian([&Gm](const auto& y) { return frame_right_action(y, Gm); }, x);
     VecX xG = frame_right_action(x, Gm);
     MatX LG = canonical_horizontal_fields(g, xG);
-    r_eq_L.add((JR * L - LG * Gm.transpose()).cwiseAbs().maxCoeff() / sc);
+    r_eq_L.add(max_abs(JR * L - LG * Gm.transpose()) / sc);
     Frame<double> fG = frame_split(xG);
-    r_eq_hl.add((JR * hw - frame_horizontal_lift(g, fG.q, fG.e, w)).cwiseAbs().maxCoeff() / sc);
+    r_eq_hl.add(max_abs(JR * hw - frame_horizontal_lift(g, fG.q, fG.e, w)) / sc);
     // Definition: the horizontal space is spanned by velocities of frames
     // parallel along curves.  Transport e along c(t) = q + tA + ½t²Z by the
     // ODE (parallel_transport, column by column) and compare with the flow
@@ -97,8 +97,8 @@ Result check_hor_om(const Context& ctx) {
     };
     VecX y1 = integrate_ode(flow, x, 0.0, 1.0, opt);
     VecX ref = frame_join<double>(curve(1.0), E1);
-    const double s1 = 1.0 + ref.cwiseAbs().maxCoeff();
-    r_flow.add((y1 - ref).cwiseAbs().maxCoeff() / s1);
+    const double s1 = 1.0 + max_abs(ref);
+    r_flow.add(max_abs(y1 - ref) / s1);
     r_defect.add(frame_defect(g, y1));
     (void)D;
   }

@@ -45,13 +45,13 @@ Result check_sasaki(const Context& ctx) {
     // Explicit block form [[μ + Γ̃ᵀμΓ̃, Γ̃ᵀμ], [μΓ̃, μ]].
     MatX expl(2 * n, 2 * n);
     expl << mu + Gt.transpose() * mu * Gt, Gt.transpose() * mu, mu * Gt, mu;
-    r_block.add((sig - expl).cwiseAbs().maxCoeff() / sc);
-    min_off.add((mu * Gt).cwiseAbs().maxCoeff());
+    r_block.add(max_abs(sig - expl) / sc);
+    min_off.add(max_abs(mu * Gt));
     // Definition σ(X,Y) = μ(TτX,TτY) + μ(KX,KY) through connector().
     VecX X = random_vector(2 * n, rng), Y = random_vector(2 * n, rng);
     VecX KX = connector(g, q, v, X), KY = connector(g, q, v, Y);
     const double sdef = VecX(X.head(n)).dot(mu * VecX(Y.head(n))) + KX.dot(mu * KY);
-    const double s2 = sc * (1 + X.cwiseAbs().maxCoeff()) * (1 + Y.cwiseAbs().maxCoeff());
+    const double s2 = sc * (1 + max_abs(X)) * (1 + max_abs(Y));
     r_def.add(std::abs(X.dot(sig * Y) - sdef) / s2);
     // (i) Tτ: (Hor, σ) → (TQ, μ) is an isometry; (ii) Hor ⊥σ Ver;
     // (iii) vl is an isometry onto Ver.
@@ -59,8 +59,8 @@ Result check_sasaki(const Context& ctx) {
          z = random_vector(n, rng);
     VecX hA = horizontal_lift(g, q, v, A), hC = horizontal_lift(g, q, v, C);
     VecX vw = vertical_lift(w), vz = vertical_lift(z);
-    const double s3 = sc * (1 + A.cwiseAbs().maxCoeff() + w.cwiseAbs().maxCoeff()) *
-                      (1 + C.cwiseAbs().maxCoeff() + z.cwiseAbs().maxCoeff());
+    const double s3 = sc * (1 + max_abs(A) + max_abs(w)) *
+                      (1 + max_abs(C) + max_abs(z));
     r_i.add(std::abs(hA.dot(sig * hC) - A.dot(mu * C)) / s3);
     r_ii.add(std::abs(hA.dot(sig * vz)) / s3);
     r_ii.add(std::abs(vw.dot(sig * hC)) / s3);
@@ -96,18 +96,18 @@ Result check_sasaki(const Context& ctx) {
     VecX e_hh = horizontal_lift(g, q, v, nablaXY) - 0.5 * vertical_lift(riemann_apply(R, Xq, Yq, v));
     VecX e_hv = vertical_lift(nablaXY) + 0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Yq, Xq));
     VecX e_vh = 0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Xq, Yq));
-    const double s4 = 1 + e_hh.cwiseAbs().maxCoeff() + e_hv.cwiseAbs().maxCoeff() +
-                      e_vh.cwiseAbs().maxCoeff() + sc;
-    r_hh.add((hh - e_hh).cwiseAbs().maxCoeff() / s4);
-    r_hv.add((hv - e_hv).cwiseAbs().maxCoeff() / s4);
-    r_vh.add((vh - e_vh).cwiseAbs().maxCoeff() / s4);
-    r_vv.add(vv.cwiseAbs().maxCoeff() / s4);
+    const double s4 = 1 + max_abs(e_hh) + max_abs(e_hv) +
+                      max_abs(e_vh) + sc;
+    r_hh.add(max_abs(hh - e_hh) / s4);
+    r_hv.add(max_abs(hv - e_hv) / s4);
+    r_vh.add(max_abs(vh - e_vh) / s4);
+    r_vv.add(max_abs(vv) / s4);
     // Power: the same comparison with the curvature terms' signs flipped.
     VecX w_hh = horizontal_lift(g, q, v, nablaXY) + 0.5 * vertical_lift(riemann_apply(R, Xq, Yq, v));
     VecX w_vh = -0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Xq, Yq));
-    power.add(max_of({(hh - w_hh).cwiseAbs().maxCoeff(), (vh - w_vh).cwiseAbs().maxCoeff()}) / s4);
+    power.add(max_of({max_abs(hh - w_hh), max_abs(vh - w_vh)}) / s4);
     Eigen::SelfAdjointEigenSolver<MatX> es(sig, Eigen::EigenvaluesOnly);
-    kmax.add(es.eigenvalues().maxCoeff() / es.eigenvalues().minCoeff());
+    kmax.add(max_coeff(es.eigenvalues()) / min_coeff(es.eigenvalues()));
   }
   // Tolerances.  Algebraic parts: n³κ(μ)ε ≤ 1e-12 (n ≤ 6, κ(μ) ≤ 20).
   // Kowalski: Christoffel symbols of the 2n-dimensional σ use σ⁻¹ and ∂σ,

@@ -15,6 +15,7 @@
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
+#include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
@@ -121,11 +122,11 @@ Result check_xi_i(const Context& ctx) {
     VecX q = rand_vec(rng, 5, 4.0);
     MatX A = m->connection(q);
     VecX x1 = robot_xi1(p, q), x2 = robot_xi2(p, q);
-    res.add((A * x1).cwiseAbs().maxCoeff());
-    res.add((A * x2).cwiseAbs().maxCoeff());
+    res.add(max_abs(A * x1));
+    res.add(max_abs(A * x2));
     MatX H = m->horizontal_lift(q);
-    res.add((H.col(0) - x1).cwiseAbs().maxCoeff());
-    res.add((H.col(1) - x2).cwiseAbs().maxCoeff());
+    res.add(max_abs(H.col(0) - x1));
+    res.add(max_abs(H.col(1) - x2));
     Eigen::JacobiSVD<MatX> svd(A);
     min_sv.add(svd.singularValues()(2));
   }
@@ -191,8 +192,8 @@ Result check_u_i(const Context& ctx) {
         (Jw * (Jw + M * R * R / 2 + J0 * R * R / (2 * c * c)) + M * J0 * std::pow(R, 4) / (4 * c * c)) / d1;
     const double k = (M * R * R / 4 - J0 * R * R / (4 * c * c)) / d1;
     u2 << -k / std::sqrt(n2), 1.0 / std::sqrt(n2);
-    res.add((U.col(0) - u1).cwiseAbs().maxCoeff() * std::sqrt(d1));
-    res.add((U.col(1) - u2).cwiseAbs().maxCoeff() * std::sqrt(n2));
+    res.add(max_abs(U.col(0) - u1) * std::sqrt(d1));
+    res.add(max_abs(U.col(1) - u2) * std::sqrt(n2));
   }
   std::ostringstream os;
   os << npts << " random (parameters, x, fibre point), " << seed_str(ctx)
@@ -214,8 +215,8 @@ Result check_lem_b(const Context& ctx) {
     for (int s = 0; s < per; ++s) {
       VecX x = rand_vec(rng, 2, 4.0);
       VecX b = m->drift(x), bb = m->drift_from_beta(x);
-      res.add((b - bb).cwiseAbs().maxCoeff() / (1.0 + b.cwiseAbs().maxCoeff()));
-      scale.add(b.cwiseAbs().maxCoeff());
+      res.add(max_abs(b - bb) / (1.0 + max_abs(b)));
+      scale.add(max_abs(b));
       ++n;
     }
   std::ostringstream os;
@@ -250,7 +251,7 @@ Result check_b_rob(const Context& ctx) {
       res_corr.add(std::abs(b(i) + pb) / (1 + std::abs(pb)));
     }
     scale.add(std::abs(pb));
-    if (p.l == 0.0) b_l0.add(b.cwiseAbs().maxCoeff());
+    if (p.l == 0.0) b_l0.add(max_abs(b));
     if (s < (ctx.quick ? 10 : 40)) {
       MeasureOptions mo;
       mo.closed_samples = 4;
@@ -283,8 +284,8 @@ Result check_beta2(const Context& ctx) {
     for (int s = 0; s < per; ++s) {
       VecX x = rand_vec(rng, 2, 4.0);
       VecX b1 = m->beta_by_divergence(x), b2 = m->beta(x);
-      res.add((b1 - b2).cwiseAbs().maxCoeff() / (1.0 + b2.cwiseAbs().maxCoeff()));
-      scale.add(b2.cwiseAbs().maxCoeff());
+      res.add(max_abs(b1 - b2) / (1.0 + max_abs(b2)));
+      scale.add(max_abs(b2));
       ++n;
     }
   std::ostringstream os;
@@ -365,8 +366,8 @@ Result check_JK(const Context& ctx) {
       VecX q1 = lift_point<double>(x, rand_vec(rng, kg, 4.0));
       VecX q2 = lift_point<double>(x, rand_vec(rng, kg, 4.0));
       MatX X1 = m->correction(q1, u), X2 = m->correction(q2, u);
-      res_fib.add((X1 - X2).cwiseAbs().maxCoeff() / (1 + X1.cwiseAbs().maxCoeff()));
-      scale.add(X1.cwiseAbs().maxCoeff());
+      res_fib.add(max_abs(X1 - X2) / (1 + max_abs(X1)));
+      scale.add(max_abs(X1));
       if (pop.abelian[k]) {
         auto dA = m->connection_derivative(q1);  // dA[l](a, j) = ∂_l A^a_j
         MatX H = m->horizontal_lift(q1);
@@ -380,8 +381,7 @@ Result check_JK(const Context& ctx) {
                 for (int rr = 0; rr < nq; ++rr) c += (dA[l](a, rr) - dA[rr](a, l)) * H(l, i) * H(rr, j);
               Xab(i, j) += J(a) * c;
             }
-        res_ab.add((Xab - X1.topLeftCorner(mb, mb)).cwiseAbs().maxCoeff() /
-                                      (1 + X1.cwiseAbs().maxCoeff()));
+        res_ab.add(max_abs(Xab - X1.topLeftCorner(mb, mb)) / (1 + max_abs(X1)));
       }
       ++n;
     }
@@ -419,7 +419,7 @@ Result check_mu0_isometry(const Context& ctx) {
       MatX mu0 = m->reduced_metric(q), mu0b = m->reduced_metric(q2);
       const double rhs = dx.dot(mu0 * dx);
       res_iso.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
-      res_well.add((mu0 - mu0b).cwiseAbs().maxCoeff() / (1 + mu0.cwiseAbs().maxCoeff()));
+      res_well.add(max_abs(mu0 - mu0b) / (1 + max_abs(mu0)));
       ++n;
     }
   }
@@ -548,8 +548,8 @@ Result check_lm_nh_vf(const Context& ctx) {
       VecX z(4);
       z << x, u;
       VecX X = m->nonholonomic_field(z), X0 = m->hamiltonian_field(z);
-      res_t.add((X.head(2) - u).cwiseAbs().maxCoeff());
-      res_t.add((X0.head(2) - u).cwiseAbs().maxCoeff());
+      res_t.add(max_abs(X.head(2) - u));
+      res_t.add(max_abs(X0.head(2) - u));
       Tensor3<double> G = m->christoffel_base(x);
       VecX D = X - X0;
       VecX K = D.tail(2) + geometry::contract(G, u, VecX(D.head(2)));
@@ -562,7 +562,7 @@ Result check_lm_nh_vf(const Context& ctx) {
         uh.tail(2) = -geometry::contract(G, u, VecX(Ufr.col(i)));
         rhs -= X.dot(Xi * uh) * Ufr.col(i);
       }
-      res_v.add((K - rhs).cwiseAbs().maxCoeff() / (1 + K.cwiseAbs().maxCoeff()));
+      res_v.add(max_abs(K - rhs) / (1 + max_abs(K)));
       ++n;
     }
   std::ostringstream os;

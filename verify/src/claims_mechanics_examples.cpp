@@ -10,6 +10,7 @@
 #include "nhdiff/mechanics/nh_model.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
@@ -52,16 +53,16 @@ Result check_sb_cbm(const Context& ctx) {
     m->check_rank(q);  // rank D = 3 here (throws otherwise)
     MatX Up = snakeboard_frame_printed(p, q);
     MatX Wp = snakeboard_forms(p, q, /*printed_sign=*/true), W = snakeboard_forms(p, q);
-    res_span_printed.add((Wp * Up).cwiseAbs().maxCoeff());
-    res_span.add((W * Up).cwiseAbs().maxCoeff());
+    res_span_printed.add(max_abs(Wp * Up));
+    res_span.add(max_abs(W * Up));
     MatX mu = m->metric(q);
-    res_orth.add((Up.transpose() * mu * Up - MatX::Identity(3, 3)).cwiseAbs().maxCoeff());
+    res_orth.add(max_abs(Up.transpose() * mu * Up - MatX::Identity(3, 3)));
     MatX Nab = snakeboard_frame_covariant(p, q);  // columns ∇_{u_a}u_a (geometry's covariant_derivative)
     MatX Pi = m->projection(q);
-    res_nab1.add(Nab.col(0).cwiseAbs().maxCoeff());
-    res_perp.add((Pi * Nab).cwiseAbs().maxCoeff());
+    res_nab1.add(max_abs(Nab.col(0)));
+    res_perp.add(max_abs(Pi * Nab));
     // Π∇_{Πu_a}u_a with Π u_a computed (not assumed equal to u_a).
-    res_pinab.add(((Pi * Up) - Up).cwiseAbs().maxCoeff());
+    res_pinab.add(max_abs((Pi * Up) - Up));
     // printed closed forms: ∇u2u2 = Jψ²c³/(η ε²)(∂θa ∂x + ∂θb ∂y), ∇u3u3 = (c/ε)(∂θa ∂x + ∂θb ∂y)
     VecX sv = snakeboard_s(p, q);
     MatX Ds = ad::jacobian([&](const auto& y) { return snakeboard_s(p, y); }, q);
@@ -72,8 +73,8 @@ Result check_sb_cbm(const Context& ctx) {
     dth(2) = Ds(2, 4);
     dth(3) = Ds(3, 4);
     VecX n2 = p.Jpsi * p.Jpsi * c * c * c / (eta * eps * eps) * dth, n3 = c / eps * dth;
-    res_closed.add((Nab.col(1) - n2).cwiseAbs().maxCoeff());
-    res_closed.add((Nab.col(2) - n3).cwiseAbs().maxCoeff());
+    res_closed.add(max_abs(Nab.col(1) - n2));
+    res_closed.add(max_abs(Nab.col(2) - n3));
     ++n;
   }
   // The singular set: the rank check reports it, and the printed forms give
@@ -161,8 +162,8 @@ Result check_chaplygin_ball(const Context& ctx) {
       z << phi, phidot;
       // machinery
       const double F = ball_potential(p, q);
-      beta_max.add(mc->beta(phi).cwiseAbs().maxCoeff());
-      dbeta_max.add(mc->dbeta(phi).cwiseAbs().maxCoeff());
+      beta_max.add(max_abs(mc->beta(phi)));
+      dbeta_max.add(max_abs(mc->dbeta(phi)));
       // reference density and Jacobians
       MatX R = ball_rotation<double>(c, phi);
       MatX E = ball_body_jacobian<double>(c, phi);

@@ -15,6 +15,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
@@ -130,7 +131,7 @@ Result check_C(const Context& ctx) {
       MatX C = m.c_basis(q, v), CO = m.c_omega_basis(q, v), W = m.omega(q, v);
       Eigen::FullPivLU<MatX> luC(C);
       if (luC.rank() != 2 * r || CO.cols() != 2 * nq - 2 * r) ++rank_errors;
-      res.add((C.transpose() * W * CO).cwiseAbs().maxCoeff() / (1 + W.cwiseAbs().maxCoeff()));
+      res.add(max_abs(C.transpose() * W * CO) / (1 + max_abs(W)));
       min_trans.add(transversality(C, CO));
       MatX Qc = orth(C);
       auto sv = Eigen::JacobiSVD<MatX>(Qc.transpose() * W * Qc).singularValues();
@@ -183,11 +184,11 @@ Result check_second_c(const Context& ctx) {
       MatX L(nq + r, 2 * nq);
       L.topRows(nq) << Pi, MatX::Zero(nq, nq);
       L.bottomRows(r) << B.transpose() * mu * Gt - IIm, B.transpose() * mu;
-      const double sc = 1 + mu.cwiseAbs().maxCoeff();
-      res.add((L * CO).cwiseAbs().maxCoeff() / sc);
+      const double sc = 1 + max_abs(mu);
+      res.add(max_abs(L * CO) / sc);
       MatX Lp(r, 2 * nq);  // printed: μ(b_j, K X) = 0
       Lp << B.transpose() * mu * Gt, B.transpose() * mu;
-      res_printed.add((Lp * CO).cwiseAbs().maxCoeff() / sc);
+      res_printed.add(max_abs(Lp * CO) / sc);
       Eigen::FullPivLU<MatX> lu(L);
       lu.setThreshold(1e-10);
       if (2 * nq - lu.rank() != 2 * nq - 2 * r) ++dim_errors;
@@ -222,7 +223,7 @@ Result check_Pi(const Context& ctx) {
       VecX X = rvec(rng, 2 * nq, 1.0);
       VecX lhs = (m.projection_P(q, v) * X).head(nq);
       VecX rhs = m.projection(q) * X.head(nq);
-      res.add((lhs - rhs).cwiseAbs().maxCoeff() / (1 + rhs.cwiseAbs().maxCoeff()));
+      res.add(max_abs(lhs - rhs) / (1 + max_abs(rhs)));
       ++n;
     }
   }
@@ -254,8 +255,8 @@ Result check_nh_dynamics(const Context& ctx) {
       sample_point(rng, m, pop.names[k], q, v);
       VecX XC = m.constrained_field(q, v);
       VecX a = m.multiplier_acceleration(q, v);
-      res_field.add((XC.head(nq) - v).cwiseAbs().maxCoeff());
-      res_field.add((XC.tail(nq) - a).cwiseAbs().maxCoeff() / (1 + a.cwiseAbs().maxCoeff()));
+      res_field.add(max_abs(XC.head(nq) - v));
+      res_field.add(max_abs(XC.tail(nq) - a) / (1 + max_abs(a)));
       ++n;
     }
     if (pop.names[k] == "snakeboard") continue;  // trajectories could reach cos(phi) = 0
@@ -267,9 +268,9 @@ Result check_nh_dynamics(const Context& ctx) {
     const double E0 = 0.5 * v.dot(m.metric(q) * v);
     for (size_t i = 0; i < A.size() && i < B.size(); ++i) {
       VecX qa = A[i].head(nq), va = A[i].tail(nq);
-      res_traj.add((A[i] - B[i]).cwiseAbs().maxCoeff());
+      res_traj.add(max_abs(A[i] - B[i]));
       res_energy.add(std::abs(0.5 * va.dot(m.metric(qa) * va) - E0) / E0);
-      res_constr.add((m.constraint_forms(qa) * va).cwiseAbs().maxCoeff() / va.norm());
+      res_constr.add(max_abs(m.constraint_forms(qa) * va) / va.norm());
     }
     ++ntraj;
   }
@@ -385,10 +386,10 @@ Result check_prop_comp(const Context& ctx) {
       TTpi.block(mb, nq, mb, mb).setIdentity();
       MatX lhs = C.transpose() * W * C;
       MatX rhs = (TTpi * C).transpose() * Wnh * (TTpi * C);
-      res_form.add((lhs - rhs).cwiseAbs().maxCoeff() / (1 + lhs.cwiseAbs().maxCoeff()));
+      res_form.add(max_abs(lhs - rhs) / (1 + max_abs(lhs)));
       VecX XC = pr.nh->constrained_field(q, v);
       VecX Xnh = pr.ch->nonholonomic_field(z);
-      res_field.add((TTpi * XC - Xnh).cwiseAbs().maxCoeff() / (1 + Xnh.cwiseAbs().maxCoeff()));
+      res_field.add(max_abs(TTpi * XC - Xnh) / (1 + max_abs(Xnh)));
       ++n;
     }
   }

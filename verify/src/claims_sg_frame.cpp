@@ -180,7 +180,7 @@ Result check_SL(const Context& ctx) {
         MatX H = ad::jacobian([&](const auto& p) { return ad::gradient(f, p); }, q);
         for (int i = 0; i < n; ++i) ito += 0.5 * e.col(i).dot(H * e.col(i));
         const double rhs = 0.5 * geometry::laplace_beltrami(g, f, q);
-        const double scale = 1.0 + std::abs(rhs) + 0.5 * H.cwiseAbs().maxCoeff();
+        const double scale = 1.0 + std::abs(rhs) + 0.5 * max_abs(H);
         worst.add(std::abs(lhs - rhs) / scale);
         ito_gap_min.add(std::abs(ito - rhs) / scale);
         ++count;

@@ -86,9 +86,9 @@ GroupIdentityStats group_identities(const geometry::lie::MatrixGroup& grp, Chart
     VecX Vc = G.left_field(q, G.modular_vector());
     VecX df = ad::gradient(f, q);
     const double rhs = 0.5 * geometry::laplace_beltrami(G, f, q) + 0.5 * Vc.dot(df);
-    const double scale = 1.0 + std::abs(lhs) + df.cwiseAbs().maxCoeff();
+    const double scale = 1.0 + std::abs(lhs) + max_abs(df);
     st.gen.add(std::abs(lhs - rhs) / scale);
-    st.nabla.add((sumnab - Vc).cwiseAbs().maxCoeff() / (1.0 + Vc.cwiseAbs().maxCoeff()));
+    st.nabla.add(max_abs(sumnab - Vc) / (1.0 + max_abs(Vc)));
     st.max_V.add(G.modular_vector().norm());
     st.min_auto.add(auto_max);
     st.max_auto.add(auto_max);

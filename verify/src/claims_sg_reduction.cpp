@@ -205,7 +205,7 @@ Result check_calogero(const Context& ctx) {
     VecX x = geometry::random_vector(B.size(), rng);
     auto act = [&](int, const auto& y) { return B.conjugate(Ur, Ui, y); };
     MatX rho = ad::jacobian([&](const auto& y) { return B.conjugate(Ur, Ui, y); }, x);
-    ortho.add((rho.transpose() * rho - MatX::Identity(B.size(), B.size())).cwiseAbs().maxCoeff());
+    ortho.add(max_abs(rho.transpose() * rho - MatX::Identity(B.size(), B.size())));
     eq.add(stochastic::equivariance_residual(FlatBM{B.size()}, act, 0, rho, x));
   }
   subs.push_back(identity_sub("Ad_U orthogonal for the trace form", ortho, 1e-13, fmt_num(ortho)));
@@ -244,7 +244,7 @@ Result check_calogero(const Context& ctx) {
     };
     const double lhs = stochastic::generator_apply(FlatBM{B.size()}, B.size(), trHk, x);
     const double rhs = stochastic::calogero_generator(pk, lam);
-    const double scale = (1.0 + std::abs(rhs) + std::pow(lam.cwiseAbs().maxCoeff(), kp)) / min_of({1.0, gap});
+    const double scale = (1.0 + std::abs(rhs) + std::pow(max_abs(lam), kp)) / min_of({1.0, gap});
     gen.add(std::abs(lhs - rhs) / scale);
     wrong_half.add(std::abs(lhs - stochastic::calogero_generator(pk, lam, 0.5)) / scale);
     wrong_sign.add(std::abs(lhs - stochastic::calogero_generator(pk, lam, -1.0)) / scale);

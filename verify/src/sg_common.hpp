@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 

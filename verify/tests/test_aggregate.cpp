@@ -1,5 +1,6 @@
-// The NaN-safe sample streams (aggregate.hpp), the registry's finiteness
-// rules, and the fault injection: armed, one claim of every claims_*.cpp
+// The NaN-safe sample streams (aggregate.hpp) and Eigen reductions
+// (eigen_reduce.hpp), the registry's finiteness rules, and the fault
+// injection: armed, one claim of every claims_*.cpp
 // file must be failed with a detail naming the non-finite sample; unarmed,
 // the same claim is not failed.
 #include <gtest/gtest.h>
@@ -11,6 +12,9 @@
 #include <limits>
 #include <string>
 
+#include <Eigen/Dense>
+
+#include "../src/eigen_reduce.hpp"  // private to verify/, tested here
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
@@ -373,3 +377,23 @@ INSTANTIATE_TEST_SUITE_P(
         s += std::isalnum(static_cast<unsigned char>(ch)) ? ch : '_';
       return s;
     });
+
+// ------------------------------------------- Eigen reductions (private)
+
+TEST(EigenReduce, KeepNanWhereMaxCoeffDropsIt) {
+  for (int n : {3, 4, 8, 17})
+    for (int pos = 0; pos < n; ++pos) {
+      Eigen::VectorXd v = Eigen::VectorXd::LinSpaced(n, -2.0, 1.0);
+      EXPECT_EQ(max_abs(v), v.cwiseAbs().maxCoeff());
+      EXPECT_EQ(max_coeff(v), v.maxCoeff());
+      EXPECT_EQ(min_coeff(v), v.minCoeff());
+      v(pos) = kNaN;
+      EXPECT_TRUE(std::isnan(max_abs(v))) << n << " " << pos;
+      EXPECT_TRUE(std::isnan(max_coeff(v)));
+      EXPECT_TRUE(std::isnan(min_coeff(v)));
+      v(pos) = kInf;
+      EXPECT_TRUE(std::isnan(max_abs(v)));
+    }
+  Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3);
+  EXPECT_EQ(max_abs(A * A - 2 * A), 1.0);
+}
