@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <ostream>
 #include <string>
 
 #include <Eigen/Dense>
@@ -327,6 +328,8 @@ struct Family {
   const char* id;
   bool unarmed_too;
 };
+// Shown by gtest (and in the ctest names) instead of the bytes.
+void PrintTo(const Family& f, std::ostream* os) { *os << f.id; }
 
 class ClaimFamily : public NoInjection, public ::testing::WithParamInterface<Family> {};
 
