@@ -7,4 +7,5 @@ nhdiff_add_layer(verify
   DEPENDS nhdiff::geometry nhdiff::stochastic nhdiff::mechanics nlohmann_json::nlohmann_json fmt::fmt)
 if(NHDIFF_BUILD_TESTS)
   add_subdirectory(tests)
+  add_subdirectory(symbolic)
 endif()
