@@ -1,7 +1,10 @@
 // The stochastic built-in systems: wheels (Section 5.2) and sphere (e:SL).
 #include "nhdiff/mechanics/systems/wheels.hpp"
 
+#include <boost/math/quadrature/gauss.hpp>
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <sstream>
 
 #include "nhdiff/geometry/metric.hpp"
@@ -117,6 +120,50 @@ double wheels_theta_mean(double t) {
 
 double wheels_theta_variance(const WheelsParams& p, double t) {
   return (p.D1 + p.D2) * p.R * p.R * t / (4 * p.c * p.c);
+}
+
+double wheels_kappa(const WheelsParams& p) { return (p.D2 - p.D1) * p.R * p.R / (8 * p.c); }
+
+WheelsMean wheels_mean(const WheelsParams& p, double t) {
+  if (!std::isfinite(t) || t < 0) {
+    std::ostringstream os;
+    os << "wheels_mean: time t = " << t << " must be finite and >= 0";
+    throw InputError(os.str());
+  }
+  positive(p.D1, "D1");
+  positive(p.D2, "D2");
+  positive(p.R, "R");
+  positive(p.c, "c");
+  if (!(p.rho >= 0) || !std::isfinite(p.rho)) throw InputError("wheels_mean: rho must be >= 0");
+  const double a = 0.5 * wheels_theta_variance(p, 1.0), kappa = wheels_kappa(p);
+  using C = std::complex<double>;
+  // integrand (ρλ(s) − iκ) e^{−a s + iθ(s)}, smooth on each piece of λ
+  auto f = [&](double s) {
+    return (p.rho * wheels_lambda(s) - C(0.0, kappa)) * std::exp(C(-a * s, wheels_theta_mean(s)));
+  };
+  // Panels: width ≤ 0.25 and ≤ 2/(a + 3) (the integrand varies on the scales
+  // 1/a of the damping and 1/|θ'| ≤ 1/2.6 of the rotation); 20-point
+  // Gauss–Legendre is exact for degree 39, so on such panels its error is far
+  // below rounding.
+  const double hmax = std::min(0.25, 2.0 / (a + 3.0));
+  C sum(0.0, 0.0);
+  auto piece = [&](double lo, double hi) {
+    if (!(hi > lo)) return;
+    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / hmax)));
+    const double h = (hi - lo) / n;
+    for (int i = 0; i < n; ++i) {
+      const double l = lo + i * h, r = (i + 1 == n) ? hi : l + h;
+      auto re = [&](double s) { return f(s).real(); };
+      auto im = [&](double s) { return f(s).imag(); };
+      sum += C(boost::math::quadrature::gauss<double, 20>::integrate(re, l, r),
+               boost::math::quadrature::gauss<double, 20>::integrate(im, l, r));
+    }
+  };
+  const double t1 = wheels_t1(), T = wheels_T();
+  piece(0.0, std::min(t, t1));
+  piece(t1, std::min(t, T));
+  piece(T, t);
+  return {p.rho + sum.real(), sum.imag()};
 }
 
 stochastic::System wheels_system(const WheelsParams& p) {

@@ -1,7 +1,12 @@
 # mechanics layer unit tests
+# The symbolic anchors' committed results (verify/symbolic/out/*.json) are the
+# expected values of the sign-sensitive tests.
+set(NHDIFF_SYMBOLIC_OUT "${PROJECT_SOURCE_DIR}/verify/symbolic/out")
 nhdiff_add_test(mechanics_tests
   SOURCES test_chaplygin.cpp test_nonholonomic.cpp test_ball.cpp
-  LIBS nhdiff::mechanics)
+  LIBS nhdiff::mechanics nlohmann_json::nlohmann_json)
+target_compile_definitions(mechanics_tests PRIVATE NHDIFF_SYMBOLIC_DIR="${NHDIFF_SYMBOLIC_OUT}")
 nhdiff_add_test(wheels_tests
   SOURCES test_wheels.cpp
-  LIBS nhdiff::mechanics)
+  LIBS nhdiff::mechanics nlohmann_json::nlohmann_json)
+target_compile_definitions(wheels_tests PRIVATE NHDIFF_SYMBOLIC_DIR="${NHDIFF_SYMBOLIC_OUT}")

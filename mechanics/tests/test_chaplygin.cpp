@@ -3,7 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/measure.hpp"
@@ -130,23 +134,82 @@ TEST(Chaplygin, BetaFormulasAndDriftAgreeOnRandomSystems) {
   }
 }
 
-TEST(Chaplygin, RobotDriftClosedForm) {
-  // Closed form derived independently with sympy from the same metric and
-  // constraints (∇^{μ0}u u = 0 since μ0 is constant):
-  //   b = −l m0 R³ / (Jw(4c²Jw + 2c²mR² + 2J0R²) + mJ0R⁴) (∂ψ1 + ∂ψ2).
+// The robot's b (e:b-rob) and ⟨J, Curv⟩ (sec5:robot-JK) against the SymPy
+// anchor verify/symbolic/robot_chaplygin.py, whose results are committed in
+// verify/symbolic/out/robot_chaplygin.json (ctest symbolic:robot_chaplygin
+// checks that the script still reproduces them).  No sign is written here:
+// the expected values are the anchor's numbers.
+namespace {
+nlohmann::json load_anchor(const char* name) {
+  const std::string path = std::string(NHDIFF_SYMBOLIC_DIR) + "/" + name + ".json";
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot open " + path);
+  return nlohmann::json::parse(in);
+}
+RobotParams robot_params_of(const nlohmann::json& j) {
+  RobotParams p;
+  p.m0 = j.at("m0").get<double>();
+  p.mw = j.at("mw").get<double>();
+  p.Jw = j.at("Jw").get<double>();
+  p.J0 = j.at("J0").get<double>();
+  p.l = j.at("l").get<double>();
+  p.R = j.at("R").get<double>();
+  p.c = j.at("c").get<double>();
+  return p;
+}
+}  // namespace
+
+TEST(Chaplygin, RobotDriftMatchesSymbolicAnchor) {
+  // b by the convention-free e:AM machinery (AD through second derivatives
+  // of μ, ~10^4 flops on O(1) entries) against the anchor's exact values
+  // (printed to 17 digits): 1e-11 relative covers the rounding.  b does not
+  // depend on the base point or the fibre point used to build μ0.
+  const auto J = load_anchor("robot_chaplygin");
+  const auto& cases = J.at("numbers").at("cases");
+  ASSERT_GE(cases.size(), 3u);
   std::mt19937_64 rng(5);
-  for (int s = 0; s < 10; ++s) {
-    RobotParams p = rand_robot(rng);
+  for (const auto& cs : cases) {
+    RobotParams p = robot_params_of(cs.at("params"));
     auto m = make_robot_model(p);
-    m->set_fibre_point(rand_vec(rng, 3, 2.0));
-    VecX x = rand_vec(rng, 2, 3.0);
-    const double M = p.m();
-    const double bb = -p.l * p.m0 * std::pow(p.R, 3) /
-                      (p.Jw * (4 * p.c * p.c * p.Jw + 2 * p.c * p.c * M * p.R * p.R + 2 * p.J0 * p.R * p.R) +
-                       M * p.J0 * std::pow(p.R, 4));
-    VecX b = m->drift(x);
-    EXPECT_NEAR(b(0), bb, 1e-11 * (1 + std::abs(bb)));
-    EXPECT_NEAR(b(1), bb, 1e-11 * (1 + std::abs(bb)));
+    const double b0 = cs.at("b").at(0).get<double>(), b1 = cs.at("b").at(1).get<double>();
+    ASSERT_TRUE(std::isfinite(b0) && std::isfinite(b1));
+    for (int s = 0; s < 4; ++s) {
+      m->set_fibre_point(rand_vec(rng, 3, 2.0));
+      VecX b = m->drift(rand_vec(rng, 2, 3.0));
+      ASSERT_TRUE(b.allFinite());
+      EXPECT_NEAR(b(0), b0, 1e-11 * (1 + std::abs(b0)));
+      EXPECT_NEAR(b(1), b1, 1e-11 * (1 + std::abs(b1)));
+      // and the anchor says the print has the opposite sign: the machinery
+      // is far from the printed value (|b| ≥ 0.39 in every case)
+      const double printed = cs.at("b_printed").get<double>();
+      EXPECT_GT(std::abs(b(0) - printed), 0.5 * std::abs(printed));
+    }
+  }
+}
+
+TEST(Chaplygin, RobotJKPairingMatchesSymbolicAnchor) {
+  // Curv(∂ψ1, ∂ψ2) = −A([ξ1, ξ2]) by AD and ⟨J(q, v¹ξ1 + v²ξ2), Curv⟩ against
+  // the anchor (O(1) quantities through ~10^3 flops: 1e-12).
+  const auto J = load_anchor("robot_chaplygin");
+  for (const auto& cs : J.at("numbers").at("cases")) {
+    RobotParams p = robot_params_of(cs.at("params"));
+    auto m = make_robot_model(p);
+    for (const auto& pt : cs.at("curvature_at_points")) {
+      VecX q(5);
+      for (int i = 0; i < 5; ++i) q(i) = pt.at("q").at(i).get<double>();
+      auto C = m->curvature(q);
+      for (int a = 0; a < 3; ++a) EXPECT_NEAR(C[a](0, 1), pt.at("curv").at(a).get<double>(), 1e-12);
+      for (int k = 0; k < 2; ++k) {
+        VecX v = VecX::Zero(2);
+        v(k) = 1.0;
+        VecX Jm = m->momentum(q, v(0) * robot_xi1(p, q) + v(1) * robot_xi2(p, q));
+        double pair = 0.0;
+        for (int a = 0; a < 3; ++a) pair += Jm(a) * C[a](0, 1);
+        const double want = cs.at(k == 0 ? "pairing_v10" : "pairing_v01").get<double>();
+        ASSERT_TRUE(std::isfinite(pair));
+        EXPECT_NEAR(pair, want, 1e-12);
+      }
+    }
   }
 }
 

@@ -2,7 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <stdexcept>
+#include <string>
 
 #include "nhdiff/mechanics/nh_model.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
@@ -64,4 +68,30 @@ TEST(Nonholonomic, SnakeboardPrintedFieldsSpanD) {
   MatX U = snakeboard_frame_printed(p, q);
   EXPECT_LT((snakeboard_forms(p, q) * U).cwiseAbs().maxCoeff(), 1e-14);
   EXPECT_LT((U.transpose() * m->metric(q) * U - MatX::Identity(3, 3)).cwiseAbs().maxCoeff(), 1e-13);
+}
+
+TEST(Nonholonomic, SnakeboardFormsMatchSymbolicAnchor) {
+  // ω1, ω2 against verify/symbolic/snakeboard_constraints.py, which derives
+  // them from the lateral (no-slip) velocity of the two axle midpoints at ∓r
+  // on the board's axis with steering angles ±φ (out/snakeboard_constraints.json).
+  // The printed_sign variant must reproduce the paper's printed ω2.  A few
+  // trigonometric evaluations of O(1) numbers: 1e-15 + 16 ulp.
+  const std::string path = std::string(NHDIFF_SYMBOLIC_DIR) + "/snakeboard_constraints.json";
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << "cannot open " << path;
+  const auto J = nlohmann::json::parse(in);
+  const auto& pts = J.at("numbers").at("forms_at_points");
+  ASSERT_GE(pts.size(), 3u);
+  for (const auto& pt : pts) {
+    SnakeboardParams p;
+    p.r = pt.at("r").get<double>();
+    VecX q(5);
+    for (int i = 0; i < 5; ++i) q(i) = pt.at("q").at(i).get<double>();
+    MatX W = snakeboard_forms(p, q), Wp = snakeboard_forms(p, q, /*printed_sign=*/true);
+    for (int i = 0; i < 5; ++i) {
+      EXPECT_NEAR(W(0, i), pt.at("omega1").at(i).get<double>(), 4e-15);
+      EXPECT_NEAR(W(1, i), pt.at("omega2").at(i).get<double>(), 4e-15);
+      EXPECT_NEAR(Wp(1, i), pt.at("omega2_printed").at(i).get<double>(), 4e-15);
+    }
+  }
 }

@@ -3,7 +3,10 @@
 
 #include <cmath>
 #include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
+#include <string>
 
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/wheels.hpp"
@@ -86,6 +89,52 @@ TEST(Wheels, ThetaIsExactlyGaussian) {
   const double wrong = 0.5 * wheels_theta_variance(p, s.t_end);
   EXPECT_GT(std::abs(r.cov[3](4, 4) - wrong),
             20 * wheels_theta_variance(p, s.t_end) * std::sqrt(2.0 / (o.paths - 1)));
+}
+
+TEST(Wheels, MeanMatchesSymbolicAnchor) {
+  // wheels_mean (Gauss–Legendre quadrature of the derived 1-D integral)
+  // against verify/symbolic/wheels_mean.py, which evaluates the erf closed
+  // form at 30 digits and cross-checks it with mpmath quadrature
+  // (out/wheels_mean.json).  Values are O(1); the quadrature is accurate to
+  // ~1e-15 and the sum of ≤ 30 panels rounds to a few 1e-16: 2e-14.
+  const std::string path = std::string(NHDIFF_SYMBOLIC_DIR) + "/wheels_mean.json";
+  std::ifstream in(path);
+  ASSERT_TRUE(in) << "cannot open " << path;
+  const auto J = nlohmann::json::parse(in);
+  EXPECT_NEAR(J.at("numbers").at("t1").get<double>(), wheels_t1(), 1e-15);
+  EXPECT_NEAR(J.at("numbers").at("T").get<double>(), wheels_T(), 1e-15);
+  int n = 0;
+  for (const char* set : {"paper_data", "other_data"}) {
+    const auto& d = J.at("numbers").at(set);
+    WheelsParams p;
+    p.rho = d.at("params").at("rho").get<double>();
+    p.D1 = d.at("params").at("D1").get<double>();
+    p.D2 = d.at("params").at("D2").get<double>();
+    p.R = d.at("params").at("R").get<double>();
+    p.c = d.at("params").at("c").get<double>();
+    EXPECT_NEAR(wheels_kappa(p), d.at("kappa").get<double>(), 1e-16);
+    for (const auto& row : d.at("rows")) {
+      const double t = row.at("t").get<double>();
+      WheelsMean m = wheels_mean(p, t);
+      ASSERT_TRUE(std::isfinite(m.x) && std::isfinite(m.y));
+      EXPECT_NEAR(m.x, row.at("derived").at(0).get<double>(), 2e-14) << set << " t=" << t;
+      EXPECT_NEAR(m.y, row.at("derived").at(1).get<double>(), 2e-14) << set << " t=" << t;
+      EXPECT_NEAR(wheels_theta_mean(t), row.at("theta_mean").get<double>(), 1e-14);
+      EXPECT_NEAR(wheels_theta_variance(p, t), row.at("theta_var").get<double>(), 1e-13);
+      ++n;
+    }
+  }
+  EXPECT_GE(n, 12);
+  // t = 0 is the start point; t < 0 and NaN are refused.
+  WheelsMean m0 = wheels_mean(WheelsParams{}, 0.0);
+  EXPECT_EQ(m0.x, 1.0);
+  EXPECT_EQ(m0.y, 0.0);
+  EXPECT_THROW(wheels_mean(WheelsParams{}, -0.1), InputError);
+  EXPECT_THROW(wheels_mean(WheelsParams{}, std::nan("")), InputError);
+  // after T (λ = 0 in the shipped model) only the κ-term moves the mean, and
+  // it is damped by e^{−a s}: the mean settles.
+  WheelsMean a = wheels_mean(WheelsParams{}, wheels_T()), b = wheels_mean(WheelsParams{}, wheels_T() + 5);
+  EXPECT_LT(std::hypot(a.x - b.x, a.y - b.y), 1e-6);
 }
 
 TEST(Wheels, ThreadCountDoesNotChangeNumbers) {

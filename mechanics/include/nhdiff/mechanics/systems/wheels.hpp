@@ -46,6 +46,25 @@ double wheels_lambda(double t);
 double wheels_theta_mean(double t);
 /// Var θ_t = (D1 + D2) R² t /(4 c²).
 double wheels_theta_variance(const WheelsParams& p, double t);
+/// κ = (D2 − D1) R²/(8c): the Stratonovich→Itô correction of the x-row is
+/// κ sin θ and of the y-row −κ cos θ (claim e:A^u).
+double wheels_kappa(const WheelsParams& p);
+
+/// The mean position (E[x_t], E[y_t]) of the noisy wheels started at
+/// q0 = (0, 0, ρ, 0, π/2) (claim e:A^u; derivation in
+/// verify/symbolic/wheels_mean.py).  The Itô drift of (x, y) is
+/// (ρλ cos θ + κ sin θ, ρλ sin θ − κ cos θ), θ_t is Gaussian with mean θ(t)
+/// (wheels_theta_mean) and variance 2a t, a = (D1 + D2) R²/(8c²), so
+///   E[x_t] + i E[y_t] = ρ + ∫_0^t (ρ λ(s) − iκ) e^{−a s + i θ(s)} ds.
+/// Evaluated by 20-point Gauss–Legendre on panels inside the pieces of λ
+/// (λ jumps at t1 and vanishes after T); relative accuracy ≈ 1e-15.
+/// InputError for t < 0 or non-finite t, or parameters that are not
+/// positive (ρ ≥ 0).
+struct WheelsMean {
+  double x = 0.0;
+  double y = 0.0;
+};
+WheelsMean wheels_mean(const WheelsParams& p, double t);
 
 /// Everything `simulate` needs to run one built-in system.
 struct SimulationSpec {
