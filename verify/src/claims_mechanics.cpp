@@ -566,7 +566,8 @@ void register_mechanics_claims(Registry& r) {
                       "the convention-free drift b of e:AM has the sign opposite to e:b-rob as printed",
                       "AD of the bracket of horizontal lifts built from A alone, at random parameter sets and "
                       "points (residual in the claim detail); the convention-free b agrees with mu0^{-1}beta "
-                      "under this convention (lem:b) and with an independent sympy derivation"});
+                      "under this convention (lem:b) and with the SymPy derivation verify/symbolic/robot_chaplygin.py "
+                      "(out/robot_chaplygin.json: pairing = m0 l R^3 (v1 - v2)/(4c^2), ratio to the print -1)"});
   r.add_check("e:u_i", Kind::identity, check_u_i, F);
   r.add_check("lem:b", Kind::identity, check_lem_b, F);
   r.add_check("e:b-rob", Kind::identity, check_b_rob, F,
@@ -578,8 +579,9 @@ void register_mechanics_claims(Registry& r) {
                       "of mass. No preserved measure for l != 0 holds as stated",
                       "b computed by the convention-free expression of e:AM (Levi-Civita of mu0 minus the "
                       "non-holonomic connection Pi nabla^mu on horizontal lifts) at random parameter sets; "
-                      "equals mu0^{-1}beta (lem:b); an independent symbolic (sympy) derivation from the same "
-                      "metric and xi_1, xi_2 gives the same sign (mechanics/tests/test_chaplygin.cpp)"});
+                      "equals mu0^{-1}beta (lem:b); the SymPy derivation from the same metric, A and SE(2) action "
+                      "(verify/symbolic/robot_chaplygin.py, out/robot_chaplygin.json, ratio to the print -1) "
+                      "gives the same b, and mechanics/tests/test_chaplygin.cpp checks the machinery against it"});
   r.add_check("e:beta2", Kind::identity, check_beta2, F);
   r.add_check("lem:div", Kind::identity, check_lem_div, F);
   r.add_check("e:JK", Kind::identity, check_JK, F);

@@ -217,13 +217,16 @@ void register_mechanics_examples_claims(Registry& r) {
   r.add_check("e:sb_cbm", Kind::identity, check_sb_cbm, F,
               Erratum{"omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy - r cos(phi) d theta, with "
                       "D = ker(omega_1, omega_2) = span{d_phi, d_psi, s}",
-                      "omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy + r cos(phi) d theta (the rolling "
-                      "constraint of the axle at -r with steering angle -phi); with it D = span{d_phi, d_psi, s}, "
+                      "omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy + r cos(phi) d theta (the no-slip "
+                      "constraint of the axle at +r on the board's axis steered by -phi; omega_1 is the one at -r "
+                      "steered by +phi); with it D = span{d_phi, d_psi, s}, "
                       "u1, u2, u3 are orthonormal, nabla_u1 u1 = 0 and nabla_u2 u2, nabla_u3 u3 are as printed "
                       "and lie in D^perp",
                       "with the printed omega_2, omega_2(s) = O(1) at random points and ker(omega_1, omega_2) is "
                       "integrable (Frobenius defect 0, a snakeboard that could not move by gait); with the "
-                      "corrected sign every printed statement of e:sb_cbm holds to rounding (claim detail)"});
+                      "corrected sign every printed statement of e:sb_cbm holds to rounding (claim detail); the sign "
+                      "is derived from the lateral velocity of the two axle midpoints, without using s, in "
+                      "verify/symbolic/snakeboard_constraints.py (out/snakeboard_constraints.json)"});
   r.add_check("ex:chaplygin-ball", Kind::identity, check_chaplygin_ball, F);
 }
 

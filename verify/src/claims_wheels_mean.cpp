@@ -1,0 +1,336 @@
+// Check of `e:A^u` (Section 5.2, trajectory planning for noisy wheels): the
+// mean position (E[x_t], E[y_t]) of the robot steered around the circle of
+// radius ρ with Stratonovich noise on the wheels.
+//
+// Derivation (verify/symbolic/wheels_mean.py, results committed in
+// verify/symbolic/out/wheels_mean.json; the library function is
+// mechanics::wheels_mean):
+//   * the θ-rows of the noise fields √D_k ξ_k are the constants ∓√D_k R/(2c)
+//     and the θ-row of the drift is λ(t), so θ_t is Gaussian with mean θ(t)
+//     (the paper's θ(t)) and variance 2a t, a = (D1 + D2) R²/(8c²);
+//   * the Stratonovich→Itô correction ½ Σ_k D_k (Dξ_k) ξ_k adds κ sin θ to
+//     the x-row and −κ cos θ to the y-row, κ = (D2 − D1) R²/(8c) (the
+//     paper's κ), to the drift ρλ cos θ, ρλ sin θ;
+//   * E e^{iθ_s} = e^{iθ(s) − a s}, the martingale parts have bounded
+//     integrands, hence with z = x + iy
+//       E z_t = ρ + ∫_0^t (ρλ(s) − iκ) e^{−a s + iθ(s)} ds.
+// The check has three parts:
+//  (0) the shipped model (`nhdiff simulate wheels`) has exactly this Itô
+//      correction and θ-rows (type-erased System, AD), at sampled points;
+//  (i) the printed formulas (both lines of the display after e:A^u) against
+//      the derived mean at several times (identity residuals);
+// (ii) Monte Carlo of the shipped model through run_ensemble (Euler–Heun,
+//      the scheme `simulate wheels` uses) at several times: means with
+//      standard errors, a bias budget measured by step halving, a k-σ rule
+//      against the derived mean, and the power against every printed
+//      variant (by how many standard errors the ensemble rejects it).
+#include <boost/math/quadrature/gauss.hpp>
+#include <algorithm>
+#include <cmath>
+#include <complex>
+#include <functional>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "nhdiff/mechanics/systems/wheels.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/verify/registry.hpp"
+
+namespace nhdiff::verify {
+namespace {
+
+using namespace nhdiff::mechanics;
+using namespace nhdiff::stochastic;
+
+struct XY {
+  double x = 0.0, y = 0.0;
+};
+
+// ∫_0^t f over the pieces of λ with composite 20-point Gauss–Legendre on
+// panels of width ≤ 0.1 (the printed integrands are smooth on each piece and
+// vary on scales ≥ 0.38; the rule is exact to degree 39): error ≪ 1e-14.
+// Written here, not shared with mechanics::wheels_mean, so that the printed
+// formulas are evaluated by code independent of the derived one.
+double integrate(const std::function<double(double)>& f, double t) {
+  auto piece = [&](double lo, double hi) {
+    double s = 0.0;
+    if (!(hi > lo)) return s;
+    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 0.1)));
+    const double h = (hi - lo) / n;
+    for (int i = 0; i < n; ++i)
+      s += boost::math::quadrature::gauss<double, 20>::integrate(f, lo + i * h, lo + (i + 1) * h);
+    return s;
+  };
+  const double t1 = wheels_t1(), T = wheels_T();
+  return piece(0.0, std::min(t, t1)) + piece(t1, std::min(t, T)) + piece(T, t);
+}
+
+// The printed display after e:A^u, first line: κ∫E cos θ_s + ρ∫λ E sin θ_s,
+// −κ∫E sin θ_s + ρ∫λ E cos θ_s, with the exact Gaussian moments
+// E cos θ_s = e^{−a s} cos θ(s), E sin θ_s = e^{−a s} sin θ(s).
+XY printed_line1(const WheelsParams& p, double t) {
+  const double a = 0.5 * wheels_theta_variance(p, 1.0), k = wheels_kappa(p);
+  auto Ec = [&](double s) { return std::exp(-a * s) * std::cos(wheels_theta_mean(s)); };
+  auto Es = [&](double s) { return std::exp(-a * s) * std::sin(wheels_theta_mean(s)); };
+  return {integrate([&](double s) { return k * Ec(s) + p.rho * wheels_lambda(s) * Es(s); }, t),
+          integrate([&](double s) { return -k * Es(s) + p.rho * wheels_lambda(s) * Ec(s); }, t)};
+}
+
+// Second line, literally: E cos θ_s replaced by e^{κt} cos θ(s) (t the outer
+// time, so the factor leaves the integral).
+XY printed_line2(const WheelsParams& p, double t) {
+  const double k = wheels_kappa(p), e = std::exp(k * t);
+  auto c = [](double s) { return std::cos(wheels_theta_mean(s)); };
+  auto sn = [](double s) { return std::sin(wheels_theta_mean(s)); };
+  return {e * integrate([&](double s) { return k * c(s) + p.rho * wheels_lambda(s) * sn(s); }, t),
+          e * integrate([&](double s) { return -k * sn(s) + p.rho * wheels_lambda(s) * c(s); }, t)};
+}
+
+// Attribution: the print with only ONE of its three defects left.
+// (a) cos/sin exchange only: line 1 + x0.
+XY variant_swap_only(const WheelsParams& p, double t) {
+  XY v = printed_line1(p, t);
+  v.x += p.rho;
+  return v;
+}
+// (b) missing x0 only: the derived mean − (ρ, 0).
+XY variant_x0_only(const WheelsParams& p, double t) {
+  WheelsMean m = wheels_mean(p, t);
+  return {m.x - p.rho, m.y};
+}
+// (c) the factor e^{κt} in place of e^{−a s} only (cos/sin and x0 right).
+XY variant_factor_only(const WheelsParams& p, double t) {
+  const double k = wheels_kappa(p), e = std::exp(k * t);
+  auto c = [](double s) { return std::cos(wheels_theta_mean(s)); };
+  auto sn = [](double s) { return std::sin(wheels_theta_mean(s)); };
+  return {p.rho + e * integrate([&](double s) { return p.rho * wheels_lambda(s) * c(s) + k * sn(s); }, t),
+          e * integrate([&](double s) { return p.rho * wheels_lambda(s) * sn(s) - k * c(s); }, t)};
+}
+
+std::string fmt_xy(double x, double y) {
+  std::ostringstream os;
+  os.precision(4);
+  os << std::fixed << "(" << x << ", " << y << ")";
+  return os.str();
+}
+
+Result check_wheels_mean(const Context& ctx) {
+  // The paper's data (Section 5.2); they are also the registry defaults of
+  // `nhdiff simulate wheels`.
+  const ParamMap params{{"rho", 1.0}, {"D1", 1.2}, {"D2", 0.8}, {"R", 0.3}, {"c", 0.1}};
+  WheelsParams p;
+  p.rho = 1.0, p.D1 = 1.2, p.D2 = 0.8, p.R = 0.3, p.c = 0.1;
+  const double t1 = wheels_t1(), T = wheels_T();
+  const double kappa = wheels_kappa(p), a = 0.5 * wheels_theta_variance(p, 1.0);
+  std::ostringstream os;
+  os.precision(4);
+  bool structural_ok = true;
+
+  // (0) the shipped model's Itô correction and θ-rows, by AD (System::correction).
+  SimulationSpec spec = wheels_simulation(params);
+  const System& sys = spec.system;
+  double res0 = 0.0;
+  {
+    std::mt19937_64 rng = ctx.rng();
+    std::uniform_real_distribution<double> U(-4.0, 4.0), Ut(0.0, 6.0);
+    VecX x(5), corr(5), drift(5);
+    MatX B(5, 2);
+    for (int n = 0; n < 50; ++n) {
+      for (int i = 0; i < 5; ++i) x(i) = U(rng);
+      const double t = Ut(rng), th = x(4);
+      sys.correction(t, x, corr);
+      sys.drift(t, x, drift);
+      sys.noise(t, x, B);
+      VecX want = VecX::Zero(5);
+      want(2) = kappa * std::sin(th);
+      want(3) = -kappa * std::cos(th);
+      res0 = std::max({res0, (corr - want).cwiseAbs().maxCoeff(), std::abs(drift(4) - wheels_lambda(t)),
+                       std::abs(B(4, 0) + std::sqrt(p.D1) * p.R / (2 * p.c)),
+                       std::abs(B(4, 1) - std::sqrt(p.D2) * p.R / (2 * p.c))});
+    }
+  }
+  // AD of trigonometric O(1) entries, results O(0.05..10): rounding, 1e-13.
+  const double tol0 = 1e-13;
+  if (!(res0 <= tol0)) structural_ok = false;
+
+  // (i) the printed display against the derived mean.
+  const std::vector<double> times = {0.5, 1.0, t1, 2.0, 3.0, T};
+  double gap1 = 0.0, gap2 = 0.0;
+  for (double t : times) {
+    WheelsMean m = wheels_mean(p, t);
+    XY l1 = printed_line1(p, t), l2 = printed_line2(p, t);
+    gap1 = std::max({gap1, std::abs(m.x - l1.x), std::abs(m.y - l1.y)});
+    gap2 = std::max({gap2, std::abs(m.x - l2.x), std::abs(m.y - l2.y)});
+  }
+  // Consistency of the two evaluations: with D1 = D2 = 0 there is no noise
+  // and both must give the noise-free circle (ρ sin θ(t), −ρ cos θ(t)) up to
+  // the cos/sin exchange and x0: derived x = ρ sin θ, printed-1 x = −ρ cos θ.
+  {
+    WheelsParams q0 = p;
+    q0.D1 = q0.D2 = 1e-300;  // positive (validated) and numerically zero
+    double r = 0.0;
+    for (double t : times) {
+      WheelsMean m = wheels_mean(q0, t);
+      XY l1 = printed_line1(q0, t);
+      const double th = wheels_theta_mean(t);
+      r = std::max({r, std::abs(m.x - p.rho * std::sin(th)), std::abs(m.y + p.rho * std::cos(th)),
+                    std::abs(l1.x + p.rho * std::cos(th)), std::abs(l1.y - p.rho * (std::sin(th) - 1))});
+    }
+    // quadrature of O(1) integrands over [0, 6]: 1e-12
+    if (!(r <= 1e-12)) structural_ok = false;
+    os << "(0) shipped model (simulate wheels): Ito correction = (0, 0, kappa sin th, -kappa cos th, 0), "
+          "theta-row drift = lambda(t), theta-row noise constant, at 50 random (t, q): max residual "
+       << res0 << " (tol " << tol0 << ", AD rounding); kappa = " << kappa << " (= the paper's kappa), a = "
+       << a << ". Noise-free limit: derived and printed-line-1 quadratures give the circle, max error " << r
+       << " (tol 1e-12). ";
+  }
+  WheelsMean mT = wheels_mean(p, T);
+  XY l1T = printed_line1(p, T), l2T = printed_line2(p, T);
+  os << "(i) derived E(x_T, y_T) = " << fmt_xy(mT.x, mT.y) << "; printed line 1 (exact E cos, E sin) "
+     << fmt_xy(l1T.x, l1T.y) << ", printed line 2 (e^{kappa t} cos theta(s)) " << fmt_xy(l2T.x, l2T.y)
+     << "; max |derived - printed| over t in {0.5, 1, t1, 2, 3, T}: line 1 " << gap1 << ", line 2 " << gap2
+     << ". ";
+
+  // (ii) Monte Carlo of the shipped model through the ensemble engine.
+  // quick: ≈ 2e6 path-steps (≈ 3 s on two cores); full: ≈ 1.8e7 (≈ 25 s).
+  const std::int64_t paths = ctx.quick ? 12000 : 60000;
+  const int steps_coarse = ctx.quick ? 60 : 100;
+  EnsembleOptions o;
+  o.paths = paths;
+  o.t_end = T;
+  o.times = times;
+  o.threads = 0;
+  o.observe_dim = 3;
+  o.observe = [](double, const VecX& x, VecX& y) {
+    y.resize(3);
+    y << x(2), x(3), x(4);
+  };
+  auto scheme = make_scheme(spec.default_scheme);
+  o.steps = 2 * steps_coarse;
+  o.seed = ctx.seed;
+  EnsembleResult fine = run_ensemble(sys, *scheme, spec.x0, o);
+  o.steps = steps_coarse;
+  o.seed = ctx.seed ^ 0x9e3779b97f4a7c15ULL;  // an independent stream for the coarse run
+  EnsembleResult coarse = run_ensemble(sys, *scheme, spec.x0, o);
+
+  const double k = 4.0;  // 18 comparisons: P(any |z| > 4) ≈ 18 · 6.3e-5 ≈ 1e-3
+  double worst_ratio = 0.0, w_est = 0.0, w_exp = 0.0, w_se = 0.0, w_bias = 0.0;
+  double max_bias = 0.0, max_se = 0.0, max_bias_th = 0.0, max_se_th = 0.0;
+  struct Alt {
+    const char* name;
+    std::function<XY(double)> f;
+    double max_z = 0.0, max_gap_over_band = 0.0, z_at_T = 0.0;
+  };
+  std::vector<Alt> alts = {
+      {"printed line 1", [&](double t) { return printed_line1(p, t); }},
+      {"printed line 2", [&](double t) { return printed_line2(p, t); }},
+      {"cos/sin exchange only", [&](double t) { return variant_swap_only(p, t); }},
+      {"missing x0 only", [&](double t) { return variant_x0_only(p, t); }},
+      {"factor e^{kappa t} only", [&](double t) { return variant_factor_only(p, t); }},
+  };
+  double theta_minus_z = 0.0;  // the printed Dynkin sign: E theta_t = pi/2 - int lambda
+  bool alive = true;
+  std::ostringstream tab;
+  tab.precision(4);
+  for (std::size_t i = 0; i < times.size(); ++i) {
+    const double t = times[i];
+    if (fine.survivors[i] != paths || coarse.survivors[i] != paths) alive = false;
+    WheelsMean m = wheels_mean(p, t);
+    const double want[3] = {m.x, m.y, wheels_theta_mean(t)};
+    double band_xy = 0.0, se_xy = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      const double est = fine.mean(i, c), se = fine.stderr_(i, c);
+      const double diff = coarse.mean(i, c) - est;
+      const double se_diff = std::hypot(coarse.stderr_(i, c), se);
+      // Bias budget of the fine run: Euler–Heun's weak error is O(h), so the
+      // fine bias ≈ coarse − fine; its measured size plus two of its standard
+      // errors bounds it (the runs are independent).
+      const double bias = std::abs(diff) + 2.0 * se_diff;
+      const double band = k * se + bias;
+      const double ratio = std::abs(est - want[c]) / band;
+      if (!(ratio <= worst_ratio)) {  // NaN is taken as the worst
+        worst_ratio = ratio, w_est = est, w_exp = want[c], w_se = se, w_bias = bias;
+      }
+      double& mb = c < 2 ? max_bias : max_bias_th;
+      double& ms = c < 2 ? max_se : max_se_th;
+      if (!(bias <= mb)) mb = bias;
+      if (!(se <= ms)) ms = se;
+      if (c < 2) band_xy = std::max(band_xy, band), se_xy = std::max(se_xy, se);
+      if (c == 2) {
+        const double minus = M_PI / 2 - (wheels_theta_mean(t) - M_PI / 2);
+        theta_minus_z = std::max(theta_minus_z, std::abs(est - minus) / se);
+      }
+    }
+    for (auto& alt : alts) {
+      XY v = alt.f(t);
+      const double g[2] = {std::abs(fine.mean(i, 0) - v.x), std::abs(fine.mean(i, 1) - v.y)};
+      for (int c = 0; c < 2; ++c) {
+        alt.max_z = std::max(alt.max_z, g[c] / fine.stderr_(i, c));
+        alt.max_gap_over_band = std::max(alt.max_gap_over_band, g[c] / band_xy);
+        if (i + 1 == times.size()) alt.z_at_T = std::max(alt.z_at_T, g[c] / fine.stderr_(i, c));
+      }
+    }
+    tab << " t=" << t << ": MC " << fmt_xy(fine.mean(i, 0), fine.mean(i, 1)) << " +- " << se_xy
+        << " (coarse " << fmt_xy(coarse.mean(i, 0), coarse.mean(i, 1)) << "), derived " << fmt_xy(m.x, m.y)
+        << ";";
+  }
+  bool all_rejected = true;
+  std::ostringstream pw;
+  pw.precision(3);
+  for (const auto& alt : alts) {
+    // rejected: the gap exceeds three times the acceptance band somewhere
+    const bool rej = alt.max_gap_over_band > 3.0;
+    all_rejected = all_rejected && rej;
+    pw << " " << alt.name << ": " << alt.max_z << " standard errors (" << alt.max_gap_over_band
+       << " bands; at T " << alt.z_at_T << " se; " << (rej ? "rejected" : "NOT rejected") << ");";
+  }
+  const bool theta_sign_rejected = theta_minus_z > 50.0;
+  os << "(ii) Monte Carlo of `nhdiff simulate wheels` (run_ensemble, " << spec.default_scheme << ", lambda at "
+     << "the stage times, grid through t1 and T): " << paths << " paths at " << 2 * steps_coarse
+     << " steps (fine, seed " << ctx.seed << ") and " << paths << " at " << steps_coarse
+     << " steps (coarse, independent stream); observables x, y, theta at 6 times:" << tab.str()
+     << " bias budget |coarse - fine| + 2 se(diff), max over times " << max_bias << " for x, y and " << max_bias_th
+     << " for theta; rule " << k << " se + bias (max se " << max_se << " for x, y, " << max_se_th
+     << " for theta); worst |MC - derived| / band = " << worst_ratio
+     << "; E theta_t = theta(t) as printed (the printed minus sign in Dynkin's formula e:A^u would give pi/2 - "
+        "int lambda, rejected by "
+     << theta_minus_z << " standard errors). (iii) Power, max over times and x, y of |MC - alternative| / se:"
+     << pw.str() << (alive ? "" : " SOME PATHS STOPPED.");
+
+  Result r = statistical_result(w_est, w_exp, w_se, k, w_bias, os.str(), /*corrected=*/true);
+  if (!structural_ok || !all_rejected || !theta_sign_rejected || !alive || !(gap1 > 0.1) || !(gap2 > 0.1))
+    r.verdict = Verdict::failed;
+  return r;
+}
+
+}  // namespace
+
+void register_wheels_mean_claims(Registry& r) {
+  r.add_check(
+      "e:A^u", Kind::statistical, check_wheels_mean, __FILE__,
+      Erratum{"Section 5.2, e:A^u and the display after it: E f(Gamma^u_t) = f(Gamma_0) - E int_0^t (A^Q + "
+              "hl(u)) f ds; E[x_t] = kappa int E cos theta_s + rho int lambda E sin theta_s = kappa int e^{kappa t} "
+              "cos theta(s) + rho int lambda e^{kappa t} sin theta(s); E[y_t] = -kappa int E sin theta_s + rho int "
+              "lambda E cos theta_s = -kappa int e^{kappa t} sin theta(s) + rho int lambda e^{kappa t} cos theta(s)",
+              "Dynkin's formula has a plus sign, E f(Gamma^u_t) = f(Gamma_0) + E int_0^t (A^Q + hl(u)) f ds, "
+              "and kappa = (D2 - D1) R^2/(8c) is right, but E[x_t] = rho + int_0^t (rho lambda(s) E cos theta_s + "
+              "kappa E sin theta_s) ds and E[y_t] = int_0^t (rho lambda(s) E sin theta_s - kappa E cos theta_s) ds: "
+              "the print exchanges cos and sin in all four integrands and drops x_0 = rho. theta_t is Gaussian "
+              "with mean theta(t) (as printed) and variance (D1 + D2) R^2 t/(4c^2), so E cos theta_s = "
+              "e^{-(D1+D2) R^2 s/(8c^2)} cos theta(s) and E sin theta_s = e^{-(D1+D2) R^2 s/(8c^2)} sin theta(s), "
+              "not e^{kappa t} cos theta(s), e^{kappa t} sin theta(s). Equivalently E[x_t] + i E[y_t] = rho + "
+              "int_0^t (rho lambda(s) - i kappa) e^{-(D1+D2) R^2 s/(8c^2) + i theta(s)} ds (an erf closed form "
+              "exists). With the paper's data E(x_T, y_T) = (0.82599, 0.22053); the printed lines give "
+              "(0.2295, -0.1403) and (-0.0295, 0.0637)",
+              "SymPy derivation from the SDE (verify/symbolic/wheels_mean.py, committed results "
+              "verify/symbolic/out/wheels_mean.json: Ito drift, Gaussian theta, erf closed form equal to mpmath "
+              "quadrature to 1e-30, the print equal to the derivation with cos and sin exchanged and x_0 dropped); "
+              "the shipped model's Ito correction by AD; Monte Carlo of `nhdiff simulate wheels` through the "
+              "ensemble engine at six times with a step-halving bias budget, which matches the derived mean and "
+              "rejects each printed line, and each of the three defects alone, by many standard errors (claim "
+              "detail); independent peers' 3.5e6-path Euler-Heun estimate at T, (0.8249 +- 0.0009, 0.2201 +- "
+              "0.0009), agrees with the derived value"});
+}
+
+}  // namespace nhdiff::verify
