@@ -15,6 +15,7 @@
 // Everything is templated on the scalar so that AD types pass through.
 #include <random>
 
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
 
 namespace nhdiff::geometry {
@@ -90,7 +91,7 @@ Mat<S> frame_connection_form(const M& g, const Vec<S>& x, const Vec<S>& dx) {
   Frame<S> d = frame_split(dx);
   Tensor3<S> G = christoffel(g, f.q);
   Mat<S> inner = d.e + contract_first(G, d.q) * f.e;
-  Mat<S> einv = f.e.inverse();
+  Mat<S> einv = linalg::inverse(f.e);
   return Mat<S>(einv * inner);
 }
 
@@ -102,7 +103,7 @@ Mat<S> spd_inverse_sqrt(const Mat<S>& A) {
   const int n = static_cast<int>(A.rows());
   Mat<S> Y = A, Z = Mat<S>::Identity(n, n);
   for (int it = 0; it < 60; ++it) {
-    Mat<S> Yi = Y.inverse(), Zi = Z.inverse();
+    Mat<S> Yi = linalg::inverse(Y), Zi = linalg::inverse(Z);
     Mat<S> Yn = S(0.5) * (Y + Zi);
     Mat<S> Zn = S(0.5) * (Z + Yi);
     double change = detail::values(Mat<S>(Zn - Z)).cwiseAbs().maxCoeff();
@@ -110,7 +111,7 @@ Mat<S> spd_inverse_sqrt(const Mat<S>& A) {
     Z = Zn;
     if (change < 1e-15 * (1.0 + detail::values(Z).cwiseAbs().maxCoeff())) {
       // one more step to converge the derivative parts too
-      Mat<S> Yi2 = Y.inverse(), Zi2 = Z.inverse();
+      Mat<S> Yi2 = linalg::inverse(Y), Zi2 = linalg::inverse(Z);
       Y = S(0.5) * (Y + Zi2);
       Z = S(0.5) * (Z + Yi2);
       break;

@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/types.hpp"
 
 namespace nhdiff::geometry::lie {
@@ -431,7 +432,7 @@ struct MatrixGroup {
   }
   template <class S>
   Mat<S> inverse(const Mat<S>& g) const {
-    return g.inverse();
+    return linalg::inverse(g);
   }
   template <class S>
   Vec<S> act(const Mat<S>& g, const Vec<S>& p) const {

@@ -16,6 +16,7 @@
 #include <sstream>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/tensor.hpp"
 #include "nhdiff/geometry/types.hpp"
 
@@ -80,7 +81,7 @@ Mat<S> metric_matrix(const M& g, const Vec<S>& q) {
 template <class S, class M>
 Mat<S> metric_inverse(const M& g, const Vec<S>& q) {
   Mat<S> mu = metric_matrix(g, q);
-  return mu.inverse();
+  return linalg::spd_inverse(mu);
 }
 
 /// ∂_k μ_ij(q) = result(k, i, j), by automatic differentiation.
@@ -220,7 +221,7 @@ template <class S, class M>
 S volume_density(const M& g, const Vec<S>& q) {
   using std::sqrt;
   Mat<S> mu = metric_matrix(g, q);
-  return sqrt(mu.determinant());
+  return linalg::spd_sqrt_determinant(mu);
 }
 
 /// Covariant derivative (∇_X Y)^i = X^j ∂_j Y^i + Γ^i_jk X^j Y^k of vector

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
 
@@ -68,7 +69,7 @@ struct ConnectionFromDistribution : Base {
       for (int i = 0; i < q.size(); ++i) qv(i) = ad::value(q(i));
       throw DomainError("connection: D is not a complement of the vertical space at q = " + format_point(qv));
     }
-    return Mat<S>(M.inverse().bottomRows(k));
+    return Mat<S>(linalg::inverse(M).bottomRows(k));
   }
 };
 
@@ -106,7 +107,7 @@ Mat<S> horizontal_lift_matrix(const Sys& sys, const Vec<S>& q) {
   }
   Mat<S> H(n, m);
   H.topRows(m).setIdentity();
-  H.bottomRows(k) = -(AF.inverse() * A.leftCols(m));
+  H.bottomRows(k) = -linalg::solve(AF, A.leftCols(m));
   return H;
 }
 
@@ -123,7 +124,7 @@ Mat<S> orthogonal_projection_D(const Sys& sys, const Vec<S>& q) {
   Mat<S> H = horizontal_lift_matrix(sys, q);
   Mat<S> mu = sys.template metric<S>(q);
   Mat<S> G = H.transpose() * mu * H;
-  return H * G.inverse() * H.transpose() * mu;
+  return H * linalg::spd_solve(G, Mat<S>(H.transpose() * mu));
 }
 
 /// Reduced metric μ0(x) = Hᵀ μ H at q = (x, f) (sec2:mu0-isometry).
@@ -218,7 +219,7 @@ Vec<S> hamiltonian_field_for(const G0& g0, const Mat<S>& W, const Vec<S>& z) {
         return T(0.5) * u.dot(g0(x) * u);
       },
       z);
-  return W.transpose().partialPivLu().solve(dh);
+  return linalg::solve(W.transpose(), dh);
 }
 
 /// The standard Hamiltonian field X0 of the reduced kinetic energy on TM

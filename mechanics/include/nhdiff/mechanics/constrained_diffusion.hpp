@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "nhdiff/geometry/frame_bundle.hpp"
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
 
 namespace nhdiff::mechanics {
@@ -47,7 +48,7 @@ Mat<S> orthogonal_projection(const M& g, const C& alpha, const Vec<S>& q) {
        << " annihilating forms drop rank at q = " << format_point(geometry::detail::values(q));
     throw DomainError(os.str());
   }
-  Mat<S> P = Mat<S>::Identity(n, n) - mi * a.transpose() * gram.inverse() * a;
+  Mat<S> P = Mat<S>::Identity(n, n) - mi * a.transpose() * linalg::spd_solve(gram, a);
   return P;
 }
 

@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
 
@@ -40,9 +41,9 @@ template <class S, class Sys>
 Mat<S> nh_projection(const Sys& sys, const Vec<S>& q) {
   const int n = sys.dim_q();
   Mat<S> Phi = sys.template constraint_forms<S>(q);
-  Mat<S> mi = sys.template metric<S>(q).inverse();
+  Mat<S> mi = linalg::spd_inverse(sys.template metric<S>(q));
   Mat<S> G = Phi * mi * Phi.transpose();
-  return Mat<S>(Mat<S>::Identity(n, n) - mi * Phi.transpose() * G.inverse() * Phi);
+  return Mat<S>(Mat<S>::Identity(n, n) - mi * Phi.transpose() * linalg::spd_solve(G, Phi));
 }
 
 /// Constant-rank check of D at q: Φ(q) must have rank n − r (singular values
@@ -157,7 +158,7 @@ VecX hamiltonian_field_TQ(const Sys& sys, const VecX& q, const VecX& v) {
         return T(0.5) * vv.dot(sys.template metric<T>(qq) * vv);
       },
       z);
-  return omega_TQ(sys, q, v).transpose().partialPivLu().solve(dh);
+  return linalg::solve(omega_TQ(sys, q, v).transpose(), dh);
 }
 
 /// X^C_H = P X_H (sec2:nh-dynamics).

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/lie_group.hpp"
 #include "nhdiff/geometry/metric.hpp"
 
@@ -35,7 +36,7 @@ struct LeftInvariantGroup {
   Mat<S> body_jacobian(const Vec<S>& q) const {
     const int k = dim();
     Mat<S> g = chart(q);
-    Mat<S> gi = g.inverse();
+    Mat<S> gi = linalg::inverse(g);
     Mat<S> J(k, k);
     for (int c = 0; c < k; ++c) {
       Mat<S> dg = ad::partial_matrix([&](const auto& p) { return chart(p); }, q, c);
@@ -56,7 +57,7 @@ struct LeftInvariantGroup {
   Vec<S> left_field(const Vec<S>& q, const VecX& c) const {
     Mat<S> J = body_jacobian(q);
     Vec<S> cs = c.template cast<S>();
-    return J.inverse() * cs;
+    return linalg::solve(J, cs);
   }
   /// An Gm-orthonormal basis of the algebra: the columns of Gm^{-1/2} O
   /// (O orthogonal).
