@@ -16,6 +16,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "structured_points.hpp"
 
 namespace nhdiff::verify {
 
@@ -276,8 +277,21 @@ Result check_beta2(const Context& ctx) {
       scale = std::max(scale, b2.cwiseAbs().maxCoeff());
       ++n;
     }
+  // Structured points (exact zeros; the particle with constant metric).
+  double res_s = 0.0;
+  int n_s = 0;
+  const int nsys_s = structured::for_each_model(pop.models, [&](const ChaplyginModel& m) {
+    for (const VecX& x : structured::base_points()) {
+      VecX b1 = m.beta_by_divergence(x), b2 = m.beta(x);
+      res_s = structured::worst(res_s, (b1 - b2).cwiseAbs().maxCoeff() / (1.0 + b2.cwiseAbs().maxCoeff()));
+      ++n_s;
+    }
+  });
+  res = structured::worst(res, res_s);
   std::ostringstream os;
-  os << n << " points over " << pop.models.size() << " systems, " << seed_str(ctx)
+  os << n << " random points over " << pop.models.size() << " systems and " << n_s
+     << " structured points (origin, axes, zero fibre point) over " << nsys_s
+     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << seed_str(ctx)
      << "; beta by e:beta1 (-div of X^nh for the Sasaki volume, by AD through geometry::SasakiMetric) vs"
         " e:beta2 (orthonormal-frame formula with J and Curv); |beta| up to "
      << scale << "; relative residual, tolerance 1e-10 (AD, ~10^4 flops)";
@@ -323,8 +337,45 @@ Result check_lem_div(const Context& ctx) {
       scale = std::max(scale, std::abs(du));
       ++n;
     }
+  // Structured points: velocities with exact zeros at base points with exact
+  // zeros; linearity is tested on pairs of them (u, w) with a = 2, c = −3.
+  double res_s = 0.0;
+  int n_s = 0;
+  const int nsys_s = structured::for_each_model(pop.models, [&](const ChaplyginModel& m) {
+    const auto us = structured::velocities();
+    for (const VecX& x : structured::base_points())
+      for (size_t i = 0; i < us.size(); ++i) {
+        const VecX& u = us[i];
+        const VecX& w = us[(i + 1) % us.size()];
+        auto div = [&](const VecX& v) {
+          VecX z(4);
+          z << x, v;
+          return m.sasaki_divergence(z);
+        };
+        const double du = div(u), dmix = div(2.0 * u - 3.0 * w);
+        res_s = structured::worst(res_s, std::abs(dmix - 2.0 * du + 3.0 * div(w)) / (1 + std::abs(dmix)));
+        VecX z(4);
+        z << x, u;
+        VecX X = m.nonholonomic_field(z);
+        MatX Ufr = m.frame(x);
+        Tensor3<double> G = m.christoffel_base(x);
+        double f = 0.0;
+        for (int k = 0; k < 2; ++k) {
+          MatX Xi = m.correction(m.lift(x), Ufr.col(k));
+          VecX uh(4);
+          uh.head(2) = Ufr.col(k);
+          uh.tail(2) = -geometry::contract(G, u, VecX(Ufr.col(k)));
+          f -= X.dot(Xi * uh);
+        }
+        res_s = structured::worst(res_s, std::abs(du - f) / (1 + std::abs(du)));
+        ++n_s;
+      }
+  });
+  res_formula = structured::worst(res_formula, res_s);
   std::ostringstream os;
-  os << n << " points (x, u, w, a, c) over " << pop.models.size() << " systems, " << seed_str(ctx)
+  os << n << " random points (x, u, w, a, c) over " << pop.models.size() << " systems and " << n_s
+     << " structured (x, u) with exact zeros over " << nsys_s
+     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << seed_str(ctx)
      << "; div_sigma X by AD of the Sasaki metric's Christoffel symbols (geometry layer) vs -sum_i"
         " Xi(u_i)(X(u), u_i^h) with Xi from J and Curv; |div| up to "
      << scale << "; fibre-linearity residual " << res_lin << ", formula residual " << res_formula
@@ -441,8 +492,30 @@ Result check_N1(const Context& ctx) {
       scale = std::max(scale, std::abs(lhs));
       ++n;
     }
+  // Structured z = (x, u) with exact zeros, one random N each.
+  double res_s = 0.0;
+  int n_s = 0;
+  const int nsys_s = structured::for_each_model(pop.models, [&](const ChaplyginModel& m) {
+    for (const VecX& x : structured::base_points())
+      for (const VecX& u : structured::velocities()) {
+        MatX modes(3, 4);
+        for (int r = 0; r < 3; ++r) modes.row(r) << 0.7 * U(rng), P(rng), K(rng), K(rng);
+        VecX z(4);
+        z << x, u;
+        const double lhs = m.trig_density_divergence(z, modes);
+        const double N = std::exp(ChaplyginModel::trig_log_density(x, modes));
+        VecX X = m.nonholonomic_field(z);
+        const double rhs =
+            N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(2)) + m.sasaki_divergence(z));
+        res_s = structured::worst(res_s, std::abs(lhs - rhs) / (1 + std::abs(lhs)));
+        ++n_s;
+      }
+  });
+  res = structured::worst(res, res_s);
   std::ostringstream os;
-  os << n << " (system, z, random N) samples over " << pop.models.size() << " systems, " << seed_str(ctx)
+  os << n << " random (system, z, random N) samples over " << pop.models.size() << " systems and " << n_s
+     << " structured z with exact zeros over " << nsys_s
+     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << seed_str(ctx)
      << "; |div(N X)| up to " << scale << "; relative residual, tolerance 1e-10 (AD, ~10^4 flops)."
         " Hence L_X(N vol_sigma) = div(N X) vol_sigma vanishes iff <d log N, X> + div X = 0.";
   return identity_result(res, 1e-10, os.str());
@@ -499,8 +572,34 @@ Result check_prop_pm(const Context& ctx) {
     ball_div = r.div_residual.value_or(1.0);
     div_res = std::max(div_res, ball_div);
   }
+  // The measure-exists branch at structured points, with β ≠ 0: the
+  // non-holonomic particles (N = (1 + f²)^{-1/2}), plus the robot with l = 0
+  // and the rolling disk; div_σ(N X) with N = e^F, F by line integration of
+  // β from the origin, at z with exact zeros.
+  double div_s = 0.0;
+  int n_s = 0;
+  {
+    std::vector<std::unique_ptr<ChaplyginModel>> exact;
+    RobotParams p0;
+    p0.l = 0.0;
+    exact.push_back(make_robot_model(p0));
+    exact.push_back(make_rolling_disk_model(RollingDiskParams{}));
+    structured::for_each_model(exact, [&](const ChaplyginModel& m) {
+      for (const VecX& x : structured::base_points())
+        for (const VecX& u : structured::velocities()) {
+          VecX z(4);
+          z << x, u;
+          div_s = structured::worst(div_s, std::abs(m.density_divergence(z, VecX::Zero(2))));
+          ++n_s;
+        }
+    });
+  }
+  div_res = structured::worst(div_res, div_s);
   std::ostringstream os;
-  os << seed_str(ctx) << "; " << n_with
+  os << seed_str(ctx) << "; " << n_s
+     << " structured points of TM (exact zeros) on the non-holonomic particles f = y and f = 0.8 sin y"
+        " (beta != 0, N = (1 + f^2)^(-1/2)), the robot with l = 0 and the rolling disk: max |div(N X)| "
+     << div_s << "; " << n_with
      << " systems with beta exact (robot l = 0, rolling disk: beta = 0; Chaplygin ball: beta != 0, N non-constant,"
         " max |div(N X)| "
      << ball_div << "): max |div(N X)| "
