@@ -53,4 +53,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfigVersion
   COMPATIBILITY SameMajorVersion)
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfigVersion.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindnhdiffCeresJet.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nhdiff)

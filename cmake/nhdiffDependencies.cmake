@@ -6,9 +6,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
 # Ceres is used header-only for ceres::Jet (no glog/gflags needed), and
-# Random123 is header-only: locate their headers.
-find_path(NHDIFF_CERES_INCLUDE_DIR ceres/jet.h REQUIRED)
-find_path(NHDIFF_RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+# Random123 is header-only: the project's own find modules (cmake/) define
+# the imported targets nhdiff::ceres_jet and nhdiff::random123.
+list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_LIST_DIR})
+find_package(nhdiffCeresJet REQUIRED)
+find_package(nhdiffRandom123 REQUIRED)
 if(NHDIFF_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -21,3 +21,32 @@ execute_process(COMMAND ${cbuild}/consumer RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "consumer run failed: ${rc}")
 endif()
+
+# Power of the test above: the same consumer against a copy of the package
+# whose config no longer calls find_dependency(nhdiffCeresJet) must fail to
+# configure, naming the missing target, because the public headers include
+# <ceres/jet.h> through nhdiff::geometry's interface.
+set(broken ${BUILD_DIR}/_pkg_test/broken)
+file(COPY ${prefix}/ DESTINATION ${broken})
+file(GLOB_RECURSE cfgs ${broken}/*/nhdiffConfig.cmake)
+list(LENGTH cfgs ncfg)
+if(NOT ncfg EQUAL 1)
+  message(FATAL_ERROR "expected one installed nhdiffConfig.cmake, found: ${cfgs}")
+endif()
+file(READ ${cfgs} cfg)
+string(REPLACE "find_dependency(nhdiffCeresJet)" "" cut "${cfg}")
+if(cut STREQUAL cfg)
+  message(FATAL_ERROR "the installed config does not call find_dependency(nhdiffCeresJet)")
+endif()
+file(WRITE ${cfgs} "${cut}")
+execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${BUILD_DIR}/_pkg_test/consumer_broken
+                -DCMAKE_PREFIX_PATH=${broken} -DCMAKE_BUILD_TYPE=Release
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "a consumer of a config without find_dependency(nhdiffCeresJet) configured; "
+                      "the package test cannot detect a missing dependency")
+endif()
+if(NOT "${out}${err}" MATCHES "nhdiff::ceres_jet")
+  message(FATAL_ERROR "the broken consumer failed, but not on the missing target:\n${err}")
+endif()
+message(STATUS "a config missing find_dependency(nhdiffCeresJet) is rejected as expected")

@@ -7,3 +7,7 @@ add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
           -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/cmake/consumer -P ${PROJECT_SOURCE_DIR}/cmake/test_consumer.cmake)
 set_tests_properties(package_consumer PROPERTIES TIMEOUT 600)
+# Every third-party include of a public header is a declared dependency.
+add_test(NAME package_public_dependencies
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${PROJECT_SOURCE_DIR}/cmake/test_public_dependencies.cmake)
