@@ -9,6 +9,9 @@ find_package(Threads REQUIRED)
 # Random123 is header-only: locate their headers.
 find_path(NHDIFF_CERES_INCLUDE_DIR ceres/jet.h REQUIRED)
 find_path(NHDIFF_RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+# xsimd (header-only) gives the batch engine its SIMD batches and vectorised
+# sin/cos/log (stochastic/include/nhdiff/stochastic/simd.hpp).
+find_path(NHDIFF_XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 if(NHDIFF_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

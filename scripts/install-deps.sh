@@ -2,7 +2,7 @@
 # Installs the Debian packages nhdiff needs, only those that are missing.
 set -euo pipefail
 pkgs=(cmake ninja-build g++ make ccache libeigen3-dev libceres-dev libboost-dev libgtest-dev libgmock-dev
-      libbenchmark-dev librandom123-dev libcli11-dev nlohmann-json3-dev libfmt-dev gnuplot-nox)
+      libbenchmark-dev librandom123-dev libxsimd-dev libcli11-dev nlohmann-json3-dev libfmt-dev gnuplot-nox)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -5,3 +5,7 @@ nhdiff_add_test(stochastic_geometry_tests
 nhdiff_add_test(stochastic_core_tests
   SOURCES test_sde_core.cpp test_ensemble.cpp
   LIBS nhdiff::stochastic)
+nhdiff_add_test(stochastic_engine_tests
+  SOURCES test_batch_engine.cpp
+  LIBS nhdiff::stochastic)
+target_include_directories(stochastic_engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)

@@ -1,0 +1,476 @@
+#pragma once
+// The batch engine: a StaticSde (static_sde.hpp) compiled into kernels that
+// advance blocks of paths, one path per SIMD lane, with fixed-size state and
+// no type erasure, virtual call or heap allocation per path-step.
+//
+//   #include "nhdiff/stochastic/batch_engine.hpp"
+//   using namespace nhdiff::stochastic;
+//   MySde sde;                                     // models StaticSde
+//   BatchOptions o;
+//   o.paths = 1'000'000; o.steps = 1000; o.t_end = 2.0;
+//   o.times = {1.0, 2.0}; o.seed = 7; o.threads = 2;
+//   EnsembleResult r = run_batch_ensemble(sde, x0, o);          // identity observable
+//   EnsembleResult q = run_batch_ensemble(sde, x0, o, my_obs);  // y = my_obs(t, x)
+//
+// Scheme: Euler–Maruyama for an Itô system, Euler–Heun for a Stratonovich
+// one (BatchScheme::automatic); naming the scheme of the other calculus is
+// refused (this first slice has no calculus conversion on batches).  The
+// Euler–Heun stage is evaluated at nextafter(t + h, t), as in schemes.cpp,
+// so a control jumping at a grid point acts with its left value.
+//
+// Layout and memory: a block of `block` consecutive paths is held
+// structure-of-arrays (coordinate-major, path-minor) in per-thread scratch;
+// each step draws the block's normals (batch_random.hpp) and advances the
+// block chunk by chunk (one chunk = one batch of lanes).  Memory is
+// O(block × threads × (dim + noise_dim + outputs × observables)), independent
+// of the number of paths.
+//
+// Determinism: path p's increments depend on (seed, p, step) only; a block's
+// statistics are accumulated in path order; blocks are merged in a fixed
+// binary tree over block index, built incrementally as blocks finish (a
+// node is merged with its sibling as soon as both exist; a sibling wholly
+// beyond the last block is empty).  Hence results are bitwise identical for
+// any thread count, and only O(threads · log blocks) partial nodes are held.
+//
+// Stopping: a path whose state turns non-finite, leaves the declared domain
+// (M::in_domain) or whose observable is non-finite is frozen and counted in
+// p_stopped; means are conditional on survival (as in run_ensemble).
+//
+// Cancellation: BatchOptions::cancel is polled between blocks; when it reads
+// true the run throws Cancelled once the blocks in flight have finished.
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstdint>
+#include <exception>
+#include <map>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include "nhdiff/stochastic/batch_random.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/stochastic/static_sde.hpp"
+
+namespace nhdiff::stochastic {
+
+enum class BatchScheme { automatic, euler_maruyama, euler_heun };
+
+/// Thrown by run_batch_ensemble when BatchOptions::cancel was set.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("run cancelled") {}
+};
+
+struct BatchOptions {
+  std::int64_t paths = 1000;
+  int steps = 100;  ///< uniform steps of [t0, t_end] before times/breakpoints are inserted
+  double t0 = 0.0;
+  double t_end = 1.0;
+  std::vector<double> times;  ///< output times in (t0, t_end]; empty = {t_end}
+  std::uint64_t seed = 0;
+  int threads = 1;   ///< ≤ 0: hardware concurrency
+  int block = 256;   ///< paths per block; a multiple of BatchNormals::kChunk
+  BatchScheme scheme = BatchScheme::automatic;
+  /// Polled between blocks; true → stop and throw Cancelled.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+/// Observable y = x (all state coordinates).
+struct StateObservable {
+  template <class S, class T, int N>
+  Eigen::Matrix<S, N, 1> operator()(const T&, const Eigen::Matrix<S, N, 1>& x) const {
+    return x;
+  }
+};
+
+/// The scheme a run uses (automatic → by calculus); throws InputError for a
+/// scheme of the other calculus.
+template <StaticSde M>
+BatchScheme resolve_scheme(BatchScheme s) {
+  const BatchScheme natural =
+      M::calculus == Calculus::ito ? BatchScheme::euler_maruyama : BatchScheme::euler_heun;
+  if (s == BatchScheme::automatic) return natural;
+  if (s != natural)
+    throw InputError(std::string("batch engine: scheme ") +
+                     (s == BatchScheme::euler_heun ? "euler-heun" : "euler-maruyama") +
+                     " needs a " + (s == BatchScheme::euler_heun ? "stratonovich" : "ito") +
+                     " system; this system is " + to_string(M::calculus) +
+                     " (no calculus conversion on batches yet)");
+  return s;
+}
+
+// ---------------------------------------------------------------------------
+// One step of one chunk (lanes<S> paths; S = double is the scalar reference)
+// ---------------------------------------------------------------------------
+
+/// x ← x + a(t, x) h + Σ_j X_j(t, x) ΔW^j   (Itô).
+template <class S, StaticSde M>
+inline void euler_maruyama_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
+  const StateOf<M, S> a = m.drift(t, x);
+  const NoiseOf<M, S> B = m.noise(t, x);
+  for (int i = 0; i < M::dim; ++i) {
+    S xi = x(i) + h * a(i);
+    for (int j = 0; j < M::noise_dim; ++j) xi += B(i, j) * dW[j];
+    x(i) = xi;
+  }
+}
+
+/// Euler–Heun (Stratonovich): predictor y = x + a h + B ΔW, then
+/// x ← x + ½(a + a(t⁺, y)) h + ½(B + B(t⁺, y)) ΔW with t⁺ = nextafter(t + h, t).
+template <class S, StaticSde M>
+inline void euler_heun_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
+  const StateOf<M, S> a = m.drift(t, x);
+  const NoiseOf<M, S> B = m.noise(t, x);
+  StateOf<M, S> y;
+  for (int i = 0; i < M::dim; ++i) {
+    S yi = x(i) + h * a(i);
+    for (int j = 0; j < M::noise_dim; ++j) yi += B(i, j) * dW[j];
+    y(i) = yi;
+  }
+  const double te = std::nextafter(t + h, t);
+  const StateOf<M, S> a2 = m.drift(te, y);
+  const NoiseOf<M, S> B2 = m.noise(te, y);
+  for (int i = 0; i < M::dim; ++i) {
+    S xi = x(i) + (0.5 * h) * (a(i) + a2(i));
+    for (int j = 0; j < M::noise_dim; ++j) xi += 0.5 * (B(i, j) + B2(i, j)) * dW[j];
+    x(i) = xi;
+  }
+}
+
+// ---------------------------------------------------------------------------
+// A block of paths, structure of arrays
+// ---------------------------------------------------------------------------
+
+/// States of `size` consecutive paths: coordinate i of lane l at
+/// x[i * size + l]; alive[l] is 1.0 while the path runs, 0.0 once stopped.
+/// Also holds the step's normals.  Allocated once per thread.
+template <StaticSde M>
+class PathBlock {
+ public:
+  explicit PathBlock(int size)
+      : size_(size),
+        x_(static_cast<std::size_t>(M::dim) * size),
+        alive_(static_cast<std::size_t>(size)),
+        z_(static_cast<std::size_t>(M::noise_dim) * size) {
+    if (size <= 0 || size % BatchNormals::kChunk != 0)
+      throw InputError("batch engine: block size must be a positive multiple of " +
+                       std::to_string(BatchNormals::kChunk));
+  }
+  int size() const { return size_; }
+  /// Every lane at x0, alive.
+  void fill(const StateOf<M, double>& x0) {
+    for (int i = 0; i < M::dim; ++i) std::fill_n(coord(i), size_, x0(i));
+    std::fill(alive_.begin(), alive_.end(), 1.0);
+  }
+  double* coord(int i) { return x_.data() + static_cast<std::ptrdiff_t>(i) * size_; }
+  const double* coord(int i) const { return x_.data() + static_cast<std::ptrdiff_t>(i) * size_; }
+  double* alive() { return alive_.data(); }
+  const double* alive() const { return alive_.data(); }
+  double* normals() { return z_.data(); }
+  /// State of lane l (for tests and inspection).
+  StateOf<M, double> state(int l) const {
+    StateOf<M, double> s;
+    for (int i = 0; i < M::dim; ++i) s(i) = coord(i)[l];
+    return s;
+  }
+
+ private:
+  int size_;
+  std::vector<double> x_, alive_, z_;
+};
+
+/// Advance the block whose lane 0 is path `first_path` over grid steps
+/// [s_begin, s_end) (step s goes from grid[s] to grid[s + 1]).  `scheme`
+/// must be resolved (resolve_scheme).  Stopped lanes stay frozen.
+template <class S = simd::Batch, StaticSde M>
+void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& grid, int s_begin,
+                   int s_end, const BatchNormals& rng, std::uint64_t first_path,
+                   PathBlock<M>& blk) {
+  constexpr int W = simd::lanes<S>::value;
+  const int n = blk.size();
+  double* z = blk.normals();
+  for (int s = s_begin; s < s_end; ++s) {
+    const double t = grid[s], h = grid[s + 1] - grid[s], sh = std::sqrt(h);
+    rng.generate<S>(first_path, n, static_cast<std::uint64_t>(s), M::noise_dim, z, n);
+    for (int l = 0; l < n; l += W) {
+      StateOf<M, S> x, x_old;
+      for (int i = 0; i < M::dim; ++i) x(i) = simd::load<S>(blk.coord(i) + l);
+      x_old = x;
+      S dW[M::noise_dim];
+      for (int j = 0; j < M::noise_dim; ++j) dW[j] = sh * simd::load<S>(z + j * n + l);
+      if (scheme == BatchScheme::euler_maruyama)
+        euler_maruyama_step<S>(m, t, h, x, dW);
+      else
+        euler_heun_step<S>(m, t, h, x, dW);
+      auto ok = simd::value_to_mask(simd::load<S>(blk.alive() + l));
+      for (int i = 0; i < M::dim; ++i) ok = simd::mask_and(ok, simd::is_finite(x(i)));
+      if constexpr (HasDomain<M>) ok = simd::mask_and(ok, m.in_domain(x));
+      for (int i = 0; i < M::dim; ++i)
+        simd::store<S>(simd::select(ok, x(i), x_old(i)), blk.coord(i) + l);
+      simd::store<S>(simd::mask_to_value<S>(ok), blk.alive() + l);
+    }
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Mergeable statistics
+// ---------------------------------------------------------------------------
+
+/// Count, mean and co-moment matrix of m-vectors (Welford), mergeable by
+/// Chan's formula.  No allocation after construction.
+class Moments {
+ public:
+  Moments() = default;
+  explicit Moments(int m)
+      : m_(m), mean_(static_cast<std::size_t>(m), 0.0), c_(static_cast<std::size_t>(m) * m, 0.0),
+        d_(static_cast<std::size_t>(m), 0.0) {}
+  void add(const double* y) {
+    ++n_;
+    const double inv = 1.0 / static_cast<double>(n_);
+    for (int i = 0; i < m_; ++i) {
+      d_[i] = y[i] - mean_[i];
+      mean_[i] += d_[i] * inv;
+    }
+    for (int i = 0; i < m_; ++i)
+      for (int j = 0; j < m_; ++j) c_[i * m_ + j] += d_[i] * (y[j] - mean_[j]);
+  }
+  /// *this ← *this ∪ o (o holds the later paths).  Merging with an empty
+  /// side copies the other exactly.
+  void merge(const Moments& o) {
+    if (o.n_ == 0) return;
+    if (n_ == 0) {
+      *this = o;
+      return;
+    }
+    const double na = static_cast<double>(n_), nb = static_cast<double>(o.n_), n = na + nb;
+    for (int i = 0; i < m_; ++i) d_[i] = o.mean_[i] - mean_[i];
+    for (int i = 0; i < m_; ++i)
+      for (int j = 0; j < m_; ++j)
+        c_[i * m_ + j] += o.c_[i * m_ + j] + d_[i] * d_[j] * (na * nb / n);
+    for (int i = 0; i < m_; ++i) mean_[i] += d_[i] * (nb / n);
+    n_ += o.n_;
+  }
+  std::int64_t count() const { return n_; }
+  double mean(int i) const { return mean_[i]; }
+  /// Sample covariance entry (n − 1 denominator); 0 when n < 2.
+  double cov(int i, int j) const {
+    return n_ < 2 ? 0.0 : c_[i * m_ + j] / static_cast<double>(n_ - 1);
+  }
+
+ private:
+  std::int64_t n_ = 0;
+  int m_ = 0;
+  std::vector<double> mean_, c_, d_;
+};
+
+namespace detail {
+/// Statistics of a set of blocks at every output time.
+struct BatchNode {
+  std::vector<Moments> at;
+  std::vector<std::int64_t> stopped;
+  void merge(const BatchNode& o) {
+    for (std::size_t i = 0; i < at.size(); ++i) {
+      at[i].merge(o.at[i]);
+      stopped[i] += o.stopped[i];
+    }
+  }
+};
+
+/// The fixed binary tree over block indices, merged as blocks arrive in
+/// any order.  Leaf b is node (0, b); node (L, k) covers blocks
+/// [k·2^L, (k+1)·2^L) and is merge(left = (L−1, 2k), right = (L−1, 2k+1)).
+class MergeTree {
+ public:
+  explicit MergeTree(std::int64_t nblocks) : nblocks_(nblocks) {
+    while ((std::int64_t{1} << top_) < nblocks_) ++top_;
+  }
+  void add(std::int64_t block, BatchNode node) {
+    int level = 0;
+    std::int64_t idx = block;
+    std::unique_lock<std::mutex> lock(mu_);
+    while (level < top_) {
+      const std::int64_t sib = idx ^ 1;
+      if ((sib << level) >= nblocks_) {  // empty sibling: the parent is this node
+        idx >>= 1;
+        ++level;
+        continue;
+      }
+      auto it = pending_.find({level, sib});
+      if (it == pending_.end()) {
+        pending_.emplace(std::make_pair(level, idx), std::move(node));
+        return;
+      }
+      BatchNode other = std::move(it->second);
+      pending_.erase(it);
+      lock.unlock();  // merge outside the lock; the result is the same
+      if (idx & 1) {
+        other.merge(node);
+        node = std::move(other);
+      } else {
+        node.merge(other);
+      }
+      lock.lock();
+      idx >>= 1;
+      ++level;
+    }
+    root_ = std::move(node);
+  }
+  BatchNode& root() { return root_; }
+  std::size_t pending() const { return pending_.size(); }
+
+ private:
+  std::int64_t nblocks_;
+  int top_ = 0;
+  std::mutex mu_;
+  std::map<std::pair<int, std::int64_t>, BatchNode> pending_;
+  BatchNode root_;
+};
+}  // namespace detail
+
+// ---------------------------------------------------------------------------
+// The runner
+// ---------------------------------------------------------------------------
+
+/// Run paths of a static SDE from x0 and return means, standard errors and
+/// covariances of the observable at the output times (same result type as
+/// run_ensemble).  S = double runs the scalar reference (same increments,
+/// C library transcendental functions).
+template <class S = simd::Batch, StaticSde M, class Obs = StateObservable>
+EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const BatchOptions& opt,
+                                  const Obs& observe = {}) {
+  using ObsVec = decltype(observe(0.0, std::declval<const StateOf<M, S>&>()));
+  constexpr int odim = ObsVec::RowsAtCompileTime;
+  static_assert(odim > 0, "the observable must return a fixed-size column vector");
+  constexpr int W = simd::lanes<S>::value;
+  const BatchScheme scheme = resolve_scheme<M>(opt.scheme);
+  if (opt.paths < 1) throw InputError("--paths must be ≥ 1");
+  if (opt.block <= 0 || opt.block % BatchNormals::kChunk != 0)
+    throw InputError("batch engine: block must be a positive multiple of " +
+                     std::to_string(BatchNormals::kChunk));
+
+  std::vector<double> times = opt.times.empty() ? std::vector<double>{opt.t_end} : opt.times;
+  for (double t : times)
+    if (!(t > opt.t0) || t > opt.t_end * (1 + 1e-15) + 1e-300)
+      throw InputError("--times: every time must lie in (t0, t-end]");
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  std::vector<double> must = times;
+  for (double b : breakpoints_of(m)) must.push_back(b);
+  const std::vector<double> grid = make_grid(opt.t0, opt.t_end, opt.steps, must);
+  const double eps = 1e-12 * (opt.t_end - opt.t0);
+  const int nt = static_cast<int>(times.size());
+  std::vector<int> out_index(nt);
+  for (int i = 0; i < nt; ++i) {
+    auto it = std::min_element(grid.begin(), grid.end(), [&](double a, double b) {
+      return std::abs(a - times[i]) < std::abs(b - times[i]);
+    });
+    if (std::abs(*it - times[i]) > eps) throw std::logic_error("output time not on grid");
+    out_index[i] = static_cast<int>(it - grid.begin());
+  }
+
+  const int B = opt.block;
+  const std::int64_t nblocks = (opt.paths + B - 1) / B;
+  const BatchNormals rng(opt.seed);
+  detail::MergeTree tree(nblocks);
+
+  auto run_block = [&](std::int64_t b, PathBlock<M>& blk, std::vector<double>& y) {
+    const std::int64_t p0 = b * B;
+    const int nb = static_cast<int>(std::min<std::int64_t>(B, opt.paths - p0));
+    detail::BatchNode node;
+    node.at.assign(nt, Moments(odim));
+    node.stopped.assign(nt, 0);
+    blk.fill(x0);
+    int s = 0;
+    for (int i = 0; i < nt; ++i) {
+      advance_block<S>(m, scheme, grid, s, out_index[i], rng, static_cast<std::uint64_t>(p0), blk);
+      s = out_index[i];
+      const double t = grid[s];
+      // observable, lanes → y[c * B + l]
+      for (int l = 0; l < B; l += W) {
+        StateOf<M, S> x;
+        for (int c = 0; c < M::dim; ++c) x(c) = simd::load<S>(blk.coord(c) + l);
+        const ObsVec v = observe(t, x);
+        for (int c = 0; c < odim; ++c) simd::store<S>(v(c), y.data() + c * B + l);
+      }
+      double yl[odim];
+      for (int l = 0; l < nb; ++l) {
+        bool ok = blk.alive()[l] == 1.0;
+        for (int c = 0; c < odim && ok; ++c) {
+          yl[c] = y[c * B + l];
+          ok = std::isfinite(yl[c]);
+        }
+        if (!ok) {
+          blk.alive()[l] = 0.0;
+          ++node.stopped[i];
+          continue;
+        }
+        node.at[i].add(yl);
+      }
+    }
+    tree.add(b, std::move(node));
+  };
+
+  int nthreads = opt.threads > 0
+                     ? opt.threads
+                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  nthreads = static_cast<int>(std::min<std::int64_t>(nthreads, nblocks));
+  std::atomic<std::int64_t> next{0};
+  std::atomic<bool> failed{false}, cancelled{false};
+  std::exception_ptr error;
+  auto worker = [&] {
+    try {
+      PathBlock<M> blk(B);
+      std::vector<double> y(static_cast<std::size_t>(odim) * B);
+      for (;;) {
+        if (failed.load(std::memory_order_relaxed)) return;
+        if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) {
+          cancelled.store(true);
+          return;
+        }
+        const std::int64_t b = next.fetch_add(1);
+        if (b >= nblocks) return;
+        run_block(b, blk, y);
+      }
+    } catch (...) {
+      if (!failed.exchange(true)) error = std::current_exception();
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int i = 1; i < nthreads; ++i) pool.emplace_back(worker);
+  worker();
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  if (cancelled.load()) throw Cancelled();
+
+  const detail::BatchNode& all = tree.root();
+  EnsembleResult r;
+  r.times = times;
+  r.grid = grid;
+  r.paths = opt.paths;
+  r.mean = MatX::Zero(nt, odim);
+  r.stderr_ = MatX::Zero(nt, odim);
+  r.p_stopped = VecX::Zero(nt);
+  r.p_stopped_stderr = VecX::Zero(nt);
+  for (int i = 0; i < nt; ++i) {
+    const Moments& st = all.at[i];
+    r.survivors.push_back(st.count());
+    MatX C = MatX::Zero(odim, odim);
+    for (int a = 0; a < odim; ++a)
+      for (int c = 0; c < odim; ++c) C(a, c) = st.cov(a, c);
+    if (st.count() > 0)
+      for (int a = 0; a < odim; ++a) {
+        r.mean(i, a) = st.mean(a);
+        r.stderr_(i, a) = std::sqrt(C(a, a) / static_cast<double>(st.count()));
+      }
+    r.cov.push_back(C);
+    const double p = static_cast<double>(all.stopped[i]) / static_cast<double>(opt.paths);
+    r.p_stopped(i) = p;
+    r.p_stopped_stderr(i) = std::sqrt(p * (1.0 - p) / static_cast<double>(opt.paths));
+  }
+  return r;
+}
+
+}  // namespace nhdiff::stochastic
