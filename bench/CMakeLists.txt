@@ -14,6 +14,15 @@ if(benchmark_FOUND)
   target_link_libraries(nhdiff_bench PRIVATE nhdiff::mechanics nhdiff::stochastic
                                              benchmark::benchmark nhdiff_dev)
   set_target_properties(nhdiff_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  # Batch engine vs the type-erased engine, an Odeint-style loop and the
+  # floor (issue #12); --performance-md=FILE writes papers/performance.md.
+  add_executable(bench_engine bench_engine.cpp)
+  target_link_libraries(bench_engine PRIVATE nhdiff::stochastic benchmark::benchmark nhdiff_dev)
+  target_include_directories(bench_engine PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  string(TOUPPER "${CMAKE_BUILD_TYPE}" _bt)
+  target_compile_definitions(bench_engine PRIVATE
+    NHDIFF_BENCH_FLAGS="${CMAKE_CXX_FLAGS} ${CMAKE_CXX_FLAGS_${_bt}}")
+  set_target_properties(bench_engine PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
 else()
   message(STATUS "Google Benchmark not found: nhdiff_bench not built")
 endif()

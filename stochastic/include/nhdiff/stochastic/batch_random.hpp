@@ -23,6 +23,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#if defined(__AVX2__) || defined(__SSE2__)
+#include <immintrin.h>
+#endif
 
 #include "nhdiff/stochastic/simd.hpp"
 
@@ -34,24 +37,117 @@ inline constexpr std::uint32_t kPhiloxW0 = 0x9E3779B9u, kPhiloxW1 = 0xBB67AE85u;
 
 /// Philox4x32-10 on L counters in place: c[w][l] is word w of lane l.  Equal
 /// bit for bit to r123::Philox4x32 (tested), one key for all lanes.
+namespace detail {
+/// Plain Philox4x32-10 on L lanes (any instruction set; the compiler
+/// vectorises the lane loop, with a pack/unpack around every multiply).
+template <int L>
+inline void philox4x32_10_generic(std::uint32_t (&c)[4][L], std::uint32_t k0, std::uint32_t k1) {
+  for (int l = 0; l < L; ++l) {
+    std::uint32_t x0 = c[0][l], x1 = c[1][l], x2 = c[2][l], x3 = c[3][l];
+    std::uint32_t a = k0, b = k1;
+#pragma GCC unroll 10
+    for (int r = 0; r < 10; ++r) {
+      const std::uint64_t p0 = static_cast<std::uint64_t>(kPhiloxM0) * x0;
+      const std::uint64_t p1 = static_cast<std::uint64_t>(kPhiloxM1) * x2;
+      const std::uint32_t n0 = static_cast<std::uint32_t>(p1 >> 32) ^ x1 ^ a;
+      const std::uint32_t n2 = static_cast<std::uint32_t>(p0 >> 32) ^ x3 ^ b;
+      x1 = static_cast<std::uint32_t>(p1);
+      x3 = static_cast<std::uint32_t>(p0);
+      x0 = n0;
+      x2 = n2;
+      a += kPhiloxW0;
+      b += kPhiloxW1;
+    }
+    c[0][l] = x0;
+    c[1][l] = x1;
+    c[2][l] = x2;
+    c[3][l] = x3;
+  }
+}
+
+#if defined(__AVX2__) || defined(__SSE2__)
+/// 32-bit lanes of one SSE2 or AVX2 register; mulhilo of all lanes from two
+/// vpmuludq (even lanes, then odd lanes shifted down) recombined with
+/// shifts and masks.
+struct PhiloxReg {
+#if defined(__AVX2__)
+  using V = __m256i;
+  static constexpr int lanes = 8;
+  static V load(const std::uint32_t* p) { return _mm256_loadu_si256(reinterpret_cast<const V*>(p)); }
+  static void store(V v, std::uint32_t* p) { _mm256_storeu_si256(reinterpret_cast<V*>(p), v); }
+  static V set1(std::uint32_t x) { return _mm256_set1_epi32(static_cast<int>(x)); }
+  static V set1_64(std::uint64_t x) { return _mm256_set1_epi64x(static_cast<long long>(x)); }
+  static V mul(V a, V b) { return _mm256_mul_epu32(a, b); }
+  static V srl64(V a) { return _mm256_srli_epi64(a, 32); }
+  static V sll64(V a) { return _mm256_slli_epi64(a, 32); }
+  static V band(V a, V b) { return _mm256_and_si256(a, b); }
+  static V bor(V a, V b) { return _mm256_or_si256(a, b); }
+  static V bxor(V a, V b) { return _mm256_xor_si256(a, b); }
+#else
+  using V = __m128i;
+  static constexpr int lanes = 4;
+  static V load(const std::uint32_t* p) { return _mm_loadu_si128(reinterpret_cast<const V*>(p)); }
+  static void store(V v, std::uint32_t* p) { _mm_storeu_si128(reinterpret_cast<V*>(p), v); }
+  static V set1(std::uint32_t x) { return _mm_set1_epi32(static_cast<int>(x)); }
+  static V set1_64(std::uint64_t x) { return _mm_set1_epi64x(static_cast<long long>(x)); }
+  static V mul(V a, V b) { return _mm_mul_epu32(a, b); }
+  static V srl64(V a) { return _mm_srli_epi64(a, 32); }
+  static V sll64(V a) { return _mm_slli_epi64(a, 32); }
+  static V band(V a, V b) { return _mm_and_si128(a, b); }
+  static V bor(V a, V b) { return _mm_or_si128(a, b); }
+  static V bxor(V a, V b) { return _mm_xor_si128(a, b); }
+#endif
+  /// hi, lo of m·x in every 32-bit lane (m broadcast in the even lanes).
+  static void mulhilo(V m, V x, V& hi, V& lo) {
+    const V lo_mask = set1_64(0x00000000FFFFFFFFull), hi_mask = set1_64(0xFFFFFFFF00000000ull);
+    const V pe = mul(x, m);          // lanes 0, 2, …: 64-bit products
+    const V po = mul(srl64(x), m);   // lanes 1, 3, …
+    hi = bor(srl64(pe), band(po, hi_mask));
+    lo = bor(band(pe, lo_mask), sll64(po));
+  }
+};
+
+template <int L>
+inline void philox4x32_10_simd(std::uint32_t (&c)[4][L], std::uint32_t k0, std::uint32_t k1) {
+  using R = PhiloxReg;
+  using V = R::V;
+  const V m0 = R::set1_64(kPhiloxM0), m1 = R::set1_64(kPhiloxM1);
+  for (int l = 0; l < L; l += R::lanes) {
+    V x0 = R::load(&c[0][l]), x1 = R::load(&c[1][l]), x2 = R::load(&c[2][l]),
+      x3 = R::load(&c[3][l]);
+    std::uint32_t a = k0, b = k1;
+    for (int r = 0; r < 10; ++r) {
+      V hi0, lo0, hi1, lo1;
+      R::mulhilo(m0, x0, hi0, lo0);
+      R::mulhilo(m1, x2, hi1, lo1);
+      x0 = R::bxor(R::bxor(hi1, x1), R::set1(a));
+      x2 = R::bxor(R::bxor(hi0, x3), R::set1(b));
+      x1 = lo1;
+      x3 = lo0;
+      a += kPhiloxW0;
+      b += kPhiloxW1;
+    }
+    R::store(x0, &c[0][l]);
+    R::store(x1, &c[1][l]);
+    R::store(x2, &c[2][l]);
+    R::store(x3, &c[3][l]);
+  }
+}
+#endif
+}  // namespace detail
+
+/// Philox4x32-10 on L counters in place: c[w][l] is word w of lane l.  Equal
+/// bit for bit to r123::Philox4x32 (tested), one key for all lanes.  On
+/// x86-64 the lanes go through SSE2 or AVX2 registers directly.
 template <int L>
 inline void philox4x32_10(std::uint32_t (&c)[4][L], std::uint32_t k0, std::uint32_t k1) {
-  for (int r = 0; r < 10; ++r) {
-    for (int l = 0; l < L; ++l) {
-      const std::uint64_t p0 = static_cast<std::uint64_t>(kPhiloxM0) * c[0][l];
-      const std::uint64_t p1 = static_cast<std::uint64_t>(kPhiloxM1) * c[2][l];
-      const std::uint32_t hi0 = static_cast<std::uint32_t>(p0 >> 32), lo0 = static_cast<std::uint32_t>(p0);
-      const std::uint32_t hi1 = static_cast<std::uint32_t>(p1 >> 32), lo1 = static_cast<std::uint32_t>(p1);
-      const std::uint32_t n0 = hi1 ^ c[1][l] ^ k0;
-      const std::uint32_t n2 = hi0 ^ c[3][l] ^ k1;
-      c[0][l] = n0;
-      c[1][l] = lo1;
-      c[2][l] = n2;
-      c[3][l] = lo0;
-    }
-    k0 += kPhiloxW0;
-    k1 += kPhiloxW1;
+#if defined(__AVX2__) || defined(__SSE2__)
+  if constexpr (L % detail::PhiloxReg::lanes == 0) {
+    detail::philox4x32_10_simd<L>(c, k0, k1);
+    return;
   }
+#endif
+  detail::philox4x32_10_generic<L>(c, k0, k1);
 }
 
 /// (k + ½)·2⁻⁵² from the top 52 bits of (hi, lo), exactly, in (0, 1).
