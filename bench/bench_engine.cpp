@@ -22,6 +22,7 @@
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cstdio>
+#include <ctime>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -300,16 +301,26 @@ void run_impl(Impl i, Workload w, std::int64_t paths, int threads) {
     case Impl::floor: sink += run_floor(w, paths, threads); break;
   }
 }
-/// ns per path-step of one run.
-double time_impl(Impl i, Workload w, int threads) {
+/// Wall-clock and CPU (all threads) ns per path-step of one run.
+struct Timing {
+  double wall = 1e300, cpu = 1e300;
+  void keep_best(const Timing& o) {
+    wall = std::min(wall, o.wall);
+    cpu = std::min(cpu, o.cpu);
+  }
+};
+Timing time_impl(Impl i, Workload w, int threads) {
   const std::int64_t paths = paths_for(i);
   const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
   run_impl(i, w, paths, threads);
+  const double c = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return 1e9 * s / (static_cast<double>(paths) * steps_of(w));
+  const double n = static_cast<double>(paths) * steps_of(w);
+  return {1e9 * s / n, 1e9 * c / n};
 }
 
-std::map<std::string, double> g_results;  // "impl|workload|threads" → ns
+std::map<std::string, Timing> g_results;  // "impl|workload|threads" → ns
 std::string key(Impl i, Workload w, int th) {
   return std::string(name_of(i)) + "|" + name_of(w) + "|" + std::to_string(th);
 }
@@ -318,9 +329,10 @@ void BM_Engine(benchmark::State& state) {
   const Impl impl = static_cast<Impl>(state.range(0));
   const Workload w = static_cast<Workload>(state.range(1));
   const int threads = static_cast<int>(state.range(2));
-  double best = 1e300;
-  for (auto _ : state) best = std::min(best, time_impl(impl, w, threads));
-  state.counters["ns_per_path_step"] = best;
+  Timing best;
+  for (auto _ : state) best.keep_best(time_impl(impl, w, threads));
+  state.counters["ns_per_path_step"] = best.wall;
+  state.counters["cpu_ns_per_path_step"] = best.cpu;
   state.SetLabel(std::string(name_of(impl)) + " " + name_of(w));
   g_results[key(impl, w, threads)] = best;
 }
@@ -330,28 +342,35 @@ BENCHMARK(BM_Engine)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
-std::string ratio_table(const std::map<std::string, double>& r, bool markdown) {
+/// Rows with wall-clock ns per path-step (throughput, all threads), CPU ns
+/// per path-step (summed over threads) and the CPU-time ratios to the
+/// odeint-style loop and to the floor (CPU time is the steadier measure on
+/// a shared machine).
+std::string ratio_table(const std::map<std::string, Timing>& r, bool markdown) {
   std::ostringstream os;
-  char buf[256];
+  char buf[320];
   if (markdown)
-    os << "| workload | threads | implementation | ns / path-step | × odeint-style | × floor |\n"
-          "|---|---:|---|---:|---:|---:|\n";
+    os << "| workload | threads | implementation | wall ns / path-step | CPU ns / path-step |"
+          " × odeint-style (CPU) | × floor (CPU) |\n"
+          "|---|---:|---|---:|---:|---:|---:|\n";
   for (Workload w : {Workload::w1, Workload::w2})
     for (int th : {1, 2}) {
       auto get = [&](Impl i) {
         auto it = r.find(key(i, w, th));
-        return it == r.end() ? -1.0 : it->second;
+        return it == r.end() ? Timing{-1.0, -1.0} : it->second;
       };
-      const double od = get(Impl::odeint), fl = get(Impl::floor);
+      const double od = get(Impl::odeint).cpu, fl = get(Impl::floor).cpu;
       for (Impl i : {Impl::batch, Impl::erased, Impl::odeint, Impl::floor}) {
-        const double v = get(i);
-        if (v < 0) continue;
+        const Timing v = get(i);
+        if (v.wall < 0) continue;
+        const double ro = od > 0 ? v.cpu / od : 0.0, rf = fl > 0 ? v.cpu / fl : 0.0;
         if (markdown)
-          std::snprintf(buf, sizeof buf, "| %s | %d | %s | %.2f | %.3f | %.2f |\n", name_of(w), th,
-                        name_of(i), v, od > 0 ? v / od : 0.0, fl > 0 ? v / fl : 0.0);
+          std::snprintf(buf, sizeof buf, "| %s | %d | %s | %.1f | %.1f | %.3f | %.2f |\n",
+                        name_of(w), th, name_of(i), v.wall, v.cpu, ro, rf);
         else
-          std::snprintf(buf, sizeof buf, "%-14s %d thr  %-26s %9.2f ns  x odeint %7.3f  x floor %7.2f\n",
-                        name_of(w), th, name_of(i), v, od > 0 ? v / od : 0.0, fl > 0 ? v / fl : 0.0);
+          std::snprintf(buf, sizeof buf,
+                        "%-14s %d thr  %-26s wall %8.1f ns  cpu %8.1f ns  x odeint %6.3f  x floor %6.2f\n",
+                        name_of(w), th, name_of(i), v.wall, v.cpu, ro, rf);
         os << buf;
       }
     }
@@ -371,12 +390,12 @@ std::string read_first(const char* path, const char* prefix) {
 }
 
 int write_performance_md(const std::string& file, std::int64_t mean_paths) {
-  std::map<std::string, double> r;
+  std::map<std::string, Timing> r;
   for (Workload w : {Workload::w1, Workload::w2})
     for (int th : {1, 2})
       for (Impl i : {Impl::batch, Impl::erased, Impl::odeint, Impl::floor}) {
-        double best = 1e300;
-        for (int rep = 0; rep < 3; ++rep) best = std::min(best, time_impl(i, w, th));
+        Timing best;
+        for (int rep = 0; rep < 3; ++rep) best.keep_best(time_impl(i, w, th));
         r[key(i, w, th)] = best;
         std::fprintf(stderr, "%s\n", key(i, w, th).c_str());
       }
@@ -392,13 +411,16 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
      << "- compiler: " << __VERSION__ << "\n- flags: `" << NHDIFF_BENCH_FLAGS << "`\n"
      << "- SIMD: xsimd " << xsimd::default_arch::name() << ", " << simd::kWidth
      << " doubles per batch\n"
-     << "- timing: best of 3 wall-clock runs per row; path counts per run: batch "
+     << "- timing: best of 3 runs per row (wall clock and process CPU time, separately); path counts per run: batch "
      << paths_for(Impl::batch) << ", erased " << paths_for(Impl::erased) << ", odeint-style "
      << paths_for(Impl::odeint) << ", floor " << paths_for(Impl::floor)
      << "; steps per path: W1 " << steps_of(Workload::w1) << " (1000 uniform + the breakpoint t1), W2 "
      << steps_of(Workload::w2) << "\n"
      << "- the machine was shared with other jobs (compilers) while this ran; treat the numbers "
-        "as indicative, the ratios as more robust\n\n"
+        "as indicative; the CPU-time ratios are the steadier figures\n"
+     << "- batch engine: the model's optional `coefficients` member (drift and noise at one "
+        "point, sincos shared); odeint-style: separate drift and noise functors, as in the "
+        "Odeint example's system pair\n\n"
      << ratio_table(r, true) << "\n";
   md << "## Cross-check: means of (x_T, y_T) from the batch engine\n\n"
         "| workload | paths | mean x_T | stderr | mean y_T | stderr |\n|---|---:|---:|---:|---:|---:|\n";

@@ -46,6 +46,24 @@ struct NoisyWheels {
   template <class S, class T>
   Eigen::Matrix<S, 5, 1> drift(const T& t, const Eigen::Matrix<S, 5, 1>& q) const {
     const auto [s, co] = nhdiff::simd::sincos(q(4));
+    return drift_at(t, s, co);
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 5, 2> noise(const T&, const Eigen::Matrix<S, 5, 1>& q) const {
+    const auto [s, co] = nhdiff::simd::sincos(q(4));
+    return noise_at(s, co);
+  }
+  /// Both at once, sin θ and cos θ computed once.
+  template <class S, class T>
+  stochastic::Coefficients<NoisyWheels, S> coefficients(const T& t,
+                                                        const Eigen::Matrix<S, 5, 1>& q) const {
+    const auto [s, co] = nhdiff::simd::sincos(q(4));
+    return {drift_at(t, s, co), noise_at(s, co)};
+  }
+
+ private:
+  template <class S, class T>
+  Eigen::Matrix<S, 5, 1> drift_at(const T& t, const S& s, const S& co) const {
     const T lam = lambda(t);
     const S l1 = S(-lam * ((rho + c) / R)), l2 = S(-lam * ((rho - c) / R));
     const S sum = l1 + l2;
@@ -53,9 +71,8 @@ struct NoisyWheels {
     out << l1, l2, (-0.5 * R) * co * sum, (-0.5 * R) * s * sum, (R / (2 * c)) * (l2 - l1);
     return out;
   }
-  template <class S, class T>
-  Eigen::Matrix<S, 5, 2> noise(const T&, const Eigen::Matrix<S, 5, 1>& q) const {
-    const auto [s, co] = nhdiff::simd::sincos(q(4));
+  template <class S>
+  Eigen::Matrix<S, 5, 2> noise_at(const S& s, const S& co) const {
     const double a1 = std::sqrt(D1), a2 = std::sqrt(D2);
     const S hx = (-0.5 * R) * co, hy = (-0.5 * R) * s;
     Eigen::Matrix<S, 5, 2> B;
@@ -103,18 +120,33 @@ struct Snakeboard {
 
   template <class S, class T>
   Eigen::Matrix<S, 5, 1> drift(const T& t, const Eigen::Matrix<S, 5, 1>& x) const {
+    return drift_at(t, geometry(x));
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 5, 2> noise(const T&, const Eigen::Matrix<S, 5, 1>& x) const {
+    return noise_at(geometry(x));
+  }
+  /// Both at once, the geometry (two sincos) computed once.
+  template <class S, class T>
+  stochastic::Coefficients<Snakeboard, S> coefficients(const T& t,
+                                                       const Eigen::Matrix<S, 5, 1>& x) const {
+    const Geometry<S> g = geometry(x);
+    return {drift_at(t, g), noise_at(g)};
+  }
+
+ private:
+  template <class S, class T>
+  Eigen::Matrix<S, 5, 1> drift_at(const T& t, const Geometry<S>& g) const {
     using std::cos;
     const T uphi_d = cos(2.0 * t), upsi_d = 2.0 * cos(2.0 * t);
-    const Geometry<S> g = geometry(x);
     const S k = (-Jpsi * upsi_d) * g.c / g.eps;
     Eigen::Matrix<S, 5, 1> out;
     out << S(uphi_d), S(upsi_d), k * g.a, k * g.b, k * g.c;
     return out;
   }
-  template <class S, class T>
-  Eigen::Matrix<S, 5, 2> noise(const T&, const Eigen::Matrix<S, 5, 1>& x) const {
+  template <class S>
+  Eigen::Matrix<S, 5, 2> noise_at(const Geometry<S>& g) const {
     using std::sqrt;
-    const Geometry<S> g = geometry(x);
     const S eta = Jpsi * (1.0 - Jpsi * g.c * g.c / g.eps);
     const S s2 = sigma / sqrt(eta);
     const S k = -Jpsi * g.c / g.eps;

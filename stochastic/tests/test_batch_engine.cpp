@@ -72,6 +72,30 @@ static_assert(!StaticSde<MissingNoise>);
 static_assert(HasBreakpoints<workloads::NoisyWheels> && !HasBreakpoints<workloads::Snakeboard>);
 static_assert(HasDomain<workloads::Gbm> && !HasDomain<workloads::NoisyWheels>);
 static_assert(BatchNormals::kChunk % simd::kWidth == 0);
+static_assert(HasCoefficients<workloads::NoisyWheels> && HasCoefficients<workloads::Snakeboard> &&
+              !HasCoefficients<workloads::Gbm>);
+
+TEST(StaticSde, CoefficientsEqualSeparateDriftAndNoise) {
+  // The optional combined member must agree with drift and noise exactly
+  // (same arithmetic, shared subexpressions), for doubles and batches.
+  auto check = [](const auto& m, double t) {
+    using M = std::decay_t<decltype(m)>;
+    StateOf<M, double> x = M::start();
+    x(4) += 0.3;
+    x(0) += 0.2;
+    const auto c = m.coefficients(t, x);
+    EXPECT_EQ(c.drift, m.drift(t, x));
+    EXPECT_EQ(c.noise, m.noise(t, x));
+    StateOf<M, Batch> xb;
+    for (int i = 0; i < M::dim; ++i) xb(i) = Batch(x(i));
+    const auto cb = m.coefficients(t, xb);
+    const StateOf<M, Batch> db = m.drift(t, xb);
+    for (int i = 0; i < M::dim; ++i) EXPECT_EQ(cb.drift(i).get(0), db(i).get(0));
+  };
+  check(workloads::NoisyWheels{}, 0.7);
+  check(workloads::NoisyWheels{}, 2.9);  // after the breakpoint
+  check(workloads::Snakeboard{}, 0.4);
+}
 
 TEST(BatchRandom, PhiloxMatchesRandom123BitForBit) {
   std::mt19937_64 gen(12);

@@ -109,8 +109,9 @@ BatchScheme resolve_scheme(BatchScheme s) {
 /// x ← x + a(t, x) h + Σ_j X_j(t, x) ΔW^j   (Itô).
 template <class S, StaticSde M>
 inline void euler_maruyama_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
-  const StateOf<M, S> a = m.drift(t, x);
-  const NoiseOf<M, S> B = m.noise(t, x);
+  const Coefficients<M, S> c = coefficients_of(m, t, x);
+  const StateOf<M, S>& a = c.drift;
+  const NoiseOf<M, S>& B = c.noise;
   for (int i = 0; i < M::dim; ++i) {
     S xi = x(i) + h * a(i);
     for (int j = 0; j < M::noise_dim; ++j) xi += B(i, j) * dW[j];
@@ -122,8 +123,9 @@ inline void euler_maruyama_step(const M& m, double t, double h, StateOf<M, S>& x
 /// x ← x + ½(a + a(t⁺, y)) h + ½(B + B(t⁺, y)) ΔW with t⁺ = nextafter(t + h, t).
 template <class S, StaticSde M>
 inline void euler_heun_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
-  const StateOf<M, S> a = m.drift(t, x);
-  const NoiseOf<M, S> B = m.noise(t, x);
+  const Coefficients<M, S> c1 = coefficients_of(m, t, x);
+  const StateOf<M, S>& a = c1.drift;
+  const NoiseOf<M, S>& B = c1.noise;
   StateOf<M, S> y;
   for (int i = 0; i < M::dim; ++i) {
     S yi = x(i) + h * a(i);
@@ -131,8 +133,9 @@ inline void euler_heun_step(const M& m, double t, double h, StateOf<M, S>& x, co
     y(i) = yi;
   }
   const double te = std::nextafter(t + h, t);
-  const StateOf<M, S> a2 = m.drift(te, y);
-  const NoiseOf<M, S> B2 = m.noise(te, y);
+  const Coefficients<M, S> c2 = coefficients_of(m, te, y);
+  const StateOf<M, S>& a2 = c2.drift;
+  const NoiseOf<M, S>& B2 = c2.noise;
   for (int i = 0; i < M::dim; ++i) {
     S xi = x(i) + (0.5 * h) * (a(i) + a2(i));
     for (int j = 0; j < M::noise_dim; ++j) xi += 0.5 * (B(i, j) + B2(i, j)) * dW[j];

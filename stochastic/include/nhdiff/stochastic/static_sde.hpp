@@ -19,6 +19,13 @@
 //
 //   std::vector<double> breakpoints() const;     // jump times of the controls
 //   template <class S> auto in_domain(const Eigen::Matrix<S, dim, 1>& x) const;   // mask
+//   template <class S, class T>
+//   Coefficients<M, S> coefficients(const T& t, const Eigen::Matrix<S, dim, 1>& x) const;
+//
+// `coefficients` returns drift and noise together, equal to the two
+// separate calls; the batch engine prefers it, so that work the two share
+// (sin θ, cos θ, a metric) is done once per stage.  Without it the engine
+// calls drift and noise.
 //
 // S is the state scalar: double, ceres::Jet, nhdiff::ad::Dual, or the
 // engine's SIMD batch (simd.hpp), one path per lane.  The engine calls with
@@ -60,6 +67,14 @@ concept StaticSde =
       { m.noise(t, xb) } -> std::convertible_to<NoiseOf<M, simd::Batch>>;
     };
 
+/// Drift and noise at one point, as returned by the optional member
+/// `coefficients`.
+template <class M, class S>
+struct Coefficients {
+  StateOf<M, S> drift;
+  NoiseOf<M, S> noise;
+};
+
 /// The optional members.
 template <class M>
 concept HasBreakpoints = requires(const M& m) {
@@ -69,6 +84,21 @@ template <class M>
 concept HasDomain = requires(const M& m, const StateOf<M, double>& x) {
   { m.in_domain(x) } -> std::convertible_to<bool>;
 };
+
+template <class M>
+concept HasCoefficients = requires(const M& m, double t, const StateOf<M, simd::Batch>& xb) {
+  { m.coefficients(t, xb) } -> std::convertible_to<Coefficients<M, simd::Batch>>;
+};
+
+/// Drift and noise at (t, x): the member `coefficients` when there is one,
+/// otherwise the two calls.
+template <StaticSde M, class S, class T>
+inline Coefficients<M, S> coefficients_of(const M& m, const T& t, const StateOf<M, S>& x) {
+  if constexpr (HasCoefficients<M>)
+    return m.coefficients(t, x);
+  else
+    return {m.drift(t, x), m.noise(t, x)};
+}
 
 template <StaticSde M>
 std::vector<double> breakpoints_of(const M& m) {
