@@ -1,6 +1,6 @@
 nhdiff_add_layer(stochastic
   SOURCES src/stochastic.cpp src/frame_bm.cpp src/lie_group_bm.cpp src/reduction.cpp src/reconstruction.cpp
-          src/kolmogorov.cpp src/noise_class.cpp src/brownian.cpp src/schemes.cpp src/ensemble.cpp
+          src/kolmogorov.cpp src/noise_class.cpp src/brownian.cpp src/schemes.cpp src/ensemble.cpp src/batch_engine.cpp
   DEPENDS nhdiff::geometry Threads::Threads)
 if(NOT NHDIFF_XSIMD_INCLUDE_DIR STREQUAL "/usr/include")
   target_include_directories(nhdiff_stochastic SYSTEM PUBLIC $<BUILD_INTERFACE:${NHDIFF_XSIMD_INCLUDE_DIR}>)

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <iostream>
 #include <nhdiff/geometry/metric.hpp>
+#include <nhdiff/stochastic/batch_engine.hpp>
 
 struct Flat {
   int dim() const { return 2; }
@@ -13,7 +14,40 @@ struct Flat {
   }
 };
 
+// dX = −X dt + 0.5 dW (Itô): E X_1 = x0 e^{−1}.
+struct Ou {
+  static constexpr int dim = 1;
+  static constexpr int noise_dim = 1;
+  static constexpr nhdiff::stochastic::NoiseClass noise_class = nhdiff::stochastic::NoiseClass::additive;
+  static constexpr nhdiff::stochastic::Calculus calculus = nhdiff::stochastic::Calculus::ito;
+  template <class S, class T>
+  Eigen::Matrix<S, 1, 1> drift(const T&, const Eigen::Matrix<S, 1, 1>& x) const {
+    return Eigen::Matrix<S, 1, 1>(-x(0));
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 1, 1> noise(const T&, const Eigen::Matrix<S, 1, 1>&) const {
+    return Eigen::Matrix<S, 1, 1>(S(0.5));
+  }
+};
+static_assert(nhdiff::stochastic::StaticSde<Ou>);
+
 int main() {
+  // The package exports its instruction-set flags: the consumer's batch
+  // width equals the library's.
+  if (nhdiff::stochastic::library_simd_width() != nhdiff::simd::kWidth) {
+    std::cerr << "consumer compiled for another SIMD width than the library\n";
+    return 1;
+  }
+  nhdiff::stochastic::BatchOptions o;
+  o.paths = 4096;
+  o.steps = 50;
+  const auto r = nhdiff::stochastic::run_batch_ensemble(Ou{}, Eigen::Matrix<double, 1, 1>(1.0), o);
+  const double m = std::pow(1 - 1.0 / 50, 50);  // Euler–Maruyama mean, exactly
+  if (std::abs(r.mean(0, 0) - m) > 5 * r.stderr_(0, 0)) {
+    std::cerr << "batch engine mean " << r.mean(0, 0) << " vs " << m << "\n";
+    return 1;
+  }
+
   nhdiff::VecX q(2);
   q << 0.1, 0.7;
   auto G = nhdiff::geometry::christoffel(Flat{}, q);

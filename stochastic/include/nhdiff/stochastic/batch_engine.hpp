@@ -58,6 +58,11 @@ namespace nhdiff::stochastic {
 
 enum class BatchScheme { automatic, euler_maruyama, euler_heun };
 
+/// simd::kWidth as compiled into the library.  A program whose own
+/// simd::kWidth differs was compiled for another instruction set than the
+/// library (see NHDIFF_NATIVE in the top-level CMakeLists.txt).
+int library_simd_width();
+
 /// Thrown by run_batch_ensemble when BatchOptions::cancel was set.
 class Cancelled : public std::runtime_error {
  public:
