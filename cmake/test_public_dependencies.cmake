@@ -11,6 +11,7 @@ set(pkg_boost Boost)
 set(pkg_ceres nhdiffCeresJet)
 set(pkg_fmt fmt)
 set(pkg_nlohmann nlohmann_json)
+set(pkg_xsimd xsimd)
 set(std_headers algorithm any array atomic barrier bit bitset cassert cctype cerrno cfloat
     charconv chrono cinttypes climits cmath compare complex concepts condition_variable
     csignal cstddef cstdint cstdio cstdlib cstring deque exception execution filesystem
@@ -18,7 +19,9 @@ set(std_headers algorithm any array atomic barrier bit bitset cassert cctype cer
     latch limits list map memory mutex new numbers numeric optional ostream queue random
     ranges ratio semaphore set shared_mutex source_location span sstream stack stdexcept
     stop_token string string_view thread tuple type_traits typeinfo unordered_map
-    unordered_set utility valarray variant vector)
+    unordered_set utility valarray variant vector
+    # intrinsics headers of the compiler itself
+    immintrin.h emmintrin.h pmmintrin.h smmintrin.h tmmintrin.h xmmintrin.h x86intrin.h arm_neon.h)
 
 file(READ ${SOURCE_DIR}/cmake/nhdiffConfig.cmake.in cfg)
 string(REGEX MATCHALL "find_dependency\\([A-Za-z0-9_]+" calls "${cfg}")
