@@ -54,4 +54,5 @@ write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfigVersion
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfigVersion.cmake
               ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindnhdiffCeresJet.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindnhdiffXsimd.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nhdiff)

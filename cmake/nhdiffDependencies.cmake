@@ -11,9 +11,9 @@ find_package(Threads REQUIRED)
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_LIST_DIR})
 find_package(nhdiffCeresJet REQUIRED)
 find_package(nhdiffRandom123 REQUIRED)
-# xsimd (header-only, its own CMake package) gives the batch engine its SIMD
-# batches and vectorised sin/cos (stochastic/include/nhdiff/stochastic/simd.hpp).
-find_package(xsimd REQUIRED)
+# xsimd (header-only) gives the batch engine its SIMD batches and vectorised
+# sin/cos (stochastic/include/nhdiff/stochastic/simd.hpp): nhdiff::xsimd.
+find_package(nhdiffXsimd REQUIRED)
 if(NHDIFF_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

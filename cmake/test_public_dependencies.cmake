@@ -11,7 +11,7 @@ set(pkg_boost Boost)
 set(pkg_ceres nhdiffCeresJet)
 set(pkg_fmt fmt)
 set(pkg_nlohmann nlohmann_json)
-set(pkg_xsimd xsimd)
+set(pkg_xsimd nhdiffXsimd)
 set(std_headers algorithm any array atomic barrier bit bitset cassert cctype cerrno cfloat
     charconv chrono cinttypes climits cmath compare complex concepts condition_variable
     csignal cstddef cstdint cstdio cstdlib cstring deque exception execution filesystem
