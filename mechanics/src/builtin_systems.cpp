@@ -4,6 +4,7 @@
 #include <random>
 
 #include "nhdiff/mechanics/measure.hpp"
+#include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
@@ -139,6 +140,9 @@ void add_mechanics_systems(SystemRegistry& reg) {
     s.base = "T^2";
     s.group = "SE(2)";
     attach_torus_hooks(s, [](const ParamMap& p) { return make_robot_model(robot_params(p)); });
+    s.simulate = [coords = s.coords](const ParamMap& p, const ParamMap& start) {
+      return robot_simulation(robot_params(p), coords, start);
+    };
     reg.add(std::move(s));
   }
   {
@@ -159,6 +163,10 @@ void add_mechanics_systems(SystemRegistry& reg) {
       RollingDiskParams r{p.at("m"), p.at("R"), p.at("I"), p.at("J")};
       return make_rolling_disk_model(r);
     });
+    s.simulate = [coords = s.coords](const ParamMap& p, const ParamMap& start) {
+      RollingDiskParams r{p.at("m"), p.at("R"), p.at("I"), p.at("J")};
+      return rolling_disk_simulation(r, coords, start);
+    };
     reg.add(std::move(s));
   }
   {
@@ -190,6 +198,9 @@ void add_mechanics_systems(SystemRegistry& reg) {
     s.measure = [](const ParamMap& params, const std::vector<ParamMap>& at) {
       return measure_on_so3(ball_params(params), at);
     };
+    s.simulate_unavailable =
+        "its base SO(3) is covered by a Gibbs-chart atlas, and constrained Brownian motion "
+        "needs chart switching on SO(3), which is not implemented";
     reg.add(std::move(s));
   }
   {
@@ -214,6 +225,9 @@ void add_mechanics_systems(SystemRegistry& reg) {
     s.at_coords = {"phi", "psi"};
     s.base = "T^2";
     s.group = "SE(2)";
+    s.simulate_unavailable =
+        "it is not G-Chaplygin (D drops rank where cos(phi) = 0), so the constrained Brownian "
+        "motion of a Chaplygin system does not apply, and no snakeboard SDE is registered";
     reg.add(std::move(s));
   }
   {
@@ -234,6 +248,12 @@ void add_mechanics_systems(SystemRegistry& reg) {
         throw InputError("random_chaplygin: parameter seed must be a non-negative integer");
       return make_random_chaplygin_model(static_cast<std::uint64_t>(sd), p.at("eps"));
     });
+    s.simulate = [coords = s.coords](const ParamMap& p, const ParamMap& start) {
+      double sd = p.at("seed");
+      if (!(sd >= 0.0) || sd != std::floor(sd))
+        throw InputError("random_chaplygin: parameter seed must be a non-negative integer");
+      return random_chaplygin_simulation(static_cast<std::uint64_t>(sd), p.at("eps"), coords, start);
+    };
     reg.add(std::move(s));
   }
 }

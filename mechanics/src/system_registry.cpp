@@ -1,6 +1,7 @@
 // The built-in system list (system_registry.hpp).
 #include "nhdiff/mechanics/system_registry.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <sstream>
 #include <stdexcept>
@@ -44,6 +45,34 @@ double parse_number(const std::string& text, const std::string& what) {
   return v;
 }
 }  // namespace
+
+std::vector<std::string> capabilities(const SystemInfo& info) {
+  std::vector<std::string> out;
+  if (info.drift) out.push_back("drift");
+  if (info.measure) out.push_back("measure");
+  if (info.simulate) out.push_back("simulate");
+  // "plan" needs a planning hook, which no entry provides yet.
+  return out;
+}
+
+VecX apply_start(const std::string& system, const std::vector<std::string>& names, VecX x0,
+                 const ParamMap& start) {
+  for (const auto& [k, v] : start) {
+    int idx = -1;
+    for (size_t i = 0; i < names.size(); ++i)
+      if (names[i] == k) idx = static_cast<int>(i);
+    if (idx < 0) {
+      std::ostringstream os;
+      os << "--start: unknown coordinate '" << k << "' of system " << system << " (known:";
+      for (const auto& c : names) os << " " << c;
+      os << ")";
+      throw InputError(os.str());
+    }
+    if (!std::isfinite(v)) throw InputError("--start " + k + ": must be a finite number");
+    x0(idx) = v;
+  }
+  return x0;
+}
 
 const SystemRegistry& system_registry() {
   static const SystemRegistry reg = build_registry();

@@ -175,7 +175,7 @@ stochastic::System wheels_system(const WheelsParams& p) {
   return erase(sde, "wheels");
 }
 
-SimulationSpec wheels_simulation(const ParamMap& params) {
+SimulationSpec wheels_simulation(const ParamMap& params, const ParamMap& start) {
   WheelsParams p;
   p.rho = param(params, "rho");
   p.D1 = param(params, "D1");
@@ -193,14 +193,21 @@ SimulationSpec wheels_simulation(const ParamMap& params) {
   s.x0 << 0.0, 0.0, p.rho, 0.0, M_PI / 2;
   s.t_end = wheels_T();
   s.coords = {"psi1", "psi2", "x", "y", "theta"};
+  s.x0 = apply_start("wheels", s.coords, s.x0, start);
+  s.start_coords = s.coords;
+  s.start = s.x0;
   return s;
 }
 
-SimulationSpec sphere_simulation(const ParamMap& params) {
+SimulationSpec sphere_simulation(const ParamMap& params, const ParamMap& start) {
   using namespace stochastic;
-  Eigen::Vector3d X0(param(params, "x0"), param(params, "y0"), param(params, "z0"));
+  // --start x y z are aliases of the parameters x0 y0 z0.
+  VecX p0(3);
+  p0 << param(params, "x0"), param(params, "y0"), param(params, "z0");
+  p0 = apply_start("sphere", {"x", "y", "z"}, p0, start);
+  Eigen::Vector3d X0(p0(0), p0(1), p0(2));
   if (!(std::abs(X0.norm() - 1.0) <= 1e-12))
-    throw InputError("--param x0 y0 z0 must be a unit vector (|X0| = 1)");
+    throw InputError("--param x0 y0 z0 (--start x y z) must be a unit vector (|X0| = 1)");
   auto sde =
       make_sde(7, 2, NoiseClass::general, Calculus::stratonovich, ZeroDrift7{}, SphereNoise{});
   SimulationSpec s;
@@ -219,14 +226,19 @@ SimulationSpec sphere_simulation(const ParamMap& params) {
   s.coords = {"x", "y", "z"};
   s.observe_dim = 3;
   s.observe = [](double, const VecX& x, VecX& y) { y = sphere_bm_embed(to_state(x)); };
+  s.start_coords = {"x", "y", "z"};
+  s.start = p0;
   return s;
 }
 
-SimulationSpec simulation_for(const std::string& system, const ParamMap& params) {
-  if (system == "wheels") return wheels_simulation(params);
-  if (system == "sphere") return sphere_simulation(params);
-  throw InputError("simulate: system '" + system +
-                   "' has no stochastic model (simulate knows: wheels, sphere)");
+SimulationSpec simulation_for(const std::string& system, const ParamMap& params,
+                              const ParamMap& start) {
+  const SystemInfo& info = system_registry().at(system);
+  if (!info.simulate) {
+    std::string why = info.simulate_unavailable.empty() ? "" : ": " + info.simulate_unavailable;
+    throw InputError("simulate: system '" + system + "' has no stochastic model" + why);
+  }
+  return info.simulate(params, start);
 }
 
 void add_wheels_systems(SystemRegistry& reg) {
@@ -245,6 +257,7 @@ void add_wheels_systems(SystemRegistry& reg) {
   w.base_coords = {"psi1", "psi2"};
   w.base = "T^2";
   w.group = "SE(2)";
+  w.simulate = [](const ParamMap& p, const ParamMap& st) { return wheels_simulation(p, st); };
   reg.add(std::move(w));
   SystemInfo s;
   s.name = "sphere";
@@ -256,6 +269,7 @@ void add_wheels_systems(SystemRegistry& reg) {
   s.coords = {"x", "y", "z"};
   s.base = "S^2";
   s.group = "";
+  s.simulate = [](const ParamMap& p, const ParamMap& st) { return sphere_simulation(p, st); };
   reg.add(std::move(s));
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/mechanics/simulation.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -62,7 +63,17 @@ struct SystemInfo {
   /// Optional hooks; empty when the system has no such computation.
   std::function<DriftResult(const ParamMap& params, const ParamMap& at)> drift;
   std::function<MeasureResult(const ParamMap& params, const std::vector<ParamMap>& at)> measure;
+  /// A stochastic model for `simulate`: the spec for these parameters,
+  /// started at the default start overridden by `start` (coordinate → value;
+  /// an unknown coordinate is an InputError naming it).
+  std::function<SimulationSpec(const ParamMap& params, const ParamMap& start)> simulate;
+  /// Why there is no `simulate` hook (one line), for the error message.
+  std::string simulate_unavailable;
 };
+
+/// What an entry provides, from its hooks (never its name): a subset of
+/// "drift", "measure", "simulate", "plan", in that order.
+std::vector<std::string> capabilities(const SystemInfo& info);
 
 class SystemRegistry {
  public:

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/stochastic/sde.hpp"
 
@@ -66,23 +67,16 @@ struct WheelsMean {
 };
 WheelsMean wheels_mean(const WheelsParams& p, double t);
 
-/// Everything `simulate` needs to run one built-in system.
-struct SimulationSpec {
-  stochastic::System system;
-  VecX x0;
-  double t_end = 1.0;
-  std::vector<std::string> coords;  ///< names of the output coordinates
-  /// Output map (empty = the state itself).
-  std::function<void(double t, const VecX& x, VecX& y)> observe;
-  int observe_dim = -1;
-  std::string default_scheme = "euler-heun";
-};
-
 stochastic::System wheels_system(const WheelsParams& p);
-SimulationSpec wheels_simulation(const ParamMap& params);
-SimulationSpec sphere_simulation(const ParamMap& params);
-/// By registry name; InputError for a system without a stochastic model.
-SimulationSpec simulation_for(const std::string& system, const ParamMap& params);
+/// `start` overrides entries of the default start q0 by coordinate name
+/// (psi1 psi2 x y theta); for the sphere it names x y z, aliases of the
+/// parameters x0 y0 z0 (a name given in both wins in `start`).
+SimulationSpec wheels_simulation(const ParamMap& params, const ParamMap& start = {});
+SimulationSpec sphere_simulation(const ParamMap& params, const ParamMap& start = {});
+/// By registry name, through the entry's `simulate` hook; InputError for a
+/// system without one (naming the reason the entry gives).
+SimulationSpec simulation_for(const std::string& system, const ParamMap& params,
+                              const ParamMap& start = {});
 
 /// Registry entries of wheels and sphere.
 void add_wheels_systems(SystemRegistry& reg);

@@ -1,0 +1,53 @@
+#pragma once
+// What `nhdiff simulate` needs to run one system: the type-erased SDE, its
+// start, output map and coordinate names.  A registry entry that can be
+// simulated fills SystemInfo::simulate with a function returning this.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "nhdiff/geometry/types.hpp"
+#include "nhdiff/stochastic/sde.hpp"
+
+namespace nhdiff::mechanics {
+
+using ParamMap = std::map<std::string, double>;
+
+/// Everything `simulate` needs to run one built-in system.
+struct SimulationSpec {
+  stochastic::System system;
+  VecX x0;
+  double t_end = 1.0;
+  std::vector<std::string> coords;  ///< names of the output coordinates
+  /// Output map (empty = the state itself).
+  std::function<void(double t, const VecX& x, VecX& y)> observe;
+  int observe_dim = -1;
+  std::string default_scheme = "euler-heun";
+  /// The start point in the coordinates `--start` names (echoed by
+  /// simulate --json as "start"): names and values, same length.
+  std::vector<std::string> start_coords;
+  VecX start;
+};
+
+/// x0 with the entries named in `start` replaced; `names[i]` names entry i.
+/// An unknown name is an InputError naming it and listing the known ones.
+VecX apply_start(const std::string& system, const std::vector<std::string>& names, VecX x0,
+                 const ParamMap& start);
+
+/// Constrained Brownian motion (constrained_brownian.hpp) of the built-in
+/// Chaplygin systems on Q, started at q0 = 0 overridden by `start` (names
+/// `coords`, the system's Q coordinates).  One TU per system.
+struct RobotParams;
+struct RollingDiskParams;
+SimulationSpec robot_simulation(const RobotParams& p, const std::vector<std::string>& coords,
+                                const ParamMap& start);
+SimulationSpec rolling_disk_simulation(const RollingDiskParams& p,
+                                       const std::vector<std::string>& coords,
+                                       const ParamMap& start);
+SimulationSpec random_chaplygin_simulation(std::uint64_t seed, double eps,
+                                           const std::vector<std::string>& coords,
+                                           const ParamMap& start);
+
+}  // namespace nhdiff::mechanics
