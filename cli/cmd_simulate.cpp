@@ -1,11 +1,13 @@
 // nhdiff simulate — owned by the stochastic layer.
 // Contract (DESIGN.md):
-//   simulate SYSTEM [--param k=v ...] [--paths M] [--steps N] [--t-end T]
-//            [--scheme NAME] [--seed N] [--threads K] [--times t1,t2,...]
-//            [--out FILE] [--json]
-// JSON: {"system","scheme","params":{...},"paths","steps","dt","seed",
-//        "times":[...],"mean":[[...]...],"stderr":[[...]...],"coords":[...],
-//        "exploded":[...], ...}.  Results do not depend on --threads.
+//   simulate SYSTEM [--param k=v ...] [--start coord=v ...] [--paths M]
+//            [--steps N] [--t-end T] [--scheme NAME] [--seed N] [--threads K]
+//            [--times t1,t2,...] [--out FILE] [--json]
+// JSON: {"system","scheme","params":{...},"start":{...},"paths","steps","dt",
+//        "seed","times":[...],"mean":[[...]...],"stderr":[[...]...],
+//        "coords":[...],"exploded":[...], ...}.  Results do not depend on
+// --threads.  Which systems run is decided by the registry entry's
+// `simulate` hook (a stochastic model), never by the system's name.
 #include <unistd.h>
 
 #include <nlohmann/json.hpp>
@@ -28,6 +30,7 @@ namespace {
 struct SimArgs {
   std::string system;
   std::vector<std::string> params;
+  std::vector<std::string> start;
   long long paths = 10000;
   int steps = 1000;
   double t_end = std::numeric_limits<double>::quiet_NaN();
@@ -54,19 +57,30 @@ std::vector<double> parse_times(const std::string& s) {
   return out;
 }
 
-const mechanics::SystemInfo& find_info(const mechanics::SystemRegistry& own,
-                                       const std::string& name) {
-  if (const auto* s = mechanics::system_registry().find(name)) return *s;
-  if (const auto* s = own.find(name)) return *s;
-  throw InputError("simulate: unknown system '" + name + "' (simulate knows: wheels, sphere)");
+/// "coord=v" strings → map; the coordinate names are checked by the system's
+/// simulate hook (mechanics::apply_start), which knows them.
+mechanics::ParamMap parse_start(const std::vector<std::string>& kv) {
+  mechanics::ParamMap out;
+  for (const auto& item : kv) {
+    const auto eq = item.find('=');
+    if (eq == std::string::npos || eq == 0)
+      throw InputError("--start '" + item + "': expected coord=v");
+    const std::string k = item.substr(0, eq), v = item.substr(eq + 1);
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || end == v.c_str() || *end != '\0' || !std::isfinite(x))
+      throw InputError("--start " + k + ": '" + v + "' is not a finite number");
+    if (out.count(k)) throw InputError("--start: coordinate '" + k + "' given twice");
+    out[k] = x;
+  }
+  return out;
 }
 
 int run_simulate(const SimArgs& a) {
-  mechanics::SystemRegistry own;
-  mechanics::add_wheels_systems(own);
-  const mechanics::SystemInfo& info = find_info(own, a.system);
+  const mechanics::SystemInfo& info = mechanics::system_registry().at(a.system);
   mechanics::ParamMap params = mechanics::resolve_params(info, a.params);
-  mechanics::SimulationSpec spec = mechanics::simulation_for(a.system, params);
+  const mechanics::ParamMap start = parse_start(a.start);
+  mechanics::SimulationSpec spec = mechanics::simulation_for(a.system, params, start);
   if (a.paths < 1) throw InputError("--paths must be ≥ 1");
   if (a.steps < 1) throw InputError("--steps must be ≥ 1");
   if (a.threads < 1) throw InputError("--threads must be ≥ 1");
@@ -99,6 +113,10 @@ int run_simulate(const SimArgs& a) {
   nlohmann::json pj = nlohmann::json::object();
   for (const auto& p : info.params) pj[p.name] = params.at(p.name);
   j["params"] = pj;
+  nlohmann::json sj = nlohmann::json::object();
+  for (size_t i = 0; i < spec.start_coords.size(); ++i)
+    sj[spec.start_coords[i]] = spec.start(static_cast<int>(i));
+  j["start"] = sj;
   j["paths"] = a.paths;
   j["steps"] = a.steps;
   j["grid_steps"] = static_cast<int>(r.grid.size()) - 1;
@@ -175,8 +193,12 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SimArgs>();
   CLI::App* sub =
       app.add_subcommand("simulate", "Monte Carlo ensemble of a built-in stochastic system");
-  sub->add_option("SYSTEM", args->system, "system name (wheels, sphere)")->required();
+  sub->add_option("SYSTEM", args->system,
+                  "system name (every system whose `systems` capabilities list simulate)")
+      ->required();
   sub->add_option("--param", args->params, "parameter k=v (repeatable)");
+  sub->add_option("--start", args->start,
+                  "start coordinate coord=v (repeatable; others keep the default start)");
   sub->add_option("--paths", args->paths, "number of paths")->capture_default_str();
   sub->add_option("--steps", args->steps,
                   "uniform steps of [0, t-end] (grid adds --times and control jumps)")

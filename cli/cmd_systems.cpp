@@ -69,7 +69,8 @@ int run_systems(bool json) {
                      {"at_coords", s.at_coords},
                      {"group", s.group},
                      {"drift", static_cast<bool>(s.drift)},
-                     {"measure", static_cast<bool>(s.measure)}});
+                     {"measure", static_cast<bool>(s.measure)},
+                     {"capabilities", mechanics::capabilities(s)}});
     }
     std::cout << nlohmann::json{{"systems", arr}}.dump(2) << "\n";
     return 0;
@@ -83,6 +84,8 @@ int run_systems(bool json) {
       std::cout << "\n  base " << s.base << ":";
       for (const auto& c : s.base_coords) std::cout << " " << c;
     }
+    std::cout << "\n  capabilities:";
+    for (const auto& c : mechanics::capabilities(s)) std::cout << " " << c;
     std::cout << "\n";
   }
   return 0;

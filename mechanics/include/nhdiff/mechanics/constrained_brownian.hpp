@@ -54,17 +54,22 @@ Mat<S> constrained_brownian_noise(const Sys& sys, const Vec<S>& q) {
 }
 
 /// Stratonovich drift X_0(q) = −½ Σ_a Π ∇_{X_a} X_a (derivation above).
+/// ∇_{X_a}X_a = (DX_a) X_a + Γ(X_a, X_a); the n partial derivatives of the
+/// whole noise matrix are taken once (one dual evaluation each).
 template <class S, class Sys>
 Vec<S> constrained_brownian_drift(const Sys& sys, const Vec<S>& q) {
-  const int m = sys.dim_base();
-  SystemMetric<Sys> g{sys};
-  Vec<S> nab = Vec<S>::Zero(sys.dim_q());
+  const int n = sys.dim_q(), m = sys.dim_base();
+  const Mat<S> X = constrained_brownian_noise(sys, q);
+  const Tensor3<S> G = geometry::christoffel(SystemMetric<Sys>{sys}, q);
+  Vec<S> nab = Vec<S>::Zero(n);
+  for (int l = 0; l < n; ++l) {
+    const Mat<S> dX = ad::partial_matrix(
+        [&](const auto& p) { return constrained_brownian_noise(sys, p); }, q, l);
+    for (int a = 0; a < m; ++a) nab += dX.col(a) * X(l, a);
+  }
   for (int a = 0; a < m; ++a) {
-    auto Xa = [&](const auto& p) {
-      using T = detail::scalar_of<decltype(p)>;
-      return Vec<T>(constrained_brownian_noise(sys, Vec<T>(p)).col(a));
-    };
-    nab += geometry::covariant_derivative(g, Xa, Xa, q);
+    const Vec<S> xa = X.col(a);
+    nab += geometry::contract(G, xa, xa);
   }
   return Vec<S>(S(-0.5) * (orthogonal_projection_D(sys, q) * nab));
 }
