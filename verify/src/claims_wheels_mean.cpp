@@ -35,6 +35,7 @@
 
 #include "nhdiff/mechanics/systems/wheels.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -56,14 +57,17 @@ double integrate(const std::function<double(double)>& f, double t) {
   auto piece = [&](double lo, double hi) {
     double s = 0.0;
     if (!(hi > lo)) return s;
-    const int n = std::max(1, static_cast<int>(std::ceil((hi - lo) / 0.1)));
+    const int panels = static_cast<int>(std::ceil((hi - lo) / 0.1));
+    const int n = panels > 1 ? panels : 1;
     const double h = (hi - lo) / n;
     for (int i = 0; i < n; ++i)
       s += boost::math::quadrature::gauss<double, 20>::integrate(f, lo + i * h, lo + (i + 1) * h);
     return s;
   };
   const double t1 = wheels_t1(), T = wheels_T();
-  return piece(0.0, std::min(t, t1)) + piece(t1, std::min(t, T)) + piece(T, t);
+  // Pieces [0, t1], [t1, T], [T, ∞) cut at t (the times here are finite).
+  const double a = t < t1 ? t : t1, b = t < T ? t : T;
+  return piece(0.0, a) + piece(t1, b) + piece(T, t);
 }
 
 // The printed display after e:A^u, first line: κ∫E cos θ_s + ρ∫λ E sin θ_s,
@@ -130,7 +134,7 @@ Result check_wheels_mean(const Context& ctx) {
   // (0) the shipped model's Itô correction and θ-rows, by AD (System::correction).
   SimulationSpec spec = wheels_simulation(params);
   const System& sys = spec.system;
-  double res0 = 0.0;
+  auto res0 = Extremum::max("structural residual (Ito correction, theta row, noise)");
   {
     std::mt19937_64 rng = ctx.rng();
     std::uniform_real_distribution<double> U(-4.0, 4.0), Ut(0.0, 6.0);
@@ -145,9 +149,10 @@ Result check_wheels_mean(const Context& ctx) {
       VecX want = VecX::Zero(5);
       want(2) = kappa * std::sin(th);
       want(3) = -kappa * std::cos(th);
-      res0 = std::max({res0, (corr - want).cwiseAbs().maxCoeff(), std::abs(drift(4) - wheels_lambda(t)),
-                       std::abs(B(4, 0) + std::sqrt(p.D1) * p.R / (2 * p.c)),
-                       std::abs(B(4, 1) - std::sqrt(p.D2) * p.R / (2 * p.c))});
+      for (int i = 0; i < 5; ++i) res0.add(std::abs(corr(i) - want(i)));
+      res0.add(std::abs(drift(4) - wheels_lambda(t)));
+      res0.add(std::abs(B(4, 0) + std::sqrt(p.D1) * p.R / (2 * p.c)));
+      res0.add(std::abs(B(4, 1) - std::sqrt(p.D2) * p.R / (2 * p.c)));
     }
   }
   // AD of trigonometric O(1) entries, results O(0.05..10): rounding, 1e-13.
@@ -156,12 +161,14 @@ Result check_wheels_mean(const Context& ctx) {
 
   // (i) the printed display against the derived mean.
   const std::vector<double> times = {0.5, 1.0, t1, 2.0, 3.0, T};
-  double gap1 = 0.0, gap2 = 0.0;
+  auto gap1 = Extremum::max("|derived - printed line 1|"), gap2 = Extremum::max("|derived - printed line 2|");
   for (double t : times) {
     WheelsMean m = wheels_mean(p, t);
     XY l1 = printed_line1(p, t), l2 = printed_line2(p, t);
-    gap1 = std::max({gap1, std::abs(m.x - l1.x), std::abs(m.y - l1.y)});
-    gap2 = std::max({gap2, std::abs(m.x - l2.x), std::abs(m.y - l2.y)});
+    gap1.add(std::abs(m.x - l1.x));
+    gap1.add(std::abs(m.y - l1.y));
+    gap2.add(std::abs(m.x - l2.x));
+    gap2.add(std::abs(m.y - l2.y));
   }
   // Consistency of the two evaluations: with D1 = D2 = 0 there is no noise
   // and both must give the noise-free circle (ρ sin θ(t), −ρ cos θ(t)) up to
@@ -169,13 +176,15 @@ Result check_wheels_mean(const Context& ctx) {
   {
     WheelsParams q0 = p;
     q0.D1 = q0.D2 = 1e-300;  // positive (validated) and numerically zero
-    double r = 0.0;
+    auto r = Extremum::max("noise-free limit residual");
     for (double t : times) {
       WheelsMean m = wheels_mean(q0, t);
       XY l1 = printed_line1(q0, t);
       const double th = wheels_theta_mean(t);
-      r = std::max({r, std::abs(m.x - p.rho * std::sin(th)), std::abs(m.y + p.rho * std::cos(th)),
-                    std::abs(l1.x + p.rho * std::cos(th)), std::abs(l1.y - p.rho * (std::sin(th) - 1))});
+      r.add(std::abs(m.x - p.rho * std::sin(th)));
+      r.add(std::abs(m.y + p.rho * std::cos(th)));
+      r.add(std::abs(l1.x + p.rho * std::cos(th)));
+      r.add(std::abs(l1.y - p.rho * (std::sin(th) - 1)));
     }
     // quadrature of O(1) integrands over [0, 6]: 1e-12
     if (!(r <= 1e-12)) structural_ok = false;
@@ -220,7 +229,9 @@ Result check_wheels_mean(const Context& ctx) {
   struct Alt {
     const char* name;
     std::function<XY(double)> f;
-    double max_z = 0.0, max_gap_over_band = 0.0, z_at_T = 0.0;
+    Extremum max_z = Extremum::max("power: |MC - alternative| / se");
+    Extremum max_gap_over_band = Extremum::max("power: |MC - alternative| / band");
+    Extremum z_at_T = Extremum::max("power at T: |MC - alternative| / se");
   };
   std::vector<Alt> alts = {
       {"printed line 1", [&](double t) { return printed_line1(p, t); }},
@@ -229,7 +240,7 @@ Result check_wheels_mean(const Context& ctx) {
       {"missing x0 only", [&](double t) { return variant_x0_only(p, t); }},
       {"factor e^{kappa t} only", [&](double t) { return variant_factor_only(p, t); }},
   };
-  double theta_minus_z = 0.0;  // the printed Dynkin sign: E theta_t = pi/2 - int lambda
+  auto theta_minus_z = Extremum::max("|MC theta - printed Dynkin sign| / se");  // the printed Dynkin sign: E theta_t = pi/2 - int lambda
   bool alive = true;
   std::ostringstream tab;
   tab.precision(4);
@@ -238,7 +249,7 @@ Result check_wheels_mean(const Context& ctx) {
     if (fine.survivors[i] != paths || coarse.survivors[i] != paths) alive = false;
     WheelsMean m = wheels_mean(p, t);
     const double want[3] = {m.x, m.y, wheels_theta_mean(t)};
-    double band_xy = 0.0, se_xy = 0.0;
+    auto band_xy = Extremum::max("band for x, y"), se_xy = Extremum::max("stderr of x, y");
     for (int c = 0; c < 3; ++c) {
       const double est = fine.mean(i, c), se = fine.stderr_(i, c);
       const double diff = coarse.mean(i, c) - est;
@@ -256,19 +267,22 @@ Result check_wheels_mean(const Context& ctx) {
       double& ms = c < 2 ? max_se : max_se_th;
       if (!(bias <= mb)) mb = bias;
       if (!(se <= ms)) ms = se;
-      if (c < 2) band_xy = std::max(band_xy, band), se_xy = std::max(se_xy, se);
+      if (c < 2) {
+        band_xy.add(band);
+        se_xy.add(se);
+      }
       if (c == 2) {
         const double minus = M_PI / 2 - (wheels_theta_mean(t) - M_PI / 2);
-        theta_minus_z = std::max(theta_minus_z, std::abs(est - minus) / se);
+        theta_minus_z.add(std::abs(est - minus) / se);
       }
     }
     for (auto& alt : alts) {
       XY v = alt.f(t);
       const double g[2] = {std::abs(fine.mean(i, 0) - v.x), std::abs(fine.mean(i, 1) - v.y)};
       for (int c = 0; c < 2; ++c) {
-        alt.max_z = std::max(alt.max_z, g[c] / fine.stderr_(i, c));
-        alt.max_gap_over_band = std::max(alt.max_gap_over_band, g[c] / band_xy);
-        if (i + 1 == times.size()) alt.z_at_T = std::max(alt.z_at_T, g[c] / fine.stderr_(i, c));
+        alt.max_z.add(g[c] / fine.stderr_(i, c));
+        alt.max_gap_over_band.add(g[c] / band_xy);
+        if (i + 1 == times.size()) alt.z_at_T.add(g[c] / fine.stderr_(i, c));
       }
     }
     tab << " t=" << t << ": MC " << fmt_xy(fine.mean(i, 0), fine.mean(i, 1)) << " +- " << se_xy
