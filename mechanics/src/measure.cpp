@@ -38,28 +38,84 @@ void gauss_legendre_01(int npts, std::vector<double>& t, std::vector<double>& w)
   }
 }
 
-MeasureResult measure_on_torus(const ChaplyginModel& model, const std::vector<VecX>& at,
-                               const MeasureOptions& opt) {
+namespace {
+
+/// The worst of two non-negative magnitudes; a NaN sample is not dropped
+/// (the caller turns it into a named error).
+double worse(double a, double b) { return (std::isnan(b) || b > a) ? b : a; }
+
+void require_finite(double v, const char* what, const VecX& x) {
+  if (!std::isfinite(v))
+    throw DomainError(std::string("measure: ") + what + " is not finite at x = " + format_point(x));
+}
+
+}  // namespace
+
+MeasureResult measure_verdict(const ChaplyginModel& model, const BaseTopology& base,
+                              const std::vector<VecX>& at, const MeasureOptions& opt) {
   const int m = model.dim_base();
+  if (static_cast<int>(base.periods.size()) != m)
+    throw InputError("measure: the base topology lists " + std::to_string(base.periods.size()) +
+                     " coordinates, the base has " + std::to_string(m));
+  for (int i = 0; i < m; ++i)
+    if (!(base.periods[i] >= 0.0) || !std::isfinite(base.periods[i]))
+      throw InputError("measure: period of base coordinate " + std::to_string(i) +
+                       " must be 0 (a line) or positive and finite");
   std::mt19937_64 rng(opt.seed);
-  std::uniform_real_distribution<double> U(0.0, 2.0 * M_PI), V(-1.0, 1.0);
-  MeasureResult r;
-  double scale = 1e-300, dmax = 0.0, jscale = 1e-300;
-  for (int s = 0; s < opt.closed_samples; ++s) {
+  std::uniform_real_distribution<double> U01(0.0, 1.0), V(-1.0, 1.0);
+  auto sample_base = [&]() {
     VecX x(m);
-    for (int i = 0; i < m; ++i) x(i) = U(rng);
-    VecX b = model.beta(x);
-    scale = std::max(scale, b.cwiseAbs().maxCoeff());
-    MatX d = model.dbeta(x);
-    dmax = std::max(dmax, d.cwiseAbs().maxCoeff());
+    for (int i = 0; i < m; ++i)
+      x(i) = base.periods[i] > 0.0 ? base.periods[i] * U01(rng) : 4.0 * U01(rng) - 2.0;
+    return x;
+  };
+  MeasureResult r;
+  double scale = 1e-300, dmax = 0.0, pdefect = 0.0;
+  for (int s = 0; s < opt.closed_samples; ++s) {
+    const VecX x = sample_base();
+    const VecX b = model.beta(x);
+    for (int i = 0; i < m; ++i) require_finite(b(i), "beta", x);
+    scale = worse(scale, b.cwiseAbs().maxCoeff());
+    const MatX d = model.dbeta(x);
+    for (int i = 0; i < d.size(); ++i) require_finite(d.data()[i], "d beta", x);
+    dmax = worse(dmax, d.cwiseAbs().maxCoeff());
+    // A declared period must be a period of β.
+    for (int i = 0; i < m; ++i)
+      if (base.periods[i] > 0.0) {
+        VecX y = x;
+        y(i) += base.periods[i];
+        const double gap = (model.beta(y) - b).cwiseAbs().maxCoeff();
+        pdefect = worse(pdefect, gap);
+        if (!(gap <= 1e-9 * (1.0 + b.cwiseAbs().maxCoeff())))
+          throw InputError("measure: base coordinate " + std::to_string(i) + " is declared periodic with period " +
+                           std::to_string(base.periods[i]) + ", but beta is not periodic there (at x = " +
+                           format_point(x) + ")");
+      }
   }
-  jscale = std::max(scale, 1.0);
+  const double jscale = worse(scale, 1.0);
   r.closed_residual = dmax;
   r.beta_closed = dmax <= 1e-9 * jscale;
-  VecX x0 = VecX::Zero(m);
-  VecX P = torus_periods([&](const VecX& y) { return model.beta(y); }, x0);
-  r.periods.assign(P.data(), P.data() + P.size());
-  bool zero_periods = P.cwiseAbs().maxCoeff() <= 1e-9 * 2.0 * M_PI * jscale;
+  const VecX x0 = VecX::Zero(m);
+  double pmax = 0.0;
+  for (int i = 0; i < m; ++i) {
+    const double per = base.periods[i];
+    if (!(per > 0.0)) continue;
+    // Trapezoidal rule over the cycle s ↦ x0 + s e_i: spectrally accurate for
+    // the smooth periodic integrand.
+    const int npts = 64;
+    const double h = per / npts;
+    double P = 0.0;
+    for (int s = 0; s < npts; ++s) {
+      VecX y = x0;
+      y(i) += s * h;
+      const double bi = model.beta(y)(i);
+      require_finite(bi, "beta", y);
+      P += h * bi;
+    }
+    r.periods.push_back(P);
+    pmax = worse(pmax, std::abs(P) / per);
+  }
+  const bool zero_periods = pmax <= 1e-9 * jscale;
   r.beta_exact = r.beta_closed && zero_periods;
   r.preserved_measure = r.beta_exact;
   if (r.beta_exact) {
@@ -69,11 +125,11 @@ MeasureResult measure_on_torus(const ChaplyginModel& model, const std::vector<Ve
     double dres = 0.0;
     for (int s = 0; s < opt.div_samples; ++s) {
       VecX z(2 * m);
-      for (int i = 0; i < m; ++i) {
-        z(i) = U(rng);
-        z(m + i) = V(rng);
-      }
-      dres = std::max(dres, std::abs(model.density_divergence(z, x0)));
+      z.head(m) = sample_base();
+      for (int i = 0; i < m; ++i) z(m + i) = V(rng);
+      const double dv = model.density_divergence(z, x0);
+      require_finite(dv, "div(N X)", z);
+      dres = worse(dres, std::abs(dv));
     }
     r.div_residual = dres;
     r.density = "N = exp(F), F = line integral of beta from x = 0 (density w.r.t. the Liouville volume)";
@@ -82,6 +138,11 @@ MeasureResult measure_on_torus(const ChaplyginModel& model, const std::vector<Ve
                               : "none: beta is not closed";
   }
   return r;
+}
+
+MeasureResult measure_on_torus(const ChaplyginModel& model, const std::vector<VecX>& at,
+                               const MeasureOptions& opt) {
+  return measure_verdict(model, BaseTopology::torus(model.dim_base()), at, opt);
 }
 
 }  // namespace nhdiff::mechanics

@@ -1,9 +1,13 @@
 #pragma once
 // The preserved-measure verdict of prop:pm for a Chaplygin system whose base
-// is a torus T^m with 2π-periodic coordinates: dβ = 0 by AD at sampled
-// points, periods over the generating cycles, the potential F by line
+// chart is a product of circles and lines, T^k × R^j: dβ = 0 by AD at
+// sampled points, periods over the generating cycles of H₁ (one per periodic
+// coordinate; the lines contribute none), the potential F by line
 // integration from the base point x0 = 0, N = e^F and div_σ(N X) = 0 at
-// sampled points of TM.
+// sampled points of TM.  A coordinate declared periodic is checked: β must
+// take the same value at x and x + period·e_i, otherwise the declaration is
+// wrong and the verdict would rest on a cycle that does not exist.
+#include <cmath>
 #include <cstdint>
 #include <vector>
 
@@ -25,5 +29,24 @@ struct MeasureOptions {
 /// periodic integrand.
 MeasureResult measure_on_torus(const ChaplyginModel& model, const std::vector<VecX>& at,
                                const MeasureOptions& opt = {});
+
+/// The topology of a base chart T^k × R^j: periods[i] > 0 is the period of
+/// coordinate i (2π for an angle), 0 marks a coordinate ranging over R.
+struct BaseTopology {
+  std::vector<double> periods;
+  static BaseTopology torus(int m) { return {std::vector<double>(m, 2.0 * M_PI)}; }
+  static BaseTopology plane(int m) { return {std::vector<double>(m, 0.0)}; }
+};
+
+/// The verdict on a base T^k × R^j.  `periods` of the result lists ∮β over
+/// the cycles of the periodic coordinates, in coordinate order.  Throws
+/// InputError when a declared period is not one of β (naming the
+/// coordinate), and DomainError when β, dβ or div(N X) is not finite at a
+/// sampled point (naming it): no verdict is ever drawn from NaN.  Sampling:
+/// periodic coordinates uniform over one period, the others uniform in
+/// [−2, 2] (closedness and div(N X) = 0 are pointwise identities, so any
+/// points serve; AD makes them exact up to rounding).
+MeasureResult measure_verdict(const ChaplyginModel& model, const BaseTopology& base,
+                              const std::vector<VecX>& at, const MeasureOptions& opt = {});
 
 }  // namespace nhdiff::mechanics
