@@ -373,7 +373,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Family{"claims_sg_group.cpp", "e:mot-G", false},
                       Family{"claims_sg_reconstruction.cpp", "e:re", true},
                       Family{"claims_sg_reduction.cpp", "prop:S-equiv", true},
-                      Family{"claims_stochastic.cpp", "e:A-thm", false}),
+                      Family{"claims_stochastic.cpp", "e:A-thm", false},
+                      Family{"claims_wheels_mean.cpp", "e:A^u", false}),
     [](const ::testing::TestParamInfo<Family>& info) {
       std::string s;
       for (char ch : std::string(info.param.id))
