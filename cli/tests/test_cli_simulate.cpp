@@ -9,26 +9,12 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "cli_test_util.hpp"
+
 namespace {
-struct RunResult {
-  int status;
-  std::string out;
-};
-RunResult run(const std::string& args, bool merge_stderr = false) {
-  std::string cmd = std::string(NHDIFF_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  std::array<char, 4096> buf{};
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), p)) > 0) out.append(buf.data(), n);
-  int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
-int lines(const std::string& s) {
-  int n = 0;
-  for (char c : s) n += c == '\n';
-  return n;
-}
+using nhdiff_cli_test::lines;
+using nhdiff_cli_test::run;
+using nhdiff_cli_test::RunResult;
 nlohmann::json systems_json() {
   RunResult r = run("systems --json");
   EXPECT_EQ(r.status, 0);

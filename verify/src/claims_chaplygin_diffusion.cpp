@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "nhdiff/mechanics/chaplygin_model.hpp"
+#include "nhdiff/mechanics/constrained_brownian.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
 #include "nhdiff/mechanics/measure.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
@@ -27,18 +28,6 @@ namespace {
 
 using namespace nhdiff::mechanics;
 constexpr double kTwoPi = 2 * std::numbers::pi;
-
-/// D = ker A(q) for a Chaplygin system, as annihilating forms.
-template <class Sys>
-struct SysConstraint {
-  const Sys& sys;
-  int dim() const { return sys.dim_q(); }
-  int rank_codim() const { return sys.dim_group(); }
-  template <class S>
-  Mat<S> operator()(const Vec<S>& q) const {
-    return sys.template connection<S>(q);
-  }
-};
 
 /// f(x) = Σ a_r sin(k_r·x + φ_r) on T² with integer k_r.
 struct TorusTest {
@@ -130,7 +119,7 @@ void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& r
                  Extremum& res, Extremum& fibre_spread) {
   const int n = sys.dim_q();
   SystemMetric<Sys> g{sys};
-  SysConstraint<Sys> alpha{sys};
+  ConnectionForms<Sys> alpha{sys};
   std::uniform_real_distribution<double> ang(0, kTwoPi);
   std::normal_distribution<double> N01;
   for (int t = 0; t < npts; ++t) {
