@@ -142,7 +142,12 @@ TEST(BatchRandom, LogPositiveIsWithinAnUlpOfTheCLibrary) {
   auto check = [&](double x) {
     const double ref = std::log(x), got = log_positive(x);
     const double ulp = std::nextafter(std::abs(ref), INFINITY) - std::abs(ref);
-    if (ref != 0) worst = std::max(worst, std::abs(got - ref) / ulp);
+    // A NaN from log_positive must not vanish in the maximum (std::max
+    // would drop it): !(e <= worst) keeps it.
+    if (ref != 0) {
+      const double e = std::abs(got - ref) / ulp;
+      if (!(e <= worst)) worst = e;
+    }
     else EXPECT_EQ(got, 0.0);
   };
   for (int i = 0; i < 200000; ++i) {
@@ -333,8 +338,12 @@ TEST(BatchEngine, StopsPathsThatLeaveTheDomain) {
   o.block = 64;
   Eigen::Matrix<double, 1, 1> x0(0.05);
   const EnsembleResult r = run_batch_ensemble(Additive{}, x0, o);
-  // P(τ ≤ 1) for Brownian motion from 0.05 to hit 0 is 2Φ(−0.05) ≈ 0.96
-  // (a discrete grid sees slightly fewer crossings).
+  // P(τ ≤ 1) for Brownian motion from 0.05 to hit 0 is 2Φ(−0.05) ≈ 0.96.
+  // Monitoring only at the 100 grid points sees fewer crossings; the
+  // Broadie–Glasserman–Kou correction shifts the barrier by 0.5826·√Δt ≈
+  // 0.058, giving ≈ 2Φ(−0.108) ≈ 0.914.  With 4000 paths the standard error
+  // is √(0.914·0.086/4000) ≈ 0.0044, so 0.85 lies ~14 standard errors below
+  // the expected value and also allows for the O(Δt) error of that correction.
   EXPECT_GT(r.p_stopped(1), 0.85);
   EXPECT_LE(r.p_stopped(1), 1.0);
   EXPECT_GE(r.p_stopped(1), r.p_stopped(0));
