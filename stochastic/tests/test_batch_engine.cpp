@@ -218,6 +218,8 @@ TEST(BatchEngine, BatchKernelEqualsScalarReferenceToRounding) {
     double worst = 0;
     for (int l = 0; l < 32; ++l) {
       EXPECT_EQ(a.alive()[l], 1.0);
+      // maxCoeff and std::max drop NaN: require finite states first.
+      EXPECT_TRUE(a.state(l).allFinite() && b.state(l).allFinite()) << "lane " << l;
       worst = std::max(worst, (a.state(l) - b.state(l)).cwiseAbs().maxCoeff() /
                                   (1 + b.state(l).cwiseAbs().maxCoeff()));
     }
