@@ -139,7 +139,9 @@ TEST(CliSimulate, StartErrorsAreOneLineExit2) {
                         Case{"simulate robot --start x=1 x=2", "twice"},
                         Case{"simulate robot --start x=nan", "finite"},
                         Case{"simulate sphere --start w=1", "w"},
-                        Case{"simulate sphere --start x=1", "unit"}}) {
+                        Case{"simulate sphere --start x=1", "unit"},
+                        Case{"simulate snakeboard --start phi=1.5707963267948966", "phi"},
+                        Case{"simulate snakeboard --param delta=2", "delta"}}) {
     RunResult r = run(std::string(c.args) + " --paths 2 --steps 1", true);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(lines(r.out), 1) << c.args << ": " << r.out;

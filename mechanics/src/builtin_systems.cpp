@@ -11,6 +11,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "nhdiff/mechanics/simulation.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -57,6 +58,24 @@ RobotParams robot_params(const ParamMap& p) {
   r.c = p.at("c");
   validate(r);
   return r;
+}
+
+SnakeboardParams snakeboard_params(const ParamMap& q) {
+  SnakeboardParams p;
+  p.m = q.at("m");
+  p.J0 = q.at("J0");
+  p.Jphi = q.at("Jphi");
+  p.Jpsi = q.at("Jpsi");
+  p.Jtheta = q.at("Jtheta");
+  p.r = q.at("r");
+  p.sigma = q.at("sigma");
+  p.a_phi = q.at("a_phi");
+  p.w_phi = q.at("w_phi");
+  p.a_psi = q.at("a_psi");
+  p.w_psi = q.at("w_psi");
+  p.delta = q.at("delta");
+  validate(p);
+  return p;
 }
 
 ChaplyginBallParams ball_params(const ParamMap& p) {
@@ -219,15 +238,16 @@ void add_mechanics_systems(SystemRegistry& reg) {
                 {"a_phi", d.a_phi, "gait amplitude of phi"},
                 {"w_phi", d.w_phi, "gait frequency of phi"},
                 {"a_psi", d.a_psi, "gait amplitude of psi"},
-                {"w_psi", d.w_psi, "gait frequency of psi"}};
+                {"w_psi", d.w_psi, "gait frequency of psi"},
+                {"delta", d.delta, "paths stop where |cos(phi)| < delta (singular set of D)"}};
     s.coords = snakeboard_coord_names();
     s.base_coords = {"phi", "psi"};
     s.at_coords = {"phi", "psi"};
     s.base = "T^2";
     s.group = "SE(2)";
-    s.simulate_unavailable =
-        "it is not G-Chaplygin (D drops rank where cos(phi) = 0), so the constrained Brownian "
-        "motion of a Chaplygin system does not apply, and no snakeboard SDE is registered";
+    s.simulate = [](const ParamMap& q, const ParamMap& start) {
+      return snakeboard_simulation(snakeboard_params(q), start);
+    };
     reg.add(std::move(s));
   }
   {

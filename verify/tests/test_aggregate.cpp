@@ -370,6 +370,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Family{"claims_mechanics_nh.cpp", "e:C", true},
                       Family{"claims_robot_drift.cpp", "sec5:robot-backward-drift", false},
                       Family{"claims_sg_frame.cpp", "e:SL", false},
+                      Family{"claims_snakeboard.cpp", "e:E[g]", true},
                       Family{"claims_sg_group.cpp", "e:mot-G", false},
                       Family{"claims_sg_reconstruction.cpp", "e:re", true},
                       Family{"claims_sg_reduction.cpp", "prop:S-equiv", true},

@@ -46,6 +46,10 @@ SimulationSpec robot_simulation(const RobotParams& p, const std::vector<std::str
 SimulationSpec rolling_disk_simulation(const RollingDiskParams& p,
                                        const std::vector<std::string>& coords,
                                        const ParamMap& start);
+/// Γ^u of the snakeboard (snakeboard_sde.hpp) from the paper's start
+/// (0, 0, 0, 0, 0.5) overridden by `start`; stopped at |cos φ| < delta.
+struct SnakeboardParams;
+SimulationSpec snakeboard_simulation(const SnakeboardParams& p, const ParamMap& start);
 SimulationSpec random_chaplygin_simulation(std::uint64_t seed, double eps,
                                            const std::vector<std::string>& coords,
                                            const ParamMap& start);

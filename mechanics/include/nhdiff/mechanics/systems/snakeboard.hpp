@@ -40,11 +40,15 @@ struct SnakeboardParams {
   double w_phi = 1.0;
   double a_psi = 0.5;
   double w_psi = 1.0;
+  /// Paths are stopped where |cos φ| < delta (the singular set cos φ = 0,
+  /// where D drops rank and the frame is undefined); ensembles report
+  /// P(τ ≤ t).  Our choice; in (0, 1).
+  double delta = 0.05;
   double K() const { return Jtheta + Jpsi + Jphi; }
 };
 
 inline std::vector<std::string> snakeboard_param_names() {
-  return {"m", "J0", "Jphi", "Jpsi", "Jtheta", "r", "sigma", "a_phi", "w_phi", "a_psi", "w_psi"};
+  return {"m", "J0", "Jphi", "Jpsi", "Jtheta", "r", "sigma", "a_phi", "w_phi", "a_psi", "w_psi", "delta"};
 }
 inline std::vector<std::string> snakeboard_coord_names() { return {"phi", "psi", "x", "y", "theta"}; }
 
@@ -63,7 +67,12 @@ inline void validate(const SnakeboardParams& p) {
   // The (ψ, θ) block [[Jψ, Jψ], [Jψ, K]] is positive definite iff K > Jψ, i.e. Jθ + Jφ > 0.
   if (!(p.Jtheta + p.Jphi > 0.0))
     throw InputError("snakeboard: parameters Jtheta + Jphi must be positive (metric singular)");
-  if (!(p.sigma >= 0.0)) throw InputError("snakeboard: parameter sigma must be non-negative");
+  if (!(p.sigma >= 0.0) || !std::isfinite(p.sigma))
+    throw InputError("snakeboard: parameter sigma must be finite and non-negative");
+  if (!(p.delta > 0.0 && p.delta < 1.0))
+    throw InputError("snakeboard: parameter delta (stopping distance |cos phi| < delta) must lie in (0, 1)");
+  for (double v : {p.a_phi, p.w_phi, p.a_psi, p.w_psi})
+    if (!std::isfinite(v)) throw InputError("snakeboard: gait parameters a_phi w_phi a_psi w_psi must be finite");
 }
 
 /// Distance-like measure of the singular set: |cos φ|.
@@ -148,6 +157,46 @@ struct SnakeboardSystem {
   Mat<S> constraint_forms(const Vec<S>& q) const {
     return snakeboard_forms(p, q, printed_sign);
   }
+  // Symmetry (nh_symmetry.hpp): G = SE(2) acting on the left on (x, y, θ),
+  // (a, b, γ)·(x, y, θ) = (a + x cos γ − y sin γ, b + x sin γ + y cos γ, θ + γ);
+  // Lie-algebra basis (v1, v2, ω) as in geometry::SE2::hat, generators
+  // (E1)_Q = ∂x, (E2)_Q = ∂y, (E3)_Q = −y ∂x + x ∂y + ∂θ.  Base M = T² = (φ, ψ).
+  int dim_group() const { return 3; }
+  template <class S>
+  Mat<S> action_generators(const Vec<S>& q) const {
+    Mat<S> V = Mat<S>::Zero(5, 3);
+    V(2, 0) = S(1.0);
+    V(3, 1) = S(1.0);
+    V(2, 2) = -q(3);
+    V(3, 2) = q(2);
+    V(4, 2) = S(1.0);
+    return V;
+  }
+  std::vector<int> base_indices() const { return {0, 1}; }
 };
+
+/// The constraint forms of a system as an annihilator object for
+/// constrained_diffusion.hpp (dim, rank_codim, operator()).
+template <class Sys>
+struct AnnihilatorOf {
+  const Sys& sys;
+  int dim() const { return sys.dim_q(); }
+  int rank_codim() const { return sys.dim_q() - sys.rank(); }
+  template <class S>
+  Mat<S> operator()(const Vec<S>& q) const {
+    return sys.template constraint_forms<S>(q);
+  }
+};
+
+/// The gait velocities (u_φ'(t), u_ψ'(t)) of u_φ = a_φ sin(ω_φ t),
+/// u_ψ = a_ψ sin(ω_ψ t): the control U = u_φ' ∂φ + u_ψ' ∂ψ on M.
+template <class S>
+Vec<S> snakeboard_gait_velocity(const SnakeboardParams& p, const S& t) {
+  using std::cos;
+  Vec<S> U(2);
+  U(0) = p.a_phi * p.w_phi * cos(p.w_phi * t);
+  U(1) = p.a_psi * p.w_psi * cos(p.w_psi * t);
+  return U;
+}
 
 }  // namespace nhdiff::mechanics

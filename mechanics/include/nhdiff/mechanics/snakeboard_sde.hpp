@@ -1,0 +1,149 @@
+#pragma once
+// The stochastic snakeboard of Section 5.3 as SDEs for the engine.
+//
+//  * Γ^u (e:sb_gamma_u): δΓ = hl_Γ(U(t)) δt + σ Σ_a u_a(Γ) δW^a, with the
+//    printed orthonormal frame (u1, u2, u3) of D (snakeboard_frame_printed;
+//    claim e:sb_cbm checks that it is orthonormal, spans D and has
+//    Π∇_{u_a}u_a = 0, so that constrained Brownian motion needs no drift in
+//    this frame) and the horizontal lift of nh_symmetry.hpp (generic, not the
+//    printed closed form).
+//  * The joint state used for e:Z and the report (dimension 19):
+//      x[0..4]   Γ^u,
+//      x[5..9]   X^h: δX^h = hl_{X^h}(U) δt + σ (u1 δW¹ + u2 δW²)(X^h),
+//      x[10..15] the top two rows of Ĝ = E[g^X_t | X], the mean
+//                reconstruction of prop:mean-re along this path of X^h:
+//                Ĝ' = Ĝ M(t, X^h), M = A(hl U) + ½ Σ_a (σ A(u_a))^ ²
+//                (A the connection form, ^ the hat map of SE(2); Ĝ is an
+//                affine 3×3 matrix, not necessarily in SE(2)),
+//      x[16..18] (a, b, γ) of the printed ODE e:E[g] (for the power of the
+//                check against the print).
+//    Γ^u and X^h share W¹ and W², so φ and ψ agree (to rounding) and
+//    Γ^u_t = g_t · X^h_t holds pathwise in the limit h → 0 (common random
+//    numbers: Γ − Z has only the W³ fluctuations).
+//  The singular set cos φ = 0 (D drops rank, and the frame is not defined)
+//  is not crossed: paths are stopped at |cos φ| < delta (in_domain), and
+//  ensembles report P(τ ≤ t).
+#include <cmath>
+
+#include "nhdiff/geometry/lie_group.hpp"
+#include "nhdiff/geometry/linalg.hpp"
+#include "nhdiff/mechanics/nh_symmetry.hpp"
+#include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "nhdiff/stochastic/sde.hpp"
+
+namespace nhdiff::mechanics {
+
+/// M(t, h) = A_h(hl_h U(t)) + ½ Σ_a (σ A_h(u_a(h)))^ ² (3×3, last row 0):
+/// the generator of the mean reconstruction ODE c' = c M (prop:mean-re) for
+/// the snakeboard, at the horizontal point h.
+template <class S>
+Mat<S> snakeboard_mean_generator(const SnakeboardParams& p, const S& t, const Vec<S>& h) {
+  SnakeboardSystem sys{p};
+  geometry::lie::SE2 G;
+  Mat<S> A = nh_connection_matrix<S>(sys, h);
+  Mat<S> U = snakeboard_frame_printed(p, h);
+  Vec<S> v0 = nh_horizontal_lift<S>(sys, h, snakeboard_gait_velocity(p, t));
+  Mat<S> M = G.template hat<S>(Vec<S>(A * v0));
+  for (int a = 0; a < 3; ++a) {
+    Mat<S> X = G.template hat<S>(Vec<S>(p.sigma * (A * Vec<S>(U.col(a)))));
+    M += 0.5 * X * X;
+  }
+  return M;
+}
+
+/// The printed right-hand side of e:E[g] for (a_t, b_t, γ_t) at the
+/// horizontal point h.  `literal` evaluates the second row's b(φ_t, ψ_t) as
+/// printed (b at θ := ψ); otherwise b(φ_t, θ_t) as in the first row.
+template <class S>
+Vec<S> snakeboard_mean_printed_rhs(const SnakeboardParams& p, const Vec<S>& h, const Vec<S>& abg,
+                                   bool literal = false) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  Vec<S> s = snakeboard_s(p, h);
+  Vec<S> hl = h;
+  hl(4) = h(1);
+  const S b2 = literal ? S(snakeboard_s(p, hl)(3)) : s(3);
+  const S a = s(2), b = s(3), c = s(4);
+  const S eps = p.m * (a * a + b * b) + p.K() * c * c;
+  const S k = p.sigma * p.sigma * c / (2.0 * sqrt(eps));
+  const S x = h(2), y = h(3), g = abg(2);
+  Vec<S> out(3);
+  out(0) = k * (-(a + y * c) * sin(g) - (b - x * c) * cos(g));
+  out(1) = k * ((a + y * c) * cos(g) - (b2 - x * c) * sin(g));
+  out(2) = S(0.0);
+  return out;
+}
+
+/// Drift and noise of Γ^u (dimension 5, three noises, Stratonovich).
+struct SnakeboardGammaDrift {
+  SnakeboardParams p;
+  template <class S>
+  Vec<S> operator()(const S& t, const Vec<S>& q) const {
+    return nh_horizontal_lift<S>(SnakeboardSystem{p}, q, snakeboard_gait_velocity(p, t));
+  }
+};
+struct SnakeboardGammaNoise {
+  SnakeboardParams p;
+  template <class S>
+  Mat<S> operator()(const S&, const Vec<S>& q) const {
+    return Mat<S>(p.sigma * snakeboard_frame_printed(p, q));
+  }
+};
+
+inline constexpr int kSnakeboardJointDim = 19;
+
+struct SnakeboardJointDrift {
+  SnakeboardParams p;
+  template <class S>
+  Vec<S> operator()(const S& t, const Vec<S>& x) const {
+    SnakeboardSystem sys{p};
+    Vec<S> U = snakeboard_gait_velocity(p, t);
+    Vec<S> q = x.head(5), h = x.segment(5, 5);
+    Vec<S> out = Vec<S>::Zero(kSnakeboardJointDim);
+    out.head(5) = nh_horizontal_lift<S>(sys, q, U);
+    out.segment(5, 5) = nh_horizontal_lift<S>(sys, h, U);
+    Mat<S> G = Mat<S>::Identity(3, 3);
+    for (int j = 0; j < 3; ++j) {
+      G(0, j) = x(10 + j);
+      G(1, j) = x(13 + j);
+    }
+    Mat<S> dG = G * snakeboard_mean_generator(p, t, h);
+    for (int j = 0; j < 3; ++j) {
+      out(10 + j) = dG(0, j);
+      out(13 + j) = dG(1, j);
+    }
+    out.tail(3) = snakeboard_mean_printed_rhs(p, h, Vec<S>(x.tail(3)));
+    return out;
+  }
+};
+struct SnakeboardJointNoise {
+  SnakeboardParams p;
+  template <class S>
+  Mat<S> operator()(const S&, const Vec<S>& x) const {
+    Mat<S> B = Mat<S>::Zero(kSnakeboardJointDim, 3);
+    B.topRows(5) = p.sigma * snakeboard_frame_printed(p, Vec<S>(x.head(5)));
+    Mat<S> Uh = snakeboard_frame_printed(p, Vec<S>(x.segment(5, 5)));
+    B.block(5, 0, 5, 2) = p.sigma * Uh.leftCols(2);
+    return B;
+  }
+};
+
+/// The start of the joint state for Γ^u_0 = X^h_0 = q0, Ĝ_0 = e, (a, b, γ) = 0.
+inline VecX snakeboard_joint_start(const VecX& q0) {
+  VecX x = VecX::Zero(kSnakeboardJointDim);
+  x.head(5) = q0;
+  x.segment(5, 5) = q0;
+  x(10) = 1.0;
+  x(14) = 1.0;
+  return x;
+}
+
+/// Type-erased systems (mechanics/src/snakeboard_sde.cpp; one TU so the AD
+/// instantiations compile once).  Both stop a path at |cos φ| < p.delta.
+stochastic::System snakeboard_gamma_system(const SnakeboardParams& p);
+stochastic::System snakeboard_joint_system(const SnakeboardParams& p);
+/// The paper's start q0 = (0, 0, 0, 0, 0.5).
+VecX snakeboard_default_start();
+
+}  // namespace nhdiff::mechanics

@@ -1,0 +1,135 @@
+// The snakeboard's principal connection (nh_symmetry.hpp) and its SDEs
+// (snakeboard_sde.hpp).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "nhdiff/mechanics/simulation.hpp"
+#include "nhdiff/mechanics/snakeboard_sde.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/stochastic/schemes.hpp"
+
+namespace {
+
+using namespace nhdiff;
+using namespace nhdiff::mechanics;
+
+struct Point {
+  SnakeboardParams p;
+  VecX q;
+};
+
+Point random_point(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(-3.2, 3.2), F(0.5, 2.0);
+  Point pt;
+  pt.p.m *= F(rng);
+  pt.p.Jpsi *= F(rng);
+  pt.p.Jtheta *= F(rng);
+  pt.p.r *= F(rng);
+  pt.q.resize(5);
+  do {
+    for (int i = 0; i < 5; ++i) pt.q(i) = U(rng);
+  } while (snakeboard_singular_distance(pt.q) < 0.1);
+  return pt;
+}
+
+// The generic lift (minimum-norm KKT solve) is the paper's closed form
+// hl(∂φ) = ∂φ, hl(∂ψ) = ∂ψ − Jψ (c/ε) s (Section 5.3, before e:sb_gamma_u).
+TEST(SnakeboardConnection, GenericLiftIsThePrintedLift) {
+  std::mt19937_64 rng(11);
+  for (int k = 0; k < 50; ++k) {
+    Point pt = random_point(rng);
+    MatX H = nh_horizontal_lift_matrix<double>(SnakeboardSystem{pt.p}, pt.q);
+    VecX s = snakeboard_s(pt.p, pt.q);
+    const double eps = pt.p.m * (s(2) * s(2) + s(3) * s(3)) + pt.p.K() * s(4) * s(4);
+    VecX e0 = VecX::Unit(5, 0), h1 = VecX::Unit(5, 1) - pt.p.Jpsi * s(4) / eps * s;
+    EXPECT_LT((H.col(0) - e0).norm(), 1e-12);
+    EXPECT_LT((H.col(1) - h1).norm(), 1e-12);
+    // The lift is in D.
+    EXPECT_LT((snakeboard_forms(pt.p, pt.q) * H).norm(), 1e-12);
+  }
+}
+
+// A reproduces the generators (A(ξ_Q) = ξ) and kills the horizontal frame.
+TEST(SnakeboardConnection, ConnectionFormReproducesGeneratorsAndKillsHorizontalFields) {
+  std::mt19937_64 rng(12);
+  for (int k = 0; k < 50; ++k) {
+    Point pt = random_point(rng);
+    SnakeboardSystem sys{pt.p};
+    MatX A = nh_connection_matrix<double>(sys, pt.q);
+    MatX V = sys.action_generators<double>(pt.q);
+    EXPECT_LT((A * V - MatX::Identity(3, 3)).norm(), 1e-12);
+    MatX U = snakeboard_frame_printed(pt.p, pt.q);
+    EXPECT_LT((A * U.leftCols(2)).norm(), 1e-12);
+    // u3 is vertical: (A u3)_Q = u3.
+    EXPECT_LT((V * (A * U.col(2)) - U.col(2)).norm(), 1e-12);
+  }
+}
+
+// The mean generator has the derived closed form σ²/(2ε)[[−c², 0, −c(b − xc)],
+// [0, −c², c(a + yc)], [0, 0, 0]] (a mutant with the printed 1/√ε, or without
+// the rotation block, fails).
+TEST(SnakeboardConnection, MeanGeneratorClosedForm) {
+  std::mt19937_64 rng(13);
+  for (int k = 0; k < 50; ++k) {
+    Point pt = random_point(rng);
+    pt.p.sigma = 0.7;
+    MatX M = snakeboard_mean_generator(pt.p, 0.3, pt.q);
+    VecX s = snakeboard_s(pt.p, pt.q);
+    const double a = s(2), b = s(3), c = s(4), x = pt.q(2), y = pt.q(3);
+    const double eps = pt.p.m * (a * a + b * b) + pt.p.K() * c * c;
+    MatX Mc = MatX::Zero(3, 3);
+    Mc(0, 0) = Mc(1, 1) = -c * c;
+    Mc(0, 2) = -c * (b - x * c);
+    Mc(1, 2) = c * (a + y * c);
+    Mc *= 0.49 / (2.0 * eps);
+    EXPECT_LT((M - Mc).norm(), 1e-11 * (1.0 + Mc.norm()));
+  }
+}
+
+// Γ^u and X^h share φ and ψ (same W¹, W²) and Γ^u starts on X^h.
+TEST(SnakeboardSde, JointStateSharesTheBaseAndStopsAtTheSingularSet) {
+  SnakeboardParams p;
+  p.sigma = 0.5;
+  auto sys = snakeboard_joint_system(p);
+  auto scheme = stochastic::make_scheme("euler-heun");
+  stochastic::EnsembleOptions o;
+  o.paths = 200;
+  o.steps = 40;
+  o.t_end = 2.0;
+  o.seed = 5;
+  o.observe_dim = 3;
+  o.observe = [](double, const VecX& x, VecX& y) {
+    y.resize(3);
+    y << std::abs(x(0) - x(5)) + std::abs(x(1) - x(6)), std::abs(std::cos(x(0))), x.allFinite() ? 0.0 : 1.0;
+  };
+  auto r = stochastic::run_ensemble(sys, *scheme, snakeboard_joint_start(snakeboard_default_start()), o);
+  // Equal up to the rounding of the two KKT solves (φ-, ψ-rows of hl(U) are
+  // 1 to ~1e-16 at different points), accumulated over 40 steps.
+  EXPECT_LT(r.mean(0, 0), 1e-13);
+  EXPECT_EQ(r.mean(0, 2), 0.0);
+  EXPECT_GE(r.mean(0, 1), p.delta);  // survivors are away from cos φ = 0
+  // At σ = 0.5 the axle angle reaches the singular set on some paths.
+  EXPECT_GT(r.p_stopped(0), 0.0);
+  EXPECT_TRUE(std::isfinite(r.p_stopped_stderr(0)));
+}
+
+TEST(SnakeboardSde, BadInputIsNamed) {
+  SnakeboardParams p;
+  p.delta = 0.0;
+  try {
+    snakeboard_gamma_system(p);
+    FAIL() << "delta = 0 accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("delta"), std::string::npos) << e.what();
+  }
+  try {
+    snakeboard_simulation(SnakeboardParams{}, {{"phi", M_PI / 2}});
+    FAIL() << "start on the singular set accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("phi"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace

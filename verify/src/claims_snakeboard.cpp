@@ -1,0 +1,495 @@
+// Checks of the stochastic snakeboard (paper Section 5.3): e:sb_X, e:XIto,
+// e:E[g] and e:Z.
+//
+// Everything is derived from the general machinery, never from the printed
+// closed forms:
+//  * the generator of constrained Brownian motion in frame-free form
+//    (constrained_diffusion.hpp, constrained_generator_hessian, in two
+//    different orthonormal bases of T_qQ), times σ², plus the control
+//    hl(U): its action on functions of (φ, ψ) gives the drift and diffusion
+//    matrix of X = π∘Γ^u (e:sb_X);
+//  * the horizontal lift hl of the principal connection with horizontal
+//    space D ∩ (D ∩ V)^⊥ (nh_symmetry.hpp, a minimum-norm KKT solve): the
+//    horizontal lift of a diffusion with generator ½a^{ij}∂_i∂_j + b^i∂_i is
+//    L^h = ½a^{ij}H_iH_j + b^iH_i (H_i = hl(∂_i); the first-order terms of
+//    a Stratonovich representation lift with hl because the coefficients
+//    are basic), so the Itô drift of X^h is b^iH_i + ½a^{ij}(DH_j)H_i, by
+//    AD (e:XIto);
+//  * the connection form A of the same connection and prop:mean-re
+//    (c' = c(A(V_0) + ½Σ_a A(V_a)²) in the matrix representation of SE(2)),
+//    snakeboard_mean_generator (e:E[g]);
+//  * Monte Carlo of Γ^u and of (X^h, E[g|X]) with common random numbers
+//    through the shipped engine (snakeboard_joint_system, run_ensemble):
+//    E[Γ_t] = E[E[g_t|X]·X^h_t] in homogeneous coordinates (e:Z).
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "eigen_reduce.hpp"
+#include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/linalg.hpp"
+#include "nhdiff/mechanics/constrained_diffusion.hpp"
+#include "nhdiff/mechanics/nh_symmetry.hpp"
+#include "nhdiff/mechanics/snakeboard_sde.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/stochastic/schemes.hpp"
+#include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/registry.hpp"
+
+namespace nhdiff::verify {
+namespace {
+
+using namespace nhdiff::mechanics;
+
+std::string seed_str(const Context& ctx) {
+  std::ostringstream os;
+  os << "seed " << ctx.seed << (ctx.quick ? ", quick mode" : ", full mode");
+  return os.str();
+}
+
+// Sample points keep |cos φ| ≥ 0.1: the connection and the frame are smooth
+// there, and the KKT matrix of the lift has condition number ≲ 1e3.
+constexpr double kDelta = 0.1;
+
+struct Sample {
+  SnakeboardParams p;
+  VecX q;
+  double t = 0.0;
+};
+
+Sample random_sample(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(-3.2, 3.2), F(0.5, 2.0), S(0.05, 1.0), T(0.0, 10.0);
+  Sample s;
+  s.p.m *= F(rng);
+  s.p.Jphi *= F(rng);
+  s.p.Jpsi *= F(rng);
+  s.p.Jtheta *= F(rng);
+  s.p.r *= F(rng);
+  s.p.sigma = S(rng);
+  s.p.a_phi *= F(rng);
+  s.p.w_phi *= F(rng);
+  s.p.a_psi *= F(rng);
+  s.p.w_psi *= F(rng);
+  s.q.resize(5);
+  do {
+    for (int i = 0; i < 5; ++i) s.q(i) = U(rng);
+  } while (snakeboard_singular_distance(s.q) < kDelta);
+  s.t = T(rng);
+  return s;
+}
+
+// A μ-orthonormal basis of T_qQ: L^{-T} of μ = LLᵀ, rotated by O.
+MatX orthonormal_basis(const MatX& mu, const MatX& O) {
+  MatX L = linalg::cholesky(mu);
+  MatX Linv = linalg::lower_solve(L, MatX::Identity(mu.rows(), mu.cols()));
+  return Linv.transpose() * O;
+}
+
+MatX random_rotation(std::mt19937_64& rng, int n) {
+  std::normal_distribution<double> N(0.0, 1.0);
+  MatX A(n, n);
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) A(i, j) = N(rng);
+  Eigen::HouseholderQR<MatX> qr(A);
+  return qr.householderQ();
+}
+
+// The drift b (2) and diffusion matrix a (2×2) of X = π∘Γ^u at q, from the
+// generator σ²A_nh + hl(U) of Γ^u applied to (φ, ψ) and to centred
+// products, with A_nh the frame-free constrained generator in the basis u.
+struct BaseGenerator {
+  VecX b;
+  MatX a;
+};
+BaseGenerator projected_generator(const SnakeboardParams& p, const VecX& q, double t, const MatX& u) {
+  SnakeboardSystem sys{p};
+  SnakeboardMetric g{p};
+  AnnihilatorOf<SnakeboardSystem> al{sys};
+  const double s2 = p.sigma * p.sigma;
+  VecX U = snakeboard_gait_velocity(p, t);
+  VecX hlU = nh_horizontal_lift<double>(sys, q, U);
+  BaseGenerator G;
+  G.b.resize(2);
+  G.a.resize(2, 2);
+  for (int i = 0; i < 2; ++i) {
+    auto fi = [i](const auto& r) { return r(i); };
+    G.b(i) = s2 * constrained_generator_hessian(g, al, fi, q, u) + hlU(i);
+    for (int j = 0; j < 2; ++j) {
+      auto fij = [i, j, &q](const auto& r) { return (r(i) - q(i)) * (r(j) - q(j)); };
+      G.a(i, j) = s2 * constrained_generator_hessian(g, al, fij, q, u);
+    }
+  }
+  return G;
+}
+
+struct Closed {
+  double a, b, c, eps, eta, dth_a, dth_b;
+};
+Closed closed_forms(const SnakeboardParams& p, const VecX& q) {
+  VecX sv = snakeboard_s(p, q);
+  MatX Ds = ad::jacobian([&](const auto& y) { return snakeboard_s(p, y); }, q);
+  Closed c;
+  c.a = sv(2);
+  c.b = sv(3);
+  c.c = sv(4);
+  c.eps = p.m * (c.a * c.a + c.b * c.b) + p.K() * c.c * c.c;
+  c.eta = p.Jpsi * (1.0 - p.Jpsi * c.c * c.c / c.eps);
+  c.dth_a = Ds(2, 4);
+  c.dth_b = Ds(3, 4);
+  return c;
+}
+
+// ------------------------------------------------------------------ e:sb_X
+Result check_sb_X(const Context& ctx) {
+  auto rng = ctx.rng();
+  const int npts = ctx.quick ? 60 : 400;
+  auto res = Extremum::max("derived vs corrected (drift, diffusion)");
+  auto frame = Extremum::max("generator in two bases");
+  auto lift = Extremum::max("|T pi hl(U) - U|");
+  auto basic = Extremum::max("fibre dependence of the projected generator");
+  auto gap = Extremum::min("relative gap of the printed diffusion", 1e300);
+  auto gap_sigma = Extremum::min("relative gap of the print when sigma = 1", 1e300);
+  for (int k = 0; k < npts; ++k) {
+    Sample s = random_sample(rng);
+    SnakeboardMetric g{s.p};
+    MatX mu = g(s.q);
+    BaseGenerator G1 = projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, MatX::Identity(5, 5)));
+    BaseGenerator G2 = projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, random_rotation(rng, 5)));
+    frame.add(max_abs(G1.b - G2.b) + max_abs(G1.a - G2.a));
+    // The same base point, another point of the fibre (x, y, θ moved): the
+    // projected generator must not change (it is a diffusion on M).
+    VecX q2 = s.q;
+    q2(2) += 1.3;
+    q2(3) -= 0.7;
+    q2(4) += 0.9;
+    if (snakeboard_singular_distance(q2) >= kDelta) {
+      BaseGenerator G3 = projected_generator(s.p, q2, s.t, orthonormal_basis(g(q2), MatX::Identity(5, 5)));
+      basic.add(max_abs(G1.b - G3.b) + max_abs(G1.a - G3.a));
+    }
+    SnakeboardSystem sys{s.p};
+    VecX U = snakeboard_gait_velocity(s.p, s.t);
+    lift.add(max_abs(VecX(nh_horizontal_lift<double>(sys, s.q, U).head(2)) - U));
+    const Closed c = closed_forms(s.p, s.q);
+    const double s2 = s.p.sigma * s.p.sigma;
+    // Corrected e:sb_X: δX = U δt + σ Jφ^{-1/2} δW¹ ∂φ + σ η^{-1/2} δW² ∂ψ
+    // (no Itô correction: the ψ-noise depends on φ only).
+    MatX a_c = MatX::Zero(2, 2);
+    a_c(0, 0) = s2 / s.p.Jphi;
+    a_c(1, 1) = s2 / c.eta;
+    const double scale = max_abs(a_c) + max_abs(U);
+    res.add((max_abs(G1.b - U) + max_abs(G1.a - a_c)) / scale);
+    // Printed: Jψ^{-1/2} δW¹ ∂φ + η^{-1/2} δW² ∂ψ, no σ.
+    MatX a_p = MatX::Zero(2, 2);
+    a_p(0, 0) = 1.0 / s.p.Jpsi;
+    a_p(1, 1) = 1.0 / c.eta;
+    gap.add(max_abs(a_p - G1.a) / max_abs(G1.a));
+    // Even at σ = 1 the print is wrong unless Jφ = Jψ.
+    gap_sigma.add(std::abs(1.0 / s.p.Jpsi - 1.0 / s.p.Jphi) * s.p.Jphi);
+  }
+  std::ostringstream os;
+  os << npts << " random (parameters, gait, sigma in [0.05, 1], t in [0, 10], q with |cos phi| >= " << kDelta
+     << "), " << seed_str(ctx)
+     << ". Derived from the frame-free generator of constrained Brownian motion (times sigma^2) plus hl(U) applied"
+        " to phi, psi and centred products: drift U, diffusion diag(sigma^2/Jphi, sigma^2/eta(phi)); relative "
+        "residual against that (corrected) form "
+     << res << "; same generator in two orthonormal bases " << frame << "; fibre independence " << basic
+     << "; |T pi hl(U) - U| " << lift << ". The printed equation has the noise J_psi^{-1/2} dW^1 d_phi + "
+        "eta^{-1/2} dW^2 d_psi without sigma: relative gap of its diffusion matrix >= "
+     << gap << " at every point; with sigma = 1 it would still be wrong by |1/Jpsi - 1/Jphi| Jphi >= " << gap_sigma
+     << ". Tolerance 1e-10 relative (AD second derivatives of O(1) trigonometric data, KKT solve of condition"
+        " <= 1e3 at |cos phi| >= 0.1, times 1e-16 rounding, with margin).";
+  const double r = max_of({res, frame, basic, lift});
+  if (!(gap.value() > 1e-3)) return identity_result(1.0, 0.0, os.str() + " THE PRINT AGREES?");
+  return identity_result(r, 1e-10, os.str(), /*corrected=*/true);
+}
+
+// ------------------------------------------------------------------ e:XIto
+Result check_XIto(const Context& ctx) {
+  auto rng = ctx.rng();
+  const int npts = ctx.quick ? 60 : 400;
+  auto res_drift = Extremum::max("Ito drift: derived vs corrected");
+  auto res_diff = Extremum::max("diffusion: derived vs sigma^2 (u1 u1^T + u2 u2^T)");
+  auto res_engine = Extremum::max("Ito drift of the shipped X^h equation vs derived");
+  auto gap = Extremum::min("relative gap of the printed Ito drift", 1e300);
+  auto relgap_term = Extremum::min("printed sigma^2 term / derived", 1e300);
+  auto relgap_term_max = Extremum::max("printed sigma^2 term / derived");
+  for (int k = 0; k < npts; ++k) {
+    Sample s = random_sample(rng);
+    SnakeboardSystem sys{s.p};
+    SnakeboardMetric g{s.p};
+    const MatX mu = g(s.q);
+    BaseGenerator G = projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, random_rotation(rng, 5)));
+    MatX H = nh_horizontal_lift_matrix<double>(sys, s.q);  // 5×2
+    // (DH_j)[H_i] by AD of q ↦ vec H(q).
+    auto vecH = [&](const auto& y) {
+      using S = typename std::decay_t<decltype(y)>::Scalar;
+      Mat<S> Hy = nh_horizontal_lift_matrix<S>(sys, y);
+      Vec<S> v(10);
+      for (int j = 0; j < 2; ++j) v.segment(5 * j, 5) = Hy.col(j);
+      return v;
+    };
+    MatX J = ad::jacobian(vecH, s.q);  // 10×5
+    VecX drift = H * G.b;
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j) drift += 0.5 * G.a(i, j) * (J.middleRows(5 * j, 5) * H.col(i));
+    MatX diff = H * G.a * H.transpose();
+    // Printed (and corrected) closed forms.
+    const Closed c = closed_forms(s.p, s.q);
+    const VecX U = snakeboard_gait_velocity(s.p, s.t);
+    const double s2 = s.p.sigma * s.p.sigma;
+    auto closed = [&](double coef) {
+      VecX d(5);
+      d(0) = U(0);
+      d(1) = U(1);
+      d(2) = -s.p.Jpsi * c.a * c.c / c.eps * U(1) + coef * c.dth_a;
+      d(3) = -s.p.Jpsi * c.b * c.c / c.eps * U(1) + coef * c.dth_b;
+      d(4) = -s.p.Jpsi * c.c * c.c / c.eps * U(1);
+      return d;
+    };
+    const double printed_coef = s2 * c.c * c.c * c.c / (2.0 * c.eta * c.eps * c.eps);
+    const double corrected_coef = s.p.Jpsi * s.p.Jpsi * printed_coef;
+    VecX d_c = closed(corrected_coef), d_p = closed(printed_coef);
+    const double scale = max_abs(d_c) + max_abs(diff);
+    res_drift.add(max_abs(drift - d_c) / scale);
+    MatX Uf = snakeboard_frame_printed(s.p, s.q);
+    res_diff.add(max_abs(diff - s2 * Uf.leftCols(2) * Uf.leftCols(2).transpose()) / scale);
+    gap.add(max_abs(d_p - drift) / scale);
+    if (std::abs(corrected_coef * c.dth_a) + std::abs(corrected_coef * c.dth_b) > 1e-8) {
+      relgap_term.add(printed_coef / corrected_coef);
+      relgap_term_max.add(printed_coef / corrected_coef);
+    }
+    // The shipped X^h equation (rows 5..9 of snakeboard_joint_system's
+    // drift and noise): its Itô drift is the Stratonovich drift + ½ΣDX_iX_i.
+    auto sde = stochastic::make_sde(kSnakeboardJointDim, 3, stochastic::NoiseClass::general,
+                                    stochastic::Calculus::stratonovich, SnakeboardJointDrift{s.p},
+                                    SnakeboardJointNoise{s.p});
+    VecX x = snakeboard_joint_start(s.q);
+    VecX ito = sde.drift(s.t, x) + stochastic::stratonovich_correction(sde, s.t, x);
+    res_engine.add(max_abs(VecX(ito.segment(5, 5)) - drift) / scale);
+  }
+  std::ostringstream os;
+  os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta << "), " << seed_str(ctx)
+     << ". Ito drift of X^h = b^i H_i + 1/2 a^ij (DH_j) H_i from the derived generator of X (e:sb_X) and the "
+        "generic horizontal lift H_i = hl(d_i) (AD): relative residual against the corrected closed form "
+     << res_drift << "; diffusion vs sigma^2(u1 u1^T + u2 u2^T) of the printed frame " << res_diff
+     << "; the shipped X^h equation (snakeboard_joint_system, Stratonovich + AD correction) " << res_engine
+     << ". The printed sigma^2 term c^3/(2 eta eps^2) d_theta a (and d_theta b) lacks the factor Jpsi^2 of "
+        "nabla_u2 u2 (which the paper prints correctly): printed/derived coefficient in ["
+     << relgap_term << ", " << relgap_term_max << "] = 1/Jpsi^2; relative gap of the printed drift up to "
+     << "min over points " << gap
+     << " (zero only where d_theta a = d_theta b = 0). Tolerance 1e-10 relative (AD, KKT solve, rounding).";
+  const double r = max_of({res_drift, res_diff, res_engine});
+  // The print must be wrong somewhere: the ratio printed/derived = 1/Jpsi^2 ≠ 1.
+  if (!(std::abs(relgap_term.value() - 1.0) > 1e-3)) return identity_result(1.0, 0.0, os.str() + " PRINT AGREES?");
+  return identity_result(r, 1e-10, os.str(), /*corrected=*/true);
+}
+
+// ------------------------------------------------------------------ e:E[g]
+Result check_Eg(const Context& ctx) {
+  auto rng = ctx.rng();
+  std::uniform_real_distribution<double> Ug(-3.0, 3.0);
+  const int npts = ctx.quick ? 150 : 1000;
+  auto res_struct = Extremum::max("connection: A u1, A u2, (A u3)_Q - u3, A V - I");
+  auto res = Extremum::max("derived vs corrected closed form");
+  auto gap = Extremum::min("relative gap of the printed derivative", 1e300);
+  auto trans_ratio = Extremum::max("|printed translation / derived translation - sqrt(eps)|");
+  auto rot_rate = Extremum::max("rotation block decay rate sigma^2 c^2/(2 eps)");
+  auto literal_gap = Extremum::max("literal b(phi, psi) vs b(phi, theta)");
+  for (int k = 0; k < npts; ++k) {
+    Sample s = random_sample(rng);
+    SnakeboardSystem sys{s.p};
+    MatX A = nh_connection_matrix<double>(sys, s.q);
+    MatX Uf = snakeboard_frame_printed(s.p, s.q);
+    MatX V = sys.action_generators<double>(s.q);
+    res_struct.add(max_abs(A * Uf.col(0)) + max_abs(A * Uf.col(1)) + max_abs(V * (A * Uf.col(2)) - Uf.col(2)) +
+                   max_abs(A * V - MatX::Identity(3, 3)));
+    MatX M = snakeboard_mean_generator(s.p, s.t, s.q);
+    VecX abg(3);
+    abg << Ug(rng), Ug(rng), Ug(rng);
+    MatX g0 = MatX::Identity(3, 3);
+    g0(0, 0) = std::cos(abg(2));
+    g0(0, 1) = -std::sin(abg(2));
+    g0(1, 0) = std::sin(abg(2));
+    g0(1, 1) = std::cos(abg(2));
+    g0(0, 2) = abg(0);
+    g0(1, 2) = abg(1);
+    MatX dg = g0 * M;  // d/dt E[g] at E[g] = g0
+    const Closed c = closed_forms(s.p, s.q);
+    const double s2 = s.p.sigma * s.p.sigma, x = s.q(2), y = s.q(3);
+    MatX Mc = MatX::Zero(3, 3);
+    Mc(0, 0) = Mc(1, 1) = -c.c * c.c;
+    Mc(0, 2) = -c.c * (c.b - x * c.c);
+    Mc(1, 2) = c.c * (c.a + y * c.c);
+    Mc *= s2 / (2.0 * c.eps);
+    const double scale = max_abs(dg) + s2;
+    res.add(max_abs(dg - g0 * Mc) / scale);
+    VecX pr = snakeboard_mean_printed_rhs(s.p, s.q, abg);
+    MatX dp = MatX::Zero(3, 3);
+    dp(0, 0) = -std::sin(abg(2)) * pr(2);
+    dp(0, 1) = -std::cos(abg(2)) * pr(2);
+    dp(1, 0) = std::cos(abg(2)) * pr(2);
+    dp(1, 1) = -std::sin(abg(2)) * pr(2);
+    dp(0, 2) = pr(0);
+    dp(1, 2) = pr(1);
+    gap.add(max_abs(dp - dg) / scale);
+    // The printed translation is the derived one times sqrt(eps).
+    VecX td = dg.block(0, 2, 2, 1);
+    if (td.norm() > 1e-6) trans_ratio.add((pr.head(2) - std::sqrt(c.eps) * td).norm() / td.norm());
+    rot_rate.add(s2 * c.c * c.c / (2.0 * c.eps));
+    literal_gap.add(max_abs(snakeboard_mean_printed_rhs(s.p, s.q, abg, true) - pr));
+  }
+  std::ostringstream os;
+  os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta
+     << ", E[g] = (a, b, gamma) in SE(2)), " << seed_str(ctx)
+     << ". Generic connection form of H = D cap (D cap V)^perp: |A u1| + |A u2| + |(A u3)_Q - u3| + |A V - I| <= "
+     << res_struct
+     << " (the printed u1, u2 are horizontal, u3 vertical). prop:mean-re: d/dt E[g] = E[g](A(hl U) + 1/2 sum_a "
+        "(sigma A u_a)^2) = E[g] sigma^2/(2 eps) [[-c^2, 0, -c(b - x c)], [0, -c^2, c(a + y c)], [0, 0, 0]]: "
+        "relative residual of the generic derivation against this closed form "
+     << res << ". The print differs by relative " << gap
+     << " at least: (i) its translation rows carry sigma^2 c/(2 sqrt(eps)) instead of sigma^2 c/(2 eps) "
+        "(printed = sqrt(eps) x derived, residual "
+     << trans_ratio << "); (ii) it sets d gamma/dt = 0 and keeps E[g] in SE(2), but the linear part of E[g] "
+        "contracts at the rate sigma^2 c^2/(2 eps) (up to "
+     << rot_rate << " here), so E[g] leaves SE(2) and the (a, b, gamma) parametrisation cannot hold it; (iii) "
+        "the second row's b(phi_t, psi_t) is a misprint for b(phi_t, theta_t) (the literal reading changes the "
+        "value by up to "
+     << literal_gap
+     << "). The Monte Carlo of e:Z checks the derived ODE. Tolerance 1e-10 relative (KKT solves, rounding).";
+  const double r = max_of({res, res_struct, trans_ratio});
+  if (!(gap.value() > 1e-6)) return identity_result(1.0, 0.0, os.str() + " PRINT AGREES?");
+  return identity_result(r, 1e-10, os.str(), /*corrected=*/true);
+}
+
+// ------------------------------------------------------------------ e:Z
+// Observables of the joint state: 0,1 Γ − Z; 2,3 Γ − Z_printed; 4,5 Γ − X^h
+// (E[g] = e); 6,7 Γ (x, y); 8,9 Z (x, y).
+void observe_joint(double, const VecX& x, VecX& y) {
+  y.resize(10);
+  const double xh = x(7), yh = x(8);
+  const double zx = x(10) * xh + x(11) * yh + x(12), zy = x(13) * xh + x(14) * yh + x(15);
+  const double ga = x(18);
+  const double px = std::cos(ga) * xh - std::sin(ga) * yh + x(16), py = std::sin(ga) * xh + std::cos(ga) * yh + x(17);
+  y << x(2) - zx, x(3) - zy, x(2) - px, x(3) - py, x(2) - xh, x(3) - yh, x(2), x(3), zx, zy;
+}
+
+Result check_Z(const Context& ctx) {
+  SnakeboardParams p;  // built-in defaults
+  p.sigma = 0.3;
+  VecX q0(5);
+  q0 << 0.0, 0.0, 3.0, -2.0, 0.5;  // away from the origin: see the detail
+  const stochastic::System sys = snakeboard_joint_system(p);
+  const auto scheme = stochastic::make_scheme("euler-heun");
+  stochastic::EnsembleOptions o;
+  // ~16 µs per path-step (three KKT lifts and a connection form per drift
+  // call): quick 2000 x 150 path-steps ≈ 5 s on one core.
+  o.paths = ctx.quick ? 2000 : 20000;
+  const int steps = ctx.quick ? 50 : 100;
+  o.t_end = ctx.quick ? 2.0 : 4.0;
+  for (int i = 1; i <= 4; ++i) o.times.push_back(o.t_end * i / 4.0);
+  o.observe = observe_joint;
+  o.observe_dim = 10;
+  o.threads = 0;
+  o.seed = ctx.seed;
+  o.steps = 2 * steps;
+  const auto fine = stochastic::run_ensemble(sys, *scheme, snakeboard_joint_start(q0), o);
+  o.steps = steps;
+  o.seed = ctx.seed ^ 0x9e3779b97f4a7c15ULL;
+  const auto coarse = stochastic::run_ensemble(sys, *scheme, snakeboard_joint_start(q0), o);
+  const double k = 4.0;
+  auto worst = Extremum::max("|E[Gamma - Z]| / (k se + bias)");
+  auto bias_max = Extremum::max("bias budget");
+  auto se_max = Extremum::max("se of Gamma - Z");
+  auto pw_printed = Extremum::max("|E[Gamma - Z_printed]| / se");
+  auto pw_naive = Extremum::max("|E[Gamma - X^h]| / se");
+  double w_est = 0, w_se = 0, w_bias = 0;
+  std::ostringstream tab;
+  for (std::size_t i = 0; i < o.times.size(); ++i) {
+    for (int c = 0; c < 2; ++c) {
+      const double m = fine.mean(i, c), se = fine.stderr_(i, c);
+      const double dse = std::hypot(se, coarse.stderr_(i, c));
+      const double bias = std::abs(coarse.mean(i, c) - m) + 2.0 * dse;
+      const double ratio = std::abs(m) / (k * se + bias);
+      if (!(ratio <= worst.value())) {
+        w_est = m;
+        w_se = se;
+        w_bias = bias;
+      }
+      worst.add(ratio);
+      bias_max.add(bias);
+      se_max.add(se);
+      pw_printed.add(std::abs(fine.mean(i, 2 + c)) / fine.stderr_(i, 2 + c));
+      pw_naive.add(std::abs(fine.mean(i, 4 + c)) / fine.stderr_(i, 4 + c));
+    }
+    tab << " t=" << o.times[i] << ": E Gamma (" << fine.mean(i, 6) << ", " << fine.mean(i, 7) << "), E Z ("
+        << fine.mean(i, 8) << ", " << fine.mean(i, 9) << "), E[Gamma - Z] (" << fine.mean(i, 0) << " +- "
+        << fine.stderr_(i, 0) << ", " << fine.mean(i, 1) << " +- " << fine.stderr_(i, 1) << "), E[Gamma - "
+        << "Z_printed] (" << fine.mean(i, 2) << ", " << fine.mean(i, 3) << "), P(tau <= t) " << fine.p_stopped(i)
+        << " +- " << fine.p_stopped_stderr(i) << ";";
+  }
+  std::ostringstream os;
+  os << "Direct Monte Carlo of Gamma^u (e:sb_gamma_u) and of (X^h, E[g|X]) (the mean reconstruction ODE of "
+        "e:E[g] as derived, along each path of X^h) with common random numbers in one state "
+        "(snakeboard_joint_system; Gamma^u and X^h share W1, W2), Euler-Heun through run_ensemble; built-in "
+        "parameters with sigma = "
+     << p.sigma << ", start (phi, psi, x, y, theta) = (0, 0, 3, -2, 0.5) (the identity holds from any start; away "
+                   "from the origin the linear part of E[g] acts on a long vector, which gives the check power "
+                   "against the print), "
+     << o.paths << " paths at " << 2 * steps << " steps (fine, " << seed_str(ctx) << ") and " << steps
+     << " steps (coarse, independent stream) on [0, " << o.t_end
+     << "]; paths stop at |cos phi| < delta = " << p.delta
+     << " and means are conditional on survival (survival depends on W1 only, so E[Gamma 1_surv] = "
+        "E[Z 1_surv]). Z = E[g|X] (x^h, y^h, 1)^T in homogeneous coordinates (E[g] is affine, not in SE(2)); "
+        "theta is not reconstructed this way."
+     << tab.str() << " Rule |E[Gamma - Z]| <= " << k
+     << " se + bias (bias = |coarse - fine| + 2 se(diff)); worst ratio " << worst << ", max bias " << bias_max
+     << ", max se " << se_max << ". Power: with the printed E[g] ODE, |E[Gamma - Z]| reaches " << pw_printed
+     << " se; with E[g] = e (no reconstruction) " << pw_naive << " se.";
+  // Power is required against the print only; E[g] = e is reported (the
+  // board's fibre motion is small at this sigma, so it is rejected weakly).
+  const bool power = pw_printed.value() > k;
+  Result r = statistical_result(w_est, 0.0, w_se, k, w_bias, os.str());
+  if (!(worst.value() <= 1.0) || !power) r.verdict = Verdict::failed;
+  if (!power) r.detail += " INSUFFICIENT POWER.";
+  return r;
+}
+
+}  // namespace
+
+void register_snakeboard_claims(Registry& r) {
+  r.add_check("e:sb_X", Kind::identity, check_sb_X, __FILE__,
+              Erratum{"e:sb_X: dX = (U_phi + U_psi) dt + J_psi^{-1/2} dW^1 d_phi + eta(X)^{-1/2} dW^2 d_psi",
+                      "dX = (U_phi + U_psi) dt + sigma J_phi^{-1/2} dW^1 d_phi + sigma eta(phi)^{-1/2} dW^2 d_psi "
+                      "(the noise strength sigma of e:sb_cbm is dropped, and the phi-noise has J_phi, the metric "
+                      "coefficient of d phi, not J_psi); Stratonovich and Ito forms coincide",
+                      "Generator of constrained Brownian motion (frame-free form, two orthonormal bases) applied "
+                      "to functions of (phi, psi) at random parameters and points, plus the generic horizontal "
+                      "lift of the control; see the claim detail"});
+  r.add_check("e:XIto", Kind::identity, check_XIto, __FILE__,
+              Erratum{"e:XIto: the sigma^2 terms of the x- and y-rows are sigma^2 c^3/(2 eta eps^2) d_theta a and "
+                      "sigma^2 c^3/(2 eta eps^2) d_theta b",
+                      "sigma^2 J_psi^2 c^3/(2 eta eps^2) d_theta a and sigma^2 J_psi^2 c^3/(2 eta eps^2) d_theta b "
+                      "(the Ito correction 1/2 sigma^2 nabla_{u2} u2 = 1/2 sigma^2 (Du2)u2 carries the J_psi^2 of "
+                      "the printed nabla_{u2} u2); the other rows are right",
+                      "Ito drift of the horizontal lift of the derived e:sb_X by AD of the generic horizontal "
+                      "lift, and the Stratonovich-to-Ito correction of the shipped X^h equation by AD, at random "
+                      "parameters and points; see the claim detail"});
+  r.add_check("e:E[g]", Kind::identity, check_Eg, __FILE__,
+              Erratum{"e:E[g]: d/dt (a_t, b_t, gamma_t) = sigma^2 c/(2 sqrt(eps)) (-(a + y c) sin gamma - (b - x c) "
+                      "cos gamma, (a + y c) cos gamma - (b(phi_t, psi_t) - x c) sin gamma, 0) with E[g_t] = (a_t, "
+                      "b_t, gamma_t) in SE(2)",
+                      "E[g_t] is an affine 3x3 matrix that leaves SE(2): d/dt E[g] = E[g] sigma^2/(2 eps) [[-c^2, 0, "
+                      "-c(b - x c)], [0, -c^2, c(a + y c)], [0, 0, 0]] with a, b, c at (phi_t, theta_t) and (x, "
+                      "y) = (x_t, y_t) of X^h. At E[g] in SE(2) the translation rows are the printed ones divided "
+                      "by sqrt(eps) (sigma^2 c/(2 eps), not sigma^2 c/(2 sqrt eps)), the linear part contracts at "
+                      "the rate sigma^2 c^2/(2 eps) instead of staying a rotation, and b(phi_t, psi_t) is a "
+                      "misprint for b(phi_t, theta_t)",
+                      "prop:mean-re with the generic connection form of H = D cap (D cap V)^perp and the printed "
+                      "frame (verified horizontal/vertical), at random parameters and points; Monte Carlo of e:Z "
+                      "(E[Gamma_t] = E[E[g_t|X] X^h_t] with this ODE, and rejected with the printed one)"});
+  r.add_check("e:Z", Kind::statistical, check_Z, __FILE__);
+}
+
+}  // namespace nhdiff::verify
