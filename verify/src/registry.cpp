@@ -20,6 +20,7 @@ void register_constrained_claims(Registry& r);
 void register_chaplygin_diffusion_claims(Registry& r);
 void register_robot_drift_claims(Registry& r);
 void register_wheels_mean_claims(Registry& r);
+void register_mot_pg_claims(Registry& r);
 
 const char* to_string(Kind k) { return k == Kind::identity ? "identity" : "statistical"; }
 
@@ -46,6 +47,7 @@ Registry& Registry::instance() {
     register_chaplygin_diffusion_claims(*reg);
     register_robot_drift_claims(*reg);
     register_wheels_mean_claims(*reg);
+    register_mot_pg_claims(*reg);
     return reg;
   }();
   return *r;

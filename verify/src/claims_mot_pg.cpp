@@ -1,0 +1,514 @@
+// Claim e:mot-PG (Section 1): the naive constrained equation
+//     δΓ = Σ_i P X_{h^i}(Γ) δW^i,      h^i = ⟨p, u_i(q)⟩,
+// built from an orthonormal frame (u_i) of μ, has a generator that depends
+// on the frame.  Checked on G-Chaplygin systems with non-integrable D (the
+// non-holonomic particle, the two-wheeled robot, a seeded random abelian
+// Chaplygin system) seen as non-holonomic systems (Q, μ, D = ker A).
+//
+// Where the equation lives.  The paper writes it on T*Q.  We work on TQ
+// through the Legendre transform v = μ^{-1}p: then h^i(q, v) = μ_q(v, u_i(q)),
+// the canonical symplectic form pulled back is Ω (mechanics::omega_TQ), and
+// X_h is defined by i_{X_h} Ω = dh, the convention of
+// mechanics::hamiltonian_field_TQ (it makes X_H the geodesic spray for
+// H = ½|v|²).  P is the library's projection T(TQ)|D → C along C^Ω
+// (mechanics::nonholonomic_projection), so Y_i = P X_{h^i} is tangent to D.
+//
+// Derivation.  Tτ X_{h^i} = u_i (the Hamiltonian field of a momentum
+// function is the cotangent lift of u_i), hence by e:Pi Tτ Y_i = Π u_i: the
+// q-component of the naive equation is a closed Stratonovich SDE on Q,
+//     δq = Σ_i Π u_i(q) δW^i,
+// and on functions f∘τ the generator is L_F f = ½ Σ (Πu_i)(Πu_i) f =
+// ½ a_F : ∇²f + b_F · ∇f (coordinate derivatives) with
+//     a_F = Σ_i Πu_i (Πu_i)ᵀ = Π μ^{-1} Πᵀ     (F Fᵀ = μ^{-1}: frame-free),
+//     b_F = ½ Σ_i D(Πu_i)[Πu_i]                (the Itô correction).
+// Change the frame by a point-dependent rotation, u'_i = Σ_j u_j O_ji(q),
+// O(q) ∈ SO(n).  Then Πu'_i = Σ_j O_ji Πu_j, and in Σ_i D(Πu'_i)[Πu'_i] the
+// terms with D(Πu_j) recombine through O Oᵀ = I, leaving
+//     b_{F'} − b_F = ½ Σ_{i,j} dO_ji[Πu'_i] Π u_j,                     (1)
+// which vanishes for a constant O but not in general: the first-order part
+// of the generator is frame dependent, the second-order part is not.  On
+// the whole state space D the fields change by
+//     Y'_i = Σ_j O_ji Y_j + Σ_j h^j P X_{O_ji},                         (2)
+// (h'^i = Σ_j O_ji h^j), and X_φ for a function φ(q) is vertical: the
+// velocity rows of the diffusion matrix Σ Y_i Y_iᵀ change too.
+// Constrained Brownian motion (prop:Gamma-nh), in the frame F the
+// Stratonovich SDE δq = X_0^F dt + Σ Πu_i δW^i with X_0^F = −½ Σ Π∇_{Πu_i}u_i,
+// is frame independent: Π∇_{Πu'_i}u'_i summed over i equals
+// Σ_j Π∇_{Πu_j}u_j + Σ_{ij} dO_ji[Πu'_i] Πu_j, so X_0^{F'} − X_0^F =
+// −(b_{F'} − b_F) and the Itô drift b_F + X_0^F does not depend on F.
+//
+// The check.  (i) At random points (q, v ∈ D_q), random frames and random
+// non-constant rotation fields O(q), on three systems: Tτ X_{h^i} = u_i and
+// Tτ P X_{h^i} = Πu_i; identity (2) with P and Ω from the library; a_F =
+// a_{F'}; b_F ≠ b_{F'} well above rounding, with (1) reproducing the AD
+// difference; the constrained-BM Itô drift agrees in both frames; and the
+// control: freezing O at its value at the point (a constant rotation) makes
+// the drift difference vanish to rounding, so the difference found is due
+// to dO ≠ 0 (a mutant with a constant frame change is caught).  (ii) Monte
+// Carlo: both naive equations (their closed q-part, by the e:Pi step above,
+// checked in (i)) driven by the same Brownian path, as one SDE on Q × Q,
+// so E[f(q_T) − f(q'_T)] has a paired standard error; likewise constrained
+// BM in the two frames.  The naive pair must differ by more than k standard
+// errors plus the bias budget; the constrained pair must agree within it.
+#include <cmath>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "eigen_reduce.hpp"
+#include "nhdiff/geometry/frame_bundle.hpp"
+#include "nhdiff/mechanics/chaplygin.hpp"
+#include "nhdiff/mechanics/constrained_brownian.hpp"
+#include "nhdiff/mechanics/constrained_diffusion.hpp"
+#include "nhdiff/mechanics/nonholonomic.hpp"
+#include "nhdiff/mechanics/systems/nh_particle.hpp"
+#include "nhdiff/mechanics/systems/random_chaplygin.hpp"
+#include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/registry.hpp"
+
+namespace nhdiff::verify {
+namespace {
+
+using namespace nhdiff::mechanics;
+using stochastic::EnsembleOptions;
+using stochastic::EnsembleResult;
+
+/// A point-dependent rotation O(q) ∈ SO(n): the product of Givens rotations
+/// in the planes (a, a+1), a = 0..n−2, by the angles
+/// θ_a(q) = s_a sin(w_a·q + φ_a).  With |s_a| ≈ 1 and w_a ~ N(0, 1) the
+/// derivative dO is O(1) everywhere except on a null set.
+struct RotationField {
+  int n = 0;
+  VecX s, phi;
+  std::vector<VecX> w;
+  static RotationField sample(int n, std::mt19937_64& rng) {
+    std::normal_distribution<double> N01;
+    std::uniform_real_distribution<double> amp(0.7, 1.3), ph(0.0, 6.283185307179586);
+    RotationField r;
+    r.n = n;
+    r.s.resize(n - 1);
+    r.phi.resize(n - 1);
+    for (int a = 0; a < n - 1; ++a) {
+      r.s(a) = (N01(rng) < 0 ? -1.0 : 1.0) * amp(rng);
+      r.phi(a) = ph(rng);
+      VecX ww(n);
+      for (int l = 0; l < n; ++l) ww(l) = N01(rng);
+      r.w.push_back(ww);
+    }
+    return r;
+  }
+  template <class S>
+  Mat<S> operator()(const Vec<S>& q) const {
+    using std::cos;
+    using std::sin;
+    Mat<S> O = Mat<S>::Identity(n, n);
+    for (int a = 0; a < n - 1; ++a) {
+      S arg = S(phi(a));
+      for (int l = 0; l < n; ++l) arg += w[a](l) * q(l);
+      const S th = s(a) * sin(arg);
+      const S c = cos(th), sn = sin(th);
+      // O ← O · G_a(θ_a), G_a the rotation in the plane (a, a+1).
+      for (int i = 0; i < n; ++i) {
+        const S x = O(i, a), y = O(i, a + 1);
+        O(i, a) = c * x + sn * y;
+        O(i, a + 1) = -sn * x + c * y;
+      }
+    }
+    return O;
+  }
+};
+
+/// An orthonormal frame field of μ: Gram–Schmidt of the constant columns R
+/// (constrained_diffusion's orthonormal_frame_field), optionally rotated on
+/// the right by O(q) (mode rotated) or by the constant O(q_frozen) (mode
+/// frozen, the control).
+enum class FrameMode { plain, rotated, frozen };
+
+template <class Sys>
+struct FrameField {
+  const Sys* sys = nullptr;
+  MatX R;
+  const RotationField* rot = nullptr;
+  FrameMode mode = FrameMode::plain;
+  VecX q_frozen;
+  template <class S>
+  Mat<S> operator()(const Vec<S>& q) const {
+    Mat<S> u = orthonormal_frame_field(SystemMetric<Sys>{*sys}, q, R);
+    if (mode == FrameMode::rotated) return Mat<S>(u * (*rot)(q));
+    if (mode == FrameMode::frozen) return Mat<S>(u * (*rot)(q_frozen).template cast<S>());
+    return u;
+  }
+};
+
+/// Π(q), the μ-orthogonal projection onto D = ker A, through the
+/// horizontal lift (chaplygin.hpp; no rank test per call, which keeps the
+/// Monte Carlo cheap).  Part (i) compares it with the general form
+/// orthogonal_projection of constrained_diffusion.hpp.
+template <class S, class Sys>
+Mat<S> proj(const Sys& sys, const Vec<S>& q) {
+  return orthogonal_projection_D(sys, q);
+}
+
+/// Noise of the closed q-part of the naive equation in frame F: Π F (n×n).
+template <class S, class Sys>
+Mat<S> naive_noise(const Sys& sys, const FrameField<Sys>& F, const Vec<S>& q) {
+  return Mat<S>(proj(sys, q) * F(q));
+}
+
+/// Stratonovich drift of constrained BM in frame F: X_0^F = −½ Σ Π∇_{Πu_i}u_i,
+/// with ∇_X u_i = (Du_i) X + Γ(X, u_i); the n partial derivatives of the
+/// frame are taken once.
+template <class S, class Sys>
+Vec<S> cbm_drift(const Sys& sys, const FrameField<Sys>& F, const Vec<S>& q) {
+  const int n = sys.dim_q();
+  const Mat<S> u = F(q);
+  const Mat<S> Pi = proj(sys, q);
+  const Mat<S> Pu = Pi * u;
+  const Tensor3<S> G = geometry::christoffel(SystemMetric<Sys>{sys}, q);
+  Vec<S> nab = Vec<S>::Zero(n);
+  for (int l = 0; l < n; ++l) {
+    const Mat<S> du = ad::partial_matrix([&](const auto& p) { return F(p); }, q, l);
+    for (int i = 0; i < n; ++i) nab += Vec<S>(du.col(i)) * Pu(l, i);
+  }
+  for (int i = 0; i < n; ++i) nab += geometry::contract(G, Vec<S>(Pu.col(i)), Vec<S>(u.col(i)));
+  return Vec<S>(S(-0.5) * (Pi * nab));
+}
+
+/// Itô correction ½ Σ_i D(Πu_i)[Πu_i] of the naive q-equation in frame F,
+/// through the stochastic layer's stratonovich_correction (AD).
+template <class Sys>
+VecX naive_ito_drift(const Sys& sys, const FrameField<Sys>& F, const VecX& q) {
+  const int n = sys.dim_q();
+  auto sde = stochastic::make_sde(
+      n, n, stochastic::NoiseClass::general, stochastic::Calculus::stratonovich,
+      [n](const auto& t, const auto& x) {
+        (void)t;
+        using S = typename std::decay_t<decltype(x)>::Scalar;
+        return Vec<S>(Vec<S>::Zero(n));
+      },
+      [&sys, &F](const auto& t, const auto& x) {
+        (void)t;
+        using S = typename std::decay_t<decltype(x)>::Scalar;
+        return naive_noise<S>(sys, F, Vec<S>(x));
+      });
+  return stochastic::stratonovich_correction(sde, 0.0, q);
+}
+
+/// The Hamiltonian field of a function φ on TQ (i_X Ω = dφ), φ given by its
+/// gradient at z = (q, v).
+template <class Sys>
+VecX hamiltonian_field(const Sys& sys, const VecX& q, const VecX& v, const VecX& dphi) {
+  return linalg::solve(omega_TQ(ChaplyginAsNH<Sys>{sys}, q, v).transpose(), dphi);
+}
+
+/// X_{h^i} for h^i(q, v) = μ_q(v, u_i(q)), all i: columns of a 2n×n matrix.
+template <class Sys>
+MatX momentum_fields(const Sys& sys, const FrameField<Sys>& F, const VecX& q, const VecX& v) {
+  const int n = sys.dim_q();
+  VecX z(2 * n);
+  z << q, v;
+  MatX X(2 * n, n);
+  for (int i = 0; i < n; ++i) {
+    VecX dh = ad::gradient(
+        [&](const auto& y) {
+          using T = typename std::decay_t<decltype(y)>::Scalar;
+          Vec<T> qq = y.head(n), vv = y.tail(n);
+          return vv.dot(sys.template metric<T>(qq) * Vec<T>(F(qq).col(i)));
+        },
+        z);
+    X.col(i) = hamiltonian_field(sys, q, v, dh);
+  }
+  return X;
+}
+
+struct IdentityStats {
+  Extremum pi = Extremum::max("|Pi (horizontal lift) - Pi (general form)|");
+  Extremum lift = Extremum::max("|T tau X_{h^i} - u_i| / |u|");
+  Extremum epi = Extremum::max("|T tau P X_{h^i} - Pi u_i| / |u|");
+  Extremum mech = Extremum::max("|Y'_i - sum O_ji Y_j - sum h^j P X_{O_ji}| / |Y|");
+  Extremum diff_a = Extremum::max("|a_F - a_F'| / |a_F|");
+  Extremum diff_qq = Extremum::max("|q-block of sum Y Y^T - a_F| / |a_F|");
+  Extremum rel_b_min = Extremum::min("|b_F - b_F'| / (|b_F| + |b_F'|), smallest");
+  Extremum rel_b_max = Extremum::max("|b_F - b_F'| / (|b_F| + |b_F'|), largest");
+  Extremum formula1 = Extremum::max("|(b_F' - b_F) - formula (1)| / scale");
+  Extremum cbm = Extremum::max("|Ito drift of CBM in F - in F'| / scale");
+  Extremum frozen = Extremum::max("|b_F - b_{F O(q0)}| / scale (constant rotation)");
+  Extremum vv_min = Extremum::min("|v-rows of sum Y Y^T - sum Y' Y'^T| / |sum Y Y^T|, smallest");
+  int points = 0;
+};
+
+/// One random point (q, v ∈ D_q), frame, and rotation field of `sys`.
+template <class Sys>
+void identities_at(const Sys& sys, std::mt19937_64& rng, IdentityStats& st) {
+  const int n = sys.dim_q();
+  std::normal_distribution<double> N01;
+  VecX q(n), w(n);
+  for (int l = 0; l < n; ++l) q(l) = N01(rng), w(l) = N01(rng);
+  const MatX Pi = proj(sys, q);
+  st.pi.add(max_abs(Pi - orthogonal_projection(SystemMetric<Sys>{sys}, ConnectionForms<Sys>{sys}, q)));
+  const VecX v = Pi * w;  // a point of D
+  const RotationField rot = RotationField::sample(n, rng);
+  FrameField<Sys> F{&sys, geometry::random_orthogonal(n, rng), nullptr, FrameMode::plain, q};
+  FrameField<Sys> Fr = F, Ff = F;
+  Fr.rot = Ff.rot = &rot;
+  Fr.mode = FrameMode::rotated;
+  Ff.mode = FrameMode::frozen;
+
+  const MatX P = nonholonomic_projection(ChaplyginAsNH<Sys>{sys}, q, v);
+  const MatX u = F(q), ur = Fr(q), O = rot(q);
+  const MatX X = momentum_fields(sys, F, q, v), Xr = momentum_fields(sys, Fr, q, v);
+  const MatX Y = P * X, Yr = P * Xr;
+  const double su = u.norm();
+  st.lift.add(max_of({max_abs(X.topRows(n) - u), max_abs(Xr.topRows(n) - ur)}) / su);
+  st.epi.add(max_of({max_abs(Y.topRows(n) - Pi * u), max_abs(Yr.topRows(n) - Pi * ur)}) / su);
+  // (2): Y'_i = Σ_j O_ji Y_j + Σ_j h^j P X_{O_ji}, h^j = μ(v, u_j), X_φ with
+  // dφ = (∂_q O_ji, 0).
+  {
+    std::vector<MatX> dO;
+    for (int l = 0; l < n; ++l)
+      dO.push_back(ad::partial_matrix([&](const auto& p) { return rot(p); }, q, l));
+    const VecX h = u.transpose() * (sys.template metric<double>(q) * v);
+    MatX rhs = Y * O;
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) {
+        VecX dphi = VecX::Zero(2 * n);
+        for (int l = 0; l < n; ++l) dphi(l) = dO[l](j, i);
+        rhs.col(i) += h(j) * (P * hamiltonian_field(sys, q, v, dphi));
+      }
+    st.mech.add(max_abs(Yr - rhs) / (1.0 + Y.norm()));
+  }
+  // Diffusion matrices on TQ (restricted to D) and on Q.
+  const MatX A = Y * Y.transpose(), Ar = Yr * Yr.transpose();
+  const MatX aF = naive_noise<double>(sys, F, q) * naive_noise<double>(sys, F, q).transpose();
+  const MatX aFr = naive_noise<double>(sys, Fr, q) * naive_noise<double>(sys, Fr, q).transpose();
+  st.diff_a.add(max_abs(aF - aFr) / aF.norm());
+  st.diff_qq.add(max_of({max_abs(A.topLeftCorner(n, n) - aF), max_abs(Ar.topLeftCorner(n, n) - aFr)}) /
+                 aF.norm());
+  st.vv_min.add(max_abs(A.bottomRows(n) - Ar.bottomRows(n)) / A.norm());
+  // First-order parts.
+  const VecX b = naive_ito_drift(sys, F, q), br = naive_ito_drift(sys, Fr, q);
+  const VecX bf = naive_ito_drift(sys, Ff, q);
+  const double scale = 1.0 + b.norm() + br.norm();
+  const double rel = (b - br).norm() / (b.norm() + br.norm());
+  st.rel_b_min.add(rel);
+  st.rel_b_max.add(rel);
+  VecX f1 = VecX::Zero(n);  // formula (1)
+  {
+    const MatX Pu = Pi * u, Pur = Pi * ur;
+    for (int i = 0; i < n; ++i) {
+      MatX dOi = MatX::Zero(n, n);  // dO[Πu'_i]
+      for (int l = 0; l < n; ++l)
+        dOi += Pur(l, i) * ad::partial_matrix([&](const auto& p) { return rot(p); }, q, l);
+      for (int j = 0; j < n; ++j) f1 += 0.5 * dOi(j, i) * Pu.col(j);
+    }
+  }
+  st.formula1.add(max_abs((br - b) - f1) / scale);
+  const VecX c = b + cbm_drift<double>(sys, F, q), cr = br + cbm_drift<double>(sys, Fr, q);
+  st.cbm.add(max_abs(c - cr) / scale);
+  st.frozen.add(max_abs(b - bf) / scale);
+  ++st.points;
+}
+
+// ---- Monte Carlo ------------------------------------------------------------
+
+/// Both frames' equations as one Stratonovich SDE on Q × Q, x = (q, q'),
+/// driven by the same W: noise [ΠF(q); ΠF'(q')], drift 0 (naive) or
+/// [X_0^F(q); X_0^{F'}(q')] (constrained BM).
+template <class Sys>
+stochastic::System pair_system(const Sys& sys, const FrameField<Sys>& F, const FrameField<Sys>& Fr,
+                               bool constrained, const std::string& name) {
+  const int n = sys.dim_q();
+  auto drift = [&sys, F, Fr, constrained, n](const auto& t, const auto& x) {
+    (void)t;
+    using S = typename std::decay_t<decltype(x)>::Scalar;
+    Vec<S> out = Vec<S>::Zero(2 * n);
+    if (constrained) {
+      out.head(n) = cbm_drift<S>(sys, F, Vec<S>(x.head(n)));
+      out.tail(n) = cbm_drift<S>(sys, Fr, Vec<S>(x.tail(n)));
+    }
+    return out;
+  };
+  auto noise = [&sys, F, Fr, n](const auto& t, const auto& x) {
+    (void)t;
+    using S = typename std::decay_t<decltype(x)>::Scalar;
+    Mat<S> B(2 * n, n);
+    B.topRows(n) = naive_noise<S>(sys, F, Vec<S>(x.head(n)));
+    B.bottomRows(n) = naive_noise<S>(sys, Fr, Vec<S>(x.tail(n)));
+    return B;
+  };
+  auto sde = stochastic::make_sde(2 * n, n, stochastic::NoiseClass::general,
+                                  stochastic::Calculus::stratonovich, drift, noise);
+  return stochastic::erase<false>(sde, name);
+}
+
+struct PairOut {
+  double est[2], se[2], bias[2];  // observables: w·(q − q'), |q − q0|² − |q' − q0|²
+  bool alive;
+};
+
+/// Fine (2·steps) and coarse (steps, independent stream) runs of a pair;
+/// bias budget of the fine run |coarse − fine| + 2 se(diff) (Euler–Heun is
+/// weak order 1, so the fine bias ≈ coarse − fine).
+PairOut run_pair(const stochastic::System& ps, const VecX& q0, const VecX& w, double T, int steps,
+                 std::int64_t paths, std::uint64_t seed, FiniteCheck& fin) {
+  // The observables are formed on the ensemble's worker threads; the sample
+  // streams are per claim thread, so the resulting means, standard errors
+  // and budgets go through `fin` below, on this thread (a path that turns
+  // non-finite is stopped by the ensemble and caught by `alive`).
+  const int n = static_cast<int>(q0.size());
+  VecX x0(2 * n);
+  x0 << q0, q0;
+  EnsembleOptions o;
+  o.paths = paths;
+  o.t_end = T;
+  o.threads = 0;
+  o.observe_dim = 2;
+  o.observe = [&](double, const VecX& x, VecX& y) {
+    y.resize(2);
+    y(0) = w.dot(x.head(n) - x.tail(n));
+    y(1) = (x.head(n) - q0).squaredNorm() - (x.tail(n) - q0).squaredNorm();
+  };
+  auto scheme = stochastic::make_scheme("euler-heun");
+  o.steps = 2 * steps;
+  o.seed = seed;
+  EnsembleResult fine = stochastic::run_ensemble(ps, *scheme, x0, o);
+  o.steps = steps;
+  o.seed = seed ^ 0x9e3779b97f4a7c15ULL;  // an independent stream for the coarse run
+  EnsembleResult coarse = stochastic::run_ensemble(ps, *scheme, x0, o);
+  PairOut r{};
+  const int last = static_cast<int>(fine.times.size()) - 1;
+  for (int c = 0; c < 2; ++c) {
+    r.est[c] = fin.pass(fine.mean(last, c));
+    r.se[c] = fin.pass(fine.stderr_(last, c));
+    r.bias[c] = fin.pass(std::abs(coarse.mean(last, c) - r.est[c]) +
+                         2.0 * std::hypot(coarse.stderr_(last, c), r.se[c]));
+  }
+  r.alive = fine.survivors[last] == paths && coarse.survivors[last] == paths;
+  return r;
+}
+
+Result check_mot_pg(const Context& ctx) {
+  std::mt19937_64 rng = ctx.rng();
+  std::ostringstream os;
+  os.precision(4);
+
+  // (i) identities at random points of three systems.
+  const int per_sys = ctx.quick ? 8 : 40;
+  IdentityStats st;
+  std::uniform_real_distribution<double> U(0.0, 1.0);
+  for (int t = 0; t < per_sys; ++t) {
+    NonholonomicParticleSystem part;
+    part.a = 0.5 + U(rng);
+    part.eps = 0.2 + 0.8 * U(rng);
+    identities_at(part, rng, st);
+    RobotSystem robot;  // default parameters (robot.hpp)
+    identities_at(robot, rng, st);
+    RandomChaplyginSystem rc = RandomChaplyginSystem::sample(rng());
+    identities_at(rc, rng, st);
+  }
+  // Rounding: every quantity is a handful of O(1)-conditioned products,
+  // Gram–Schmidt, one LU solve with Ω (2n ≤ 10, condition number ≲ 1e3 at
+  // these points) and P (one SVD and one 2n×2n LU): ≲ 1e3 · 1e-16 · 100
+  // operations ≈ 1e-11 relative.  Tolerance 1e-9 leaves a factor 100.
+  const double tol_id = 1e-9;
+  // "Well above rounding": the smallest relative drift difference must be
+  // 1e4 times the identity tolerance; a generic point gives O(0.1–1).
+  const double min_rel = 1e-5;
+  const bool ids_ok = st.pi <= tol_id && st.lift <= tol_id && st.epi <= tol_id && st.mech <= tol_id &&
+                      st.diff_a <= tol_id && st.diff_qq <= tol_id && st.formula1 <= tol_id &&
+                      st.cbm <= tol_id && st.frozen <= tol_id && st.rel_b_min >= min_rel;
+  os << "(i) " << st.points << " random (q, v in D_q, orthonormal frame F = GS(R), rotation field O(q)) on "
+     << "nh_particle (random a, eps), robot (default parameters), random_chaplygin (random seed), seed "
+     << ctx.seed << "; F' = F O(q). Residuals (tolerance " << tol_id << ", rounding): Pi by horizontal lift vs general form "
+     << st.pi << "; T tau X_{h^i} = u_i "
+     << st.lift << "; T tau P X_{h^i} = Pi u_i (e:Pi) " << st.epi << "; Y'_i = sum O_ji Y_j + sum h^j P X_{O_ji} "
+     << st.mech << "; a_F = a_F' (diffusion on Q) " << st.diff_a << "; q-block of sum Y_i Y_i^T = a_F "
+     << st.diff_qq << "; b_F' - b_F = 1/2 sum dO_ji[Pi u'_i] Pi u_j " << st.formula1
+     << "; Ito drift of constrained BM (b_F - 1/2 sum Pi nabla_{Pi u_i} u_i) in F vs F' " << st.cbm
+     << "; control, O frozen at its value at q (constant rotation): |b_F - b_F'| " << st.frozen
+     << ". Frame dependence of the naive generator: |b_F - b_F'| / (|b_F| + |b_F'|) between " << st.rel_b_min
+     << " and " << st.rel_b_max << " (required >= " << min_rel
+     << "); the velocity rows of the diffusion on D differ too, relative " << st.vv_min
+     << " at least (from the vertical term in Y'_i). ";
+
+  // (ii) Monte Carlo on the non-holonomic particle.  Among a few seeded
+  // candidates (parameters, point, frame, rotation) take the one with the
+  // largest naive drift difference at q0, for a sharp demonstration.
+  NonholonomicParticleSystem part;
+  VecX q0;
+  MatX R;
+  RotationField rot;
+  double best = -1.0;
+  for (int c = 0; c < 6; ++c) {
+    NonholonomicParticleSystem p2;
+    p2.a = 0.5 + U(rng);
+    p2.eps = 0.2 + 0.8 * U(rng);
+    std::normal_distribution<double> N01;
+    VecX qc(3);
+    for (int l = 0; l < 3; ++l) qc(l) = N01(rng);
+    MatX Rc = geometry::random_orthogonal(3, rng);
+    RotationField rc = RotationField::sample(3, rng);
+    FrameField<NonholonomicParticleSystem> Fc{&p2, Rc, nullptr, FrameMode::plain, qc};
+    FrameField<NonholonomicParticleSystem> Fcr = Fc;
+    Fcr.rot = &rc;
+    Fcr.mode = FrameMode::rotated;
+    const double d = (naive_ito_drift(p2, Fc, qc) - naive_ito_drift(p2, Fcr, qc)).norm();
+    if (d > best) best = d, part = p2, q0 = qc, R = Rc, rot = rc;
+  }
+  FrameField<NonholonomicParticleSystem> F{&part, R, nullptr, FrameMode::plain, q0};
+  FrameField<NonholonomicParticleSystem> Fr = F;
+  Fr.rot = &rot;
+  Fr.mode = FrameMode::rotated;
+  const VecX db = naive_ito_drift(part, Fr, q0) - naive_ito_drift(part, F, q0);
+  const VecX w = db / db.norm();  // f1 = w·q: the direction the drifts part in
+  // quick: 4000 paths × (16 + 8) steps × 2 pairs ≈ 2e5 path-steps of a
+  // 6-dimensional SDE (≈ 4 s of CPU); full: 5 × the paths, 3 × the steps.
+  const double T = 0.5;
+  const int steps = ctx.quick ? 8 : 24;
+  const std::int64_t paths = ctx.quick ? 4000 : 20000;
+  FiniteCheck fin("Monte Carlo observables");
+  const stochastic::System naive = pair_system(part, F, Fr, false, "naive pair");
+  const stochastic::System cbm = pair_system(part, F, Fr, true, "constrained BM pair");
+  const PairOut pn = run_pair(naive, q0, w, T, steps, paths, ctx.seed ^ 0x1111, fin);
+  const PairOut pc = run_pair(cbm, q0, w, T, steps, paths, ctx.seed ^ 0x2222, fin);
+  const double k = 5.0;  // two-sided 5σ: 5.7e-7 per comparison, 3 comparisons
+  // Naive: the frames must differ in E f1 by more than the band.
+  const double band_naive = k * pn.se[0] + pn.bias[0];
+  const bool naive_differs = std::abs(pn.est[0]) > band_naive;
+  // Constrained BM: both observables agree; the worse one is the headline.
+  int worst = 0;
+  double ratio[2];
+  for (int c = 0; c < 2; ++c) ratio[c] = std::abs(pc.est[c]) / (k * pc.se[c] + pc.bias[c]);
+  if (!(ratio[1] <= ratio[0])) worst = 1;  // NaN counts as the worse
+  // Power: the constrained pair's acceptance band for f1 would reject the
+  // naive pair's difference by a margin of 50 %.
+  const double power = std::abs(pn.est[0]) / (k * pc.se[0] + pc.bias[0]);
+  const bool power_ok = power > 1.5;
+  os << "(ii) Monte Carlo, nh_particle a = " << part.a << ", eps = " << part.eps << ", q0 = ("
+     << q0.transpose() << "), |b_F - b_F'|(q0) = " << db.norm() << ": the two frames' equations as one "
+     << "Stratonovich SDE on Q x Q driven by the same W (the closed q-part of e:mot-PG, by the e:Pi step of "
+     << "(i)), run_ensemble euler-heun, T = " << T << ", " << paths << " paths at " << 2 * steps
+     << " steps (fine) and " << steps << " steps (coarse, independent stream); bias budget |coarse - fine| + "
+     << "2 se(diff); rule " << k << " se + bias. Naive: E[w.(q_T - q'_T)] = " << pn.est[0] << " +- " << pn.se[0]
+     << " (bias budget " << pn.bias[0] << ", " << std::abs(pn.est[0]) / pn.se[0] << " se; "
+     << (naive_differs ? "differs" : "does NOT differ beyond the band") << "), E[|q_T-q0|^2 - |q'_T-q0|^2] = "
+     << pn.est[1] << " +- " << pn.se[1] << ". Constrained BM (prop:Gamma-nh) in the same two frames: "
+     << "E[w.(q_T - q'_T)] = " << pc.est[0] << " +- " << pc.se[0] << " (bias " << pc.bias[0]
+     << "), E[|q_T-q0|^2 - |q'_T-q0|^2] = " << pc.est[1] << " +- " << pc.se[1] << " (bias " << pc.bias[1]
+     << "): agree. Power: the naive difference is " << power << " times the constrained pair's acceptance "
+     << "band for f1 (required > 1.5)" << ((pn.alive && pc.alive) ? "" : "; SOME PATHS STOPPED") << ".";
+  Result r = statistical_result(pc.est[worst], 0.0, pc.se[worst], k, pc.bias[worst], os.str());
+  if (!ids_ok || !naive_differs || !power_ok || !pn.alive || !pc.alive) r.verdict = Verdict::failed;
+  return r;
+}
+
+}  // namespace
+
+void register_mot_pg_claims(Registry& r) {
+  r.add_check("e:mot-PG", Kind::statistical, check_mot_pg, __FILE__);
+}
+
+}  // namespace nhdiff::verify
