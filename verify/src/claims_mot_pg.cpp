@@ -434,6 +434,14 @@ Result check_mot_pg(const Context& ctx) {
      << "); the velocity rows of the diffusion on D differ too, relative " << st.vv_min
      << " at least (from the vertical term in Y'_i). ";
 
+  if (!ids_ok) {  // no Monte Carlo on top of a failed (or non-finite) identity part
+    Result r = identity_result(max_of({st.pi, st.lift, st.epi, st.mech, st.diff_a, st.diff_qq,
+                                       st.formula1, st.cbm, st.frozen}),
+                               tol_id, os.str() + "(ii) not run: part (i) failed.");
+    r.verdict = Verdict::failed;
+    return r;
+  }
+
   // (ii) Monte Carlo on the non-holonomic particle.  Among a few seeded
   // candidates (parameters, point, frame, rotation) take the one with the
   // largest naive drift difference at q0, for a sharp demonstration.
@@ -501,7 +509,7 @@ Result check_mot_pg(const Context& ctx) {
      << "): agree. Power: the naive difference is " << power << " times the constrained pair's acceptance "
      << "band for f1 (required > 1.5)" << ((pn.alive && pc.alive) ? "" : "; SOME PATHS STOPPED") << ".";
   Result r = statistical_result(pc.est[worst], 0.0, pc.se[worst], k, pc.bias[worst], os.str());
-  if (!ids_ok || !naive_differs || !power_ok || !pn.alive || !pc.alive) r.verdict = Verdict::failed;
+  if (!naive_differs || !power_ok || !pn.alive || !pc.alive) r.verdict = Verdict::failed;
   return r;
 }
 

@@ -368,6 +368,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Family{"claims_mechanics.cpp", "e:xi_i", true},
                       Family{"claims_mechanics_examples.cpp", "e:sb_cbm", true},
                       Family{"claims_mechanics_nh.cpp", "e:C", true},
+                      Family{"claims_mot_pg.cpp", "e:mot-PG", false},
                       Family{"claims_robot_drift.cpp", "sec5:robot-backward-drift", false},
                       Family{"claims_sg_frame.cpp", "e:SL", false},
                       Family{"claims_sg_group.cpp", "e:mot-G", false},
