@@ -39,6 +39,13 @@ stochastic::System snakeboard_joint_system(const SnakeboardParams& p) {
   return stochastic::erase<false>(sde, "snakeboard_joint");
 }
 
+stochastic::System snakeboard_printed_naive_system(const SnakeboardParams& p) {
+  validate(p);
+  auto sde = stochastic::make_sde(8, 2, stochastic::NoiseClass::general, stochastic::Calculus::ito,
+                                  SnakeboardPrintedDrift{p}, SnakeboardPrintedNoise{p});
+  return stochastic::erase<false>(sde, "snakeboard_printed_naive");
+}
+
 SimulationSpec snakeboard_simulation(const SnakeboardParams& p, const ParamMap& start) {
   SimulationSpec s;
   s.system = snakeboard_gamma_system(p);

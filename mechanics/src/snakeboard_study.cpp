@@ -90,6 +90,25 @@ SnakeboardMeanStudy snakeboard_mean_study(const SnakeboardParams& p, const VecX&
   p0.sigma = 0.0;
   const stochastic::System det = snakeboard_joint_system(p0);
   st.deterministic = record_path(det, *scheme, x0, t_end, steps, seed, 0);
+  {
+    const stochastic::System nv = snakeboard_printed_naive_system(p);
+    const auto em = stochastic::make_scheme("euler-maruyama");
+    VecX n0 = VecX::Zero(8);
+    n0.head(5) = q0;
+    stochastic::EnsembleOptions on = o;
+    on.steps = steps;
+    on.seed = seed;
+    on.observe_dim = 2;
+    on.observe = [](double, const VecX& x, VecX& y) {
+      y.resize(2);
+      const double g = x(7);
+      y << std::cos(g) * x(2) - std::sin(g) * x(3) + x(5), std::sin(g) * x(2) + std::cos(g) * x(3) + x(6);
+    };
+    const auto r = stochastic::run_ensemble(nv, *em, n0, on);
+    for (std::size_t i = 0; i < on.times.size(); ++i)
+      st.naive.push_back({on.times[i], r.mean(i, 0), r.stderr_(i, 0), r.mean(i, 1), r.stderr_(i, 1), r.p_stopped(i),
+                          r.p_stopped_stderr(i)});
+  }
   for (int j = 0; j < n_samples; ++j)
     st.samples.push_back(record_path(sys, *scheme, x0, t_end, steps, seed, static_cast<std::uint64_t>(j)));
   return st;

@@ -129,6 +129,49 @@ struct SnakeboardJointNoise {
   }
 };
 
+/// The paper's naive scheme's equations (for the blow-up study): state
+/// (X^h (5), a, b, γ), the PRINTED Itô equation e:XIto (σ² c³/(2ηε²) ∂θa
+/// without Jψ²) and the PRINTED ODE e:E[g], to be run by Euler–Maruyama;
+/// Z = (a, b, γ)·X^h by the SE(2) action.
+struct SnakeboardPrintedDrift {
+  SnakeboardParams p;
+  template <class S>
+  Vec<S> operator()(const S& t, const Vec<S>& x) const {
+    Vec<S> h = x.head(5);
+    Vec<S> s = snakeboard_s(p, h);
+    const S a = s(2), b = s(3), c = s(4);
+    const S eps = p.m * (a * a + b * b) + p.K() * c * c;
+    const S eta = p.Jpsi * (1.0 - p.Jpsi * c * c / eps);
+    // a = −2r cos²φ cos θ, b = −2r cos²φ sin θ, so ∂θa = 2r cos²φ sin θ, ∂θb = −2r cos²φ cos θ.
+    using std::cos;
+    using std::sin;
+    const S dth_a = 2.0 * p.r * cos(h(0)) * cos(h(0)) * sin(h(4));
+    const S dth_b = -2.0 * p.r * cos(h(0)) * cos(h(0)) * cos(h(4));
+    Vec<S> U = snakeboard_gait_velocity(p, t);
+    const S coef = p.sigma * p.sigma * c * c * c / (2.0 * eta * eps * eps);
+    Vec<S> d(8);
+    d(0) = U(0);
+    d(1) = U(1);
+    d(2) = -p.Jpsi * a * c / eps * U(1) + coef * dth_a;
+    d(3) = -p.Jpsi * b * c / eps * U(1) + coef * dth_b;
+    d(4) = -p.Jpsi * c * c / eps * U(1);
+    d.tail(3) = snakeboard_mean_printed_rhs(p, h, Vec<S>(x.tail(3)));
+    return d;
+  }
+};
+struct SnakeboardPrintedNoise {
+  SnakeboardParams p;
+  template <class S>
+  Mat<S> operator()(const S&, const Vec<S>& x) const {
+    Mat<S> B = Mat<S>::Zero(8, 2);
+    B.topRows(5) = p.sigma * snakeboard_frame_printed(p, Vec<S>(x.head(5))).leftCols(2);
+    return B;
+  }
+};
+/// The erased Itô system of the printed equations, with no stopping (the
+/// paper's scheme does not stop at the singular set).
+stochastic::System snakeboard_printed_naive_system(const SnakeboardParams& p);
+
 /// The start of the joint state for Γ^u_0 = X^h_0 = q0, Ĝ_0 = e, (a, b, γ) = 0.
 inline VecX snakeboard_joint_start(const VecX& q0) {
   VecX x = VecX::Zero(kSnakeboardJointDim);

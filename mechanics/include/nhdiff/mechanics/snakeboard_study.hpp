@@ -25,6 +25,13 @@ struct SnakeboardMeanRow {
   double p_stopped = 0, p_stopped_se = 0;
 };
 
+/// The paper's naive approach (Euler–Maruyama for the printed e:XIto, Euler
+/// for the printed e:E[g], Z = (a, b, γ)·X^h), not stopped anywhere.
+struct SnakeboardNaiveRow {
+  double t = 0, zx = 0, zx_se = 0, zy = 0, zy_se = 0;
+  double p_nonfinite = 0, p_nonfinite_se = 0;  ///< paths whose state became non-finite
+};
+
 struct SnakeboardPathPoint {
   double t, x, y, theta;
 };
@@ -42,6 +49,8 @@ struct SnakeboardMeanStudy {
   /// A few sample paths of Γ^u (paths 0, 1, ... of the fine run's stream),
   /// each until it stops or t_end.
   std::vector<std::vector<SnakeboardPathPoint>> samples;
+  /// The naive approach on the fine grid, same paths count.
+  std::vector<SnakeboardNaiveRow> naive;
 };
 
 /// Ensembles of `paths` paths with `steps` (fine) and `steps/2` (coarse,
