@@ -133,3 +133,21 @@ TEST(SnakeboardSde, BadInputIsNamed) {
 }
 
 }  // namespace
+
+namespace {
+// u3 = s/√ε changes sign across cos φ = 0 while sign(cos φ)·u3 is continuous
+// (the statement papers/snakeboard.md makes about the singular set).
+TEST(SnakeboardSde, ThirdFrameFieldFlipsSignAcrossTheSingularSet) {
+  nhdiff::mechanics::SnakeboardParams p;
+  nhdiff::VecX qm(5), qp(5);
+  const double d = 1e-6;
+  qm << M_PI / 2 - d, 0.2, 0.3, -0.4, 0.7;
+  qp = qm;
+  qp(0) = M_PI / 2 + d;
+  nhdiff::MatX Um = nhdiff::mechanics::snakeboard_frame_printed(p, qm);
+  nhdiff::MatX Up = nhdiff::mechanics::snakeboard_frame_printed(p, qp);
+  EXPECT_GT((Um.col(2) - Up.col(2)).norm(), 1.0);    // jump of u3
+  EXPECT_LT((Um.col(2) + Up.col(2)).norm(), 1e-4);   // sign(cos φ) u3 continuous
+  EXPECT_LT((Um.col(1) - Up.col(1)).norm(), 1e-4);   // u2 continuous
+}
+}  // namespace

@@ -1,0 +1,19 @@
+#pragma once
+// papers/snakeboard.md: the stochastic snakeboard's mean to T = 10 (past the
+// paper), rendered from mechanics::snakeboard_mean_study runs made in the
+// same `nhdiff report` invocation.
+#include <string>
+#include <vector>
+
+#include "nhdiff/mechanics/snakeboard_study.hpp"
+
+namespace nhdiff::verify {
+
+/// The studies to run for the report (σ = 0.1 and 0.3, the paper's start,
+/// built-in parameters, T = 10); `quick` shrinks path counts for tests.
+std::vector<mechanics::SnakeboardMeanStudy> run_snakeboard_studies(bool quick, std::uint64_t seed);
+
+/// Markdown for papers/snakeboard.md.
+std::string render_snakeboard_study(const std::vector<mechanics::SnakeboardMeanStudy>& studies);
+
+}  // namespace nhdiff::verify
