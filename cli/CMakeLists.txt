@@ -1,4 +1,4 @@
-add_executable(nhdiff main.cpp cmd_verify.cpp cmd_report.cpp cmd_systems.cpp cmd_simulate.cpp)
+add_executable(nhdiff main.cpp cmd_verify.cpp cmd_report.cpp cmd_systems.cpp cmd_simulate.cpp cmd_plan.cpp)
 target_link_libraries(nhdiff PRIVATE nhdiff::verify nhdiff::mechanics nhdiff::stochastic
                                      nhdiff::geometry CLI11::CLI11 nlohmann_json::nlohmann_json
                                      fmt::fmt nhdiff_dev)

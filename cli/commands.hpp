@@ -14,6 +14,8 @@ void add_report_command(CLI::App& app, int& exit_code);
 void add_system_commands(CLI::App& app, int& exit_code);
 /// simulate (stochastic layer, built-in systems).
 void add_simulate_command(CLI::App& app, int& exit_code);
+/// plan (planning under noise, systems with a `plan` hook).
+void add_plan_command(CLI::App& app, int& exit_code);
 
 /// Print "nhdiff: <msg>" on stderr and return 2.
 int usage_error(const std::string& msg);

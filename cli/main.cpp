@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   add_report_command(app, exit_code);
   add_system_commands(app, exit_code);
   add_simulate_command(app, exit_code);
+  add_plan_command(app, exit_code);
   if (argc > 1 && argv[1][0] != '-') {
     bool known = false;
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))

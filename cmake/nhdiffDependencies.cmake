@@ -5,7 +5,7 @@ find_package(fmt REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
-# Ceres is used header-only for ceres::Jet (no glog/gflags needed), and
+# Public headers use Ceres only header-only, for ceres::Jet (no glog/gflags), and
 # Random123 is header-only: the project's own find modules (cmake/) define
 # the imported targets nhdiff::ceres_jet and nhdiff::random123.
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_LIST_DIR})
@@ -14,6 +14,9 @@ find_package(nhdiffRandom123 REQUIRED)
 # xsimd (header-only) gives the batch engine its SIMD batches and vectorised
 # sin/cos (stochastic/include/nhdiff/stochastic/simd.hpp): nhdiff::xsimd.
 find_package(nhdiffXsimd REQUIRED)
+# The Ceres solver library itself (glog, gflags, SuiteSparse come with its
+# package config) for `nhdiff plan` (mechanics/src/wheels_plan.cpp).
+find_package(Ceres REQUIRED)
 if(NHDIFF_BUILD_TESTS)
   find_package(GTest REQUIRED)
 endif()

@@ -1,8 +1,12 @@
 nhdiff_add_layer(mechanics
   SOURCES src/mechanics.cpp src/system_registry.cpp src/builtin_systems.cpp src/measure.cpp
-          src/robot.cpp src/rolling_disk.cpp src/random_chaplygin.cpp src/nh_models.cpp src/chaplygin_ball.cpp src/wheels.cpp
+          src/robot.cpp src/rolling_disk.cpp src/random_chaplygin.cpp src/nh_models.cpp src/chaplygin_ball.cpp src/wheels.cpp src/wheels_plan.cpp
           src/nh_particle.cpp src/sim_robot.cpp src/sim_rolling_disk.cpp src/sim_random_chaplygin.cpp
   DEPENDS nhdiff::geometry nhdiff::stochastic)
+# The planner (src/wheels_plan.cpp, the only user) links the Ceres solver
+# privately; no public header includes <ceres/ceres.h>.  A static layer
+# still passes it on to the link line, so nhdiffConfig.cmake finds Ceres.
+target_link_libraries(nhdiff_mechanics PRIVATE Ceres::ceres)
 if(NHDIFF_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

@@ -172,10 +172,18 @@ TEST(CliSimulate, CapabilitiesFollowWhatTheSystemProvides) {
     const std::string name = s["name"];
     RunResult r = run("simulate " + name + " --paths 2 --steps 1 --t-end 0.01 --json");
     EXPECT_EQ(r.status == 0, has(cap, "simulate")) << name << " exit " << r.status;
+    // plan refuses every system without a plan hook (one line, exit 2);
+    // wheels' plan is run by test_cli_plan.cpp.
+    if (!has(cap, "plan")) {
+      r = run("plan " + name + " --json", true);
+      EXPECT_EQ(r.status, 2) << name;
+      EXPECT_EQ(lines(r.out), 1) << r.out;
+      EXPECT_NE(r.out.find("no planning model"), std::string::npos) << r.out;
+    }
   }
   EXPECT_EQ(system_entry("robot")["capabilities"],
             nlohmann::json::parse(R"(["drift","measure","simulate"])"));
-  EXPECT_EQ(system_entry("wheels")["capabilities"], nlohmann::json::parse(R"(["simulate"])"));
+  EXPECT_EQ(system_entry("wheels")["capabilities"], nlohmann::json::parse(R"(["simulate","plan"])"));
   EXPECT_EQ(system_entry("chaplygin_ball")["capabilities"],
             nlohmann::json::parse(R"(["drift","measure"])"));
 }

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <iostream>
 #include <nhdiff/geometry/metric.hpp>
+#include <nhdiff/mechanics/wheels_plan.hpp>
 #include <nhdiff/stochastic/batch_engine.hpp>
 
 struct Flat {
@@ -46,6 +47,21 @@ int main() {
   if (std::abs(r.mean(0, 0) - m) > 5 * r.stderr_(0, 0)) {
     std::cerr << "batch engine mean " << r.mean(0, 0) << " vs " << m << "\n";
     return 1;
+  }
+
+  // The mechanics layer's planner (its object file needs the Ceres solver
+  // library on the link line): the controlled mean for the paper's control
+  // is wheels_mean (rounding, 4e-13).
+  {
+    using namespace nhdiff::mechanics;
+    const WheelsParams p;
+    const double T = wheels_T();
+    const auto m = wheels_controlled_mean(p, wheels_paper_control(p), {T});
+    const WheelsMean w = wheels_mean(p, T);
+    if (!(std::abs(m[0].x - w.x) + std::abs(m[0].y - w.y) < 4e-13)) {
+      std::cerr << "controlled mean " << m[0].x << " " << m[0].y << " vs " << w.x << " " << w.y << "\n";
+      return 1;
+    }
   }
 
   nhdiff::VecX q(2);

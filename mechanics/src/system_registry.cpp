@@ -51,7 +51,7 @@ std::vector<std::string> capabilities(const SystemInfo& info) {
   if (info.drift) out.push_back("drift");
   if (info.measure) out.push_back("measure");
   if (info.simulate) out.push_back("simulate");
-  // "plan" needs a planning hook, which no entry provides yet.
+  if (info.plan) out.push_back("plan");
   return out;
 }
 

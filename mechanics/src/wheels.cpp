@@ -10,6 +10,7 @@
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/mechanics/wheels_plan.hpp"
 #include "nhdiff/stochastic/frame_bm.hpp"
 
 namespace nhdiff::mechanics {
@@ -258,6 +259,11 @@ void add_wheels_systems(SystemRegistry& reg) {
   w.base = "T^2";
   w.group = "SE(2)";
   w.simulate = [](const ParamMap& p, const ParamMap& st) { return wheels_simulation(p, st); };
+  // The mean equations close for every open-loop wheel-speed control
+  // (wheels_plan.hpp): plan.
+  w.plan = [](const ParamMap& p, const PlanOptions& o) { return wheels_plan_result(p, o); };
+  w.plan_params = {{"max_speed", WheelsPlanOptions{}.max_speed,
+                    "bound on both wheel speeds |u_i(t)| (plan only; about twice the paper control's peak)"}};
   reg.add(std::move(w));
   SystemInfo s;
   s.name = "sphere";

@@ -9,10 +9,12 @@
 // that are G-Chaplygin (the mechanics layer fills them for its systems).
 // The stochastic layer's systems (wheels, sphere) add their entries the same
 // way (see add_wheels_systems below).
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nhdiff/geometry/types.hpp"
@@ -51,6 +53,47 @@ struct MeasureResult {
   std::vector<ParamMap> points;          // the --at points used (in at-coordinates)
 };
 
+/// Options of `nhdiff plan` for the independent Monte Carlo of the plan.
+struct PlanOptions {
+  std::int64_t paths = 10000;
+  int steps = 480;
+  std::uint64_t seed = 1;
+  int threads = 1;
+};
+
+/// Result of `nhdiff plan`: open-loop controls whose MEAN path follows the
+/// nominal one (DESIGN.md: plan --json).
+struct PlanResult {
+  std::string nominal;       ///< what the nominal path c(t) is
+  std::string control_kind;  ///< how the controls are parametrised
+  std::vector<double> control_times;
+  /// Control name → values at control_times (e.g. wheel speeds u1, u2).
+  std::vector<std::pair<std::string, std::vector<double>>> controls;
+  /// Further named numbers about the controls (bounds, ...).
+  std::vector<std::pair<std::string, double>> control_numbers;
+  /// RMS over t of |E[position_t] − c(t)| for the unplanned and the planned control.
+  double rms_before = 0.0;
+  double rms_after = 0.0;
+  struct MonteCarlo {
+    std::int64_t paths = 0;
+    int steps = 0;
+    std::uint64_t seed = 0;
+    int batches = 0;
+    std::string scheme;
+    double rms = 0.0;     ///< RMS of |MC mean − c(t)| for the planned control
+    double stderr = 0.0;  ///< its standard error
+    double noise_bias = 0.0;  ///< expected excess of rms² from the sampling noise
+    double rms_debiased = 0.0;  ///< √(rms² − noise_bias)
+    double max_z = 0.0;   ///< max over t of |MC mean − planned mean| / se
+  } monte_carlo;
+  /// Further named results (the cost of the bound, solver data, ...).
+  std::vector<std::pair<std::string, double>> numbers;
+  std::string solver;  ///< the solver's termination line
+  /// Times, nominal path and mean paths (x, y) before and after planning.
+  std::vector<double> times;
+  std::vector<std::pair<double, double>> nominal_path, mean_before, mean_after;
+};
+
 struct SystemInfo {
   std::string name;
   std::string description;
@@ -69,6 +112,11 @@ struct SystemInfo {
   std::function<SimulationSpec(const ParamMap& params, const ParamMap& start)> simulate;
   /// Why there is no `simulate` hook (one line), for the error message.
   std::string simulate_unavailable;
+  /// Planning under noise (`plan`): controls whose mean equations close,
+  /// solved for a mean path that follows the nominal one.  `params` hold
+  /// the entries of `params` and of `plan_params` (planning-only knobs).
+  std::function<PlanResult(const ParamMap& params, const PlanOptions& opt)> plan;
+  std::vector<SystemParam> plan_params;
 };
 
 /// What an entry provides, from its hooks (never its name): a subset of
