@@ -60,6 +60,9 @@ int run_systems(bool json) {
       nlohmann::json params = nlohmann::json::array();
       for (const auto& p : s.params)
         params.push_back({{"name", p.name}, {"default", p.default_value}, {"description", p.description}});
+      nlohmann::json plan_params = nlohmann::json::array();  // parameters of `plan` only
+      for (const auto& p : s.plan_params)
+        plan_params.push_back({{"name", p.name}, {"default", p.default_value}, {"description", p.description}});
       arr.push_back({{"name", s.name},
                      {"description", s.description},
                      {"params", params},
@@ -70,7 +73,8 @@ int run_systems(bool json) {
                      {"group", s.group},
                      {"drift", static_cast<bool>(s.drift)},
                      {"measure", static_cast<bool>(s.measure)},
-                     {"capabilities", mechanics::capabilities(s)}});
+                     {"capabilities", mechanics::capabilities(s)},
+                     {"plan_params", plan_params}});
     }
     std::cout << nlohmann::json{{"systems", arr}}.dump(2) << "\n";
     return 0;
@@ -78,6 +82,10 @@ int run_systems(bool json) {
   for (const auto& s : reg.all()) {
     std::cout << s.name << " — " << s.description << "\n  params:";
     for (const auto& p : s.params) std::cout << " " << p.name << "=" << p.default_value;
+    if (!s.plan_params.empty()) {
+      std::cout << "\n  plan params:";
+      for (const auto& p : s.plan_params) std::cout << " " << p.name << "=" << p.default_value;
+    }
     std::cout << "\n  coords:";
     for (const auto& c : s.coords) std::cout << " " << c;
     if (!s.base.empty()) {

@@ -48,6 +48,21 @@ TEST(CliPlan, WheelsJsonContractAndNumbers) {
   EXPECT_LT(j["rms_after_loose"].get<double>(), before);
 }
 
+TEST(CliPlan, SystemsListsThePlanOnlyParameter) {
+  RunResult r = run("systems --json");
+  ASSERT_EQ(r.status, 0);
+  for (const auto& s : nlohmann::json::parse(r.out)["systems"]) {
+    ASSERT_TRUE(s.contains("plan_params")) << s["name"];
+    if (s["name"] == "wheels") {
+      ASSERT_EQ(s["plan_params"].size(), 1u);
+      EXPECT_EQ(s["plan_params"][0]["name"], "max_speed");
+      EXPECT_EQ(s["plan_params"][0]["default"], 20.0);
+    } else {
+      EXPECT_TRUE(s["plan_params"].empty()) << s["name"];
+    }
+  }
+}
+
 TEST(CliPlan, HumanReadableOutput) {
   RunResult r = run("plan wheels --paths 200 --steps 60 --param max_speed=15");
   ASSERT_EQ(r.status, 0);

@@ -203,6 +203,21 @@ TEST(WheelsPlan, MonteCarloOfThePlannedControlAgreesWithItsMean) {
   EXPECT_EQ(fine.paths, 3000);
 }
 
+TEST(WheelsPlan, SimpsonRmsIsConvergedAtTheDefaultGrid) {
+  // The RMS over t by Simpson on 240 intervals (the default) against 960:
+  // the paper's mean has a kink at t1 (λ jumps) and the nominal path too,
+  // so Simpson is O(h²) there, h = T/240 ≈ 0.025: the gap is ≲ h² · O(1)
+  // ≈ 6e-4 at worst; measured 1.8e-6 (the kink is one of 240 intervals).
+  // Demand 1e-5 (the RMS is reported to 3 digits).  max_iterations = 0: no
+  // solve, the start only.
+  WheelsPlanOptions a, b;
+  a.max_iterations = b.max_iterations = 0;
+  b.cost_intervals = 960;
+  const WheelsPlan pa = wheels_plan(WheelsParams{}, a), pb = wheels_plan(WheelsParams{}, b);
+  EXPECT_NEAR(pa.rms_before, pb.rms_before, 1e-5);
+  EXPECT_NEAR(pa.rms_initial, pb.rms_initial, 1e-5);
+}
+
 TEST(WheelsPlan, BadParametersAreNamed) {
   WheelsPlanOptions o = small_options();
   o.max_speed = -1.0;
