@@ -3,6 +3,8 @@
 
 #include <cmath>
 #include <iomanip>
+#include <map>
+#include <mutex>
 #include <sstream>
 
 #include "nhdiff/mechanics/snakeboard_sde.hpp"
@@ -23,17 +25,27 @@ std::string f(double x, int prec = 4) {
 
 }  // namespace
 
-std::vector<mechanics::SnakeboardMeanStudy> run_snakeboard_studies(bool quick, std::uint64_t seed) {
+std::vector<mechanics::SnakeboardMeanStudy> run_snakeboard_studies(bool quick, std::uint64_t seed, int threads) {
   std::vector<mechanics::SnakeboardMeanStudy> out;
   for (double sigma : {0.1, 0.3}) {
     mechanics::SnakeboardParams p;
     p.sigma = sigma;
-    // Full: 20000 paths × (400 + 200) steps of the joint state ≈ 1.2e7
-    // path-steps at ~16 µs each; quick: 400 paths × (100 + 50).
+    // Full: 10000 paths × (400 + 200) steps of the joint state = 6e6
+    // path-steps at ~16 µs each (≈ 50 s on 2 threads); quick: 200 × (40 + 20).
     out.push_back(mechanics::snakeboard_mean_study(p, mechanics::snakeboard_default_start(), 10.0, 10,
-                                                   quick ? 400 : 20000, quick ? 100 : 400, seed, 3));
+                                                   quick ? 200 : 10000, quick ? 40 : 400, seed, 3, threads));
   }
   return out;
+}
+
+const std::vector<mechanics::SnakeboardMeanStudy>& snakeboard_studies(bool quick, std::uint64_t seed, int threads) {
+  static std::mutex mu;
+  static std::map<std::pair<bool, std::uint64_t>, std::vector<mechanics::SnakeboardMeanStudy>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto key = std::make_pair(quick, seed);
+  auto it = cache.find(key);
+  if (it == cache.end()) it = cache.emplace(key, run_snakeboard_studies(quick, seed, threads)).first;
+  return it->second;
 }
 
 std::string render_snakeboard_study(const std::vector<mechanics::SnakeboardMeanStudy>& studies) {
