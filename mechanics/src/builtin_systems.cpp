@@ -239,7 +239,7 @@ void add_mechanics_systems(SystemRegistry& reg) {
                 {"w_phi", d.w_phi, "gait frequency of phi"},
                 {"a_psi", d.a_psi, "gait amplitude of psi"},
                 {"w_psi", d.w_psi, "gait frequency of psi"},
-                {"delta", d.delta, "paths stop where |cos(phi)| < delta (singular set of D)"}};
+                {"delta", d.delta, "paths stop where |cos(phi)| < delta (singular set of D); 0 = never: cross it on the smooth frame"}};
     s.coords = snakeboard_coord_names();
     s.base_coords = {"phi", "psi"};
     s.at_coords = {"phi", "psi"};

@@ -10,6 +10,7 @@ namespace nhdiff::mechanics {
 namespace {
 // The rank of D drops, and the frame is undefined, on cos φ = 0: stop there.
 std::function<bool(double, const VecX&)> away_from_singular_set(double delta) {
+  if (delta == 0.0) return [](double, const VecX& x) { return x.allFinite(); };
   return [delta](double, const VecX& x) {
     return std::abs(std::cos(x(0))) >= delta && x.allFinite();
   };
@@ -51,7 +52,7 @@ SimulationSpec snakeboard_simulation(const SnakeboardParams& p, const ParamMap& 
   s.system = snakeboard_gamma_system(p);
   s.coords = snakeboard_coord_names();
   s.x0 = apply_start("snakeboard", s.coords, snakeboard_default_start(), start);
-  if (std::abs(std::cos(s.x0(0))) < p.delta)
+  if (p.delta > 0.0 && std::abs(std::cos(s.x0(0))) < p.delta)
     throw InputError("simulate snakeboard: --start phi must satisfy |cos(phi)| >= delta (" +
                      std::to_string(p.delta) + "); cos(phi) = 0 is the singular set where D drops rank");
   s.t_end = 1.0;

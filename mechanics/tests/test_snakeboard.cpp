@@ -117,10 +117,10 @@ TEST(SnakeboardSde, JointStateSharesTheBaseAndStopsAtTheSingularSet) {
 
 TEST(SnakeboardSde, BadInputIsNamed) {
   SnakeboardParams p;
-  p.delta = 0.0;
+  p.delta = -0.1;
   try {
     snakeboard_gamma_system(p);
-    FAIL() << "delta = 0 accepted";
+    FAIL() << "delta < 0 accepted";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("delta"), std::string::npos) << e.what();
   }
@@ -149,5 +149,57 @@ TEST(SnakeboardSde, ThirdFrameFieldFlipsSignAcrossTheSingularSet) {
   EXPECT_GT((Um.col(2) - Up.col(2)).norm(), 1.0);    // jump of u3
   EXPECT_LT((Um.col(2) + Up.col(2)).norm(), 1e-4);   // sign(cos φ) u3 continuous
   EXPECT_LT((Um.col(1) - Up.col(1)).norm(), 1e-4);   // u2 continuous
+}
+}  // namespace
+
+namespace {
+using namespace nhdiff;
+using namespace nhdiff::mechanics;
+
+// The smooth frame and lift equal the printed frame (u3 up to the sign of
+// cos φ) and the generic lift off the singular set; the smooth mean
+// generator equals the generic one (prop:mean-re with the KKT connection).
+TEST(SnakeboardSmooth, SmoothFormsAgreeWithPrintedAndGenericOffTheSingularSet) {
+  std::mt19937_64 rng(21);
+  std::uniform_real_distribution<double> T(0.0, 10.0);
+  for (int k = 0; k < 50; ++k) {
+    Point pt = random_point(rng);
+    pt.p.sigma = 0.4;
+    MatX Us = snakeboard_frame_smooth(pt.p, pt.q), Up = snakeboard_frame_printed(pt.p, pt.q);
+    const double sg = std::cos(pt.q(0)) > 0 ? 1.0 : -1.0;
+    EXPECT_LT((Us.leftCols(2) - Up.leftCols(2)).norm(), 1e-12);
+    EXPECT_LT((Us.col(2) - sg * Up.col(2)).norm(), 1e-12);
+    const double t = T(rng);
+    VecX U = snakeboard_gait_velocity(pt.p, t);
+    EXPECT_LT((snakeboard_lift_smooth(pt.p, pt.q, U) - nh_horizontal_lift<double>(SnakeboardSystem{pt.p}, pt.q, U)).norm(),
+              1e-11);
+    EXPECT_LT((snakeboard_mean_generator_smooth(pt.p, pt.q) - snakeboard_mean_generator(pt.p, t, pt.q)).norm(), 1e-11);
+  }
+}
+
+// delta = 0: the process crosses cos φ = 0 on the smooth frame, no path is
+// lost, and the state stays finite; with delta > 0 paths stop.
+TEST(SnakeboardSmooth, CrossesTheSingularSetWhenDeltaIsZero) {
+  SnakeboardParams p;
+  p.sigma = 0.6;
+  p.delta = 0.0;
+  auto scheme = stochastic::make_scheme("euler-heun");
+  stochastic::EnsembleOptions o;
+  o.paths = 200;
+  o.steps = 100;
+  o.t_end = 4.0;
+  o.seed = 9;
+  o.observe_dim = 2;
+  o.observe = [](double, const VecX& x, VecX& y) {
+    y.resize(2);
+    y << (std::cos(x(0)) < 0 ? 1.0 : 0.0), x.norm();
+  };
+  auto r = stochastic::run_ensemble(snakeboard_gamma_system(p), *scheme, snakeboard_default_start(), o);
+  EXPECT_EQ(r.p_stopped(0), 0.0);
+  EXPECT_GT(r.mean(0, 0), 0.02);  // a fraction of paths is beyond the set at T
+  EXPECT_TRUE(std::isfinite(r.mean(0, 1)));
+  p.delta = 0.05;
+  auto s = stochastic::run_ensemble(snakeboard_gamma_system(p), *scheme, snakeboard_default_start(), o);
+  EXPECT_GT(s.p_stopped(0), 0.0);
 }
 }  // namespace

@@ -297,6 +297,7 @@ Result check_Eg(const Context& ctx) {
   auto trans_ratio = Extremum::max("|printed translation / derived translation - sqrt(eps)|");
   auto rot_rate = Extremum::max("rotation block decay rate sigma^2 c^2/(2 eps)");
   auto literal_gap = Extremum::max("literal b(phi, psi) vs b(phi, theta)");
+  auto shipped = Extremum::max("shipped smooth mean generator vs generic");
   for (int k = 0; k < npts; ++k) {
     Sample s = random_sample(rng);
     SnakeboardSystem sys{s.p};
@@ -306,6 +307,8 @@ Result check_Eg(const Context& ctx) {
     res_struct.add(max_abs(A * Uf.col(0)) + max_abs(A * Uf.col(1)) + max_abs(V * (A * Uf.col(2)) - Uf.col(2)) +
                    max_abs(A * V - MatX::Identity(3, 3)));
     MatX M = snakeboard_mean_generator(s.p, s.t, s.q);
+    // The shipped smooth closed form (what snakeboard_joint_system runs).
+    shipped.add(max_abs(snakeboard_mean_generator_smooth(s.p, s.q) - M) / (max_abs(M) + s.p.sigma * s.p.sigma));
     VecX abg(3);
     abg << Ug(rng), Ug(rng), Ug(rng);
     MatX g0 = MatX::Identity(3, 3);
@@ -348,7 +351,8 @@ Result check_Eg(const Context& ctx) {
      << " (the printed u1, u2 are horizontal, u3 vertical). prop:mean-re: d/dt E[g] = E[g](A(hl U) + 1/2 sum_a "
         "(sigma A u_a)^2) = E[g] sigma^2/(2 eps) [[-c^2, 0, -c(b - x c)], [0, -c^2, c(a + y c)], [0, 0, 0]]: "
         "relative residual of the generic derivation against this closed form "
-     << res << ". The print differs by relative " << gap
+     << res << "; the shipped smooth closed form of snakeboard_joint_system against the generic derivation "
+     << shipped << ". The print differs by relative " << gap
      << " at least: (i) its translation rows carry sigma^2 c/(2 sqrt(eps)) instead of sigma^2 c/(2 eps) "
         "(printed = sqrt(eps) x derived, residual "
      << trans_ratio << "); (ii) it sets d gamma/dt = 0 and keeps E[g] in SE(2), but the linear part of E[g] "
@@ -358,7 +362,7 @@ Result check_Eg(const Context& ctx) {
         "value by up to "
      << literal_gap
      << "). The Monte Carlo of e:Z checks the derived ODE. Tolerance 1e-10 relative (KKT solves, rounding).";
-  const double r = max_of({res, res_struct, trans_ratio});
+  const double r = max_of({res, res_struct, trans_ratio, shipped});
   if (!(gap.value() > 1e-6)) return identity_result(1.0, 0.0, os.str() + " PRINT AGREES?");
   return identity_result(r, 1e-10, os.str(), /*corrected=*/true);
 }
@@ -383,10 +387,10 @@ Result check_Z(const Context& ctx) {
   const stochastic::System sys = snakeboard_joint_system(p);
   const auto scheme = stochastic::make_scheme("euler-heun");
   stochastic::EnsembleOptions o;
-  // ~16 µs per path-step (three KKT lifts and a connection form per drift
-  // call): quick 2000 x 150 path-steps ≈ 5 s on one core.
-  o.paths = ctx.quick ? 2000 : 20000;
-  const int steps = ctx.quick ? 50 : 100;
+  // ~1.5 µs per path-step of the joint state (closed smooth forms):
+  // quick 10000 x 300 path-steps ≈ 5 s on one core.
+  o.paths = ctx.quick ? 10000 : 100000;
+  const int steps = ctx.quick ? 100 : 200;
   o.t_end = ctx.quick ? 2.0 : 4.0;
   for (int i = 1; i <= 4; ++i) o.times.push_back(o.t_end * i / 4.0);
   o.observe = observe_joint;

@@ -27,13 +27,16 @@ std::string f(double x, int prec = 4) {
 
 std::vector<mechanics::SnakeboardMeanStudy> run_snakeboard_studies(bool quick, std::uint64_t seed, int threads) {
   std::vector<mechanics::SnakeboardMeanStudy> out;
-  for (double sigma : {0.1, 0.3}) {
+  // (σ, δ): stopped at the built-in δ for both noise levels, and σ = 0.3
+  // crossing the singular set on the smooth frame (δ = 0).
+  for (auto [sigma, delta] : {std::pair{0.1, 0.05}, std::pair{0.3, 0.05}, std::pair{0.3, 0.0}}) {
     mechanics::SnakeboardParams p;
     p.sigma = sigma;
-    // Full: 10000 paths × (400 + 200) steps of the joint state = 6e6
-    // path-steps at ~16 µs each (≈ 50 s on 2 threads); quick: 200 × (40 + 20).
+    p.delta = delta;
+    // Full: 50000 paths × (800 + 400) steps of the joint state = 6e7
+    // path-steps at ~1.5 µs each (≈ 45 s on 2 threads); quick: 200 × (40 + 20).
     out.push_back(mechanics::snakeboard_mean_study(p, mechanics::snakeboard_default_start(), 10.0, 10,
-                                                   quick ? 200 : 10000, quick ? 40 : 400, seed, 3, threads));
+                                                   quick ? 200 : 50000, quick ? 40 : 800, seed, 3, threads));
   }
   return out;
 }
@@ -65,9 +68,13 @@ std::string render_snakeboard_study(const std::vector<mechanics::SnakeboardMeanS
         "independent stream)| + 2 standard errors of that difference. **Singular set.** D drops rank where cos φ "
         "= 0, and the frame is undefined there: paths are stopped at |cos φ| < δ (parameter `delta`) and counted; "
         "P(τ ≤ t) is reported and the means are conditional on survival (survival depends on W¹ only, so the "
-        "direct and reconstructed means estimate the same conditional mean).\n\n";
+        "direct and reconstructed means estimate the same conditional mean). **Crossing.** With ε = 4cos²φ C², "
+        "C² = m r² cos²φ + K sin²φ > 0, the frame (u1, u2, sign(cos φ) u3) is smooth on all of Q "
+        "(`snakeboard_frame_smooth`): it has the same generator off the set and extends it continuously across, "
+        "so with δ = 0 the paths cross cos φ = 0 and no path is lost (third study).\n\n";
   for (const auto& st : studies) {
-    os << "## σ = " << st.params.sigma << "\n\n"
+    os << "## σ = " << st.params.sigma << ", δ = " << st.params.delta
+       << (st.params.delta == 0.0 ? " (crossing the singular set on the smooth frame)" : " (stopped)") << "\n\n"
        << st.paths << " paths, " << st.steps << " steps (bias budget from " << st.steps / 2
        << "), seed " << st.seed << ", scheme " << st.scheme << ", δ = " << st.params.delta << ".\n\n"
        << "| t | E[x] direct | bias | E[x] reconstructed | bias | E[y] direct | bias | E[y] reconstructed | "

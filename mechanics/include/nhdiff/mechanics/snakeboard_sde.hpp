@@ -2,11 +2,12 @@
 // The stochastic snakeboard of Section 5.3 as SDEs for the engine.
 //
 //  * Γ^u (e:sb_gamma_u): δΓ = hl_Γ(U(t)) δt + σ Σ_a u_a(Γ) δW^a, with the
-//    printed orthonormal frame (u1, u2, u3) of D (snakeboard_frame_printed;
-//    claim e:sb_cbm checks that it is orthonormal, spans D and has
-//    Π∇_{u_a}u_a = 0, so that constrained Brownian motion needs no drift in
-//    this frame) and the horizontal lift of nh_symmetry.hpp (generic, not the
-//    printed closed form).
+//    printed orthonormal frame of D in its smooth form (u1, u2, ũ3 =
+//    sign(cos φ) u3; snakeboard_frame_smooth; claim e:sb_cbm checks that the
+//    printed frame is orthonormal, spans D and has Π∇_{u_a}u_a = 0, so that
+//    constrained Brownian motion needs no drift in it) and the lift in the
+//    matching smooth closed form.  Claims e:XIto and e:E[g] check these
+//    closed forms against the generic connection of nh_symmetry.hpp.
 //  * The joint state used for e:Z and the report (dimension 19):
 //      x[0..4]   Γ^u,
 //      x[5..9]   X^h: δX^h = hl_{X^h}(U) δt + σ (u1 δW¹ + u2 δW²)(X^h),
@@ -20,9 +21,9 @@
 //    Γ^u and X^h share W¹ and W², so φ and ψ agree (to rounding) and
 //    Γ^u_t = g_t · X^h_t holds pathwise in the limit h → 0 (common random
 //    numbers: Γ − Z has only the W³ fluctuations).
-//  The singular set cos φ = 0 (D drops rank, and the frame is not defined)
-//  is not crossed: paths are stopped at |cos φ| < delta (in_domain), and
-//  ensembles report P(τ ≤ t).
+//  The singular set cos φ = 0 (D drops rank, the printed u3 jumps): paths
+//  are stopped at |cos φ| < delta (in_domain) and ensembles report
+//  P(τ ≤ t); with delta = 0 they cross it on the smooth frame.
 #include <cmath>
 
 #include "nhdiff/geometry/lie_group.hpp"
@@ -49,6 +50,23 @@ Mat<S> snakeboard_mean_generator(const SnakeboardParams& p, const S& t, const Ve
     M += 0.5 * X * X;
   }
   return M;
+}
+
+/// The same generator in the smooth closed form used by the SDEs: with ũ3 of
+/// snakeboard_frame_smooth and ξ = A(ũ3) = (ũ3^x + ũ3^θ y, ũ3^y − ũ3^θ x,
+/// ũ3^θ) (the vertical vector ũ3 as (E_i)_Q-combination), A(hl U) = A(u1) =
+/// A(u2) = 0, so M = ½σ² ξ^². Equal to snakeboard_mean_generator off the
+/// singular set (tests), defined on it.
+template <class S>
+Mat<S> snakeboard_mean_generator_smooth(const SnakeboardParams& p, const Vec<S>& h) {
+  Mat<S> U = snakeboard_frame_smooth(p, h);
+  Vec<S> xi(3);
+  xi(0) = U(2, 2) + U(4, 2) * h(3);
+  xi(1) = U(3, 2) - U(4, 2) * h(2);
+  xi(2) = U(4, 2);
+  geometry::lie::SE2 G;
+  Mat<S> X = G.template hat<S>(xi);
+  return Mat<S>(0.5 * p.sigma * p.sigma * X * X);
 }
 
 /// The printed right-hand side of e:E[g] for (a_t, b_t, γ_t) at the
@@ -80,14 +98,14 @@ struct SnakeboardGammaDrift {
   SnakeboardParams p;
   template <class S>
   Vec<S> operator()(const S& t, const Vec<S>& q) const {
-    return nh_horizontal_lift<S>(SnakeboardSystem{p}, q, snakeboard_gait_velocity(p, t));
+    return snakeboard_lift_smooth<S>(p, q, snakeboard_gait_velocity(p, t));
   }
 };
 struct SnakeboardGammaNoise {
   SnakeboardParams p;
   template <class S>
   Mat<S> operator()(const S&, const Vec<S>& q) const {
-    return Mat<S>(p.sigma * snakeboard_frame_printed(p, q));
+    return Mat<S>(p.sigma * snakeboard_frame_smooth(p, q));
   }
 };
 
@@ -97,18 +115,17 @@ struct SnakeboardJointDrift {
   SnakeboardParams p;
   template <class S>
   Vec<S> operator()(const S& t, const Vec<S>& x) const {
-    SnakeboardSystem sys{p};
     Vec<S> U = snakeboard_gait_velocity(p, t);
     Vec<S> q = x.head(5), h = x.segment(5, 5);
     Vec<S> out = Vec<S>::Zero(kSnakeboardJointDim);
-    out.head(5) = nh_horizontal_lift<S>(sys, q, U);
-    out.segment(5, 5) = nh_horizontal_lift<S>(sys, h, U);
+    out.head(5) = snakeboard_lift_smooth<S>(p, q, U);
+    out.segment(5, 5) = snakeboard_lift_smooth<S>(p, h, U);
     Mat<S> G = Mat<S>::Identity(3, 3);
     for (int j = 0; j < 3; ++j) {
       G(0, j) = x(10 + j);
       G(1, j) = x(13 + j);
     }
-    Mat<S> dG = G * snakeboard_mean_generator(p, t, h);
+    Mat<S> dG = G * snakeboard_mean_generator_smooth(p, h);
     for (int j = 0; j < 3; ++j) {
       out(10 + j) = dG(0, j);
       out(13 + j) = dG(1, j);
@@ -122,8 +139,8 @@ struct SnakeboardJointNoise {
   template <class S>
   Mat<S> operator()(const S&, const Vec<S>& x) const {
     Mat<S> B = Mat<S>::Zero(kSnakeboardJointDim, 3);
-    B.topRows(5) = p.sigma * snakeboard_frame_printed(p, Vec<S>(x.head(5)));
-    Mat<S> Uh = snakeboard_frame_printed(p, Vec<S>(x.segment(5, 5)));
+    B.topRows(5) = p.sigma * snakeboard_frame_smooth(p, Vec<S>(x.head(5)));
+    Mat<S> Uh = snakeboard_frame_smooth(p, Vec<S>(x.segment(5, 5)));
     B.block(5, 0, 5, 2) = p.sigma * Uh.leftCols(2);
     return B;
   }

@@ -41,8 +41,9 @@ struct SnakeboardParams {
   double a_psi = 0.5;
   double w_psi = 1.0;
   /// Paths are stopped where |cos φ| < delta (the singular set cos φ = 0,
-  /// where D drops rank and the frame is undefined); ensembles report
-  /// P(τ ≤ t).  Our choice; in (0, 1).
+  /// where D drops rank); ensembles report P(τ ≤ t).  delta = 0: never
+  /// stop — the SDEs use the smooth frame (snakeboard_frame_smooth), with
+  /// which the process crosses the set continuously.  Our choice; in [0, 1).
   double delta = 0.05;
   double K() const { return Jtheta + Jpsi + Jphi; }
 };
@@ -69,8 +70,8 @@ inline void validate(const SnakeboardParams& p) {
     throw InputError("snakeboard: parameters Jtheta + Jphi must be positive (metric singular)");
   if (!(p.sigma >= 0.0) || !std::isfinite(p.sigma))
     throw InputError("snakeboard: parameter sigma must be finite and non-negative");
-  if (!(p.delta > 0.0 && p.delta < 1.0))
-    throw InputError("snakeboard: parameter delta (stopping distance |cos phi| < delta) must lie in (0, 1)");
+  if (!(p.delta >= 0.0 && p.delta < 1.0))
+    throw InputError("snakeboard: parameter delta (stop where |cos phi| < delta; 0 = never) must lie in [0, 1)");
   for (double v : {p.a_phi, p.w_phi, p.a_psi, p.w_psi})
     if (!std::isfinite(v)) throw InputError("snakeboard: gait parameters a_phi w_phi a_psi w_psi must be finite");
 }
@@ -141,6 +142,56 @@ Mat<S> snakeboard_frame_printed(const SnakeboardParams& p, const Vec<S>& q) {
   U.col(1) = u2 / sqrt(eta);
   U.col(2) = s / sqrt(eps);
   return U;
+}
+
+/// The frame (u1, u2, ũ3) with ũ3 = sign(cos φ)·u3, written so that it is
+/// smooth on all of Q, the singular set cos φ = 0 included.  With
+/// C(φ) = (m r² cos²φ + K sin²φ)^{1/2} > 0 one has ε = 4 cos²φ C², so
+///   ũ3 = (−r cos φ cos θ ∂x − r cos φ sin θ ∂y + sin φ ∂θ)/C,
+///   Jψ (c/ε) s = Jψ k ũ3 with k = sin φ/C (the signs cancel),
+///   η = Jψ(1 − Jψ k²) ≥ Jψ(Jθ + Jφ)/K > 0,  u2 = η^{-1/2}(∂ψ − Jψ k ũ3).
+/// Off the singular set this is the printed frame with the sign of u3
+/// flipped where cos φ < 0, which leaves the generator ½Σ u_a u_a and the
+/// law of the constrained Brownian motion unchanged; the extension across
+/// cos φ = 0 is the continuous one (there D has rank 4 and the printed u3
+/// jumps).  The lifts are branch-free.
+template <class S>
+Mat<S> snakeboard_frame_smooth(const SnakeboardParams& p, const Vec<S>& q) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const S cp = cos(q(0)), sp = sin(q(0)), th = q(4);
+  const S C = sqrt(p.m * p.r * p.r * cp * cp + p.K() * sp * sp);
+  const S k = sp / C;
+  const S eta = p.Jpsi * (1.0 - p.Jpsi * k * k);
+  Mat<S> U = Mat<S>::Zero(5, 3);
+  U(0, 0) = S(1.0 / std::sqrt(p.Jphi));
+  U(2, 2) = -p.r * cp * cos(th) / C;
+  U(3, 2) = -p.r * cp * sin(th) / C;
+  U(4, 2) = sp / C;
+  Vec<S> u2 = -p.Jpsi * k * Vec<S>(U.col(2));
+  u2(1) += S(1.0);
+  U.col(1) = u2 / sqrt(eta);
+  return U;
+}
+
+/// hl(U) = U_φ ∂φ + U_ψ (∂ψ − Jψ k ũ3) in the smooth form above (equal to
+/// the generic lift of nh_symmetry.hpp off the singular set).
+template <class S>
+Vec<S> snakeboard_lift_smooth(const SnakeboardParams& p, const Vec<S>& q, const Vec<S>& U) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const S cp = cos(q(0)), sp = sin(q(0)), th = q(4);
+  const S C = sqrt(p.m * p.r * p.r * cp * cp + p.K() * sp * sp);
+  const S k = sp / C;
+  Vec<S> v = Vec<S>::Zero(5);
+  v(0) = U(0);
+  v(1) = U(1);
+  v(2) = -p.Jpsi * k * (-p.r * cp * cos(th) / C) * U(1);
+  v(3) = -p.Jpsi * k * (-p.r * cp * sin(th) / C) * U(1);
+  v(4) = -p.Jpsi * k * (sp / C) * U(1);
+  return v;
 }
 
 /// The snakeboard as a non-holonomic system for nonholonomic.hpp.
