@@ -1,9 +1,19 @@
-// nhdiff report — regenerate papers/: the reproduction ledger and the errata.
+// nhdiff report — regenerate papers/: the reproduction ledger, the errata and
+// the figures (papers/figures/: data, gnuplot scripts, PNG and SVG).
+//
+// Exit status: 0 when no claim failed and every figure's data were computed
+// and written (and rendered, when gnuplot is available); 1 when a claim
+// failed, a figure's data could not be computed or were not finite, or
+// gnuplot ran and failed; 2 for bad input.  Without gnuplot the .dat and .gp
+// files are still written, the ledger and stderr say that the images were not
+// rendered, and that alone does not change the exit status.
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <thread>
 
 #include "commands.hpp"
+#include "nhdiff/verify/figures.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/report.hpp"
 
@@ -12,25 +22,59 @@ namespace {
 struct ReportOptions {
   std::string out = "papers";
   bool quick = false;
+  bool figures_only = false;
+  bool no_figures = false;
+  int threads = 0;
   std::uint64_t seed = 20260101;
 };
 
 int run_report(const ReportOptions& o) {
   using namespace nhdiff::verify;
   namespace fs = std::filesystem;
+  if (o.figures_only && o.no_figures)
+    return usage_error("report: --figures-only and --no-figures exclude each other");
+  if (o.threads < 0) return usage_error("report: --threads must be >= 0 (0: all cores)");
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) return usage_error("report: --out '" + o.out + "' cannot be created: " + ec.message());
+  int failed = 0;
+
+  std::vector<figures::FigureOutcome> figs;
+  if (!o.no_figures) {
+    const std::string gnuplot = figures::find_gnuplot();
+    if (gnuplot.empty())
+      std::cerr << "report: gnuplot not found (install gnuplot-nox, or set NHDIFF_GNUPLOT): "
+                   "writing the figures' data and scripts without images\n";
+    figures::FigureContext ctx;
+    ctx.quick = o.quick;
+    ctx.threads = o.threads > 0 ? o.threads
+                                : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const std::string dir = (fs::path(o.out) / "figures").string();
+    for (const auto& e : figures::builtin_figures()) {
+      std::cerr << "report: figure " << e.name << "\n";
+      auto one = figures::make_figures({e}, ctx, o.seed, dir, gnuplot);
+      for (auto& f : one) {
+        if (!f.data_ok || (!f.rendered && !gnuplot.empty())) {
+          ++failed;
+          std::cerr << "report: figure " << f.name << ": " << f.error << "\n";
+        }
+        figs.push_back(std::move(f));
+      }
+    }
+    std::cout << "wrote " << figs.size() << " figures to " << dir << "\n";
+  }
+  if (o.figures_only) return failed ? 1 : 0;
+
   const Registry& reg = Registry::instance();
   std::vector<RunRecord> runs;
-  int failed = 0;
   for (const auto& c : reg.claims()) {
     std::cerr << "report: " << c.id << "\n";
     RunRecord r{&c, reg.run(c, o.seed, o.quick)};
     failed += r.result.verdict == Verdict::failed;
     runs.push_back(std::move(r));
   }
-  std::ofstream(fs::path(o.out) / "ledger.md") << render_ledger(runs, o.seed, o.quick);
+  std::ofstream(fs::path(o.out) / "ledger.md")
+      << render_ledger(runs, o.seed, o.quick, figs, "figures");
   std::ofstream(fs::path(o.out) / "errata.md") << render_errata(reg);
   std::cout << "wrote " << (fs::path(o.out) / "ledger.md").string() << " and "
             << (fs::path(o.out) / "errata.md").string() << "\n";
@@ -41,9 +85,17 @@ int run_report(const ReportOptions& o) {
 void add_report_command(CLI::App& app, int& exit_code) {
   auto o = std::make_shared<ReportOptions>();
   CLI::App* sub = app.add_subcommand(
-      "report", "Regenerate the reproduction ledger and errata (papers/) from the registry");
+      "report",
+      "Regenerate the reproduction ledger, errata and figures (papers/) from the registry");
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
-  sub->add_flag("--quick", o->quick, "Use the CI-sized counts");
+  sub->add_flag("--quick", o->quick, "Use the CI-sized counts (claims and figures)");
+  sub->add_flag("--figures-only", o->figures_only,
+                "Only compute and write the figures (OUT/figures/); leave the ledger alone");
+  sub->add_flag("--no-figures", o->no_figures, "Skip the figures");
+  sub->add_option("--threads", o->threads,
+                  "Worker threads of the figures' ensembles (0: all cores; results do not "
+                  "depend on it)")
+      ->capture_default_str();
   sub->add_option("--seed", o->seed, "Global seed")->capture_default_str();
   sub->callback([o, &exit_code] { exit_code = run_report(*o); });
 }

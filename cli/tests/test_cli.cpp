@@ -5,6 +5,9 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -60,4 +63,36 @@ TEST(Cli, ListJsonHasTheDesignShape) {
   }
   for (const char* f : {"confirmed", "corrected", "failed", "pending"})
     EXPECT_TRUE(j["summary"].contains(f)) << f;
+}
+
+// `report --figures-only --quick`: the figures' files in OUT/figures (about a
+// second), and without gnuplot (NHDIFF_GNUPLOT names no program) the data and
+// scripts still, a clear message, no images, exit status 0 (README).
+TEST(Cli, ReportFiguresOnlyQuick) {
+  const std::string dir = "/tmp/nhdiff_cli_report_" + std::to_string(::getpid());
+  auto nonempty = [](const std::string& p) {
+    std::FILE* f = std::fopen(p.c_str(), "rb");
+    if (!f) return false;
+    const bool ok = std::fgetc(f) != EOF;
+    std::fclose(f);
+    return ok;
+  };
+  RunResult r = run("report --quick --figures-only --threads 1 --out " + dir, true);
+  EXPECT_EQ(r.status, 0) << r.out;
+  for (const char* stem : {"fig1_noisy_wheels", "fig3_robot"}) {
+    EXPECT_TRUE(nonempty(dir + "/figures/" + stem + ".dat")) << stem;
+    EXPECT_TRUE(nonempty(dir + "/figures/" + stem + ".gp")) << stem;
+  }
+  const std::string dir2 = dir + "_nognuplot";
+  r = run("report --quick --figures-only --threads 1 --out " + dir2, true);
+  ::setenv("NHDIFF_GNUPLOT", "/nonexistent/gnuplot", 1);
+  r = run("report --quick --figures-only --threads 1 --out " + dir2, true);
+  ::unsetenv("NHDIFF_GNUPLOT");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("gnuplot not found"), std::string::npos) << r.out;
+  EXPECT_TRUE(nonempty(dir2 + "/figures/fig3_robot.dat"));
+  EXPECT_FALSE(nonempty(dir2 + "/figures/fig3_robot.png"));  // stale images removed too
+  EXPECT_EQ(run("report --figures-only --no-figures --out " + dir, true).status, 2);
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(dir2);
 }

@@ -90,3 +90,37 @@ TEST(ConstrainedBrownianSde, RobotMeanMatchesDampedFormula) {
   // θ is exactly additive Brownian with zero drift: E θ_T = θ0.
   EXPECT_LE(std::abs(fine.mean(0, 4) - q0(4)), 4 * fine.stderr_(0, 4) + 1e-12);
 }
+
+// mechanics::robot_mean_law (the laws plotted by `nhdiff report`'s robot
+// figure and checked by sec5:robot-backward-drift) against the pieces above:
+// ½ b^h(q0) from the Chaplygin model's b, and the SDE's own drift.  Σ_a X_a X_a q
+// = 0 for the robot (the claim's identity), so the Stratonovich drift
+// −½ Σ Π∇_{X_a}X_a is also the Itô drift and must equal ½ b^h; agreement to
+// 1e-12 is rounding of O(10²) flops on O(1) entries (AD Christoffel symbols).
+TEST(RobotMeanLaw, MatchesModelDriftAndSdeDrift) {
+  const RobotParams p;
+  VecX q0(5);
+  q0 << 0.3, -0.2, 0.1, -0.05, 0.4;
+  const RobotMeanLaw law = robot_mean_law(p, q0);
+  RobotSystem sys{p};
+  const VecX b = make_robot_model(p)->drift(q0.head(2));
+  const VecX v0 = 0.5 * horizontal_lift_matrix(sys, q0) * b;
+  EXPECT_LT((law.half_bh - v0).norm(), 1e-14);
+  EXPECT_LT((constrained_brownian_drift(sys, q0) - law.half_bh).norm(), 1e-12);
+  EXPECT_NEAR(law.sigma_theta2, constrained_brownian_noise(sys, q0).row(4).squaredNorm(), 1e-14);
+  // Both laws start at q0 with slope ½ b^h(q0); ψ, θ are linear in both; x, y
+  // of the derived law: x0 + v (1 − e^{−σ²t/2})/(σ²/2) here (½ b^h θ = 0),
+  // evaluated in closed form both sides: rounding only.
+  const double s2 = law.sigma_theta2;
+  ASSERT_NEAR(law.half_bh(4), 0.0, 1e-12);  // b1 = b2 for the symmetric robot: θ has no drift
+  for (double t : {0.0, 1e-6, 0.3, 2.0, 40.0}) {
+    const VecX d = law.derived(t), pr = law.printed(t);
+    const double damp = t < 1e-3 ? t * (1 - s2 * t / 4) : (1 - std::exp(-0.5 * s2 * t)) / (0.5 * s2);
+    EXPECT_NEAR(d(2), q0(2) + damp * v0(2), 1e-13) << "t = " << t;
+    EXPECT_NEAR(d(3), q0(3) + damp * v0(3), 1e-13) << "t = " << t;
+    EXPECT_NEAR(pr(2), q0(2) + t * v0(2), 1e-13 * (1 + t)) << "t = " << t;
+    for (int i : {0, 1, 4}) EXPECT_NEAR(d(i), q0(i) + t * v0(i), 1e-13 * (1 + t));
+  }
+  EXPECT_THROW(law.derived(-1.0), InputError);
+  EXPECT_THROW(robot_mean_law(p, VecX::Zero(4)), InputError);
+}

@@ -81,8 +81,10 @@ Result check_backward_drift(const Context& ctx) {
   auto drift = [&](const VecX& q) {
     return VecX(0.5 * horizontal_lift_matrix(sys, q) * b);
   };
-  const MatX H0 = lifted_frame(sys, f0, q0);
-  const double sig2 = H0.row(4).squaredNorm();  // σ_θ² = Σ_a (u_a^h θ)², constant
+  // The printed and the derived (damped) mean laws, and σ_θ² = Σ_a (u_a^h θ)²,
+  // come from the library (mechanics::robot_mean_law, derivation in robot.hpp).
+  const RobotMeanLaw law = robot_mean_law(p, q0);
+  const double sig2 = law.sigma_theta2;
   const double T = ctx.quick ? 0.8 : 1.2;
   const int steps = ctx.quick ? 160 : 240;
   const int paths = ctx.quick ? 4000 : 20000;
@@ -125,14 +127,12 @@ Result check_backward_drift(const Context& ctx) {
   ms(sx, Ex, sex);
   ms(sy, Ey, sey);
   ms(sxc, dx, sedx);
-  // Printed statement: E[q_t] follows ½ b^h along its own integral curve;
-  // ½ b^h θ = 0 here, so θ̄ = θ0 and E[x_T] = x0 + ½ T dx(hl b)(q0).
-  const VecX v0 = drift(q0);
-  const double x_paper = q0(2) + T * v0(2), y_paper = q0(3) + T * v0(3);
-  // Corrected: E[x_T] = x0 + ½ dx(hl b)(q0) ∫_0^T e^{−σ_θ² s/2} ds (θ Gaussian
-  // around θ0, and dx(hl b) ∝ cos θ, dy(hl b) ∝ sin θ).
-  const double damp = (1 - std::exp(-0.5 * sig2 * T)) / (0.5 * sig2);
-  const double x_corr = q0(2) + damp * v0(2), y_corr = q0(3) + damp * v0(3);
+  // Printed statement: E[q_t] follows ½ b^h along its own integral curve
+  // (here ½ b^h θ = 0, so it is x0 + T·½ dx(hl b)(q0)); corrected: x, y
+  // damped by E e^{iθ_s} = e^{iθ0 − σ_θ² s/2}.
+  const VecX q_paper = law.printed(T), q_corr = law.derived(T);
+  const double x_paper = q_paper(2), y_paper = q_paper(3);
+  const double x_corr = q_corr(2), y_corr = q_corr(3);
   const double bias = std::abs(dx) + 2 * sedx;  // Heun weak bias at h ≈ coarse − fine
   const double k = 4.0;
   const double se = max_of({sex, sey});

@@ -24,7 +24,39 @@ std::string num(double x) {
 
 }  // namespace
 
-std::string render_ledger(const std::vector<RunRecord>& runs, std::uint64_t seed, bool quick) {
+std::string render_figures_section(const std::vector<figures::FigureOutcome>& figs,
+                                   const std::string& dir) {
+  std::ostringstream os;
+  os << "## Figures\n\n"
+     << "Computed in the same run as the table above and drawn by gnuplot (`nhdiff report`; do "
+        "not edit by hand). Each figure has its data (`.dat`, with a header saying what computed "
+        "each column) and its gnuplot script (`.gp`) next to the images.\n\n";
+  int k = 0;
+  for (const auto& f : figs) {
+    ++k;
+    const std::string base = dir.empty() ? "" : dir + "/";
+    os << "### " << k << ". " << (f.title.empty() ? f.name : f.title) << "\n\n";
+    if (f.rendered) os << "![" << cell(f.title) << "](" << base << f.png << ")\n\n";
+    std::vector<std::string> links;
+    if (!f.svg.empty()) links.push_back("[SVG](" + base + f.svg + ")");
+    if (!f.png.empty()) links.push_back("[PNG](" + base + f.png + ")");
+    if (!f.dat.empty()) links.push_back("[data](" + base + f.dat + ")");
+    if (!f.gp.empty()) links.push_back("[gnuplot script](" + base + f.gp + ")");
+    if (!links.empty()) {
+      os << "Files: ";
+      for (size_t i = 0; i < links.size(); ++i) os << (i ? " · " : "") << links[i];
+      os << "\n\n";
+    }
+    if (!f.error.empty()) os << "**Not rendered:** " << cell(f.error) << "\n\n";
+    for (const auto& n : f.notes) os << "- " << cell(n) << "\n";
+    if (!f.notes.empty()) os << "\n";
+  }
+  return os.str();
+}
+
+std::string render_ledger(const std::vector<RunRecord>& runs, std::uint64_t seed, bool quick,
+                          const std::vector<figures::FigureOutcome>& figs,
+                          const std::string& figures_dir) {
   std::ostringstream os;
   int counts[4] = {0, 0, 0, 0};
   for (const auto& r : runs) ++counts[static_cast<int>(r.result.verdict)];
@@ -49,6 +81,7 @@ std::string render_ledger(const std::vector<RunRecord>& runs, std::uint64_t seed
     if (r.result.detail.empty()) continue;
     os << "- `" << r.claim->id << "`: " << cell(r.result.detail) << "\n";
   }
+  if (!figs.empty()) os << "\n" << render_figures_section(figs, figures_dir);
   return os.str();
 }
 

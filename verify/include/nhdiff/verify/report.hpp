@@ -2,6 +2,7 @@
 #include <string>
 #include <vector>
 
+#include "nhdiff/verify/figures.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -11,8 +12,16 @@ struct RunRecord {
   Result result;
 };
 
-/// Markdown ledger: id → statement → where checked → verdict.
-std::string render_ledger(const std::vector<RunRecord>& runs, std::uint64_t seed, bool quick);
+/// Markdown ledger: id → statement → where checked → verdict, then the
+/// figures section (render_figures_section) when `figures` is not empty.
+std::string render_ledger(const std::vector<RunRecord>& runs, std::uint64_t seed, bool quick,
+                          const std::vector<figures::FigureOutcome>& figures = {},
+                          const std::string& figures_dir = "figures");
+/// "## Figures": per figure its title, the PNG as a markdown image, links to
+/// the SVG, the data and the gnuplot script (relative to the ledger's
+/// directory: `figures_dir`/<file>), its notes, or why it is missing.
+std::string render_figures_section(const std::vector<figures::FigureOutcome>& figures,
+                                   const std::string& figures_dir);
 /// Markdown errata: printed / correct / evidence, per corrected claim.
 std::string render_errata(const Registry& reg);
 

@@ -202,4 +202,32 @@ struct RobotSystem {
   }
 };
 
+/// The mean motion of the robot's constrained Brownian motion started at q0
+/// (claim sec5:robot-backward-drift; `nhdiff simulate robot` runs the SDE).
+/// The Itô drift of q is ½ b^h(q) (b of e:AM, ^h the horizontal lift; the
+/// Itô correction Σ_a u_a^h u_a^h q vanishes, checked by the claim).  For the
+/// robot, b is constant on the base T² and every horizontal vector has
+/// ẋ + iẏ ∝ e^{iθ} (the x, y rows of ξ1, ξ2), so with z = x + iy
+///   ½ b^h z (q) = w e^{i(θ − θ0)},  w := ½ (b^h x + i b^h y)(q0),
+///   ½ b^h θ = ω/2 constant,
+/// and θ_t = θ0 + (ω/2) t + (additive Gaussian noise of variance σ_θ² t),
+/// σ_θ² = Σ_a (u_a^h θ)² (constant).  Hence (E e^{iθ_s} = e^{i(θ0 + ωs/2) − σ_θ² s/2})
+///   derived:  E[z_t] = z0 + w ∫_0^t e^{(iω/2 − σ_θ²/2) s} ds,
+/// which saturates at z0 + w/(σ_θ²/2 − iω/2), while the printed statement
+/// (E[q_t] is the horizontal lift of the integral curve of ½b) gives
+///   printed:  z(t) = z0 + w ∫_0^t e^{iωs/2} ds   (= z0 + w t when ω = 0).
+/// ψ and θ are linear in t in both.
+struct RobotMeanLaw {
+  VecX q0;                    ///< start (psi1, psi2, x, y, theta)
+  VecX half_bh;               ///< ½ b^h(q0), the Itô drift of q at q0
+  double sigma_theta2 = 0.0;  ///< σ_θ² = Σ_a (u_a^h θ)²
+  /// E[q_t] by the derived law (x, y damped by E e^{iθ}).
+  VecX derived(double t) const;
+  /// The lifted integral curve of ½b (the paper's printed law).
+  VecX printed(double t) const;
+};
+/// The law above for the robot `p` started at `q0` (5 entries); InputError
+/// for invalid parameters (validate) or a q0 of the wrong size / not finite.
+RobotMeanLaw robot_mean_law(const RobotParams& p, const VecX& q0);
+
 }  // namespace nhdiff::mechanics
