@@ -53,7 +53,7 @@ Figure noisy_wheels_figure(const FigureContext& ctx) {
   f.xlabel = "x";
   f.ylabel = "y";
   f.equal_axes = true;
-  f.key = "at graph 0.42, 0.2 center";  // inside the circle, clear of the data
+  f.key = "at graph 0.45, 0.25 center";  // inside the circle, clear of the data
   {
     std::ostringstream os;
     os << "Parameters rho = " << p.rho << ", D1 = " << p.D1 << ", D2 = " << p.D2 << ", R = " << p.R
@@ -225,7 +225,7 @@ Figure robot_drift_figure(const FigureContext& ctx) {
   derived.note =
       "RobotMeanLaw::derived: x0 + Re[w int_0^t exp((i omega/2 - sigma_theta^2/2) s) ds]";
   printed.draws = {{{1, 2}, Style::dashed, "printed: E[q_t] = lifted integral curve of ½b", "red"}};
-  derived.draws = {{{1, 2}, Style::line, "derived: x_0 + ½ b^h x(q_0) ∫_0^t e^{−σ_θ^2 s/2} ds",
+  derived.draws = {{{1, 2}, Style::line, "derived: x_0 + ½ (b^h x)(q_0) ∫_0^t e^{−σ_θ^2 s/2} ds",
                     "blue"}};
 
   // Monte Carlo of the robot's constrained Brownian motion (prop:Gamma-nh),

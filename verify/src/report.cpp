@@ -31,12 +31,16 @@ std::string render_figures_section(const std::vector<figures::FigureOutcome>& fi
      << "Computed in the same run as the table above and drawn by gnuplot (`nhdiff report`; do "
         "not edit by hand). Each figure has its data (`.dat`, with a header saying what computed "
         "each column) and its gnuplot script (`.gp`) next to the images.\n\n";
-  int k = 0;
+  auto line = [](std::string s) {  // list items and headings: one line
+    for (auto& ch : s)
+      if (ch == '\n') ch = ' ';
+    return s;
+  };
   for (const auto& f : figs) {
-    ++k;
     const std::string base = dir.empty() ? "" : dir + "/";
-    os << "### " << k << ". " << (f.title.empty() ? f.name : f.title) << "\n\n";
-    if (f.rendered) os << "![" << cell(f.title) << "](" << base << f.png << ")\n\n";
+    os << "### " << line(f.title.empty() ? f.name : f.title) << "\n\n"
+       << "Figure `" << f.name << "`.\n\n";
+    if (f.rendered) os << "![" << line(f.title) << "](" << base << f.png << ")\n\n";
     std::vector<std::string> links;
     if (!f.svg.empty()) links.push_back("[SVG](" + base + f.svg + ")");
     if (!f.png.empty()) links.push_back("[PNG](" + base + f.png + ")");
@@ -47,8 +51,8 @@ std::string render_figures_section(const std::vector<figures::FigureOutcome>& fi
       for (size_t i = 0; i < links.size(); ++i) os << (i ? " · " : "") << links[i];
       os << "\n\n";
     }
-    if (!f.error.empty()) os << "**Not rendered:** " << cell(f.error) << "\n\n";
-    for (const auto& n : f.notes) os << "- " << cell(n) << "\n";
+    if (!f.error.empty()) os << "**Not rendered:** " << line(f.error) << "\n\n";
+    for (const auto& n : f.notes) os << "- " << line(n) << "\n";
     if (!f.notes.empty()) os << "\n";
   }
   return os.str();
