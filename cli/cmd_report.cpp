@@ -16,6 +16,7 @@
 #include "nhdiff/verify/figures.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/report.hpp"
+#include "nhdiff/verify/report_snakeboard.hpp"
 
 namespace nhdiff::cli {
 namespace {
@@ -63,6 +64,18 @@ int run_report(const ReportOptions& o) {
     }
     std::cout << "wrote " << figs.size() << " figures to " << dir << "\n";
   }
+  {
+    // papers/snakeboard.md: the same runs as figure 2 (same seed, computed once).
+    const int th = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    try {
+      const auto& st = snakeboard_studies(o.quick, figures::figure_seed(o.seed, "fig2_snakeboard"), th);
+      std::ofstream(fs::path(o.out) / "snakeboard.md") << render_snakeboard_study(st);
+      std::cout << "wrote " << (fs::path(o.out) / "snakeboard.md").string() << "\n";
+    } catch (const std::exception& e) {
+      ++failed;
+      std::cerr << "report: snakeboard study: " << e.what() << "\n";
+    }
+  }
   if (o.figures_only) return failed ? 1 : 0;
 
   const Registry& reg = Registry::instance();
@@ -74,7 +87,11 @@ int run_report(const ReportOptions& o) {
     runs.push_back(std::move(r));
   }
   std::ofstream(fs::path(o.out) / "ledger.md")
-      << render_ledger(runs, o.seed, o.quick, figs, "figures");
+      << render_ledger(runs, o.seed, o.quick, figs, "figures")
+      << "\n## Past the paper\n\n- [The stochastic snakeboard to T = 10](snakeboard.md): the mean from the direct "
+         "simulation and from the mean reconstruction, stopped at and crossing the singular set, with bias budgets; "
+         "the paper's naive scheme and the causes of its blow-up.\n"
+      << "- `nhdiff plan wheels`: open-loop controls whose mean follows the nominal path (figure 1, planned mean).\n";
   std::ofstream(fs::path(o.out) / "errata.md") << render_errata(reg);
   std::cout << "wrote " << (fs::path(o.out) / "ledger.md").string() << " and "
             << (fs::path(o.out) / "errata.md").string() << "\n";

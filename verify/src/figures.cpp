@@ -29,6 +29,7 @@ const std::vector<FigureEntry>& builtin_figures() {
   // One line per figure; the functions compute their series.
   static const std::vector<FigureEntry> list = {
       {"fig1_noisy_wheels", noisy_wheels_figure},
+      {"fig2_snakeboard", snakeboard_figure},
       {"fig3_robot", robot_drift_figure},
   };
   return list;

@@ -12,6 +12,7 @@
 #include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/wheels.hpp"
+#include "nhdiff/mechanics/wheels_plan.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/figures.hpp"
@@ -37,11 +38,23 @@ std::string num(double x) {
 
 }  // namespace
 
-std::optional<Series> wheels_planned_mean_series(const FigureContext&) {
-  // Hook for `nhdiff plan wheels` (not implemented yet): return the planned
-  // control's mean path here, e.g. columns {"t", "x", "y"} with
-  // Draw{{2, 3}, Style::line, "planned mean path", "black"}.
-  return std::nullopt;
+std::optional<Series> wheels_planned_mean_series(const FigureContext& ctx) {
+  // The planned control of `nhdiff plan wheels` (mechanics::wheels_plan, the
+  // default max_speed) and its mean path from the closed mean equations.
+  const WheelsParams p;
+  const WheelsPlan plan = wheels_plan(p);
+  const int n = ctx.quick ? 60 : 400;
+  std::vector<double> t(static_cast<size_t>(n) + 1);
+  for (int k = 0; k <= n; ++k) t[static_cast<size_t>(k)] = wheels_T() * k / n;
+  const std::vector<WheelsMean> m = plan.planned_mean(t);
+  Series s{"planned control: mean path (closed mean equations)", {"t", "Ex", "Ey"}, {}, "", {}};
+  for (size_t k = 0; k < t.size(); ++k) s.add({t[k], m[k].x, m[k].y});
+  std::ostringstream os;
+  os << "nhdiff plan wheels (max_speed " << plan.options.max_speed << "): RMS of |E position - c(t)| "
+     << plan.rms_before << " for the paper's control, " << plan.rms_after << " planned";
+  s.note = os.str();
+  s.draws = {{{2, 3}, Style::line, "planned control: E[(x_t, y_t)]", "black"}};
+  return s;
 }
 
 Figure noisy_wheels_figure(const FigureContext& ctx) {

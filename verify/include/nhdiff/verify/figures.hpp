@@ -112,6 +112,10 @@ Figure noisy_wheels_figure(const FigureContext& ctx);
 /// series (columns t, x, y, say, with its Draw entries), figure 1 draws it
 /// as well.  No planning exists yet, so it returns std::nullopt.
 std::optional<Series> wheels_planned_mean_series(const FigureContext& ctx);
+/// Figure 2, "Snakeboard" (Section 5.3): noise-free path, the mean to T = 10
+/// with ±2 s.e. boxes (stopped and crossing), three sample paths; the data
+/// of papers/snakeboard.md (figures_snakeboard.cpp).
+Figure snakeboard_figure(const FigureContext& ctx);
 /// Figure 3, "Robot": E[x_t] of the robot's constrained Brownian motion
 /// against the printed and the derived law of sec5:robot-backward-drift.
 Figure robot_drift_figure(const FigureContext& ctx);
