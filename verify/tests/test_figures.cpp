@@ -92,10 +92,8 @@ TEST(Figures, BuiltinQuickDataAndImages) {
   FigureContext ctx;
   ctx.quick = true;
   ctx.threads = 2;
-  const auto t0 = std::chrono::steady_clock::now();
+  // Sizes are set by ctx.quick; speed is measured in bench/, not asserted here.
   const auto out = make_figures(builtin_figures(), ctx, 20260101, dir.string(), gnuplot);
-  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  (void)secs;  // sizes are set by ctx.quick; speed is measured in bench/, not asserted here
   ASSERT_EQ(out.size(), builtin_figures().size());
   // Expected blocks: name prefix → columns.
   const std::map<std::string, std::vector<std::pair<std::string, std::vector<std::string>>>> want = {
