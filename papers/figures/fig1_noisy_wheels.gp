@@ -18,7 +18,8 @@ plot \
   'fig1_noisy_wheels.dat' index 1 using 2:3 with lines lw 2 lc rgb 'forest-green' title 'noise-free, accelerating (t < t_1)', \
   'fig1_noisy_wheels.dat' index 2 using 2:3 with lines lw 2 lc rgb 'magenta' title 'noise-free, braking (t ≥ t_1)', \
   'fig1_noisy_wheels.dat' index 3 using 2:3 with lines lw 2 lc rgb 'blue' title 'E[(x_t, y_t)] closed form, accelerating', \
-  'fig1_noisy_wheels.dat' index 4 using 2:3 with lines lw 2 lc rgb 'red' title 'E[(x_t, y_t)] closed form, braking'
+  'fig1_noisy_wheels.dat' index 4 using 2:3 with lines lw 2 lc rgb 'red' title 'E[(x_t, y_t)] closed form, braking', \
+  'fig1_noisy_wheels.dat' index 5 using 2:3 with lines lw 2 lc rgb 'black' title 'planned control: E[(x_t, y_t)]'
 unset object 1
 set origin 0.26000000000000001,0.35999999999999999
 set size 0.41999999999999998,0.44
@@ -38,7 +39,8 @@ plot \
   'fig1_noisy_wheels.dat' index 1 using 2:3 with lines lw 2 lc rgb 'forest-green' notitle, \
   'fig1_noisy_wheels.dat' index 2 using 2:3 with lines lw 2 lc rgb 'magenta' notitle, \
   'fig1_noisy_wheels.dat' index 3 using 2:3 with lines lw 2 lc rgb 'blue' notitle, \
-  'fig1_noisy_wheels.dat' index 4 using 2:3 with lines lw 2 lc rgb 'red' notitle
+  'fig1_noisy_wheels.dat' index 4 using 2:3 with lines lw 2 lc rgb 'red' notitle, \
+  'fig1_noisy_wheels.dat' index 5 using 2:3 with lines lw 2 lc rgb 'black' notitle
 unset multiplot
 if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
   set terminal pngcairo size 1200,860 enhanced font 'Sans,13' background rgb 'white'
@@ -62,7 +64,8 @@ plot \
   'fig1_noisy_wheels.dat' index 1 using 2:3 with lines lw 2 lc rgb 'forest-green' title 'noise-free, accelerating (t < t_1)', \
   'fig1_noisy_wheels.dat' index 2 using 2:3 with lines lw 2 lc rgb 'magenta' title 'noise-free, braking (t ≥ t_1)', \
   'fig1_noisy_wheels.dat' index 3 using 2:3 with lines lw 2 lc rgb 'blue' title 'E[(x_t, y_t)] closed form, accelerating', \
-  'fig1_noisy_wheels.dat' index 4 using 2:3 with lines lw 2 lc rgb 'red' title 'E[(x_t, y_t)] closed form, braking'
+  'fig1_noisy_wheels.dat' index 4 using 2:3 with lines lw 2 lc rgb 'red' title 'E[(x_t, y_t)] closed form, braking', \
+  'fig1_noisy_wheels.dat' index 5 using 2:3 with lines lw 2 lc rgb 'black' title 'planned control: E[(x_t, y_t)]'
 unset object 1
 set origin 0.26000000000000001,0.35999999999999999
 set size 0.41999999999999998,0.44
@@ -82,6 +85,7 @@ plot \
   'fig1_noisy_wheels.dat' index 1 using 2:3 with lines lw 2 lc rgb 'forest-green' notitle, \
   'fig1_noisy_wheels.dat' index 2 using 2:3 with lines lw 2 lc rgb 'magenta' notitle, \
   'fig1_noisy_wheels.dat' index 3 using 2:3 with lines lw 2 lc rgb 'blue' notitle, \
-  'fig1_noisy_wheels.dat' index 4 using 2:3 with lines lw 2 lc rgb 'red' notitle
+  'fig1_noisy_wheels.dat' index 4 using 2:3 with lines lw 2 lc rgb 'red' notitle, \
+  'fig1_noisy_wheels.dat' index 5 using 2:3 with lines lw 2 lc rgb 'black' notitle
 unset multiplot
 unset output

@@ -103,12 +103,6 @@ Population population(std::mt19937_64& rng, int n_robot, int n_random) {
   return pop;
 }
 
-std::string seed_str(const Context& ctx) {
-  std::ostringstream os;
-  os << "seed " << ctx.seed << (ctx.quick ? ", quick mode" : ", full mode");
-  return os.str();
-}
-
 // ---------------------------------------------------------------------------
 Result check_xi_i(const Context& ctx) {
   // D = ker A = span{ξ1, ξ2}: A ξ_i = 0, A has full rank 3 (so ker A has
@@ -132,7 +126,7 @@ Result check_xi_i(const Context& ctx) {
     min_sv.add(svd.singularValues()(2));
   }
   std::ostringstream os;
-  os << npts << " random (parameter set, q) pairs, " << seed_str(ctx)
+  os << npts << " random (parameter set, q) pairs, " << ctx.seed_line()
      << "; residual = max |A xi_i| and max |hl^A(d_psi_i) - xi_i| (entries O(1), |x|,|y| <= 4, a few"
         " flops each: rounding ~1e-15, tolerance 1e-12); rank A = 3 everywhere (min singular value "
      << min_sv << "), so ker A = span{xi1, xi2} has rank 2";
@@ -163,7 +157,7 @@ Result check_robot_JK(const Context& ctx) {
     scale.add(std::abs(printed));
   }
   std::ostringstream os;
-  os << npts << " random (parameters, q, v), 1 in 5 with l = 0, " << seed_str(ctx)
+  os << npts << " random (parameters, q, v), 1 in 5 with l = 0, " << ctx.seed_line()
      << "; Curv by AD of the bracket of horizontal lifts (CLAIMS.md convention Curv = -A([hor X, hor Y]))."
         " Printed value: max error "
      << res_printed << " (values up to " << scale << "); corrected value m0 l R^3/(4c^2)(v1 - v2): residual "
@@ -197,7 +191,7 @@ Result check_u_i(const Context& ctx) {
     res.add(max_abs(U.col(1) - u2) * std::sqrt(n2));
   }
   std::ostringstream os;
-  os << npts << " random (parameters, x, fibre point), " << seed_str(ctx)
+  os << npts << " random (parameters, x, fibre point), " << ctx.seed_line()
      << "; residual = max |u_a(machinery) - u_a(printed)| relative to |u_a|; tolerance 1e-12 (rounding of a"
         " 2x2 Gram-Schmidt of O(1) entries)";
   return identity_result(res, 1e-12, os.str());
@@ -224,7 +218,7 @@ Result check_lem_b(const Context& ctx) {
   os << n << " points over " << pop.models.size()
      << " systems (robots with random parameters incl. l = 0, rolling disk, random abelian Chaplygin"
         " systems with non-closed beta), "
-     << seed_str(ctx) << "; |b| up to " << scale
+     << ctx.seed_line() << "; |b| up to " << scale
      << "; residual relative to 1+|b|; tolerance 1e-10 (both sides AD through second derivatives of mu,"
         " ~10^4 flops on O(1) data)";
   return identity_result(res, 1e-10, os.str());
@@ -264,7 +258,7 @@ Result check_b_rob(const Context& ctx) {
     }
   }
   std::ostringstream os;
-  os << nsets << " random parameter sets (1 in 5 with l = 0) at random (x, fibre point), " << seed_str(ctx)
+  os << nsets << " random parameter sets (1 in 5 with l = 0) at random (x, fibre point), " << ctx.seed_line()
      << ". Printed b: max relative error " << res_printed << " (|b| up to " << scale
      << "); corrected b = -(printed): residual " << res_corr
      << ", tolerance 1e-10 (AD through second derivatives, ~10^4 flops). max |b| at l = 0: " << b_l0
@@ -303,7 +297,7 @@ Result check_beta2(const Context& ctx) {
   std::ostringstream os;
   os << n << " random points over " << pop.models.size() << " systems and " << n_s
      << " structured points (origin, axes, zero fibre point) over " << nsys_s
-     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << seed_str(ctx)
+     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << ctx.seed_line()
      << "; beta by e:beta1 (-div of X^nh for the Sasaki volume, by AD through geometry::SasakiMetric) vs"
         " e:beta2 (orthonormal-frame formula with J and Curv); |beta| up to "
      << scale << "; relative residual, tolerance 1e-10 (AD, ~10^4 flops)";
@@ -389,7 +383,7 @@ Result check_lem_div(const Context& ctx) {
   std::ostringstream os;
   os << n << " random points (x, u, w, a, c) over " << pop.models.size() << " systems and " << n_s
      << " structured (x, u) with exact zeros over " << nsys_s
-     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << seed_str(ctx)
+     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << ctx.seed_line()
      << "; div_sigma X by AD of the Sasaki metric's Christoffel symbols (geometry layer) vs -sum_i"
         " Xi(u_i)(X(u), u_i^h) with Xi from J and Curv; |div| up to "
      << scale << "; fibre-linearity residual " << res_lin << ", formula residual " << res_formula
@@ -439,7 +433,7 @@ Result check_JK(const Context& ctx) {
   }
   std::ostringstream os;
   os << n << " (system, x, u, two fibre points) samples over " << pop.models.size()
-     << " systems (robots: SE(2) non-abelian; rolling disk and random systems: abelian R^2), " << seed_str(ctx)
+     << " systems (robots: SE(2) non-abelian; rolling disk and random systems: abelian R^2), " << ctx.seed_line()
      << "; |Xi| up to " << scale << "; fibre-independence residual " << res_fib
      << ", abelian-form residual (J . dA(hl, hl)) " << res_ab
      << ", relative to 1+|Xi|, tolerance 1e-11 (AD first derivatives, ~10^3 flops)";
@@ -475,7 +469,7 @@ Result check_mu0_isometry(const Context& ctx) {
     }
   }
   std::ostringstream os;
-  os << n << " samples over " << pop.models.size() << " systems, " << seed_str(ctx)
+  os << n << " samples over " << pop.models.size() << " systems, " << ctx.seed_line()
      << "; isometry residual |mu(d,d) - mu0(Tpi d, Tpi d)| " << res_iso << ", well-definedness residual "
      << res_well << " (relative); tolerance 1e-12 (rounding of 5x5 products and an SVD)";
   return identity_result(max_of({res_iso, res_well}), 1e-12, os.str());
@@ -532,7 +526,7 @@ Result check_N1(const Context& ctx) {
   std::ostringstream os;
   os << n << " random (system, z, random N) samples over " << pop.models.size() << " systems and " << n_s
      << " structured z with exact zeros over " << nsys_s
-     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << seed_str(ctx)
+     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << ctx.seed_line()
      << "; |div(N X)| up to " << scale << "; relative residual, tolerance 1e-10 (AD, ~10^4 flops)."
         " Hence L_X(N vol_sigma) = div(N X) vol_sigma vanishes iff <d log N, X> + div X = 0.";
   return identity_result(res, 1e-10, os.str());
@@ -615,7 +609,7 @@ Result check_prop_pm(const Context& ctx) {
   }
   div_res.add(div_s);
   std::ostringstream os;
-  os << seed_str(ctx) << "; " << n_s
+  os << ctx.seed_line() << "; " << n_s
      << " structured points of TM (exact zeros) on the non-holonomic particles f = y and f = 0.8 sin y"
         " (beta != 0, N = (1 + f^2)^(-1/2)), the robot with l = 0 and the rolling disk: max |div(N X)| "
      << div_s << "; " << n_with
@@ -665,7 +659,7 @@ Result check_lm_nh_vf(const Context& ctx) {
       ++n;
     }
   std::ostringstream os;
-  os << n << " points over " << pop.models.size() << " systems, " << seed_str(ctx)
+  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line()
      << "; X from i_X(Omega_M - Xi) = dH, X0 from i_X0 Omega_M = dH (Omega_M = geometry's riemannian_omega);"
         " |T tau X - u| residual "
      << res_t << ", vertical-part residual " << res_v << " (relative); tolerance 1e-11 (linear solve of a"

@@ -19,12 +19,6 @@ namespace {
 
 using namespace nhdiff::mechanics;
 
-std::string seed_str(const Context& ctx) {
-  std::ostringstream os;
-  os << "seed " << ctx.seed << (ctx.quick ? ", quick mode" : ", full mode");
-  return os.str();
-}
-
 Result check_sb_cbm(const Context& ctx) {
   auto rng = ctx.rng();
   std::uniform_real_distribution<double> U(-3.2, 3.2), F(0.5, 2.0);
@@ -95,7 +89,7 @@ Result check_sb_cbm(const Context& ctx) {
   const double frob_printed = make_snakeboard_nh_model(SnakeboardParams{}, true)->frobenius_defect(q0);
   const double frob = make_snakeboard_nh_model(SnakeboardParams{})->frobenius_defect(q0);
   std::ostringstream os;
-  os << npts << " random (parameters, q) with |cos phi| >= " << delta << ", " << seed_str(ctx)
+  os << npts << " random (parameters, q) with |cos phi| >= " << delta << ", " << ctx.seed_line()
      << ". Printed forms: max |omega(u_a)| = " << res_span_printed
      << " (printed omega_2 = ... - r cos(phi) d theta does not annihilate s; with it D would even be integrable:"
         " Frobenius defect "
@@ -206,7 +200,7 @@ Result check_chaplygin_ball(const Context& ctx) {
   }
   std::ostringstream os;
   os << nsets << " random ball parameter sets x " << per << " uniform random rotations (atlas of Gibbs charts), "
-     << seed_str(ctx) << ". beta != 0 (max |beta| " << beta_max << "), d beta = 0 (max " << dbeta_max
+     << ctx.seed_line() << ". beta != 0 (max |beta| " << beta_max << "), d beta = 0 (max " << dbeta_max
      << "), H1(SO(3); R) = 0, so beta is exact. log N (line integral of beta) minus log N_ref: half-spread "
      << res << " (constant up to this; tolerance 1e-8: 20-point Gauss-Legendre on segments of length <= 5 of"
         " an analytic integrand). Power: rho taken against d^3omega instead of d^3M gives half-spread >= "

@@ -108,12 +108,6 @@ double transversality(const MatX& A, const MatX& B) {
   return s(s.size() - 1);
 }
 
-std::string seed_str(const Context& ctx) {
-  std::ostringstream os;
-  os << "seed " << ctx.seed << (ctx.quick ? ", quick mode" : ", full mode");
-  return os.str();
-}
-
 Result check_C(const Context& ctx) {
   auto rng = ctx.rng();
   NHPop pop = nh_population(rng, ctx.quick ? 4 : 12);
@@ -142,7 +136,7 @@ Result check_C(const Context& ctx) {
   std::ostringstream os;
   os << n << " points (q, v in D) over " << pop.models.size()
      << " systems (robot, snakeboard away from cos(phi)=0, random non-Chaplygin on R^4, rolling disk), "
-     << seed_str(ctx) << "; rank C = 2r and dim C^Omega = 2n-2r at every point (" << rank_errors
+     << ctx.seed_line() << "; rank C = 2r and dim C^Omega = 2n-2r at every point (" << rank_errors
      << " errors); C ∩ C^Omega = 0: smallest singular value of [C | C^Omega] (orthonormalised) " << min_trans
      << "; Omega|C non-degenerate: smallest relative singular value " << min_nondeg
      << ". Residual = max |Omega(C, C^Omega)| relative to |Omega| (Omega = geometry's riemannian_omega),"
@@ -196,7 +190,7 @@ Result check_second_c(const Context& ctx) {
     }
   }
   std::ostringstream os;
-  os << n << " points over " << pop.models.size() << " systems, " << seed_str(ctx)
+  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line()
      << "; C^Omega = Omega-orthogonal complement of C (C = {X in T D : T tau X in D}). Printed description"
         " (K P_ver X in D^perp): max violation "
      << res_printed
@@ -228,7 +222,7 @@ Result check_Pi(const Context& ctx) {
     }
   }
   std::ostringstream os;
-  os << n << " (q, v, X) samples over " << pop.models.size() << " systems, " << seed_str(ctx)
+  os << n << " (q, v, X) samples over " << pop.models.size() << " systems, " << ctx.seed_line()
      << "; T tau(P X) vs Pi(T tau X), P built from bases of C and C^Omega, Pi = mu-orthogonal projection from"
         " the constraint forms; relative residual, tolerance 1e-11 (LU of a 2n x 2n basis matrix)";
   return identity_result(res, 1e-11, os.str());
@@ -275,7 +269,7 @@ Result check_nh_dynamics(const Context& ctx) {
     ++ntraj;
   }
   std::ostringstream os;
-  os << n << " points over " << pop.models.size() << " systems, " << seed_str(ctx)
+  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line()
      << "; field residual |P X_H - (v, qddot_multiplier)| " << res_field
      << " (tolerance 1e-10: two independent linear solves through AD Christoffel symbols); " << ntraj
      << " trajectories on [0, 2] by Odeint runge_kutta_dopri5, abs/rel tolerance " << tol
@@ -351,7 +345,7 @@ Result check_C_G(const Context& ctx) {
   }
   std::ostringstream os;
   os << n << " points over " << pairs.size() << " Chaplygin systems (robots with random parameters, rolling"
-     << " disk, random abelian systems), " << seed_str(ctx)
+     << " disk, random abelian systems), " << ctx.seed_line()
      << "; residual = sine of the largest principal angle between ker((tau o iota)^*A) in T D and C;"
         " dimension 2r at every point ("
      << dim_err << " errors); C transverse to the lifted orbit directions (smallest singular value " << min_trans
@@ -394,7 +388,7 @@ Result check_prop_comp(const Context& ctx) {
     }
   }
   std::ostringstream os;
-  os << n << " points over " << pairs.size() << " Chaplygin systems, " << seed_str(ctx)
+  os << n << " points over " << pairs.size() << " Chaplygin systems, " << ctx.seed_line()
      << "; Omega^C vs pull-back of Omega_nh = Omega_M - Xi (Xi by e:JK): residual " << res_form
      << "; T(T pi) X^C_H vs X^nh (reduced field from i_X Omega_nh = dh0): residual " << res_field
      << " (relative); tolerance 1e-10 (independent constructions on Q and on M, AD + linear solves)";

@@ -43,12 +43,6 @@ namespace {
 
 using namespace nhdiff::mechanics;
 
-std::string seed_str(const Context& ctx) {
-  std::ostringstream os;
-  os << "seed " << ctx.seed << (ctx.quick ? ", quick mode" : ", full mode");
-  return os.str();
-}
-
 // Sample points keep |cos φ| ≥ 0.1: the connection and the frame are smooth
 // there, and the KKT matrix of the lift has condition number ≲ 1e3.
 constexpr double kDelta = 0.1;
@@ -190,7 +184,7 @@ Result check_sb_X(const Context& ctx) {
   }
   std::ostringstream os;
   os << npts << " random (parameters, gait, sigma in [0.05, 1], t in [0, 10], q with |cos phi| >= " << kDelta
-     << "), " << seed_str(ctx)
+     << "), " << ctx.seed_line()
      << ". Derived from the frame-free generator of constrained Brownian motion (times sigma^2) plus hl(U) applied"
         " to phi, psi and centred products: drift U, diffusion diag(sigma^2/Jphi, sigma^2/eta(phi)); relative "
         "residual against that (corrected) form "
@@ -270,7 +264,7 @@ Result check_XIto(const Context& ctx) {
     res_engine.add(max_abs(VecX(ito.segment(5, 5)) - drift) / scale);
   }
   std::ostringstream os;
-  os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta << "), " << seed_str(ctx)
+  os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta << "), " << ctx.seed_line()
      << ". Ito drift of X^h = b^i H_i + 1/2 a^ij (DH_j) H_i from the derived generator of X (e:sb_X) and the "
         "generic horizontal lift H_i = hl(d_i) (AD): relative residual against the corrected closed form "
      << res_drift << "; diffusion vs sigma^2(u1 u1^T + u2 u2^T) of the printed frame " << res_diff
@@ -345,7 +339,7 @@ Result check_Eg(const Context& ctx) {
   }
   std::ostringstream os;
   os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta
-     << ", E[g] = (a, b, gamma) in SE(2)), " << seed_str(ctx)
+     << ", E[g] = (a, b, gamma) in SE(2)), " << ctx.seed_line()
      << ". Generic connection form of H = D cap (D cap V)^perp: |A u1| + |A u2| + |(A u3)_Q - u3| + |A V - I| <= "
      << res_struct
      << " (the printed u1, u2 are horizontal, u3 vertical). prop:mean-re: d/dt E[g] = E[g](A(hl U) + 1/2 sum_a "
@@ -441,7 +435,7 @@ Result check_Z(const Context& ctx) {
      << p.sigma << ", start (phi, psi, x, y, theta) = (0, 0, 3, -2, 0.5) (the identity holds from any start; away "
                    "from the origin the linear part of E[g] acts on a long vector, which gives the check power "
                    "against the print), "
-     << o.paths << " paths at " << 2 * steps << " steps (fine, " << seed_str(ctx) << ") and " << steps
+     << o.paths << " paths at " << 2 * steps << " steps (fine, " << ctx.seed_line() << ") and " << steps
      << " steps (coarse, independent stream) on [0, " << o.t_end
      << "]; paths stop at |cos phi| < delta = " << p.delta
      << " and means are conditional on survival (survival depends on W1 only, so E[Gamma 1_surv] = "

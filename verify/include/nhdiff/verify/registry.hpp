@@ -29,6 +29,10 @@ struct Context {
   bool quick = false;
   /// A generator seeded with this claim's seed.
   std::mt19937_64 rng() const { return std::mt19937_64(seed); }
+  /// "seed N, quick mode" / "seed N, full mode" for claim details.
+  std::string seed_line() const {
+    return "seed " + std::to_string(seed) + (quick ? ", quick mode" : ", full mode");
+  }
 };
 
 /// Result of one check.  residual: max |printed − computed| (identity) or

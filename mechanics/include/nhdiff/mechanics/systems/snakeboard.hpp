@@ -144,6 +144,26 @@ Mat<S> snakeboard_frame_printed(const SnakeboardParams& p, const Vec<S>& q) {
   return U;
 }
 
+/// ũ3 (the vertical unit field, a 5-vector) and k = sin φ/C of the smooth frame.
+template <class S>
+struct SnakeboardSmoothParts {
+  Vec<S> u3;
+  S k;
+};
+template <class S>
+SnakeboardSmoothParts<S> snakeboard_smooth_parts(const SnakeboardParams& p, const Vec<S>& q) {
+  using std::cos;
+  using std::sin;
+  using std::sqrt;
+  const S cp = cos(q(0)), sp = sin(q(0)), th = q(4);
+  const S C = sqrt(p.m * p.r * p.r * cp * cp + p.K() * sp * sp);
+  SnakeboardSmoothParts<S> out{Vec<S>::Zero(5), sp / C};
+  out.u3(2) = -p.r * cp * cos(th) / C;
+  out.u3(3) = -p.r * cp * sin(th) / C;
+  out.u3(4) = sp / C;
+  return out;
+}
+
 /// The frame (u1, u2, ũ3) with ũ3 = sign(cos φ)·u3, written so that it is
 /// smooth on all of Q, the singular set cos φ = 0 included.  With
 /// C(φ) = (m r² cos²φ + K sin²φ)^{1/2} > 0 one has ε = 4 cos²φ C², so
@@ -157,19 +177,13 @@ Mat<S> snakeboard_frame_printed(const SnakeboardParams& p, const Vec<S>& q) {
 /// jumps).  The lifts are branch-free.
 template <class S>
 Mat<S> snakeboard_frame_smooth(const SnakeboardParams& p, const Vec<S>& q) {
-  using std::cos;
-  using std::sin;
   using std::sqrt;
-  const S cp = cos(q(0)), sp = sin(q(0)), th = q(4);
-  const S C = sqrt(p.m * p.r * p.r * cp * cp + p.K() * sp * sp);
-  const S k = sp / C;
-  const S eta = p.Jpsi * (1.0 - p.Jpsi * k * k);
+  const SnakeboardSmoothParts<S> sm = snakeboard_smooth_parts(p, q);
+  const S eta = p.Jpsi * (1.0 - p.Jpsi * sm.k * sm.k);
   Mat<S> U = Mat<S>::Zero(5, 3);
   U(0, 0) = S(1.0 / std::sqrt(p.Jphi));
-  U(2, 2) = -p.r * cp * cos(th) / C;
-  U(3, 2) = -p.r * cp * sin(th) / C;
-  U(4, 2) = sp / C;
-  Vec<S> u2 = -p.Jpsi * k * Vec<S>(U.col(2));
+  U.col(2) = sm.u3;
+  Vec<S> u2 = -p.Jpsi * sm.k * sm.u3;
   u2(1) += S(1.0);
   U.col(1) = u2 / sqrt(eta);
   return U;
@@ -179,18 +193,10 @@ Mat<S> snakeboard_frame_smooth(const SnakeboardParams& p, const Vec<S>& q) {
 /// the generic lift of nh_symmetry.hpp off the singular set).
 template <class S>
 Vec<S> snakeboard_lift_smooth(const SnakeboardParams& p, const Vec<S>& q, const Vec<S>& U) {
-  using std::cos;
-  using std::sin;
-  using std::sqrt;
-  const S cp = cos(q(0)), sp = sin(q(0)), th = q(4);
-  const S C = sqrt(p.m * p.r * p.r * cp * cp + p.K() * sp * sp);
-  const S k = sp / C;
-  Vec<S> v = Vec<S>::Zero(5);
+  const SnakeboardSmoothParts<S> sm = snakeboard_smooth_parts(p, q);
+  Vec<S> v = Vec<S>(-p.Jpsi * sm.k * U(1) * sm.u3);
   v(0) = U(0);
   v(1) = U(1);
-  v(2) = -p.Jpsi * k * (-p.r * cp * cos(th) / C) * U(1);
-  v(3) = -p.Jpsi * k * (-p.r * cp * sin(th) / C) * U(1);
-  v(4) = -p.Jpsi * k * (sp / C) * U(1);
   return v;
 }
 
