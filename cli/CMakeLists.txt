@@ -1,7 +1,14 @@
-add_executable(nhdiff main.cpp cmd_verify.cpp cmd_report.cpp cmd_systems.cpp cmd_simulate.cpp cmd_plan.cpp)
-target_link_libraries(nhdiff PRIVATE nhdiff::verify nhdiff::mechanics nhdiff::stochastic
-                                     nhdiff::geometry CLI11::CLI11 nlohmann_json::nlohmann_json
-                                     fmt::fmt nhdiff_dev)
+# The command line as a library (nhdiff::cli, installed with the package):
+# nhdiff::cli::run(argc, argv, extra_systems) runs every subcommand, so a
+# program with its own systems gets the whole command line (cli/run.hpp).
+# CLI11 is header-only and used by the sources only: build interface.
+nhdiff_add_layer(cli
+  SOURCES run.cpp cmd_verify.cpp cmd_report.cpp cmd_systems.cpp cmd_simulate.cpp cmd_plan.cpp
+  DEPENDS nhdiff::verify nhdiff::mechanics nhdiff::stochastic nhdiff::geometry
+          nlohmann_json::nlohmann_json fmt::fmt)
+target_link_libraries(nhdiff_cli PRIVATE $<BUILD_INTERFACE:CLI11::CLI11>)
+add_executable(nhdiff main.cpp)
+target_link_libraries(nhdiff PRIVATE nhdiff::cli nhdiff_dev)
 # The program lands at build/nhdiff (README contract).
 set_target_properties(nhdiff PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 install(TARGETS nhdiff RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -31,7 +31,7 @@ struct PlanArgs {
 };
 
 int run_plan(const PlanArgs& a) {
-  const mechanics::SystemInfo& entry = mechanics::system_registry().at(a.system);
+  const mechanics::SystemInfo& entry = registry().at(a.system);
   if (!entry.plan)
     throw InputError("plan: system '" + a.system +
                      "' has no planning model (its capabilities do not list plan; see nhdiff systems)");

@@ -77,10 +77,10 @@ mechanics::ParamMap parse_start(const std::vector<std::string>& kv) {
 }
 
 int run_simulate(const SimArgs& a) {
-  const mechanics::SystemInfo& info = mechanics::system_registry().at(a.system);
+  const mechanics::SystemInfo& info = registry().at(a.system);
   mechanics::ParamMap params = mechanics::resolve_params(info, a.params);
   const mechanics::ParamMap start = parse_start(a.start);
-  mechanics::SimulationSpec spec = mechanics::simulation_for(a.system, params, start);
+  mechanics::SimulationSpec spec = mechanics::simulation_for(info, params, start);
   if (a.paths < 1) throw InputError("--paths must be ≥ 1");
   if (a.steps < 1) throw InputError("--steps must be ≥ 1");
   if (a.threads < 1) throw InputError("--threads must be ≥ 1");

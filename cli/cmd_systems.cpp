@@ -53,7 +53,7 @@ ParamMap default_point(const SystemInfo& info) {
 }
 
 int run_systems(bool json) {
-  const auto& reg = mechanics::system_registry();
+  const auto& reg = registry();
   if (json) {
     nlohmann::json arr = nlohmann::json::array();
     for (const auto& s : reg.all()) {
@@ -100,7 +100,7 @@ int run_systems(bool json) {
 }
 
 int run_drift(const SystemArgs& a) {
-  const SystemInfo& info = mechanics::system_registry().at(a.system);
+  const SystemInfo& info = registry().at(a.system);
   if (!info.drift) throw InputError("drift: system '" + a.system + "' has no drift computation");
   ParamMap params = mechanics::resolve_params(info, a.params);
   auto pts = mechanics::parse_at_points(info, a.at);
@@ -128,7 +128,7 @@ int run_drift(const SystemArgs& a) {
 }
 
 int run_measure(const SystemArgs& a) {
-  const SystemInfo& info = mechanics::system_registry().at(a.system);
+  const SystemInfo& info = registry().at(a.system);
   if (!info.measure) throw InputError("measure: system '" + a.system + "' has no measure computation");
   ParamMap params = mechanics::resolve_params(info, a.params);
   auto pts = mechanics::parse_at_points(info, a.at);

@@ -6,6 +6,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "nhdiff/mechanics/system_registry.hpp"
+
 namespace nhdiff::cli {
 
 void add_verify_command(CLI::App& app, int& exit_code);
@@ -16,6 +18,9 @@ void add_system_commands(CLI::App& app, int& exit_code);
 void add_simulate_command(CLI::App& app, int& exit_code);
 /// plan (planning under noise, systems with a `plan` hook).
 void add_plan_command(CLI::App& app, int& exit_code);
+
+/// The systems of this run: the built-in ones and those given to run().
+const mechanics::SystemRegistry& registry();
 
 /// Print "nhdiff: <msg>" on stderr and return 2.
 int usage_error(const std::string& msg);

@@ -1,4 +1,5 @@
-nhdiff_add_test(cli_tests SOURCES test_cli.cpp test_cli_simulate.cpp test_cli_plan.cpp LIBS nlohmann_json::nlohmann_json)
+nhdiff_add_test(cli_tests SOURCES test_cli.cpp test_cli_simulate.cpp test_cli_plan.cpp test_cli_run.cpp
+                 LIBS nhdiff::cli nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE NHDIFF_BINARY="$<TARGET_FILE:nhdiff>")
 add_dependencies(cli_tests nhdiff)
 

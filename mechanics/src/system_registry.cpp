@@ -55,6 +55,15 @@ std::vector<std::string> capabilities(const SystemInfo& info) {
   return out;
 }
 
+SimulationSpec simulation_for(const SystemInfo& info, const ParamMap& params,
+                              const ParamMap& start) {
+  if (!info.simulate) {
+    std::string why = info.simulate_unavailable.empty() ? "" : ": " + info.simulate_unavailable;
+    throw InputError("simulate: system '" + info.name + "' has no stochastic model" + why);
+  }
+  return info.simulate(params, start);
+}
+
 VecX apply_start(const std::string& system, const std::vector<std::string>& names, VecX x0,
                  const ParamMap& start) {
   for (const auto& [k, v] : start) {

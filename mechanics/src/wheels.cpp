@@ -234,12 +234,7 @@ SimulationSpec sphere_simulation(const ParamMap& params, const ParamMap& start) 
 
 SimulationSpec simulation_for(const std::string& system, const ParamMap& params,
                               const ParamMap& start) {
-  const SystemInfo& info = system_registry().at(system);
-  if (!info.simulate) {
-    std::string why = info.simulate_unavailable.empty() ? "" : ": " + info.simulate_unavailable;
-    throw InputError("simulate: system '" + system + "' has no stochastic model" + why);
-  }
-  return info.simulate(params, start);
+  return simulation_for(system_registry().at(system), params, start);
 }
 
 void add_wheels_systems(SystemRegistry& reg) {

@@ -2,9 +2,12 @@
 // The list of built-in systems that `nhdiff systems` prints and that
 // `nhdiff drift / measure / simulate` look up by name.
 //
-// Adding a system = one function in your own file that calls
+// Adding a built-in system = one function in your own file that calls
 // `reg.add(SystemInfo{...})`, plus ONE line calling it in
-// mechanics/src/system_registry.cpp (function build_registry).  Entries are
+// mechanics/src/system_registry.cpp (function build_registry).  A program's
+// own system needs no edit here: pass its SystemInfo to nhdiff::cli::run
+// (cli/run.hpp); mechanics/system_info.hpp builds one from a Chaplygin
+// system type.  Entries are
 // plain data; the optional `drift` / `measure` hooks are filled by systems
 // that are G-Chaplygin (the mechanics layer fills them for its systems).
 // The stochastic layer's systems (wheels, sphere) add their entries the same
@@ -148,6 +151,11 @@ ParamMap resolve_params(const SystemInfo& info, const std::vector<std::string>& 
 /// "coord=v" list gives ONE point; a coordinate given twice starts a new
 /// point.  Missing coordinates are an InputError.
 std::vector<ParamMap> parse_at_points(const SystemInfo& info, const std::vector<std::string>& at);
+
+/// The entry's `simulate` hook for these parameters and start; InputError
+/// for an entry without one (naming the reason the entry gives).
+SimulationSpec simulation_for(const SystemInfo& info, const ParamMap& params,
+                              const ParamMap& start = {});
 
 /// Registration functions (one per file that defines systems).
 void add_mechanics_systems(SystemRegistry& reg);  // robot, rolling_disk, chaplygin_ball, ...
