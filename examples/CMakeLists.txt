@@ -2,3 +2,16 @@
 add_executable(readme_example README_example.cpp)
 target_link_libraries(readme_example PRIVATE nhdiff::geometry nhdiff_dev)
 add_test(NAME readme_example COMMAND readme_example)
+
+# The README's "Your own system": a user-defined Chaplygin system through
+# nhdiff::cli::run, compared by `user_system` with the SymPy derivation
+# verify/symbolic/out/user_system.json (check_user_system.py).
+add_executable(user_system user_system.cpp)
+target_link_libraries(user_system PRIVATE nhdiff::cli nhdiff::mechanics nhdiff_dev)
+if(NHDIFF_SYMPY_PYTHON)
+  add_test(NAME user_system
+           COMMAND ${NHDIFF_SYMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_user_system.py
+                   $<TARGET_FILE:user_system> ${PROJECT_SOURCE_DIR}/verify/symbolic/out/user_system.json
+                   ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_SOURCE_DIR}/user_system.cpp)
+  set_tests_properties(user_system PROPERTIES TIMEOUT 120)
+endif()

@@ -12,7 +12,7 @@ if(Python3_EXECUTABLE)
 else()
   find_program(NHDIFF_SYMPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
 endif()
-set(_anchors robot_chaplygin snakeboard_constraints wheels_mean)
+set(_anchors robot_chaplygin snakeboard_constraints wheels_mean user_system)
 foreach(_a IN LISTS _anchors)
   if(NHDIFF_SYMPY_PYTHON)
     add_test(NAME symbolic:${_a}
