@@ -83,6 +83,15 @@ def main():
                     errors.append("c=%r at %r: %s = %r, expected %r" % (ps["params"]["c"], pt, key, d[key], want))
         print("c=%r: verdict, log N at %d points and b agree with SymPy" % (ps["params"]["c"], len(ps["points"])))
 
+    # Bad input: one line on stderr naming the parameter or coordinate, exit status 2.
+    for args, word in ((["measure", "sinh_particle", "--param", "c=nan"], "parameter c"),
+                       (["drift", "sinh_particle", "--param", "d=1"], "'d'"),
+                       (["simulate", "sinh_particle", "--start", "w=1", "--paths", "10"], "'w'")):
+        p = subprocess.run([binary, *args], capture_output=True, text=True)
+        if p.returncode != 2 or word not in p.stderr or p.stderr.count("\n") != 1:
+            errors.append("%s: exit %d, stderr %r (expected 2, one line naming %s)"
+                          % (" ".join(args), p.returncode, p.stderr, word))
+
     sim = exp["simulation"]
     start = ["--start"] + ["%s=%r" % (n, v) for n, v in zip(("x", "y", "z"), sim["start"])]
     r = run(binary, "simulate", "sinh_particle", "--param", "c=%r" % sim["params"]["c"], *start,
