@@ -33,11 +33,10 @@ std::vector<mechanics::SnakeboardMeanStudy> run_snakeboard_studies(bool quick, s
     mechanics::SnakeboardParams p;
     p.sigma = sigma;
     p.delta = delta;
-    // Full: 20000 paths × (800 + 400) steps of the joint state = 2.4e7
-    // path-steps at ~1.5 µs each (≈ 20 s on 2 idle threads, three studies
-    // ≈ 1 min); quick: 200 × (40 + 20).
+    // Full: 50000 paths × (800 + 400) steps of the joint state = 6e7
+    // path-steps at ~1.5 µs each (≈ 45 s on 2 threads); quick: 200 × (40 + 20).
     out.push_back(mechanics::snakeboard_mean_study(p, mechanics::snakeboard_default_start(), 10.0, 10,
-                                                   quick ? 200 : 20000, quick ? 40 : 800, seed, 3, threads));
+                                                   quick ? 200 : 50000, quick ? 40 : 800, seed, 3, threads));
   }
   return out;
 }
