@@ -21,8 +21,7 @@
 #include "commands.hpp"
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
-#include "nhdiff/mechanics/systems/wheels.hpp"
-#include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/mechanics/simulate.hpp"
 
 namespace nhdiff::cli {
 namespace {
@@ -80,35 +79,26 @@ int run_simulate(const SimArgs& a) {
   const mechanics::SystemInfo& info = mechanics::system_registry().at(a.system);
   mechanics::ParamMap params = mechanics::resolve_params(info, a.params);
   const mechanics::ParamMap start = parse_start(a.start);
-  mechanics::SimulationSpec spec = mechanics::simulation_for(a.system, params, start);
-  if (a.paths < 1) throw InputError("--paths must be ≥ 1");
-  if (a.steps < 1) throw InputError("--steps must be ≥ 1");
-  if (a.threads < 1) throw InputError("--threads must be ≥ 1");
-  const double t_end = std::isnan(a.t_end) ? spec.t_end : a.t_end;
-  if (!(t_end > 0) || !std::isfinite(t_end)) throw InputError("--t-end must be positive");
-  const std::string scheme_name = a.scheme.empty() ? spec.default_scheme : a.scheme;
-  auto scheme = stochastic::make_scheme(scheme_name);
-  scheme->check(spec.system);  // one-line refusal naming the noise class
-
-  stochastic::EnsembleOptions o;
-  o.paths = a.paths;
-  o.steps = a.steps;
-  o.t0 = 0.0;
-  o.t_end = t_end;
-  if (!a.times.empty()) o.times = parse_times(a.times);
-  for (double t : o.times)
-    if (!(t > 0) || t > t_end)
-      throw InputError("--times: " + std::to_string(t) + " is outside (0, t-end]");
-  o.seed = a.seed;
-  o.threads = a.threads;
-  o.observe = spec.observe;
-  o.observe_dim = spec.observe_dim;
-  o.progress = isatty(2) && static_cast<double>(a.paths) * a.steps > 3e6;  // ≳ 3 s
-  stochastic::EnsembleResult r = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
+  mechanics::SimulateRequest q;
+  q.system = a.system;
+  q.params = params;
+  q.start = start;
+  q.paths = a.paths;
+  q.steps = a.steps;
+  q.t_end = a.t_end;
+  q.scheme = a.scheme;
+  q.seed = a.seed;
+  q.threads = a.threads;
+  if (!a.times.empty()) q.times = parse_times(a.times);
+  q.progress = isatty(2) && static_cast<double>(a.paths) * a.steps > 3e6;  // ≳ 3 s
+  const mechanics::SimulateRun run = mechanics::run_simulation(q);
+  const mechanics::SimulationSpec& spec = run.spec;
+  const stochastic::EnsembleResult& r = run.result;
+  const double t_end = run.t_end;
 
   nlohmann::json j;
   j["system"] = a.system;
-  j["scheme"] = scheme->name();
+  j["scheme"] = run.scheme;
   j["noise_class"] = stochastic::to_string(spec.system.noise_class);
   nlohmann::json pj = nlohmann::json::object();
   for (const auto& p : info.params) pj[p.name] = params.at(p.name);
@@ -172,7 +162,7 @@ int run_simulate(const SimArgs& a) {
     return 0;
   }
   std::printf("%s: scheme %s (%s noise), %lld paths, %d steps (dt %.6g, grid %d), seed %llu\n",
-              a.system.c_str(), scheme->name().c_str(),
+              a.system.c_str(), run.scheme.c_str(),
               stochastic::to_string(spec.system.noise_class), a.paths, a.steps, t_end / a.steps,
               static_cast<int>(r.grid.size()) - 1, a.seed);
   std::printf("%-12s", "t");

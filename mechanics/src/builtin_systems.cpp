@@ -28,6 +28,9 @@ VecX point_from(const SystemInfo& info, const ParamMap& at) {
 /// Drift and measure hooks for a Chaplygin system on a torus base.
 void attach_torus_hooks(SystemInfo& info, ModelFactory make) {
   auto coords = info.base_coords;
+  info.model = [make](const ParamMap& params) {
+    return std::shared_ptr<const ChaplyginModel>(make(params));
+  };
   info.drift = [info, make](const ParamMap& params, const ParamMap& at) {
     auto model = make(params);
     VecX x = point_from(info, at);

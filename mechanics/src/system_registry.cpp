@@ -79,22 +79,40 @@ const SystemRegistry& system_registry() {
   return reg;
 }
 
-ParamMap resolve_params(const SystemInfo& info, const std::vector<std::string>& kv) {
+namespace {
+ParamMap default_params(const SystemInfo& info) {
   ParamMap out;
   for (const auto& p : info.params) out[p.name] = p.default_value;
+  return out;
+}
+void check_param_name(const SystemInfo& info, const ParamMap& defaults, const std::string& k) {
+  if (defaults.count(k)) return;
+  std::ostringstream os;
+  os << "--param: unknown parameter '" << k << "' of system " << info.name << " (known:";
+  for (const auto& p : info.params) os << " " << p.name;
+  os << ")";
+  throw InputError(os.str());
+}
+}  // namespace
+
+ParamMap resolve_params(const SystemInfo& info, const std::vector<std::string>& kv) {
+  ParamMap out = default_params(info);
   for (const auto& item : kv) {
     auto eq = item.find('=');
     if (eq == std::string::npos)
       throw InputError("--param '" + item + "': expected k=v");
     std::string k = item.substr(0, eq);
-    if (!out.count(k)) {
-      std::ostringstream os;
-      os << "--param: unknown parameter '" << k << "' of system " << info.name << " (known:";
-      for (const auto& p : info.params) os << " " << p.name;
-      os << ")";
-      throw InputError(os.str());
-    }
+    check_param_name(info, out, k);
     out[k] = parse_number(item.substr(eq + 1), "--param " + k);
+  }
+  return out;
+}
+
+ParamMap resolve_param_values(const SystemInfo& info, const ParamMap& values) {
+  ParamMap out = default_params(info);
+  for (const auto& [k, v] : values) {
+    check_param_name(info, out, k);
+    out[k] = v;
   }
   return out;
 }

@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cmath>
 #include <cstdio>
+#include <mutex>
 #include <thread>
 
 namespace nhdiff::stochastic {
@@ -184,40 +186,59 @@ EnsembleResult run_ensemble(const System& sys, const Scheme& scheme, const VecX&
   nthreads = static_cast<int>(std::min<std::int64_t>(nthreads, nblocks));
   std::atomic<std::int64_t> next{0}, done{0};
   std::exception_ptr error;
-  std::atomic<bool> failed{false};
+  std::atomic<bool> failed{false}, stop{false};
+  std::mutex mu;
+  std::condition_variable cv;
+  int running = 0;  // workers not yet returned (guarded by mu)
   auto worker = [&] {
     for (;;) {
       const std::int64_t b = next.fetch_add(1);
-      if (b >= nblocks || failed.load()) return;
+      if (b >= nblocks || failed.load() || stop.load()) break;
       try {
         run_block(b);
       } catch (...) {
         if (!failed.exchange(true)) error = std::current_exception();
-        return;
+        break;
       }
       done.fetch_add(1);
     }
+    std::lock_guard<std::mutex> lk(mu);
+    --running;
+    cv.notify_all();
   };
+  // With a progress line or a cancel hook the calling thread only watches;
+  // otherwise it is worker 0.
+  const bool watch = opt.progress || static_cast<bool>(opt.cancel);
   std::vector<std::thread> pool;
-  for (int i = 1; i < nthreads; ++i) pool.emplace_back(worker);
-  if (opt.progress) {
-    // The calling thread reports progress and works in between.
-    std::thread w0(worker);
-    auto start = std::chrono::steady_clock::now();
-    while (done.load() < nblocks && !failed.load()) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(200));
-      const double el =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-      std::fprintf(stderr, "\rsimulate: %lld/%lld blocks, %.1f s",
-                   static_cast<long long>(done.load()), static_cast<long long>(nblocks), el);
+  {
+    std::lock_guard<std::mutex> lk(mu);
+    running = nthreads;
+  }
+  for (int i = watch ? 0 : 1; i < nthreads; ++i) pool.emplace_back(worker);
+  if (watch) {
+    const auto start = std::chrono::steady_clock::now();
+    auto last_print = start;
+    for (;;) {
+      {
+        std::unique_lock<std::mutex> lk(mu);
+        if (cv.wait_for(lk, std::chrono::milliseconds(50), [&] { return running == 0; })) break;
+      }
+      if (opt.cancel && !stop.load() && opt.cancel()) stop.store(true);
+      const auto now = std::chrono::steady_clock::now();
+      if (opt.progress && now - last_print >= std::chrono::milliseconds(200)) {
+        last_print = now;
+        std::fprintf(stderr, "\rsimulate: %lld/%lld blocks, %.1f s",
+                     static_cast<long long>(done.load()), static_cast<long long>(nblocks),
+                     std::chrono::duration<double>(now - start).count());
+      }
     }
-    std::fprintf(stderr, "\n");
-    w0.join();
+    if (opt.progress) std::fprintf(stderr, "\n");
   } else {
     worker();
   }
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
+  if (stop.load() && done.load() < nblocks) throw Cancelled();
 
   BlockStats all = merge_tree(blocks, 0, blocks.size());
   EnsembleResult r;

@@ -47,6 +47,34 @@ TEST(Ensemble, BitwiseIdenticalForOneAndTwoThreads) {
   }
 }
 
+TEST(Ensemble, CancelHookStopsTheRunAndAQuietHookChangesNothing) {
+  System sys = erase(test_systems::trig2(), "trig2");
+  VecX x0(2);
+  x0 << 0.4, -0.2;
+  EnsembleOptions o;
+  o.paths = 3000;
+  o.steps = 50;
+  o.times = {0.25, 0.6, 1.0};
+  o.seed = 99;
+  o.batch = 37;
+  const EnsembleResult plain = run_ensemble(sys, *make_scheme("euler-heun"), x0, o);
+  // A hook that never fires: the caller only watches, numbers are bitwise
+  // those of the plain run (the blocks and their merge tree are the same).
+  int calls = 0;
+  o.cancel = [&] { return ++calls < 0; };
+  const EnsembleResult watched = run_ensemble(sys, *make_scheme("euler-heun"), x0, o);
+  EXPECT_TRUE(bitwise_equal(plain.mean, watched.mean));
+  EXPECT_TRUE(bitwise_equal(plain.cov[2], watched.cov[2]));
+  // A hook that fires at once on a run far too long to finish first
+  // (2^22 paths × 2000 steps ≈ minutes): Cancelled, promptly.
+  o.cancel = [] { return true; };
+  o.paths = std::int64_t{1} << 22;
+  o.steps = 2000;
+  const auto t0 = std::chrono::steady_clock::now();
+  EXPECT_THROW(run_ensemble(sys, *make_scheme("euler-heun"), x0, o), Cancelled);
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
+}
+
 TEST(Ensemble, AgreesAcrossBatchSizes) {
   System sys = erase(test_systems::trig2(), "trig2");
   auto a = run(sys, "euler-heun", 2, 16);

@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -21,6 +22,8 @@
 #include "nhdiff/mechanics/simulation.hpp"
 
 namespace nhdiff::mechanics {
+
+class ChaplyginModel;  // chaplygin_model.hpp
 
 struct SystemParam {
   std::string name;
@@ -117,6 +120,11 @@ struct SystemInfo {
   /// the entries of `params` and of `plan_params` (planning-only knobs).
   std::function<PlanResult(const ParamMap& params, const PlanOptions& opt)> plan;
   std::vector<SystemParam> plan_params;
+  /// The system as a G-Chaplygin model (μ on Q, μ0 and β on M, ...;
+  /// chaplygin_model.hpp) for these parameters, in the coordinates `coords`
+  /// and `base_coords`; empty where there is none in global coordinates.
+  /// Used by the Python module; not one of capabilities().
+  std::function<std::shared_ptr<const ChaplyginModel>(const ParamMap& params)> model;
 };
 
 /// What an entry provides, from its hooks (never its name): a subset of
@@ -142,6 +150,8 @@ const SystemRegistry& system_registry();
 /// Defaults of `info`, overridden by "k=v" strings; an unknown name or a
 /// value that is not a number is an InputError naming it.
 ParamMap resolve_params(const SystemInfo& info, const std::vector<std::string>& kv);
+/// Defaults of `info` overridden by `values` (same unknown-name error).
+ParamMap resolve_param_values(const SystemInfo& info, const ParamMap& values);
 
 /// Parse "--at" strings ("coord=v" with coord in info.at_coords; on a group
 /// base four bare numbers "w x y z" are also accepted) into points.  Every

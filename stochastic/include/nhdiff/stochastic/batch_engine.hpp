@@ -63,11 +63,7 @@ enum class BatchScheme { automatic, euler_maruyama, euler_heun };
 /// library (see NHDIFF_NATIVE in the top-level CMakeLists.txt).
 int library_simd_width();
 
-/// Thrown by run_batch_ensemble when BatchOptions::cancel was set.
-class Cancelled : public std::runtime_error {
- public:
-  Cancelled() : std::runtime_error("run cancelled") {}
-};
+// Cancelled (thrown when BatchOptions::cancel was set) is in ensemble.hpp.
 
 struct BatchOptions {
   std::int64_t paths = 1000;

@@ -28,10 +28,17 @@
 // thread count; different batch sizes change only the rounding of the
 // merges (|Δ| ≲ 1e-14·(|mean| + stderr)).
 //
+// Cancellation: with EnsembleOptions::cancel set, the calling thread does
+// no path work; it polls cancel() every ≤ 50 ms while the workers run (so a
+// hook that must run on the caller's thread, such as Python's signal check,
+// can), and when it returns true no further block starts and Cancelled is
+// thrown once the blocks in flight have finished.
+//
 // Layout: a block's states are held as a dim × batch matrix and stepped
 // time-outer, path-inner (structure of arrays over paths).
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,6 +67,12 @@ class RunningStats {
   MatX m2_;
 };
 
+/// Thrown by run_ensemble / run_batch_ensemble when their cancel hook fired.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("run cancelled") {}
+};
+
 struct EnsembleOptions {
   std::int64_t paths = 1000;
   int steps = 100;  ///< uniform steps of [t0, t_end] before the grid is refined
@@ -77,6 +90,9 @@ struct EnsembleOptions {
   /// Progress line on stderr (the CLI sets it when stderr is a terminal and
   /// the run is long).
   bool progress = false;
+  /// Optional cancellation hook, called on the calling thread only (see
+  /// "Cancellation" above); true → stop and throw Cancelled.
+  std::function<bool()> cancel;
   /// Track the Lie-group defect (System::lie->defect) max over paths.
   bool track_defect = false;
 };

@@ -1,0 +1,63 @@
+#pragma once
+// One Monte Carlo run of a built-in system by registry name: what
+// `nhdiff simulate` does between parsing its options and printing, shared
+// with the Python module (python/) so that both give bitwise the same
+// numbers for the same arguments.
+//
+//   SimulateRequest q;
+//   q.system = "wheels";
+//   q.params = resolve_params(system_registry().at("wheels"), {"D1=0.1"});
+//   q.paths = 1000; q.steps = 200; q.seed = 7;
+//   SimulateRun r = run_simulation(q);   // r.result: means, stderr, cov, ...
+//
+// Validation (one-line InputError naming the option): unknown system or one
+// without a stochastic model, paths/steps/threads < 1, t_end not positive,
+// an unknown scheme or one refused for the system's noise class, output
+// times outside (0, t_end].  Output times are kept in the given order only
+// up to run_ensemble's sorting.
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "nhdiff/mechanics/simulation.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
+
+namespace nhdiff::mechanics {
+
+struct SimulateRequest {
+  std::string system;
+  /// Resolved parameters (defaults overridden; see resolve_params).
+  ParamMap params;
+  /// Start coordinates overriding the system's default start.
+  ParamMap start;
+  std::int64_t paths = 10000;
+  int steps = 1000;
+  /// NaN: the system's default final time.
+  double t_end = std::numeric_limits<double>::quiet_NaN();
+  /// Empty: the system's default scheme.
+  std::string scheme;
+  std::uint64_t seed = 1;
+  int threads = 1;
+  /// Output times in (0, t_end]; empty = {t_end}.
+  std::vector<double> times;
+  /// Progress line on stderr (EnsembleOptions::progress).
+  bool progress = false;
+  /// Polled by the calling thread while the run is in flight
+  /// (EnsembleOptions::cancel); true → stochastic::Cancelled is thrown.
+  std::function<bool()> cancel;
+};
+
+struct SimulateRun {
+  const SystemInfo* info = nullptr;
+  SimulationSpec spec;
+  std::string scheme;  ///< the scheme's name as run
+  double t_end = 0.0;
+  stochastic::EnsembleResult result;
+};
+
+SimulateRun run_simulation(const SimulateRequest& q);
+
+}  // namespace nhdiff::mechanics

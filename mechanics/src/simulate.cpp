@@ -1,0 +1,44 @@
+// run_simulation (simulate.hpp): the body of `nhdiff simulate`.
+#include "nhdiff/mechanics/simulate.hpp"
+
+#include <cmath>
+#include <string>
+
+#include "nhdiff/mechanics/systems/wheels.hpp"
+
+namespace nhdiff::mechanics {
+
+SimulateRun run_simulation(const SimulateRequest& q) {
+  SimulateRun out;
+  out.info = &system_registry().at(q.system);
+  out.spec = simulation_for(q.system, q.params, q.start);
+  const SimulationSpec& spec = out.spec;
+  if (q.paths < 1) throw InputError("--paths must be ≥ 1");
+  if (q.steps < 1) throw InputError("--steps must be ≥ 1");
+  if (q.threads < 1) throw InputError("--threads must be ≥ 1");
+  out.t_end = std::isnan(q.t_end) ? spec.t_end : q.t_end;
+  if (!(out.t_end > 0) || !std::isfinite(out.t_end)) throw InputError("--t-end must be positive");
+  auto scheme = stochastic::make_scheme(q.scheme.empty() ? spec.default_scheme : q.scheme);
+  scheme->check(spec.system);  // one-line refusal naming the noise class
+  out.scheme = scheme->name();
+
+  stochastic::EnsembleOptions o;
+  o.paths = q.paths;
+  o.steps = q.steps;
+  o.t0 = 0.0;
+  o.t_end = out.t_end;
+  o.times = q.times;
+  for (double t : o.times)
+    if (!(t > 0) || t > out.t_end)
+      throw InputError("--times: " + std::to_string(t) + " is outside (0, t-end]");
+  o.seed = q.seed;
+  o.threads = q.threads;
+  o.observe = spec.observe;
+  o.observe_dim = spec.observe_dim;
+  o.progress = q.progress;
+  o.cancel = q.cancel;
+  out.result = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
+  return out;
+}
+
+}  // namespace nhdiff::mechanics
