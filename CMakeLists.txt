@@ -5,6 +5,24 @@ project(nhdiff VERSION 0.1.0 LANGUAGES CXX
 option(NHDIFF_BUILD_TESTS "Build the unit tests and register the claims with ctest" ${PROJECT_IS_TOP_LEVEL})
 option(NHDIFF_BUILD_BENCH "Build the Google Benchmark suites" ${PROJECT_IS_TOP_LEVEL})
 option(NHDIFF_WERROR "Treat warnings as errors" OFF)
+# The Python module (python/): on by default where pybind11, the Python
+# headers and NumPy are found for the interpreter Python3_EXECUTABLE.  That
+# defaults to Debian's /usr/bin/python3, because a `python3` first on PATH
+# may be another interpreter without NumPy.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the nhdiff module")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+if(Python3_FOUND AND Python3_NumPy_FOUND)
+  find_package(pybind11 2.6 CONFIG QUIET)
+endif()
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+  set(_nhdiff_python_default ON)
+else()
+  set(_nhdiff_python_default OFF)
+endif()
+option(NHDIFF_PYTHON "Build the Python module nhdiff (needs pybind11, Python headers, NumPy)"
+       ${_nhdiff_python_default})
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,6 +56,9 @@ add_subdirectory(verify)
 add_subdirectory(cli)
 if(NHDIFF_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(NHDIFF_PYTHON)
+  add_subdirectory(python)
 endif()
 if(NHDIFF_BUILD_TESTS)
   add_subdirectory(examples)

@@ -1,0 +1,644 @@
+// The Python module `nhdiff` (python/README section of the top-level
+// README): the library's own system registry, Chaplygin models, ensemble
+// runner and claim registry with NumPy arrays in and out.  Nothing here
+// computes mechanics or statistics itself; every number comes from the C++
+// layers through the same functions the command line calls:
+//   systems()          ← mechanics::system_registry()   (as `nhdiff systems --json`)
+//   system(...).drift  ← SystemInfo::drift               (as `nhdiff drift`)
+//   system(...).measure← SystemInfo::measure             (as `nhdiff measure`)
+//   metric, reduced_metric, beta, christoffel ← SystemInfo::model (ChaplyginModel)
+//   simulate(...)      ← mechanics::run_simulation        (as `nhdiff simulate`)
+//   verify(...)        ← verify::Registry                 (as `nhdiff verify`)
+// Errors: InputError → ValueError (the library's one-line message),
+// DomainError → ArithmeticError, Ctrl-C during simulate → KeyboardInterrupt.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <memory>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "nhdiff/geometry/types.hpp"
+#include "nhdiff/mechanics/chaplygin_model.hpp"
+#include "nhdiff/mechanics/simulate.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/verify/registry.hpp"
+
+namespace py = pybind11;
+using nhdiff::InputError;
+using nhdiff::MatX;
+using nhdiff::VecX;
+using nhdiff::mechanics::ParamMap;
+using nhdiff::mechanics::SystemInfo;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// ---- arrays ------------------------------------------------------------------
+
+/// Points given as shape (dim,) or (n, dim): the points and whether one was given.
+struct Points {
+  std::vector<VecX> pts;
+  bool single = true;
+};
+
+std::string shape_string(const py::array& a) {
+  std::ostringstream os;
+  os << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) os << (i ? ", " : "") << a.shape(i);
+  if (a.ndim() == 1) os << ",";
+  os << ")";
+  return os.str();
+}
+
+Points to_points(const py::object& obj, int dim, const std::string& arg) {
+  Array a;
+  try {
+    a = Array::ensure(obj);
+  } catch (const py::error_already_set&) {
+    a = Array();
+  }
+  if (!a) {
+    PyErr_Clear();
+    throw InputError(arg + ": expected an array of numbers of shape (" + std::to_string(dim) +
+                     ",) or (n, " + std::to_string(dim) + ")");
+  }
+  const bool ok = (a.ndim() == 1 && a.shape(0) == dim) || (a.ndim() == 2 && a.shape(1) == dim);
+  if (!ok)
+    throw InputError(arg + ": expected shape (" + std::to_string(dim) + ",) or (n, " +
+                     std::to_string(dim) + "), got " + shape_string(a));
+  Points p;
+  p.single = a.ndim() == 1;
+  const py::ssize_t n = p.single ? 1 : a.shape(0);
+  const double* d = a.data();
+  for (py::ssize_t i = 0; i < n; ++i) {
+    VecX x = Eigen::Map<const VecX>(d + i * dim, dim);
+    if (!x.allFinite())
+      throw InputError(arg + ": point " + std::to_string(i) + " has a non-finite coordinate");
+    p.pts.push_back(std::move(x));
+  }
+  return p;
+}
+
+py::array_t<double> vec_array(const VecX& v) {
+  py::array_t<double> a(v.size());
+  std::memcpy(a.mutable_data(), v.data(), sizeof(double) * v.size());
+  return a;
+}
+
+/// Row-major (rows, cols) array from a column-major Eigen matrix.
+py::array_t<double> mat_array(const MatX& m) {
+  py::array_t<double> a({m.rows(), m.cols()});
+  auto r = a.mutable_unchecked<2>();
+  for (int i = 0; i < m.rows(); ++i)
+    for (int j = 0; j < m.cols(); ++j) r(i, j) = m(i, j);
+  return a;
+}
+
+/// Evaluate f at each point: one result per point, stacked along a new
+/// first axis when several points were given.  f returns a flat vector and
+/// its shape.
+template <class F>
+py::array_t<double> map_points(const Points& p, F f) {
+  std::vector<py::ssize_t> shape;
+  std::vector<double> flat;
+  for (std::size_t i = 0; i < p.pts.size(); ++i) {
+    std::vector<py::ssize_t> s;
+    std::vector<double> v = f(p.pts[i], s);
+    if (i == 0) shape = s;
+    flat.insert(flat.end(), v.begin(), v.end());
+  }
+  std::vector<py::ssize_t> full = shape;
+  if (!p.single) full.insert(full.begin(), static_cast<py::ssize_t>(p.pts.size()));
+  py::array_t<double> a(full);
+  std::memcpy(a.mutable_data(), flat.data(), sizeof(double) * flat.size());
+  return a;
+}
+
+std::vector<double> flat_of(const VecX& v, std::vector<py::ssize_t>& s) {
+  s = {v.size()};
+  return std::vector<double>(v.data(), v.data() + v.size());
+}
+std::vector<double> flat_of(const MatX& m, std::vector<py::ssize_t>& s) {
+  s = {m.rows(), m.cols()};
+  std::vector<double> out;
+  for (int i = 0; i < m.rows(); ++i)
+    for (int j = 0; j < m.cols(); ++j) out.push_back(m(i, j));
+  return out;
+}
+std::vector<double> flat_of(const nhdiff::Tensor3<double>& t, std::vector<py::ssize_t>& s) {
+  const int n = t.dim();
+  s = {n, n, n};
+  std::vector<double> out;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k) out.push_back(t(i, j, k));
+  return out;
+}
+
+py::object num_or_none(double x) {
+  if (std::isfinite(x)) return py::float_(x);
+  return py::none();
+}
+
+// ---- systems -------------------------------------------------------------------
+
+py::list param_list(const std::vector<nhdiff::mechanics::SystemParam>& ps) {
+  py::list out;
+  for (const auto& p : ps) {
+    py::dict d;
+    d["name"] = p.name;
+    d["default"] = p.default_value;
+    d["description"] = p.description;
+    out.append(d);
+  }
+  return out;
+}
+
+/// The entry as `nhdiff systems --json` prints it, plus "model" (whether
+/// metric / reduced_metric / beta / christoffel are available).
+py::dict info_dict(const SystemInfo& s) {
+  py::dict d;
+  d["name"] = s.name;
+  d["description"] = s.description;
+  d["params"] = param_list(s.params);
+  d["coords"] = s.coords;
+  d["base"] = s.base;
+  d["base_coords"] = s.base_coords;
+  d["at_coords"] = s.at_coords;
+  d["group"] = s.group;
+  d["drift"] = static_cast<bool>(s.drift);
+  d["measure"] = static_cast<bool>(s.measure);
+  d["capabilities"] = nhdiff::mechanics::capabilities(s);
+  d["plan_params"] = param_list(s.plan_params);
+  d["model"] = static_cast<bool>(s.model);
+  return d;
+}
+
+/// Keyword arguments → parameter values; a value that is not a real number
+/// is a ValueError naming the parameter.
+ParamMap to_param_map(const py::dict& kw, const std::string& what) {
+  ParamMap out;
+  for (auto item : kw) {
+    const std::string k = py::str(item.first);
+    double v = 0.0;
+    try {
+      v = py::float_(py::reinterpret_borrow<py::object>(item.second)).cast<double>();
+    } catch (const py::error_already_set&) {
+      throw InputError(what + " " + k + ": '" + std::string(py::str(item.second)) +
+                       "' is not a number");
+    }
+    out[k] = v;
+  }
+  return out;
+}
+
+class PySystem {
+ public:
+  PySystem(const std::string& name, const py::dict& kw)
+      : info_(&nhdiff::mechanics::system_registry().at(name)),
+        params_(nhdiff::mechanics::resolve_param_values(*info_, to_param_map(kw, "--param"))) {
+    // Validate the parameters now (the systems' own rules, one-line
+    // InputErrors) through the first hook that takes parameters only.
+    if (info_->model) model_ = info_->model(params_);
+    else if (info_->simulate) (void)info_->simulate(params_, {});
+  }
+
+  const SystemInfo& info() const { return *info_; }
+  const ParamMap& params() const { return params_; }
+
+  py::array_t<double> drift(const py::object& x, bool from_beta) const {
+    if (!info_->drift)
+      throw InputError("drift: system '" + info_->name + "' has no drift computation");
+    const Points p = to_points(x, static_cast<int>(info_->at_coords.size()), "x");
+    return map_points(p, [&](const VecX& q, std::vector<py::ssize_t>& s) {
+      const nhdiff::mechanics::DriftResult d = info_->drift(params_, at(q));
+      return flat_of(from_beta ? d.b_from_beta : d.b, s);
+    });
+  }
+
+  py::dict measure(const py::object& x) const {
+    if (!info_->measure)
+      throw InputError("measure: system '" + info_->name + "' has no measure computation");
+    Points p;
+    p.single = false;
+    if (!x.is_none()) p = to_points(x, static_cast<int>(info_->at_coords.size()), "x");
+    std::vector<ParamMap> pts;
+    for (const auto& q : p.pts) pts.push_back(at(q));
+    const nhdiff::mechanics::MeasureResult r = info_->measure(params_, pts);
+    py::dict d;
+    d["system"] = info_->name;
+    d["verdict"] = r.preserved_measure ? "preserved" : "not preserved";
+    d["preserved_measure"] = r.preserved_measure;
+    d["beta_closed"] = r.beta_closed;
+    d["beta_exact"] = r.beta_exact;
+    d["periods"] = vec_array(Eigen::Map<const VecX>(r.periods.data(),
+                                                    static_cast<int>(r.periods.size())));
+    d["closed_residual"] = r.closed_residual;
+    d["div_residual"] = r.div_residual ? num_or_none(*r.div_residual) : py::none();
+    d["density"] = r.density;
+    if (r.log_density && !pts.empty()) {
+      const auto& l = *r.log_density;
+      if (p.single) d["log_density"] = py::float_(l.at(0));
+      else d["log_density"] = vec_array(Eigen::Map<const VecX>(l.data(), static_cast<int>(l.size())));
+    } else {
+      d["log_density"] = py::none();
+    }
+    return d;
+  }
+
+  const nhdiff::mechanics::ChaplyginModel& model(const char* what) const {
+    if (!model_)
+      throw InputError(std::string(what) + ": system '" + info_->name +
+                       "' has no G-Chaplygin model in global coordinates");
+    return *model_;
+  }
+
+  py::dict as_dict() const {
+    py::dict d;
+    for (const auto& p : info_->params) d[py::str(p.name)] = params_.at(p.name);
+    return d;
+  }
+
+ private:
+  ParamMap at(const VecX& q) const {
+    ParamMap m;
+    for (std::size_t i = 0; i < info_->at_coords.size(); ++i)
+      m[info_->at_coords[i]] = q(static_cast<int>(i));
+    return m;
+  }
+
+  const SystemInfo* info_;
+  ParamMap params_;
+  std::shared_ptr<const nhdiff::mechanics::ChaplyginModel> model_;
+};
+
+// ---- simulate ------------------------------------------------------------------
+
+struct PyResult {
+  std::string system, scheme, noise_class;
+  py::dict params, start;
+  long long paths = 0;
+  int steps = 0;
+  double t_end = 0, dt = 0;
+  unsigned long long seed = 0;
+  int threads = 1;
+  py::array_t<double> times, grid, mean, stderr_, cov, exploded, exploded_stderr;
+  py::array_t<long long> survivors;
+  std::vector<std::string> coords;
+};
+
+template <class T>
+T int_arg(const py::object& o, const char* name) {
+  if (!py::isinstance<py::int_>(o) || py::isinstance<py::bool_>(o))
+    throw InputError(std::string("--") + name + ": expected an integer, got " +
+                     std::string(py::str(py::repr(o))));
+  try {
+    return o.cast<T>();
+  } catch (const py::cast_error&) {
+    throw InputError(std::string("--") + name + ": " + std::string(py::str(o)) +
+                     " is out of range");
+  }
+}
+
+PyResult simulate(const py::object& system, const py::object& paths, const py::object& steps,
+                  const py::object& t_end, const py::object& scheme, const py::object& seed,
+                  const py::object& threads, const py::object& times, const py::object& start,
+                  const py::dict& kw) {
+  nhdiff::mechanics::SimulateRequest q;
+  if (py::isinstance<PySystem>(system)) {
+    const PySystem& s = system.cast<const PySystem&>();
+    if (!kw.empty())
+      throw InputError("simulate: parameters are given by the system object; pass a name to "
+                       "give them here");
+    q.system = s.info().name;
+    q.params = s.params();
+  } else if (py::isinstance<py::str>(system)) {
+    q.system = system.cast<std::string>();
+    q.params = nhdiff::mechanics::resolve_param_values(nhdiff::mechanics::system_registry().at(q.system),
+                                                 to_param_map(kw, "--param"));
+  } else {
+    throw InputError("simulate: system must be a name or an nhdiff.System");
+  }
+  const SystemInfo& info = nhdiff::mechanics::system_registry().at(q.system);
+  if (!start.is_none()) {
+    if (!py::isinstance<py::dict>(start))
+      throw InputError("--start: expected a dict coordinate → value");
+    q.start = to_param_map(start.cast<py::dict>(), "--start");
+    for (const auto& [k, v] : q.start)
+      if (!std::isfinite(v)) throw InputError("--start " + k + ": must be a finite number");
+  }
+  q.paths = int_arg<long long>(paths, "paths");
+  q.steps = int_arg<int>(steps, "steps");
+  q.threads = int_arg<int>(threads, "threads");
+  q.seed = int_arg<unsigned long long>(seed, "seed");
+  if (!t_end.is_none()) {
+    try {
+      q.t_end = t_end.cast<double>();
+    } catch (const py::cast_error&) {
+      throw InputError("--t-end: expected a number");
+    }
+    if (std::isnan(q.t_end)) throw InputError("--t-end must be positive");
+  }
+  if (!scheme.is_none()) q.scheme = scheme.cast<std::string>();
+  if (!times.is_none()) {
+    const Array a = Array::ensure(times);
+    if (!a || a.ndim() > 1) {
+      PyErr_Clear();
+      throw InputError("--times: expected a number or a sequence of numbers");
+    }
+    for (py::ssize_t i = 0; i < a.size(); ++i) {
+      if (!std::isfinite(a.data()[i])) throw InputError("--times: a time is not a finite number");
+      q.times.push_back(a.data()[i]);
+    }
+    if (q.times.empty()) throw InputError("--times: empty list");
+  }
+  // Ctrl-C: the engine's calling thread polls this hook while the workers
+  // run; it takes the GIL and runs Python's signal handlers.  An exception
+  // they raise (KeyboardInterrupt) is kept and re-raised after the run.
+  bool interrupted = false;
+  py::object err_type, err_value, err_tb;
+  q.cancel = [&]() -> bool {
+    py::gil_scoped_acquire gil;
+    if (PyErr_CheckSignals() == 0) return false;
+    PyObject *t = nullptr, *v = nullptr, *tb = nullptr;
+    PyErr_Fetch(&t, &v, &tb);
+    err_type = py::reinterpret_steal<py::object>(t);
+    err_value = py::reinterpret_steal<py::object>(v);
+    err_tb = py::reinterpret_steal<py::object>(tb);
+    interrupted = true;
+    return true;
+  };
+  nhdiff::mechanics::SimulateRun run;
+  {
+    py::gil_scoped_release nogil;
+    try {
+      run = nhdiff::mechanics::run_simulation(q);
+    } catch (const nhdiff::stochastic::Cancelled&) {
+      if (!interrupted) throw;
+    }
+  }
+  if (interrupted) {
+    PyErr_Restore(err_type.release().ptr(), err_value.release().ptr(), err_tb.release().ptr());
+    throw py::error_already_set();
+  }
+  const auto& r = run.result;
+  PyResult out;
+  out.system = q.system;
+  out.scheme = run.scheme;
+  out.noise_class = nhdiff::stochastic::to_string(run.spec.system.noise_class);
+  for (const auto& p : info.params) out.params[py::str(p.name)] = q.params.at(p.name);
+  for (std::size_t i = 0; i < run.spec.start_coords.size(); ++i)
+    out.start[py::str(run.spec.start_coords[i])] = run.spec.start(static_cast<int>(i));
+  out.paths = q.paths;
+  out.steps = q.steps;
+  out.t_end = run.t_end;
+  out.dt = run.t_end / q.steps;
+  out.seed = q.seed;
+  out.threads = q.threads;
+  out.times = vec_array(Eigen::Map<const VecX>(r.times.data(), static_cast<int>(r.times.size())));
+  out.grid = vec_array(Eigen::Map<const VecX>(r.grid.data(), static_cast<int>(r.grid.size())));
+  out.mean = mat_array(r.mean);
+  out.stderr_ = mat_array(r.stderr_);
+  const int nt = static_cast<int>(r.cov.size()), d = static_cast<int>(r.mean.cols());
+  out.cov = py::array_t<double>({nt, d, d});
+  auto c = out.cov.mutable_unchecked<3>();
+  for (int i = 0; i < nt; ++i)
+    for (int a = 0; a < d; ++a)
+      for (int b = 0; b < d; ++b) c(i, a, b) = r.cov[i](a, b);
+  out.exploded = vec_array(r.p_stopped);
+  out.exploded_stderr = vec_array(r.p_stopped_stderr);
+  out.survivors = py::array_t<long long>(static_cast<py::ssize_t>(r.survivors.size()));
+  for (std::size_t i = 0; i < r.survivors.size(); ++i)
+    out.survivors.mutable_data()[i] = r.survivors[i];
+  out.coords = run.spec.coords;
+  return out;
+}
+
+// ---- verify --------------------------------------------------------------------
+
+py::list verify(const py::object& filter, bool quick, unsigned long long seed) {
+  using namespace nhdiff::verify;
+  const Registry& reg = Registry::instance();
+  const std::string f = filter.is_none() ? std::string() : filter.cast<std::string>();
+  std::regex re;
+  try {
+    re = std::regex(f.empty() ? std::string(".*") : f);
+  } catch (const std::regex_error&) {
+    throw InputError("verify: --filter '" + f + "' is not a valid regular expression");
+  }
+  std::vector<const Claim*> selected;
+  for (const auto& c : reg.claims())
+    if (f.empty() || std::regex_search(c.id, re)) selected.push_back(&c);
+  if (!f.empty() && selected.empty())
+    throw InputError("verify: --filter '" + f + "' matches no claim id");
+  py::list out;
+  for (const Claim* c : selected) {
+    Result r;
+    double secs = 0;
+    {
+      py::gil_scoped_release nogil;
+      const auto t0 = std::chrono::steady_clock::now();
+      r = reg.run(*c, seed, quick);
+      secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    }
+    py::dict d;
+    d["id"] = c->id;
+    d["ref"] = c->ref;
+    d["kind"] = to_string(c->kind);
+    d["statement"] = c->statement;
+    d["verdict"] = to_string(r.verdict);
+    d["residual"] = num_or_none(r.residual);
+    d["tolerance"] = num_or_none(r.tolerance);
+    d["stderr"] = num_or_none(r.stderr_);
+    d["detail"] = r.detail;
+    d["seconds"] = secs;
+    d["seed"] = c->check ? Registry::claim_seed(seed, c->id) : 0;
+    if (c->erratum) {
+      py::dict e;
+      e["printed"] = c->erratum->printed;
+      e["correct"] = c->erratum->correct;
+      e["evidence"] = c->erratum->evidence;
+      d["erratum"] = e;
+    } else {
+      d["erratum"] = py::none();
+    }
+    out.append(d);
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+  }
+  return out;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(nhdiff, m) {
+  m.doc() =
+      "nhdiff: geometry of non-holonomic diffusion (Hochgerner & Ratiu), the C++ library's "
+      "systems, models, ensembles and claim checks with NumPy arrays.";
+  static py::exception<nhdiff::DomainError> domain_error(m, "DomainError", PyExc_ArithmeticError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const nhdiff::InputError& e) {
+      PyErr_SetString(PyExc_ValueError, e.what());
+    } catch (const nhdiff::DomainError& e) {
+      domain_error(e.what());
+    } catch (const nhdiff::stochastic::Cancelled& e) {
+      PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
+    }
+  });
+
+  m.def(
+      "systems",
+      [] {
+        py::list out;
+        for (const auto& s : nhdiff::mechanics::system_registry().all()) out.append(info_dict(s));
+        return out;
+      },
+      "The built-in systems: name, description, params (name, default, description), coords, "
+      "base, base_coords, at_coords, group, capabilities, plan_params (as `nhdiff systems "
+      "--json`), and model (whether metric/reduced_metric/beta/christoffel exist).");
+
+  py::class_<PySystem>(m, "System",
+                       "A built-in system with its parameters; construct with nhdiff.system().")
+      .def_property_readonly("name", [](const PySystem& s) { return s.info().name; })
+      .def_property_readonly("params", &PySystem::as_dict)
+      .def_property_readonly("coords", [](const PySystem& s) { return s.info().coords; })
+      .def_property_readonly("base_coords", [](const PySystem& s) { return s.info().base_coords; })
+      .def_property_readonly("at_coords", [](const PySystem& s) { return s.info().at_coords; })
+      .def_property_readonly("capabilities",
+                             [](const PySystem& s) { return nhdiff::mechanics::capabilities(s.info()); })
+      .def_property_readonly("info", [](const PySystem& s) { return info_dict(s.info()); })
+      .def("drift", [](const PySystem& s, const py::object& x) { return s.drift(x, false); },
+           py::arg("x"),
+           "Drift b (e:AM) at base points x of shape (m,) or (n, m), m = len(at_coords), as "
+           "`nhdiff drift`, in the coordinates base_coords.")
+      .def("drift_from_beta",
+           [](const PySystem& s, const py::object& x) { return s.drift(x, true); }, py::arg("x"),
+           "b = μ0⁻¹β (lem:b), computed independently of drift().")
+      .def("measure", &PySystem::measure, py::arg("x") = py::none(),
+           "Preserved-measure verdict (prop:pm) as `nhdiff measure`: dict with verdict, "
+           "beta_closed, beta_exact, periods, density, residuals and log_density at x (None, "
+           "shape (m,) → a float, (n, m) → shape (n,)).")
+      .def(
+          "metric",
+          [](const PySystem& s, const py::object& q) {
+            const auto& mod = s.model("metric");
+            return map_points(to_points(q, mod.dim_q(), "q"),
+                              [&](const VecX& x, std::vector<py::ssize_t>& sh) {
+                                return flat_of(mod.metric(x), sh);
+                              });
+          },
+          py::arg("q"), "Kinetic-energy metric μ on Q at q of shape (n,) or (N, n): (n, n) each.")
+      .def(
+          "reduced_metric",
+          [](const PySystem& s, const py::object& x) {
+            const auto& mod = s.model("reduced_metric");
+            return map_points(to_points(x, mod.dim_base(), "x"),
+                              [&](const VecX& y, std::vector<py::ssize_t>& sh) {
+                                return flat_of(mod.reduced_metric_base(y), sh);
+                              });
+          },
+          py::arg("x"), "Reduced metric μ0 on M at x of shape (m,) or (N, m): (m, m) each.")
+      .def(
+          "beta",
+          [](const PySystem& s, const py::object& x) {
+            const auto& mod = s.model("beta");
+            return map_points(to_points(x, mod.dim_base(), "x"),
+                              [&](const VecX& y, std::vector<py::ssize_t>& sh) {
+                                return flat_of(mod.beta(y), sh);
+                              });
+          },
+          py::arg("x"), "The one-form β on M (e:beta2) at x of shape (m,) or (N, m).")
+      .def(
+          "christoffel",
+          [](const PySystem& s, const py::object& q) {
+            const auto& mod = s.model("christoffel");
+            return map_points(to_points(q, mod.dim_q(), "q"),
+                              [&](const VecX& x, std::vector<py::ssize_t>& sh) {
+                                return flat_of(mod.christoffel_q(x), sh);
+                              });
+          },
+          py::arg("q"), "Christoffel symbols of μ on Q: G[i, j, k] = Γ^i_jk, shape (n, n, n) each.")
+      .def(
+          "reduced_christoffel",
+          [](const PySystem& s, const py::object& x) {
+            const auto& mod = s.model("reduced_christoffel");
+            return map_points(to_points(x, mod.dim_base(), "x"),
+                              [&](const VecX& y, std::vector<py::ssize_t>& sh) {
+                                return flat_of(mod.christoffel_base(y), sh);
+                              });
+          },
+          py::arg("x"), "Christoffel symbols of μ0 on M: G[i, j, k] = Γ^i_jk.")
+      .def("__repr__", [](const PySystem& s) {
+        std::ostringstream os;
+        os << "nhdiff.system('" << s.info().name << "'";
+        for (const auto& p : s.info().params) os << ", " << p.name << "=" << s.params().at(p.name);
+        os << ")";
+        return os.str();
+      });
+
+  m.def(
+      "system",
+      [](const std::string& name, const py::kwargs& kw) { return PySystem(name, kw); },
+      py::arg("name"),
+      "nhdiff.system(name, **params): a built-in system; unknown names or parameters and "
+      "values breaking a system's rules raise ValueError with the command line's message.");
+
+  py::class_<PyResult>(m, "SimulationResult",
+                       "Monte Carlo ensemble result; arrays are (times, coords) unless noted.")
+      .def_readonly("system", &PyResult::system)
+      .def_readonly("scheme", &PyResult::scheme)
+      .def_readonly("noise_class", &PyResult::noise_class)
+      .def_readonly("params", &PyResult::params)
+      .def_readonly("start", &PyResult::start)
+      .def_readonly("paths", &PyResult::paths)
+      .def_readonly("steps", &PyResult::steps)
+      .def_readonly("t_end", &PyResult::t_end)
+      .def_readonly("dt", &PyResult::dt)
+      .def_readonly("seed", &PyResult::seed)
+      .def_readonly("threads", &PyResult::threads)
+      .def_readonly("times", &PyResult::times)
+      .def_readonly("grid", &PyResult::grid, "the step grid actually used")
+      .def_readonly("coords", &PyResult::coords)
+      .def_readonly("mean", &PyResult::mean, "means over surviving paths (angles unwrapped)")
+      .def_readonly("stderr", &PyResult::stderr_, "standard errors of the means")
+      .def_readonly("cov", &PyResult::cov, "covariance matrices, shape (times, coords, coords)")
+      .def_readonly("exploded", &PyResult::exploded, "fraction of paths stopped by each time")
+      .def_readonly("exploded_stderr", &PyResult::exploded_stderr)
+      .def_readonly("survivors", &PyResult::survivors)
+      .def("__repr__", [](const PyResult& r) {
+        std::ostringstream os;
+        os << "<nhdiff.SimulationResult " << r.system << ": " << r.paths << " paths, " << r.steps
+           << " steps, scheme " << r.scheme << ", " << r.times.size() << " times>";
+        return os.str();
+      });
+
+  m.def(
+      "simulate",
+      [](const py::object& system, const py::object& paths, const py::object& steps,
+         const py::object& t_end, const py::object& scheme, const py::object& seed,
+         const py::object& threads, const py::object& times, const py::object& start,
+         const py::kwargs& kw) {
+        return simulate(system, paths, steps, t_end, scheme, seed, threads, times, start, kw);
+      },
+      py::arg("system"), py::kw_only(), py::arg("paths") = 10000, py::arg("steps") = 1000,
+      py::arg("t_end") = py::none(), py::arg("scheme") = py::none(), py::arg("seed") = 1,
+      py::arg("threads") = 1, py::arg("times") = py::none(), py::arg("start") = py::none(),
+      "Monte Carlo ensemble as `nhdiff simulate` (same defaults, bitwise the same numbers); "
+      "system is a name (parameters as further keywords) or an nhdiff.System.  The GIL is "
+      "released during the run; Ctrl-C stops it (KeyboardInterrupt).");
+
+  m.def("verify", &verify, py::arg("filter") = py::none(), py::arg("quick") = true,
+        py::arg("seed") = 20260101ULL,
+        "Run the claim checks (as `nhdiff verify`): one dict per claim with id, ref, kind, "
+        "statement, verdict, residual, tolerance, stderr, detail, seconds, seed, erratum.");
+}
