@@ -7,6 +7,7 @@
 //   system(...).drift  ← SystemInfo::drift               (as `nhdiff drift`)
 //   system(...).measure← SystemInfo::measure             (as `nhdiff measure`)
 //   metric, reduced_metric, beta, christoffel ← SystemInfo::model (ChaplyginModel)
+//   metric(name)       ← geometry/standard_metrics.hpp + geometry/metric.hpp
 //   simulate(...)      ← mechanics::run_simulation        (as `nhdiff simulate`)
 //   verify(...)        ← verify::Registry                 (as `nhdiff verify`)
 // Errors: InputError → ValueError (the library's one-line message),
@@ -18,12 +19,15 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <memory>
 #include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/simulate.hpp"
@@ -141,6 +145,17 @@ std::vector<double> flat_of(const nhdiff::Tensor3<double>& t, std::vector<py::ss
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k) out.push_back(t(i, j, k));
+  return out;
+}
+
+std::vector<double> flat_of(const nhdiff::Tensor4<double>& t, std::vector<py::ssize_t>& s) {
+  const int n = t.dim();
+  s = {n, n, n, n};
+  std::vector<double> out;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (int l = 0; l < n; ++l) out.push_back(t(i, j, k, l));
   return out;
 }
 
@@ -280,6 +295,44 @@ class PySystem {
   ParamMap params_;
   std::shared_ptr<const nhdiff::mechanics::ChaplyginModel> model_;
 };
+
+// ---- built-in metrics (geometry/standard_metrics.hpp) -------------------------
+
+/// A built-in metric with its Levi-Civita objects (geometry/metric.hpp, by
+/// automatic differentiation), type-erased once per metric.
+struct PyMetric {
+  std::string name;
+  int dim = 0;
+  std::function<MatX(const VecX&)> matrix;
+  std::function<nhdiff::Tensor3<double>(const VecX&)> christoffel;
+  std::function<nhdiff::Tensor4<double>(const VecX&)> riemann;
+  std::function<MatX(const VecX&)> ricci;
+  std::function<double(const VecX&)> scalar;
+};
+
+template <class M>
+PyMetric erase_metric(std::string name, M g) {
+  namespace geo = nhdiff::geometry;
+  PyMetric m;
+  m.name = std::move(name);
+  m.dim = g.dim();
+  m.matrix = [g](const VecX& q) { return geo::metric_matrix(g, q); };
+  m.christoffel = [g](const VecX& q) { return geo::christoffel(g, q); };
+  m.riemann = [g](const VecX& q) { return geo::riemann(g, q); };
+  m.ricci = [g](const VecX& q) { return geo::ricci(g, q); };
+  m.scalar = [g](const VecX& q) { return geo::scalar_curvature(g, q); };
+  return m;
+}
+
+PyMetric make_metric(const std::string& name, int n) {
+  if (name == "euclidean") {
+    if (n < 1) throw InputError("metric euclidean: n must be ≥ 1");
+    return erase_metric(name, nhdiff::geometry::EuclideanMetric{n});
+  }
+  if (name == "sphere") return erase_metric(name, nhdiff::geometry::SphereStereographic{});
+  if (name == "hyperbolic") return erase_metric(name, nhdiff::geometry::HyperbolicHalfPlane{});
+  throw InputError("unknown metric '" + name + "' (known: euclidean sphere hyperbolic)");
+}
 
 // ---- simulate ------------------------------------------------------------------
 
@@ -585,6 +638,60 @@ PYBIND11_MODULE(nhdiff, m) {
         os << ")";
         return os.str();
       });
+
+  py::class_<PyMetric>(m, "Metric",
+                       "A built-in metric (geometry/standard_metrics.hpp); nhdiff.metric().")
+      .def_readonly("name", &PyMetric::name)
+      .def_readonly("dim", &PyMetric::dim)
+      .def(
+          "matrix",
+          [](const PyMetric& g, const py::object& q) {
+            return map_points(to_points(q, g.dim, "q"),
+                              [&](const VecX& x, std::vector<py::ssize_t>& s) {
+                                return flat_of(g.matrix(x), s);
+                              });
+          },
+          py::arg("q"), "μ(q), shape (n, n) per point")
+      .def(
+          "christoffel",
+          [](const PyMetric& g, const py::object& q) {
+            return map_points(to_points(q, g.dim, "q"),
+                              [&](const VecX& x, std::vector<py::ssize_t>& s) {
+                                return flat_of(g.christoffel(x), s);
+                              });
+          },
+          py::arg("q"), "G[i, j, k] = Γ^i_jk (∇_{∂_j}∂_k = Γ^i_jk ∂_i)")
+      .def(
+          "riemann",
+          [](const PyMetric& g, const py::object& q) {
+            return map_points(to_points(q, g.dim, "q"),
+                              [&](const VecX& x, std::vector<py::ssize_t>& s) {
+                                return flat_of(g.riemann(x), s);
+                              });
+          },
+          py::arg("q"), "R[i, j, k, l] = R^i_jkl, R(∂_k, ∂_l)∂_j = R^i_jkl ∂_i")
+      .def(
+          "ricci",
+          [](const PyMetric& g, const py::object& q) {
+            return map_points(to_points(q, g.dim, "q"),
+                              [&](const VecX& x, std::vector<py::ssize_t>& s) {
+                                return flat_of(g.ricci(x), s);
+                              });
+          },
+          py::arg("q"), "Ric_jl = R^i_lij")
+      .def(
+          "scalar_curvature",
+          [](const PyMetric& g, const py::object& q) {
+            return map_points(to_points(q, g.dim, "q"),
+                              [&](const VecX& x, std::vector<py::ssize_t>& s) {
+                                s = {};
+                                return std::vector<double>{g.scalar(x)};
+                              });
+          },
+          py::arg("q"), "μ^jl Ric_jl (2K on a surface); a 0-d array per point");
+  m.def("metric", &make_metric, py::arg("name"), py::arg("n") = 2,
+        "A built-in metric: 'euclidean' (R^n), 'sphere' (unit S², stereographic chart), "
+        "'hyperbolic' (upper half-plane, y > 0).");
 
   m.def(
       "system",

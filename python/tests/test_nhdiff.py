@@ -262,3 +262,24 @@ def test_verify_records():
     assert r["residual"] <= r["tolerance"]
     with pytest.raises(ValueError, match="matches no claim id"):
         nhdiff.verify(filter="^no-such-claim$")
+
+
+# ---- built-in metrics --------------------------------------------------------
+
+def test_builtin_metrics_curvature():
+    # Scalar curvature 2K: +2 on the unit sphere, −2 on the hyperbolic plane,
+    # 0 in R^3; second derivatives by AD, so agreement to rounding (entries
+    # of size ≤ 10 at these points: 1e-12 is ~10^3 ulp of slack).
+    u = np.array([[0.3, -0.2], [1.5, 0.7]])
+    assert np.allclose(nhdiff.metric("sphere").scalar_curvature(u), 2.0, rtol=0, atol=1e-12)
+    h = nhdiff.metric("hyperbolic")
+    assert np.allclose(h.scalar_curvature([0.1, 0.5]), -2.0, rtol=0, atol=1e-12)
+    e = nhdiff.metric("euclidean", n=3)
+    assert e.riemann(np.zeros(3)).shape == (3, 3, 3, 3)
+    assert np.all(e.christoffel(np.ones((2, 3))) == 0.0)
+    # Half-plane: Γ^x_xy = −1/y.
+    assert abs(h.christoffel([0.0, 0.5])[0, 0, 1] + 2.0) < 1e-14
+    with pytest.raises(ValueError, match="y > 0"):
+        h.matrix([0.0, -1.0])
+    with pytest.raises(ValueError, match="unknown metric 'torus'"):
+        nhdiff.metric("torus")
