@@ -44,7 +44,8 @@ print("rolling disk measure:", nhdiff.system("rolling_disk").measure()["verdict"
 # %% The noisy wheels of Section 5.2: a small ensemble on a grid of times.
 t_end = 3 * np.pi / 2 + np.sqrt(np.pi / 2)  # the system's default final time
 times = np.linspace(t_end / 60, t_end, 60)
-r = nhdiff.simulate("wheels", paths=2000, steps=600, times=times, seed=11, threads=2)
+r = nhdiff.simulate("wheels", paths=2000, steps=600, times=times, seed=11, threads=2,
+                    sample_paths=5)
 print("\n", r)
 ix, iy = r.coords.index("x"), r.coords.index("y")
 print(f"E[x, y](T) = ({r.mean[-1, ix]:.4f} ± {r.stderr[-1, ix]:.4f}, "
@@ -55,11 +56,13 @@ print(f"E[x, y](T) = ({r.mean[-1, ix]:.4f} ± {r.stderr[-1, ix]:.4f}, "
 # sqrt(1e-14) = 1e-7, far below the line width.
 d = nhdiff.simulate("wheels", paths=1, steps=600, times=times, D1=1e-14, D2=1e-14)
 
-# %% Figure: left, the mean path in the plane with ±2 se error bars and the
-# noiseless path; right, x(t) and y(t) with their ±2 se bands.
+# %% Figure: left, the mean path in the plane with ±2 se error bars, the
+# noiseless path and a few sample paths; right, x(t) and y(t) with their ±2 se bands.
 fig, (ax, bx) = plt.subplots(1, 2, figsize=(10, 4.6))
 x, y = r.mean[:, ix], r.mean[:, iy]
 sx, sy = 2 * r.stderr[:, ix], 2 * r.stderr[:, iy]
+for k, p in enumerate(r.paths_sample(5)):  # a few of the ensemble's own paths
+    ax.plot(p[:, ix], p[:, iy], color="0.6", lw=0.5, label="sample paths" if k == 0 else None)
 ax.plot(d.mean[:, ix], d.mean[:, iy], "k--", label="noiseless path")
 ax.plot(x, y, "C0-", label=f"mean of {r.paths} noisy paths")
 ax.errorbar(x[::4], y[::4], xerr=sx[::4], yerr=sy[::4], fmt="none", ecolor="C0", alpha=0.6,
@@ -67,8 +70,10 @@ ax.errorbar(x[::4], y[::4], xerr=sx[::4], yerr=sy[::4], fmt="none", ecolor="C0",
 ax.plot([r.start["x"]], [r.start["y"]], "ko", ms=4, label="start")
 ax.set_xlabel("x")
 ax.set_ylabel("y")
+ax.set_xlim(-1.6, 1.6)  # sample paths wander further; the view is the mean's
+ax.set_ylim(-1.6, 1.6)
 ax.set_aspect("equal")
-ax.set_title("noisy wheels: mean path vs noiseless path")
+ax.set_title("noisy wheels: mean vs noiseless path")
 ax.legend(loc="best", fontsize=8)
 for i, c, name in [(ix, "C0", "x"), (iy, "C1", "y")]:
     m, s2 = r.mean[:, i], 2 * r.stderr[:, i]

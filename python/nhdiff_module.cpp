@@ -347,6 +347,7 @@ struct PyResult {
   py::array_t<double> times, grid, mean, stderr_, cov, exploded, exploded_stderr;
   py::array_t<long long> survivors;
   std::vector<std::string> coords;
+  py::array_t<double> kept;  ///< (sample_paths, times, coords)
 };
 
 template <class T>
@@ -365,7 +366,7 @@ T int_arg(const py::object& o, const char* name) {
 PyResult simulate(const py::object& system, const py::object& paths, const py::object& steps,
                   const py::object& t_end, const py::object& scheme, const py::object& seed,
                   const py::object& threads, const py::object& times, const py::object& start,
-                  const py::dict& kw) {
+                  const py::object& sample_paths, const py::dict& kw) {
   nhdiff::mechanics::SimulateRequest q;
   if (py::isinstance<PySystem>(system)) {
     const PySystem& s = system.cast<const PySystem&>();
@@ -392,6 +393,8 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
   q.paths = int_arg<long long>(paths, "paths");
   q.steps = int_arg<int>(steps, "steps");
   q.threads = int_arg<int>(threads, "threads");
+  q.record_paths = int_arg<long long>(sample_paths, "sample_paths");
+  if (q.record_paths < 0) throw InputError("sample_paths must be ≥ 0");
   q.seed = int_arg<unsigned long long>(seed, "seed");
   if (!t_end.is_none()) {
     try {
@@ -473,6 +476,12 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
   for (std::size_t i = 0; i < r.survivors.size(); ++i)
     out.survivors.mutable_data()[i] = r.survivors[i];
   out.coords = run.spec.coords;
+  const int nk = static_cast<int>(r.sample_paths.size());
+  out.kept = py::array_t<double>({nk, nt, d});
+  auto k = out.kept.mutable_unchecked<3>();
+  for (int p = 0; p < nk; ++p)
+    for (int i = 0; i < nt; ++i)
+      for (int a = 0; a < d; ++a) k(p, i, a) = r.sample_paths[p](i, a);
   return out;
 }
 
@@ -722,6 +731,23 @@ PYBIND11_MODULE(nhdiff, m) {
       .def_readonly("exploded", &PyResult::exploded, "fraction of paths stopped by each time")
       .def_readonly("exploded_stderr", &PyResult::exploded_stderr)
       .def_readonly("survivors", &PyResult::survivors)
+      .def(
+          "paths_sample",
+          [](const PyResult& r, long long k) {
+            const long long kept = r.kept.shape(0);
+            if (k < 0 || k > kept)
+              throw InputError("paths_sample: k = " + std::to_string(k) + " but " +
+                               std::to_string(kept) +
+                               " paths were kept (simulate(..., sample_paths=N) keeps N)");
+            const py::ssize_t nt = r.kept.shape(1), d = r.kept.shape(2);
+            py::array_t<double> out({static_cast<py::ssize_t>(k), nt, d});
+            std::memcpy(out.mutable_data(), r.kept.data(),
+                        sizeof(double) * static_cast<std::size_t>(k * nt * d));
+            return out;
+          },
+          py::arg("k"),
+          "The first k kept paths (paths 0..k-1 of the ensemble) at the output times, shape "
+          "(k, times, coords); NaN from where a path was stopped.")
       .def("__repr__", [](const PyResult& r) {
         std::ostringstream os;
         os << "<nhdiff.SimulationResult " << r.system << ": " << r.paths << " paths, " << r.steps
@@ -734,15 +760,18 @@ PYBIND11_MODULE(nhdiff, m) {
       [](const py::object& system, const py::object& paths, const py::object& steps,
          const py::object& t_end, const py::object& scheme, const py::object& seed,
          const py::object& threads, const py::object& times, const py::object& start,
-         const py::kwargs& kw) {
-        return simulate(system, paths, steps, t_end, scheme, seed, threads, times, start, kw);
+         const py::object& sample_paths, const py::kwargs& kw) {
+        return simulate(system, paths, steps, t_end, scheme, seed, threads, times, start,
+                        sample_paths, kw);
       },
       py::arg("system"), py::kw_only(), py::arg("paths") = 10000, py::arg("steps") = 1000,
       py::arg("t_end") = py::none(), py::arg("scheme") = py::none(), py::arg("seed") = 1,
       py::arg("threads") = 1, py::arg("times") = py::none(), py::arg("start") = py::none(),
+      py::arg("sample_paths") = 0,
       "Monte Carlo ensemble as `nhdiff simulate` (same defaults, bitwise the same numbers); "
       "system is a name (parameters as further keywords) or an nhdiff.System.  The GIL is "
-      "released during the run; Ctrl-C stops it (KeyboardInterrupt).");
+      "released during the run; Ctrl-C stops it (KeyboardInterrupt).  sample_paths=N keeps "
+      "paths 0..N-1 for result.paths_sample(k).");
 
   m.def("verify", &verify, py::arg("filter") = py::none(), py::arg("quick") = true,
         py::arg("seed") = 20260101ULL,

@@ -35,6 +35,7 @@ SimulateRun run_simulation(const SimulateRequest& q) {
   o.threads = q.threads;
   o.observe = spec.observe;
   o.observe_dim = spec.observe_dim;
+  o.record_paths = q.record_paths;
   o.progress = q.progress;
   o.cancel = q.cancel;
   out.result = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);

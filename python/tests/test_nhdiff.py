@@ -283,3 +283,40 @@ def test_builtin_metrics_curvature():
         h.matrix([0.0, -1.0])
     with pytest.raises(ValueError, match="unknown metric 'torus'"):
         nhdiff.metric("torus")
+
+
+def test_paths_sample():
+    a = nhdiff.simulate("wheels", paths=150, steps=40, times=[0.5, 1.0], sample_paths=150)
+    b = nhdiff.simulate("wheels", paths=150, steps=40, times=[0.5, 1.0])
+    assert same_bits(a.mean, b.mean)  # keeping paths changes no statistic
+    k = a.paths_sample(150)
+    assert k.shape == (150, 2, 5) and np.all(np.isfinite(k))
+    # Their plain average is the engine's Welford mean: 150 terms of size
+    # ≲ 10 summed in two orders, |Δ| ≲ 150 · 10 · 2.2e-16 ≈ 3e-13.
+    assert np.allclose(k.mean(axis=0), a.mean, rtol=0, atol=1e-12)
+    assert same_bits(a.paths_sample(3), k[:3])
+    with pytest.raises(ValueError, match="paths_sample: k = 151"):
+        a.paths_sample(151)
+
+
+def test_the_gil_is_released_during_a_run():
+    import threading
+    done = threading.Event()
+    ticks = []
+
+    def run():
+        nhdiff.simulate("wheels", paths=6000, steps=300, threads=1)  # ~1 s
+        done.set()
+
+    t = threading.Thread(target=run)
+    t0 = time.monotonic()
+    t.start()
+    while not done.is_set():
+        ticks.append(time.monotonic())
+        time.sleep(0.002)
+    t.join()
+    elapsed = time.monotonic() - t0
+    # With the GIL held for the run, this loop would stall for all of it;
+    # released, it ticks every few ms (allow a 5x slack for a loaded machine).
+    assert len(ticks) >= min(10, elapsed / 0.01)
+    assert max(np.diff(ticks), default=0.0) < max(0.5, elapsed / 2)

@@ -7,6 +7,7 @@
 #include <condition_variable>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -118,6 +119,12 @@ EnsembleResult run_ensemble(const System& sys, const Scheme& scheme, const VecX&
   const Philox rng(opt.seed);
   const RandomKind kind = scheme.random_kind();
   const bool lie_defect = opt.track_defect && sys.lie && sys.lie->defect;
+  if (opt.record_paths < 0) throw InputError("record_paths must be ≥ 0");
+  // Kept paths: each is written by the one block that runs it.
+  std::vector<MatX> kept(static_cast<std::size_t>(std::min(opt.record_paths, opt.paths)),
+                         MatX::Constant(static_cast<int>(times.size()), odim,
+                                        std::numeric_limits<double>::quiet_NaN()));
+  const std::int64_t nkept = static_cast<std::int64_t>(kept.size());
 
   auto run_block = [&](std::int64_t b) {
     const std::int64_t p0 = b * batch;
@@ -165,6 +172,9 @@ EnsembleResult run_ensemble(const System& sys, const Scheme& scheme, const VecX&
           } else {
             bs.at[next_out].add(x);
           }
+          if (p0 + j < nkept)
+            kept[static_cast<std::size_t>(p0 + j)].row(static_cast<int>(next_out)) =
+                (opt.observe ? y : x).transpose();
         }
         ++next_out;
       }
@@ -263,6 +273,7 @@ EnsembleResult run_ensemble(const System& sys, const Scheme& scheme, const VecX&
     r.p_stopped_stderr(i) = std::sqrt(p * (1 - p) / static_cast<double>(opt.paths));
   }
   r.max_defect = all.max_defect;
+  r.sample_paths = std::move(kept);
   return r;
 }
 

@@ -75,6 +75,33 @@ TEST(Ensemble, CancelHookStopsTheRunAndAQuietHookChangesNothing) {
   EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(), 5.0);
 }
 
+TEST(Ensemble, RecordedPathsAreThePathsOfTheStatistics) {
+  System sys = erase(test_systems::trig2(), "trig2");
+  const auto plain = run(sys, "euler-heun", 2, 37, 300);
+  EnsembleOptions o;
+  o.paths = 300;
+  o.steps = 50;
+  o.times = {0.25, 0.6, 1.0};
+  o.seed = 99;
+  o.threads = 2;
+  o.batch = 37;
+  o.record_paths = 300;
+  VecX x0(2);
+  x0 << 0.4, -0.2;
+  const auto rec = run_ensemble(sys, *make_scheme("euler-heun"), x0, o);
+  EXPECT_TRUE(bitwise_equal(plain.mean, rec.mean));  // recording changes nothing
+  ASSERT_EQ(rec.sample_paths.size(), 300u);
+  // The plain average of the kept paths is the Welford mean: the two sum
+  // 300 numbers of size ≤ ~2 in different orders, |Δ| ≲ 300 · 2 · 2.2e-16 ≈ 1.3e-13.
+  MatX avg = MatX::Zero(3, 2);
+  for (const MatX& p : rec.sample_paths) avg += p / 300.0;
+  EXPECT_LT((avg - rec.mean).cwiseAbs().maxCoeff(), 2e-13);
+  o.record_paths = 5;
+  const auto few = run_ensemble(sys, *make_scheme("euler-heun"), x0, o);
+  ASSERT_EQ(few.sample_paths.size(), 5u);
+  EXPECT_TRUE(bitwise_equal(few.sample_paths[4], rec.sample_paths[4]));
+}
+
 TEST(Ensemble, AgreesAcrossBatchSizes) {
   System sys = erase(test_systems::trig2(), "trig2");
   auto a = run(sys, "euler-heun", 2, 16);

@@ -43,6 +43,8 @@ struct SimulateRequest {
   int threads = 1;
   /// Output times in (0, t_end]; empty = {t_end}.
   std::vector<double> times;
+  /// Keep this many sample paths (EnsembleOptions::record_paths).
+  std::int64_t record_paths = 0;
   /// Progress line on stderr (EnsembleOptions::progress).
   bool progress = false;
   /// Polled by the calling thread while the run is in flight

@@ -95,6 +95,10 @@ struct EnsembleOptions {
   std::function<bool()> cancel;
   /// Track the Lie-group defect (System::lie->defect) max over paths.
   bool track_defect = false;
+  /// Keep the observables of paths 0 .. record_paths − 1 at the output
+  /// times (EnsembleResult::sample_paths), for plotting; the statistics do
+  /// not change.
+  std::int64_t record_paths = 0;
 };
 
 struct EnsembleResult {
@@ -107,6 +111,9 @@ struct EnsembleResult {
   std::vector<std::int64_t> survivors;
   VecX p_stopped, p_stopped_stderr;  ///< P(τ ≤ t_i) and its standard error
   double max_defect = 0.0;           ///< when track_defect
+  /// With record_paths: one times × observables matrix per kept path; the
+  /// rows from the first output time at which the path was stopped are NaN.
+  std::vector<MatX> sample_paths;
 };
 
 /// Uniform grid of [t0, t_end] with `steps` steps, with every point of
