@@ -2,6 +2,8 @@
 (exit 77) with a message where pytest is not installed for this interpreter."""
 import sys
 
+sys.dont_write_bytecode = True  # nothing written into the source tree
+
 try:
     import pytest
 except ImportError:
