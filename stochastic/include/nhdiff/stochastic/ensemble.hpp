@@ -28,10 +28,17 @@
 // thread count; different batch sizes change only the rounding of the
 // merges (|Δ| ≲ 1e-14·(|mean| + stderr)).
 //
+// Cancellation: with EnsembleOptions::cancel set, the calling thread does
+// no path work; it polls cancel() every ≤ 50 ms while the workers run (so a
+// hook that must run on the caller's thread, such as Python's signal check,
+// can), and when it returns true no further block starts and Cancelled is
+// thrown once the blocks in flight have finished.
+//
 // Layout: a block's states are held as a dim × batch matrix and stepped
 // time-outer, path-inner (structure of arrays over paths).
 #include <cstdint>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -60,6 +67,12 @@ class RunningStats {
   MatX m2_;
 };
 
+/// Thrown by run_ensemble / run_batch_ensemble when their cancel hook fired.
+class Cancelled : public std::runtime_error {
+ public:
+  Cancelled() : std::runtime_error("run cancelled") {}
+};
+
 struct EnsembleOptions {
   std::int64_t paths = 1000;
   int steps = 100;  ///< uniform steps of [t0, t_end] before the grid is refined
@@ -77,8 +90,15 @@ struct EnsembleOptions {
   /// Progress line on stderr (the CLI sets it when stderr is a terminal and
   /// the run is long).
   bool progress = false;
+  /// Optional cancellation hook, called on the calling thread only (see
+  /// "Cancellation" above); true → stop and throw Cancelled.
+  std::function<bool()> cancel;
   /// Track the Lie-group defect (System::lie->defect) max over paths.
   bool track_defect = false;
+  /// Keep the observables of paths 0 .. record_paths − 1 at the output
+  /// times (EnsembleResult::sample_paths), for plotting; the statistics do
+  /// not change.
+  std::int64_t record_paths = 0;
 };
 
 struct EnsembleResult {
@@ -91,6 +111,9 @@ struct EnsembleResult {
   std::vector<std::int64_t> survivors;
   VecX p_stopped, p_stopped_stderr;  ///< P(τ ≤ t_i) and its standard error
   double max_defect = 0.0;           ///< when track_defect
+  /// With record_paths: one times × observables matrix per kept path; the
+  /// rows from the first output time at which the path was stopped are NaN.
+  std::vector<MatX> sample_paths;
 };
 
 /// Uniform grid of [t0, t_end] with `steps` steps, with every point of
