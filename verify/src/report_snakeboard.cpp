@@ -59,7 +59,7 @@ std::string render_snakeboard_study(const std::vector<mechanics::SnakeboardMeanS
         "parameters (`nhdiff systems`), the paper's start q0 = (φ, ψ, x, y, θ) = (0, 0, 0, 0, 0.5), the built-in "
         "gait u_φ = a_φ sin(ω_φ t), u_ψ = a_ψ sin(ω_ψ t), and σ = 0.1 and 0.3.\n\n"
      << "**Method.** One ensemble of the joint state of `mechanics/snakeboard_sde.hpp`: Γ^u directly "
-        "(e:sb_gamma_u, with the generic horizontal lift of the connection H = D ∩ (D ∩ V)^⊥), the horizontal "
+        "(e:sb_gamma_u, in the smooth closed form of the frame and of the horizontal lift of the connection H = D ∩ (D ∩ V)^⊥, which tests and claims e:XIto, e:E[g] check against the generic connection of `mechanics/nh_symmetry.hpp`), the horizontal "
         "process X^h (sharing W¹, W² with Γ^u), and along each X^h path the mean reconstruction E[g|X] of "
         "prop:mean-re as derived (claim e:E[g]; the printed ODE is wrong). E[x], E[y] are reported from the direct "
         "simulation and from the reconstruction Z = E[g|X]·(x^h, y^h, 1)ᵀ (homogeneous coordinates: E[g] is an "
