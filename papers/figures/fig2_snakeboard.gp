@@ -10,6 +10,8 @@ set ylabel 'y'
 set key outside right top box opaque
 set grid
 set size ratio -1
+set multiplot
+set object 1 rect from -0.005778265599988521,-0.016109280120234156 to 0.053559832250275066,0.032331866932167198 fs empty border lc rgb 'gray40' dt 3 front
 plot \
   'fig2_snakeboard.dat' index 0 using 2:3 with lines lw 2 lc rgb 'blue' title 'noise-free', \
   'fig2_snakeboard.dat' index 1 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'magenta' title '±2 s.e., sigma = 0.1, stopped', \
@@ -21,6 +23,31 @@ plot \
   'fig2_snakeboard.dat' index 4 using 2:3 with lines lw 2 lc rgb 'gray' title 'sample paths (σ = 0.3, crossing)', \
   'fig2_snakeboard.dat' index 5 using 2:3 with lines lw 2 lc rgb 'gray' notitle, \
   'fig2_snakeboard.dat' index 6 using 2:3 with lines lw 2 lc rgb 'gray' notitle
+unset object 1
+set origin 0.62,0.080000000000000002
+set size 0.35999999999999999,0.35999999999999999
+set size ratio -1
+set xrange [-0.005778265599988521:0.053559832250275066]
+set yrange [-0.016109280120234156:0.032331866932167198]
+unset key
+unset xlabel
+unset ylabel
+set title 'means and noise-free path (zoom)'
+set xtics font ',9'
+set ytics font ',9'
+set object 2 rect from graph 0,0 to graph 1,1 behind fc rgb 'white' fs solid 1.0
+plot \
+  'fig2_snakeboard.dat' index 0 using 2:3 with lines lw 2 lc rgb 'blue' notitle, \
+  'fig2_snakeboard.dat' index 1 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'magenta' notitle, \
+  'fig2_snakeboard.dat' index 1 using 2:3 with lines lw 2 dt 2 lc rgb 'magenta' notitle, \
+  'fig2_snakeboard.dat' index 2 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'dark-orange' notitle, \
+  'fig2_snakeboard.dat' index 2 using 2:3 with lines lw 2 dt 2 lc rgb 'dark-orange' notitle, \
+  'fig2_snakeboard.dat' index 3 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'dark-green' notitle, \
+  'fig2_snakeboard.dat' index 3 using 2:3 with lines lw 2 dt 2 lc rgb 'dark-green' notitle, \
+  'fig2_snakeboard.dat' index 4 using 2:3 with lines lw 2 lc rgb 'gray' notitle, \
+  'fig2_snakeboard.dat' index 5 using 2:3 with lines lw 2 lc rgb 'gray' notitle, \
+  'fig2_snakeboard.dat' index 6 using 2:3 with lines lw 2 lc rgb 'gray' notitle
+unset multiplot
 if (strstrt(GPVAL_TERMINALS, 'pngcairo') > 0) {
   set terminal pngcairo size 1200,860 enhanced font 'Sans,13' background rgb 'white'
 } else {
@@ -35,6 +62,8 @@ set ylabel 'y'
 set key outside right top box opaque
 set grid
 set size ratio -1
+set multiplot
+set object 1 rect from -0.005778265599988521,-0.016109280120234156 to 0.053559832250275066,0.032331866932167198 fs empty border lc rgb 'gray40' dt 3 front
 plot \
   'fig2_snakeboard.dat' index 0 using 2:3 with lines lw 2 lc rgb 'blue' title 'noise-free', \
   'fig2_snakeboard.dat' index 1 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'magenta' title '±2 s.e., sigma = 0.1, stopped', \
@@ -46,4 +75,29 @@ plot \
   'fig2_snakeboard.dat' index 4 using 2:3 with lines lw 2 lc rgb 'gray' title 'sample paths (σ = 0.3, crossing)', \
   'fig2_snakeboard.dat' index 5 using 2:3 with lines lw 2 lc rgb 'gray' notitle, \
   'fig2_snakeboard.dat' index 6 using 2:3 with lines lw 2 lc rgb 'gray' notitle
+unset object 1
+set origin 0.62,0.080000000000000002
+set size 0.35999999999999999,0.35999999999999999
+set size ratio -1
+set xrange [-0.005778265599988521:0.053559832250275066]
+set yrange [-0.016109280120234156:0.032331866932167198]
+unset key
+unset xlabel
+unset ylabel
+set title 'means and noise-free path (zoom)'
+set xtics font ',9'
+set ytics font ',9'
+set object 2 rect from graph 0,0 to graph 1,1 behind fc rgb 'white' fs solid 1.0
+plot \
+  'fig2_snakeboard.dat' index 0 using 2:3 with lines lw 2 lc rgb 'blue' notitle, \
+  'fig2_snakeboard.dat' index 1 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'magenta' notitle, \
+  'fig2_snakeboard.dat' index 1 using 2:3 with lines lw 2 dt 2 lc rgb 'magenta' notitle, \
+  'fig2_snakeboard.dat' index 2 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'dark-orange' notitle, \
+  'fig2_snakeboard.dat' index 2 using 2:3 with lines lw 2 dt 2 lc rgb 'dark-orange' notitle, \
+  'fig2_snakeboard.dat' index 3 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'dark-green' notitle, \
+  'fig2_snakeboard.dat' index 3 using 2:3 with lines lw 2 dt 2 lc rgb 'dark-green' notitle, \
+  'fig2_snakeboard.dat' index 4 using 2:3 with lines lw 2 lc rgb 'gray' notitle, \
+  'fig2_snakeboard.dat' index 5 using 2:3 with lines lw 2 lc rgb 'gray' notitle, \
+  'fig2_snakeboard.dat' index 6 using 2:3 with lines lw 2 lc rgb 'gray' notitle
+unset multiplot
 unset output
