@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "nhdiff/mechanics/snakeboard_sde.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -47,7 +48,18 @@ const std::vector<mechanics::SnakeboardMeanStudy>& snakeboard_studies(bool quick
   std::lock_guard<std::mutex> lock(mu);
   auto key = std::make_pair(quick, seed);
   auto it = cache.find(key);
-  if (it == cache.end()) it = cache.emplace(key, run_snakeboard_studies(quick, seed, threads)).first;
+  if (it == cache.end()) {
+    auto st = run_snakeboard_studies(quick, seed, threads);
+    for (const auto& s : st)
+      for (const auto& r : s.rows)
+        for (double v : {r.x, r.x_se, r.y, r.y_se, r.theta, r.theta_se, r.zx, r.zx_se, r.zy, r.zy_se, r.x_bias,
+                         r.y_bias, r.zx_bias, r.zy_bias, r.theta_bias})
+          if (!std::isfinite(v))
+            throw DomainError("snakeboard study (sigma = " + std::to_string(s.params.sigma) + ", delta = " +
+                              std::to_string(s.params.delta) + "): a non-finite mean, standard error or bias at t = " +
+                              std::to_string(r.t));
+    it = cache.emplace(key, std::move(st)).first;
+  }
   return it->second;
 }
 
@@ -79,19 +91,20 @@ std::string render_snakeboard_study(const std::vector<mechanics::SnakeboardMeanS
        << "), seed " << st.seed << ", scheme " << st.scheme << ", δ = " << st.params.delta << ".\n\n"
        << "| t | E[x] direct | bias | E[x] reconstructed | bias | E[y] direct | bias | E[y] reconstructed | "
           "bias | E[θ] direct | bias | P(τ ≤ t) |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
-    double worst = 0.0, se_ratio = 0.0;
+    auto worst = Extremum::max("|direct - reconstructed| / se");
+    double se_ratio = 0.0;
     int n = 0;
     for (const auto& r : st.rows) {
       os << "| " << f(r.t, 1) << " | " << pm(r.x, r.x_se) << " | " << f(r.x_bias) << " | " << pm(r.zx, r.zx_se)
          << " | " << f(r.zx_bias) << " | " << pm(r.y, r.y_se) << " | " << f(r.y_bias) << " | " << pm(r.zy, r.zy_se)
          << " | " << f(r.zy_bias) << " | " << pm(r.theta, r.theta_se) << " | " << f(r.theta_bias) << " | "
          << pm(r.p_stopped, r.p_stopped_se, 3) << " |\n";
-      worst = std::max(worst, std::abs(r.x - r.zx) / std::hypot(r.x_se, r.zx_se));
-      worst = std::max(worst, std::abs(r.y - r.zy) / std::hypot(r.y_se, r.zy_se));
+      worst.add(std::abs(r.x - r.zx) / std::hypot(r.x_se, r.zx_se));
+      worst.add(std::abs(r.y - r.zy) / std::hypot(r.y_se, r.zy_se));
       se_ratio += r.x_se / r.zx_se + r.y_se / r.zy_se;
       n += 2;
     }
-    os << "\nDirect and reconstructed means agree: the largest |direct − reconstructed| is " << f(worst, 2)
+    os << "\nDirect and reconstructed means agree: the largest |direct − reconstructed| is " << f(worst.value(), 2)
        << " (combined) standard errors (the two share the base noise, so this is conservative). The "
           "reconstruction's standard error is on average "
        << f(se_ratio / n, 2)
@@ -101,20 +114,21 @@ std::string render_snakeboard_study(const std::vector<mechanics::SnakeboardMeanS
           "(a, b, γ)·X^h, no stopping), same paths and steps:\n\n"
        << "| t | E[Z_x] naive | E[Z_x] reconstructed | E[Z_y] naive | E[Z_y] reconstructed | non-finite paths |\n"
           "|---|---|---|---|---|---|\n";
-    double nf = 0.0, dev = 0.0;
+    auto nf = Extremum::max("naive: non-finite fraction");
+    auto dev = Extremum::max("naive - reconstructed / se");
     for (std::size_t i = 0; i < st.naive.size() && i < st.rows.size(); ++i) {
       const auto& a = st.naive[i];
       const auto& r = st.rows[i];
       os << "| " << f(a.t, 1) << " | " << pm(a.zx, a.zx_se) << " | " << pm(r.zx, r.zx_se) << " | "
          << pm(a.zy, a.zy_se) << " | " << pm(r.zy, r.zy_se) << " | " << pm(a.p_nonfinite, a.p_nonfinite_se, 3)
          << " |\n";
-      nf = std::max(nf, a.p_nonfinite);
-      dev = std::max(dev, std::max(std::abs(a.zx - r.zx) / std::hypot(a.zx_se, r.zx_se),
-                                   std::abs(a.zy - r.zy) / std::hypot(a.zy_se, r.zy_se)));
+      nf.add(a.p_nonfinite);
+      dev.add(std::abs(a.zx - r.zx) / std::hypot(a.zx_se, r.zx_se));
+      dev.add(std::abs(a.zy - r.zy) / std::hypot(a.zy_se, r.zy_se));
     }
-    os << "\nThe naive run " << (nf > 0.0 ? "produced non-finite states on a fraction " + f(nf, 3) + " of paths"
+    os << "\nThe naive run " << (!(nf.value() <= 0.0) ? "produced non-finite states on a fraction " + f(nf.value(), 3) + " of paths"
                                            : "stayed finite on every path to T = 10")
-       << "; its mean deviates from the reconstruction by up to " << f(dev, 1) << " standard errors.\n\n";
+       << "; its mean deviates from the reconstruction by up to " << f(dev.value(), 1) << " standard errors.\n\n";
     const auto& d = st.deterministic.back();
     os << "The noise-free snakeboard under the same gait ends at (x, y, θ) = (" << f(d.x) << ", " << f(d.y) << ", "
        << f(d.theta) << ") at t = " << f(d.t, 1) << ".\n\n";
@@ -123,12 +137,13 @@ std::string render_snakeboard_study(const std::vector<mechanics::SnakeboardMeanS
   for (const auto& st : studies) {
     for (const auto& r : st.rows)
       if (std::abs(r.t - 1.0) < 1e-9) p1 << " σ = " << st.params.sigma << ": " << pm(r.p_stopped, r.p_stopped_se, 3) << ";";
-    double b = 0.0, se = 0.0;
+    auto b = Extremum::max("bias budget"), se = Extremum::max("standard error");
     for (const auto& r : st.rows) {
-      b = std::max({b, r.x_bias, r.y_bias, r.zx_bias, r.zy_bias});
-      se = std::max({se, r.x_se, r.y_se});
+      for (double v : {r.x_bias, r.y_bias, r.zx_bias, r.zy_bias}) b.add(v);
+      for (double v : {r.x_se, r.y_se}) se.add(v);
     }
-    bias << " σ = " << st.params.sigma << ": largest budget " << f(b) << ", largest standard error " << f(se) << ";";
+    bias << " σ = " << st.params.sigma << ": largest budget " << f(b.value()) << ", largest standard error "
+         << f(se.value()) << ";";
   }
   os << "## Why the naive approach was reported to blow up\n\n"
      << "The candidate causes, against the evidence above and in the claims:\n\n"
