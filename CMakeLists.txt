@@ -13,6 +13,14 @@ if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python interpreter of the nhdiff module")
 endif()
 find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+# The interpreter of the SymPy anchors (verify/symbolic) and of the example
+# checks (examples/): Python3_EXECUTABLE if given, else /usr/bin/python3.
+# Resolved here, in the top-level scope, so that every directory sees it.
+if(Python3_EXECUTABLE)
+  set(NHDIFF_SYMPY_PYTHON ${Python3_EXECUTABLE})
+else()
+  find_program(NHDIFF_SYMPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+endif()
 if(Python3_FOUND AND Python3_NumPy_FOUND)
   find_package(pybind11 2.6 CONFIG QUIET)
 endif()

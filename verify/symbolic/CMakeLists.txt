@@ -7,11 +7,8 @@
 # Interpreter: Python3_EXECUTABLE if given, else the system python in /usr/bin
 # (Debian's python3-sympy installs there; another python3 first on PATH need
 # not have SymPy).
-if(Python3_EXECUTABLE)
-  set(NHDIFF_SYMPY_PYTHON ${Python3_EXECUTABLE})
-else()
-  find_program(NHDIFF_SYMPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
-endif()
+# NHDIFF_SYMPY_PYTHON is resolved in the top-level CMakeLists.txt (so that
+# examples/ sees the same interpreter).
 set(_anchors robot_chaplygin snakeboard_constraints wheels_mean user_system)
 foreach(_a IN LISTS _anchors)
   if(NHDIFF_SYMPY_PYTHON)
