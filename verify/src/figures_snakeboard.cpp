@@ -3,10 +3,10 @@
 // snakeboard to T = 10 with ±2 standard-error boxes, and three sample paths.
 // The data are those of papers/snakeboard.md (report_snakeboard.hpp; one
 // computation serves both).
-#include <algorithm>
 #include <sstream>
 
 #include "nhdiff/mechanics/snakeboard_study.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/figures.hpp"
 #include "nhdiff/verify/report_snakeboard.hpp"
 
@@ -54,15 +54,18 @@ Figure snakeboard_figure(const FigureContext& ctx) {
   // equal frequencies and no phase shift, encloses no area in shape space),
   // so an inset zooms on them and on the noise-free path.
   {
-    double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+    // NaN-keeping extrema (a non-finite value also fails validate()).
+    auto x0 = Extremum::min("inset x", 1e300), x1 = Extremum::max("inset x", -1e300);
+    auto y0 = Extremum::min("inset y", 1e300), y1 = Extremum::max("inset y", -1e300);
     for (const auto& s : f.series)
       for (const auto& r : s.rows) {
-        x0 = std::min(x0, r[1]), x1 = std::max(x1, r[1]);
-        y0 = std::min(y0, r[2]), y1 = std::max(y1, r[2]);
+        x0.add(r[1]), x1.add(r[1]);
+        y0.add(r[2]), y1.add(r[2]);
       }
-    const double pad = 0.1 * std::max(x1 - x0, y1 - y0) + 1e-3;
+    const double w = x1.value() - x0.value(), h = y1.value() - y0.value();
+    const double pad = 0.1 * (w > h ? w : h) + 1e-3;
     Inset in;
-    in.x0 = x0 - pad, in.x1 = x1 + pad, in.y0 = y0 - pad, in.y1 = y1 + pad;
+    in.x0 = x0.value() - pad, in.x1 = x1.value() + pad, in.y0 = y0.value() - pad, in.y1 = y1.value() + pad;
     in.ox = 0.62, in.oy = 0.08, in.w = 0.36, in.h = 0.36;
     in.title = "means and noise-free path (zoom)";
     f.inset = in;
