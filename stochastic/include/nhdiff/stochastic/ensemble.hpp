@@ -40,6 +40,7 @@
 #include <functional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "nhdiff/stochastic/schemes.hpp"
@@ -123,7 +124,73 @@ std::vector<double> make_grid(double t0, double t_end, int steps,
                               const std::vector<double>& must_contain);
 
 /// Run the ensemble (check()s the scheme first: refusals throw InputError).
+/// The one-member case of run_coupled_ensemble (bitwise the same numbers).
 EnsembleResult run_ensemble(const System& sys, const Scheme& scheme, const VecX& x0,
                             const EnsembleOptions& opt);
+
+// ---------------------------------------------------------------------------
+// Coupled ensembles: several processes driven by the same Brownian path
+// ---------------------------------------------------------------------------
+//
+// A coupled ensemble steps K members together, path by path, all driven by
+// the SAME Brownian increments (common random numbers, the strong coupling
+// that makes differences between members cheap to estimate):
+//   * different systems or schemes on one path (a process and its printed
+//     alternative; a Lie-group scheme and a chart scheme of the same law);
+//   * the same system at two step sizes: a member with coarsen = c takes one
+//     step per c fine steps with the summed increments ΔW = Σ ΔW_i (and
+//     ΔZ = ΔZ₁ + ΔZ₂ + ΔW₁ h₂, applied pairwise, when a scheme needs it), so
+//     fine − coarse estimates the discretisation bias with a small error bar;
+//   * path functionals: a member may carry a running integral acc (a vector,
+//     zero at t0) updated after each of its steps from the state before and
+//     after and the increment used (∫ f dt, Itô sums ∫ g dW, Lévy areas, ...).
+// A joint path is stopped (counted in p_stopped) as soon as any member
+// leaves its domain or turns non-finite, or an observable is non-finite.
+// Observables see every member's state and integral at the output times.
+//
+// Randomness is exactly run_ensemble's: the fine increments of path p at
+// step s are a pure function of (seed, p, s); members share them.  All
+// members must have the same noise dimension.  Kinds: if any member's
+// scheme needs ΔZ, ΔZ is drawn for all (ΔW is the same either way);
+// discrete (three-point) increments cannot be summed, so a weak2 member
+// must have coarsen = 1 and every member must then use them.
+//
+//   CoupledMember fine(sys, *heun, x0), coarse(sys, *heun, x0, 2);
+//   auto r = run_coupled_ensemble({fine, coarse},
+//       [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+//         y.resize(2); y << x[0](0), x[1](0) - x[0](0); }, 2, opt);
+//   // r.mean(i, 0) ± r.stderr_(i, 0): E f at h; r.mean(i, 1) ± …: coarse − fine
+
+/// acc += contribution of one step [t, t + h] of a member (see above).
+using PathIntegral = std::function<void(double t, double h, const VecX& before,
+                                        const Increment& inc, const VecX& after, VecX& acc)>;
+
+struct CoupledMember {
+  CoupledMember() = default;
+  CoupledMember(const System& sys, const Scheme& sch, VecX start, int coarsen_by = 1)
+      : system(&sys), scheme(&sch), x0(std::move(start)), coarsen(coarsen_by) {}
+  const System* system = nullptr;
+  const Scheme* scheme = nullptr;
+  VecX x0;
+  /// Steps of this member span `coarsen` fine steps (≥ 1).  Output times
+  /// and breakpoints must fall on its grid (InputError otherwise).
+  int coarsen = 1;
+  SchemeOptions scheme_options;
+  /// Optional running integral of dimension integral_dim.
+  int integral_dim = 0;
+  PathIntegral integral;
+};
+
+/// y = φ(t, states, integrals); empty = the members' states stacked.
+using CoupledObserve = std::function<void(double t, const std::vector<VecX>& states,
+                                          const std::vector<VecX>& integrals, VecX& y)>;
+
+/// Run a coupled ensemble.  opt.observe, opt.observe_dim and
+/// opt.scheme_options are not used (observables and scheme options are the
+/// arguments and the members'); everything else of EnsembleOptions applies.
+/// observe_dim is required when observe is set.
+EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
+                                    const CoupledObserve& observe, int observe_dim,
+                                    const EnsembleOptions& opt);
 
 }  // namespace nhdiff::stochastic
