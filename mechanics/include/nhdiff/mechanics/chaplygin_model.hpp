@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "nhdiff/mechanics/chaplygin.hpp"
+#include "nhdiff/mechanics/concepts.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -198,6 +199,8 @@ class ChaplyginModelImpl : public ChaplyginModel {
 
 template <class Sys>
 std::unique_ptr<ChaplyginModel> make_chaplygin_model(Sys s) {
+  static_assert(ChaplyginSystem<Sys>,
+                "make_chaplygin_model: Sys must model mechanics::ChaplyginSystem (concepts.hpp)");
   return std::make_unique<ChaplyginModelImpl<Sys>>(std::move(s));
 }
 

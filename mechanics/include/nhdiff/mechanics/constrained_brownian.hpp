@@ -29,6 +29,7 @@
 // so no independence of f is assumed.
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/mechanics/chaplygin.hpp"
+#include "nhdiff/mechanics/concepts.hpp"
 #include "nhdiff/stochastic/sde.hpp"
 
 namespace nhdiff::mechanics {
@@ -100,6 +101,8 @@ struct ConstrainedBrownianNoise {
 template <class Sys>
 stochastic::Sde<ConstrainedBrownianDrift<Sys>, ConstrainedBrownianNoise<Sys>>
 constrained_brownian_sde(const Sys& sys) {
+  static_assert(ChaplyginSystem<Sys>,
+                "constrained_brownian_sde: Sys must model mechanics::ChaplyginSystem (concepts.hpp)");
   return stochastic::make_sde(sys.dim_q(), sys.dim_base(), stochastic::NoiseClass::general,
                               stochastic::Calculus::stratonovich,
                               ConstrainedBrownianDrift<Sys>{sys}, ConstrainedBrownianNoise<Sys>{sys});

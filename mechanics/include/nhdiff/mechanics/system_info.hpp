@@ -109,6 +109,9 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d, Make make) {
   ParamMap defaults;
   for (const auto& p : d.params) defaults[p.name] = p.default_value;
   const auto sys0 = build(defaults);
+  static_assert(ChaplyginSystem<std::decay_t<decltype(sys0)>>,
+                "chaplygin_system_info: make(params) must return a type modelling "
+                "mechanics::ChaplyginSystem (concepts.hpp)");
   const int m = sys0.dim_base();
   if (static_cast<int>(d.coords.size()) != sys0.dim_q() ||
       static_cast<int>(d.base.periods.size()) != m || m > sys0.dim_q())
