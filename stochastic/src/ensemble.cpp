@@ -16,10 +16,8 @@ namespace nhdiff::stochastic {
 RunningStats::RunningStats(int dim) : mean_(VecX::Zero(dim)), m2_(MatX::Zero(dim, dim)) {}
 
 void RunningStats::add(const VecX& y) {
-  ++n_;
-  VecX delta = y - mean_;
-  mean_ += delta / static_cast<double>(n_);
-  m2_.noalias() += delta * (y - mean_).transpose();
+  if (scratch_.size() != mean_.size()) scratch_.resize(mean_.size());
+  welford::add(n_, mean_.data(), m2_.data(), y.data(), dim(), scratch_.data());
 }
 
 void RunningStats::merge(const RunningStats& o) {
@@ -28,12 +26,9 @@ void RunningStats::merge(const RunningStats& o) {
     *this = o;
     return;
   }
-  const double na = static_cast<double>(n_), nb = static_cast<double>(o.n_);
-  const double n = na + nb;
-  VecX delta = o.mean_ - mean_;
-  mean_ += delta * (nb / n);
-  m2_ += o.m2_ + (delta * delta.transpose()) * (na * nb / n);
-  n_ += o.n_;
+  if (scratch_.size() != mean_.size()) scratch_.resize(mean_.size());
+  welford::merge(n_, mean_.data(), m2_.data(), o.n_, o.mean_.data(), o.m2_.data(), dim(),
+                 scratch_.data());
 }
 
 MatX RunningStats::covariance() const {

@@ -223,45 +223,25 @@ void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& gr
 // Mergeable statistics
 // ---------------------------------------------------------------------------
 
-/// Count, mean and co-moment matrix of m-vectors (Welford), mergeable by
-/// Chan's formula.  No allocation after construction.
+/// Count, mean and co-moment matrix of m-vectors (Welford, welford.hpp),
+/// mergeable by Chan's formula.  No allocation after construction.
 class Moments {
  public:
   Moments() = default;
   explicit Moments(int m)
       : m_(m), mean_(static_cast<std::size_t>(m), 0.0), c_(static_cast<std::size_t>(m) * m, 0.0),
         d_(static_cast<std::size_t>(m), 0.0) {}
-  void add(const double* y) {
-    ++n_;
-    const double inv = 1.0 / static_cast<double>(n_);
-    for (int i = 0; i < m_; ++i) {
-      d_[i] = y[i] - mean_[i];
-      mean_[i] += d_[i] * inv;
-    }
-    for (int i = 0; i < m_; ++i)
-      for (int j = 0; j < m_; ++j) c_[i * m_ + j] += d_[i] * (y[j] - mean_[j]);
-  }
+  void add(const double* y) { welford::add(n_, mean_.data(), c_.data(), y, m_, d_.data()); }
   /// *this ← *this ∪ o (o holds the later paths).  Merging with an empty
   /// side copies the other exactly.
   void merge(const Moments& o) {
-    if (o.n_ == 0) return;
-    if (n_ == 0) {
-      *this = o;
-      return;
-    }
-    const double na = static_cast<double>(n_), nb = static_cast<double>(o.n_), n = na + nb;
-    for (int i = 0; i < m_; ++i) d_[i] = o.mean_[i] - mean_[i];
-    for (int i = 0; i < m_; ++i)
-      for (int j = 0; j < m_; ++j)
-        c_[i * m_ + j] += o.c_[i * m_ + j] + d_[i] * d_[j] * (na * nb / n);
-    for (int i = 0; i < m_; ++i) mean_[i] += d_[i] * (nb / n);
-    n_ += o.n_;
+    welford::merge(n_, mean_.data(), c_.data(), o.n_, o.mean_.data(), o.c_.data(), m_, d_.data());
   }
   std::int64_t count() const { return n_; }
   double mean(int i) const { return mean_[i]; }
   /// Sample covariance entry (n − 1 denominator); 0 when n < 2.
   double cov(int i, int j) const {
-    return n_ < 2 ? 0.0 : c_[i * m_ + j] / static_cast<double>(n_ - 1);
+    return n_ < 2 ? 0.0 : c_[i + j * m_] / static_cast<double>(n_ - 1);
   }
 
  private:

@@ -44,10 +44,12 @@
 #include <vector>
 
 #include "nhdiff/stochastic/schemes.hpp"
+#include "nhdiff/stochastic/welford.hpp"
 
 namespace nhdiff::stochastic {
 
-/// Running mean and co-moment matrix (Welford), mergeable (Chan et al.).
+/// Running mean and co-moment matrix (Welford), mergeable (Chan et al.);
+/// the arithmetic is welford.hpp's.
 class RunningStats {
  public:
   RunningStats() = default;
@@ -66,6 +68,7 @@ class RunningStats {
   std::int64_t n_ = 0;
   VecX mean_;
   MatX m2_;
+  VecX scratch_;
 };
 
 /// Thrown by run_ensemble / run_batch_ensemble when their cancel hook fired.

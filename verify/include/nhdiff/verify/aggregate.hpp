@@ -43,6 +43,8 @@
 #include <string>
 #include <vector>
 
+#include "nhdiff/stochastic/welford.hpp"
+
 namespace nhdiff::verify {
 
 namespace detail {
@@ -145,20 +147,19 @@ class Extremum : public detail::SampleStream {
   long at_ = -1;
 };
 
-/// Running mean and variance by Welford's update, with the fields of the
+/// Running mean and variance by Welford's update (stochastic/welford.hpp,
+/// the library's one implementation, with m = 1), with the fields of the
 /// former sg::Running (n, mean, m2).  A non-finite sample enters the update
 /// (so mean and m2 become non-finite and stay so) and is reported.
 class Welford : public detail::SampleStream {
  public:
   explicit Welford(std::string label = "Monte Carlo mean") : SampleStream(std::move(label)) {}
-  long n = 0;
+  std::int64_t n = 0;
   double mean = 0, m2 = 0;
   void add(double x, long index = -1) {
     x = admit(x, index);
-    ++n;
-    const double d = x - mean;
-    mean += d / double(n);
-    m2 += d * (x - mean);
+    double d;
+    stochastic::welford::add(n, &mean, &m2, &x, 1, &d);
   }
   double var() const;
   double se() const;
