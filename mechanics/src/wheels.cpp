@@ -55,47 +55,6 @@ RobotParams robot_of(const WheelsParams& p) {
   return rp;
 }
 
-// ---- sphere: frame-bundle Brownian motion in a stereographic chart ----
-struct SphereNoise {
-  template <class S>
-  Mat<S> operator()(const S&, const Vec<S>& x) const {
-    geometry::SphereStereographic g{+1};  // same metric in both charts
-    Vec<S> u = x.head(2);
-    Mat<S> e(2, 2);
-    e << x(2), x(4), x(3), x(5);
-    auto G = geometry::christoffel(g, u);
-    Mat<S> B = Mat<S>::Zero(7, 2);
-    for (int i = 0; i < 2; ++i) {
-      Vec<S> ei = e.col(i);
-      Mat<S> de = -(geometry::contract_first(G, ei) * e);
-      B(0, i) = ei(0);
-      B(1, i) = ei(1);
-      B(2, i) = de(0, 0);
-      B(3, i) = de(1, 0);
-      B(4, i) = de(0, 1);
-      B(5, i) = de(1, 1);
-    }
-    return B;
-  }
-};
-struct ZeroDrift7 {
-  template <class S>
-  Vec<S> operator()(const S&, const Vec<S>&) const {
-    return Vec<S>::Zero(7);
-  }
-};
-
-stochastic::SphereFrameState to_state(const VecX& x) {
-  stochastic::SphereFrameState s;
-  s.pole = x(6) >= 0 ? +1 : -1;
-  s.x.q << x(0), x(1);
-  s.x.e << x(2), x(4), x(3), x(5);
-  return s;
-}
-void from_state(const stochastic::SphereFrameState& s, VecX& x) {
-  x << s.x.q(0), s.x.q(1), s.x.e(0, 0), s.x.e(1, 0), s.x.e(0, 1), s.x.e(1, 1), double(s.pole);
-}
-
 double param(const ParamMap& m, const char* k) {
   auto it = m.find(k);
   if (it == m.end()) throw InputError(std::string("missing parameter ") + k);
@@ -209,24 +168,14 @@ SimulationSpec sphere_simulation(const ParamMap& params, const ParamMap& start) 
   Eigen::Vector3d X0(p0(0), p0(1), p0(2));
   if (!(std::abs(X0.norm() - 1.0) <= 1e-12))
     throw InputError("--param x0 y0 z0 (--start x y z) must be a unit vector (|X0| = 1)");
-  auto sde =
-      make_sde(7, 2, NoiseClass::general, Calculus::stratonovich, ZeroDrift7{}, SphereNoise{});
   SimulationSpec s;
-  s.system = erase<false>(sde, "sphere");
-  s.system.post_step = [](double, VecX& x) {
-    SphereFrameState st = to_state(x);
-    geometry::SphereStereographic g{st.pole};
-    frame_reorthonormalize<2>(g, st.x);
-    if (st.x.q.norm() > 1.5) sphere_switch_chart(st);
-    from_state(st, x);
-  };
-  SphereFrameState st = sphere_bm_start(X0);
-  s.x0 = VecX(7);
-  from_state(st, s.x0);
+  // The library's frame-bundle System (claim e:SL checks this one).
+  s.system = sphere_frame_system();
+  s.x0 = sphere_frame_state(X0);
   s.t_end = 1.0;
   s.coords = {"x", "y", "z"};
   s.observe_dim = 3;
-  s.observe = [](double, const VecX& x, VecX& y) { y = sphere_bm_embed(to_state(x)); };
+  s.observe = [](double, const VecX& x, VecX& y) { y = sphere_frame_embed(x); };
   s.start_coords = {"x", "y", "z"};
   s.start = p0;
   return s;

@@ -8,6 +8,7 @@
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/stochastic/frame_bm.hpp"
+#include "nhdiff/stochastic/schemes.hpp"
 
 using namespace nhdiff;
 using namespace nhdiff::stochastic;
@@ -116,4 +117,94 @@ TEST(FrameBM, HyperbolicDistanceFormula) {
   HyperbolicFrameState s = hyperbolic_bm_start(Eigen::Vector2d(0.2, 1.3));
   geometry::HyperbolicHalfPlane g;
   EXPECT_LT(frame_defect_fixed<2>(g, s.x), 1e-14);
+}
+
+// ---------------------------------------------- the engine Systems
+// sphere_frame_system / hyperbolic_frame_system / frame_bundle_system under
+// the scheme euler-heun (plus post_step) reproduce the fast-path integrators
+// step by step: the same Heun predictor/corrector, the same projection and
+// chart switch.  Differences are rounding of one step (~1e-16 per step,
+// 300 steps; 1e-12 leaves a factor 30 for growth).
+TEST(FrameSystems, SphereSystemIsTheSphereIntegrator) {
+  std::mt19937_64 rng(21);
+  std::normal_distribution<double> N01;
+  const Eigen::Vector3d X0(0.6, 0.0, 0.8);
+  const System sys = sphere_frame_system();
+  const auto heun = make_scheme("euler-heun");
+  heun->check(sys);
+  SphereFrameState s = sphere_bm_start(X0, 0.37);
+  VecX x = sphere_frame_state(X0, 0.37);
+  Workspace ws;
+  Increment inc;
+  inc.resize(2, false, false);
+  const double h = 1e-2;
+  for (int k = 0; k < 300; ++k) {
+    inc.dW << std::sqrt(h) * N01(rng), std::sqrt(h) * N01(rng);
+    sphere_bm_step(s, inc.dW(0), inc.dW(1));
+    heun->step(sys, {}, k * h, h, inc, x, ws);
+    sys.post_step((k + 1) * h, x);
+  }
+  EXPECT_GT(s.switches, 0);
+  EXPECT_EQ(x(6), double(s.pole));
+  EXPECT_LT((sphere_frame_embed(x) - sphere_bm_embed(s)).norm(), 1e-12);
+  EXPECT_LT((VecX(x.segment(2, 4)) - Eigen::Map<const VecX>(s.x.e.data(), 4)).norm(), 1e-12);
+  // The variants: no connection → the frame rows of the noise vanish;
+  // flipped → they change sign.
+  FrameSystemOptions none, flip;
+  none.connection = FrameConnection::none;
+  flip.connection = FrameConnection::flipped;
+  MatX B, Bn, Bf;
+  sys.noise(0.0, x, B);
+  sphere_frame_system(none).noise(0.0, x, Bn);
+  sphere_frame_system(flip).noise(0.0, x, Bf);
+  EXPECT_EQ(Bn.middleRows(2, 4).norm(), 0.0);
+  EXPECT_GT(B.middleRows(2, 4).norm(), 0.0);
+  EXPECT_LT((Bf.middleRows(2, 4) + B.middleRows(2, 4)).norm(), 1e-15);
+  EXPECT_EQ((Bf.topRows(2) - B.topRows(2)).norm(), 0.0);
+  EXPECT_EQ(B.row(6).norm(), 0.0);
+  // The AD correction erase provides is consistent with the fast noise
+  // (so Itô schemes run the same diffusion): ½Σ(DX_i)X_i by central
+  // differences of the fast noise, step 1e-5 → error O(1e-10).
+  VecX corr, fd = VecX::Zero(7);
+  sys.correction(0.0, x, corr);
+  for (int i = 0; i < 2; ++i) {
+    const double e = 1e-5;
+    MatX Bp, Bm;
+    VecX xp = x + e * B.col(i), xm = x - e * B.col(i);
+    sys.noise(0.0, xp, Bp);
+    sys.noise(0.0, xm, Bm);
+    fd += 0.5 * (Bp.col(i) - Bm.col(i)) / (2 * e);
+  }
+  EXPECT_LT((corr - fd).norm(), 1e-8);
+}
+
+TEST(FrameSystems, HyperbolicSystemIsTheHalfPlaneIntegratorAndStops) {
+  std::mt19937_64 rng(22);
+  std::normal_distribution<double> N01;
+  const Eigen::Vector2d q0(0.3, 1.5);
+  const System sys = hyperbolic_frame_system();
+  const auto heun = make_scheme("euler-heun");
+  HyperbolicFrameState s = hyperbolic_bm_start(q0, 0.37);
+  VecX x = hyperbolic_frame_state(q0, 0.37);
+  Workspace ws;
+  Increment inc;
+  inc.resize(2, false, false);
+  const double h = 1e-2;
+  for (int k = 0; k < 100; ++k) {
+    inc.dW << std::sqrt(h) * N01(rng), std::sqrt(h) * N01(rng);
+    hyperbolic_bm_step(s, inc.dW(0), inc.dW(1));
+    heun->step(sys, {}, k * h, h, inc, x, ws);
+    sys.post_step((k + 1) * h, x);
+  }
+  ASSERT_FALSE(s.stopped);
+  EXPECT_LT((VecX(x.head(2)) - VecX(s.x.q)).norm(), 1e-12 * (1 + s.x.q.norm()));
+  EXPECT_TRUE(sys.in_domain(0.0, x));
+  // A state below the boundary: the metric throws, the noise turns NaN, and
+  // the domain test says no — the engine stops such a path.
+  VecX bad = x;
+  bad(1) = -0.5;
+  MatX B;
+  sys.noise(0.0, bad, B);
+  EXPECT_FALSE(B.allFinite());
+  EXPECT_FALSE(sys.in_domain(0.0, bad));
 }

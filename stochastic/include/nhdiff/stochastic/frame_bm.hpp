@@ -25,10 +25,14 @@
 #include <Eigen/Dense>
 #include <array>
 #include <cmath>
+#include <functional>
+#include <limits>
+#include <string>
 
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/stochastic/sde.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -147,6 +151,107 @@ void frame_step(const M& g, FramePoint<N>& x, const VecN<N>& dW,
   }
 }
 
+// ------------------------------------------ frame-bundle Systems (engine)
+//
+// The same equation δΓ = Σ L_i δW^i as engine Systems, so that claims and
+// the command line run it through run_ensemble / run_coupled_ensemble:
+//   System sys = frame_bundle_system<2>(metric);          // state (q, vec e)
+//   CoupledMember m{sys, *make_scheme("euler-heun"), frame_state<2>(x0)};
+// Negative controls are variants of the same System (FrameSystemOptions):
+// the connection term dropped or sign-flipped, no re-orthonormalisation;
+// the Itô reading is the scheme euler-maruyama with SchemeOptions::raw_drift
+// (the drift is zero, so Σ L_i dW^i is then read as an Itô equation).
+
+/// Which horizontal fields a frame-bundle System integrates.
+enum class FrameConnection {
+  levi_civita,  ///< L_i = (e_i, −Γ̃(e_i)e): the canonical horizontal fields
+  none,         ///< (e_i, 0): connection term dropped (negative control)
+  flipped       ///< (e_i, +Γ̃(e_i)e): sign flipped (negative control)
+};
+
+struct FrameSystemOptions {
+  FrameConnection connection = FrameConnection::levi_civita;
+  /// μ-polar re-orthonormalisation after every step (System::post_step).
+  bool reorthonormalize = true;
+};
+
+inline double connection_sign(FrameConnection c) {
+  return c == FrameConnection::levi_civita ? 1.0 : (c == FrameConnection::none ? 0.0 : -1.0);
+}
+
+/// State vector (q, vec e) (e column major) of a frame point.
+template <int N>
+VecX frame_state(const FramePoint<N>& x) {
+  VecX s(N + N * N);
+  s.head(N) = x.q;
+  for (int j = 0; j < N; ++j) s.segment(N + N * j, N) = x.e.col(j);
+  return s;
+}
+template <int N>
+FramePoint<N> frame_point(const VecX& s) {
+  FramePoint<N> x;
+  x.q = s.head(N);
+  for (int j = 0; j < N; ++j) x.e.col(j) = s.segment(N + N * j, N);
+  return x;
+}
+
+/// Noise matrix of δΓ = Σ L_i δW^i at the state s (rows N + N² onwards,
+/// if any, are zero): column i = (e_i, −c Γ̃(e_i)e), c = connection_sign.
+template <int N, class M>
+void frame_noise(const M& g, FrameConnection c, const VecX& s, MatX& B) {
+  const FramePoint<N> x = frame_point<N>(s);
+  std::array<FramePoint<N>, N> L;
+  frame_fields<N>(g, x, L);
+  const double sign = connection_sign(c);
+  B.setZero(s.size(), N);
+  for (int i = 0; i < N; ++i) {
+    B.col(i).head(N) = L[i].q;
+    for (int j = 0; j < N; ++j) B.col(i).segment(N + N * j, N) = sign * L[i].e.col(j);
+  }
+}
+
+/// Frame-bundle Brownian motion of the metric g on an N-dimensional chart
+/// as a System on (q, vec e) ∈ R^{N+N²}: zero drift, noise frame_noise
+/// (Christoffel symbols by one Jet evaluation of g), general noise class,
+/// Stratonovich; post_step re-orthonormalises when opt says so; a path is
+/// stopped where g throws (outside the chart) or q_domain(q) is false.
+/// System::correction is not provided (schemes of the Itô calculus need
+/// raw_drift, i.e. run the Itô reading).
+template <int N, class M>
+System frame_bundle_system(M g, const FrameSystemOptions& opt = {},
+                           std::string name = "frame-bm",
+                           std::function<bool(const VecX& q)> q_domain = {}) {
+  System sys;
+  sys.name = std::move(name);
+  sys.dim = N + N * N;
+  sys.noise_dim = N;
+  sys.noise_class = NoiseClass::general;
+  sys.calculus = Calculus::stratonovich;
+  sys.drift = [](double, const VecX& x, VecX& out) { out.setZero(x.size()); };
+  const FrameConnection c = opt.connection;
+  sys.noise = [g, c](double, const VecX& x, MatX& B) {
+    try {
+      frame_noise<N>(g, c, x, B);
+    } catch (const InputError&) {  // outside the chart: a NaN column stops the path
+      B.setConstant(x.size(), N, std::numeric_limits<double>::quiet_NaN());
+    }
+  };
+  if (opt.reorthonormalize)
+    sys.post_step = [g](double, VecX& x) {
+      if (!x.allFinite()) return;
+      FramePoint<N> p = frame_point<N>(x);
+      try {
+        frame_reorthonormalize<N>(g, p);
+      } catch (const InputError&) {
+        x.setConstant(std::numeric_limits<double>::quiet_NaN());
+        return;
+      }
+      x = frame_state<N>(p);
+    };
+  if (q_domain) sys.in_domain = [q_domain](double, const VecX& x) { return q_domain(VecX(x.head(N))); };
+  return sys;
+}
+
 // ------------------------------------------------------------ the sphere
 
 /// Frame-bundle state on the unit S² in the stereographic atlas:
@@ -177,6 +282,20 @@ Eigen::Vector3d sphere_bm_embed(const SphereFrameState& s);
 /// Move the state to the other chart (u ↦ u/|u|², frame by the Jacobian).
 void sphere_switch_chart(SphereFrameState& s);
 
+/// Frame-bundle Brownian motion on the unit S² as a System: state
+/// (u, vec e, pole) ∈ R⁷ in the stereographic chart of `pole` (±1, the same
+/// metric formula in both charts); post_step re-orthonormalises (when
+/// opt says so) and switches charts when |u| > 1.5, exactly as
+/// sphere_bm_step.  This is the System that `nhdiff simulate sphere` runs
+/// (mechanics::sphere_simulation) and claim e:SL checks.  Built by erase of
+/// an Sde (AD correction and Jacobians included, so every scheme runs it).
+System sphere_frame_system(const FrameSystemOptions& opt = {});
+/// Start state at the unit vector X0 (InputError otherwise), frame rotated
+/// by `angle` from the coordinate-aligned orthonormal frame.
+VecX sphere_frame_state(const Eigen::Vector3d& X0, double angle = 0.0);
+/// The point of S² ⊂ R³ of a sphere_frame_system state.
+Eigen::Vector3d sphere_frame_embed(const VecX& x);
+
 // ------------------------------------------------ the hyperbolic plane
 
 /// Frame-bundle state on the upper half-plane model of H² (K = −1).
@@ -188,6 +307,12 @@ struct HyperbolicFrameState {
 HyperbolicFrameState hyperbolic_bm_start(const Eigen::Vector2d& q0, double angle = 0.0);
 void hyperbolic_bm_step(HyperbolicFrameState& s, double dW1, double dW2,
                         FrameScheme scheme = FrameScheme::heun, bool reorthonormalize = true);
+/// Frame-bundle Brownian motion on the half-plane H² as a System on
+/// (q, vec e) ∈ R⁶ (frame_bundle_system of HyperbolicHalfPlane, stopped
+/// when y ≤ 0).
+System hyperbolic_frame_system(const FrameSystemOptions& opt = {});
+/// Start state at q0 (y > 0, InputError otherwise), frame rotated by angle.
+VecX hyperbolic_frame_state(const Eigen::Vector2d& q0, double angle = 0.0);
 /// cosh of the hyperbolic distance between p and o in the half-plane.
 double hyperbolic_cosh_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& o);
 
