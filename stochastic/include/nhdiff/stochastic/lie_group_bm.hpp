@@ -18,6 +18,7 @@
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/lie_group.hpp"
 #include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/stochastic/sde.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -116,5 +117,15 @@ geometry::lie::MatrixGroup affine_matrix_group();
 /// columns (algebra coordinates).
 MatX group_bm_step(const geometry::lie::MatrixGroup& grp, const MatX& C, const MatX& g,
                    const VecX& dW);
+
+/// δg = g Σ ĉ_i δW^i as an engine System on vec g (column major): a Lie
+/// system (System::lie: ξ_0 = 0, ξ_i = ĉ_i, exp = matrix_exp, defect =
+/// ‖gᵀg − I‖ when `orthogonal`), so lie-euler runs exactly group_bm_step;
+/// the flattened noise vec(g ĉ_i) is set too, so euler-maruyama with
+/// SchemeOptions::raw_drift runs the Itô reading in the embedding,
+/// g ← g (I + Σ ĉ_i ΔW^i).  No System::correction (Itô schemes need
+/// raw_drift).
+System group_bm_system(const geometry::lie::MatrixGroup& grp, const MatX& C, bool orthogonal = false,
+                       std::string name = "group-bm");
 
 }  // namespace nhdiff::stochastic
