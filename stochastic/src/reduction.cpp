@@ -122,4 +122,91 @@ void calogero_em_step(VecX& lam, const VecX& dB, double h, double coef) {
   lam += dB + coef * h * drift;
 }
 
+namespace {
+class DriftImplicitEuler final : public Scheme {
+ public:
+  explicit DriftImplicitEuler(ImplicitSolve s) : solve_(std::move(s)) {}
+  std::string name() const override { return "euler-implicit"; }
+  Calculus calculus() const override { return Calculus::ito; }
+  Orders orders(NoiseClass c) const override {
+    return c == NoiseClass::additive ? Orders{true, 1.0, 1.0} : Orders{true, 0.5, 1.0};
+  }
+  void step(const System& sys, const SchemeOptions&, double t, double h, const Increment& inc,
+            VecX& x, Workspace& ws) const override {
+    sys.noise(t, x, ws.B);
+    ws.y = x + ws.B * inc.dW;
+    solve_(t + h, h, ws.y, x);
+  }
+
+ private:
+  ImplicitSolve solve_;
+};
+
+System additive_system(std::string name, int dim) {
+  System sys;
+  sys.name = std::move(name);
+  sys.dim = dim;
+  sys.noise_dim = dim;
+  sys.noise_class = NoiseClass::additive;
+  sys.calculus = Calculus::ito;
+  sys.noise = [dim](double, const VecX&, MatX& B) { B = MatX::Identity(dim, dim); };
+  // additive noise: the Itô–Stratonovich correction vanishes
+  sys.correction = [dim](double, const VecX&, VecX& out) { out.setZero(dim); };
+  return sys;
+}
+}  // namespace
+
+std::unique_ptr<Scheme> drift_implicit_euler(ImplicitSolve solve) {
+  if (!solve) throw InputError("drift_implicit_euler: the implicit solve must be set");
+  return std::make_unique<DriftImplicitEuler>(std::move(solve));
+}
+
+System bessel_system(int n, double sign, bool reflect) {
+  if (n < 2) throw InputError("bessel_system: dimension n must be ≥ 2");
+  System sys = additive_system("bessel", 1);
+  sys.drift = [n, sign](double, const VecX& x, VecX& out) {
+    out.resize(1);
+    out(0) = sign * (n - 1) / (2.0 * x(0));
+  };
+  if (reflect)
+    sys.post_step = [](double, VecX& x) { x(0) = std::abs(x(0)); };
+  else
+    sys.in_domain = [](double, const VecX& x) { return x(0) > 0.0; };
+  return sys;
+}
+
+ImplicitSolve bessel_implicit_solve(int n) {
+  return [n](double, double h, const VecX& y, VecX& x) {
+    x.resize(1);
+    x(0) = bessel_implicit_step(n, y(0), 0.0, h);
+  };
+}
+
+System calogero_system(int n, double coef) {
+  if (n < 2) throw InputError("calogero_system: n must be ≥ 2");
+  System sys = additive_system("calogero-moser", n);
+  sys.drift = [n, coef](double, const VecX& l, VecX& out) {
+    out.setZero(n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        if (j != i) out(i) += coef / (l(i) - l(j));
+  };
+  return sys;
+}
+
+ImplicitSolve calogero_implicit_solve(double coef) {
+  if (!(coef > 0)) throw InputError("calogero_implicit_solve: coef must be > 0");
+  return [coef](double, double h, const VecX& y, VecX& x) {
+    x = y;
+    calogero_implicit_step(x, VecX::Zero(y.size()), h, coef);
+  };
+}
+
+System flat_brownian_system(int m) {
+  if (m < 1) throw InputError("flat_brownian_system: dimension must be ≥ 1");
+  System sys = additive_system("flat-bm", m);
+  sys.drift = [m](double, const VecX&, VecX& out) { out.setZero(m); };
+  return sys;
+}
+
 }  // namespace nhdiff::stochastic

@@ -7,6 +7,7 @@
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/stochastic/lie_group_bm.hpp"
 #include "nhdiff/stochastic/reduction.hpp"
+#include "nhdiff/stochastic/schemes.hpp"
 
 using namespace nhdiff;
 using namespace nhdiff::stochastic;
@@ -162,4 +163,90 @@ TEST(LieGroupBM, LieEulerStaysOnSO3) {
   // 1000 products of rotations: rounding walk ~ sqrt(1000)·1e-16 per entry.
   EXPECT_LT((R.transpose() * R - MatX::Identity(3, 3)).norm(), 1e-12);
   EXPECT_THROW(group_bm_step(grp, C, R, VecX::Zero(2)), InputError);
+}
+
+// group_bm_system: lie-euler is group_bm_step (the same g exp(Σĉ_iΔW^i) up
+// to the rounding of forming Σ ΔW^i ĉ_i vs hat(CΔW)); euler-maruyama with
+// raw drift is the Itô reading g(I + Σĉ_iΔW^i) exactly.
+TEST(LieGroupBM, GroupSystemRunsTheLieEulerStep) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> N01;
+  auto grp = so3_matrix_group();
+  MatX C(3, 3);
+  C << 0.7, 0.1, 0.0, -0.2, 0.5, 0.3, 0.1, 0.0, 0.9;
+  const System sys = group_bm_system(grp, C, true);
+  const auto lie = make_scheme("lie-euler"), em = make_scheme("euler-maruyama");
+  lie->check(sys);
+  SchemeOptions raw;
+  raw.raw_drift = true;
+  em->check(sys, raw);
+  MatX R = MatX::Identity(3, 3), Ri = R;
+  VecX x = Eigen::Map<const VecX>(R.data(), 9), xi = x;
+  Workspace ws;
+  Increment inc;
+  inc.resize(3, false, false);
+  for (int s = 0; s < 100; ++s) {
+    inc.dW = VecX::NullaryExpr(3, [&]() { return 0.1 * N01(rng); });
+    R = group_bm_step(grp, C, R, inc.dW);
+    lie->step(sys, {}, 0.0, 0.01, inc, x, ws);
+    Ri = Ri * (MatX::Identity(3, 3) + grp.hat<double>(VecX(C * inc.dW)));
+    em->step(sys, raw, 0.0, 0.01, inc, xi, ws);
+  }
+  // 100 steps, rounding ~1e-16 each on O(1) entries.
+  EXPECT_LT((Eigen::Map<const MatX>(x.data(), 3, 3) - R).norm(), 1e-13);
+  EXPECT_LT((Eigen::Map<const MatX>(xi.data(), 3, 3) - Ri).norm(), 1e-13 * (1 + Ri.norm()));
+  EXPECT_LT(sys.lie->defect(R), 1e-13);
+  EXPECT_THROW(group_bm_system(grp, MatX::Identity(2, 2)), InputError);
+}
+
+// The reduced Systems under the engine's schemes reproduce the step
+// functions: drift-implicit Euler = bessel_implicit_step /
+// calogero_implicit_step; Euler–Maruyama on the flipped, reflected Bessel
+// System = bessel_em_step (to rounding: the sum is formed in another order).
+TEST(ReducedSystems, EngineStepsAreTheStepFunctions) {
+  const int n = 3;
+  const double h = 0.01;
+  Workspace ws;
+  Increment inc;
+  inc.resize(1, false, false);
+  const System bes = bessel_system(n), flip = bessel_system(n, -1.0, true);
+  const auto imp = drift_implicit_euler(bessel_implicit_solve(n));
+  const auto em = make_scheme("euler-maruyama");
+  imp->check(bes);
+  em->check(flip);
+  VecX R = VecX::Constant(1, 0.3), Rw = R;
+  double r = 0.3, rw = 0.3;
+  for (int s = 0; s < 50; ++s) {
+    inc.dW(0) = 0.1 * std::sin(1.7 * s);
+    r = bessel_implicit_step(n, r, inc.dW(0), h);
+    // the flipped drift pushes towards 0, where the reflected map is
+    // chaotic: compare one step at a time from the same state
+    Rw(0) = rw;
+    rw = bessel_em_step(n, rw, inc.dW(0), h, -1.0);
+    imp->step(bes, {}, s * h, h, inc, R, ws);
+    em->step(flip, {}, s * h, h, inc, Rw, ws);
+    flip.post_step((s + 1) * h, Rw);
+    EXPECT_NEAR(Rw(0), rw, 1e-14 * (1 + std::abs(rw)));
+  }
+  EXPECT_EQ(R(0), r);
+  EXPECT_FALSE(bes.in_domain(0.0, VecX::Constant(1, -0.1)));
+  // Calogero–Moser, n = 3
+  const System cm = calogero_system(3), cmw = calogero_system(3, -1.0);
+  const auto cimp = drift_implicit_euler(calogero_implicit_solve());
+  inc.resize(3, false, false);
+  VecX l(3), lw(3);
+  l << -1.0, 0.2, 1.3;
+  lw = l;
+  VecX L = l, Lw = l;
+  for (int s = 0; s < 20; ++s) {
+    inc.dW << 0.1 * std::sin(s), 0.1 * std::cos(2.0 * s), -0.05;
+    calogero_implicit_step(l, inc.dW, h);
+    calogero_em_step(lw, inc.dW, h, -1.0);
+    cimp->step(cm, {}, s * h, h, inc, L, ws);
+    em->step(cmw, {}, s * h, h, inc, Lw, ws);
+  }
+  EXPECT_EQ((L - l).norm(), 0.0);
+  EXPECT_LT((Lw - lw).norm(), 1e-14);
+  EXPECT_THROW(bessel_system(1), InputError);
+  EXPECT_THROW(calogero_implicit_solve(0.0), InputError);
 }

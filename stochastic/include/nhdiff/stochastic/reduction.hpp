@@ -15,10 +15,13 @@
 // Calogero–Moser system (Brownian motion on Herm(n) ≅ u(n) with the trace
 // form, reduced by conjugation; eigenvalues dλ_i = dB_i + Σ_{j≠i} dt/(λ_i−λ_j)).
 #include <cmath>
+#include <functional>
+#include <memory>
 #include <type_traits>
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/stochastic/schemes.hpp"
 #include "nhdiff/geometry/types.hpp"
 
 namespace nhdiff::stochastic {
@@ -168,5 +171,35 @@ void calogero_em_step(VecX& lam, const VecX& dB, double h, double coef = 1.0);
 /// The ordering is preserved, so the singular drift never produces the
 /// heavy-tailed kicks of the explicit scheme.  Input λ sorted ascending.
 void calogero_implicit_step(VecX& lam, const VecX& dB, double h, double coef = 1.0);
+
+// ------------------------------------------------ engine Systems and scheme
+//
+// The reduced diffusions as engine Systems (Itô form, additive noise), run
+// by run_ensemble / run_coupled_ensemble:
+//   bessel_system(n)            dR = dB + (n−1)/(2R) dt   (stopped at R ≤ 0)
+//   bessel_system(n, −1, true)  the sign-flipped drift, reflected (post_step
+//                               R ← |R|): bessel_em_step under euler-maruyama
+//   calogero_system(n, c)       dλ_i = dB_i + c Σ_{j≠i} dt/(λ_i − λ_j)
+//   flat_brownian_system(m)     dX = dW in R^m (one Euler–Maruyama step of
+//                               length t samples X_t exactly)
+// and the drift-implicit Euler scheme of the first and third (the steps
+// bessel_implicit_step / calogero_implicit_step):
+//   auto s = drift_implicit_euler(bessel_implicit_solve(n));
+
+/// x ← the solution of x = y + h a(t_next, x) (a the Itô drift).
+using ImplicitSolve = std::function<void(double t_next, double h, const VecX& y, VecX& x)>;
+
+/// Drift-implicit Euler x' = x + h a(t + h, x') + B(t, x) ΔW as an engine
+/// Scheme (name "euler-implicit", Itô, weak order 1, strong 1 for additive
+/// noise); `solve` is the system's implicit equation.
+std::unique_ptr<Scheme> drift_implicit_euler(ImplicitSolve solve);
+
+System bessel_system(int n, double sign = 1.0, bool reflect = false);
+/// The positive root of R' = y + (n−1)h/(2R') (bessel_implicit_step).
+ImplicitSolve bessel_implicit_solve(int n);
+System calogero_system(int n, double coef = 1.0);
+/// calogero_implicit_step from y (coef > 0).
+ImplicitSolve calogero_implicit_solve(double coef = 1.0);
+System flat_brownian_system(int m);
 
 }  // namespace nhdiff::stochastic
