@@ -1,6 +1,7 @@
 // Reconstruction of an equivariant diffusion on R² × SO(3) (e:re, prop:mean-re).
 #include "nhdiff/stochastic/reconstruction.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "nhdiff/geometry/lie_group.hpp"
@@ -117,6 +118,116 @@ void recon_mean_ode_step(Eigen::Matrix3d& c, const std::array<Mat3, Reconstructi
   MatX Xh = X * h;
   MatX E = geometry::lie::matrix_exp<double>(Xh);
   c = c * Mat3(E);
+}
+
+namespace {
+MatX horizontal_algebra(const ReconstructionModel& mod, const Vec2& x, int a) {
+  const Vec2 y = mod.Y(a, x);
+  MatX A = MatX::Zero(6, 6);
+  A.block(0, 2, 2, 1) = y;
+  A.bottomRightCorner(3, 3) = so3_hat(Vec3(-mod.alpha(x, y)));
+  return A;
+}
+}  // namespace
+
+VecX recon_horizontal_state(const Vec2& x, const Mat3& K) {
+  MatX G = MatX::Zero(6, 6);
+  G.topLeftCorner(3, 3).setIdentity();
+  G.block(0, 2, 2, 1) = x;
+  G.bottomRightCorner(3, 3) = K;
+  return Eigen::Map<const VecX>(G.data(), 36);
+}
+
+void recon_horizontal_point(const VecX& state, Vec2& x, Mat3& K) {
+  const Eigen::Map<const MatX> G(state.data(), 6, 6);
+  x = G.block(0, 2, 2, 1);
+  K = G.bottomRightCorner(3, 3);
+}
+
+System recon_horizontal_system(const ReconstructionModel& mod) {
+  constexpr int m = ReconstructionModel::m;
+  auto xof = [](const MatX& G) { return Vec2(G(0, 2), G(1, 2)); };
+  System sys;
+  sys.name = "recon-horizontal";
+  sys.dim = 36;
+  sys.noise_dim = m;
+  sys.noise_class = NoiseClass::general;
+  sys.calculus = Calculus::stratonovich;
+  sys.drift = [mod, xof](double, const VecX& s, VecX& out) {
+    const Eigen::Map<const MatX> G(s.data(), 6, 6);
+    const MatX v = G * horizontal_algebra(mod, xof(G), 0);
+    out = Eigen::Map<const VecX>(v.data(), 36);
+  };
+  sys.noise = [mod, xof](double, const VecX& s, MatX& B) {
+    const Eigen::Map<const MatX> G(s.data(), 6, 6);
+    B.resize(36, m);
+    for (int a = 0; a < m; ++a) {
+      const MatX v = G * horizontal_algebra(mod, xof(G), a + 1);
+      B.col(a) = Eigen::Map<const VecX>(v.data(), 36);
+    }
+  };
+  LieStructure L;
+  L.N = 6;
+  L.drift = [mod, xof](double, const MatX& G, MatX& xi0) { xi0 = horizontal_algebra(mod, xof(G), 0); };
+  L.noise = [mod, xof](double, const MatX& G, std::vector<MatX>& xi) {
+    xi.resize(m);
+    for (int a = 0; a < m; ++a) xi[static_cast<std::size_t>(a)] = horizontal_algebra(mod, xof(G), a + 1);
+  };
+  L.exp = [](const MatX& A) {
+    MatX E = MatX::Zero(6, 6);
+    E.topLeftCorner(3, 3) = MatX::Identity(3, 3) + A.topLeftCorner(3, 3);  // nilpotent: A² = 0
+    E.bottomRightCorner(3, 3) = so3_exp(vee(Mat3(A.bottomRightCorner(3, 3))));
+    return E;
+  };
+  sys.lie = std::move(L);
+  return sys;
+}
+
+System recon_vertical_system(std::vector<std::array<Mat3, ReconstructionModel::k + 1>> coef, double t0,
+                             double h) {
+  if (coef.size() < 2 || !(h > 0)) throw InputError("recon_vertical_system: need ≥ 2 grid points and h > 0");
+  using Coef = std::array<Mat3, ReconstructionModel::k + 1>;
+  auto at = [c = std::move(coef), t0, h](double t, int index) -> Mat3 {
+    const double u = (t - t0) / h;
+    const double last = static_cast<double>(c.size() - 1);
+    if (!(u > 0)) return c.front()[index];
+    if (u >= last) return c.back()[index];
+    const auto s = static_cast<std::size_t>(std::floor(u));
+    const double th = u - static_cast<double>(s);
+    const Coef& a = c[s];
+    const Coef& b = c[std::min(s + 1, c.size() - 1)];
+    return (1 - th) * a[index] + th * b[index];
+  };
+  System sys;
+  sys.name = "recon-vertical";
+  sys.dim = 9;
+  sys.noise_dim = ReconstructionModel::k;
+  sys.noise_class = NoiseClass::general;
+  sys.calculus = Calculus::stratonovich;
+  sys.drift = [at](double t, const VecX& x, VecX& out) {
+    const Eigen::Map<const Mat3> g(x.data());
+    const Mat3 v = g * at(t, 0);
+    out = Eigen::Map<const VecX>(v.data(), 9);
+  };
+  sys.noise = [at](double t, const VecX& x, MatX& B) {
+    const Eigen::Map<const Mat3> g(x.data());
+    B.resize(9, ReconstructionModel::k);
+    for (int al = 0; al < ReconstructionModel::k; ++al) {
+      const Mat3 v = g * at(t, al + 1);
+      B.col(al) = Eigen::Map<const VecX>(v.data(), 9);
+    }
+  };
+  LieStructure L;
+  L.N = 3;
+  L.drift = [at](double t, const MatX&, MatX& xi0) { xi0 = at(t, 0); };
+  L.noise = [at](double t, const MatX&, std::vector<MatX>& xi) {
+    xi.resize(ReconstructionModel::k);
+    for (int al = 0; al < ReconstructionModel::k; ++al) xi[static_cast<std::size_t>(al)] = at(t, al + 1);
+  };
+  L.exp = [](const MatX& A) { return MatX(so3_exp(vee(Mat3(A)))); };
+  L.defect = [](const MatX& g) { return orthogonality_defect(g); };
+  sys.lie = std::move(L);
+  return sys;
 }
 
 }  // namespace nhdiff::stochastic

@@ -1,8 +1,11 @@
 // Tests of the reconstruction model (e:re, prop:mean-re).
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "nhdiff/geometry/lie_group.hpp"
 #include "nhdiff/stochastic/reconstruction.hpp"
+#include "nhdiff/stochastic/schemes.hpp"
 
 using namespace nhdiff;
 using namespace nhdiff::stochastic;
@@ -53,4 +56,76 @@ TEST(Reconstruction, MeanOdeLeavesTheGroup) {
   }
   EXPECT_LT((m0.transpose() * m0 - Mat3::Identity()).norm(), 1e-13);
   EXPECT_LT(m1.determinant(), 0.99);
+}
+
+// recon_vertical_system under rkmk is recon_vertical_step: on the
+// coefficient grid h with the grid coefficients, on h/2 with their linear
+// interpolation.  Differences: rounding of the interpolation weight at the
+// step end (nextafter(t + h, t)) and of the exponential, ~1e-15 per step.
+TEST(Reconstruction, VerticalSystemUnderRkmkIsTheVerticalStep) {
+  ReconstructionModel mod;
+  Vec2 x(0.2, -0.1);
+  Mat3 K = Mat3::Identity();
+  const int n = 20;
+  const double h = 0.05;
+  std::vector<std::array<Mat3, ReconstructionModel::k + 1>> c;
+  c.push_back(recon_coefficients(mod, x, K));
+  ReconIncrements d{h, {0.07, -0.03}, {0.0, 0.0}};
+  for (int s = 0; s < n; ++s) {
+    recon_horizontal_step(mod, x, K, d);
+    c.push_back(recon_coefficients(mod, x, K));
+  }
+  const System sys = recon_vertical_system(c, 0.0, h);
+  const auto rkmk = make_scheme("rkmk");
+  rkmk->check(sys);
+  Mat3 g = Mat3::Identity(), g2 = g;
+  VecX x1 = Eigen::Map<const VecX>(g.data(), 9), x2 = x1;
+  Workspace ws;
+  Increment inc;
+  inc.resize(2, false, false);
+  for (int s = 0; s < n; ++s) {
+    const std::array<double, 2> a{0.05 - 0.01 * s, 0.03}, b{-0.02, 0.04 + 0.002 * s};
+    // grid h
+    inc.dW << a[0] + b[0], a[1] + b[1];
+    recon_vertical_step(g, c[s], c[s + 1], h, {a[0] + b[0], a[1] + b[1]});
+    rkmk->step(sys, {}, s * h, h, inc, x1, ws);
+    // grid h/2, interpolated midpoint coefficients
+    std::array<Mat3, ReconstructionModel::k + 1> mid;
+    for (std::size_t i = 0; i < mid.size(); ++i) mid[i] = 0.5 * (c[s][i] + c[s + 1][i]);
+    recon_vertical_step(g2, c[s], mid, h / 2, a);
+    recon_vertical_step(g2, mid, c[s + 1], h / 2, b);
+    inc.dW << a[0], a[1];
+    rkmk->step(sys, {}, s * h, h / 2, inc, x2, ws);
+    inc.dW << b[0], b[1];
+    rkmk->step(sys, {}, s * h + h / 2, h / 2, inc, x2, ws);
+  }
+  EXPECT_LT((Eigen::Map<const Mat3>(x1.data()) - g).norm(), 1e-13);
+  EXPECT_LT((Eigen::Map<const Mat3>(x2.data()) - g2).norm(), 1e-13);
+  EXPECT_THROW(recon_vertical_system({c[0]}, 0.0, h), InputError);
+}
+
+// recon_horizontal_system under rkmk is recon_horizontal_step (Heun on x,
+// averaged algebra increment on K): 100 steps, rounding only.
+TEST(Reconstruction, HorizontalSystemUnderRkmkIsTheHorizontalStep) {
+  ReconstructionModel mod;
+  Vec2 x(0.2, -0.1);
+  Mat3 K = Mat3::Identity();
+  const System sys = recon_horizontal_system(mod);
+  const auto rkmk = make_scheme("rkmk");
+  rkmk->check(sys);
+  VecX st = recon_horizontal_state(x, K);
+  Workspace ws;
+  Increment inc;
+  inc.resize(2, false, false);
+  for (int s = 0; s < 100; ++s) {
+    ReconIncrements d{0.01, {0.07 * std::sin(s), -0.03}, {0.0, 0.0}};
+    inc.dW << d.dW[0], d.dW[1];
+    recon_horizontal_step(mod, x, K, d);
+    rkmk->step(sys, {}, s * 0.01, 0.01, inc, st, ws);
+  }
+  Vec2 x2;
+  Mat3 K2;
+  recon_horizontal_point(st, x2, K2);
+  EXPECT_LT((x2 - x).norm(), 1e-13);
+  EXPECT_LT((K2 - K).norm(), 1e-13);
 }

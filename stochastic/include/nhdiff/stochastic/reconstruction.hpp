@@ -26,8 +26,10 @@
 // noise is not commutative), weak order 1, R stays in SO(3) to rounding.
 #include <Eigen/Dense>
 #include <array>
+#include <vector>
 
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/stochastic/sde.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -73,5 +75,24 @@ void recon_vertical_step(Mat3& g, const std::array<Mat3, ReconstructionModel::k 
 /// s = +1 is prop:mean-re; s = 0 (Itô reading) and s = −1 are negative controls.
 void recon_mean_ode_step(Eigen::Matrix3d& c, const std::array<Mat3, ReconstructionModel::k + 1>& c0,
                          const std::array<Mat3, ReconstructionModel::k + 1>& c1, double h, double s = 1.0);
+
+/// The horizontal process x^h = (x, K) as an engine Lie System: the state
+/// is vec of the 6×6 matrix diag([[I₂, x], [0, 1]], K) (translations × SO(3)),
+/// ξ_a = diag(translation by Y_a(x), −(α(x)Y_a(x))^) (a = 0 drift, 1..m
+/// noise), exp blockwise (exact on translations, Rodrigues on SO(3)); the
+/// scheme rkmk on it is recon_horizontal_step (Heun on x, the averaged
+/// algebra increment on K).
+System recon_horizontal_system(const ReconstructionModel& mod);
+VecX recon_horizontal_state(const Vec2& x, const Mat3& K);
+void recon_horizontal_point(const VecX& state, Vec2& x, Mat3& K);
+
+/// The vertical equation δg = g (b(t) dt + Σ a_α(t) δB^α) along a frozen
+/// horizontal path as an engine Lie System on vec g: the coefficients are
+/// coef[s] at t0 + s·h and linear in t between (constant beyond the ends),
+/// so the scheme rkmk on this System's grid, or on any refinement of it, is
+/// recon_vertical_step with the coefficients averaged over the step (an
+/// exact match on the grid h, and the linear interpolation on h/2).
+System recon_vertical_system(std::vector<std::array<Mat3, ReconstructionModel::k + 1>> coef, double t0,
+                             double h);
 
 }  // namespace nhdiff::stochastic
