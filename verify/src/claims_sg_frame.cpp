@@ -2,19 +2,30 @@
 //  (1) generator identity ½ Σ L_i L_i (f∘ρ) = ½ Δf ∘ ρ at random frames on
 //      random metrics (n = 2, 3), by nested AD through the geometry layer's
 //      canonical_horizontal_field and laplace_beltrami;
-//  (2) simulation on the unit S² (stereographic atlas, chart switching):
-//      E z_t = z₀ e^{−t}, E z_t² = ⅓ + (z₀² − ⅓) e^{−3t}  (z, z² − ⅓ are
-//      eigenfunctions of ½Δ with eigenvalues −1, −3);
-//  (3) simulation on the hyperbolic half-plane: E cosh d(o, X_t) =
-//      e^t cosh d(o, X₀)  (½Δ cosh d = cosh d when K = −1).
+//  (2) simulation on the unit S² (stereographic atlas, chart switching) of
+//      the System `nhdiff simulate sphere` runs (stochastic::
+//      sphere_frame_system): E z_t = z₀ e^{−t}, E z_t² = ⅓ + (z₀² − ⅓) e^{−3t}
+//      (z, z² − ⅓ are eigenfunctions of ½Δ with eigenvalues −1, −3);
+//  (3) simulation on the hyperbolic half-plane (stochastic::
+//      hyperbolic_frame_system): E cosh d(o, X_t) = e^t cosh d(o, X₀)
+//      (½Δ cosh d = cosh d when K = −1).
+// Paths run on the engine (run_coupled_ensemble: fine and coarsen-2 members
+// on one Brownian path for the bias budget); the negative controls are
+// library variants of the same Systems (FrameSystemOptions) or the Itô
+// scheme, on the same seed (hence the same increments).
 #include <cmath>
 #include <random>
+#include <string>
+#include <vector>
 
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/frame_bm.hpp"
+#include "nhdiff/verify/budget.hpp"
+#include "nhdiff/verify/sampling.hpp"
 #include "sg_common.hpp"
 
 namespace nhdiff::verify::sg {
@@ -29,16 +40,15 @@ struct RandomFunction {
   VecX b;
   MatX C;
   static RandomFunction sample(int n, std::mt19937_64& rng) {
-    std::normal_distribution<double> N01;
     RandomFunction f;
     f.n = n;
     for (int m = 0; m < 3; ++m) {
       f.k.push_back(geometry::random_vector(n, rng));
-      f.a.push_back(N01(rng));
-      f.phi.push_back(N01(rng));
+      f.a.push_back(sampling::normal(rng));
+      f.phi.push_back(sampling::normal(rng));
     }
     f.b = geometry::random_vector(n, rng);
-    MatX A = MatX::NullaryExpr(n, n, [&]() { return N01(rng); });
+    MatX A = sampling::normal_matrix(rng, n, n);
     f.C = 0.5 * (A + A.transpose());
     return f;
   }
@@ -70,87 +80,52 @@ S apply_field(const FX& X, const FF& F, const Vec<S>& x) {
   return F(xd).d;
 }
 
-struct MomentRun {
-  Running fine1{"fine moment 1"}, fine2{"fine moment 2"}, coarse1{"coarse moment 1"},
-      coarse2{"coarse moment 2"}, diff1{"coupled difference 1"}, diff2{"coupled difference 2"};
-  long switches = 0, stopped = 0;
-  Extremum max_defect = Extremum::max("frame defect per step");
-};
+using stochastic::CoupledMember;
+using stochastic::EnsembleOptions;
+using stochastic::EnsembleResult;
+using stochastic::FrameConnection;
+using stochastic::FrameSystemOptions;
 
-/// Brownian motion on S² from z0 for time t with n_fine steps; the coarse
-/// run (n_fine/2 steps) uses the sums of pairs of the same increments.
-MomentRun run_sphere(std::uint64_t seed, long paths, int n_fine, double t, double z0,
-                     stochastic::FrameScheme scheme, bool reorth) {
-  MomentRun out;
-  const double h = t / n_fine;
-  const double sh = std::sqrt(h);
-  stochastic::SphereBMOptions opt;
-  opt.scheme = scheme;
-  opt.reorthonormalize = reorth;
-  const Eigen::Vector3d X0(std::sqrt(1 - z0 * z0), 0.0, z0);
-  for (long p = 0; p < paths; ++p) {
-    PathNormals rn(seed, static_cast<std::uint64_t>(p));
-    auto sf = stochastic::sphere_bm_start(X0, 0.37);
-    auto sc = sf;
-    double w[4];
-    for (int s = 0; s < n_fine; s += 2) {
-      rn.draw(static_cast<std::uint64_t>(s), w, 4);
-      stochastic::sphere_bm_step(sf, sh * w[0], sh * w[1], opt);
-      stochastic::sphere_bm_step(sf, sh * w[2], sh * w[3], opt);
-      stochastic::sphere_bm_step(sc, sh * (w[0] + w[2]), sh * (w[1] + w[3]), opt);
-    }
-    const Eigen::Vector3d Xf = stochastic::sphere_bm_embed(sf);
-    const Eigen::Vector3d Xc = stochastic::sphere_bm_embed(sc);
-    // Without re-orthonormalisation the state may leave S²'s frame bundle;
-    // the embedding still lies on S², only the law is wrong.
-    const double zf = Xf(2), zc = Xc(2);
-    out.fine1.add(zf);
-    out.fine2.add(zf * zf);
-    out.coarse1.add(zc);
-    out.coarse2.add(zc * zc);
-    out.diff1.add(zc - zf);
-    out.diff2.add(zc * zc - zf * zf);
-    out.switches += sf.switches;
-    out.max_defect.add(sf.max_defect);
-  }
-  return out;
-}
-
-MomentRun run_hyperbolic(std::uint64_t seed, long paths, int n_fine, double t,
-                         const Eigen::Vector2d& q0, const Eigen::Vector2d& o,
-                         stochastic::FrameScheme scheme, bool reorth) {
-  MomentRun out;
-  const double h = t / n_fine;
-  const double sh = std::sqrt(h);
-  for (long p = 0; p < paths; ++p) {
-    PathNormals rn(seed, static_cast<std::uint64_t>(p));
-    auto sf = stochastic::hyperbolic_bm_start(q0, 0.37);
-    auto sc = sf;
-    double w[4];
-    for (int s = 0; s < n_fine; s += 2) {
-      rn.draw(static_cast<std::uint64_t>(s), w, 4);
-      stochastic::hyperbolic_bm_step(sf, sh * w[0], sh * w[1], scheme, reorth);
-      stochastic::hyperbolic_bm_step(sf, sh * w[2], sh * w[3], scheme, reorth);
-      stochastic::hyperbolic_bm_step(sc, sh * (w[0] + w[2]), sh * (w[1] + w[3]), scheme, reorth);
-    }
-    if (sf.stopped || sc.stopped) {
-      ++out.stopped;
-      continue;
-    }
-    const double cf = stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(sf.x.q), o);
-    const double cc = stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(sc.x.q), o);
-    out.fine1.add(cf);
-    out.coarse1.add(cc);
-    out.diff1.add(cc - cf);
-    out.max_defect.add(sf.max_defect);
-  }
-  return out;
+EnsembleOptions frame_options(std::uint64_t seed, long paths, int n_fine, double t) {
+  EnsembleOptions o;
+  o.paths = paths;
+  o.steps = n_fine;
+  o.t_end = t;
+  o.times = {t};
+  o.seed = seed;
+  o.threads = 0;  // results do not depend on the thread count
+  return o;
 }
 
 /// Bias budget of a weak-order-1 scheme measured on coupled runs at h and
-/// h/2: the bias at h/2 is ≈ (estimate at h) − (estimate at h/2); budget =
+/// 2h: the bias at h is ≈ (estimate at 2h) − (estimate at h); budget =
 /// |Δ| + 3 se(Δ).
-double bias_budget(const Running& diff) { return std::abs(diff.mean) + 3.0 * diff.se(); }
+double bias_budget(const EnsembleResult& r, int c) { return std::abs(r.mean(0, c)) + 3.0 * r.stderr_(0, c); }
+
+/// Mean z_t and z_t² of one sphere System (the alternatives), by run_ensemble.
+EnsembleResult sphere_moments(const stochastic::System& sys, const std::string& scheme, bool raw,
+                              const VecX& x0, EnsembleOptions o) {
+  o.scheme_options.raw_drift = raw;
+  o.observe_dim = 2;
+  o.observe = [](double, const VecX& x, VecX& y) {
+    const double z = stochastic::sphere_frame_embed(x)(2);
+    y.resize(2);
+    y << z, z * z;
+  };
+  return stochastic::run_ensemble(sys, *stochastic::make_scheme(scheme), x0, o);
+}
+
+/// Mean cosh d(o, X_t) of one H² System (the alternatives).
+EnsembleResult hyperbolic_mean(const stochastic::System& sys, const std::string& scheme, bool raw,
+                               const VecX& x0, const Eigen::Vector2d& o_pt, EnsembleOptions o) {
+  o.scheme_options.raw_drift = raw;
+  o.observe_dim = 1;
+  o.observe = [o_pt](double, const VecX& x, VecX& y) {
+    y.resize(1);
+    y(0) = stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(x(0), x(1)), o_pt);
+  };
+  return stochastic::run_ensemble(sys, *stochastic::make_scheme(scheme), x0, o);
+}
 
 Result check_SL(const Context& ctx) {
   std::vector<Sub> subs;
@@ -201,35 +176,64 @@ Result check_SL(const Context& ctx) {
   }
 
   // ---------------------------------------------------------- (2) S²
+  // The System is the one `nhdiff simulate sphere` runs
+  // (stochastic::sphere_frame_system, called by mechanics::sphere_simulation).
   const long paths = ctx.quick ? 20000 : 200000;
   const int n_fine = 40;
   const double t = 0.5, z0 = 0.5;
   const double k = 4.0;
+  const auto heun = stochastic::make_scheme("euler-heun");
   {
-    auto run = run_sphere(ctx.seed ^ 0x5151, paths, n_fine, t, z0, stochastic::FrameScheme::heun, true);
+    const stochastic::System sys = stochastic::sphere_frame_system();
+    const VecX x0 = stochastic::sphere_frame_state(Eigen::Vector3d(std::sqrt(1 - z0 * z0), 0.0, z0), 0.37);
+    const EnsembleOptions o = frame_options(ctx.seed ^ 0x5151, paths, n_fine, t);
+    CoupledMember fine{sys, *heun, x0}, coarse{sys, *heun, x0, 2};
+    fine.integral_dim = 1;  // chart switches of the fine path
+    fine.integral = [](double, double, const VecX& before, const stochastic::Increment&, const VecX& after,
+                       VecX& acc) { acc(0) += before(6) != after(6) ? 1.0 : 0.0; };
+    const auto obs = [](double, const std::vector<VecX>& x, const std::vector<VecX>& a, VecX& y) {
+      const double zf = stochastic::sphere_frame_embed(x[0])(2), zc = stochastic::sphere_frame_embed(x[1])(2);
+      y.resize(7);
+      y << zf, zf * zf, zc - zf, zc * zc - zf * zf, zc, zc * zc, a[0](0);
+    };
+    const EnsembleResult run = stochastic::run_coupled_ensemble({fine, coarse}, obs, 7, o);
     const double ez = z0 * std::exp(-t);
     const double ez2 = 1.0 / 3.0 + (z0 * z0 - 1.0 / 3.0) * std::exp(-3 * t);
-    const double b1 = bias_budget(run.diff1), b2 = bias_budget(run.diff2);
+    const double b1 = bias_budget(run, 2), b2 = bias_budget(run, 3);
+    // The sphere System never stops a path (no domain, chart switching);
+    // a non-finite state would: the count is reported and must be 0.
+    const long lost = paths - static_cast<long>(run.survivors[0]);
     std::string common = std::to_string(paths) + " paths, " + std::to_string(n_fine) +
-                         " Heun steps (h = " + fmt_num(t / n_fine) + ") to t = " + fmt_num(t) +
-                         ", z0 = " + fmt_num(z0) + ", coupled run at 2h gives the bias budget |Δ|+3se(Δ); " +
-                         fmt_num(double(run.switches) / double(paths)) +
-                         " chart switches per path; max frame defect per step before re-orthonormalisation " +
-                         fmt_num(run.max_defect);
-    subs.push_back(stat_sub("S2 E z_t", run.fine1.mean, ez, run.fine1.se(), k, b1,
-                            common + "; at 2h: " + fmt_num(run.coarse1.mean, 6)));
-    subs.push_back(stat_sub("S2 E z_t^2", run.fine2.mean, ez2, run.fine2.se(), k, b2,
-                            "same paths; at 2h: " + fmt_num(run.coarse2.mean, 6)));
-    const double tol1 = k * run.fine1.se() + b1;
-    const double tol2 = k * run.fine2.se() + b2;
-    auto fl = run_sphere(ctx.seed ^ 0x5151, paths, n_fine, t, z0, stochastic::FrameScheme::flipped_connection, false);
-    subs.push_back(power_sub("power S2 sign-flipped connection E z_t^2", fl.fine2.mean, ez2, tol2, 3.0,
+                         " Euler–Heun steps (h = " + fmt_num(t / n_fine) + ") to t = " + fmt_num(t) +
+                         ", z0 = " + fmt_num(z0) +
+                         "; the System is the simulate code path (stochastic::sphere_frame_system, run by "
+                         "`nhdiff simulate sphere`), driven by run_coupled_ensemble with a coarsen-2 member on the "
+                         "same Brownian path for the bias budget |Δ|+3se(Δ); " +
+                         fmt_num(run.mean(0, 6)) + " chart switches per path; " + std::to_string(lost) +
+                         " paths lost";
+    subs.push_back(stat_sub("S2 E z_t", lost == 0 ? run.mean(0, 0) : std::nan(""), ez, run.stderr_(0, 0), k, b1,
+                            common + "; at 2h: " + fmt_num(run.mean(0, 4), 6)));
+    subs.push_back(stat_sub("S2 E z_t^2", run.mean(0, 1), ez2, run.stderr_(0, 1), k, b2,
+                            "same paths; at 2h: " + fmt_num(run.mean(0, 5), 6)));
+    const double tol1 = k * run.stderr_(0, 0) + b1;
+    const double tol2 = k * run.stderr_(0, 1) + b2;
+    // The alternatives: the same System's library variants, same seed (the
+    // same Brownian increments, path by path).
+    FrameSystemOptions flipped;
+    flipped.connection = FrameConnection::flipped;
+    flipped.reorthonormalize = false;
+    auto fl = sphere_moments(stochastic::sphere_frame_system(flipped), "euler-heun", false, x0, o);
+    subs.push_back(power_sub("power S2 sign-flipped connection E z_t^2", fl.mean(0, 1), ez2, tol2, 3.0,
                              "Heun with +Γ̃(e_i)e in place of −Γ̃(e_i)e (frames leave F), same noise"));
-    auto ito = run_sphere(ctx.seed ^ 0x5151, paths, n_fine, t, z0, stochastic::FrameScheme::ito_euler, false);
-    subs.push_back(power_sub("info S2 Itô reading E z_t^2", ito.fine2.mean, ez2, tol2, 3.0,
+    FrameSystemOptions plain;
+    plain.reorthonormalize = false;
+    auto ito = sphere_moments(stochastic::sphere_frame_system(plain), "euler-maruyama", true, x0, o);
+    subs.push_back(power_sub("info S2 Itô reading E z_t^2", ito.mean(0, 1), ez2, tol2, 3.0,
                              "Euler–Maruyama (Itô reading), no re-orthonormalisation, same noise"));
-    auto nc = run_sphere(ctx.seed ^ 0x5151, paths, n_fine, t, z0, stochastic::FrameScheme::no_connection, true);
-    subs.push_back(power_sub("info S2 no connection E z_t", nc.fine1.mean, ez, tol1, 3.0,
+    FrameSystemOptions nocon;
+    nocon.connection = FrameConnection::none;
+    auto nc = sphere_moments(stochastic::sphere_frame_system(nocon), "euler-heun", false, x0, o);
+    subs.push_back(power_sub("info S2 no connection E z_t", nc.mean(0, 0), ez, tol1, 3.0,
                              "connection term dropped but frames re-orthonormalised, same noise. Expected NOT to be "
                              "rejected: in 2-d conformal charts μ^{jk}Γ^i_jk = 0, so the base process of any "
                              "re-orthonormalised frame process with frame-independent Itô drift has generator ½Δ"));
@@ -237,22 +241,43 @@ Result check_SL(const Context& ctx) {
 
   // ---------------------------------------------------------- (3) H²
   {
-    const Eigen::Vector2d q0(0.3, 1.5), o(0.0, 1.0);
-    auto run = run_hyperbolic(ctx.seed ^ 0x4848, paths, n_fine, t, q0, o, stochastic::FrameScheme::heun, true);
-    const double expect = std::exp(t) * stochastic::hyperbolic_cosh_distance(q0, o);
-    const double b = bias_budget(run.diff1);
+    const Eigen::Vector2d q0(0.3, 1.5), o_pt(0.0, 1.0);
+    const stochastic::System sys = stochastic::hyperbolic_frame_system();
+    const VecX x0 = stochastic::hyperbolic_frame_state(q0, 0.37);
+    const EnsembleOptions o = frame_options(ctx.seed ^ 0x4848, paths, n_fine, t);
+    CoupledMember fine{sys, *heun, x0}, coarse{sys, *heun, x0, 2};
+    const auto obs = [o_pt](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+      const double cf = stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(x[0](0), x[0](1)), o_pt);
+      const double cc = stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(x[1](0), x[1](1)), o_pt);
+      y.resize(4);
+      y << cf, cc - cf, cc, cf * cf;
+    };
+    const EnsembleResult run = stochastic::run_coupled_ensemble({fine, coarse}, obs, 4, o);
+    const double expect = std::exp(t) * stochastic::hyperbolic_cosh_distance(q0, o_pt);
+    // Paths stopped (y ≤ 0 at a step of either member; the exact process
+    // never gets there) enter the budget: survivors' E f² + k se as the
+    // upper value of E f² (f = cosh d; the stopped paths' f is not observed).
+    const long stopped = paths - static_cast<long>(run.survivors[0]);
+    const SurvivalBias drop = survival_bias(stopped, paths, run.mean(0, 3) + k * run.stderr_(0, 3), k);
+    const double b = bias_budget(run, 1) + drop.bound;
     subs.push_back(stat_sub(
-        "H2 E cosh d(o,X_t)", run.fine1.mean, expect, run.fine1.se(), k, b,
-        std::to_string(paths) + " paths, " + std::to_string(n_fine) + " Heun steps to t = " + fmt_num(t) +
-            " in the half-plane from (0.3, 1.5), o = (0, 1); " + std::to_string(run.stopped) +
-            " paths stopped; at 2h: " + fmt_num(run.coarse1.mean, 6) + "; max frame defect " +
-            fmt_num(run.max_defect)));
-    const double tol = k * run.fine1.se() + b;
-    auto ito = run_hyperbolic(ctx.seed ^ 0x4848, paths, n_fine, t, q0, o, stochastic::FrameScheme::ito_euler, false);
-    subs.push_back(power_sub("power H2 Itô reading", ito.fine1.mean, expect, tol, 3.0,
+        "H2 E cosh d(o,X_t)", run.mean(0, 0), expect, run.stderr_(0, 0), k, b,
+        std::to_string(paths) + " paths, " + std::to_string(n_fine) + " Euler–Heun steps to t = " + fmt_num(t) +
+            " in the half-plane from (0.3, 1.5), o = (0, 1), stochastic::hyperbolic_frame_system on "
+            "run_coupled_ensemble (coarsen-2 member for the bias |Δ|+3se(Δ)); " + std::to_string(stopped) +
+            " paths stopped; " + drop.text() + " with E f² ≤ survivors' mean of cosh² d + 4 se; at 2h: " +
+            fmt_num(run.mean(0, 2), 6)));
+    const double tol = k * run.stderr_(0, 0) + b;
+    FrameSystemOptions plain;
+    plain.reorthonormalize = false;
+    auto ito = hyperbolic_mean(stochastic::hyperbolic_frame_system(plain), "euler-maruyama", true, x0, o_pt, o);
+    subs.push_back(power_sub("power H2 Itô reading", ito.mean(0, 0), expect, tol, 3.0,
                              "Euler–Maruyama (Itô reading), no re-orthonormalisation, same noise"));
-    auto fl = run_hyperbolic(ctx.seed ^ 0x4848, paths, n_fine, t, q0, o, stochastic::FrameScheme::flipped_connection, false);
-    subs.push_back(power_sub("power H2 sign-flipped connection", fl.fine1.mean, expect, tol, 3.0,
+    FrameSystemOptions flipped;
+    flipped.connection = FrameConnection::flipped;
+    flipped.reorthonormalize = false;
+    auto fl = hyperbolic_mean(stochastic::hyperbolic_frame_system(flipped), "euler-heun", false, x0, o_pt, o);
+    subs.push_back(power_sub("power H2 sign-flipped connection", fl.mean(0, 0), expect, tol, 3.0,
                              "Heun with +Γ̃(e_i)e, same noise"));
   }
   return combine(subs, std::string(ctx.quick ? "quick" : "full") + " mode, seed " +

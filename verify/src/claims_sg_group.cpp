@@ -17,7 +17,10 @@
 #include "nhdiff/geometry/lie_group.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/stochastic/frame_bm.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/lie_group_bm.hpp"
+#include "nhdiff/verify/budget.hpp"
+#include "nhdiff/verify/sampling.hpp"
 #include "sg_common.hpp"
 
 namespace nhdiff::verify::sg {
@@ -34,8 +37,7 @@ S apply_field(const FX& X, const FF& F, const Vec<S>& x) {
 }
 
 MatX random_spd(int k, std::mt19937_64& rng) {
-  std::normal_distribution<double> N01;
-  MatX A = MatX::NullaryExpr(k, k, [&]() { return N01(rng); });
+  MatX A = sampling::normal_matrix(rng, k, k);
   return MatX(0.5 * MatX::Identity(k, k) + 0.4 * A * A.transpose() / double(k));
 }
 
@@ -56,7 +58,6 @@ GroupIdentityStats group_identities(const geometry::lie::MatrixGroup& grp, Chart
                                     double qradius, std::mt19937_64& rng) {
   GroupIdentityStats st;
   const int k = grp.dof();
-  std::normal_distribution<double> N01;
   for (int r = 0; r < reps; ++r) {
     auto G = stochastic::make_left_invariant_group(grp, random_spd(k, rng), chart);
     MatX O = geometry::random_orthogonal(k, rng);
@@ -164,51 +165,50 @@ Result check_motG(const Context& ctx) {
     const double t = 1.0;
     const long paths = ctx.quick ? 20000 : 200000;
     const int n_fine = 20;
-    const double h = t / n_fine, sh = std::sqrt(h);
-    Running grp, bm_f, bm_c, diff;
     Eigen::SelfAdjointEigenSolver<MatX> es(G(q0));
-    MatX e0 = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
-    const auto grpM = stochastic::affine_matrix_group();
-    for (long p = 0; p < paths; ++p) {
-      PathNormals rn(ctx.seed ^ 0xAFF, static_cast<std::uint64_t>(p));
-      MatX g = stochastic::AffineChart{}(q0);
-      stochastic::FramePoint<2> xf, xc;
-      xf.q = q0;
-      xf.e = e0;
-      xc = xf;
-      double w[4];
-      for (int s = 0; s < n_fine; s += 2) {
-        rn.draw(static_cast<std::uint64_t>(s), w, 4);
-        VecX d1(2), d2(2);
-        d1 << sh * w[0], sh * w[1];
-        d2 << sh * w[2], sh * w[3];
-        g = stochastic::group_bm_step(grpM, C, g, d1);
-        g = stochastic::group_bm_step(grpM, C, g, d2);
-        stochastic::frame_step<2>(G, xf, Eigen::Vector2d(d1(0), d1(1)));
-        stochastic::frame_reorthonormalize<2>(G, xf);
-        stochastic::frame_step<2>(G, xf, Eigen::Vector2d(d2(0), d2(1)));
-        stochastic::frame_reorthonormalize<2>(G, xf);
-        stochastic::frame_step<2>(G, xc, Eigen::Vector2d(d1(0) + d2(0), d1(1) + d2(1)));
-        stochastic::frame_reorthonormalize<2>(G, xc);
-      }
-      grp.add(std::log(g(0, 0)));
-      bm_f.add(xf.q(0));
-      bm_c.add(xc.q(0));
-      diff.add(xc.q(0) - xf.q(0));
-    }
+    stochastic::FramePoint<2> xq;
+    xq.q = q0;
+    xq.e = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
+    // One coupled ensemble, one Brownian path per sample: the group
+    // construction (Lie–Euler), frame-bundle Brownian motion (Euler–Heun +
+    // re-orthonormalisation) at h and at 2h.  None of them can stop (both
+    // charts are global).
+    const stochastic::System grp_sys = stochastic::group_bm_system(stochastic::affine_matrix_group(), C);
+    const stochastic::System bm_sys = stochastic::frame_bundle_system<2>(G, {}, "ax+b frame BM");
+    const auto lie = stochastic::make_scheme("lie-euler"), heun = stochastic::make_scheme("euler-heun");
+    const MatX g0 = stochastic::AffineChart{}(q0);
+    const VecX g0v = Eigen::Map<const VecX>(g0.data(), g0.size());
+    const VecX f0 = stochastic::frame_state<2>(xq);
+    stochastic::EnsembleOptions o;
+    o.paths = paths;
+    o.steps = n_fine;
+    o.t_end = t;
+    o.seed = ctx.seed ^ 0xAFF;
+    o.threads = 0;
+    const auto obs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+      y.resize(4);
+      y << std::log(x[0](0)), x[1](0), x[2](0), x[2](0) - x[1](0);  // vec g: g(0,0) first
+    };
+    const auto r = stochastic::run_coupled_ensemble(
+        {{grp_sys, *lie, g0v}, {bm_sys, *heun, f0}, {bm_sys, *heun, f0, 2}}, obs, 4, o);
+    const long lost = paths - static_cast<long>(r.survivors[0]);
+    const double grp_mean = lost == 0 ? r.mean(0, 0) : std::nan(""), grp_se = r.stderr_(0, 0);
+    const double bm_mean = r.mean(0, 1), bm_se = r.stderr_(0, 1);
     const double k = 4.0;
-    const double bias = std::abs(diff.mean) + 3 * diff.se();
+    const double bias = std::abs(r.mean(0, 3)) + 3 * r.stderr_(0, 3);
     const double exp_group = q0(0) + t * gen_group, exp_bm = q0(0) + t * gen_bm;
     std::string common = std::to_string(paths) + " paths to t = " + fmt_num(t) + ", seed " +
                          std::to_string(ctx.seed ^ 0xAFF) + "; ½Σu_iu_i s = " + fmt_num(gen_group) +
-                         ", ½Δs = " + fmt_num(gen_bm) + " (AD)";
+                         ", ½Δs = " + fmt_num(gen_bm) + " (AD); group_bm_system (lie-euler) and "
+                         "frame_bundle_system (euler-heun) on one run_coupled_ensemble; " +
+                         std::to_string(lost) + " paths lost (none can stop; any would fail this check)";
     // Lie–Euler moves s by exactly Σ c_i^1 ΔW^i: no discretisation bias.
-    subs.push_back(stat_sub("ax+b group construction E s_t", grp.mean, exp_group, grp.se(), k, 0.0,
+    subs.push_back(stat_sub("ax+b group construction E s_t", grp_mean, exp_group, grp_se, k, 0.0,
                             common + "; Lie–Euler on the group (exact for s)"));
-    const double tolg = k * grp.se();
-    subs.push_back(stat_sub("ax+b Brownian motion (frame bundle) E s_t", bm_f.mean, exp_bm, bm_f.se(), k, bias,
-                            std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(bm_c.mean, 6)));
-    subs.push_back(power_sub("power ax+b group ≠ Brownian motion", grp.mean, exp_bm, tolg, 3.0,
+    const double tolg = k * grp_se;
+    subs.push_back(stat_sub("ax+b Brownian motion (frame bundle) E s_t", bm_mean, exp_bm, bm_se, k, bias,
+                            std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(r.mean(0, 2), 6)));
+    subs.push_back(power_sub("power ax+b group ≠ Brownian motion", grp_mean, exp_bm, tolg, 3.0,
                              "the group construction's mean vs the Brownian-motion prediction (drift ½V)"));
   }
   // ---------- simulation on SO(3) with a non-bi-invariant metric: group
@@ -235,53 +235,46 @@ Result check_motG(const Context& ctx) {
     const MatX ER = R0 * geometry::lie::matrix_exp<double>(Mt);
     const long paths = ctx.quick ? 3000 : 30000;
     const int n_fine = 12;
-    const double h = t / n_fine, sh = std::sqrt(h);
-    std::array<Running, 9> grp, grd, bmf, bmd, ito;
-    long stopped = 0;
     Eigen::SelfAdjointEigenSolver<MatX> es(G(q0));
-    MatX e0 = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
-    for (long p = 0; p < paths; ++p) {
-      PathNormals rn(ctx.seed ^ 0x503, static_cast<std::uint64_t>(p));
-      MatX g = R0, gc = R0, gi = R0;
-      stochastic::FramePoint<3> xf, xc;
-      xf.q = q0;
-      xf.e = e0;
-      xc = xf;
-      double w[8];
-      bool bad = false;
-      for (int s = 0; s < n_fine; s += 2) {
-        rn.draw(static_cast<std::uint64_t>(s), w, 6);
-        VecX d1(3), d2(3);
-        d1 << sh * w[0], sh * w[1], sh * w[2];
-        d2 << sh * w[3], sh * w[4], sh * w[5];
-        g = stochastic::group_bm_step(grpM, C, g, d1);
-        g = stochastic::group_bm_step(grpM, C, g, d2);
-        gc = stochastic::group_bm_step(grpM, C, gc, VecX(d1 + d2));
-        gi = gi * (MatX::Identity(3, 3) + grpM.hat<double>(VecX(C * d1)));
-        gi = gi * (MatX::Identity(3, 3) + grpM.hat<double>(VecX(C * d2)));
-        stochastic::frame_step<3>(G, xf, Eigen::Vector3d(d1(0), d1(1), d1(2)));
-        stochastic::frame_reorthonormalize<3>(G, xf);
-        stochastic::frame_step<3>(G, xf, Eigen::Vector3d(d2(0), d2(1), d2(2)));
-        stochastic::frame_reorthonormalize<3>(G, xf);
-        const VecX d12 = d1 + d2;
-        stochastic::frame_step<3>(G, xc, Eigen::Vector3d(d12(0), d12(1), d12(2)));
-        stochastic::frame_reorthonormalize<3>(G, xc);
-        if (xf.q.norm() > 2.8 || xc.q.norm() > 2.8) bad = true;  // leave the chart's safe zone
-      }
-      if (bad) {
-        ++stopped;
-        continue;
-      }
-      const MatX Rf = stochastic::SO3ExpChart{}(VecX(xf.q));
-      const MatX Rc = stochastic::SO3ExpChart{}(VecX(xc.q));
-      for (int i = 0; i < 9; ++i) {
-        grp[i].add(g(i % 3, i / 3));
-        grd[i].add(gc(i % 3, i / 3) - g(i % 3, i / 3));
-        bmf[i].add(Rf(i % 3, i / 3));
-        bmd[i].add(Rc(i % 3, i / 3) - Rf(i % 3, i / 3));
-        ito[i].add(gi(i % 3, i / 3));
-      }
-    }
+    stochastic::FramePoint<3> xq;
+    xq.q = q0;
+    xq.e = es.eigenvectors() * es.eigenvalues().cwiseInverse().cwiseSqrt().asDiagonal();
+    stochastic::EnsembleOptions o;
+    o.paths = paths;
+    o.steps = n_fine;
+    o.t_end = t;
+    o.seed = ctx.seed ^ 0x503;  // both ensembles: the same Brownian path, sample by sample
+    o.threads = 0;
+    // (a) The group construction in its own ensemble (it needs no chart):
+    // Lie–Euler at h and 2h, and the Itô reading (Euler–Maruyama in the
+    // embedding, raw drift 0) — none of them can stop.
+    const stochastic::System grp_sys = stochastic::group_bm_system(grpM, C, true, "SO(3) group BM");
+    const auto lie = stochastic::make_scheme("lie-euler"), heun = stochastic::make_scheme("euler-heun");
+    const auto em = stochastic::make_scheme("euler-maruyama");
+    const VecX R0v = Eigen::Map<const VecX>(R0.data(), 9);
+    stochastic::CoupledMember gf{grp_sys, *lie, R0v}, gc{grp_sys, *lie, R0v, 2}, gi{grp_sys, *em, R0v};
+    gi.scheme_options.raw_drift = true;
+    const auto gobs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+      y.resize(27);
+      y << x[0], x[1] - x[0], x[2];  // vec R: entry i = R(i % 3, i / 3)
+    };
+    const auto rg_run = stochastic::run_coupled_ensemble({gf, gc, gi}, gobs, 27, o);
+    const long grp_lost = paths - static_cast<long>(rg_run.survivors[0]);
+    // (b) Frame-bundle Brownian motion in the rotation-vector chart at h and
+    // 2h, stopped when |q| > 2.8 (edge of the chart's safe zone): the
+    // dropped paths enter the budget (|R_ij| ≤ 1, so E f² ≤ 1).
+    const stochastic::System bm_sys = stochastic::frame_bundle_system<3>(
+        G, {}, "SO(3) frame BM", [](const VecX& q) { return q.norm() <= 2.8; });
+    const VecX f0 = stochastic::frame_state<3>(xq);
+    const auto bobs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+      const MatX Rf = stochastic::SO3ExpChart{}(VecX(x[0].head(3)));
+      const MatX Rc = stochastic::SO3ExpChart{}(VecX(x[1].head(3)));
+      y.resize(18);
+      y << Eigen::Map<const VecX>(Rf.data(), 9), Eigen::Map<const VecX>(MatX(Rc - Rf).data(), 9);
+    };
+    const auto rb_run = stochastic::run_coupled_ensemble({{bm_sys, *heun, f0}, {bm_sys, *heun, f0, 2}}, bobs, 18, o);
+    const long stopped = paths - static_cast<long>(rb_run.survivors[0]);
+    const SurvivalBias drop = survival_bias(stopped, paths, 1.0, 4.0);
     const double k = 4.0;
     // worst entries
     Sub worst_g, worst_b;
@@ -292,22 +285,30 @@ Result check_motG(const Context& ctx) {
     for (int i = 0; i < 9; ++i) {
       const double ex = ER(i % 3, i / 3);
       // both schemes are weak order 1: bias budgets from their own runs at h vs 2h
-      const double bias = std::abs(bmd[i].mean) + 3 * bmd[i].se();
-      const double biasg = std::abs(grd[i].mean) + 3 * grd[i].se();
-      Sub sg = stat_sub("SO(3) group construction E R_t", grp[i].mean, ex, grp[i].se(), k, biasg, "");
-      Sub sb = stat_sub("SO(3) frame-bundle Brownian motion E R_t", bmf[i].mean, ex, bmf[i].se(), k, bias, "");
+      // the frame-bundle estimate also carries the dropped-path budget
+      const double bias = std::abs(rb_run.mean(0, 9 + i)) + 3 * rb_run.stderr_(0, 9 + i) + drop.bound;
+      const double biasg = std::abs(rg_run.mean(0, 9 + i)) + 3 * rg_run.stderr_(0, 9 + i);
+      const double gmean = grp_lost == 0 ? rg_run.mean(0, i) : std::nan("");
+      Sub sg = stat_sub("SO(3) group construction E R_t", gmean, ex, rg_run.stderr_(0, i), k, biasg, "");
+      Sub sb = stat_sub("SO(3) frame-bundle Brownian motion E R_t", rb_run.mean(0, i), ex, rb_run.stderr_(0, i),
+                        k, bias, "");
       // The worst entry is kept; a non-finite ratio is the worst.
       rg.add(sg.residual / sg.tolerance, i);
       if (rg.where() == i) worst_g = sg;
       rb.add(sb.residual / sb.tolerance, i);
       if (rb.where() == i) worst_b = sb;
       tol_g.add(sg.tolerance);
-      ito_miss.add(std::abs(ito[i].mean - ex));
+      ito_miss.add(std::abs(rg_run.mean(0, 18 + i) - ex));
     }
     const std::string d = std::to_string(paths) + " paths, " + std::to_string(n_fine) + " steps to t = " +
                           fmt_num(t) + " from R(0.3,−0.2,0.1), non-diagonal inertia Gm, random orthonormal basis; " +
-                          std::to_string(stopped) + " paths reached |q| > 2.8 (edge of the rotation-vector chart) and were dropped; worst of 9 entries, "
-                          "bias budgets from coupled runs at h vs 2h; Lie–Euler on the group, Heun + re-orthonormalisation on the frame bundle";
+                          "group construction (group_bm_system, lie-euler) in its own run_coupled_ensemble (members at h, "
+                          "2h and the Itô reading; none can stop, " + std::to_string(grp_lost) + " lost), not conditioned "
+                          "on the frame chart; frame-bundle BM (frame_bundle_system, euler-heun + re-orthonormalisation) "
+                          "at h and 2h on the same Brownian paths (same seed): " + std::to_string(stopped) +
+                          " paths reached |q| > 2.8 (edge of the rotation-vector chart) and were stopped, " + drop.text() +
+                          " with E f² ≤ 1 (|R_ij| ≤ 1) added to the frame-bundle budget; worst of 9 entries, "
+                          "bias budgets from the coupled members at h vs 2h";
     worst_g.text = d + worst_g.text;
     subs.push_back(worst_g);
     subs.push_back(worst_b);
