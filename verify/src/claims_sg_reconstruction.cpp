@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/reconstruction.hpp"
 #include "sg_common.hpp"
 
@@ -142,16 +143,38 @@ Result check_re(const Context& ctx) {
                            "the differentials δt, δB^α and writes x^w_t for w_t (typographical).");
 }
 
-/// Coefficients of the frozen horizontal path at the grid points.
+/// Coefficients of the frozen horizontal path at the grid points: one path
+/// of recon_horizontal_system under rkmk (= recon_horizontal_step), kept by
+/// the engine at every grid point (record_paths).
 std::vector<Coef> frozen_path(const ReconstructionModel& mod, std::uint64_t seed, int n, double t) {
-  auto inc = fine_increments(seed, 0, n, t);
-  Vec2 x(0.2, -0.1);
-  Mat3 K = Mat3::Identity();
+  const Vec2 x0(0.2, -0.1);
+  const Mat3 K0 = Mat3::Identity();
+  const stochastic::System sys = stochastic::recon_horizontal_system(mod);
+  stochastic::EnsembleOptions o;
+  o.paths = 1;
+  o.steps = n;
+  o.t_end = t;
+  o.seed = seed;
+  o.record_paths = 1;
+  for (int s = 1; s <= n; ++s) o.times.push_back(t * s / n);
+  o.observe_dim = 9 * (ReconstructionModel::k + 1);
+  o.observe = [&mod](double, const VecX& state, VecX& y) {
+    Vec2 x;
+    Mat3 K;
+    stochastic::recon_horizontal_point(state, x, K);
+    const Coef c = stochastic::recon_coefficients(mod, x, K);
+    y.resize(9 * static_cast<int>(c.size()));
+    for (std::size_t a = 0; a < c.size(); ++a) y.segment(9 * static_cast<int>(a), 9) = Eigen::Map<const VecX>(c[a].data(), 9);
+  };
+  const auto r = stochastic::run_ensemble(sys, *stochastic::make_scheme("rkmk"),
+                                          stochastic::recon_horizontal_state(x0, K0), o);
   std::vector<Coef> c;
-  c.push_back(stochastic::recon_coefficients(mod, x, K));
-  for (const auto& d : inc) {
-    stochastic::recon_horizontal_step(mod, x, K, d);
-    c.push_back(stochastic::recon_coefficients(mod, x, K));
+  c.push_back(stochastic::recon_coefficients(mod, x0, K0));
+  for (int s = 0; s < n; ++s) {
+    Coef cs;
+    for (std::size_t a = 0; a < cs.size(); ++a)
+      cs[a] = Eigen::Map<const Mat3>(VecX(r.sample_paths[0].row(s).segment(9 * static_cast<int>(a), 9).transpose()).data());
+    c.push_back(cs);
   }
   return c;
 }
@@ -188,24 +211,35 @@ Result check_mean_re(const Context& ctx) {
   const Mat3 ode = mean_ode(c1, h, 1.0), ode2 = mean_ode(c2, h / 2, 1.0);
   const Mat3 ode_ito = mean_ode(c1, h, 0.0), ode_flip = mean_ode(c1, h, -1.0);
   const long paths = ctx.quick ? 20000 : 200000;
-  std::array<Running, 9> mc1, dif;
-  for (long p = 0; p < paths; ++p) {
-    PathNormals rn(ctx.seed ^ 0x8E, static_cast<std::uint64_t>(p));
-    Mat3 g1 = Mat3::Identity(), g2 = Mat3::Identity();
-    const double sh = std::sqrt(h / 2);
-    double w[4];
-    for (int s = 0; s < n; ++s) {
-      rn.draw(static_cast<std::uint64_t>(s), w, 4);
-      std::array<double, 2> a{sh * w[0], sh * w[1]}, b{sh * w[2], sh * w[3]};
-      std::array<double, 2> ab{a[0] + b[0], a[1] + b[1]};
-      stochastic::recon_vertical_step(g1, c1[s], c1[s + 1], h, ab);
-      stochastic::recon_vertical_step(g2, c2[2 * s], c2[2 * s + 1], h / 2, a);
-      stochastic::recon_vertical_step(g2, c2[2 * s + 1], c2[2 * s + 2], h / 2, b);
-    }
-    for (int i = 0; i < 9; ++i) {
-      mc1[i].add(g2(i % 3, i / 3));
-      dif[i].add((g1 - ode)(i % 3, i / 3) - (g2 - ode2)(i % 3, i / 3));
-    }
+  // The vertical equation along the frozen path as a Lie System, run by
+  // rkmk (Lie–Heun: for coefficients that depend on t only it is the step
+  // g ← g exp(½(b₀+b₁)h + Σ½(a₀+a₁)ΔB), recon_vertical_step) on the grid
+  // h/2 and, on the same Brownian path, with coarsen 2 on the grid h.
+  const stochastic::System vert = stochastic::recon_vertical_system(c1, 0.0, h);
+  const auto rkmk = stochastic::make_scheme("rkmk");
+  const VecX I9 = Eigen::Map<const VecX>(Mat3::Identity().eval().data(), 9);
+  stochastic::EnsembleOptions o;
+  o.paths = paths;
+  o.steps = 2 * n;
+  o.t_end = t;
+  o.seed = ctx.seed ^ 0x8E;
+  o.threads = 0;
+  const auto obs = [&](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+    const Eigen::Map<const Mat3> g2(x[0].data()), g1(x[1].data());
+    const Mat3 d = (g1 - ode) - (g2 - ode2);
+    y.resize(18);
+    y << Eigen::Map<const VecX>(g2.eval().data(), 9), Eigen::Map<const VecX>(d.data(), 9);
+  };
+  const auto run = stochastic::run_coupled_ensemble({{vert, *rkmk, I9}, {vert, *rkmk, I9, 2}}, obs, 18, o);
+  const long lost = paths - static_cast<long>(run.survivors[0]);  // none can stop; a loss fails
+  struct Entry {
+    double mean, se_;
+    double se() const { return se_; }
+  };
+  std::array<Entry, 9> mc1, dif;
+  for (int i = 0; i < 9; ++i) {
+    mc1[i] = {lost == 0 ? run.mean(0, i) : std::nan(""), run.stderr_(0, i)};
+    dif[i] = {run.mean(0, 9 + i), run.stderr_(0, 9 + i)};
   }
   // The headline: the entry with the largest |E g − c| / tolerance, the
   // estimate at the half grid (h/2) against the ODE at h/2; the bias budget
@@ -244,7 +278,9 @@ Result check_mean_re(const Context& ctx) {
                      std::to_string(n) + " Heun steps, t = 1, seed " + std::to_string(ctx.seed ^ 0x4E) + "), " +
                      std::to_string(paths) + " Monte Carlo paths over the vertical noise B only (seed " +
                      std::to_string(ctx.seed ^ 0x8E) +
-                     "), Lie–exp steps on the grid and on its halving (coefficients interpolated linearly); "
+                     "), stochastic::recon_vertical_system under rkmk on run_coupled_ensemble: Lie–exp steps on "
+                     "the grid and on its halving (coefficients interpolated linearly), one Brownian path; " +
+                     std::to_string(lost) + " paths lost; "
                      "the ODE c' = c(b + ½Σa_α²) (derived from the Itô form of δg = g(b dt + a_α δB^α)) by "
                      "matrix exponentials on the same grids; k = 4 and the bias budget per entry from h vs h/2. "
                      "The printed ODE agrees (with ∇ the flat connection of R^{N²}, ∇_{L_*a}L_*a(e) = a²).";

@@ -8,7 +8,10 @@
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/reduction.hpp"
+#include "nhdiff/verify/budget.hpp"
+#include "nhdiff/verify/sampling.hpp"
 #include "sg_common.hpp"
 
 namespace nhdiff::verify::sg {
@@ -30,7 +33,6 @@ struct FlatBM {
 Result check_S_equiv(const Context& ctx) {
   std::vector<Sub> subs;
   std::mt19937_64 rng(ctx.seed);
-  std::normal_distribution<double> N01;
   // (1) e:S-equiv for Brownian motion in R^n with O(n) and ρ = id, and for
   // the frame-bundle operator of e:SL with the right O(d)-action (turned
   // left by inversion: G·(q, e) = (q, e G⁻¹), ρ(G) = G).
@@ -85,7 +87,7 @@ Result check_S_equiv(const Context& ctx) {
   for (int r = 0; r < 120; ++r) {
     const int n = 2 + r % 4;
     VecX x = geometry::random_vector(n, rng);
-    const double a = N01(rng), b = N01(rng), c = 0.5 + std::abs(N01(rng));
+    const double a = sampling::normal(rng), b = sampling::normal(rng), c = 0.5 + std::abs(sampling::normal(rng));
     auto f = [=](const auto& s) {
       using std::cos;
       return a * s * s + b * cos(c * s) + 0.3 * s * s * s * s;
@@ -135,46 +137,64 @@ Result check_S_equiv(const Context& ctx) {
     const double m4 = std::pow(r0, 4) + (2 * n + 4) * (r0 * r0 * t + n * t * t / 2);
     const long paths = ctx.quick ? 40000 : 400000;
     const int n_fine = 200;
-    const double h = t / n_fine, sh = std::sqrt(h);
-    Running p2, p4, b2, b4, c2, c4, d2, d4, w2;
-    for (long p = 0; p < paths; ++p) {
-      PathNormals rn(ctx.seed ^ 0xBE55, static_cast<std::uint64_t>(p));
-      double w[4];
-      rn.draw(1u << 30, w, 4);
-      VecX X(3);
-      X << r0 + std::sqrt(t) * w[0], std::sqrt(t) * w[1], std::sqrt(t) * w[2];
-      const double R2 = X.squaredNorm();
-      p2.add(R2);
-      p4.add(R2 * R2);
-      double Rf = r0, Rc = r0, Rw = r0;
-      for (int s = 0; s < n_fine; s += 2) {
-        rn.draw(static_cast<std::uint64_t>(s), w, 2);
-        Rf = stochastic::bessel_implicit_step(n, Rf, sh * w[0], h);
-        Rf = stochastic::bessel_implicit_step(n, Rf, sh * w[1], h);
-        Rc = stochastic::bessel_implicit_step(n, Rc, sh * (w[0] + w[1]), 2 * h);
-        Rw = stochastic::bessel_em_step(n, Rw, sh * w[0], h, -1.0);
-        Rw = stochastic::bessel_em_step(n, Rw, sh * w[1], h, -1.0);
-      }
-      b2.add(Rf * Rf);
-      b4.add(std::pow(Rf, 4));
-      c2.add(Rc * Rc);
-      c4.add(std::pow(Rc, 4));
-      d2.add(Rc * Rc - Rf * Rf);
-      d4.add(std::pow(Rc, 4) - std::pow(Rf, 4));
-      w2.add(Rw * Rw);
-    }
+    const double h = t / n_fine;
+    // Exact sampling of |x0 + W_t|: Brownian motion in R³, one exact
+    // Euler–Maruyama step of length t (additive noise), its own stream.
+    stochastic::EnsembleOptions oe;
+    oe.paths = paths;
+    oe.steps = 1;
+    oe.t_end = t;
+    oe.seed = ctx.seed ^ 0xBE56;
+    oe.threads = 0;
+    oe.observe_dim = 2;
+    oe.observe = [](double, const VecX& x, VecX& y) {
+      const double R2 = x.squaredNorm();
+      y.resize(2);
+      y << R2, R2 * R2;
+    };
+    VecX X0 = VecX::Zero(3);
+    X0(0) = r0;
+    const auto em = stochastic::make_scheme("euler-maruyama");
+    const auto ex = stochastic::run_ensemble(stochastic::flat_brownian_system(3), *em, X0, oe);
+    // The A_0-diffusion: drift-implicit Euler at h and 2h on one Brownian
+    // path (run_coupled_ensemble), with the sign-flipped alternative
+    // (explicit Euler–Maruyama, reflected at 0) as a third member.
+    const stochastic::System bes = stochastic::bessel_system(n);
+    const auto imp = stochastic::drift_implicit_euler(stochastic::bessel_implicit_solve(n));
+    const VecX R0 = VecX::Constant(1, r0);
+    stochastic::EnsembleOptions o;
+    o.paths = paths;
+    o.steps = n_fine;
+    o.t_end = t;
+    o.seed = ctx.seed ^ 0xBE55;
+    o.threads = 0;
+    const auto bobs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+      const double f2 = x[0](0) * x[0](0), c2 = x[1](0) * x[1](0);
+      y.resize(7);
+      y << f2, f2 * f2, c2, c2 * c2, c2 - f2, c2 * c2 - f2 * f2, x[2](0) * x[2](0);
+    };
+    // The alternative is a third member (it can stop only at R = 0 exactly,
+    // where its drift is infinite; any lost path fails the check below).
+    const stochastic::System flip = stochastic::bessel_system(n, -1.0, true);
+    const auto rb = stochastic::run_coupled_ensemble({{bes, *imp, R0}, {bes, *imp, R0, 2}, {flip, *em, R0}}, bobs, 7, o);
+    const long lost = paths - static_cast<long>(rb.survivors[0]);
     const double k = 4.0;
     std::string common = std::to_string(paths) + " paths, n = 3, r0 = 1, t = 0.5, seed " +
                          std::to_string(ctx.seed ^ 0xBE55);
-    subs.push_back(stat_sub("projected |x0+W_t|: E R^2", p2.mean, m2, p2.se(), k, 0.0, common + " (exact sampling)"));
-    subs.push_back(stat_sub("projected |x0+W_t|: E R^4", p4.mean, m4, p4.se(), k, 0.0, "same samples"));
-    const double bb2 = std::abs(d2.mean) + 3 * d2.se(), bb4 = std::abs(d4.mean) + 3 * d4.se();
-    subs.push_back(stat_sub("A_0-diffusion E R^2", b2.mean, m2, b2.se(), k, bb2,
+    subs.push_back(stat_sub("projected |x0+W_t|: E R^2", ex.mean(0, 0), m2, ex.stderr_(0, 0), k, 0.0,
+                            common + " (exact sampling: flat_brownian_system, one exact step, seed " +
+                                std::to_string(ctx.seed ^ 0xBE56) + ")"));
+    subs.push_back(stat_sub("projected |x0+W_t|: E R^4", ex.mean(0, 1), m4, ex.stderr_(0, 1), k, 0.0, "same samples"));
+    const double bb2 = std::abs(rb.mean(0, 4)) + 3 * rb.stderr_(0, 4), bb4 = std::abs(rb.mean(0, 5)) + 3 * rb.stderr_(0, 5);
+    const double b2 = lost == 0 ? rb.mean(0, 0) : std::nan("");
+    subs.push_back(stat_sub("A_0-diffusion E R^2", b2, m2, rb.stderr_(0, 0), k, bb2,
                             std::to_string(n_fine) + " drift-implicit Euler steps (h = " + fmt_num(h) +
-                                "), bias budget from the coupled run at 2h (" + fmt_num(c2.mean, 6) + ")"));
-    subs.push_back(stat_sub("A_0-diffusion E R^4", b4.mean, m4, b4.se(), k, bb4,
-                            "at 2h " + fmt_num(c4.mean, 6)));
-    subs.push_back(power_sub("power sign-flipped Bessel drift E R^2", w2.mean, m2, k * b2.se() + bb2, 3.0,
+                                ") of stochastic::bessel_system on run_coupled_ensemble, bias budget from the "
+                                "coupled coarsen-2 member (" + fmt_num(rb.mean(0, 2), 6) + "); " +
+                                std::to_string(lost) + " paths lost (the implicit step stays > 0, the reflected alternative finite; any loss fails)"));
+    subs.push_back(stat_sub("A_0-diffusion E R^4", rb.mean(0, 1), m4, rb.stderr_(0, 1), k, bb4,
+                            "at 2h " + fmt_num(rb.mean(0, 3), 6)));
+    subs.push_back(power_sub("power sign-flipped Bessel drift E R^2", rb.mean(0, 6), m2, k * rb.stderr_(0, 0) + bb2, 3.0,
                              "dR = dB − (n−1)/(2R)dt (explicit Euler–Maruyama, reflected at 0), same noise"));
   }
   return combine(subs, std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
@@ -185,7 +205,6 @@ Result check_S_equiv(const Context& ctx) {
 Result check_calogero(const Context& ctx) {
   std::vector<Sub> subs;
   std::mt19937_64 rng(ctx.seed);
-  std::normal_distribution<double> N01;
   // (1) e:S-equiv for Brownian motion on Herm(n) under conjugation, ρ = Ad_U
   // in the orthonormal basis (its matrix by AD of the linear map).
   auto eq = Extremum::max("e:S-equiv residual for Ad(U(n))");
@@ -194,8 +213,8 @@ Result check_calogero(const Context& ctx) {
     const int n = 2 + r % 3;
     stochastic::HermitianBasis B(n);
     // random unitary: exp(i K) with K Hermitian, via the real form
-    MatX Ar = MatX::NullaryExpr(n, n, [&]() { return N01(rng); });
-    MatX Ai = MatX::NullaryExpr(n, n, [&]() { return N01(rng); });
+    MatX Ar = sampling::normal_matrix(rng, n, n);
+    MatX Ai = sampling::normal_matrix(rng, n, n);
     Eigen::MatrixXcd Z(n, n);
     Z.real() = Ar;
     Z.imag() = Ai;
@@ -273,57 +292,73 @@ Result check_calogero(const Context& ctx) {
     const double t = 0.5;
     const long paths = ctx.quick ? 20000 : 100000;
     const int n_fine = ctx.quick ? 100 : 200;
-    const double h = t / n_fine, sh = std::sqrt(h);
     const double m2 = lam0.squaredNorm() + n * n * t;
-    Running mp2, mp4, ef2, ef4, ec2, ed2, ed4, ew2;
-    long stopped = 0;
-    std::vector<double> w(12);
-    for (long p = 0; p < paths; ++p) {
-      PathNormals rn(ctx.seed ^ 0xCA10, static_cast<std::uint64_t>(p));
-      rn.draw(1u << 30, w.data(), B.size());
-      VecX x = x0;
-      for (int a = 0; a < B.size(); ++a) x(a) += std::sqrt(t) * w[a];
-      VecX lm = B.eigenvalues(x);
-      mp2.add(lm.squaredNorm());
-      mp4.add(lm.array().pow(4).sum());
-      VecX lf = lam0, lc = lam0, lw = lam0;
-      for (int s = 0; s < n_fine; s += 2) {
-        rn.draw(static_cast<std::uint64_t>(s), w.data(), 6);
-        VecX d1(3), d2(3);
-        d1 << sh * w[0], sh * w[1], sh * w[2];
-        d2 << sh * w[3], sh * w[4], sh * w[5];
-        stochastic::calogero_implicit_step(lf, d1, h);
-        stochastic::calogero_implicit_step(lf, d2, h);
-        stochastic::calogero_implicit_step(lc, VecX(d1 + d2), 2 * h);
-        stochastic::calogero_em_step(lw, d1, h, -1.0);
-        stochastic::calogero_em_step(lw, d2, h, -1.0);
-      }
-      if (!lf.allFinite() || !lc.allFinite()) {
-        ++stopped;
-        continue;
-      }
-      ef2.add(lf.squaredNorm());
-      ef4.add(lf.array().pow(4).sum());
-      ec2.add(lc.squaredNorm());
-      ed2.add(lc.squaredNorm() - lf.squaredNorm());
-      ed4.add(lc.array().pow(4).sum() - lf.array().pow(4).sum());
-      if (lw.allFinite()) ew2.add(lw.squaredNorm());
-    }
     const double k = 4.0;
+    // Exact matrix Brownian motion H_t = H_0 + W_t on Herm(3) ≅ R⁹ (one
+    // exact Euler–Maruyama step), its own stream (independent of the
+    // eigenvalue paths below).
+    stochastic::EnsembleOptions oe;
+    oe.paths = paths;
+    oe.steps = 1;
+    oe.t_end = t;
+    oe.seed = ctx.seed ^ 0xCA11;
+    oe.threads = 0;
+    oe.observe_dim = 2;
+    oe.observe = [&B](double, const VecX& x, VecX& y) {
+      const VecX lm = B.eigenvalues(x);
+      y.resize(2);
+      y << lm.squaredNorm(), lm.array().pow(4).sum();
+    };
+    const auto em = stochastic::make_scheme("euler-maruyama");
+    const auto mp = stochastic::run_ensemble(stochastic::flat_brownian_system(B.size()), *em, x0, oe);
+    // The eigenvalue SDE: drift-implicit Euler at h and 2h on one path, and
+    // the sign-flipped alternative (explicit Euler–Maruyama).
+    const stochastic::System cm = stochastic::calogero_system(n);
+    const auto imp = stochastic::drift_implicit_euler(stochastic::calogero_implicit_solve());
+    stochastic::EnsembleOptions o;
+    o.paths = paths;
+    o.steps = n_fine;
+    o.t_end = t;
+    o.seed = ctx.seed ^ 0xCA10;
+    o.threads = 0;
+    const auto cobs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+      const double f2 = x[0].squaredNorm(), f4 = x[0].array().pow(4).sum();
+      const double c2 = x[1].squaredNorm(), c4 = x[1].array().pow(4).sum();
+      y.resize(7);
+      y << f2, f4, c2, c2 - f2, c4 - f4, f4 * f4, x[2].squaredNorm();
+    };
+    // The alternative is a third member on the same path.
+    const stochastic::System cmw = stochastic::calogero_system(n, -1.0);
+    const auto rc =
+        stochastic::run_coupled_ensemble({{cm, *imp, lam0}, {cm, *imp, lam0, 2}, {cmw, *em, lam0}}, cobs, 7, o);
+    // Stopped paths (a non-finite state in any member: the bound holds for
+    // the conditioning on any event) enter the budget:
+    // E f² ≤ survivors' mean + 4 se (f = Σλ²: its second moment is the
+    // observable f2² — here bounded through E(Σλ²)² ≤ n E Σλ⁴; f = Σλ⁴: the
+    // observable f4²).
+    const long stopped = paths - static_cast<long>(rc.survivors[0]);
+    const SurvivalBias drop2 = survival_bias(stopped, paths, n * (rc.mean(0, 1) + k * rc.stderr_(0, 1)), k);
+    const SurvivalBias drop4 = survival_bias(stopped, paths, rc.mean(0, 5) + k * rc.stderr_(0, 5), k);
     std::string common = std::to_string(paths) + " paths, n = 3, λ0 = (−1, 0.2, 1.3), t = 0.5, seed " +
                          std::to_string(ctx.seed ^ 0xCA10) +
                          "; normalisation: ⟨A, B⟩ = −tr(AB) on u(n) (= tr on Herm(n)), so E Σλ² grows by n²t "
                          "(for ⟨A,B⟩ = −c tr(AB): dλ = c^{-1/2}dB + c^{-1}Σdt/(λ_i−λ_j), growth n²t/c; the paper "
                          "fixes no normalisation)";
-    subs.push_back(stat_sub("matrix BM E Σλ²", mp2.mean, m2, mp2.se(), k, 0.0, common + " (exact sampling of H_t)"));
-    const double bb2 = std::abs(ed2.mean) + 3 * ed2.se(), bb4 = std::abs(ed4.mean) + 3 * ed4.se();
-    subs.push_back(stat_sub("eigenvalue SDE E Σλ²", ef2.mean, m2, ef2.se(), k, bb2,
-                            std::to_string(n_fine) + " drift-implicit Euler steps (ordering kept), bias budget from 2h (" +
-                                fmt_num(ec2.mean, 6) + "); " + std::to_string(stopped) + " paths stopped"));
-    const double se4 = std::sqrt(ef4.se() * ef4.se() + mp4.se() * mp4.se());
-    subs.push_back(stat_sub("eigenvalue SDE E Σλ⁴ vs matrix BM", ef4.mean, mp4.mean, se4, k, bb4,
-                            "two-sample comparison (independent noise), se combined"));
-    subs.push_back(power_sub("power sign-flipped repulsion E Σλ²", ew2.mean, m2, k * ef2.se() + bb2, 3.0,
+    subs.push_back(stat_sub("matrix BM E Σλ²", mp.mean(0, 0), m2, mp.stderr_(0, 0), k, 0.0,
+                            common + " (exact sampling of H_t: flat_brownian_system on R⁹, one exact step, seed " +
+                                std::to_string(ctx.seed ^ 0xCA11) + ")"));
+    const double bb2 = std::abs(rc.mean(0, 3)) + 3 * rc.stderr_(0, 3) + drop2.bound;
+    const double bb4 = std::abs(rc.mean(0, 4)) + 3 * rc.stderr_(0, 4) + drop4.bound;
+    subs.push_back(stat_sub("eigenvalue SDE E Σλ²", rc.mean(0, 0), m2, rc.stderr_(0, 0), k, bb2,
+                            std::to_string(n_fine) + " drift-implicit Euler steps (ordering kept) of "
+                            "stochastic::calogero_system on run_coupled_ensemble, bias budget from the coarsen-2 member (" +
+                                fmt_num(rc.mean(0, 2), 6) + "); " + std::to_string(stopped) + " paths stopped; " +
+                                drop2.text() + " with E(Σλ²)² ≤ 3·(survivors' E Σλ⁴ + 4 se)"));
+    const double se4 = std::sqrt(rc.stderr_(0, 1) * rc.stderr_(0, 1) + mp.stderr_(0, 1) * mp.stderr_(0, 1));
+    subs.push_back(stat_sub("eigenvalue SDE E Σλ⁴ vs matrix BM", rc.mean(0, 1), mp.mean(0, 1), se4, k, bb4,
+                            "two-sample comparison (independent noise), se combined; " + drop4.text() +
+                                " with E(Σλ⁴)² ≤ survivors' mean + 4 se"));
+    subs.push_back(power_sub("power sign-flipped repulsion E Σλ²", rc.mean(0, 6), m2, k * rc.stderr_(0, 0) + bb2, 3.0,
                              "dλ_i = dB_i − Σ dt/(λ_i − λ_j) (explicit Euler–Maruyama: attraction), same noise"));
   }
   return combine(subs, std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +

@@ -107,15 +107,15 @@ Result check_generator(const Context& ctx) {
   const double h = 0.01;
   const int n = 8;  // steps per h at level 0; level 1 halves them
   auto heun = make_scheme("euler-heun");
-  Philox rng(ctx.seed);
   std::ostringstream det;
   det << "identity: max rel |X0f+½ΣXiXif − (a_Ito·∇f+½ΣXiᵀ∇²fXi)| over 200 random systems/points/f "
          "= "
       << fmt(id_res) << " (tol " << id_tol << ", rounding). Monte Carlo: " << M
       << " paths per case, Euler–Heun with " << n << " steps on [0,h] (h=" << h
-      << ") and, on the bridge-refined same paths, " << n
-      << " steps on [0,h/2]; control variate ∇f(x)·B(x)W "
-      << "(mean exactly 0); seed " << ctx.seed
+      << ") and, on the same Brownian path, " << n
+      << " steps on [0,h/2] (run_coupled_ensemble: a fine member on the grid h/(2n), whose state at h/2 is "
+         "kept as a path integral, and a coarsen-2 member to h); control variate ∇f(x)·B(x)W "
+      << "(mean exactly 0); seed " << ctx.seed << " ^ (case + 1)"
       << "; estimate R = 2Q(h/2) − Q(h) (Richardson), bias budget |Q(h) − Q(h/2)| (measured), "
          "4-sigma rule, 3 cases.";
   auto worst_ratio = Extremum::max("|R - Af|/tolerance", -1);
@@ -143,43 +143,49 @@ Result check_generator(const Context& ctx) {
     const double f0 = f(x0);
     const VecX grad = ad::gradient(f, x0);
     MatX B0 = sde.noise(0.0, x0);
-    RunningStats st(2);
-    FiniteCheck y_check("Monte Carlo sample (Q(h/2), Q(h))");
-    VecX y(2);
-    for (int p = 0; p < M; ++p) {
-      BrownianPath path(rng, static_cast<std::uint64_t>(p) + 1000000ull * c, 2, 0.0, h, n);
-      path.refine();
-      VecX xh = solve_on_path(sys, *heun, {}, x0, path, 0, 0.0);
-      // level 1 to h/2 (first n of its 2n steps)
-      VecX xm = x0;
-      Workspace ws;
-      Increment inc;
-      VecX W = VecX::Zero(2);
-      const double dt = path.h(1);
-      for (int s = 0; s < n; ++s) {
-        path.increment(1, s, inc);
-        W += inc.dW;
-        heun->step(sys, {}, s * dt, dt, inc, xm, ws);
+    // Fine member: 2n steps of h/(2n) to h, its integral (W_s, X_{h/2},
+    // W_{h/2}) — W summed from the increments, the state and W frozen at
+    // the step that ends at h/2.  Coarse member: n steps of h/n to h.
+    CoupledMember fine{sys, *heun, x0}, coarse{sys, *heun, x0, 2};
+    const double half = 0.5 * h;
+    fine.integral_dim = 6;
+    fine.integral = [half](double t, double dt, const VecX&, const Increment& inc, const VecX& after,
+                           VecX& acc) {
+      acc.head(2) += inc.dW;
+      if (std::abs(t + dt - half) <= 1e-12 * half) {
+        acc.segment(2, 2) = after;
+        acc.segment(4, 2) = acc.head(2);
       }
-      const VecX Wh = path.total(0);
+    };
+    const auto obs = [&](double, const std::vector<VecX>& x, const std::vector<VecX>& a, VecX& y) {
+      const VecX xm = a[0].segment(2, 2), W = a[0].segment(4, 2), Wh = a[0].head(2);
+      y.resize(2);
       y(0) = (f(xm) - f0 - grad.dot(B0 * W)) / (0.5 * h);
-      y(1) = (f(xh) - f0 - grad.dot(B0 * Wh)) / h;
-      for (int i = 0; i < 2; ++i) y(i) = y_check.pass(y(i));
-      st.add(y);
-    }
-    const MatX C = st.covariance();
+      y(1) = (f(x[1]) - f0 - grad.dot(B0 * Wh)) / h;
+    };
+    EnsembleOptions o;
+    o.paths = M;
+    o.steps = 2 * n;
+    o.t_end = h;
+    o.seed = ctx.seed ^ static_cast<std::uint64_t>(c + 1);
+    o.threads = 0;
+    const EnsembleResult er = run_coupled_ensemble({fine, coarse}, obs, 2, o);
+    // A lost path (non-finite state or sample) fails the check.
+    const double lost = static_cast<double>(M - er.survivors[0]);
+    const VecX mean = er.mean.row(0).transpose() * (lost == 0 ? 1.0 : std::nan(""));
+    const MatX C = er.cov[0];
     // Richardson R = 2Q(h/2) − Q(h) removes the O(h) bias; its stderr from
     // the paired covariance; the budget |Q(h) − Q(h/2)| (the measured
     // first-order bias of Q(h/2)) bounds the O(h²) remainder generously.
-    const double est = 2 * st.mean()(0) - st.mean()(1);
+    const double est = 2 * mean(0) - mean(1);
     const double se = std::sqrt((4 * C(0, 0) - 4 * C(0, 1) + C(1, 1)) / M);
-    const double bias = std::abs(st.mean()(1) - st.mean()(0));
+    const double bias = std::abs(mean(1) - mean(0));
     const double tol = 4 * se + bias;
     const double ratio = std::abs(est - Af) / tol;
     const double power = std::abs(est - wrong) / tol;
     min_power.add(power);
     det << " Case " << c << ": Af=" << fmt(Af) << ", R=2Q(h/2)−Q(h)=" << fmt(est) << "±" << fmt(se)
-        << ", Q(h/2)=" << fmt(st.mean()(0)) << ", Q(h)=" << fmt(st.mean()(1)) << ", budget "
+        << ", Q(h/2)=" << fmt(mean(0)) << ", Q(h)=" << fmt(mean(1)) << ", budget "
         << fmt(bias) << ", Itô-reading " << fmt(wrong) << " (off by " << fmt(power)
         << " tolerances).";
     worst_ratio.add(ratio, c);
@@ -205,13 +211,11 @@ Result check_strat_ito(const Context& ctx) {
   const double T = 1.0;
   auto heun = make_scheme("euler-heun");
   auto em = make_scheme("euler-maruyama");
-  SchemeOptions raw;
-  raw.raw_drift = true;
-  Philox rng(ctx.seed);
   std::ostringstream det;
   det << M << " paths, T=" << T
       << ", Euler–Heun and Euler–Maruyama on the same Brownian paths with " << N
-      << " and (bridge-refined) " << 2 * N << " steps; seed " << ctx.seed
+      << " and " << 2 * N << " steps (run_coupled_ensemble: five members on one path, the " << N
+      << "-step ones with coarsen 2); seed " << ctx.seed << " ^ (direction + 1)"
       << ". D(h) = E[φ(X^Heun_T) − φ(X^EM_T)], φ = each coordinate; estimate 2D(h/2) − D(h) "
          "(Richardson; "
          "zero if the conversion is right), bias budget |D(h) − D(h/2)| (measured), 4-sigma rule. "
@@ -239,38 +243,43 @@ Result check_strat_ito(const Context& ctx) {
     // conversion happens inside the schemes: drift_for is the identity.
     // Unconverted alternative: the other scheme's drift read as-is.
     System wrong_sys = dir == 0 ? erase<false>(base, "S") : erase<false>(base, "I");
-    RunningStats st(6);  // D(h) x, y; D(h/2) x, y; Dwrong(h/2) x, y
-    FiniteCheck y_check("Monte Carlo sample (D(h), D(h/2), Dwrong(h/2))");
-    VecX y(6);
-    for (int p = 0; p < M; ++p) {
-      BrownianPath path(rng, static_cast<std::uint64_t>(p) + 1000000ull * dir, 2, 0.0, T, N);
-      path.refine();
-      VecX a0 = solve_on_path(strat_sys, *heun, raw, x0, path, 0, 0.0);
-      VecX b0 = solve_on_path(ito_sys, *em, raw, x0, path, 0, 0.0);
-      VecX a1 = solve_on_path(strat_sys, *heun, raw, x0, path, 1, 0.0);
-      VecX b1 = solve_on_path(ito_sys, *em, raw, x0, path, 1, 0.0);
-      VecX w1 = dir == 0 ? solve_on_path(wrong_sys, *em, raw, x0, path, 1, 0.0)
-                         : solve_on_path(wrong_sys, *heun, raw, x0, path, 1, 0.0);
-      y.segment(0, 2) = a0 - b0;
-      y.segment(2, 2) = a1 - b1;
-      y.segment(4, 2) = dir == 0 ? VecX(a1 - w1) : VecX(w1 - b1);
-      for (int i = 0; i < 6; ++i) y(i) = y_check.pass(y(i));
-      st.add(y);
-    }
-    const MatX C = st.covariance();
+    // Members: Heun and EM at h (coarsen 2) and at h/2, and the
+    // unconverted alternative at h/2; every drift read as written.
+    std::vector<CoupledMember> mem{{strat_sys, *heun, x0, 2},
+                                   {ito_sys, *em, x0, 2},
+                                   {strat_sys, *heun, x0},
+                                   {ito_sys, *em, x0},
+                                   {wrong_sys, dir == 0 ? *em : *heun, x0}};
+    for (auto& m : mem) m.scheme_options.raw_drift = true;
+    const auto obs = [dir](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+      y.resize(6);  // D(h) x, y; D(h/2) x, y; Dwrong(h/2) x, y
+      y.segment(0, 2) = x[0] - x[1];
+      y.segment(2, 2) = x[2] - x[3];
+      y.segment(4, 2) = dir == 0 ? VecX(x[2] - x[4]) : VecX(x[4] - x[3]);
+    };
+    EnsembleOptions o;
+    o.paths = M;
+    o.steps = 2 * N;
+    o.t_end = T;
+    o.seed = ctx.seed ^ static_cast<std::uint64_t>(dir + 1);
+    o.threads = 0;
+    const EnsembleResult er = run_coupled_ensemble(mem, obs, 6, o);
+    const double lost = static_cast<double>(M - er.survivors[0]);  // any loss fails the check
+    const VecX mean = er.mean.row(0).transpose() * (lost == 0 ? 1.0 : std::nan(""));
+    const MatX C = er.cov[0];
     auto dir_power = Extremum::max("power of the unconverted drift, per coordinate");
     for (int c = 0; c < 2; ++c) {
       // Richardson 2D(h/2) − D(h) with paired stderr; budget |D(h) − D(h/2)|.
-      const double est = 2 * st.mean()(2 + c) - st.mean()(c);
+      const double est = 2 * mean(2 + c) - mean(c);
       const double se = std::sqrt((4 * C(2 + c, 2 + c) - 4 * C(2 + c, c) + C(c, c)) / M);
-      const double bias = std::abs(st.mean()(c) - st.mean()(2 + c));
+      const double bias = std::abs(mean(c) - mean(2 + c));
       const double tol = 4 * se + bias;
-      const double wr = st.mean()(4 + c), wse = std::sqrt(C(4 + c, 4 + c) / M);
+      const double wr = mean(4 + c), wse = std::sqrt(C(4 + c, 4 + c) / M);
       const double power = std::abs(wr) / (tol + 4 * wse);
       dir_power.add(power);
       det << " " << (dir == 0 ? "S→Itô" : "Itô→S") << " coord " << c
-          << ": 2D(h/2)−D(h)=" << fmt(est) << "±" << fmt(se) << ", D(h/2)=" << fmt(st.mean()(2 + c))
-          << ", D(h)=" << fmt(st.mean()(c)) << ", budget " << fmt(bias) << "; unconverted "
+          << ": 2D(h/2)−D(h)=" << fmt(est) << "±" << fmt(se) << ", D(h/2)=" << fmt(mean(2 + c))
+          << ", D(h)=" << fmt(mean(c)) << ", budget " << fmt(bias) << "; unconverted "
           << fmt(wr) << "±" << fmt(wse) << " (" << fmt(power) << " tolerances).";
       const double ratio = std::abs(est) / tol;
       worst_ratio.add(ratio, 2 * dir + c);

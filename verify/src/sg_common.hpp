@@ -19,6 +19,9 @@ namespace nhdiff::verify::sg {
 
 /// Standard normals that are a pure function of (seed, path, step, slot):
 /// Philox4x64-10 keyed by (seed, path), counter (step, slot/4), Box–Muller.
+/// Left for e:re only (its strong study integrates the full and the
+/// reconstructed process with recon_*_step on one hand-drawn path; not yet
+/// moved onto the engine).  Every other claim runs its paths on the engine.
 class PathNormals {
  public:
   PathNormals(std::uint64_t seed, std::uint64_t path) : key_{{seed, path}} {}
