@@ -324,20 +324,19 @@ Result check_calogero(const Context& ctx) {
     const auto cobs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
       const double f2 = x[0].squaredNorm(), f4 = x[0].array().pow(4).sum();
       const double c2 = x[1].squaredNorm(), c4 = x[1].array().pow(4).sum();
-      y.resize(7);
-      y << f2, f4, c2, c2 - f2, c4 - f4, f4 * f4, x[2].squaredNorm();
+      y.resize(8);
+      y << f2, f4, c2, c2 - f2, c4 - f4, f4 * f4, x[2].squaredNorm(), f2 * f2;
     };
     // The alternative is a third member on the same path.
     const stochastic::System cmw = stochastic::calogero_system(n, -1.0);
     const auto rc =
-        stochastic::run_coupled_ensemble({{cm, *imp, lam0}, {cm, *imp, lam0, 2}, {cmw, *em, lam0}}, cobs, 7, o);
+        stochastic::run_coupled_ensemble({{cm, *imp, lam0}, {cm, *imp, lam0, 2}, {cmw, *em, lam0}}, cobs, 8, o);
     // Stopped paths (a non-finite state in any member: the bound holds for
     // the conditioning on any event) enter the budget:
-    // E f² ≤ survivors' mean + 4 se (f = Σλ²: its second moment is the
-    // observable f2² — here bounded through E(Σλ²)² ≤ n E Σλ⁴; f = Σλ⁴: the
-    // observable f4²).
+    // E f² ≤ survivors' mean of f² + 4 se (f = Σλ² and f = Σλ⁴; the
+    // stopped paths' f is not observed, so this is a proxy).
     const long stopped = paths - static_cast<long>(rc.survivors[0]);
-    const SurvivalBias drop2 = survival_bias(stopped, paths, n * (rc.mean(0, 1) + k * rc.stderr_(0, 1)), k);
+    const SurvivalBias drop2 = survival_bias(stopped, paths, rc.mean(0, 7) + k * rc.stderr_(0, 7), k);
     const SurvivalBias drop4 = survival_bias(stopped, paths, rc.mean(0, 5) + k * rc.stderr_(0, 5), k);
     std::string common = std::to_string(paths) + " paths, n = 3, λ0 = (−1, 0.2, 1.3), t = 0.5, seed " +
                          std::to_string(ctx.seed ^ 0xCA10) +
@@ -353,7 +352,7 @@ Result check_calogero(const Context& ctx) {
                             std::to_string(n_fine) + " drift-implicit Euler steps (ordering kept) of "
                             "stochastic::calogero_system on run_coupled_ensemble, bias budget from the coarsen-2 member (" +
                                 fmt_num(rc.mean(0, 2), 6) + "); " + std::to_string(stopped) + " paths stopped; " +
-                                drop2.text() + " with E(Σλ²)² ≤ 3·(survivors' E Σλ⁴ + 4 se)"));
+                                drop2.text() + " with E(Σλ²)² ≤ survivors' mean + 4 se"));
     const double se4 = std::sqrt(rc.stderr_(0, 1) * rc.stderr_(0, 1) + mp.stderr_(0, 1) * mp.stderr_(0, 1));
     subs.push_back(stat_sub("eigenvalue SDE E Σλ⁴ vs matrix BM", rc.mean(0, 1), mp.mean(0, 1), se4, k, bb4,
                             "two-sample comparison (independent noise), se combined; " + drop4.text() +
