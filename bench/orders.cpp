@@ -24,6 +24,14 @@
 //
 // Pass rule: the interval, widened by the pre-asymptotic allowance 0.15, must
 // contain the declared order, and its lower end must exceed declared − 0.5.
+// Every rule also caps the interval's width at 0.3: a wider interval would
+// contain both an order and that order ± 0.5 once widened by the allowance
+// (0.3 + 2 × 0.15 = 0.6 > 0.5), so it could not tell neighbouring orders
+// apart and shows nothing.  Quick mode uses 1000 paths for this reason: at
+// 300 paths the GBM intervals of euler-maruyama and srk15 were 0.36 and 0.43
+// wide (both rows would now fail); the bootstrap width scales as 1/√M, and
+// at 1000 paths they are 0.21 and 0.21, the widest of all rows (seed 1 of
+// the quick study; the full study's 3000 paths give ≈ 0.12).
 // Negative controls: Milstein on non-commutative noise (via the explicit
 // override) must show ½ and exclude 1; Euler–Heun fed an Itô drift
 // unconverted converges to the wrong limit: weak error slope ≈ 0.
@@ -54,6 +62,7 @@ using namespace nhdiff::stochastic;
 namespace {
 
 constexpr double kAllowance = 0.15;
+constexpr double kMaxWidth = 0.3;  // an interval wider than this shows nothing (see the pass rule)
 constexpr int kLevels = 5;
 
 struct Row {
@@ -77,6 +86,8 @@ double slope_of(const std::vector<double>& log2e) {
 }
 
 void judge(Row& r) {
+  // NaN-safe: a NaN end makes the width comparison false, and the row fails.
+  const bool narrow = r.hi - r.lo <= kMaxWidth;
   if (r.rule == "order") {
     r.pass = r.lo - kAllowance <= r.declared && r.declared <= r.hi + kAllowance &&
              r.lo > r.declared - 0.5;
@@ -84,6 +95,10 @@ void judge(Row& r) {
     r.pass = r.lo - kAllowance <= 0.5 && 0.5 <= r.hi + kAllowance && r.hi < 1.0;
   } else if (r.rule == "zero") {
     r.pass = r.lo - kAllowance <= 0.0 && 0.0 <= r.hi + kAllowance;
+  }
+  if (!narrow) {
+    r.pass = false;
+    r.note += (r.note.empty() ? "" : "; ") + std::string("interval wider than 0.3: shows nothing");
   }
 }
 
@@ -463,7 +478,7 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const int M = quick ? 300 : 3000;
+  const int M = quick ? 1000 : 3000;  // quick: narrow enough for the 0.3 width cap (pass rule)
   const int B = quick ? 4000 : 10000;
   std::vector<Row> rows;
 
@@ -580,7 +595,8 @@ int main(int argc, char** argv) {
         "error over 5 dyadic levels on the same Brownian paths.  Weak: exact expectations of the "
         "scheme (no sampling); the interval is the range of the last local slopes.  Pass: "
         "interval ± 0.15 (pre-asymptotic allowance) contains the declared order and its lower end "
-        "exceeds declared − 0.5; negative controls as marked.  Expected false-failure rate over "
+        "exceeds declared − 0.5; negative controls as marked; every interval must be at most 0.3 wide "
+        "(a wider one cannot separate neighbouring orders).  Expected false-failure rate over "
         "all pairs ≤ 1 % (10 Monte Carlo pairs × 0.1 %; weak pairs deterministic).\n\n"
      << "| scheme | noise class | problem | kind | declared | measured | interval | pass | notes "
         "|\n"
