@@ -30,7 +30,7 @@
 // apart and shows nothing.  Quick mode uses 1000 paths for this reason: at
 // 300 paths the GBM intervals of euler-maruyama and srk15 were 0.36 and 0.43
 // wide (both rows would now fail); the bootstrap width scales as 1/√M, and
-// at 1000 paths they are 0.21 and 0.21, the widest of all rows (seed 1 of
+// at 1000 paths they are 0.21 and 0.21, the widest of all rows (default seed of
 // the quick study; the full study's 3000 paths give ≈ 0.12).
 // Negative controls: Milstein on non-commutative noise (via the explicit
 // override) must show ½ and exclude 1; Euler–Heun fed an Itô drift
