@@ -124,16 +124,35 @@ Result check_re(const Context& ctx) {
                      ", the same Brownian path (W, B) summed onto grids h = 1/16..1/256, reference h = 1/2048."
                      " Both integrations are Heun/Lie–exp schemes of strong order ½ (non-commutative noise)." +
                      table;
-  // (1) at the finest level the two integrations agree within the scheme's
-  // measured strong error of the full process (factor 2 for the two
-  // independent discretisation errors);
-  subs.push_back(identity_sub("agreement at h = 1/256", d[L - 1], 2.0 * e[L - 1],
-                              "RMS|R − g·K| ≤ 2·RMS|R − R_ref| (the strong error of one integration)"));
-  // (2) the difference converges: fitted order ≥ 0.35 (declared ½ with a
-  // pre-asymptotic allowance 0.15);
-  subs.push_back(identity_sub("order of R − gK", 0.35, sd,
+  // (1) at the finest level the two integrations agree to what their
+  // discretisation predicts.  Each integration alone has strong order ½
+  // (RMS|R − R_ref| ∝ h^½: the Lévy areas of the non-commuting fields are not
+  // sampled), but both are driven by the same increments and the same
+  // Heun/Lie–exp treatment of the noise, so the Lévy-area error, which is
+  // what makes each one only order ½, is the same in both to leading order; what
+  // remains is a first-order difference d(h) = C h + O(h^{3/2}) (measured slope
+  // ≈ 1, sub-check (2)).  C is measured on the four coarser levels only
+  // (C_max = max_l d_l/h_l, l < L; the level tested does not enter), so the
+  // prediction at h_L is C_max h_L.  Tolerance 2 C_max h_L: the factor 2
+  // covers the next-order correction, a relative O(h^½) change of d/h that is
+  // seen as the ≈ 10 % spread of d_l/h_l over the coarse levels (0.31..0.34
+  // in quick mode, seed 20260101), with a margin of ×2 over it; the sampling
+  // variation of the RMS over the paths needs no extra room, because the
+  // levels are coupled (the same paths at every level) and it enters C_max
+  // and d_L alike.  (Before: 2·RMS|R − R_ref|, the strong error of one integration,
+  // ≈ 80× the residual.)
+  auto cmax = Extremum::max("d_l/h_l on the coarse levels");
+  for (int l = 0; l + 1 < L; ++l) cmax.add(d[l] * levels[l] / t);
+  const double predicted = double(cmax) * t / levels[L - 1];
+  subs.push_back(identity_sub("agreement at h = 1/256", d[L - 1], 2.0 * predicted,
+                              "RMS|R − g·K| ≤ 2·C_max·h with C_max = max d_l/h_l = " + fmt_num(double(cmax), 3) +
+                                  " on h = 1/16..1/128 (first-order prediction " + fmt_num(predicted, 3) +
+                                  "; the strong error of one integration is " + fmt_num(e[L - 1], 3) + ")"));
+  // (2) the difference converges at first order, the premise of (1): fitted
+  // order ≥ 0.85 (1 with the pre-asymptotic allowance 0.15 of the orders study);
+  subs.push_back(identity_sub("order of R − gK", 0.85, sd,
                               "fitted slope " + fmt_num(sd) + " (strong error slope of R: " + fmt_num(se_) +
-                                  "); must be ≥ 0.35"));
+                                  "); must be ≥ 0.85 (first order)"));
   // (3) power: the wrong order K·g does not converge.
   subs.push_back(power_sub("power wrong order x^h·g", w[L - 1], 0.0, d[L - 1], 10.0,
                            "RMS|R − K·g| at h = 1/256 (slope " + fmt_num(sw) + ") stays O(1)"));
