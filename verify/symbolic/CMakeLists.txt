@@ -9,7 +9,7 @@
 # not have SymPy).
 # NHDIFF_SYMPY_PYTHON is resolved in the top-level CMakeLists.txt (so that
 # examples/ sees the same interpreter).
-set(_anchors robot_chaplygin snakeboard_constraints wheels_mean user_system)
+set(_anchors robot_chaplygin snakeboard_constraints wheels_mean user_system nh_particle_torus)
 foreach(_a IN LISTS _anchors)
   if(NHDIFF_SYMPY_PYTHON)
     add_test(NAME symbolic:${_a}

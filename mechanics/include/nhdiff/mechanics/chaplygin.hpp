@@ -18,6 +18,9 @@
 //
 // Conventions (CLAIMS.md): Curv^A(X, Y) = −A([hor X, hor Y]); Ω = −dθ;
 // i_X Ω = dH, i.e. Wᵀ X = dH for the matrix W_ab = Ω(e_a, e_b).
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <sstream>
 #include <vector>
 
@@ -348,24 +351,41 @@ MatX beta_exterior_derivative(const Sys& sys, const VecX& f0, const VecX& x) {
 }
 
 /// Gauss–Legendre nodes/weights on [0, 1] (20 points: exact for polynomials
-/// of degree 39; β is analytic, so the rule is accurate to rounding on the
-/// O(1) segments used here).
+/// of degree 39).
 void gauss_legendre_01(int npts, std::vector<double>& t, std::vector<double>& w);
 
 /// Potential F(x) = ∫_0^1 β(x0 + s(x − x0))·(x − x0) ds along the straight
 /// coordinate segment (line integration from the base point x0).  On a
 /// torus this is the potential on the universal cover; it is periodic when
 /// the periods vanish.
+///
+/// Composite rule: the segment is cut into pieces of coordinate length ≤ 1
+/// (max norm), each integrated with npts-point Gauss–Legendre.  For β
+/// analytic in a strip |Im| < δ around the segment, the error of an n-point
+/// rule on a piece of length ℓ decays like ρ^{−2n}, ρ = a + √(a² + 1),
+/// a = 2δ/ℓ.  A single rule on a long segment is not enough: for the particle
+/// ż = 1.5 sin(y) ẋ (β has poles at Im y = ±asinh(1/1.5) = ±0.63) one 20-point
+/// rule on [0, 6.2] is off by ≈ 1e-3 (ρ ≈ 1.3); with ℓ ≤ 1, ρ ≥ 3.4 and
+/// ρ^{−40} ≈ 1e-21.
 template <class S, class BetaFn>
 S line_integral_potential(const BetaFn& beta, const VecX& x0, const Vec<S>& x, int npts = 20) {
   std::vector<double> t, w;
   gauss_legendre_01(npts, t, w);
   Vec<S> d = x - detail::cast_vec<S>(x0);
-  S F(0.0);
-  for (size_t i = 0; i < t.size(); ++i) {
-    Vec<S> y = detail::cast_vec<S>(x0) + t[i] * d;
-    F += w[i] * beta(y).dot(d);
+  double len = 0.0;
+  for (int i = 0; i < d.size(); ++i) {
+    const double a = std::abs(ad::value(d(i)));
+    if (!(a <= len)) len = a;  // a NaN propagates into len (and the piece count below)
   }
+  if (!std::isfinite(len)) return S(std::numeric_limits<double>::quiet_NaN());
+  const int pieces = std::max(1, static_cast<int>(std::ceil(len)));
+  S F(0.0);
+  for (int p = 0; p < pieces; ++p)
+    for (size_t i = 0; i < t.size(); ++i) {
+      const double s = (p + t[i]) / pieces;
+      Vec<S> y = detail::cast_vec<S>(x0) + s * d;
+      F += (w[i] / pieces) * beta(y).dot(d);
+    }
   return F;
 }
 
