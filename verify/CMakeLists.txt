@@ -5,6 +5,19 @@ nhdiff_add_layer(verify
           src/claims_stochastic.cpp
           src/claims_stochastic_geometry.cpp src/claims_sg_frame.cpp src/claims_sg_group.cpp src/claims_sg_reduction.cpp src/claims_sg_reconstruction.cpp src/claims_kolmogorov.cpp src/claims_constrained.cpp src/claims_chaplygin_diffusion.cpp src/claims_robot_drift.cpp src/claims_wheels_mean.cpp src/claims_snakeboard.cpp src/report_snakeboard.cpp src/figures_snakeboard.cpp src/claims_mot_pg.cpp
   DEPENDS nhdiff::geometry nhdiff::stochastic nhdiff::mechanics nlohmann_json::nlohmann_json fmt::fmt)
+# Committed SymPy results that claims read (verify/src/symbolic_anchors.hpp):
+# embedded as string literals, the configure step re-runs when one changes.
+set(NHDIFF_EMBEDDED_ANCHORS nh_particle_torus)
+set(NHDIFF_ANCHOR_ENTRIES "")
+foreach(_a IN LISTS NHDIFF_EMBEDDED_ANCHORS)
+  set(_f ${CMAKE_CURRENT_SOURCE_DIR}/symbolic/out/${_a}.json)
+  file(READ ${_f} _json)
+  string(APPEND NHDIFF_ANCHOR_ENTRIES "      {\"${_a}\", R\"nhdiffjson(${_json})nhdiffjson\"},\n")
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${_f})
+endforeach()
+configure_file(src/symbolic_anchors.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/symbolic_anchors.cpp @ONLY)
+target_sources(nhdiff_verify PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/symbolic_anchors.cpp)
+target_include_directories(nhdiff_verify PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # gnuplot renders the report's figures (figures.hpp); found here, or on PATH
 # at run time, or named by $NHDIFF_GNUPLOT.  Without it the report still
 # writes the figures' data and scripts and says that it could not render them.
