@@ -5,23 +5,32 @@
 //  * the mechanics layer's reduction (μ0, the convention-free drift b, β, the
 //    preserved-measure verdict and the density N),
 //  * the Kolmogorov tools on T² (stationary density, current, entropy production).
-// Systems: the robot with l = 0 and l ≠ 0, the vertical rolling disk, and a
-// random Chaplygin system on T².
+// Systems: the robot with l = 0 and l ≠ 0, the vertical rolling disk, a
+// random Chaplygin system on T², and the non-holonomic particle ż = ε sin(y) ẋ
+// on T² × R (nh_particle.hpp with a = 0), which carries the measure-exists
+// branch where it is not trivial: β ≠ 0, b ≠ 0, N non-constant.  Its density
+// N, the normalisation Z = ∫N vol and the equilibrium of the sign-flipped
+// generator (−b) are derived in verify/symbolic/nh_particle_torus.py; the
+// claims read the committed JSON (embedded at configure time), not a formula.
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <numbers>
 #include <random>
 #include <sstream>
 
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/constrained_brownian.hpp"
+#include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
 #include "nhdiff/mechanics/measure.hpp"
+#include "nhdiff/mechanics/systems/nh_particle.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/stochastic/kolmogorov.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "symbolic_anchors.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -34,12 +43,12 @@ struct TorusTest {
   double a[3], ph[3];
   int k[3][2];
   static TorusTest sample(std::mt19937_64& rng) {
-    std::normal_distribution<double> N01;
     std::uniform_int_distribution<int> K(-2, 2);
     TorusTest t{};
     for (int r = 0; r < 3; ++r) {
-      t.a[r] = N01(rng);
-      t.ph[r] = N01(rng);
+      const VecX ap = geometry::random_vector(2, rng);  // standard normal amplitude and phase
+      t.a[r] = ap(0);
+      t.ph[r] = ap(1);
       t.k[r][0] = K(rng);
       t.k[r][1] = r == 0 ? 1 : K(rng);
     }
@@ -72,15 +81,17 @@ double base_generator(const ChaplyginModel& m, const F& f, const VecX& x) {
   return 0.5 * lap + 0.5 * m.drift(x).dot(df);
 }
 
-/// The base diffusion of a model as a torus diffusion for the Kolmogorov tools.
-stochastic::TorusDiffusion torus_diffusion(const ChaplyginModel& m) {
+/// The base diffusion of a model as a torus diffusion for the Kolmogorov tools;
+/// drift_sign = −1 gives the generator ½Δ^{μ0} − ½b (the sign-flipped
+/// alternative).
+stochastic::TorusDiffusion torus_diffusion(const ChaplyginModel& m, double drift_sign = 1.0) {
   stochastic::TorusDiffusion d;
   d.metric = [&m](const VecX& x) { return m.reduced_metric_base(x); };
-  d.drift = [&m](const VecX& x) { return m.drift(x); };
-  d.ito_drift = [&m](const VecX& x) {
+  d.drift = [&m, drift_sign](const VecX& x) { return VecX(drift_sign * m.drift(x)); };
+  d.ito_drift = [&m, drift_sign](const VecX& x) {
     MatX mi = m.reduced_metric_base(x).inverse();
     Tensor3<double> G = m.christoffel_base(x);
-    VecX c = 0.5 * m.drift(x);
+    VecX c = 0.5 * drift_sign * m.drift(x);
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j)
         for (int k = 0; k < 2; ++k) c(i) -= 0.5 * mi(j, k) * G(i, j, k);
@@ -94,6 +105,49 @@ stochastic::TorusDiffusion torus_diffusion(const ChaplyginModel& m) {
     return out;
   };
   return d;
+}
+
+/// The committed SymPy results for the particle ż = ε sin(y) ẋ on T²
+/// (verify/symbolic/out/nh_particle_torus.json, first parameter set).
+struct ParticleAnchor {
+  double eps = 0, Z = 0, Z_flip = 0;
+  std::vector<VecX> points;
+  std::vector<VecX> b;
+  std::vector<double> log_density, phi, phi_flip, current_minus_b;
+  double flip_ratio_lo = 0, flip_ratio_hi = 0;
+};
+
+const ParticleAnchor& particle_anchor() {
+  static const ParticleAnchor a = [] {
+    const auto j = nlohmann::json::parse(symbolic_anchor_json("nh_particle_torus"));
+    const auto& ps = j.at("numbers").at("param_sets").at(0);
+    ParticleAnchor r;
+    r.eps = ps.at("params").at("eps").get<double>();
+    r.Z = ps.at("Z").get<double>();
+    r.Z_flip = ps.at("Z_flip").get<double>();
+    for (const auto& pt : ps.at("points")) {
+      VecX x(2);
+      x << pt.at(0).get<double>(), pt.at(1).get<double>();
+      r.points.push_back(x);
+    }
+    for (const auto& v : ps.at("b")) {
+      VecX x(2);
+      x << v.at(0).get<double>(), v.at(1).get<double>();
+      r.b.push_back(x);
+    }
+    r.log_density = ps.at("log_density").get<std::vector<double>>();
+    r.phi = ps.at("phi").get<std::vector<double>>();
+    r.phi_flip = ps.at("phi_flip").get<std::vector<double>>();
+    r.current_minus_b = ps.at("current_of_phi_under_minus_b").get<std::vector<double>>();
+    r.flip_ratio_lo = ps.at("flip_ratio_minus_one_range").at(0).get<double>();
+    r.flip_ratio_hi = ps.at("flip_ratio_minus_one_range").at(1).get<double>();
+    const std::size_t n = r.points.size();
+    if (n == 0 || r.b.size() != n || r.log_density.size() != n || r.phi.size() != n || r.phi_flip.size() != n ||
+        r.current_minus_b.size() != n)
+      throw std::runtime_error("nh_particle_torus anchor: point lists of different lengths");
+    return r;
+  }();
+  return a;
 }
 
 struct Named {
@@ -121,7 +175,6 @@ void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& r
   SystemMetric<Sys> g{sys};
   ConnectionForms<Sys> alpha{sys};
   std::uniform_real_distribution<double> ang(0, kTwoPi);
-  std::normal_distribution<double> N01;
   for (int t = 0; t < npts; ++t) {
     TorusTest f = TorusTest::sample(rng);
     auto fQ = [&](const auto& q) {
@@ -135,7 +188,8 @@ void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& r
     for (int fib = 0; fib < 2; ++fib) {  // two points of the fibre over x
       VecX q(n);
       q.head(2) = x;
-      for (int i = 2; i < n; ++i) q(i) = N01(rng);
+      const VecX w = geometry::random_vector(n, rng);  // fibre coordinates: standard normal
+      for (int i = 2; i < n; ++i) q(i) = w(i);
       MatX u = orthonormal_frame_field(g, q, MatX::Identity(n, n));
       const double AQ = constrained_generator_hessian(g, alpha, fQ, q, u);
       res.add(std::abs(AQ - AM) / (1 + std::abs(AM)));
@@ -233,6 +287,148 @@ BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
   return bf;
 }
 
+// ---- the particle on T²: the measure-exists branch with b ≠ 0 ------------
+// Against the SymPy anchor (the derivation does not use the library): the
+// library's drift and log N at the anchor's points, the Kolmogorov solver's
+// equilibrium φ (Fourier–Galerkin, K = 16 and K = 20) against φ = N/Z, and
+// the sign-flipped generator ½Δ^{μ0} − ½b, whose equilibrium the anchor gives
+// as N^{-1}/Z_flip (−b = grad log N^{-1} is again a gradient).
+struct ParticleFacts {
+  double eps = 0;
+  bool preserved = false;
+  double b_max = 0;        // max |b| at the points (b ≠ 0)
+  double drift_err = 0;    // max |b_lib − b_anchor|
+  double logN_err = 0;     // max |log N_lib − log N_anchor|
+  double Z_err = 0;        // |Z_lib/Z_anchor − 1|, Z_lib by the 40² trapezoid rule
+  double phi_err = 0;      // max |φ_K=20/φ_anchor − 1|
+  double conv = 0;         // max |φ_16 − φ_20|/φ_20 at the points (grid convergence)
+  double flip_err = 0;     // max |φ^−_20/φ^−_anchor − 1|
+  double flip_conv = 0;    // max |φ^−_16 − φ^−_20|/φ^−_20
+  double flip_gap = 0;     // max |φ^−_20/φ_anchor − 1| (power: the flipped equilibrium is not N/Z)
+  double flip_gap_anchor = 0;  // the same gap from the anchor's numbers
+  double flip_ep = 0, flip_current = 0;  // of the flipped solver's equilibrium (zero: gradient drift)
+  double claimed_current = 0;  // max |J|_μ0/max φ of φ = N/Z under −b (anchor)
+  double claimed_ep = 0;       // ½∫|−b − grad log φ|² φ vol with φ = N/Z under −b
+  double zero = 0, flip_zero = 0;  // zero levels: 10 × grid convergence + 1e-10
+  double sym_defect = 0, ep = 0, current = 0;  // of the +b generator w.r.t. the solver's φ (K = 20)
+};
+
+ParticleFacts compute_particle_facts() {
+  const ParticleAnchor& an = particle_anchor();
+  ParticleFacts pf;
+  pf.eps = an.eps;
+  auto m = make_nh_particle_model(0.0, an.eps);
+  pf.preserved = measure_verdict(*m, BaseTopology::torus(2), {}).preserved_measure;
+  const VecX x0 = VecX::Zero(2);
+  auto bmax = Extremum::max("|b| (particle)"), derr = Extremum::max("|b - b_anchor|"),
+       lerr = Extremum::max("|log N - log N_anchor|");
+  for (std::size_t i = 0; i < an.points.size(); ++i) {
+    const VecX b = m->drift(an.points[i]);
+    bmax.add(b.norm());
+    derr.add((b - an.b[i]).norm());
+    lerr.add(std::abs(m->potential(an.points[i], x0) - an.log_density[i]));
+  }
+  pf.b_max = bmax;
+  pf.drift_err = derr;
+  pf.logN_err = lerr;
+  const int quad = 40;
+  const double Zlib = stochastic::torus_integral(
+      [&](const VecX& y) { return std::exp(m->potential(y, x0)) * std::sqrt(m->reduced_metric_base(y).determinant()); },
+      quad);
+  pf.Z_err = std::abs(Zlib / an.Z - 1);
+  auto dp = torus_diffusion(*m), dm = torus_diffusion(*m, -1.0);
+  stochastic::TorusStationary p16(dp, 16), p20(dp, 20), m16(dm, 16), m20(dm, 20);
+  auto perr = Extremum::max("|phi/phi_anchor - 1|"), conv = Extremum::max("|phi_16 - phi_20|/phi_20"),
+       ferr = Extremum::max("|phi-/phi-_anchor - 1|"), fconv = Extremum::max("|phi-_16 - phi-_20|/phi-_20"),
+       gap = Extremum::max("|phi-/phi_anchor - 1|"), gapa = Extremum::max("|phi-_anchor/phi_anchor - 1|"),
+       ccur = Extremum::max("|J| of N/Z under -b");
+  auto phimax = Extremum::max("phi_anchor");
+  for (std::size_t i = 0; i < an.points.size(); ++i) {
+    const VecX& x = an.points[i];
+    const double a20 = p20.density(x), a16 = p16.density(x), f20 = m20.density(x), f16 = m16.density(x);
+    perr.add(std::abs(a20 / an.phi[i] - 1));
+    conv.add(std::abs(a16 - a20) / a20);
+    ferr.add(std::abs(f20 / an.phi_flip[i] - 1));
+    fconv.add(std::abs(f16 - f20) / f20);
+    gap.add(std::abs(f20 / an.phi[i] - 1));
+    gapa.add(std::abs(an.phi_flip[i] / an.phi[i] - 1));
+    ccur.add(an.current_minus_b[i]);
+    phimax.add(an.phi[i]);
+  }
+  pf.phi_err = perr;
+  pf.conv = conv;
+  pf.flip_err = ferr;
+  pf.flip_conv = fconv;
+  pf.flip_gap = gap;
+  pf.flip_gap_anchor = gapa;
+  pf.flip_ep = m20.entropy_production(quad);
+  pf.flip_current = m20.max_current(20);
+  pf.claimed_current = double(ccur) / double(phimax);
+  // With φ = N/Z, grad log φ = μ0^{-1} d log N = μ0^{-1}β = b (F = ∫β, lem:b), so
+  // under −b the integrand is |−2b|²_μ0 φ: e_p = 2 ∫ |b|²_μ0 N/Z vol.
+  pf.claimed_ep = 0.5 * stochastic::torus_integral(
+                            [&](const VecX& y) {
+                              const MatX mu0 = m->reduced_metric_base(y);
+                              const VecX v = -m->drift(y) - mu0.ldlt().solve(m->beta(y));
+                              return v.dot(mu0 * v) * std::exp(m->potential(y, x0)) / an.Z *
+                                     std::sqrt(mu0.determinant());
+                            },
+                            quad);
+  pf.zero = 10 * pf.conv + 1e-10;
+  pf.flip_zero = 10 * pf.flip_conv + 1e-10;
+  // Reversibility of the +b generator w.r.t. the solver's equilibrium (the
+  // same quantities as BaseFacts, with test functions from a fixed seed: the
+  // facts are computed once for both claims).
+  std::mt19937_64 rng(8);
+  TorusTest f = TorusTest::sample(rng), h = TorusTest::sample(rng);
+  for (int r = 0; r < 3; ++r) {
+    h.k[r][0] = f.k[r][0];
+    h.k[r][1] = f.k[r][1];
+  }
+  pf.sym_defect = p20.symmetry_defect([&](const VecX& y) { return f(y); },
+                                      [&](const VecX& y) { return base_generator(*m, f, y); },
+                                      [&](const VecX& y) { return h(y); },
+                                      [&](const VecX& y) { return base_generator(*m, h, y); }, quad);
+  pf.ep = p20.entropy_production(quad);
+  pf.current = p20.max_current(20);
+  return pf;
+}
+
+/// Deterministic (no seed enters): computed once, shared by thm:chap-diff and
+/// thm:main (thread-safe static initialisation).
+const ParticleFacts& particle_facts() {
+  static const ParticleFacts pf = compute_particle_facts();
+  return pf;
+}
+
+std::string describe(const ParticleFacts& p) {
+  std::ostringstream os;
+  os << "; particle ż = ε sin(y) ẋ on T² × R (ε = " << p.eps
+     << ", SymPy anchor verify/symbolic/nh_particle_torus.py, out/nh_particle_torus.json): measure verdict on the "
+        "torus topology "
+     << (p.preserved ? "preserved" : "NONE") << ", max|b| " << p.b_max << " (b ≠ 0); library vs anchor: |Δb| "
+     << p.drift_err << ", |Δlog N| " << p.logN_err << ", |Z/Z_anchor − 1| " << p.Z_err
+     << "; Kolmogorov solver (K = 20) vs φ = N/Z of the anchor: max rel " << p.phi_err << " (grid convergence K=16→20 "
+     << p.conv << ", zero level " << p.zero << "), symmetry defect " << p.sym_defect << ", e_p " << p.ep
+     << ", max|J| " << p.current << "; sign-flipped power alternative ½Δ^{μ0} − ½b: the solver's "
+        "equilibrium matches the anchor's N^{-1}/Z_flip to "
+     << p.flip_err << " (zero level " << p.flip_zero << ") and differs from N/Z by up to " << p.flip_gap
+     << " (anchor: " << p.flip_gap_anchor << " at these points); N vol under −b has current max|J|/max φ "
+     << p.claimed_current << " and e_p " << p.claimed_ep << ", whereas the flipped generator's own equilibrium has "
+     << "e_p " << p.flip_ep << ", max|J| " << p.flip_current << " (−b = grad log N^{-1} is a gradient too: the flip "
+        "is caught by the density, not by J or e_p)";
+  return os.str();
+}
+
+// Tolerances of the particle's anchor comparisons: b by AD of O(1)
+// trigonometric data against exact values (17 digits) — 1e-12; log N by the
+// library's Gauss–Legendre line integral of the analytic β from 0 — 1e-10
+// (measured ≈ 1e-15); Z by the 40² periodic trapezoid rule of an analytic
+// integrand (spectral) — 1e-10.
+bool particle_anchor_ok(const ParticleFacts& p) {
+  return p.preserved && p.b_max > 0.1 && p.drift_err <= 1e-12 && p.logN_err <= 1e-10 && p.Z_err <= 1e-10;
+}
+
 std::string describe(const std::vector<BaseFacts>& v) {
   std::ostringstream os;
   for (const auto& b : v)
@@ -267,13 +463,25 @@ Result check_chap_diff(const Context& ctx) {
       ok = ok && b.sym_defect > 100 * z;
     }
   }
+  // The particle on T² (b ≠ 0) against its SymPy anchor: φ = N/Z within the
+  // solver's zero level, and the sign-flipped alternative rejected (its
+  // equilibrium, itself matched to the anchor's N^{-1}/Z_flip, differs from
+  // N/Z by more than 100× the zero level).
+  const ParticleFacts& pf = particle_facts();
+  residual.add(pf.phi_err);
+  residual.add(pf.flip_err);
+  residual.add(pf.sym_defect);
+  tol.add(pf.zero);
+  tol.add(pf.flip_zero);
+  const bool particle_ok = particle_anchor_ok(pf) && pf.phi_err <= pf.zero && pf.flip_err <= pf.flip_zero &&
+                           pf.sym_defect <= pf.zero && pf.flip_gap > 100 * pf.zero;
   std::ostringstream os;
   os << "Chaplygin diffusions on T², Galerkin K=16 (vs 20), 40² quadrature, seed " << ctx.seed
      << ": preserved measure ⇔ A^M symmetric w.r.t. its equilibrium, and then the equilibrium "
         "is N vol/∫N"
-     << describe(facts);
+     << describe(facts) << describe(pf);
   Result r = identity_result(residual, tol, os.str());
-  if (!ok || !seen_yes || !seen_no) r.verdict = Verdict::failed;
+  if (!ok || !seen_yes || !seen_no || !particle_ok) r.verdict = Verdict::failed;
   return r;
 }
 
@@ -298,12 +506,25 @@ Result check_main(const Context& ctx) {
     ok = ok && (b.preserved == reversible) && (b.preserved == zero_ep);
     if (!b.preserved) ok = ok && b.ep > 100 * z && b.current > 100 * z;
   }
+  // The particle on T² (b ≠ 0): J = 0, e_p = 0 and the symmetry of A w.r.t.
+  // the solver's equilibrium, which is the anchor's N/Z; power: under −b the
+  // claimed N vol carries a current and entropy production far above the
+  // zero level (the anchor's closed-form current and 2∫|b|²φ vol).
+  const ParticleFacts& pf = particle_facts();
+  residual.add(pf.phi_err);
+  residual.add(pf.current);
+  residual.add(std::abs(pf.ep));
+  residual.add(pf.sym_defect);
+  tol.add(pf.zero);
+  const bool particle_ok = particle_anchor_ok(pf) && pf.phi_err <= pf.zero && pf.current <= pf.zero &&
+                           std::abs(pf.ep) <= pf.zero && pf.sym_defect <= pf.zero &&
+                           pf.claimed_current > 100 * pf.zero && pf.claimed_ep > 100 * pf.zero;
   std::ostringstream os;
   os << "compact base T², Galerkin K=16 (vs 20), seed " << ctx.seed
      << ": preserved measure ⇔ reversible (J = 0, symmetric) ⇔ e_p = 0, equilibrium N vol/∫N"
-     << describe(facts);
+     << describe(facts) << describe(pf);
   Result r = identity_result(residual, tol, os.str());
-  if (!ok) r.verdict = Verdict::failed;
+  if (!ok || !particle_ok) r.verdict = Verdict::failed;
   return r;
 }
 
