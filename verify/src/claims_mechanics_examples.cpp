@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/nh_model.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
@@ -104,11 +105,162 @@ Result check_sb_cbm(const Context& ctx) {
   return identity_result(res, 1e-12, os.str(), /*corrected=*/res_span_printed > 1e-6);
 }
 
-/// Uniform random unit quaternion.
+/// Uniform random unit quaternion (normalised standard-normal 4-vector).
 Eigen::Quaterniond rand_quat(std::mt19937_64& rng) {
-  std::normal_distribution<double> N(0, 1);
-  Eigen::Quaterniond q(N(rng), N(rng), N(rng), N(rng));
+  const VecX v = geometry::random_vector(4, rng);
+  Eigen::Quaterniond q(v(0), v(1), v(2), v(3));
   return q.normalized();
+}
+
+// ---- ex:chaplygin-ball, the diffusion half ------------------------------
+// The base diffusion A = ½Δ^{μ0} + ½b on SO(3) (e:AM) is symmetric in
+// L²(N vol_{μ0}) with N Chaplygin's density ρ(γ) = (1 − D⟨γ,(I + D)^{-1}γ⟩)^{-1/2}
+// (the reference formula above, written independently of β): for smooth f, g,
+//   ∫ (Af) g N vol = −½ ∫ ⟨df, dg⟩_{μ0} N vol + ½ ∫ g (b − grad log N)·df N vol,
+// so ⟨Af, g⟩_N = ⟨f, Ag⟩_N for all f, g iff b = grad_{μ0} log N.  Checked
+// (a) pointwise: b (the convention-free drift of e:AM) against μ0^{-1} d log ρ
+//     by AD through γ = R(φ)ᵀe3 in the Gibbs charts;
+// (b) in integral form by a product rule for the Haar measure in ZYZ Euler
+//     angles R = Rz(α) Ry(θ) Rz(ψ): periodic trapezoid rule in α, ψ and
+//     Gauss–Legendre in cos θ (dHaar ∝ dα d(cos θ) dψ), at two resolutions;
+//     vol_{μ0} = (√det μ0 / |det E|) dHaar in a chart.
+struct BallQuadPoint {
+  double w;                    // Haar weight × √det μ0/|det E| × ρ
+  double w_flat;               // the same without ρ (the N = 1 alternative)
+  std::vector<double> f, lap, bdf;  // per test function: f, Δ^{μ0} f, b·df
+};
+
+/// f_k(R) = u_kᵀ R v_k + c_k (s_kᵀ R t_k)²: smooth, not band-limited to one
+/// degree, with random directions.
+struct BallTest {
+  Eigen::Vector3d u, v, s, t;
+  double c;
+  template <class S>
+  S operator()(const Mat<S>& R) const {
+    S a(0.0), b(0.0);
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        a += u(i) * R(i, j) * v(j);
+        b += s(i) * R(i, j) * t(j);
+      }
+    return a + c * b * b;
+  }
+};
+
+BallQuadPoint ball_point(const ChaplyginBallParams& p, const Eigen::Quaterniond& q, double haar_w,
+                         const std::vector<BallTest>& tests, Extremum& drift_res, Extremum& drift_scale) {
+  const double D = p.m * p.r * p.r;
+  const Eigen::Matrix3d Ainv = (p.inertia() + D * Eigen::Matrix3d::Identity()).inverse();
+  const Eigen::Quaterniond c = atlas_centre(q);
+  auto mc = make_chaplygin_ball_model(p, c);
+  const VecX phi = gibbs_coordinates(c, q);
+  const MatX mu0 = mc->reduced_metric_base(phi), mi = mu0.inverse();
+  const Tensor3<double> G = mc->christoffel_base(phi);
+  const VecX b = mc->drift(phi);
+  // (a) b against μ0^{-1} d log ρ
+  const VecX dlogrho = ad::gradient(
+      [&](const auto& y) {
+        using T = typename std::decay_t<decltype(y)>::Scalar;
+        using std::log;
+        Mat<T> R = ball_rotation<T>(c, y);
+        Vec<T> gam(3);
+        for (int i = 0; i < 3; ++i) gam(i) = R(2, i);  // γ = Rᵀ e3
+        T qf(0.0);
+        for (int i = 0; i < 3; ++i)
+          for (int j = 0; j < 3; ++j) qf += gam(i) * Ainv(i, j) * gam(j);
+        return T(-0.5 * log(1.0 - D * qf));
+      },
+      phi);
+  drift_res.add((b - mi * dlogrho).norm());
+  drift_scale.add(b.norm());
+  const MatX E = ball_body_jacobian<double>(c, phi);
+  Eigen::Matrix3d R = Eigen::Matrix3d(ball_rotation<double>(c, phi));
+  const Eigen::Vector3d gamma = R.transpose() * Eigen::Vector3d(0, 0, 1);
+  const double rho = 1.0 / std::sqrt(1.0 - D * gamma.dot(Ainv * gamma));
+  BallQuadPoint pt;
+  pt.w_flat = haar_w * std::sqrt(mu0.determinant()) / std::abs(E.determinant());
+  pt.w = pt.w_flat * rho;
+  for (const auto& f : tests) {
+    auto fphi = [&](const auto& y) {
+      using T = typename std::decay_t<decltype(y)>::Scalar;
+      return f(ball_rotation<T>(c, y));
+    };
+    auto grad = [&](const auto& y) { return ad::gradient(fphi, y); };
+    const MatX H = ad::jacobian(grad, phi);
+    const VecX df = grad(phi);
+    double lap = 0;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) {
+        double h = H(i, j);
+        for (int k = 0; k < 3; ++k) h -= G(k, i, j) * df(k);
+        lap += mi(i, j) * h;
+      }
+    pt.f.push_back(fphi(phi));
+    pt.lap.push_back(lap);
+    pt.bdf.push_back(b.dot(df));
+  }
+  return pt;
+}
+
+/// Symmetry defects on the n-point product rule: for each pair (f, g) of
+/// test functions, |⟨Af, g⟩ − ⟨f, Ag⟩| / (‖Af‖‖g‖ + ‖f‖‖Ag‖) in L²(w),
+/// for the generator with drift sign s and weight N (flat: N = 1).
+struct BallSymmetry {
+  double defect = 0, defect_flip = 0, defect_flat = 0;
+  std::vector<double> s1, s2;  // normalised ⟨Af, g⟩, ⟨f, Ag⟩ per pair (correct generator)
+};
+
+BallSymmetry ball_symmetry(const ChaplyginBallParams& p, const std::vector<BallTest>& tests, int n,
+                           Extremum& drift_res, Extremum& drift_scale) {
+  std::vector<double> t, wt;
+  gauss_legendre_01(n, t, wt);
+  std::vector<BallQuadPoint> pts;
+  for (int ia = 0; ia < n; ++ia)
+    for (int ib = 0; ib < n; ++ib)
+      for (int ic = 0; ic < n; ++ic) {
+        const double al = 2 * M_PI * ia / n, ps = 2 * M_PI * ic / n, th = std::acos(2 * t[ib] - 1);
+        const Eigen::Quaterniond q = Eigen::AngleAxisd(al, Eigen::Vector3d::UnitZ()) *
+                                     Eigen::AngleAxisd(th, Eigen::Vector3d::UnitY()) *
+                                     Eigen::AngleAxisd(ps, Eigen::Vector3d::UnitZ());
+        pts.push_back(ball_point(p, q, wt[ib] / (n * n), tests, drift_res, drift_scale));
+      }
+  const int K = static_cast<int>(tests.size());
+  BallSymmetry out;
+  auto d0 = Extremum::max("symmetry defect"), d1 = Extremum::max("symmetry defect, -b"),
+       d2 = Extremum::max("symmetry defect, N = 1");
+  for (int a = 0; a < K; ++a)
+    for (int c = 0; c < K; ++c) {
+      if (a == c) continue;
+      for (int var = 0; var < 3; ++var) {
+        const double sgn = var == 1 ? -1.0 : 1.0;
+        double S1 = 0, S2 = 0, Af2 = 0, Ag2 = 0, f2 = 0, g2 = 0;
+        for (const auto& q : pts) {
+          const double w = var == 2 ? q.w_flat : q.w;
+          const double Af = 0.5 * (q.lap[a] + sgn * q.bdf[a]), Ag = 0.5 * (q.lap[c] + sgn * q.bdf[c]);
+          S1 += w * Af * q.f[c];
+          S2 += w * q.f[a] * Ag;
+          Af2 += w * Af * Af;
+          Ag2 += w * Ag * Ag;
+          f2 += w * q.f[a] * q.f[a];
+          g2 += w * q.f[c] * q.f[c];
+        }
+        const double scale = std::sqrt(Af2 * g2) + std::sqrt(f2 * Ag2);
+        const double def = std::abs(S1 - S2) / scale;
+        if (var == 0) {
+          d0.add(def);
+          out.s1.push_back(S1 / scale);
+          out.s2.push_back(S2 / scale);
+        } else if (var == 1) {
+          d1.add(def);
+        } else {
+          d2.add(def);
+        }
+      }
+    }
+  out.defect = d0;
+  out.defect_flip = d1;
+  out.defect_flat = d2;
+  return out;
 }
 
 Result check_chaplygin_ball(const Context& ctx) {
@@ -211,9 +363,63 @@ Result check_chaplygin_ball(const Context& ctx) {
      << jac_dev
      << " (L = det mu0 = det(E)^2 det I(gamma)), so N = rho = (1 - D<gamma,(I+D)^-1 gamma>)^(-1/2) relative to the"
         " Liouville volume of mu0, up to a constant.";
-  if (!(res_alt > 1e-3) || !(res_flip > 1e-3) || !(beta_max > 1e-3) || dbeta_max > 1e-9 || div_max > 1e-8)
+  // The diffusion half (reversibility): b = grad_{μ0} log ρ pointwise, and the
+  // ρ-symmetry of A = ½Δ^{μ0} + ½b by Haar quadrature at two resolutions.
+  ChaplyginBallParams pb;  // defaults: the asymmetric ball of `nhdiff simulate`
+  std::vector<BallTest> tests;
+  std::uniform_real_distribution<double> Cc(0.5, 1.5);
+  for (int k = 0; k < 3; ++k) {
+    BallTest bt;
+    const VecX w = geometry::random_vector(12, rng);
+    bt.u = w.segment(0, 3);
+    bt.v = w.segment(3, 3);
+    bt.s = w.segment(6, 3);
+    bt.t = w.segment(9, 3);
+    bt.c = Cc(rng);
+    tests.push_back(bt);
+  }
+  // Three rules n³ (quick 8, 12, 16; full 10, 14, 18 nodes per angle).  The
+  // product rule converges spectrally for these analytic integrands (the
+  // defect falls by ~10^2 per step of 4 nodes), so the error of the middle
+  // rule is estimated by its change to the fine one, and the fine rule's
+  // error is smaller still.  Tolerance for the fine rule's defect: 10× the
+  // largest change (middle → fine) of the normalised inner products ⟨Af, g⟩,
+  // ⟨f, Ag⟩ plus 1e-12 (rounding of ~10^4 O(1) terms).  The coarse rule
+  // enters the detail only, to show the convergence.
+  const int n_lo = ctx.quick ? 8 : 10, n_mid = ctx.quick ? 12 : 14, n_hi = ctx.quick ? 16 : 18;
+  auto drift_res = Extremum::max("|b - mu0^-1 d log rho|"), drift_scale = Extremum::max("|b|");
+  const BallSymmetry lo = ball_symmetry(pb, tests, n_lo, drift_res, drift_scale);
+  const BallSymmetry mid = ball_symmetry(pb, tests, n_mid, drift_res, drift_scale);
+  const BallSymmetry hi = ball_symmetry(pb, tests, n_hi, drift_res, drift_scale);
+  auto qerr = Extremum::max("change of the inner products between the rules");
+  for (std::size_t i = 0; i < hi.s1.size(); ++i) {
+    qerr.add(std::abs(hi.s1[i] - mid.s1[i]));
+    qerr.add(std::abs(hi.s2[i] - mid.s2[i]));
+  }
+  const double sym_tol = 10 * double(qerr) + 1e-12;
+  // b vs μ0^{-1} d log ρ: both by AD of O(1) data through ~10^3 flops: 1e-10 relative.
+  const double drift_tol = 1e-10 * (1 + double(drift_scale));
+  const bool diffusion_ok = double(drift_res) <= drift_tol && hi.defect <= sym_tol &&
+                            hi.defect_flip > 100 * sym_tol && hi.defect_flat > 100 * sym_tol &&
+                            double(drift_scale) > 1e-3;
+  os << " Diffusion half (reversibility, default ball " << pb.m << ", r " << pb.r << ", I = (" << pb.I1 << ", "
+     << pb.I2 << ", " << pb.I3 << ")): b (e:AM) vs grad_mu0 log rho with rho Chaplygin's density: max |b - mu0^-1 d log"
+        " rho| "
+     << drift_res << " at the " << (n_lo * n_lo * n_lo + n_mid * n_mid * n_mid + n_hi * n_hi * n_hi)
+     << " quadrature rotations (max |b| "
+     << drift_scale << ", tolerance " << drift_tol << "); rho-symmetry of A = 1/2 Delta^mu0 + 1/2 b by the ZYZ Euler product"
+        " rule for Haar (trapezoid in the two azimuths, Gauss-Legendre in cos theta), "
+     << tests.size() << " random test functions u.Rv + c (s.Rt)^2, all ordered pairs: normalised defect "
+     << hi.defect << " at " << n_hi << "^3 nodes (" << mid.defect << " at " << n_mid << "^3, " << lo.defect << " at "
+     << n_lo << "^3), change of the inner products from " << n_mid << "^3 to " << n_hi << "^3 " << qerr
+     << ", tolerance " << sym_tol
+     << ". Power: with -b the defect is " << hi.defect_flip << ", with N = 1 " << hi.defect_flat
+     << " (both must exceed 100x the tolerance). Zero entropy production with the density set to rho holds by"
+        " construction and is not counted as evidence.";
+  if (!(res_alt > 1e-3) || !(res_flip > 1e-3) || !(beta_max > 1e-3) || dbeta_max > 1e-9 || div_max > 1e-8 ||
+      !diffusion_ok)
     return identity_result(max_of({res, 1.0}), 1e-8, os.str() + " — power/auxiliary test failed");
-  return identity_result(res, 1e-8, os.str());
+  return identity_result(max_of({res, hi.defect}), max_of({1e-8, sym_tol}), os.str());
 }
 
 }  // namespace
