@@ -3,9 +3,10 @@
 # expected values of the sign-sensitive tests.
 set(NHDIFF_SYMBOLIC_OUT "${PROJECT_SOURCE_DIR}/verify/symbolic/out")
 nhdiff_add_test(mechanics_tests
-  SOURCES test_chaplygin.cpp test_nonholonomic.cpp test_ball.cpp test_structured_points.cpp test_measure.cpp test_potential_quadrature.cpp
+  SOURCES test_chaplygin.cpp test_nonholonomic.cpp test_ball.cpp test_structured_points.cpp test_measure.cpp
   LIBS nhdiff::mechanics nlohmann_json::nlohmann_json)
 target_compile_definitions(mechanics_tests PRIVATE NHDIFF_SYMBOLIC_DIR="${NHDIFF_SYMBOLIC_OUT}")
+target_sources(mechanics_tests PRIVATE test_potential_quadrature.cpp)
 nhdiff_add_test(wheels_tests
   SOURCES test_wheels.cpp test_wheels_plan.cpp
   LIBS nhdiff::mechanics nlohmann_json::nlohmann_json)
