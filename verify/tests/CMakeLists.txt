@@ -1,5 +1,13 @@
 nhdiff_add_test(verify_tests
-  SOURCES test_registry.cpp test_aggregate.cpp test_figures.cpp test_budget.cpp
+  SOURCES test_registry.cpp test_aggregate.cpp test_figures.cpp test_budget.cpp test_symbolic_anchors.cpp
   LIBS nhdiff::verify)
+target_include_directories(verify_tests PRIVATE ${PROJECT_SOURCE_DIR}/verify/src)
 target_compile_definitions(verify_tests PRIVATE
+  NHDIFF_SYMBOLIC_DIR="${PROJECT_SOURCE_DIR}/verify/symbolic/out"
   NHDIFF_CLAIMS_MD="${PROJECT_SOURCE_DIR}/../shared/CLAIMS.md")
+
+# The claims verify the shipped code: no claim file draws variates or steps
+# a scheme itself (issue #10 §5).
+add_test(NAME claims_use_engine
+         COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${PROJECT_SOURCE_DIR}/verify/src
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/claims_use_engine.cmake)

@@ -1,7 +1,8 @@
 # Lint (ctest claims_use_engine): the claims verify the shipped code.  No
 # claim, figure or report file under verify/src draws random variates for
 # paths or steps a scheme itself; paths run on the stochastic engine
-# (run_ensemble / run_coupled_ensemble / solve_on_path) and random test
+# (run_ensemble / run_coupled_ensemble, or solve_on_path on the engine's
+# BrownianPath for pathwise studies) and random test
 # points come from nhdiff/verify/sampling.hpp or geometry's samplers.
 #   cmake -DSRC_DIR=<repo>/verify/src -P claims_use_engine.cmake
 # Forbidden spellings (a mutant that reintroduces a private stepping loop or
@@ -12,7 +13,6 @@ set(forbidden
   "PathNormals"
   "draw_increment"
   "brownian_increment"
-  "BrownianPath"              # solve_on_path takes one; building it is the engine's
   "\\.step\\("                # Scheme::step: the engine steps
   "->step\\("
   "frame_step"                # frame-bundle stepping: a System on the engine
