@@ -5,6 +5,7 @@
 #include <cmath>
 #include <vector>
 
+#include "nhdiff/stochastic/brownian.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/reconstruction.hpp"
 #include "sg_common.hpp"
@@ -19,17 +20,18 @@ using stochastic::ReconstructionModel;
 using stochastic::Vec2;
 using Coef = std::array<Mat3, ReconstructionModel::k + 1>;
 
-/// Increments of the finest grid (2^levels · n0 steps) for one path.
+/// Increments of the finest grid (n steps of [0, t]) for one path: the
+/// engine's Brownian increments (stochastic::BrownianPath, Philox streams of
+/// (seed, path, step)), four components (W¹, W², B¹, B²).
 std::vector<ReconIncrements> fine_increments(std::uint64_t seed, std::uint64_t path, int n, double t) {
-  PathNormals rn(seed, path);
+  const stochastic::Philox rng(seed);
+  const stochastic::BrownianPath bp(rng, path, 4, 0.0, t, n);
+  const MatX& dW = bp.dW(0);
   std::vector<ReconIncrements> inc(n);
-  const double h = t / n, sh = std::sqrt(h);
-  double w[4];
   for (int s = 0; s < n; ++s) {
-    rn.draw(static_cast<std::uint64_t>(s), w, 4);
-    inc[s].h = h;
-    inc[s].dW = {sh * w[0], sh * w[1]};
-    inc[s].dB = {sh * w[2], sh * w[3]};
+    inc[s].h = bp.h(0);
+    inc[s].dW = {dW(0, s), dW(1, s)};
+    inc[s].dB = {dW(2, s), dW(3, s)};
   }
   return inc;
 }

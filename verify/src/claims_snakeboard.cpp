@@ -35,6 +35,7 @@
 #include "nhdiff/mechanics/snakeboard_sde.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
+#include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
@@ -82,10 +83,8 @@ MatX orthonormal_basis(const MatX& mu, const MatX& O) {
 }
 
 MatX random_rotation(std::mt19937_64& rng, int n) {
-  std::normal_distribution<double> N(0.0, 1.0);
-  MatX A(n, n);
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j) A(i, j) = N(rng);
+  // Row by row (the transpose of normal_matrix's column order), as before.
+  const MatX A = sampling::normal_matrix(rng, n, n).transpose();
   Eigen::HouseholderQR<MatX> qr(A);
   return qr.householderQ();
 }

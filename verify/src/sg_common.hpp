@@ -1,8 +1,7 @@
 #pragma once
 // Private helpers of the stochastic-geometry claim checks (claims_sg_*.cpp):
-// counter-based normals, running statistics, and the rule that folds
+// running statistics, and the rule that folds
 // several sub-checks of one claim into one Result.
-#include <Random123/philox.h>
 
 #include <algorithm>
 #include <cmath>
@@ -16,35 +15,6 @@
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify::sg {
-
-/// Standard normals that are a pure function of (seed, path, step, slot):
-/// Philox4x64-10 keyed by (seed, path), counter (step, slot/4), Box–Muller.
-/// Left for e:re only (its strong study integrates the full and the
-/// reconstructed process with recon_*_step on one hand-drawn path; not yet
-/// moved onto the engine).  Every other claim runs its paths on the engine.
-class PathNormals {
- public:
-  PathNormals(std::uint64_t seed, std::uint64_t path) : key_{{seed, path}} {}
-  /// Fill out[0..k) with the normals of step `step`.
-  void draw(std::uint64_t step, double* out, int k) const {
-    for (int base = 0; base < k; base += 4) {
-      r123::Philox4x64::ctr_type c{{step, static_cast<std::uint64_t>(base / 4), 0, 0}};
-      auto r = gen_(c, key_);
-      double u[4];
-      for (int j = 0; j < 4; ++j) u[j] = (static_cast<double>(r[j] >> 11) + 0.5) * 0x1.0p-53;
-      for (int j = 0; j < 4 && base + j < k; j += 2) {
-        const double rad = std::sqrt(-2.0 * std::log(u[j]));
-        const double ang = 6.283185307179586 * u[j + 1];
-        out[base + j] = rad * std::cos(ang);
-        if (base + j + 1 < k) out[base + j + 1] = rad * std::sin(ang);
-      }
-    }
-  }
-
- private:
-  r123::Philox4x64::key_type key_;
-  r123::Philox4x64 gen_;
-};
 
 /// Mean and variance by Welford's update; non-finite samples are counted
 /// and reported to the running claim (see nhdiff/verify/aggregate.hpp).

@@ -9,7 +9,8 @@
 # generator makes this test fail, naming file and line).
 set(forbidden
   "normal_distribution"       # draw variates: sampling.hpp
-  "Philox"                    # a private generator: the engine's streams
+  "r123::"                    # a private Random123 generator: use the engine's
+  "Random123"                 #   streams (stochastic::Philox, BrownianPath)
   "PathNormals"
   "draw_increment"
   "brownian_increment"
