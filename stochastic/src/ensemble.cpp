@@ -224,11 +224,23 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
     // Per member: states and integrals as structure of arrays over the
     // block's paths; for coarsened members the pending summed increment.
     std::vector<MatX> X(K), A(K);
+    VecX x, before, acc, y;
     std::vector<std::vector<Increment>> pend(K);
     std::vector<std::vector<double>> pend_h(K);
     for (std::size_t m = 0; m < K; ++m) {
       X[m].resize(members[m].system->dim, nb);
-      for (int j = 0; j < nb; ++j) X[m].col(j) = members[m].x0;
+      for (int j = 0; j < nb; ++j) {
+        if (!members[m].start) {
+          X[m].col(j) = members[m].x0;
+          continue;
+        }
+        x = members[m].x0;
+        members[m].start(p0 + j, x);
+        if (x.size() != members[m].system->dim)
+          throw InputError("coupled member " + std::to_string(m) +
+                           ": start(path, x) changed the state's dimension");
+        X[m].col(j) = x;
+      }
       A[m] = MatX::Zero(members[m].integral_dim, nb);
       if (members[m].coarsen > 1) {
         pend[m].resize(static_cast<std::size_t>(nb));
@@ -239,7 +251,6 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
     std::vector<Workspace> ws(K);
     Increment inc;
     std::vector<VecX> xs(K), accs(K);
-    VecX x, before, acc, y;
     auto advance = [&](std::size_t m, int j, double t, double h, const Increment& in) {
       const CoupledMember& mb = members[m];
       x = X[m].col(j);

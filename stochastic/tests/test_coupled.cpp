@@ -145,3 +145,31 @@ TEST(Coupled, RefusalsNameTheRule) {
             std::string::npos);
   EXPECT_NE(msg({{g, *heun, x1, 0}}, o).find("coarsen must be"), std::string::npos);
 }
+
+TEST(Coupled, PerPathStartIsAPureFunctionOfThePath) {
+  // start(p, x): a constant start reproduces x0 = that constant bitwise; a
+  // start that depends on p gives E x_T = mean over p of x_p(0) for the
+  // frozen system dX = 0 (GBM with μ = σ = 0), on any thread count; a start
+  // that changes the dimension is refused.
+  System sys = erase(test_systems::gbm(0.3, 0.5), "gbm");
+  auto heun = make_scheme("euler-heun");
+  EnsembleOptions o = options(300, 8, 1.0);
+  CoupledMember fixed{sys, *heun, VecX::Constant(1, 1.7)};
+  CoupledMember drawn{sys, *heun, VecX::Constant(1, 0.0)};
+  drawn.start = [](std::int64_t, VecX& x) { x(0) = 1.7; };
+  EXPECT_TRUE(bitwise_equal(run_coupled_ensemble({fixed}, nullptr, -1, o).mean,
+                            run_coupled_ensemble({drawn}, nullptr, -1, o).mean));
+  System frozen = erase(test_systems::gbm(0.0, 0.0), "frozen");
+  CoupledMember byp{frozen, *heun, VecX::Constant(1, 0.0)}, byp2 = byp;
+  byp.start = [](std::int64_t p, VecX& x) { x(0) = static_cast<double>(p); };
+  byp2.coarsen = 2;
+  byp2.start = byp.start;
+  EnsembleOptions o2 = o;
+  o2.threads = 2;
+  const EnsembleResult r = run_coupled_ensemble({byp, byp2}, nullptr, -1, o2);
+  EXPECT_DOUBLE_EQ(r.mean(1, 0), 149.5);  // (0 + … + 299)/300
+  EXPECT_DOUBLE_EQ(r.mean(1, 1), 149.5);
+  CoupledMember bad{sys, *heun, VecX::Constant(1, 1.0)};
+  bad.start = [](std::int64_t, VecX& x) { x = VecX::Zero(2); };
+  EXPECT_THROW(run_coupled_ensemble({bad}, nullptr, -1, o), InputError);
+}

@@ -179,6 +179,13 @@ struct CoupledMember {
   /// Optional running integral of dimension integral_dim.
   int integral_dim = 0;
   PathIntegral integral;
+  /// Optional per-path initial state: path p starts at x with x = x0 and
+  /// then start(p, x) (a draw from an initial law, e.g. a stationary one).
+  /// It must be a pure function of p (a generator seeded from p, never a
+  /// shared one): it runs on the worker threads, and results stay
+  /// independent of the thread count.  Its result must keep x0's dimension
+  /// (InputError otherwise).  Empty = every path starts at x0.
+  std::function<void(std::int64_t path, VecX& x)> start;
 };
 
 /// y = φ(t, states, integrals); empty = the members' states stacked.
