@@ -1,20 +1,27 @@
 // Check of `sec5:robot-backward-drift`: for the two-wheeled robot started at
-// rest, the configuration follows δq = ½ b^h dt + Σ_a u_a^h δW^a (u_a the
-// Gram–Schmidt frame of μ0, ^h the horizontal lift of the constraint
-// connection, b the drift of e:AM).
+// rest, the paper's reading of its constrained Brownian motion is
+// δq = ½ b^h dt + Σ_a u_a^h δW^a (u_a the Gram–Schmidt frame of μ0, ^h the
+// horizontal lift of the constraint connection, b the drift of e:AM).
 //  (1) Σ_a u_a^h u_a^h q^i = 0 for all five coordinate functions: an
 //      identity, checked by AD at random points and parameter sets.
 //  (2) The paper concludes d/dt E[q_t] = ½ b^h(E[q_t]).  Because of (1) the
 //      Itô drift of q is ½ b^h(q), but b^h depends on θ through cos θ,
 //      sin θ, and θ diffuses (additive noise of rate σ_θ² = Σ_a (u_a^h θ)²),
 //      so E[x_t] involves E[cos θ_s] = cos θ̄_s e^{−σ_θ² s/2}: the mean is
-//      NOT the lifted integral curve in x and y.  Monte Carlo decides.
+//      NOT the lifted integral curve in x and y.  Monte Carlo decides, and
+//      it does not use b: it runs constrained Brownian motion on Q from its
+//      definition (the System `nhdiff simulate robot` runs), so the
+//      prediction with +½b (and the sign of b: the −b alternative must be
+//      rejected) is tested by an experiment that does not contain b.
 #include <cmath>
 #include <random>
 #include <sstream>
 
 #include "nhdiff/mechanics/chaplygin_model.hpp"
+#include "nhdiff/mechanics/simulation.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
 
@@ -70,92 +77,126 @@ Result check_backward_drift(const Context& ctx) {
   }
   const double tol1 = 1e-12;  // O(10²) flops on O(1..10) entries: rounding
 
-  // (2) Monte Carlo of the mean motion at the default parameters.
-  RobotParams p;
-  RobotSystem sys{p};
+  // (2) Monte Carlo of constrained Brownian motion on Q, from its definition:
+  // the System `nhdiff simulate robot` runs (registry hook → mechanics::
+  // constrained_brownian_sde: δq = X_0 δt + Σ_a X_a ∘ δW^a, X_a the
+  // horizontal lifts of a μ0-orthonormal frame, X_0 = −½ Σ_a Π ∇_{X_a} X_a).
+  // Nothing in it contains b: b enters only the predictions compared with.
+  const SystemInfo& info = system_registry().at("robot");
+  const ParamMap start{{"psi1", 0.3}, {"psi2", -0.2}, {"x", 0.0}, {"y", 0.0}, {"theta", 0.4}};
+  const SimulationSpec spec = simulation_for(info, resolve_params(info, {}), start);
+  const stochastic::System& cbm = spec.system;
+  const VecX& q0 = spec.x0;
+  RobotParams p;  // the registry's defaults (its parameter table is RobotParams{})
   auto model = make_robot_model(p);
-  VecX f0 = VecX::Zero(3);
-  VecX q0(5);
-  q0 << 0.3, -0.2, 0.0, 0.0, 0.4;
   const VecX b = model->drift(q0.head(2));
-  auto drift = [&](const VecX& q) {
-    return VecX(0.5 * horizontal_lift_matrix(sys, q) * b);
-  };
-  // The printed and the derived (damped) mean laws, and σ_θ² = Σ_a (u_a^h θ)²,
-  // come from the library (mechanics::robot_mean_law, derivation in robot.hpp).
+  // Predictions from b by the library (mechanics::robot_mean_law, derivation
+  // in robot.hpp): the Chaplygin diffusion ½Δ^{μ0} + ½b lifted (Itô drift
+  // ½ b^h of q), with x, y damped by E e^{iθ}; the printed law (lifted
+  // integral curve of ½b); and the −b alternative: the same derived law
+  // with the drift reversed (½ b^h → −½ b^h).
   const RobotMeanLaw law = robot_mean_law(p, q0);
+  RobotMeanLaw flipped = law;
+  flipped.half_bh = -law.half_bh;
   const double sig2 = law.sigma_theta2;
   const double T = ctx.quick ? 0.8 : 1.2;
-  const int steps = ctx.quick ? 160 : 240;
-  const int paths = ctx.quick ? 4000 : 20000;
-  const double h = T / steps;
-  std::mt19937_64 prng(ctx.seed ^ 0x77);
-  std::normal_distribution<double> N01;
-  // Estimator of E[x_T], E[y_T]: x_T − (Itô sum Σ (u_a^h x)(q_n) ΔW^a_n), whose
-  // subtracted part has mean zero exactly; this removes the martingale noise.
-  Moments sx("estimator of E[x_T]"), sy("estimator of E[y_T]"), sxc("coarse - fine estimator of E[x_T]");
-  for (int m = 0; m < paths; ++m) {
-    VecX q = q0, qc = q0;  // fine (h) and coarse (2h) on the same path
-    double mx = 0, my = 0, mxc = 0;
-    VecX pend = VecX::Zero(2);
-    for (int s = 0; s < steps; ++s) {
-      VecX dW(2);
-      dW << N01(prng) * std::sqrt(h), N01(prng) * std::sqrt(h);
-      auto heun = [&](VecX& x, const VecX& w, double dt, double& mxx, double* myy) {
-        MatX Ha = lifted_frame(sys, f0, x);
-        VecX da = drift(x);
-        mxx += Ha.row(2).dot(w);
-        if (myy) *myy += Ha.row(3).dot(w);
-        VecX xp = x + da * dt + Ha * w;
-        MatX Hb = lifted_frame(sys, f0, xp);
-        x += 0.5 * (da + drift(xp)) * dt + 0.5 * (Ha + Hb) * w;
-      };
-      heun(q, dW, h, mx, &my);
-      pend += dW;
-      if (s % 2 == 1) {
-        heun(qc, pend, 2 * h, mxc, nullptr);
-        pend.setZero();
-      }
-    }
-    const double ex = q(2) - mx, ey = q(3) - my, exc = qc(2) - mxc;
-    sx.add(ex);
-    sy.add(ey);
-    sxc.add(exc - ex);
+  // h = T/steps = 0.05 in both modes.  The SDE costs ~30 µs per path-step
+  // (nested AD in X_0), so the grid is coarse; the second-order control
+  // variate below keeps the standard error at the level the former 160-step
+  // run had, and the coarse − fine budget measures the Heun bias at this h.
+  const int steps = ctx.quick ? 16 : 24;
+  const std::int64_t paths = ctx.quick ? 4000 : 20000;
+  // Estimator of E[q_T] per coordinate: q_T − Z_T with the control variate
+  //   Z_T = Σ_n [ X(q_n) ΔW_n + ½ Σ_ab (DX_b X_a)(q_n) (ΔW^a_n ΔW^b_n − δ_ab h) ],
+  // a path integral of the engine whose every term has conditional mean
+  // zero given q_n (left point, adapted), so E Z_T = 0 exactly on the
+  // discrete chain.  The first sum removes the martingale part of q; the
+  // second the second-order Stratonovich–Taylor fluctuation of each step,
+  // whose variance is O(h) per unit time.  Fine (h) and coarse (2h, the
+  // summed increments of the same path) members, each with its own sum.
+  auto control = [&cbm](double t, double h, const VecX& before, const stochastic::Increment& inc,
+                        const VecX&, VecX& acc) {
+    MatX B;
+    std::vector<MatX> J;  // J[b] = DX_b
+    cbm.noise(t, before, B);
+    cbm.noise_jacobians(t, before, J);
+    acc += B * inc.dW;
+    for (int a = 0; a < B.cols(); ++a)
+      for (int bb = 0; bb < B.cols(); ++bb)
+        acc += 0.5 * (J[bb] * B.col(a)) * (inc.dW(a) * inc.dW(bb) - (a == bb ? h : 0.0));
+  };
+  auto heun = stochastic::make_scheme("euler-heun");
+  stochastic::CoupledMember fine{cbm, *heun, q0}, coarse{cbm, *heun, q0, 2};
+  for (auto* m : {&fine, &coarse}) {
+    m->integral_dim = 5;
+    m->integral = control;
   }
-  auto ms = [&](const Moments& a, double& m, double& se) { a.mean_se(paths, m, se); };
-  double Ex, sex, Ey, sey, dx, sedx;
-  ms(sx, Ex, sex);
-  ms(sy, Ey, sey);
-  ms(sxc, dx, sedx);
-  // Printed statement: E[q_t] follows ½ b^h along its own integral curve
-  // (here ½ b^h θ = 0, so it is x0 + T·½ dx(hl b)(q0)); corrected: x, y
-  // damped by E e^{iθ_s} = e^{iθ0 − σ_θ² s/2}.
-  const VecX q_paper = law.printed(T), q_corr = law.derived(T);
-  const double x_paper = q_paper(2), y_paper = q_paper(3);
-  const double x_corr = q_corr(2), y_corr = q_corr(3);
-  const double bias = std::abs(dx) + 2 * sedx;  // Heun weak bias at h ≈ coarse − fine
-  const double k = 4.0;
-  const double se = max_of({sex, sey});
-  const double resid = max_of({std::abs(Ex - x_corr), std::abs(Ey - y_corr)});
-  const double band = k * se + bias;
-  const double gap_paper = max_of({std::abs(Ex - x_paper), std::abs(Ey - y_paper)});
-  const bool paper_rejected = gap_paper > 3 * band;
+  stochastic::EnsembleOptions o;
+  o.paths = paths;
+  o.steps = steps;
+  o.t_end = T;
+  o.seed = ctx.seed ^ 0x77;
+  o.threads = 1;
+  // y = (fine estimator of E q_T (5), coarse − fine (5)).
+  const auto observe = [](double, const std::vector<VecX>& x, const std::vector<VecX>& a, VecX& y) {
+    y.resize(10);
+    y.head(5) = x[0] - a[0];
+    y.tail(5) = (x[1] - a[1]) - (x[0] - a[0]);
+  };
+  const stochastic::EnsembleResult mc = stochastic::run_coupled_ensemble({fine, coarse}, observe, 10, o);
+  FiniteCheck fin("Monte Carlo means and standard errors of E[q_T]");
+  const VecX q_corr = law.derived(T), q_paper = law.printed(T), q_flip = flipped.derived(T);
+  const double k = 4.0;  // two-sided 4σ per coordinate: false failure ≤ 5 × 6e-5
+  // Per coordinate c: band_c = k se_c + bias_c + rounding_c, with bias_c =
+  // |coarse − fine|_c + 2 se_c(coarse − fine) (Heun is weak order 1, so the
+  // fine bias is about coarse − fine on the same path) and rounding_c =
+  // 1e-12 (1 + |E q_c|): for ψ and θ the Itô drift ½b^h is constant and the
+  // noise rows are constant, so the estimator has no variance left and the
+  // comparison is one of rounding (160–240 steps of O(1) sums ≈ 1e-13).
+  const char* names[5] = {"psi1", "psi2", "x", "y", "theta"};
+  double est[5], se[5], bias[5], band[5];
+  int worst = 0;
+  double worst_ratio = -1.0, paper_ratio = 0.0, flip_ratio = 0.0, flip_se_x = 0.0;
+  bool finite_ok = mc.survivors.back() == paths;
+  for (int c = 0; c < 5; ++c) {
+    est[c] = fin.pass(mc.mean(0, c));
+    se[c] = fin.pass(mc.stderr_(0, c));
+    bias[c] = fin.pass(std::abs(mc.mean(0, 5 + c)) + 2 * mc.stderr_(0, 5 + c));
+    band[c] = k * se[c] + bias[c] + 1e-12 * (1 + std::abs(est[c]));
+    const double ratio = std::abs(est[c] - q_corr(c)) / band[c];
+    if (!(ratio <= worst_ratio)) worst_ratio = ratio, worst = c;  // NaN counts as the worst
+    paper_ratio = max_of({paper_ratio, std::abs(est[c] - q_paper(c)) / band[c]});
+    flip_ratio = max_of({flip_ratio, std::abs(est[c] - q_flip(c)) / band[c]});
+  }
+  flip_se_x = std::abs(est[2] - q_flip(2)) / se[2];
+  const bool paper_rejected = paper_ratio > 3;
+  const bool flip_rejected = flip_ratio > 3;
   std::ostringstream os;
   os << "(1) Σ_a u_a^h u_a^h q^i at " << N << " random points/parameter sets (l = 0 included): max "
-     << res1 << " (tol " << tol1 << "). (2) robot defaults, q0 = (0.3, −0.2, 0, 0, 0.4), b = ("
-     << b(0) << ", " << b(1) << "), σ_θ² = " << sig2 << "; Stratonovich Heun, " << steps
-     << " steps to T = " << T << ", " << paths << " paths, seed " << ctx.seed
-     << ", martingale part subtracted: E[x_T] = " << Ex << " ± " << sex << ", E[y_T] = " << Ey
-     << " ± " << sey << "; corrected (damped by E cos θ) " << x_corr << ", " << y_corr
-     << "; printed (lifted integral curve of ½b) " << x_paper << ", " << y_paper
-     << "; Heun bias budget (coarse − fine) " << bias << "; rule " << k
-     << "σ + bias; printed statement " << (paper_rejected ? "rejected" : "NOT rejected")
-     << " (gap " << gap_paper << " vs band " << band << "). The ψ and θ components are "
+     << res1 << " (tol " << tol1 << "). (2) constrained Brownian motion on Q from its definition "
+     << "(the System of `nhdiff simulate robot`, X_0 = −½ΣΠ∇_{X_a}X_a; b not used), robot defaults, "
+     << "q0 = (0.3, −0.2, 0, 0, 0.4); run_coupled_ensemble, Stratonovich Heun, " << steps
+     << " steps to T = " << T << " and a coarsen-2 member on the same paths, " << paths
+     << " paths, seed " << o.seed << ", mean-zero control variate Σ X ΔW + ½Σ DX_b X_a (ΔW^aΔW^b − δ_ab h) subtracted. E[q_T] vs the "
+     << "derived law of the Chaplygin diffusion with drift +½b, b = (" << b(0) << ", " << b(1)
+     << "), σ_θ² = " << sig2 << ":";
+  for (int c = 0; c < 5; ++c)
+    os << " " << names[c] << " " << est[c] << " ± " << se[c] << " vs " << q_corr(c) << " (bias "
+       << bias[c] << ")" << (c < 4 ? ";" : ".");
+  os << " Rule " << k << "σ + bias + 1e-12(1+|E q|) per coordinate; worst " << names[worst] << " at "
+     << worst_ratio << " of its band. Printed statement (lifted integral curve of ½b: x "
+     << q_paper(2) << ", y " << q_paper(3) << ") " << (paper_rejected ? "rejected" : "NOT rejected")
+     << " (" << paper_ratio << " bands off, required > 3). Sign of b: the law with −b (x "
+     << q_flip(2) << ", y " << q_flip(3) << ", psi1 " << q_flip(0) << ") "
+     << (flip_rejected ? "rejected" : "NOT rejected") << " (" << flip_ratio
+     << " bands off, required > 3, set by the ψ rows, which have no noise left; in x alone "
+     << flip_se_x << " se, " << std::abs(est[2] - q_flip(2)) / band[2] << " bands). The ψ and θ components are "
         "linear and follow the printed law; the mean displacement of the cart keeps the "
-        "printed direction (towards its centre of mass) with the damped size";
-  Result r = statistical_result(resid, 0.0, se, k, bias, os.str(), /*corrected=*/true);
-  r.residual = resid;
-  if (res1 > tol1 || !paper_rejected) r.verdict = Verdict::failed;
+        "printed direction (towards its centre of mass) with the damped size"
+     << (finite_ok ? "" : "; SOME PATHS STOPPED");
+  Result r = statistical_result(est[worst], q_corr(worst), se[worst], k,
+                                band[worst] - k * se[worst], os.str(), /*corrected=*/true);
+  if (res1 > tol1 || !paper_rejected || !flip_rejected || !finite_ok) r.verdict = Verdict::failed;
   return r;
 }
 
