@@ -5,11 +5,13 @@
 //   harmonic      β = dU + h dq¹               (closed, not exact),
 //   rotational    β = dU + s sin(q²) dq¹       (not closed).
 #include <cmath>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <sstream>
 
 #include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/kolmogorov.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -198,8 +200,11 @@ Result check_kolmogorov(const Context& ctx) {
 // ---- entropy production --------------------------------------------------
 
 /// Monte Carlo estimate of e_p from stationary paths: (1/T) E ∫ (β − d log φ)(∘dX),
-/// X simulated by Euler–Maruyama in coordinates (dX = c dt + σ dW, σσᵀ = μ^{-1}),
-/// the Stratonovich integral by the midpoint rule, X₀ drawn from p by rejection.
+/// X the Itô SDE in coordinates dX = c dt + σ dW (σσᵀ = μ^{-1}, σ the
+/// Cholesky factor; c the Itô drift of the torus diffusion) run on the
+/// engine with Euler–Maruyama; the Stratonovich integral S by the midpoint
+/// rule as a path integral of each member; X₀ drawn from p by rejection,
+/// per path (CoupledMember::start, a generator seeded with the path index).
 struct EprEstimate {
   double fine, fine_se;      // step h/2
   double coarse, coarse_se;  // step h, same Brownian path
@@ -207,10 +212,7 @@ struct EprEstimate {
 };
 
 EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusStationary& st,
-                            int paths, int steps, double T, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> N01;
-  std::uniform_real_distribution<double> U01(0, 1), ang(0, kTwoPi);
+                            int paths, int steps, double T, std::uint64_t seed, FiniteCheck& fin) {
   const auto& d = st.diffusion();
   double pmax = 0;
   {
@@ -223,46 +225,60 @@ EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusSta
       }
     pmax = grid_max * 1.2;  // margin over the grid maximum of a smooth density
   }
-  auto w = [&](const VecX& q) {  // β − d log φ
-    return VecX(b.form(q) - st.dlog_density(q));
+  stochastic::System sys;
+  sys.name = "torus diffusion (Itô, coordinates)";
+  sys.dim = 2;
+  sys.noise_dim = 2;
+  sys.noise_class = stochastic::NoiseClass::general;
+  sys.calculus = stochastic::Calculus::ito;
+  sys.drift = [&d](double, const VecX& x, VecX& out) { out = d.ito_drift(x); };
+  sys.noise = [&g](double, const VecX& x, MatX& out) {
+    out = Eigen::LLT<MatX>(geometry::metric_inverse(g, x)).matrixL();
   };
-  auto step = [&](VecX& x, const VecX& dW, double h, double& S) {
-    MatX a = geometry::metric_inverse(g, x);
-    Eigen::LLT<MatX> llt(a);
-    VecX dx = d.ito_drift(x) * h + llt.matrixL() * dW;
-    S += w(VecX(x + 0.5 * dx)).dot(dx);
-    x += dx;
+  // S += (β − d log φ)(x + ½dx)·dx, dx = after − before (midpoint rule).
+  auto entropy = [&b, &st](double, double, const VecX& before, const stochastic::Increment&,
+                           const VecX& after, VecX& acc) {
+    const VecX mid = 0.5 * (before + after);
+    acc(0) += (b.form(mid) - st.dlog_density(mid)).dot(after - before);
   };
-  const double h = T / steps;
-  Moments sf("path e_p at h/2"), sc("path e_p at h"), sd("paired difference of path e_p");
-  for (int p = 0; p < paths; ++p) {
-    VecX x0(2);
+  // Stationary start: rejection from the uniform law on [0, 2π)² with a
+  // generator seeded by (seed, path), so path p's start is a pure function of p.
+  auto stationary = [&st, pmax, seed](std::int64_t p, VecX& x) {
+    std::seed_seq ss{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+                     static_cast<std::uint32_t>(p), static_cast<std::uint32_t>(p >> 32)};
+    std::mt19937_64 rng(ss);
+    std::uniform_real_distribution<double> U01(0, 1), ang(0, kTwoPi);
     do {
-      x0 << ang(rng), ang(rng);
-    } while (U01(rng) * pmax > st.lebesgue_density(x0));
-    VecX xf = x0, xc = x0;
-    double Sf = 0, Sc = 0;
-    for (int s = 0; s < steps; ++s) {
-      VecX d1(2), d2(2);
-      d1 << N01(rng), N01(rng);
-      d2 << N01(rng), N01(rng);
-      d1 *= std::sqrt(h / 2);
-      d2 *= std::sqrt(h / 2);
-      step(xf, d1, h / 2, Sf);
-      step(xf, d2, h / 2, Sf);
-      step(xc, VecX(d1 + d2), h, Sc);
-    }
-    Sf /= T;
-    Sc /= T;
-    sf.add(Sf);
-    sc.add(Sc);
-    sd.add(Sc - Sf);
+      x << ang(rng), ang(rng);
+    } while (U01(rng) * pmax > st.lebesgue_density(x));
+  };
+  auto em = stochastic::make_scheme("euler-maruyama");
+  stochastic::CoupledMember fine{sys, *em, VecX::Zero(2)}, coarse{sys, *em, VecX::Zero(2), 2};
+  for (auto* m : {&fine, &coarse}) {
+    m->integral_dim = 1;
+    m->integral = entropy;
+    m->start = stationary;
   }
-  auto ms = [&](const Moments& a, double& m, double& se) { a.mean_se(paths, m, se); };
+  stochastic::EnsembleOptions o;
+  o.paths = paths;
+  o.steps = 2 * steps;  // the fine member's h/2; the coarse member sums pairs
+  o.t_end = T;
+  o.seed = seed;
+  o.threads = 1;
+  const auto observe = [T](double, const std::vector<VecX>&, const std::vector<VecX>& a, VecX& y) {
+    y.resize(3);
+    y << a[0](0) / T, a[1](0) / T, (a[1](0) - a[0](0)) / T;
+  };
+  const stochastic::EnsembleResult r = stochastic::run_coupled_ensemble({fine, coarse}, observe, 3, o);
   EprEstimate e{};
-  ms(sf, e.fine, e.fine_se);
-  ms(sc, e.coarse, e.coarse_se);
-  ms(sd, e.diff, e.diff_se);
+  e.fine = fin.pass(r.mean(0, 0));
+  e.fine_se = fin.pass(r.stderr_(0, 0));
+  e.coarse = fin.pass(r.mean(0, 1));
+  e.coarse_se = fin.pass(r.stderr_(0, 1));
+  e.diff = fin.pass(r.mean(0, 2));
+  e.diff_se = fin.pass(r.stderr_(0, 2));
+  // A stopped path (non-finite state) would bias the survivors' mean.
+  if (r.survivors.back() != paths) e.fine = fin.pass(std::numeric_limits<double>::quiet_NaN());
   return e;
 }
 
@@ -281,7 +297,8 @@ Result check_epr(const Context& ctx) {
   const int paths = ctx.quick ? 3000 : 20000;
   const double T = 1.0;
   const int steps = ctx.quick ? 20 : 50;
-  EprEstimate mc = epr_monte_carlo(cs.g, rot, sr, paths, steps, T, ctx.seed ^ 0x11);
+  FiniteCheck fin("Monte Carlo means and standard errors of e_p");
+  EprEstimate mc = epr_monte_carlo(cs.g, rot, sr, paths, steps, T, ctx.seed ^ 0x11, fin);
   // Bias budget, measured: Euler–Maruyama is weak order 1, so the bias at
   // h/2 is about the paired difference m(h) − m(h/2) on the same Brownian
   // paths; its own uncertainty (2 paired standard errors) is added.
@@ -290,7 +307,8 @@ Result check_epr(const Context& ctx) {
   std::ostringstream os;
   os << "seed " << ctx.seed << "; quadrature e_p: gradient " << ep_grad << ", non-gradient "
      << ep_rot << " (K=18: " << ep_rot_fine << "); Monte Carlo (midpoint Stratonovich sum of "
-     << "(β − d log φ)(dX), Euler–Maruyama, stationary start by rejection) " << paths
+     << "(β − d log φ)(dX) as a path integral, run_coupled_ensemble Euler–Maruyama at h/2 and a "
+     << "coarsen-2 member on the same paths, stationary start by rejection per path) " << paths
      << " paths, T=" << T << ": h=" << T / steps << " → " << mc.coarse << " ± " << mc.coarse_se
      << ", h/2 → " << mc.fine << " ± " << mc.fine_se << " (same paths; paired difference "
      << mc.diff << " ± " << mc.diff_se << "), bias budget " << bias
