@@ -4,13 +4,16 @@
 // non-diagonal metrics on R^n (n = 3, 4) with k = n − 2 or 1 random
 // non-integrable constraint forms.
 #include <cmath>
+#include <limits>
 #include <random>
 #include <sstream>
 
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -28,7 +31,6 @@ struct RandomForms {
   int dim() const { return n; }
   int rank_codim() const { return k; }
   static RandomForms sample(int n, int k, std::mt19937_64& rng) {
-    std::normal_distribution<double> N01;
     std::uniform_real_distribution<double> ph(0, 6.283185307179586);
     RandomForms f;
     f.n = n;
@@ -37,10 +39,9 @@ struct RandomForms {
     f.phi.resize(k, n - k);
     for (int a = 0; a < k; ++a)
       for (int j = 0; j < n - k; ++j) {
-        f.c(a, j) = 0.8 * N01(rng);
+        f.c(a, j) = 0.8 * sampling::normal(rng);
         f.phi(a, j) = ph(rng);
-        VecX kk(n);
-        for (int l = 0; l < n; ++l) kk(l) = N01(rng);
+        VecX kk = sampling::normal_vector(rng, n);
         f.kappa.push_back(kk);
       }
     return f;
@@ -67,15 +68,13 @@ struct TestFunction {
   std::vector<VecX> b;
   VecX a, c;
   static TestFunction sample(int n, std::mt19937_64& rng) {
-    std::normal_distribution<double> N01;
     TestFunction f;
     f.a.resize(3);
     f.c.resize(3);
     for (int i = 0; i < 3; ++i) {
-      f.a(i) = N01(rng);
-      f.c(i) = N01(rng);
-      VecX bb(n);
-      for (int l = 0; l < n; ++l) bb(l) = 0.8 * N01(rng);
+      f.a(i) = sampling::normal(rng);
+      f.c(i) = sampling::normal(rng);
+      VecX bb = 0.8 * sampling::normal_vector(rng, n);
       f.b.push_back(bb);
     }
     return f;
@@ -98,9 +97,8 @@ struct Sample {
 Sample draw(std::mt19937_64& rng, int idx) {
   const int n = idx % 2 ? 4 : 3;
   const int k = idx % 4 == 3 ? 2 : 1;
-  std::normal_distribution<double> N01;
   Sample s{RandomMetric::sample(n, rng), RandomForms::sample(n, k, rng), VecX(n)};
-  for (int i = 0; i < n; ++i) s.q(i) = N01(rng);
+  s.q = sampling::normal_vector(rng, n);
   return s;
 }
 
@@ -234,7 +232,7 @@ struct McOut {
 };
 
 McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const MatX& e0, double T,
-                               int steps, int paths, std::uint64_t seed) {
+                               int steps, int paths, std::uint64_t seed, FiniteCheck& fin) {
   const int n = s.g.dim();
   VecX x0 = geometry::frame_join<double>(s.q, e0);
   auto fields = [&](const VecX& x) {
@@ -266,53 +264,82 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
       }
     return z;
   };
-  std::mt19937_64 rng(seed);
-  std::normal_distribution<double> N01;
-  const double f0 = f(s.q);
-  Moments est("frame-bundle estimate R"), tb("t-remainder"), hb("h-bias");
-  auto heun = [&](VecX& x, const VecX& dW) {
-    MatX Fa = fields(x);
-    VecX xp = x + Fa * dW;
-    MatX Fb = fields(xp);
-    x += 0.5 * (Fa + Fb) * dW;
-  };
+  // The frame-bundle SDE δΓ = Σ_i Π_F L_i(Γ) ∘ δW^i (drift 0, Stratonovich,
+  // general noise) as an engine System, fine (2·steps) and coarse (steps,
+  // coarsen 2: the summed increments of the same path) Heun members.
+  stochastic::System sys;
+  sys.name = "constrained frame-bundle BM";
+  sys.dim = static_cast<int>(x0.size());
+  sys.noise_dim = n;
+  sys.noise_class = stochastic::NoiseClass::general;
+  sys.calculus = stochastic::Calculus::stratonovich;
+  sys.drift = [](double, const VecX& x, VecX& out) { out = VecX::Zero(x.size()); };
+  sys.noise = [&fields](double, const VecX& x, MatX& out) { out = fields(x); };
   const int fine = 2 * steps;
-  const double hf = T / fine;
-  for (int p = 0; p < paths; ++p) {
-    VecX xf = x0, xc = x0, W = VecX::Zero(n), pending = VecX::Zero(n);
-    MatX area = MatX::Zero(n, n);
-    double yf[3] = {0, 0, 0}, yc[3] = {0, 0, 0};
-    for (int k = 0; k < fine; ++k) {
-      VecX dW(n);
-      for (int i = 0; i < n; ++i) dW(i) = std::sqrt(hf) * N01(rng);
-      heun(xf, dW);
-      area += 0.5 * (W * dW.transpose() - dW * W.transpose());
-      W += dW;
-      pending += dW;
-      if (k % 2 == 1) {
-        heun(xc, pending);
-        pending.setZero();
+  const double f0 = f(s.q);
+  const double t_lev[2] = {T / 4, T / 2};
+  const double eps_t = 1e-9 * T;  // grid points are sums of equal steps: exact to rounding
+  // Path integrals.  Fine member: acc = (W (n), Lévy area (n×n, column-major),
+  // f(ρΓ_t) and the control z_t at t = T/4, T/2 (4 entries, recorded when
+  // the step ending there is taken)).  Coarse member: f(ρΓ_t) at T/4, T/2.
+  const int nW = n, nA = n * n, snap = nW + nA;
+  auto fine_integral = [&, n, nW, snap](double t, double h, const VecX&, const stochastic::Increment& inc,
+                                        const VecX& after, VecX& acc) {
+    Eigen::Map<MatX> area(acc.data() + nW, n, n);
+    const VecX W = acc.head(n);
+    area += 0.5 * (W * inc.dW.transpose() - inc.dW * W.transpose());
+    acc.head(n) += inc.dW;
+    for (int lev = 0; lev < 2; ++lev)
+      if (std::abs(t + h - t_lev[lev]) <= eps_t) {
+        acc(snap + 2 * lev) = f(VecX(after.head(n)));
+        acc(snap + 2 * lev + 1) = control(VecX(acc.head(n)), MatX(area), t_lev[lev]);
       }
-      for (int lev = 0; lev < 3; ++lev) {
-        if (k + 1 == (fine >> (2 - lev))) {
-          const double t = T / (1 << (2 - lev));
-          const double z = control(W, area, t);
-          yf[lev] = (f(VecX(xf.head(n))) - f0 - z) / t;
-          yc[lev] = (f(VecX(xc.head(n))) - f0 - z) / t;
-        }
-      }
+  };
+  auto coarse_integral = [&, n](double t, double h, const VecX&, const stochastic::Increment&,
+                                const VecX& after, VecX& acc) {
+    for (int lev = 0; lev < 2; ++lev)
+      if (std::abs(t + h - t_lev[lev]) <= eps_t) acc(lev) = f(VecX(after.head(n)));
+  };
+  auto heun = stochastic::make_scheme("euler-heun");
+  stochastic::CoupledMember mf{sys, *heun, x0}, mc{sys, *heun, x0, 2};
+  mf.integral_dim = snap + 4;
+  mf.integral = fine_integral;
+  mc.integral_dim = 2;
+  mc.integral = coarse_integral;
+  stochastic::EnsembleOptions o;
+  o.paths = paths;
+  o.steps = fine;
+  o.t_end = T;
+  o.seed = seed;
+  o.threads = 1;
+  // y(t) = (f(ρΓ_t) − f(q) − z_t)/t at t = T/4, T/2, T (fine) and T/4, T/2
+  // (coarse, same z); observables R_fine, [2y(T/2) − y(T)] − R_fine,
+  // R_coarse − R_fine with R = 2y(T/4) − y(T/2).
+  const auto observe = [&, n, nW, snap](double, const std::vector<VecX>& x,
+                                            const std::vector<VecX>& a, VecX& y) {
+    const VecX& af = a[0];
+    const MatX area = Eigen::Map<const MatX>(af.data() + nW, n, n);
+    const double zT = control(VecX(af.head(n)), area, T);
+    double yf[3], yc[2];
+    for (int lev = 0; lev < 2; ++lev) {
+      yf[lev] = (af(snap + 2 * lev) - f0 - af(snap + 2 * lev + 1)) / t_lev[lev];
+      yc[lev] = (a[1](lev) - f0 - af(snap + 2 * lev + 1)) / t_lev[lev];
     }
+    yf[2] = (f(VecX(x[0].head(n))) - f0 - zT) / T;
     const double Rf = 2 * yf[0] - yf[1], Rf2 = 2 * yf[1] - yf[2], Rc = 2 * yc[0] - yc[1];
-    est.add(Rf);
-    tb.add(Rf2 - Rf);
-    hb.add(Rc - Rf);
-  }
-  auto ms = [&](const Moments& a, double& m, double& se) { a.mean_se(paths, m, se); };
-  McOut o{};
-  ms(est, o.estimate, o.se);
-  ms(tb, o.t_bias, o.t_bias_se);
-  ms(hb, o.h_bias, o.h_bias_se);
-  return o;
+    y.resize(3);
+    y << Rf, Rf2 - Rf, Rc - Rf;
+  };
+  const stochastic::EnsembleResult r = stochastic::run_coupled_ensemble({mf, mc}, observe, 3, o);
+  McOut out{};
+  out.estimate = fin.pass(r.mean(0, 0));
+  out.se = fin.pass(r.stderr_(0, 0));
+  out.t_bias = fin.pass(r.mean(0, 1));
+  out.t_bias_se = fin.pass(r.stderr_(0, 1));
+  out.h_bias = fin.pass(r.mean(0, 2));
+  out.h_bias_se = fin.pass(r.stderr_(0, 2));
+  if (r.survivors.back() != paths) out.estimate = fin.pass(std::numeric_limits<double>::quiet_NaN());
+  return out;
 }
 
 Result check_gamma_nh(const Context& ctx) {
@@ -351,7 +378,8 @@ Result check_gamma_nh(const Context& ctx) {
   const int paths = ctx.quick ? 8000 : 40000;
   const double T = 0.04;
   const int steps = 8;
-  McOut mc = frame_bundle_monte_carlo(s, f, e0, T, steps, paths, ctx.seed ^ 0x5a5a);
+  FiniteCheck fin("Monte Carlo means and standard errors of A f");
+  McOut mc = frame_bundle_monte_carlo(s, f, e0, T, steps, paths, ctx.seed ^ 0x5a5a, fin);
   // Bias budget, measured on the same paths: the Richardson remainder in t
   // is below the change of R between levels (T/4,T/2) and (T/2,T); the Heun
   // bias at h/2 is about R_coarse − R_fine (weak order 1).  Each gets two of
@@ -393,9 +421,7 @@ Result check_equ(const Context& ctx) {
     MatX e = geometry::random_frame(s.g, s.q, rng);
     MatX k = geometry::random_orthogonal(n, rng);
     if (t % 2) k.col(0) *= -1;  // include reflections: K = O(d)
-    VecX w(n);
-    std::normal_distribution<double> N01;
-    for (int i = 0; i < n; ++i) w(i) = N01(rng);
+    VecX w = sampling::normal_vector(rng, n);
     VecX x = geometry::frame_join<double>(s.q, e);
     VecX xk = geometry::frame_join<double>(s.q, MatX(e * k));
     // S(u·k, w') and S(u, k w')·k, the latter pushed by the right action.
@@ -468,9 +494,7 @@ Result check_pi_pi(const Context& ctx) {
     for (int variant = 0; variant < 2; ++variant) {
       MatX Ng = nu_gram(variant == 0 ? 0.0 : 0.3);
       MatX PF = B * (B.transpose() * Ng * B).inverse() * B.transpose() * Ng;
-      std::normal_distribution<double> N01;
-      VecX cvec(n + nv);
-      for (int i = 0; i < n + nv; ++i) cvec(i) = N01(rng);
+      VecX cvec = sampling::normal_vector(rng, n + nv);
       VecX xi = E * cvec, xiP = E * (PF * cvec);
       const double d = (P * xi.head(n) - xiP.head(n)).norm() / (1 + xi.head(n).norm());
       if (variant == 0)
