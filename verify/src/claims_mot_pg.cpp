@@ -67,6 +67,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::verify {
@@ -85,18 +86,15 @@ struct RotationField {
   VecX s, phi;
   std::vector<VecX> w;
   static RotationField sample(int n, std::mt19937_64& rng) {
-    std::normal_distribution<double> N01;
     std::uniform_real_distribution<double> amp(0.7, 1.3), ph(0.0, 6.283185307179586);
     RotationField r;
     r.n = n;
     r.s.resize(n - 1);
     r.phi.resize(n - 1);
     for (int a = 0; a < n - 1; ++a) {
-      r.s(a) = (N01(rng) < 0 ? -1.0 : 1.0) * amp(rng);
+      r.s(a) = (sampling::normal(rng) < 0 ? -1.0 : 1.0) * amp(rng);
       r.phi(a) = ph(rng);
-      VecX ww(n);
-      for (int l = 0; l < n; ++l) ww(l) = N01(rng);
-      r.w.push_back(ww);
+      r.w.push_back(sampling::normal_vector(rng, n));
     }
     return r;
   }
@@ -244,9 +242,8 @@ struct IdentityStats {
 template <class Sys>
 void identities_at(const Sys& sys, std::mt19937_64& rng, IdentityStats& st) {
   const int n = sys.dim_q();
-  std::normal_distribution<double> N01;
   VecX q(n), w(n);
-  for (int l = 0; l < n; ++l) q(l) = N01(rng), w(l) = N01(rng);
+  for (int l = 0; l < n; ++l) q(l) = sampling::normal(rng), w(l) = sampling::normal(rng);
   const MatX Pi = proj(sys, q);
   st.pi.add(max_abs(Pi - orthogonal_projection(SystemMetric<Sys>{sys}, ConnectionForms<Sys>{sys}, q)));
   const VecX v = Pi * w;  // a point of D
@@ -454,9 +451,7 @@ Result check_mot_pg(const Context& ctx) {
     NonholonomicParticleSystem p2;
     p2.a = 0.5 + U(rng);
     p2.eps = 0.2 + 0.8 * U(rng);
-    std::normal_distribution<double> N01;
-    VecX qc(3);
-    for (int l = 0; l < 3; ++l) qc(l) = N01(rng);
+    VecX qc = sampling::normal_vector(rng, 3);
     MatX Rc = geometry::random_orthogonal(3, rng);
     RotationField rc = RotationField::sample(3, rng);
     FrameField<NonholonomicParticleSystem> Fc{&p2, Rc, nullptr, FrameMode::plain, qc};
