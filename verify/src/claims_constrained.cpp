@@ -13,8 +13,8 @@
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
-#include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/sampling.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -283,8 +283,9 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
   // f(ρΓ_t) and the control z_t at t = T/4, T/2 (4 entries, recorded when
   // the step ending there is taken)).  Coarse member: f(ρΓ_t) at T/4, T/2.
   const int nW = n, nA = n * n, snap = nW + nA;
-  auto fine_integral = [&, n, nW, snap](double t, double h, const VecX&, const stochastic::Increment& inc,
-                                        const VecX& after, VecX& acc) {
+  auto fine_integral = [&, n, nW, snap](double t, double h, const VecX&,
+                                        const stochastic::Increment& inc, const VecX& after,
+                                        VecX& acc) {
     Eigen::Map<MatX> area(acc.data() + nW, n, n);
     const VecX W = acc.head(n);
     area += 0.5 * (W * inc.dW.transpose() - inc.dW * W.transpose());
@@ -316,7 +317,7 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
   // (coarse, same z); observables R_fine, [2y(T/2) − y(T)] − R_fine,
   // R_coarse − R_fine with R = 2y(T/4) − y(T/2).
   const auto observe = [&, n, nW, snap](double, const std::vector<VecX>& x,
-                                            const std::vector<VecX>& a, VecX& y) {
+                                        const std::vector<VecX>& a, VecX& y) {
     const VecX& af = a[0];
     const MatX area = Eigen::Map<const MatX>(af.data() + nW, n, n);
     const double zT = control(VecX(af.head(n)), area, T);
@@ -338,7 +339,8 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
   out.t_bias_se = fin.pass(r.stderr_(0, 1));
   out.h_bias = fin.pass(r.mean(0, 2));
   out.h_bias_se = fin.pass(r.stderr_(0, 2));
-  if (r.survivors.back() != paths) out.estimate = fin.pass(std::numeric_limits<double>::quiet_NaN());
+  if (r.survivors.back() != paths)
+    out.estimate = fin.pass(std::numeric_limits<double>::quiet_NaN());
   return out;
 }
 

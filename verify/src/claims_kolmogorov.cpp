@@ -269,7 +269,8 @@ EprEstimate epr_monte_carlo(const TorusMetric& g, const Drift& b, const TorusSta
     y.resize(3);
     y << a[0](0) / T, a[1](0) / T, (a[1](0) - a[0](0)) / T;
   };
-  const stochastic::EnsembleResult r = stochastic::run_coupled_ensemble({fine, coarse}, observe, 3, o);
+  const stochastic::EnsembleResult r =
+      stochastic::run_coupled_ensemble({fine, coarse}, observe, 3, o);
   EprEstimate e{};
   e.fine = fin.pass(r.mean(0, 0));
   e.fine_se = fin.pass(r.stderr_(0, 0));
@@ -311,8 +312,7 @@ Result check_epr(const Context& ctx) {
      << "coarsen-2 member on the same paths, stationary start by rejection per path) " << paths
      << " paths, T=" << T << ": h=" << T / steps << " → " << mc.coarse << " ± " << mc.coarse_se
      << ", h/2 → " << mc.fine << " ± " << mc.fine_se << " (same paths; paired difference "
-     << mc.diff << " ± " << mc.diff_se << "), bias budget " << bias
-     << "; rule |MC(h/2) − e_p| ≤ "
+     << mc.diff << " ± " << mc.diff_se << "), bias budget " << bias << "; rule |MC(h/2) − e_p| ≤ "
      << k << "σ + bias";
   Result r = statistical_result(mc.fine, ep_rot, mc.fine_se, k, bias, os.str());
   // Identity parts: e_p = 0 for the reversible (gradient) case up to

@@ -102,8 +102,9 @@ Result check_backward_drift(const Context& ctx) {
   const double T = ctx.quick ? 0.8 : 1.2;
   // h = T/steps = 0.05 in both modes.  The SDE costs ~30 µs per path-step
   // (nested AD in X_0), so the grid is coarse; the second-order control
-  // variate below keeps the standard error at the level the former 160-step
-  // run had, and the coarse − fine budget measures the Heun bias at this h.
+  // variate below keeps the standard error close to that of the former
+  // 160-step run of the ½b^h equation (quick: 7.1e-4 vs 6.4e-4 in x), and
+  // the coarse − fine budget measures the Heun bias at this h.
   const int steps = ctx.quick ? 16 : 24;
   const std::int64_t paths = ctx.quick ? 4000 : 20000;
   // Estimator of E[q_T] per coordinate: q_T − Z_T with the control variate
@@ -143,16 +144,18 @@ Result check_backward_drift(const Context& ctx) {
     y.head(5) = x[0] - a[0];
     y.tail(5) = (x[1] - a[1]) - (x[0] - a[0]);
   };
-  const stochastic::EnsembleResult mc = stochastic::run_coupled_ensemble({fine, coarse}, observe, 10, o);
+  const stochastic::EnsembleResult mc =
+      stochastic::run_coupled_ensemble({fine, coarse}, observe, 10, o);
   FiniteCheck fin("Monte Carlo means and standard errors of E[q_T]");
   const VecX q_corr = law.derived(T), q_paper = law.printed(T), q_flip = flipped.derived(T);
   const double k = 4.0;  // two-sided 4σ per coordinate: false failure ≤ 5 × 6e-5
   // Per coordinate c: band_c = k se_c + bias_c + rounding_c, with bias_c =
   // |coarse − fine|_c + 2 se_c(coarse − fine) (Heun is weak order 1, so the
   // fine bias is about coarse − fine on the same path) and rounding_c =
-  // 1e-12 (1 + |E q_c|): for ψ and θ the Itô drift ½b^h is constant and the
-  // noise rows are constant, so the estimator has no variance left and the
-  // comparison is one of rounding (160–240 steps of O(1) sums ≈ 1e-13).
+  // 1e-12 (1 + |E q_c|): for ψ and θ the noise rows and the drift of the
+  // SDE turn out constant, so the estimator has no variance left (se ~1e-17
+  // measured) and the comparison there is one of rounding (16–24 steps of
+  // O(1) sums, ≲ 1e-14; 1e-12 leaves a factor 100).
   const char* names[5] = {"psi1", "psi2", "x", "y", "theta"};
   double est[5], se[5], bias[5], band[5];
   int worst = 0;
@@ -174,23 +177,27 @@ Result check_backward_drift(const Context& ctx) {
   std::ostringstream os;
   os << "(1) Σ_a u_a^h u_a^h q^i at " << N << " random points/parameter sets (l = 0 included): max "
      << res1 << " (tol " << tol1 << "). (2) constrained Brownian motion on Q from its definition "
-     << "(the System of `nhdiff simulate robot`, X_0 = −½ΣΠ∇_{X_a}X_a; b not used), robot defaults, "
+     << "(the System of `nhdiff simulate robot`, X_0 = −½ΣΠ∇_{X_a}X_a; b not used), robot "
+        "defaults, "
      << "q0 = (0.3, −0.2, 0, 0, 0.4); run_coupled_ensemble, Stratonovich Heun, " << steps
      << " steps to T = " << T << " and a coarsen-2 member on the same paths, " << paths
-     << " paths, seed " << o.seed << ", mean-zero control variate Σ X ΔW + ½Σ DX_b X_a (ΔW^aΔW^b − δ_ab h) subtracted. E[q_T] vs the "
+     << " paths, seed " << o.seed
+     << ", mean-zero control variate Σ X ΔW + ½Σ DX_b X_a (ΔW^aΔW^b − δ_ab h) subtracted. E[q_T] "
+        "vs the "
      << "derived law of the Chaplygin diffusion with drift +½b, b = (" << b(0) << ", " << b(1)
      << "), σ_θ² = " << sig2 << ":";
   for (int c = 0; c < 5; ++c)
     os << " " << names[c] << " " << est[c] << " ± " << se[c] << " vs " << q_corr(c) << " (bias "
        << bias[c] << ")" << (c < 4 ? ";" : ".");
-  os << " Rule " << k << "σ + bias + 1e-12(1+|E q|) per coordinate; worst " << names[worst] << " at "
-     << worst_ratio << " of its band. Printed statement (lifted integral curve of ½b: x "
+  os << " Rule " << k << "σ + bias + 1e-12(1+|E q|) per coordinate; worst " << names[worst]
+     << " at " << worst_ratio << " of its band. Printed statement (lifted integral curve of ½b: x "
      << q_paper(2) << ", y " << q_paper(3) << ") " << (paper_rejected ? "rejected" : "NOT rejected")
      << " (" << paper_ratio << " bands off, required > 3). Sign of b: the law with −b (x "
      << q_flip(2) << ", y " << q_flip(3) << ", psi1 " << q_flip(0) << ") "
      << (flip_rejected ? "rejected" : "NOT rejected") << " (" << flip_ratio
      << " bands off, required > 3, set by the ψ rows, which have no noise left; in x alone "
-     << flip_se_x << " se, " << std::abs(est[2] - q_flip(2)) / band[2] << " bands). The ψ and θ components are "
+     << flip_se_x << " se, " << std::abs(est[2] - q_flip(2)) / band[2]
+     << " bands). The ψ and θ components are "
         "linear and follow the printed law; the mean displacement of the cart keeps the "
         "printed direction (towards its centre of mass) with the damped size"
      << (finite_ok ? "" : "; SOME PATHS STOPPED");
@@ -205,17 +212,19 @@ Result check_backward_drift(const Context& ctx) {
 void register_robot_drift_claims(Registry& r) {
   r.add_check(
       "sec5:robot-backward-drift", Kind::statistical, check_backward_drift, __FILE__,
-      Erratum{"Section 5.1, kinematics of the noisy cart: from Σ_a u_a^h u_a^h q^i = 0 it follows "
-              "that d/dt E[q_t] = ½ b^h(E[q_t]), i.e. E[q_t] is the horizontal lift of the integral "
-              "curve of ½b",
-              "Σ_a u_a^h u_a^h q^i = 0 holds, so the Itô drift of q is ½ b^h(q) and "
-              "d/dt E[q_t] = ½ E[b^h(q_t)]. Since b^h x ∝ cos θ, b^h y ∝ sin θ and θ_t is Gaussian "
-              "with variance σ_θ² t (σ_θ² = Σ_a (u_a^h θ)²), E[x_t] = x_0 + ½ (b^h x)(q_0) ∫_0^t "
-              "e^{−σ_θ² s/2} ds (likewise y): the lifted integral curve is right only for ψ¹, ψ², θ, "
-              "and for x, y up to O(σ_θ² t)",
-              "Monte Carlo of the robot's Stratonovich equation (claim detail): the mean of (x, y) "
-              "matches the damped formula within 4σ + the measured Heun bias, and the printed "
-              "lifted curve is rejected by more than three times that band"});
+      Erratum{
+          "Section 5.1, kinematics of the noisy cart: from Σ_a u_a^h u_a^h q^i = 0 it follows "
+          "that d/dt E[q_t] = ½ b^h(E[q_t]), i.e. E[q_t] is the horizontal lift of the integral "
+          "curve of ½b",
+          "Σ_a u_a^h u_a^h q^i = 0 holds, so the Itô drift of q is ½ b^h(q) and "
+          "d/dt E[q_t] = ½ E[b^h(q_t)]. Since b^h x ∝ cos θ, b^h y ∝ sin θ and θ_t is Gaussian "
+          "with variance σ_θ² t (σ_θ² = Σ_a (u_a^h θ)²), E[x_t] = x_0 + ½ (b^h x)(q_0) ∫_0^t "
+          "e^{−σ_θ² s/2} ds (likewise y): the lifted integral curve is right only for ψ¹, ψ², θ, "
+          "and for x, y up to O(σ_θ² t)",
+          "Monte Carlo of the robot's constrained Brownian motion from its definition, without "
+          "b (claim detail): the mean of all five coordinates matches the damped formula within "
+          "4σ + the measured Heun bias, and both the printed lifted curve and the law with −b "
+          "are rejected by more than three times that band"});
 }
 
 }  // namespace nhdiff::verify
