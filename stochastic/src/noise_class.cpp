@@ -1,6 +1,7 @@
 // Noise classes, the Lie-group helpers and System::drift_for.
 #include <unsupported/Eigen/MatrixFunctions>
 
+#include "nhdiff/geometry/lie/so3.hpp"
 #include "nhdiff/stochastic/noise_class.hpp"
 #include "nhdiff/stochastic/sde.hpp"
 
@@ -54,22 +55,9 @@ void System::drift_for(Calculus target, double t, const VecX& x, VecX& out) cons
 MatX lie_exp(const MatX& A) {
   if (A.rows() == 3 && A.cols() == 3) {
     const double scale = A.cwiseAbs().maxCoeff();
-    if ((A + A.transpose()).cwiseAbs().maxCoeff() <= 1e-14 * (1.0 + scale)) {
-      // Rodrigues: exp(Ŵ) = I + (sin θ/θ) Ŵ + ((1 − cos θ)/θ²) Ŵ².
-      const double wx = A(2, 1), wy = A(0, 2), wz = A(1, 0);
-      const double th2 = wx * wx + wy * wy + wz * wz;
-      const double th = std::sqrt(th2);
-      double a, b;
-      if (th < 1e-4) {
-        a = 1.0 - th2 / 6.0 + th2 * th2 / 120.0;
-        b = 0.5 - th2 / 24.0 + th2 * th2 / 720.0;
-      } else {
-        a = std::sin(th) / th;
-        b = (1.0 - std::cos(th)) / th2;
-      }
-      MatX W = 0.5 * (A - A.transpose());
-      return MatX::Identity(3, 3) + a * W + b * (W * W);
-    }
+    if ((A + A.transpose()).cwiseAbs().maxCoeff() <= 1e-14 * (1.0 + scale))
+      // so(3): Rodrigues of the one SO(3) implementation (geometry/lie/so3.hpp).
+      return geometry::lie::SO3d::exp(geometry::lie::SO3d::vee(Eigen::Matrix3d(A))).matrix();
   }
   return A.exp();
 }

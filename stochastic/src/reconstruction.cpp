@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "nhdiff/geometry/lie/so3.hpp"
 #include "nhdiff/geometry/lie_group.hpp"
 
 namespace nhdiff::stochastic {
@@ -30,28 +31,10 @@ Vec3 ReconstructionModel::xi(int al, const Vec2& x) const {
   }
 }
 
-Mat3 so3_hat(const Vec3& w) {
-  Mat3 W;
-  W << 0, -w(2), w(1), w(2), 0, -w(0), -w(1), w(0), 0;
-  return W;
-}
+// Thin wrappers of the one SO(3) implementation (geometry/lie/so3.hpp).
+Mat3 so3_hat(const Vec3& w) { return geometry::lie::SO3d::hat(w); }
 
-Mat3 so3_exp(const Vec3& w) {
-  // Rodrigues, fixed size (the same formula as geometry::lie::SO3::exp,
-  // series below θ² = 1e-2); tested against it.
-  const double x = w.squaredNorm();
-  double A, B;
-  if (x < 1e-2) {
-    A = 1.0 - x / 6.0 + x * x / 120.0 - x * x * x / 5040.0 + x * x * x * x / 362880.0;
-    B = 0.5 - x / 24.0 + x * x / 720.0 - x * x * x / 40320.0 + x * x * x * x / 3628800.0;
-  } else {
-    const double th = std::sqrt(x);
-    A = std::sin(th) / th;
-    B = (1.0 - std::cos(th)) / x;
-  }
-  const Mat3 W = so3_hat(w);
-  return Mat3::Identity() + A * W + B * (W * W);
-}
+Mat3 so3_exp(const Vec3& w) { return geometry::lie::SO3d::exp(w).matrix(); }
 
 namespace {
 /// Heun predictor for x and the so(3) increments at a base point.
@@ -95,16 +78,12 @@ std::array<Mat3, ReconstructionModel::k + 1> recon_coefficients(const Reconstruc
   return c;
 }
 
-namespace {
-Vec3 vee(const Mat3& W) { return Vec3(W(2, 1), W(0, 2), W(1, 0)); }
-}  // namespace
-
 void recon_vertical_step(Mat3& g, const std::array<Mat3, ReconstructionModel::k + 1>& c0,
                          const std::array<Mat3, ReconstructionModel::k + 1>& c1, double h,
                          const std::array<double, ReconstructionModel::k>& dB) {
   Mat3 X = 0.5 * (c0[0] + c1[0]) * h;
   for (int al = 0; al < ReconstructionModel::k; ++al) X += 0.5 * (c0[al + 1] + c1[al + 1]) * dB[al];
-  g = g * so3_exp(vee(X));
+  g = g * so3_exp(geometry::lie::SO3d::vee(X));
 }
 
 void recon_mean_ode_step(Eigen::Matrix3d& c, const std::array<Mat3, ReconstructionModel::k + 1>& c0,

@@ -21,56 +21,15 @@
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/lie/se2.hpp"
+#include "nhdiff/geometry/lie/series.hpp"
+#include "nhdiff/geometry/lie/so3.hpp"
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/types.hpp"
 
 namespace nhdiff::geometry::lie {
 
-namespace detail {
-// Series thresholds on θ² (value).  With 5 terms the truncation error is
-// below 1e-17 for θ² < 1e-2.
-inline constexpr double kSeriesTheta2 = 1e-2;
-
-/// sin θ / θ as a function of x = θ².
-template <class S>
-S sinc_x(const S& x) {
-  using std::sin;
-  using std::sqrt;
-  if (ad::value(x) < kSeriesTheta2)
-    return S(1.0) - x / 6.0 + x * x / 120.0 - x * x * x / 5040.0 + x * x * x * x / 362880.0;
-  S t = sqrt(x);
-  return sin(t) / t;
-}
-/// (1 − cos θ) / θ².
-template <class S>
-S cosc_x(const S& x) {
-  using std::cos;
-  using std::sqrt;
-  if (ad::value(x) < kSeriesTheta2)
-    return S(0.5) - x / 24.0 + x * x / 720.0 - x * x * x / 40320.0 + x * x * x * x / 3628800.0;
-  S t = sqrt(x);
-  return (S(1.0) - cos(t)) / x;
-}
-/// (θ − sin θ) / θ³.
-template <class S>
-S sinc3_x(const S& x) {
-  using std::sin;
-  using std::sqrt;
-  if (ad::value(x) < kSeriesTheta2)
-    return S(1.0 / 6.0) - x / 120.0 + x * x / 5040.0 - x * x * x / 362880.0 +
-           x * x * x * x / 39916800.0;
-  S t = sqrt(x);
-  return (t - sin(t)) / (x * t);
-}
-/// (1 − A/(2B)) / θ² with A = sinθ/θ, B = (1 − cos θ)/θ²  (SE(3) log).
-template <class S>
-S dcoef_x(const S& x) {
-  if (ad::value(x) < kSeriesTheta2)
-    return S(1.0 / 12.0) + x / 720.0 + x * x / 30240.0 + x * x * x / 1209600.0 +
-           x * x * x * x / 47900160.0;
-  return (S(1.0) - sinc_x(x) / (S(2.0) * cosc_x(x))) / x;
-}
-}  // namespace detail
+// Series coefficients: lie/series.hpp (detail::sinc_x, cosc_x, sinc3_x, dcoef_x).
 
 /// General matrix exponential by scaling and squaring: A is scaled by 2^-s
 /// so that ‖A‖₁ ≤ 1/2, a degree-16 Taylor polynomial is evaluated (error
@@ -167,47 +126,15 @@ struct SO3 {
         S(0.5) * (W(1, 0) - W(0, 1));
     return w;
   }
-  /// Rodrigues: exp(ŵ) = I + A ŵ + B ŵ², A = sinθ/θ, B = (1−cosθ)/θ².
+  /// Rodrigues (SO3Element::exp, lie/so3.hpp).
   template <class S>
   Mat<S> exp(const Vec<S>& w) const {
-    S x = w.dot(w);
-    Mat<S> W = hat(w);
-    Mat<S> R = Mat<S>::Identity(3, 3) + detail::sinc_x(x) * W + detail::cosc_x(x) * (W * W);
-    return R;
+    return Mat<S>(SO3Element<S>::exp(typename SO3Element<S>::Vector3(w(0), w(1), w(2))).matrix());
   }
-  /// Rotation vector with angle in [0, π].
+  /// Rotation vector with angle in [0, π] (SO3Element::log).
   template <class S>
   Vec<S> log(const Mat<S>& R) const {
-    using std::atan2;
-    using std::sqrt;
-    Vec<S> a = S(0.5) * vee(Mat<S>(R - R.transpose()));  // = sinθ·n
-    S s2 = a.dot(a);
-    S c = S(0.5) * (R.trace() - S(1.0));
-    const double s2v = ad::value(s2), cv = ad::value(c);
-    if (s2v < 1e-4 && cv > 0.0) {
-      // θ/sinθ = asin(s)/s as a series in s² (smooth at the identity).
-      S f = S(1.0) + s2 / 6.0 + S(3.0 / 40.0) * s2 * s2 + S(5.0 / 112.0) * s2 * s2 * s2 +
-            S(35.0 / 1152.0) * s2 * s2 * s2 * s2;
-      return Vec<S>(a * f);
-    }
-    if (cv < 0.0 && s2v < 1e-2) {
-      // Near π: read the axis from the symmetric part,
-      // (R + Rᵀ)/2 = I + B ŵ²,  ŵ² = w wᵀ − θ² I.
-      S s = sqrt(s2);
-      S theta = atan2(s, c);
-      S x = theta * theta;
-      Mat<S> M = (S(0.5) * (R + R.transpose()) - Mat<S>::Identity(3, 3)) / detail::cosc_x(x);
-      for (int i = 0; i < 3; ++i) M(i, i) += x;
-      int k = 0;
-      for (int i = 1; i < 3; ++i)
-        if (ad::value(M(i, i)) > ad::value(M(k, k))) k = i;
-      Vec<S> w = M.col(k) / sqrt(M(k, k));
-      if (ad::value(w.dot(a)) < 0.0) w = -w;
-      return w;
-    }
-    S s = sqrt(s2);
-    S theta = atan2(s, c);
-    return Vec<S>(a * (theta / s));
+    return Vec<S>(SO3Element<S>::from_matrix_unchecked(typename SO3Element<S>::Matrix3(R)).log());
   }
   template <class S>
   Mat<S> inverse(const Mat<S>& R) const {
@@ -256,35 +183,15 @@ struct SE2 {
     xi << X(0, 2), X(1, 2), S(0.5) * (X(1, 0) - X(0, 1));
     return xi;
   }
+  /// SE2Element::exp (lie/se2.hpp).
   template <class S>
   Mat<S> exp(const Vec<S>& xi) const {
-    using std::cos;
-    using std::sin;
-    S w = xi(2);
-    S x = w * w;
-    S A = detail::sinc_x(x), B = w * detail::cosc_x(x);  // sinω/ω, (1−cosω)/ω
-    Mat<S> g = Mat<S>::Identity(3, 3);
-    g(0, 0) = cos(w);
-    g(0, 1) = -sin(w);
-    g(1, 0) = sin(w);
-    g(1, 1) = cos(w);
-    g(0, 2) = A * xi(0) - B * xi(1);
-    g(1, 2) = B * xi(0) + A * xi(1);
-    return g;
+    return Mat<S>(SE2Element<S>::exp(typename SE2Element<S>::Vector3(xi(0), xi(1), xi(2))).matrix());
   }
-  /// ω in (−π, π].
+  /// ω in (−π, π] (SE2Element::log).
   template <class S>
   Vec<S> log(const Mat<S>& g) const {
-    using std::atan2;
-    S w = atan2(g(1, 0), g(0, 0));
-    S x = w * w;
-    S A = detail::sinc_x(x), B = w * detail::cosc_x(x);
-    S den = A * A + B * B;
-    Vec<S> xi(3);
-    xi(0) = (A * g(0, 2) + B * g(1, 2)) / den;
-    xi(1) = (-B * g(0, 2) + A * g(1, 2)) / den;
-    xi(2) = w;
-    return xi;
+    return Vec<S>(SE2Element<S>::from_matrix_unchecked(g).log());
   }
   template <class S>
   Mat<S> inverse(const Mat<S>& g) const {

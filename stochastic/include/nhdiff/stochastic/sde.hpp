@@ -258,8 +258,9 @@ struct LieStructure {
   int N = 0;
   std::function<void(double t, const MatX& g, MatX& xi0)> drift;
   std::function<void(double t, const MatX& g, std::vector<MatX>& xi)> noise;
-  /// Group exponential on the algebra (default: Rodrigues for 3×3 skew,
-  /// Padé scaling-and-squaring otherwise; see lie_exp in lie_group.hpp).
+  /// Group exponential on the algebra (default: lie_exp below — the one
+  /// SO(3) Rodrigues, geometry/lie/so3.hpp, for 3×3 skew matrices, Padé
+  /// scaling-and-squaring otherwise).
   std::function<MatX(const MatX&)> exp;
   /// Distance of g from the group, reported by ensembles (e.g. ‖gᵀg − I‖_F
   /// for O(N)); empty = not reported.
@@ -375,7 +376,8 @@ Sde<LieFlatDrift<D, N>, LieFlatNoise<D, N>> flatten(const LieSde<D, N>& l) {
 template <class D, class N>
 System erase_lie(const LieSde<D, N>& l, std::string name = "lie-sde");
 
-/// Group exponential: Rodrigues for 3×3 skew matrices, otherwise Eigen's
+/// Group exponential: for 3×3 skew matrices geometry::lie::SO3Element::exp
+/// (the library's one SO(3) implementation), otherwise Eigen's
 /// Padé scaling-and-squaring matrix exponential.
 MatX lie_exp(const MatX& A);
 /// ‖gᵀg − I‖_F.
