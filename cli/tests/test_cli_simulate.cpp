@@ -149,12 +149,44 @@ TEST(CliSimulate, StartErrorsAreOneLineExit2) {
   }
 }
 
-TEST(CliSimulate, SystemsWithoutStochasticModelSayWhy) {
-  RunResult r = run("simulate chaplygin_ball --paths 2 --steps 1", true);
-  EXPECT_EQ(r.status, 2);
-  EXPECT_EQ(lines(r.out), 1);
-  EXPECT_NE(r.out.find("SO(3)"), std::string::npos) << r.out;
-  r = run("simulate no_such_system", true);
+TEST(CliSimulate, ChaplyginBallOnTheGroup) {
+  // q = (0.8, 0.6, 0, 0): rotation about e1 by θ with sinθ = 0.96,
+  // cosθ = 0.28, so γ = Rᵀe3 = (0, 0.96, 0.28).
+  RunResult r = run(
+      "simulate chaplygin_ball --start w=0.8 x=0.6 a=1 --paths 200 --steps 10 --t-end 0.01 --json");
+  ASSERT_EQ(r.status, 0) << r.out;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["scheme"], "rkmk");
+  EXPECT_EQ(j["coords"], nlohmann::json::parse(R"(["gamma1","gamma2","gamma3","a","b"])"));
+  EXPECT_EQ(j["start"].size(), 6u);
+  EXPECT_NEAR(j["start"]["w"].get<double>(), 0.8, 1e-15);
+  EXPECT_NEAR(j["start"]["x"].get<double>(), 0.6, 1e-15);
+  EXPECT_EQ(j["start"]["y"], 0.0);
+  EXPECT_EQ(j["start"]["a"], 1.0);
+  EXPECT_EQ(j["start"]["b"], 0.0);
+  // At t = 0.01 the mean is the start up to O(√t/√paths + t) (≲ 0.02).
+  const double expect[5] = {0.0, 0.96, 0.28, 1.0, 0.0};
+  for (int i = 0; i < 5; ++i) EXPECT_NEAR(j["mean"][0][i].get<double>(), expect[i], 0.05) << i;
+  // lie-euler runs too; embedding schemes and bad starts are one-line errors.
+  EXPECT_EQ(run("simulate chaplygin_ball --scheme lie-euler --paths 2 --steps 2 --json").status, 0);
+  struct Case {
+    const char* cmd;
+    const char* needle;
+  };
+  for (const Case& c : {Case{"simulate chaplygin_ball --scheme euler-heun --paths 2 --steps 1", "Lie group"},
+                        Case{"simulate chaplygin_ball --scheme milstein --paths 2 --steps 1", "Lie group"},
+                        Case{"simulate chaplygin_ball --start w=2 --paths 2 --steps 1", "unit"},
+                        Case{"simulate chaplygin_ball --start w=0 --paths 2 --steps 1", "unit"},
+                        Case{"simulate chaplygin_ball --start phi1=0 --paths 2 --steps 1", "phi1"}}) {
+    r = run(c.cmd, true);
+    EXPECT_EQ(r.status, 2) << c.cmd;
+    EXPECT_EQ(lines(r.out), 1) << r.out;
+    EXPECT_NE(r.out.find(c.needle), std::string::npos) << r.out;
+  }
+}
+
+TEST(CliSimulate, UnknownSystemIsOneLine) {
+  RunResult r = run("simulate no_such_system", true);
   EXPECT_EQ(r.status, 2);
   EXPECT_EQ(lines(r.out), 1);
   EXPECT_NE(r.out.find("no_such_system"), std::string::npos);
@@ -187,5 +219,5 @@ TEST(CliSimulate, CapabilitiesFollowWhatTheSystemProvides) {
             nlohmann::json::parse(R"(["drift","measure","simulate"])"));
   EXPECT_EQ(system_entry("wheels")["capabilities"], nlohmann::json::parse(R"(["simulate","plan"])"));
   EXPECT_EQ(system_entry("chaplygin_ball")["capabilities"],
-            nlohmann::json::parse(R"(["drift","measure"])"));
+            nlohmann::json::parse(R"(["drift","measure","simulate"])"));
 }

@@ -220,9 +220,11 @@ void add_mechanics_systems(SystemRegistry& reg) {
     s.measure = [](const ParamMap& params, const std::vector<ParamMap>& at) {
       return measure_on_so3(ball_params(params), at);
     };
-    s.simulate_unavailable =
-        "its base SO(3) is covered by a Gibbs-chart atlas, and constrained Brownian motion "
-        "needs chart switching on SO(3), which is not implemented";
+    // On the group SO(3) x R^2 through the Lie-group schemes (no charts);
+    // --start w x y z a b, output gamma = R^T e3 and the fibre (a, b).
+    s.simulate = [](const ParamMap& params, const ParamMap& start) {
+      return chaplygin_ball_simulation(ball_params(params), start);
+    };
     reg.add(std::move(s));
   }
   {

@@ -21,6 +21,9 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   out.t_end = std::isnan(q.t_end) ? spec.t_end : q.t_end;
   if (!(out.t_end > 0) || !std::isfinite(out.t_end)) throw InputError("--t-end must be positive");
   auto scheme = stochastic::make_scheme(q.scheme.empty() ? spec.default_scheme : q.scheme);
+  if (spec.lie_group_only && !scheme->lie_group())
+    throw InputError("--scheme " + scheme->name() + ": system " + info.name +
+                     " runs on a matrix Lie group; use lie-euler or rkmk");
   scheme->check(spec.system);  // one-line refusal naming the noise class
   out.scheme = scheme->name();
 

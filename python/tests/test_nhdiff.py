@@ -170,8 +170,8 @@ def test_simulate_argument_messages():
         nhdiff.simulate("wheels", paths=1, times=[100.0])
     with pytest.raises(ValueError, match="scheme"):
         nhdiff.simulate("wheels", paths=1, scheme="nope")
-    with pytest.raises(ValueError, match="chaplygin_ball.*no stochastic model"):
-        nhdiff.simulate("chaplygin_ball", paths=1)
+    with pytest.raises(ValueError, match="chaplygin_ball runs on a matrix Lie group"):
+        nhdiff.simulate("chaplygin_ball", paths=1, scheme="euler-heun")
 
 
 # ---- simulation --------------------------------------------------------------

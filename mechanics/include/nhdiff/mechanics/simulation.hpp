@@ -25,6 +25,9 @@ struct SimulationSpec {
   std::function<void(double t, const VecX& x, VecX& y)> observe;
   int observe_dim = -1;
   std::string default_scheme = "euler-heun";
+  /// Only the Lie-group schemes may run it (the state is a group element
+  /// that an embedding scheme would leave); simulate refuses the others.
+  bool lie_group_only = false;
   /// The start point in the coordinates `--start` names (echoed by
   /// simulate --json as "start"): names and values, same length.
   std::vector<std::string> start_coords;
@@ -50,6 +53,11 @@ SimulationSpec rolling_disk_simulation(const RollingDiskParams& p,
 /// (0, 0, 0, 0, 0.5) overridden by `start`; stopped at |cos φ| < delta.
 struct SnakeboardParams;
 SimulationSpec snakeboard_simulation(const SnakeboardParams& p, const ParamMap& start);
+/// Constrained Brownian motion of Chaplygin's ball on SO(3) × R² through
+/// the Lie-group schemes (sim_chaplygin_ball.cpp); start = unit quaternion
+/// w x y z (default 1 0 0 0) and fibre a b (default 0 0).
+struct ChaplyginBallParams;
+SimulationSpec chaplygin_ball_simulation(const ChaplyginBallParams& p, const ParamMap& start);
 SimulationSpec random_chaplygin_simulation(std::uint64_t seed, double eps,
                                            const std::vector<std::string>& coords,
                                            const ParamMap& start);

@@ -16,14 +16,21 @@
 // spatial ω = R Ω.  Kinetic energy ½ Ωᵀ I Ω + ½ m (ȧ² + ḃ²); rolling:
 // (ȧ, ḃ) = r (ω_y, −ω_x)  (contact point at −r e3 has zero velocity), i.e.
 // D = ker A with A = (da − r (R E dφ)_y, db + r (R E dφ)_x).
-// (Private quaternion helpers here; geometry's lie_group.hpp is not needed.)
+// Rotations come from the one SO(3) implementation, geometry/lie/so3.hpp.
+//
+// On the group (sim_chaplygin_ball.cpp): constrained Brownian motion runs on
+// SO(3) × R² through the Lie-group schemes, with fields left-trivialised by
+// evaluating the chart model centred at the current rotation at φ = 0.
 #include <Eigen/Geometry>
 #include <cmath>
+#include <map>
 #include <memory>
+#include <string>
 #include <sstream>
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/lie/so3.hpp"
 #include "nhdiff/geometry/types.hpp"
 
 namespace nhdiff::mechanics {
@@ -44,21 +51,11 @@ struct ChaplyginBallParams {
 void validate(const ChaplyginBallParams& p);
 
 /// Rotation matrix of the (not necessarily unit) quaternion (w, x, y, z):
-/// the standard quadratic formula divided by w² + x² + y² + z².
+/// the standard quadratic formula divided by w² + x² + y² + z²
+/// (geometry::lie::SO3Element::from_quaternion).
 template <class S>
 Mat<S> quaternion_rotation(const S& w, const S& x, const S& y, const S& z) {
-  const S n = w * w + x * x + y * y + z * z;
-  Mat<S> R(3, 3);
-  R(0, 0) = (w * w + x * x - y * y - z * z) / n;
-  R(0, 1) = 2.0 * (x * y - w * z) / n;
-  R(0, 2) = 2.0 * (x * z + w * y) / n;
-  R(1, 0) = 2.0 * (x * y + w * z) / n;
-  R(1, 1) = (w * w - x * x + y * y - z * z) / n;
-  R(1, 2) = 2.0 * (y * z - w * x) / n;
-  R(2, 0) = 2.0 * (x * z - w * y) / n;
-  R(2, 1) = 2.0 * (y * z + w * x) / n;
-  R(2, 2) = (w * w - x * x - y * y + z * z) / n;
-  return R;
+  return Mat<S>(geometry::lie::SO3Element<S>::from_quaternion(w, x, y, z).matrix());
 }
 
 /// R(φ) in the Gibbs chart centred at the unit quaternion c.
@@ -138,5 +135,18 @@ Eigen::Quaterniond atlas_centre(const Eigen::Quaterniond& q);
 /// from the identity to the atlas centre c of q in the identity chart, then
 /// from c to q in the chart centred at c (straight coordinate segments).
 double ball_potential(const ChaplyginBallParams& p, const Eigen::Quaterniond& q);
+
+/// Left-trivialised constrained Brownian motion fields at the rotation R
+/// (any (a, b): the data are R²-invariant): x0 = (Ω_0, v_0) ∈ R⁵ of the
+/// Stratonovich drift and the columns (Ω_a, v_a) of the three noise fields
+/// (5×3), i.e. X(R, a, b) = (R Ω̂, v).  Computed as the chart components at
+/// φ = 0 of constrained_brownian_drift/noise in the chart centred at R.
+void ball_left_trivialised_fields(const ChaplyginBallParams& p, const Eigen::Matrix3d& R, VecX& x0,
+                                  MatX& X);
+
+/// The start (w, x, y, z, a, b) of `simulate chaplygin_ball`: default
+/// (1, 0, 0, 0, 0, 0) overridden by `start`; the quaternion must be unit to
+/// 1e-6 (InputError otherwise) and is then normalised.
+VecX ball_start_point(const std::map<std::string, double>& start);
 
 }  // namespace nhdiff::mechanics
