@@ -11,13 +11,15 @@
 // machinery at the point: in the Gibbs chart centred at the current rotation
 // (systems/chaplygin_ball.hpp), φ = 0 is the point itself and ∂φ_i = R ê_i
 // there, so the chart components (φ̇, ȧ, ḃ) at φ = 0 of X_0 and X_a ARE
-// (Ω, v).  The ball's data do not depend on (a, b) (G = R² symmetry), so
+// (Ω, v).  The frame is μ0-Gram–Schmidt of the left-invariant basis at every
+// point, and the drift is computed for that frame field (lie_frame below).  The ball's data do not depend on (a, b) (G = R² symmetry), so
 // only R enters.
 #include <array>
 #include <cmath>
 #include <string>
 
 #include "nhdiff/geometry/lie/so3.hpp"
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/mechanics/constrained_brownian.hpp"
 #include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
@@ -26,13 +28,60 @@ namespace nhdiff::mechanics {
 
 using geometry::lie::SO3d;
 
+namespace {
+
+/// The noise frame of the Lie SDE in the chart of `sys` at q: X_a = hl(u_a)
+/// with (u_a) the Gram–Schmidt μ0-orthonormalisation of the LEFT-INVARIANT
+/// basis ê_1, ê_2, ê_3 of T SO(3) (chart components E(φ)⁻¹, Ω = E φ̇) — the
+/// frame the group SDE actually uses at every point.  At φ = 0 it equals
+/// constrained_brownian_noise (E(0) = I), but its derivative differs from
+/// that of the chart's coordinate-basis Gram–Schmidt frame, and the drift
+/// −½ Σ Π∇_{X_a}X_a depends on the frame field's derivative (only the Itô
+/// drift is frame-free), so the drift must be taken with this frame.
+template <class S>
+Mat<S> lie_frame(const ChaplyginBallSystem& sys, const Vec<S>& q) {
+  using std::sqrt;
+  const Mat<S> H = horizontal_lift_matrix(sys, q);
+  const Mat<S> mu0 = H.transpose() * sys.template metric<S>(q) * H;
+  const Mat<S> Ei = linalg::inverse(ball_body_jacobian(sys.centre, Vec<S>(q.head(3))));
+  const Mat<S> M = Ei.transpose() * mu0 * Ei;  // μ0 in the left-invariant basis
+  Mat<S> U = Mat<S>::Identity(3, 3);
+  for (int a = 0; a < 3; ++a) {
+    Vec<S> v = U.col(a);
+    for (int b = 0; b < a; ++b) {
+      const Vec<S> ub = U.col(b);
+      v -= (v.dot(M * ub)) * ub;
+    }
+    U.col(a) = v / sqrt(v.dot(M * v));
+  }
+  return Mat<S>(H * Ei * U);
+}
+
+/// X_0 = −½ Σ Π∇_{X_a}X_a for the frame lie_frame (as constrained_brownian_drift).
+VecX lie_drift(const ChaplyginBallSystem& sys, const VecX& q) {
+  const MatX X = lie_frame<double>(sys, q);
+  const Tensor3<double> G = geometry::christoffel(SystemMetric<ChaplyginBallSystem>{sys}, q);
+  VecX nab = VecX::Zero(5);
+  for (int l = 0; l < 5; ++l) {
+    const MatX dX = ad::partial_matrix([&](const auto& p) { return lie_frame(sys, p); }, q, l);
+    for (int a = 0; a < 3; ++a) nab += dX.col(a) * X(l, a);
+  }
+  for (int a = 0; a < 3; ++a) {
+    const VecX xa = X.col(a);
+    nab += geometry::contract(G, xa, xa);
+  }
+  return VecX(-0.5 * (orthogonal_projection_D(sys, q) * nab));
+}
+
+}  // namespace
+
 void ball_left_trivialised_fields(const ChaplyginBallParams& p, const Eigen::Matrix3d& R, VecX& x0,
                                   MatX& X) {
   const auto q = SO3d::from_matrix_unchecked(R).quaternion();
   const ChaplyginBallSystem sys{p, Eigen::Quaterniond(q[0], q[1], q[2], q[3])};
   const VecX z = VecX::Zero(5);
-  X = constrained_brownian_noise<double>(sys, z);
-  x0 = constrained_brownian_drift<double>(sys, z);
+  X = lie_frame<double>(sys, z);
+  x0 = lie_drift(sys, z);
 }
 
 namespace {

@@ -44,7 +44,8 @@ struct TestF {
 
 /// X f at (R, a, b) for the left-trivialised field c = (Ω, v): d/dt of
 /// f(R exp(tΩ), a + t v1, b + t v2) at 0, by AD in t.
-double field_derivative(const TestF& f, const Eigen::Matrix3d& R, double a, double b, const VecX& c) {
+template <class Fn>
+double field_derivative(const Fn& f, const Eigen::Matrix3d& R, double a, double b, const VecX& c) {
   using D = ad::Dual<double>;
   Eigen::Matrix<D, 3, 1> tw(D(0.0, c(0)), D(0.0, c(1)), D(0.0, c(2)));
   const Mat<D> Rt = Mat<D>(R.cast<D>() * SO3Element<D>::exp(tw).matrix());
@@ -55,7 +56,8 @@ double field_derivative(const TestF& f, const Eigen::Matrix3d& R, double a, doub
 /// central difference of s ↦ (X_a f)(g exp(s ξ_a(g))), s = 1e-3 (truncation
 /// s⁴ |h⁽⁵⁾|/30 ≲ 1e-12·|h⁽⁵⁾|, rounding 18 δh/(12 s) ≈ 1.5e3 δh with
 /// δh ≈ 1e-14 the error of one evaluation of X_a f: ≲ 2e-11 in all).
-double lie_generator(const ChaplyginBallParams& p, const TestF& f, const Eigen::Matrix3d& R, double a,
+template <class Fn>
+double lie_generator(const ChaplyginBallParams& p, const Fn& f, const Eigen::Matrix3d& R, double a,
                      double b, double drift_scale) {
   VecX x0;
   MatX X;
@@ -75,6 +77,24 @@ double lie_generator(const ChaplyginBallParams& p, const TestF& f, const Eigen::
   }
   return L;
 }
+
+/// f = w·ψ, ψ = (log(R0ᵀR), a − a0, b − b0) (exponential coordinates at
+/// g0): with w = the drift's left-trivialised coefficients at g0,
+/// X_0 f(g0) = |w|², so dropping the drift is a visible mistake, and the
+/// second-order noise of f is O(|w|) (small variance of Z below).
+struct LinF {
+  Eigen::Matrix3d R0;
+  VecX w;
+  double a0, b0;
+  template <class S>
+  S operator()(const Mat<S>& R, const S& a, const S& b) const {
+    using M3 = Eigen::Matrix<S, 3, 3>;
+    const M3 Rr = M3(R0.transpose().cast<S>() * M3(R));
+    const auto psi = SO3Element<S>::from_matrix_unchecked(Rr).log();
+    const S da = a - a0, db = b - b0;
+    return w(0) * psi(0) + w(1) * psi(1) + w(2) * psi(2) + w(3) * da + w(4) * db;
+  }
+};
 
 TestF random_f(std::mt19937_64& rng) {
   std::normal_distribution<double> N(0, 1);
@@ -129,12 +149,11 @@ TEST(BallOnGroup, GeneratorEqualsChartConstrainedGenerator) {
 TEST(BallOnGroup, OneStepMonteCarloMatchesGenerator) {
   // E[f(g_h)] = f(g0) + h L f(g0) + O(h²) for the rkmk step (weak order 1).
   // Z = (f(g_h) − f(g0) − Σ_a (X_a f)(g0) ΔW_a)/h removes the O(√h) noise
-  // term, leaving Var Z = O(1); mean ± stderr over M = 20000 samples
+  // term, leaving Var Z = O(1); mean ± stderr over M = 4000 samples
   // (fixed seed).  Bias O(h): estimated as |Z̄(h) − Z̄(2h)| (first order in h),
   // tolerance 4 (stderr of the difference) + 2 |bias estimate|.
   const ChaplyginBallParams p;
   std::mt19937_64 rng(77);
-  const TestF f = random_f(rng);
   const Eigen::Quaterniond q0 = random_quaternion(rng);
   const double a0 = 0.3, b0 = -0.4;
   ParamMap start = {{"w", q0.w()}, {"x", q0.x()}, {"y", q0.y()}, {"z", q0.z()}, {"a", a0}, {"b", b0}};
@@ -146,6 +165,7 @@ TEST(BallOnGroup, OneStepMonteCarloMatchesGenerator) {
   VecX x0;
   MatX X;
   ball_left_trivialised_fields(p, R0, x0, X);
+  const LinF f{R0, x0, a0, b0};
   double Xf[3];
   for (int k = 0; k < 3; ++k) Xf[k] = field_derivative(f, R0, a0, b0, VecX(X.col(k)));
   const double f0 = f(Mat<double>(R0), a0, b0);
@@ -153,7 +173,7 @@ TEST(BallOnGroup, OneStepMonteCarloMatchesGenerator) {
     const MatX g = Eigen::Map<const MatX>(x.data(), 6, 6);
     return f(Mat<double>(g.topLeftCorner(3, 3)), g(3, 5), g(4, 5));
   };
-  const int M = 20000;
+  const int M = 4000;
   std::normal_distribution<double> N(0, 1);
   double mean[2] = {0, 0}, m2[2] = {0, 0};
   stochastic::Increment inc;
