@@ -155,7 +155,7 @@ System recon_horizontal_system(const ReconstructionModel& mod) {
   L.exp = [](const MatX& A) {
     MatX E = MatX::Zero(6, 6);
     E.topLeftCorner(3, 3) = MatX::Identity(3, 3) + A.topLeftCorner(3, 3);  // nilpotent: A² = 0
-    E.bottomRightCorner(3, 3) = so3_exp(vee(Mat3(A.bottomRightCorner(3, 3))));
+    E.bottomRightCorner(3, 3) = so3_exp(geometry::lie::SO3d::vee(Mat3(A.bottomRightCorner(3, 3))));
     return E;
   };
   sys.lie = std::move(L);
@@ -203,7 +203,7 @@ System recon_vertical_system(std::vector<std::array<Mat3, ReconstructionModel::k
     xi.resize(ReconstructionModel::k);
     for (int al = 0; al < ReconstructionModel::k; ++al) xi[static_cast<std::size_t>(al)] = at(t, al + 1);
   };
-  L.exp = [](const MatX& A) { return MatX(so3_exp(vee(Mat3(A)))); };
+  L.exp = [](const MatX& A) { return MatX(so3_exp(geometry::lie::SO3d::vee(Mat3(A)))); };
   L.defect = [](const MatX& g) { return orthogonality_defect(g); };
   sys.lie = std::move(L);
   return sys;
