@@ -7,6 +7,7 @@
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/mechanics/chaplygin_sde.hpp"
+#include "nhdiff/mechanics/systems/nh_particle.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/reduction.hpp"
@@ -38,12 +39,14 @@ double generator(const Sde& sde, const F& f, const VecX& x) {
 
 TEST(ChaplyginSde, DiffusionOnMHasGeneratorHalfLaplacianPlusHalfB) {
   // ½Δ^{μ0} f + ½ b·df (Laplace–Beltrami by AD of μ0) against the Sde's
-  // generator at random points and test functions.  Kills: the frame
+  // generator at random points and test functions, on the particle
+  // ż = f(y)ẋ (μ0 = (1 + f²)dx² + dy² is not flat, b ≠ 0; the robot's μ0 is
+  // constant, where the frame correction vanishes).  Kills: the frame
   // correction −½Σ∇u_a u_a dropped (its size is checked to be visible).
-  const RobotSystem sys = robot();
-  const VecX f0 = VecX::Zero(3);
+  const NonholonomicParticleSystem sys{1.0, 0.5};
+  const VecX f0 = VecX::Zero(1);
   const auto sde = chaplygin_diffusion_sde(sys);
-  ReducedMetric<RobotSystem> g0{sys, f0};
+  ReducedMetric<NonholonomicParticleSystem> g0{sys, f0};
   std::mt19937_64 rng(11);
   for (int r = 0; r < 5; ++r) {
     const VecX x = geometry::random_point(2, rng, 1.5);
