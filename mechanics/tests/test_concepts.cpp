@@ -4,6 +4,8 @@
 // non-holonomic machinery the same D.
 #include <gtest/gtest.h>
 
+#include <type_traits>
+
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/mechanics/chaplygin.hpp"
 #include "nhdiff/mechanics/concepts.hpp"
@@ -38,6 +40,7 @@ static_assert(NonholonomicSymmetricSystem<SnakeboardSystem, D2>);
 static_assert(!ChaplyginSystem<SnakeboardSystem>);
 static_assert(NonholonomicSystem<AsNonholonomic<RobotSystem>, D1>);
 static_assert(detail::HasConstraintForms<AsNonholonomic<RobotSystem>, double>);
+static_assert(std::is_same_v<ChaplyginAsNH<RobotSystem>, AsNonholonomic<RobotSystem>>);
 
 // Negative examples: what the concepts reject.
 struct MetricOnly {

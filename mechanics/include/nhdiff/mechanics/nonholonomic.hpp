@@ -21,6 +21,7 @@
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
+#include "nhdiff/mechanics/concepts.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -248,20 +249,9 @@ std::vector<VecX> integrate_lagrange_dalembert(const Sys& sys, const VecX& q0, c
   return out;
 }
 
-/// Chaplygin systems as non-holonomic systems: Φ = A.
+/// Chaplygin systems as non-holonomic systems: Φ = A (concepts.hpp's
+/// AsNonholonomic; the old name is kept for its callers).
 template <class Sys>
-struct ChaplyginAsNH {
-  Sys sys;
-  int dim_q() const { return sys.dim_q(); }
-  int rank() const { return sys.dim_q() - sys.dim_group(); }
-  template <class S>
-  Mat<S> metric(const Vec<S>& q) const {
-    return sys.template metric<S>(q);
-  }
-  template <class S>
-  Mat<S> constraint_forms(const Vec<S>& q) const {
-    return sys.template connection<S>(q);
-  }
-};
+using ChaplyginAsNH = AsNonholonomic<Sys>;
 
 }  // namespace nhdiff::mechanics
