@@ -182,7 +182,7 @@ Figure noisy_wheels_figure(const FigureContext& ctx) {
     for (const auto& row : mc.rows) {
       lo_x.add(row[5]), hi_x.add(row[6]), lo_y.add(row[7]), hi_y.add(row[8]);
     }
-    const double pad = 0.15 * std::max(hi_x.value() - lo_x.value(), hi_y.value() - lo_y.value());
+    const double pad = 0.15 * max_of({hi_x.value() - lo_x.value(), hi_y.value() - lo_y.value()});
     Inset in;
     in.x0 = lo_x.value() - pad;
     in.x1 = hi_x.value() + pad;
