@@ -112,6 +112,17 @@ int run_verify(const VerifyOptions& o) {
       j["tolerance"] = number_or_null(r.tolerance);
       j["stderr"] = number_or_null(r.stderr_);
       j["detail"] = r.detail;
+      j["carried_by"] = r.carried_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.carried_by);
+      j["subchecks"] = nlohmann::json::array();
+      for (const auto& s : r.subchecks)
+        j["subchecks"].push_back({{"name", s.name},
+                                  {"basis", to_string(s.basis)},
+                                  {"method", s.basis == Basis::evidence ? nlohmann::json(to_string(s.method))
+                                                                        : nlohmann::json(nullptr)},
+                                  {"residual", number_or_null(s.residual)},
+                                  {"tolerance", number_or_null(s.tolerance)},
+                                  {"stderr", number_or_null(s.stderr_)},
+                                  {"ok", s.ok}});
       j["seconds"] = secs;
       j["seed"] = c->check ? Registry::claim_seed(o.seed, c->id) : 0;
       ++counts[static_cast<int>(r.verdict)];

@@ -522,6 +522,21 @@ py::list verify(const py::object& filter, bool quick, unsigned long long seed) {
     d["tolerance"] = num_or_none(r.tolerance);
     d["stderr"] = num_or_none(r.stderr_);
     d["detail"] = r.detail;
+    d["carried_by"] = r.carried_by.empty() ? py::object(py::none()) : py::object(py::str(r.carried_by));
+    py::list subs;
+    for (const auto& s : r.subchecks) {
+      py::dict sd;
+      sd["name"] = s.name;
+      sd["basis"] = to_string(s.basis);
+      sd["method"] = s.basis == Basis::evidence ? py::object(py::str(to_string(s.method)))
+                                                : py::object(py::none());
+      sd["residual"] = num_or_none(s.residual);
+      sd["tolerance"] = num_or_none(s.tolerance);
+      sd["stderr"] = num_or_none(s.stderr_);
+      sd["ok"] = s.ok;
+      subs.append(sd);
+    }
+    d["subchecks"] = subs;
     d["seconds"] = secs;
     d["seed"] = c->check ? Registry::claim_seed(seed, c->id) : 0;
     if (c->erratum) {

@@ -1,5 +1,5 @@
 nhdiff_add_layer(verify
-  SOURCES src/registry.cpp src/aggregate.cpp src/catalogue.cpp src/report.cpp src/figures.cpp src/figures_wheels_robot.cpp
+  SOURCES src/registry.cpp src/aggregate.cpp src/checks.cpp src/catalogue.cpp src/report.cpp src/figures.cpp src/figures_wheels_robot.cpp
           src/claims_geometry.cpp src/claims_geometry_sasaki.cpp src/claims_geometry_frame.cpp
           src/claims_mechanics.cpp src/claims_mechanics_nh.cpp src/claims_mechanics_examples.cpp
           src/claims_stochastic.cpp

@@ -70,15 +70,34 @@ std::string render_ledger(const std::vector<RunRecord>& runs, std::uint64_t seed
      << ", " << (quick ? "quick" : "full") << " mode.\n\n"
      << "Summary: " << counts[0] << " confirmed, " << counts[1] << " corrected, " << counts[2]
      << " failed, " << counts[3] << " pending.\n\n"
+     << "Each verdict rests on declared sub-checks: *evidence* (an independent route: another\n"
+        "formula, an ODE, finite differences, Monte Carlo, a closed form, a committed symbolic\n"
+        "derivation), *consistency* (holds by construction; never carries a verdict), *power* (a\n"
+        "wrong alternative that must be rejected) and *guard* (a precondition). \"Carried by\" names\n"
+        "the evidence sub-check with the largest residual/tolerance ratio, whose numbers are the\n"
+        "headline; the counts are evidence / consistency / power.\n\n"
      << "| id | reference | statement | checked in | kind | residual | tolerance | stderr | "
-        "verdict |\n|---|---|---|---|---|---|---|---|---|\n";
+        "verdict | carried by | sub-checks |\n|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& r : runs) {
     const Claim& c = *r.claim;
     os << "| `" << c.id << "` | " << cell(c.ref) << " | " << cell(c.statement) << " | "
        << (c.where.empty() ? "–" : "`" + c.where + "`") << " | " << to_string(c.kind) << " | "
        << num(r.result.residual) << " | " << num(r.result.tolerance) << " | "
        << num(r.result.stderr_) << " | **" << to_string(r.result.verdict) << "**"
-       << (c.erratum ? " (see errata)" : "") << " |\n";
+       << (c.erratum ? " (see errata)" : "") << " | ";
+    const SubCheck* carrier = nullptr;
+    int n_ev = 0, n_co = 0, n_pw = 0;
+    for (const auto& sc : r.result.subchecks) {
+      if (sc.basis == Basis::evidence) ++n_ev;
+      if (sc.basis == Basis::consistency) ++n_co;
+      if (sc.basis == Basis::power) ++n_pw;
+      if (sc.basis == Basis::evidence && sc.name == r.result.carried_by) carrier = &sc;
+    }
+    if (carrier)
+      os << cell(carrier->name) << " (" << to_string(carrier->method) << ")";
+    else
+      os << "–";
+    os << " | " << n_ev << " / " << n_co << " / " << n_pw << " |\n";
   }
   os << "\n## Details\n\n";
   for (const auto& r : runs) {

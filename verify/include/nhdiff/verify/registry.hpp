@@ -18,8 +18,55 @@ namespace nhdiff::verify {
 enum class Kind { identity, statistical };
 enum class Verdict { confirmed, corrected, failed, pending };
 
+/// What a sub-check of a claim is worth as evidence (issue #8 item 3).
+///   evidence     independent evidence: the two sides are computed by
+///                different routes (another formula, an ODE solve, finite
+///                differences, Monte Carlo, a closed form, a committed
+///                symbolic derivation, quadrature), so a mistake on one side
+///                shows as a residual;
+///   consistency  holds by construction of the code (a projector built as
+///                P and I − P sums to I; a null space computed from the
+///                matrix it is tested against): it catches broken code, not
+///                a wrong formula, and can never carry a verdict alone;
+///   power        a plausible wrong alternative that must be REJECTED
+///                (ok when it misses): it shows the check can fail;
+///   guard        a precondition of the comparison (ranks, conditioning,
+///                enough surviving paths);
+///   info         reported, no influence on the verdict.
+/// A claim is confirmed (or corrected) only if every sub-check other than
+/// info passes and at least one `evidence` sub-check exists.
+enum class Basis { evidence, consistency, power, guard, info };
+
+/// The independent route of an `evidence` sub-check.
+enum class Method {
+  none,               ///< (not evidence)
+  closed_form,        ///< an exact value derived by hand (documented next to the check)
+  other_formula,      ///< the same quantity by a second, independent formula or code path
+  finite_differences, ///< derivatives by differences of the code's functions
+  ode,                ///< an ODE integration (Odeint) against a formula
+  monte_carlo,        ///< simulated paths against an expectation
+  quadrature,         ///< numerical integration against a formula
+  symbolic,           ///< a committed SymPy derivation (verify/symbolic)
+  spectral,           ///< a discretised PDE / generator (Kolmogorov tools)
+};
+
 const char* to_string(Kind k);
 const char* to_string(Verdict v);
+const char* to_string(Basis b);
+const char* to_string(Method m);
+
+/// One sub-check of a claim: a comparison residual ≤ tolerance (for a
+/// power test: residual > tolerance), with its basis and route.
+struct SubCheck {
+  std::string name;
+  Basis basis = Basis::evidence;
+  Method method = Method::none;
+  double residual = std::numeric_limits<double>::quiet_NaN();
+  double tolerance = std::numeric_limits<double>::quiet_NaN();
+  double stderr_ = std::numeric_limits<double>::quiet_NaN();
+  bool ok = false;
+  std::string text;  ///< how it was computed, how the tolerance is justified
+};
 
 /// What a check is given: its own seed (derived from the global --seed and
 /// the claim id, so that one claim rerun alone gives the same numbers) and
@@ -46,6 +93,11 @@ struct Result {
   double tolerance = std::numeric_limits<double>::quiet_NaN();
   double stderr_ = std::numeric_limits<double>::quiet_NaN();
   std::string detail;
+  /// The sub-checks the verdict rests on (checks.hpp builds them); the
+  /// headline residual/tolerance are those of `carried_by`, the evidence
+  /// sub-check with the largest residual/tolerance ratio.
+  std::vector<SubCheck> subchecks;
+  std::string carried_by;
 };
 
 /// An erratum: what the paper prints, what is right, and the evidence.
