@@ -54,6 +54,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "nhdiff/stochastic/convergence.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 
 using namespace nhdiff;
@@ -192,35 +193,22 @@ struct StrongCase {
 
 Row strong_row(const StrongCase& c, const std::string& scheme_name, double declared,
                const std::string& rule, int M, int B, std::uint64_t seed, bool override) {
+  // The estimator is the library's (stochastic/convergence.hpp), so a user
+  // measuring an order with strong_order() gets the numbers of this table.
   auto sch = make_scheme(scheme_name);
-  SchemeOptions opt;
-  opt.override_noise_class = override;
-  sch->check(c.sys, opt);
-  Philox rng(seed);
-  std::vector<std::array<double, kLevels>> e2(M);
-  std::unique_ptr<Scheme> ref = c.ref_extra > 0 ? make_scheme(c.ref_scheme) : nullptr;
-  for (int p = 0; p < M; ++p) {
-    BrownianPath path(rng, p, c.sys.noise_dim, 0.0, c.T, c.base_steps);
-    const int top = kLevels - 1 + c.ref_extra;
-    for (int l = 0; l < top; ++l) path.refine();
-    VecX xr =
-        c.ref_extra > 0 ? solve_on_path(c.sys, *ref, {}, c.x0, path, top, 0.0) : c.exact(path);
-    for (int l = 0; l < kLevels; ++l) {
-      VecX x = solve_on_path(c.sys, *sch, opt, c.x0, path, l, 0.0);
-      e2[p][l] = (x - xr).squaredNorm();
-    }
-  }
-  auto slope_from = [&](const std::vector<int>& idx) {
-    std::vector<double> lg(kLevels);
-    for (int l = 0; l < kLevels; ++l) {
-      double s = 0;
-      for (int i : idx) s += e2[i][l];
-      lg[l] = 0.5 * std::log2(s / idx.size());
-    }
-    return slope_of(lg);
-  };
-  std::vector<int> all(M);
-  for (int i = 0; i < M; ++i) all[i] = i;
+  StrongOrderOptions o;
+  o.paths = M;
+  o.bootstrap = B;
+  o.seed = seed;
+  o.base_steps = c.base_steps;
+  o.levels = kLevels;
+  o.t0 = 0.0;
+  o.t_end = c.T;
+  o.confidence = 0.999;
+  o.scheme_options.override_noise_class = override;
+  OrderEstimate e = c.ref_extra > 0
+                        ? strong_order(c.sys, *sch, c.x0, *make_scheme(c.ref_scheme), c.ref_extra, o)
+                        : strong_order(c.sys, *sch, c.x0, c.exact, o);
   Row r;
   r.scheme = sch->name();
   r.noise = c.noise;
@@ -228,26 +216,10 @@ Row strong_row(const StrongCase& c, const std::string& scheme_name, double decla
   r.kind = "strong";
   r.declared = declared;
   r.rule = rule;
-  r.measured = slope_from(all);
-  std::mt19937_64 g(seed ^ 0xb007u);
-  std::uniform_int_distribution<int> U(0, M - 1);
-  std::vector<double> bs(B);
-  std::vector<int> idx(M);
-  for (int b = 0; b < B; ++b) {
-    for (int i = 0; i < M; ++i) idx[i] = U(g);
-    bs[b] = slope_from(idx);
-  }
-  std::sort(bs.begin(), bs.end());
-  r.lo = bs[static_cast<std::size_t>(std::floor(0.0005 * (B - 1)))];
-  r.hi = bs[static_cast<std::size_t>(std::ceil(0.9995 * (B - 1)))];
-  std::ostringstream os;
-  os << M << " paths, levels " << c.base_steps << ".." << (c.base_steps << (kLevels - 1))
-     << " steps, "
-     << (c.ref_extra > 0
-             ? "reference " + c.ref_scheme + " at +" + std::to_string(c.ref_extra) + " levels"
-             : std::string("exact solution"))
-     << ", bootstrap B=" << B;
-  r.note = os.str();
+  r.measured = e.order;
+  r.lo = e.lo;
+  r.hi = e.hi;
+  r.note = e.note;
   judge(r);
   return r;
 }

@@ -28,6 +28,14 @@ execute_process(COMMAND ${cbuild}/consumer RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "consumer run failed: ${rc}")
 endif()
+# nhdiff::testing: the matchers example against the installed package.
+if(NOT EXISTS ${cbuild}/consumer_testing)
+  message(FATAL_ERROR "consumer_testing was not built: the installed package lacks nhdiff::testing")
+endif()
+execute_process(COMMAND ${cbuild}/consumer_testing RESULT_VARIABLE rc OUTPUT_VARIABLE o ERROR_VARIABLE e)
+if(rc)
+  message(FATAL_ERROR "consumer_testing failed (${rc}):\n${o}${e}")
+endif()
 
 # nhdiff::cli::run around a user's system (examples/user_system.cpp):
 # `systems --json` lists it with the capabilities its hooks give, and

@@ -15,3 +15,10 @@ if(NHDIFF_SYMPY_PYTHON)
                    ${PROJECT_SOURCE_DIR}/README.md ${CMAKE_CURRENT_SOURCE_DIR}/user_system.cpp)
   set_tests_properties(user_system PROPERTIES TIMEOUT 120)
 endif()
+
+# The README's "Check your own code with nhdiff's tools" (nhdiff::testing).
+if(TARGET nhdiff::testing)
+  add_executable(check_my_system check_my_system.cpp)
+  target_link_libraries(check_my_system PRIVATE nhdiff::testing GTest::gmock_main nhdiff_dev)
+  add_test(NAME check_my_system COMMAND check_my_system)
+endif()

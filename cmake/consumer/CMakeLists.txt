@@ -8,3 +8,9 @@ target_link_libraries(consumer PRIVATE nhdiff::geometry nhdiff::stochastic nhdif
 # command line, through nhdiff::cli::run (test_consumer.cmake runs it).
 add_executable(consumer_cli ${CMAKE_CURRENT_SOURCE_DIR}/../../examples/user_system.cpp)
 target_link_libraries(consumer_cli PRIVATE nhdiff::cli nhdiff::mechanics)
+# The README's "Check your own code with nhdiff's tools": the GoogleMock
+# matchers of nhdiff::testing, present where GoogleTest is found.
+if(TARGET nhdiff::testing)
+  add_executable(consumer_testing ${CMAKE_CURRENT_SOURCE_DIR}/../../examples/check_my_system.cpp)
+  target_link_libraries(consumer_testing PRIVATE nhdiff::testing GTest::gmock_main)
+endif()
