@@ -46,10 +46,41 @@ endif()
 include(GNUInstallDirs)
 include(cmake/nhdiffDependencies.cmake)
 
+# ---- instruction set and ABI ---------------------------------------------
+# Eigen's alignment and xsimd's batch type depend on the instruction set, so
+# every translation unit that shares Eigen or batch types with the library
+# must be compiled for the same one.  NHDIFF_NATIVE (default ON) compiles for
+# this machine (-march=native: AVX2/AVX-512 batches, FMA contraction) and
+# exports the flag on nhdiff::geometry, so consumers linking any nhdiff
+# target inherit it; OFF gives a portable x86-64 baseline build.  The
+# instruction-set macros the library was compiled with are recorded in the
+# installed header nhdiff/abi_config.hpp, and nhdiff/abi.hpp (included by
+# every public header through geometry/types.hpp) stops the compilation of a
+# translation unit whose macros differ, with a message — never a crash at
+# run time.  FMA contraction makes results bitwise reproducible within one
+# build (any thread count), not across builds with different flags.
+option(NHDIFF_NATIVE "Compile for this machine's instruction set (-march=native), exported to consumers" ON)
+set(NHDIFF_ARCH_FLAGS "")
+if(NHDIFF_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native NHDIFF_HAVE_MARCH_NATIVE)
+  if(NHDIFF_HAVE_MARCH_NATIVE)
+    set(NHDIFF_ARCH_FLAGS -march=native)
+  else()
+    message(STATUS "nhdiff: the compiler does not take -march=native; building for its default target")
+  endif()
+endif()
+include(cmake/nhdiffAbi.cmake)
+
 # Warnings live on an INTERFACE target linked privately by our own targets,
 # never in global flags.
 add_library(nhdiff_dev INTERFACE)
 target_compile_options(nhdiff_dev INTERFACE -Wall -Wextra $<$<BOOL:${NHDIFF_WERROR}>:-Werror>)
+# GCC 12 reports -Warray-bounds false positives inside Eigen's AVX code
+# (Vector3d cross products) once AVX is on; they are not in nhdiff's code.
+if(NHDIFF_ARCH_FLAGS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+  target_compile_options(nhdiff_dev INTERFACE -Wno-array-bounds)
+endif()
 
 if(NHDIFF_BUILD_TESTS)
   enable_testing()

@@ -3,10 +3,14 @@
 # program with its own systems gets the whole command line (cli/run.hpp).
 # CLI11 is header-only and used by the sources only: build interface.
 nhdiff_add_layer(cli
-  SOURCES run.cpp cmd_verify.cpp cmd_report.cpp cmd_systems.cpp cmd_simulate.cpp cmd_plan.cpp
+  SOURCES run.cpp mpi.cpp cmd_verify.cpp cmd_report.cpp cmd_systems.cpp cmd_simulate.cpp cmd_plan.cpp
   DEPENDS nhdiff::verify nhdiff::mechanics nhdiff::stochastic nhdiff::geometry
           nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(nhdiff_cli PRIVATE $<BUILD_INTERFACE:CLI11::CLI11>)
+if(NHDIFF_HAVE_MPI)
+  target_link_libraries(nhdiff_cli PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(nhdiff_cli PRIVATE NHDIFF_HAVE_MPI)
+endif()
 add_executable(nhdiff main.cpp)
 target_link_libraries(nhdiff PRIVATE nhdiff::cli nhdiff_dev)
 # The program lands at build/nhdiff (README contract).

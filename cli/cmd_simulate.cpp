@@ -2,7 +2,7 @@
 // Contract (DESIGN.md):
 //   simulate SYSTEM [--param k=v ...] [--start coord=v ...] [--paths M]
 //            [--steps N] [--t-end T] [--scheme NAME] [--seed N] [--threads K]
-//            [--times t1,t2,...] [--out FILE] [--json]
+//            [--times t1,t2,...] [--out FILE] [--resume FILE] [--json]
 // JSON: {"system","scheme","params":{...},"start":{...},"paths","steps","dt",
 //        "seed","times":[...],"mean":[[...]...],"stderr":[[...]...],
 //        "coords":[...],"exploded":[...], ...}.  Results do not depend on
@@ -19,6 +19,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "mpi.hpp"
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/simulate.hpp"
@@ -38,6 +39,7 @@ struct SimArgs {
   int threads = 1;
   std::string times;
   std::string out;
+  std::string resume;
   bool json = false;
 };
 
@@ -91,10 +93,32 @@ int run_simulate(const SimArgs& a) {
   q.threads = a.threads;
   if (!a.times.empty()) q.times = parse_times(a.times);
   q.progress = isatty(2) && static_cast<double>(a.paths) * a.steps > 3e6;  // ≳ 3 s
+  // --out FILE checkpoints the statistics of finished blocks to FILE.ckpt;
+  // --resume FILE continues the run whose --out was FILE (or FILE.ckpt).
+  const mpi::World& world = mpi::world();
+  if (world.size > 1) {
+    // mpirun -np K: the blocks are split over the ranks and merged on rank 0.
+    if (!a.resume.empty())
+      throw InputError("--resume: not under mpirun (checkpoints belong to single-process runs)");
+    q.parts = world.size;
+    q.part = world.rank;
+    q.gather = mpi::gather_to_root;
+  } else if (!a.resume.empty()) {
+    std::string ck = a.resume;
+    if (!(ck.size() > 5 && ck.substr(ck.size() - 5) == ".ckpt")) ck += ".ckpt";
+    if (!std::ifstream(ck)) throw InputError("--resume: no checkpoint '" + ck + "'");
+    if (!a.out.empty() && a.out + ".ckpt" != ck)
+      throw InputError("--resume: checkpoint '" + ck + "' does not belong to --out '" + a.out + "'");
+    q.checkpoint = ck;
+    q.resume = true;
+  } else if (!a.out.empty()) {
+    q.checkpoint = a.out + ".ckpt";
+  }
   const mechanics::SimulateRun run = mechanics::run_simulation(info, q);
   const mechanics::SimulationSpec& spec = run.spec;
   const stochastic::EnsembleResult& r = run.result;
   const double t_end = run.t_end;
+  if (world.rank != 0) return 0;  // rank 0 reports
 
   nlohmann::json j;
   j["system"] = a.system;
@@ -114,6 +138,7 @@ int run_simulate(const SimArgs& a) {
   j["t_end"] = t_end;
   j["seed"] = a.seed;
   j["threads"] = a.threads;
+  j["ranks"] = world.size;
   j["times"] = r.times;
   j["coords"] = spec.coords;
   nlohmann::json mean = nlohmann::json::array(), se = nlohmann::json::array();
@@ -201,7 +226,12 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   sub->add_option("--threads", args->threads, "worker threads (results do not depend on it)")
       ->capture_default_str();
   sub->add_option("--times", args->times, "output times t1,t2,... (default: t-end)");
-  sub->add_option("--out", args->out, "also write the result to FILE (JSON, or CSV for *.csv)");
+  sub->add_option("--out", args->out,
+                  "also write the result to FILE (JSON, or CSV for *.csv); statistics of finished "
+                  "blocks are checkpointed to FILE.ckpt while the run goes");
+  sub->add_option("--resume", args->resume,
+                  "continue the run whose --out was FILE from FILE.ckpt (same arguments; same final "
+                  "numbers as an uninterrupted run)");
   sub->add_flag("--json", args->json, "print JSON only");
   sub->callback([args, &exit_code] { exit_code = run_simulate(*args); });
 }

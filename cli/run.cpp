@@ -5,7 +5,11 @@
 #include <iostream>
 #include <stdexcept>
 
+#include <cstdio>
+#include <memory>
+
 #include "commands.hpp"
+#include "mpi.hpp"
 #include "nhdiff/geometry/types.hpp"
 
 namespace nhdiff::cli {
@@ -37,6 +41,19 @@ int run(int argc, char** argv, std::vector<mechanics::SystemInfo> extra) {
     explicit Activate(const mechanics::SystemRegistry* r) : prev(active_registry) { active_registry = r; }
     ~Activate() { active_registry = prev; }
   } activate(&reg);
+
+  // Under mpirun: MPI for this run (or a one-line refusal without MPI).
+  std::unique_ptr<mpi::Session> session;
+  try {
+    session = std::make_unique<mpi::Session>();
+  } catch (const nhdiff::InputError& e) {
+    return usage_error(e.what());
+  }
+  if (mpi::world().rank > 0) {
+    // Only rank 0 writes output; only simulate has work for the others.
+    if (!(argc > 1 && std::string(argv[1]) == "simulate")) return 0;
+    if (!std::freopen("/dev/null", "w", stdout)) return usage_error("cannot silence stdout on rank > 0");
+  }
 
   CLI::App app{"nhdiff — geometry of non-holonomic diffusion, computable and checked"};
   app.require_subcommand(1);

@@ -23,3 +23,11 @@ endif()
 if(NHDIFF_BUILD_BENCH)
   find_package(benchmark REQUIRED)
 endif()
+# OpenMPI (Debian libopenmpi-dev) for `mpirun -np K nhdiff simulate`
+# (cli/mpi.cpp); optional: without it nhdiff refuses to run under mpirun.
+find_package(MPI COMPONENTS CXX QUIET)
+if(MPI_CXX_FOUND)
+  set(NHDIFF_HAVE_MPI ON)
+else()
+  set(NHDIFF_HAVE_MPI OFF)
+endif()

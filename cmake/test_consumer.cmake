@@ -15,8 +15,14 @@ set(launcher "")
 if(ccache_program)
   set(launcher -DCMAKE_CXX_COMPILER_LAUNCHER=${ccache_program})
 endif()
+# A native library (ARCH_FLAGS = -march=native): the consumer itself is
+# configured with -march=native, as a user tuning their program would.
+set(consumer_flags "")
+if(ARCH_FLAGS)
+  set(consumer_flags "-DCMAKE_CXX_FLAGS=${ARCH_FLAGS}")
+endif()
 execute_process(COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${cbuild} -DCMAKE_PREFIX_PATH=${prefix}
-                -DCMAKE_BUILD_TYPE=Release ${launcher} RESULT_VARIABLE rc)
+                -DCMAKE_BUILD_TYPE=Release ${launcher} ${consumer_flags} RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "consumer configure failed: ${rc}")
 endif()
@@ -28,6 +34,32 @@ execute_process(COMMAND ${cbuild}/consumer RESULT_VARIABLE rc)
 if(rc)
   message(FATAL_ERROR "consumer run failed: ${rc}")
 endif()
+# The ABI check (nhdiff/abi.hpp): a translation unit compiled with the
+# library's instruction-set flags compiles; one with other flags stops at
+# compile time with the message (the failure mode it replaces was a crash
+# inside run_ensemble).  -mno-avx against an AVX build; -mavx2 -mfma
+# against a baseline build.
+set(probe ${SOURCE_DIR}/abi_probe.cpp)
+set(probe_cmd ${CXX} -std=c++20 -fsyntax-only -I${prefix}/include -isystem ${EIGEN_INC})
+file(READ ${prefix}/include/nhdiff/abi_config.hpp abi_cfg)
+if(abi_cfg MATCHES "#define NHDIFF_ABI_AVX 1")
+  set(mismatch -mno-avx)
+else()
+  set(mismatch -mavx2 -mfma)
+endif()
+execute_process(COMMAND ${probe_cmd} ${ARCH_FLAGS} ${probe} RESULT_VARIABLE rc ERROR_VARIABLE e)
+if(rc)
+  message(FATAL_ERROR "abi probe with the library's flags '${ARCH_FLAGS}' failed to compile:\n${e}")
+endif()
+execute_process(COMMAND ${probe_cmd} ${ARCH_FLAGS} ${mismatch} ${probe} RESULT_VARIABLE rc ERROR_VARIABLE e)
+if(rc EQUAL 0)
+  message(FATAL_ERROR "abi probe with mismatched flags '${ARCH_FLAGS} ${mismatch}' compiled: the ABI check does not stop it")
+endif()
+if(NOT e MATCHES "nhdiff ABI mismatch")
+  message(FATAL_ERROR "abi probe with mismatched flags failed, but not with the ABI message:\n${e}")
+endif()
+message(STATUS "a consumer compiled with '${mismatch}' is refused at compile time, as expected")
+
 # nhdiff::testing: the matchers example against the installed package.
 if(NOT EXISTS ${cbuild}/consumer_testing)
   message(FATAL_ERROR "consumer_testing was not built: the installed package lacks nhdiff::testing")

@@ -4,3 +4,7 @@ nhdiff_add_layer(geometry
 if(NHDIFF_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+# The instruction-set flags (NHDIFF_NATIVE) travel with every nhdiff target,
+# and the generated nhdiff/abi_config.hpp is found by the build tree.
+target_compile_options(nhdiff_geometry PUBLIC ${NHDIFF_ARCH_FLAGS})
+target_include_directories(nhdiff_geometry PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated>)

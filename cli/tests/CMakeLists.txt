@@ -6,9 +6,30 @@ add_dependencies(cli_tests nhdiff)
 # The installed CMake package works for a downstream project.
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
-          -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/cmake/consumer -P ${PROJECT_SOURCE_DIR}/cmake/test_consumer.cmake)
+          -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/cmake/consumer
+          -DARCH_FLAGS=${NHDIFF_ARCH_FLAGS} -DCXX=${CMAKE_CXX_COMPILER} -DEIGEN_INC=${EIGEN3_INCLUDE_DIR}
+          -P ${PROJECT_SOURCE_DIR}/cmake/test_consumer.cmake)
 set_tests_properties(package_consumer PROPERTIES TIMEOUT 600)
 # Every third-party include of a public header is a declared dependency.
 add_test(NAME package_public_dependencies
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -P ${PROJECT_SOURCE_DIR}/cmake/test_public_dependencies.cmake)
+# Checkpoint and resume: a run killed with SIGKILL and resumed ends with the
+# numbers of an uninterrupted run; other arguments are refused.
+add_test(NAME simulate_resume_after_kill
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_after_kill.sh $<TARGET_FILE:nhdiff>)
+set_tests_properties(simulate_resume_after_kill PROPERTIES TIMEOUT 120)
+# Memory is O(batch × threads), independent of --paths.
+add_test(NAME simulate_bounded_memory
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bounded_memory.sh $<TARGET_FILE:nhdiff>)
+set_tests_properties(simulate_bounded_memory PROPERTIES TIMEOUT 120)
+# MPI: K = 1, 2 ranks give the numbers of one process; without MPI, a run
+# started by a launcher is refused.
+if(NHDIFF_HAVE_MPI AND MPIEXEC_EXECUTABLE)
+  add_test(NAME simulate_mpi
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.sh $<TARGET_FILE:nhdiff> ${MPIEXEC_EXECUTABLE})
+  set_tests_properties(simulate_mpi PROPERTIES TIMEOUT 120)
+else()
+  add_test(NAME simulate_mpi_refused
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_refused.sh $<TARGET_FILE:nhdiff>)
+endif()

@@ -1,6 +1,9 @@
 // run_simulation (simulate.hpp): the body of `nhdiff simulate`.
 #include "nhdiff/mechanics/simulate.hpp"
 
+#include <cstdio>
+#include <sstream>
+
 #include <cmath>
 #include <string>
 
@@ -43,6 +46,26 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   o.record_paths = q.record_paths;
   o.progress = q.progress;
   o.cancel = q.cancel;
+  if (!q.checkpoint.empty()) {
+    // The run's identity: everything that changes the numbers, doubles exact.
+    auto hexd = [](double x) {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%a", x);
+      return std::string(buf);
+    };
+    std::ostringstream key;
+    key << "system=" << info.name << " scheme=" << out.scheme << " paths=" << q.paths
+        << " steps=" << q.steps << " t_end=" << hexd(out.t_end) << " seed=" << q.seed;
+    for (const auto& [k, v] : q.params) key << " param:" << k << "=" << hexd(v);
+    for (int i = 0; i < spec.x0.size(); ++i) key << " x0[" << i << "]=" << hexd(spec.x0(i));
+    for (double t : q.times) key << " time=" << hexd(t);
+    o.checkpoint = q.checkpoint;
+    o.checkpoint_key = key.str();
+    o.resume = q.resume;
+  }
+  o.parts = q.parts;
+  o.part = q.part;
+  o.gather = q.gather;
   out.result = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
   return out;
 }

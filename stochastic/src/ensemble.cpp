@@ -7,8 +7,12 @@
 #include <condition_variable>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <fstream>
 #include <limits>
+#include <map>
 #include <mutex>
+#include <sstream>
 #include <thread>
 
 namespace nhdiff::stochastic {
@@ -29,6 +33,16 @@ void RunningStats::merge(const RunningStats& o) {
   if (scratch_.size() != mean_.size()) scratch_.resize(mean_.size());
   welford::merge(n_, mean_.data(), m2_.data(), o.n_, o.mean_.data(), o.m2_.data(), dim(),
                  scratch_.data());
+}
+
+RunningStats RunningStats::from_state(std::int64_t n, VecX mean, MatX m2) {
+  if (n < 0 || m2.rows() != mean.size() || m2.cols() != mean.size())
+    throw InputError("RunningStats::from_state: count must be >= 0 and the co-moment matrix dim x dim");
+  RunningStats r;
+  r.n_ = n;
+  r.mean_ = std::move(mean);
+  r.m2_ = std::move(m2);
+  return r;
 }
 
 MatX RunningStats::covariance() const {
@@ -66,17 +80,224 @@ struct BlockStats {
   double max_defect = 0.0;
 };
 
-BlockStats merge_tree(std::vector<BlockStats>& b, std::size_t lo, std::size_t hi) {
-  if (hi - lo == 1) return b[lo];
-  const std::size_t mid = lo + (hi - lo) / 2;
-  BlockStats L = merge_tree(b, lo, mid);
-  BlockStats R = merge_tree(b, mid, hi);
+/// left ← left ∘ right (the merge of a node's two children, left first).
+void merge_into(BlockStats& L, const BlockStats& R) {
   for (std::size_t i = 0; i < L.at.size(); ++i) {
     L.at[i].merge(R.at[i]);
     L.stopped[i] += R.stopped[i];
   }
   L.max_defect = std::max(L.max_defect, R.max_defect);
-  return L;
+}
+
+/// The fixed merge tree over blocks [0, n): node [lo, hi) has children
+/// [lo, mid) and [mid, hi), mid = lo + (hi − lo)/2, and is the left child
+/// merged with the right one.  Finished blocks are inserted as leaves; a
+/// node whose sibling is pending is merged with it at once and moves up.
+/// So the result is the same for any finishing order (thread count,
+/// resumed runs), and only nodes still waiting for a sibling are held:
+/// O(threads · log n) of them while blocks are handed out in order.
+class MergeTree {
+ public:
+  explicit MergeTree(std::int64_t n) : n_(n) {}
+  using Range = std::pair<std::int64_t, std::int64_t>;
+
+  void insert(Range node, BlockStats st) {
+    for (;;) {
+      if (node.first == 0 && node.second == n_) {
+        root_ = std::move(st);
+        have_root_ = true;
+        return;
+      }
+      bool left = false;
+      const Range parent = parent_of(node, left);
+      const std::int64_t mid = parent.first + (parent.second - parent.first) / 2;
+      const Range sib = left ? Range{mid, parent.second} : Range{parent.first, mid};
+      auto it = pending_.find(sib);
+      if (it == pending_.end()) {
+        pending_.emplace(node, std::move(st));
+        return;
+      }
+      if (left) {
+        merge_into(st, it->second);
+      } else {
+        BlockStats L = std::move(it->second);
+        merge_into(L, st);
+        st = std::move(L);
+      }
+      pending_.erase(it);
+      node = parent;
+    }
+  }
+  bool complete() const { return have_root_; }
+  BlockStats& root() { return root_; }
+  /// Nodes held (for checkpoints): all finished blocks, each in one node.
+  std::vector<std::pair<Range, BlockStats>> snapshot() const {
+    std::vector<std::pair<Range, BlockStats>> out(pending_.begin(), pending_.end());
+    if (have_root_) out.push_back({Range{0, n_}, root_});
+    return out;
+  }
+  std::size_t held() const { return pending_.size(); }
+
+ private:
+  Range parent_of(Range node, bool& left) const {
+    std::int64_t a = 0, b = n_;
+    for (;;) {
+      const std::int64_t mid = a + (b - a) / 2;
+      if (node.first == a && node.second == mid) {
+        left = true;
+        return {a, b};
+      }
+      if (node.first == mid && node.second == b) {
+        left = false;
+        return {a, b};
+      }
+      if (node.second <= mid)
+        b = mid;
+      else if (node.first >= mid)
+        a = mid;
+      else
+        throw std::logic_error("merge tree: range is not a node");
+      if (b - a < 1) throw std::logic_error("merge tree: range is not a node");
+    }
+  }
+  std::int64_t n_;
+  std::map<Range, BlockStats> pending_;
+  BlockStats root_;
+  bool have_root_ = false;
+};
+
+// ---- checkpoint files -------------------------------------------------------
+// Text, exact: every double as a C99 hex float.  Layout:
+//   nhdiff-ensemble-checkpoint 1
+//   key <bytes>            (then the key, then a newline)
+//   blocks <n> times <T> dim <d>
+//   nodes <K>
+//   node <lo> <hi> <max_defect>      (K times, each followed by, per time:)
+//     <stopped> <count> <mean: d numbers> <co-moment: d*d numbers, column-major>
+constexpr const char* kCheckpointMagic = "nhdiff-ensemble-checkpoint";
+
+std::string hex(double x) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%a", x);
+  return buf;
+}
+
+double read_double(std::istream& in, const std::string& file) {
+  std::string tok;
+  if (!(in >> tok)) throw InputError("--resume: checkpoint " + file + " is truncated");
+  char* end = nullptr;
+  const double x = std::strtod(tok.c_str(), &end);
+  if (end == tok.c_str() || *end != '\0')
+    throw InputError("--resume: checkpoint " + file + " has a malformed number '" + tok + "'");
+  return x;
+}
+
+void serialize_nodes(std::ostream& out, const std::string& key, std::int64_t nblocks, std::size_t ntimes,
+                     int dim, const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
+  out << kCheckpointMagic << " 1\nkey " << key.size() << "\n" << key << "\n"
+      << "blocks " << nblocks << " times " << ntimes << " dim " << dim << "\n"
+      << "nodes " << nodes.size() << "\n";
+  for (const auto& [r, st] : nodes) {
+    out << "node " << r.first << " " << r.second << " " << hex(st.max_defect) << "\n";
+    for (std::size_t i = 0; i < ntimes; ++i) {
+      const RunningStats& rs = st.at[i];
+      out << st.stopped[i] << " " << rs.count();
+      for (int j = 0; j < dim; ++j) out << " " << hex(rs.count() > 0 ? rs.mean()(j) : 0.0);
+      for (int j = 0; j < dim * dim; ++j)
+        out << " " << hex(rs.count() > 0 && rs.comoment().size() ? rs.comoment().data()[j] : 0.0);
+      out << "\n";
+    }
+  }
+}
+
+void write_checkpoint(const std::string& file, const std::string& key, std::int64_t nblocks,
+                      std::size_t ntimes, int dim,
+                      const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
+  const std::string tmp = file + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw InputError("checkpoint: cannot write " + tmp);
+    serialize_nodes(out, key, nblocks, ntimes, dim, nodes);
+    out.flush();
+    if (!out) throw InputError("checkpoint: writing " + tmp + " failed");
+  }
+  if (std::rename(tmp.c_str(), file.c_str()) != 0)
+    throw InputError("checkpoint: cannot rename " + tmp + " to " + file);
+}
+
+std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& in, const std::string& file,
+                                                                 const std::string& key, std::int64_t nblocks,
+                                                                 std::size_t ntimes, int dim) {
+  std::string magic, word;
+  int version = 0;
+  in >> magic >> version;
+  if (magic != kCheckpointMagic || version != 1)
+    throw InputError("--resume: " + file + " is not an nhdiff ensemble checkpoint");
+  std::size_t klen = 0;
+  in >> word >> klen;
+  if (word != "key") throw InputError("--resume: checkpoint " + file + " is malformed (key)");
+  in.get();
+  std::string k(klen, '\0');
+  in.read(k.data(), static_cast<std::streamsize>(klen));
+  if (k != key)
+    throw InputError("--resume: checkpoint " + file + " was made with other arguments (its run: " + k +
+                     "; this run: " + key + ")");
+  std::int64_t nb = 0;
+  std::size_t nt = 0;
+  int d = 0;
+  std::string w1, w2, w3;
+  in >> w1 >> nb >> w2 >> nt >> w3 >> d;
+  if (w1 != "blocks" || w2 != "times" || w3 != "dim")
+    throw InputError("--resume: checkpoint " + file + " is malformed (shape)");
+  if (nb != nblocks || nt != ntimes || d != dim)
+    throw InputError("--resume: checkpoint " + file + " holds " + std::to_string(nb) + " blocks x " +
+                     std::to_string(nt) + " times x " + std::to_string(d) +
+                     " observables; this run has " + std::to_string(nblocks) + " x " +
+                     std::to_string(ntimes) + " x " + std::to_string(dim));
+  std::size_t K = 0;
+  in >> word >> K;
+  if (word != "nodes") throw InputError("--resume: checkpoint " + file + " is malformed (nodes)");
+  std::vector<std::pair<MergeTree::Range, BlockStats>> nodes;
+  std::int64_t covered_end = -1;
+  for (std::size_t n = 0; n < K; ++n) {
+    std::int64_t lo = 0, hi = 0;
+    in >> word >> lo >> hi;
+    if (word != "node" || !(0 <= lo && lo < hi && hi <= nblocks))
+      throw InputError("--resume: checkpoint " + file + " has a bad node");
+    (void)covered_end;
+    BlockStats st;
+    st.max_defect = read_double(in, file);
+    st.at.resize(ntimes);
+    st.stopped.resize(ntimes);
+    for (std::size_t i = 0; i < ntimes; ++i) {
+      std::int64_t stopped = 0, count = 0;
+      if (!(in >> stopped >> count) || stopped < 0 || count < 0)
+        throw InputError("--resume: checkpoint " + file + " has bad counts");
+      VecX mean(dim);
+      MatX m2(dim, dim);
+      for (int j = 0; j < dim; ++j) mean(j) = read_double(in, file);
+      for (int j = 0; j < dim * dim; ++j) m2.data()[j] = read_double(in, file);
+      st.stopped[i] = stopped;
+      st.at[i] = count > 0 ? RunningStats::from_state(count, mean, m2) : RunningStats(dim);
+    }
+    nodes.push_back({{lo, hi}, std::move(st)});
+  }
+  // Nodes must not overlap.
+  auto sorted = nodes;
+  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t n = 1; n < sorted.size(); ++n)
+    if (sorted[n].first.first < sorted[n - 1].first.second)
+      throw InputError("--resume: checkpoint " + file + " has overlapping nodes");
+  return nodes;
+}
+
+std::vector<std::pair<MergeTree::Range, BlockStats>> read_checkpoint(const std::string& file,
+                                                                     const std::string& key,
+                                                                     std::int64_t nblocks,
+                                                                     std::size_t ntimes, int dim) {
+  std::ifstream in(file);
+  if (!in) throw InputError("--resume: cannot read checkpoint " + file);
+  return parse_nodes(in, file, key, nblocks, ntimes, dim);
 }
 }  // namespace
 
@@ -201,9 +422,46 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
   const int odim = observe ? observe_dim : stacked;
   const int batch = std::max(1, opt.batch);
   const std::int64_t nblocks = (opt.paths + batch - 1) / batch;
-  std::vector<BlockStats> blocks(static_cast<std::size_t>(nblocks));
   const Philox rng(opt.seed);
   if (opt.record_paths < 0) throw InputError("record_paths must be ≥ 0");
+  if (!opt.checkpoint.empty() && opt.record_paths > 0)
+    throw InputError("checkpoint: kept sample paths (record_paths > 0) are not checkpointed; "
+                     "run without one of them");
+  if (opt.resume && opt.checkpoint.empty())
+    throw InputError("--resume needs the checkpoint file");
+  if (opt.parts < 1 || opt.part < 0 || opt.part >= opt.parts)
+    throw InputError("ensemble: part must lie in [0, parts) and parts be >= 1 (got part " +
+                     std::to_string(opt.part) + " of " + std::to_string(opt.parts) + ")");
+  if (opt.parts > 1 && (!opt.gather || !opt.checkpoint.empty() || opt.record_paths > 0))
+    throw InputError("ensemble: a run split over processes needs gather, and takes no checkpoint "
+                     "or record_paths");
+  // This part's blocks: [part_lo, part_hi), contiguous equal shares.
+  const std::int64_t part_lo = nblocks * opt.part / opt.parts;
+  const std::int64_t part_hi = nblocks * (opt.part + 1) / opt.parts;
+  // Finished blocks go into the fixed merge tree (bounded memory); with a
+  // checkpoint, a resumed run starts from the nodes the file holds.
+  MergeTree tree(nblocks);
+  std::mutex tree_mu;
+  std::vector<MergeTree::Range> resumed;  // block ranges not to run again (sorted)
+  if (opt.resume) {
+    std::ifstream probe(opt.checkpoint);
+    if (probe) {
+      probe.close();
+      for (auto& [r, st] : read_checkpoint(opt.checkpoint, opt.checkpoint_key, nblocks, times.size(), odim)) {
+        resumed.push_back(r);
+        tree.insert(r, std::move(st));
+      }
+      std::sort(resumed.begin(), resumed.end());
+    }
+  }
+  auto already_done = [&](std::int64_t b) {
+    auto it = std::upper_bound(resumed.begin(), resumed.end(), MergeTree::Range{b, nblocks + 1});
+    if (it == resumed.begin()) return false;
+    --it;
+    return it->first <= b && b < it->second;
+  };
+  std::int64_t resumed_blocks = 0;
+  for (const auto& r : resumed) resumed_blocks += r.second - r.first;
   // Kept paths: each is written by the one block that runs it.
   std::vector<MatX> kept(static_cast<std::size_t>(std::min(opt.record_paths, opt.paths)),
                          MatX::Constant(static_cast<int>(times.size()), odim,
@@ -332,14 +590,35 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
           }
       }
     }
-    blocks[static_cast<std::size_t>(b)] = std::move(bs);
+    std::lock_guard<std::mutex> lk(tree_mu);
+    tree.insert({b, b + 1}, std::move(bs));
+  };
+  // Checkpoints: after every `group` finished blocks, the nodes held (all
+  // finished blocks) are written by atomic rename; a later snapshot never
+  // loses to an earlier one.
+  const std::int64_t group =
+      opt.checkpoint_group > 0 ? opt.checkpoint_group
+                               : std::max<std::int64_t>(64, 4 * std::max(1, opt.threads));
+  std::mutex ckpt_mu;
+  std::int64_t ckpt_written = -1;
+  auto checkpoint_now = [&](std::int64_t finished) {
+    if (opt.checkpoint.empty()) return;
+    std::vector<std::pair<MergeTree::Range, BlockStats>> snap;
+    {
+      std::lock_guard<std::mutex> lk(tree_mu);
+      snap = tree.snapshot();
+    }
+    std::lock_guard<std::mutex> lk(ckpt_mu);
+    if (finished <= ckpt_written) return;
+    write_checkpoint(opt.checkpoint, opt.checkpoint_key, nblocks, times.size(), odim, snap);
+    ckpt_written = finished;
   };
 
   int nthreads = opt.threads > 0
                      ? opt.threads
                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  nthreads = static_cast<int>(std::min<std::int64_t>(nthreads, nblocks));
-  std::atomic<std::int64_t> next{0}, done{0};
+  nthreads = static_cast<int>(std::min<std::int64_t>(nthreads, std::max<std::int64_t>(1, part_hi - part_lo)));
+  std::atomic<std::int64_t> next{part_lo}, done{0};
   std::exception_ptr error;
   std::atomic<bool> failed{false}, stop{false};
   std::mutex mu;
@@ -348,14 +627,16 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
   auto worker = [&] {
     for (;;) {
       const std::int64_t b = next.fetch_add(1);
-      if (b >= nblocks || failed.load() || stop.load()) break;
+      if (b >= part_hi || failed.load() || stop.load()) break;
+      if (already_done(b)) continue;
       try {
         run_block(b);
+        const std::int64_t d = done.fetch_add(1) + 1;
+        if (!opt.checkpoint.empty() && d % group == 0) checkpoint_now(d);
       } catch (...) {
         if (!failed.exchange(true)) error = std::current_exception();
         break;
       }
-      done.fetch_add(1);
     }
     std::lock_guard<std::mutex> lk(mu);
     --running;
@@ -383,7 +664,7 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
       if (opt.progress && now - last_print >= std::chrono::milliseconds(200)) {
         last_print = now;
         std::fprintf(stderr, "\rsimulate: %lld/%lld blocks, %.1f s",
-                     static_cast<long long>(done.load()), static_cast<long long>(nblocks),
+                     static_cast<long long>(done.load() + resumed_blocks), static_cast<long long>(nblocks),
                      std::chrono::duration<double>(now - start).count());
       }
     }
@@ -392,10 +673,33 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
     worker();
   }
   for (auto& th : pool) th.join();
+  // Whatever finished is kept, also when the run failed or was cancelled.
+  if (!opt.checkpoint.empty()) checkpoint_now(std::numeric_limits<std::int64_t>::max());
   if (error) std::rethrow_exception(error);
-  if (stop.load() && done.load() < nblocks) throw Cancelled();
+  if (stop.load() && done.load() + resumed_blocks < part_hi - part_lo) throw Cancelled();
+  if (opt.parts > 1) {
+    // Send this part's nodes; the reporting process merges every part's.
+    std::ostringstream blob;
+    blob.precision(17);
+    serialize_nodes(blob, "parts", nblocks, times.size(), odim, tree.snapshot());
+    const std::vector<std::string> all_parts = opt.gather(blob.str());
+    if (all_parts.empty()) {
+      EnsembleResult none;
+      none.times = times;
+      none.grid = grid;
+      return none;  // not the reporting process
+    }
+    MergeTree full(nblocks);
+    for (std::size_t i = 0; i < all_parts.size(); ++i) {
+      std::istringstream in(all_parts[i]);
+      for (auto& [r, st] : parse_nodes(in, "part " + std::to_string(i), "parts", nblocks, times.size(), odim))
+        full.insert(r, std::move(st));
+    }
+    tree = std::move(full);
+  }
+  if (!tree.complete()) throw std::logic_error("ensemble: merge tree incomplete after all blocks");
 
-  BlockStats all = merge_tree(blocks, 0, blocks.size());
+  BlockStats& all = tree.root();
   EnsembleResult r;
   r.times = times;
   r.grid = grid;

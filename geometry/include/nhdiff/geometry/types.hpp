@@ -4,6 +4,8 @@
 // differentiation types (ceres::Jet, nhdiff::ad::Dual) pass through.
 #include <Eigen/Dense>
 #include <stdexcept>
+
+#include "nhdiff/abi.hpp"  // instruction-set agreement with the nhdiff build
 #include <string>
 
 namespace nhdiff {

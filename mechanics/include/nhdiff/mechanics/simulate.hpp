@@ -50,6 +50,17 @@ struct SimulateRequest {
   /// Polled by the calling thread while the run is in flight
   /// (EnsembleOptions::cancel); true → stochastic::Cancelled is thrown.
   std::function<bool()> cancel;
+  /// Checkpoint file of the mergeable statistics (EnsembleOptions::
+  /// checkpoint; empty: none) and whether to continue from it.  The
+  /// checkpoint's key is this request minus threads, progress and cancel
+  /// (which do not change the numbers), so a resume with other arguments
+  /// is refused in one line.
+  std::string checkpoint;
+  bool resume = false;
+  /// Split over processes (EnsembleOptions::parts/part/gather; mpirun).
+  int parts = 1;
+  int part = 0;
+  std::function<std::vector<std::string>(const std::string&)> gather;
 };
 
 struct SimulateRun {

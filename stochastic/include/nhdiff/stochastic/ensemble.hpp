@@ -63,6 +63,9 @@ class RunningStats {
   /// Standard error of each mean component, sqrt(var/n).
   VecX stderr_of_mean() const;
   int dim() const { return static_cast<int>(mean_.size()); }
+  /// The exact state (count, mean, co-moment matrix), for checkpoints.
+  const MatX& comoment() const { return m2_; }
+  static RunningStats from_state(std::int64_t n, VecX mean, MatX m2);
 
  private:
   std::int64_t n_ = 0;
@@ -103,6 +106,32 @@ struct EnsembleOptions {
   /// times (EnsembleResult::sample_paths), for plotting; the statistics do
   /// not change.
   std::int64_t record_paths = 0;
+  /// Checkpoint file (empty: none).  After each finished group of blocks the
+  /// merged statistics of every finished block are written to it by atomic
+  /// rename (write FILE.tmp, rename to FILE), so a run killed at any moment
+  /// loses at most the blocks in flight.  With `resume`, the blocks the file
+  /// holds are not run again and the run ends with the same numbers as an
+  /// uninterrupted one (the merge tree is fixed by the block index).  The
+  /// file records `checkpoint_key` (the caller's description of the run:
+  /// system, parameters, scheme, paths, steps, seed, ...); resuming from a
+  /// file with another key, or with another number of blocks or output
+  /// shape, throws InputError naming the difference.  Not with record_paths.
+  std::string checkpoint;
+  std::string checkpoint_key;
+  bool resume = false;
+  /// Blocks per checkpoint group (≤ 0: 4 × threads, at least 64 blocks).
+  int checkpoint_group = 0;
+  /// Split over processes (MPI ranks, `mpirun -np K nhdiff simulate`): this
+  /// process runs part `part` of `parts` (contiguous equal shares of the
+  /// blocks) and then calls `gather` once with its finished merge-tree
+  /// nodes, serialized; `gather` returns every part's serialized nodes on
+  /// the process that reports (rank 0) and an empty list elsewhere.  The
+  /// reporting process merges them in the same fixed tree, so the numbers
+  /// are bitwise those of one process; the others return a result with
+  /// paths = 0 and no statistics.  Not with checkpoint or record_paths.
+  int parts = 1;
+  int part = 0;
+  std::function<std::vector<std::string>(const std::string&)> gather;
 };
 
 struct EnsembleResult {
