@@ -32,6 +32,8 @@ report: build
 	$(BUILD)/nhdiff report --out papers
 
 bench: build
+	$(BUILD)/bench/bench_engine --performance-md=papers/performance.md
+	$(BUILD)/bench/work_precision --out papers/work_precision.md --png papers/figures/work_precision.png
 	$(BUILD)/bench/nhdiff_bench
 
 orders: build

@@ -8,6 +8,13 @@ if(NHDIFF_BUILD_TESTS)
   set_tests_properties(orders_quick PROPERTIES TIMEOUT 300)
 endif()
 
+# Work–precision table (make bench): every scheme on problems with known answers.
+add_executable(work_precision work_precision.cpp)
+target_link_libraries(work_precision PRIVATE nhdiff::mechanics nhdiff::stochastic nlohmann_json::nlohmann_json nhdiff_dev)
+target_compile_definitions(work_precision PRIVATE
+  NHDIFF_WHEELS_JSON="${PROJECT_SOURCE_DIR}/verify/symbolic/out/wheels_mean.json")
+set_target_properties(work_precision PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
 find_package(benchmark QUIET)
 if(benchmark_FOUND)
   add_executable(nhdiff_bench bench_schemes.cpp)

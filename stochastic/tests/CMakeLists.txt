@@ -3,7 +3,7 @@ nhdiff_add_test(stochastic_geometry_tests
   SOURCES test_frame_bm.cpp test_reduction.cpp test_reconstruction.cpp
   LIBS nhdiff::stochastic)
 nhdiff_add_test(stochastic_core_tests
-  SOURCES test_sde_core.cpp test_ensemble.cpp test_coupled.cpp test_checkpoint.cpp
+  SOURCES test_sde_core.cpp test_ensemble.cpp test_coupled.cpp test_checkpoint.cpp test_work_precision.cpp
   LIBS nhdiff::stochastic)
 nhdiff_add_test(stochastic_engine_tests
   SOURCES test_batch_engine.cpp
