@@ -7,7 +7,7 @@ ifeq ($(CI),true)
 CMAKE_ARGS += -DNHDIFF_WERROR=ON
 endif
 
-.PHONY: all deps configure build verify test report bench orders clean
+.PHONY: all deps configure build verify test report bench orders mutants clean
 
 all: build
 
@@ -36,6 +36,14 @@ bench: build
 
 orders: build
 	$(BUILD)/bench/orders --out papers/orders.md
+
+# Mutation testing (issue #8 item 2): builds the instrumented program once in
+# build-mutants/ (NHDIFF_MUTANTS=ON, never installed), runs the quick claims
+# with no mutant and under each mutant of verify/mutants/mutants.tsv, writes
+# papers/mutants.md; fails when a mutant survives.  Not part of CI.
+MUTANT_JOBS ?= 2
+mutants: deps
+	/usr/bin/env python3 scripts/mutants.py --jobs $(MUTANT_JOBS) --build-jobs $(JOBS)
 
 clean:
 	rm -rf $(BUILD)

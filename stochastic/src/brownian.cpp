@@ -6,6 +6,8 @@
 #include <Random123/uniform.hpp>
 #include <cmath>
 
+#include "nhdiff/mutation.hpp"
+
 namespace nhdiff::stochastic {
 
 void Philox::raw(std::uint64_t c0, std::uint64_t c1, std::uint64_t c2, std::uint64_t c3,
@@ -20,6 +22,7 @@ void Philox::raw(std::uint64_t c0, std::uint64_t c1, std::uint64_t c2, std::uint
 void Philox::normals(std::uint64_t path, std::uint64_t step, std::uint64_t stream, double* out,
                      int n) const {
   std::uint64_t u[4];
+  if (NHDIFF_MUTANT("philox_counter_reuse")) step = 0;  // the step counter not advanced
   for (int b = 0; 4 * b < n; ++b) {
     raw(path, step, static_cast<std::uint64_t>(b), stream, u);
     r123::double2 z0 = r123::boxmuller(u[0], u[1]);

@@ -4,6 +4,8 @@
 #include <numbers>
 #include <sstream>
 
+#include "nhdiff/mutation.hpp"
+
 namespace nhdiff::stochastic {
 namespace {
 constexpr double kTwoPi = 2 * std::numbers::pi;
@@ -59,6 +61,8 @@ TorusStationary::TorusStationary(const TorusDiffusion& d, int K, int grid)
   Eigen::MatrixXcd A00 = dft2(a00, L), A01 = dft2(a01, L), A11 = dft2(a11, L);
   Eigen::MatrixXcd C0 = dft2(c0, L), C1 = dft2(c1, L);
   const int N = n_ * n_;
+  // ½ of the second-order part of L* (the generator's ½ Δ).
+  const double half = NHDIFF_MUTANT("kolmogorov_half") ? 1.0 : 0.5;
   Eigen::MatrixXcd Mt = Eigen::MatrixXcd::Zero(N, N);
   const cd I(0, 1);
   for (int k0 = -K; k0 <= K; ++k0)
@@ -69,7 +73,7 @@ TorusStationary::TorusStationary(const TorusDiffusion& d, int K, int grid)
           const int col = (l0 + K) * n_ + (l1 + K);
           const int m0 = k0 - l0 + L, m1 = k1 - l1 + L;
           // (L*p)^_k = Σ_l [−½ k_i k_j â^ij_{k−l} − i k_i ĉ^i_{k−l}] p̂_l
-          cd e = -0.5 * (double(k0 * k0) * A00(m0, m1) + 2.0 * double(k0 * k1) * A01(m0, m1) +
+          cd e = -half * (double(k0 * k0) * A00(m0, m1) + 2.0 * double(k0 * k1) * A01(m0, m1) +
                          double(k1 * k1) * A11(m0, m1)) -
                  I * (double(k0) * C0(m0, m1) + double(k1) * C1(m0, m1));
           Mt(row, col) = e;
@@ -143,6 +147,7 @@ VecX TorusStationary::dlog_density(const VecX& q) const {
   double p;
   VecX g;
   evaluate(q, &p, &g);
+  if (NHDIFF_MUTANT("kolmogorov_volume_dropped")) return g / p;  // Lebesgue, not Riemannian, density
   return g / p - d_.dlog_volume(q);
 }
 

@@ -1,6 +1,8 @@
 // Lie-group construction of e:mot-G: bases and the Lie–Euler step.
 #include "nhdiff/stochastic/lie_group_bm.hpp"
 
+#include "nhdiff/mutation.hpp"
+
 namespace nhdiff::stochastic {
 
 geometry::lie::MatrixGroup so3_matrix_group() {
@@ -22,6 +24,7 @@ MatX group_bm_step(const geometry::lie::MatrixGroup& grp, const MatX& C, const M
                    const VecX& dW) {
   if (dW.size() != C.cols()) throw InputError("group_bm_step: dW must have one entry per basis vector c_i");
   VecX xi = C * dW;
+  if (NHDIFF_MUTANT("group_action_side")) return grp.exp<double>(xi) * g;
   return g * grp.exp<double>(xi);
 }
 

@@ -2,6 +2,7 @@
 #include <unsupported/Eigen/MatrixFunctions>
 
 #include "nhdiff/geometry/lie/so3.hpp"
+#include "nhdiff/mutation.hpp"
 #include "nhdiff/stochastic/noise_class.hpp"
 #include "nhdiff/stochastic/sde.hpp"
 
@@ -41,11 +42,14 @@ bool is_subclass(NoiseClass a, NoiseClass b) {
 void System::drift_for(Calculus target, double t, const VecX& x, VecX& out) const {
   drift(t, x, out);
   if (target == calculus) return;
+  if (NHDIFF_MUTANT("ito_as_stratonovich")) return;  // the conversion skipped
   if (!correction)
     throw InputError("system " + name + " has no Stratonovich correction; cannot convert to " +
                      to_string(target));
   VecX c;
   correction(t, x, c);
+  if (NHDIFF_MUTANT("strat_correction_sign")) c = -c;
+  if (NHDIFF_MUTANT("strat_correction_half")) c *= 2.0;  // ½ Σ (DX_i)X_i without its ½
   if (target == Calculus::ito)
     out += c;
   else

@@ -6,6 +6,7 @@
 
 #include "nhdiff/geometry/lie/so3.hpp"
 #include "nhdiff/geometry/lie_group.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -59,7 +60,10 @@ void recon_full_step(const ReconstructionModel& mod, Vec2& x, Mat3& R, const Rec
   const Vec3 w0 = horizontal_omega(mod, x, d) + vertical_omega(mod, x, d);
   const Vec3 w1 = horizontal_omega(mod, xp, d) + vertical_omega(mod, xp, d);
   const Vec2 xn = x + 0.5 * (x_increment(mod, x, d) + x_increment(mod, xp, d));
-  R = R * so3_exp(0.5 * (w0 + w1));
+  if (NHDIFF_MUTANT("reconstruction_side"))
+    R = so3_exp(0.5 * (w0 + w1)) * R;  // the body increment applied on the left
+  else
+    R = R * so3_exp(0.5 * (w0 + w1));
   x = xn;
 }
 

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "nhdiff/mutation.hpp"
+
 namespace nhdiff::stochastic {
 
 namespace {
@@ -61,6 +63,7 @@ class EulerHeun final : public Scheme {
     ws.y = x + h * ws.a + ws.B * inc.dW;
     drift(te, ws.y, ws.a2);
     sys.noise(te, ws.y, ws.B2);
+    if (NHDIFF_MUTANT("heun_ito_reading")) ws.B2 = ws.B;  // no corrector for the noise: the Itô reading
     x += 0.5 * h * (ws.a + ws.a2) + 0.5 * (ws.B + ws.B2) * inc.dW;
   }
 };
@@ -203,6 +206,7 @@ class LieEuler final : public Scheme {
     MatX xi0;
     algebra_increment(L, t, ws.g, h, inc, xi0, ws.xi, ws.om);
     ws.g2 = ws.g * L.exp(ws.om);
+    if (NHDIFF_MUTANT("lie_euler_left")) ws.g2 = L.exp(ws.om) * ws.g;  // left instead of right
     x = Eigen::Map<const VecX>(ws.g2.data(), L.N * L.N);
   }
 };

@@ -28,6 +28,7 @@
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -111,6 +112,7 @@ Mat<S> horizontal_lift_matrix(const Sys& sys, const Vec<S>& q) {
   Mat<S> H(n, m);
   H.topRows(m).setIdentity();
   H.bottomRows(k) = -linalg::solve(AF, A.leftCols(m));
+  if (NHDIFF_MUTANT("horizontal_lift_fibre_dropped")) H.bottomRows(k).setZero();
   return H;
 }
 
@@ -167,6 +169,7 @@ std::vector<Mat<S>> curvature_coordinate(const Sys& sys, const Vec<S>& q) {
       Vec<S> br = Vec<S>::Zero(n);  // [H_i, H_j] = DH_j·H_i − DH_i·H_j
       for (int l = 0; l < n; ++l) br += dH[l].col(j) * H(l, i) - dH[l].col(i) * H(l, j);
       Vec<S> c = -(A * br);
+      if (NHDIFF_MUTANT("curvature_sign")) c = -c;
       for (int a = 0; a < k; ++a) {
         out[a](i, j) = c(a);
         out[a](j, i) = -c(a);
@@ -258,10 +261,11 @@ Mat<S> gram_schmidt_frame(const G0& g, const Vec<S>& x) {
   Mat<S> U = Mat<S>::Identity(m, m);
   for (int a = 0; a < m; ++a) {
     Vec<S> v = U.col(a);
-    for (int b = 0; b < a; ++b) {
-      Vec<S> ub = U.col(b);
-      v -= (v.dot(mu * ub)) * ub;
-    }
+    if (!NHDIFF_MUTANT("mu0_gram_schmidt_skipped"))  // only normalised, not orthogonalised
+      for (int b = 0; b < a; ++b) {
+        Vec<S> ub = U.col(b);
+        v -= (v.dot(mu * ub)) * ub;
+      }
     U.col(a) = v / sqrt(v.dot(mu * v));
   }
   return U;
@@ -288,8 +292,28 @@ Vec<S> beta_form(const Sys& sys, const VecX& f0, const Vec<S>& x) {
       beta(j) += J.dot(curvature_apply(C, ej, ua));
     }
   }
+  if (NHDIFF_MUTANT("beta_sign")) beta = -beta;
   return beta;
 }
+
+namespace detail {
+/// diag(μ0, μ0) on TM: the Sasaki metric without its off-diagonal block
+/// (only the mutant sasaki_offdiag_dropped uses it).
+template <class G0>
+struct SasakiDiagonal {
+  const G0& base;
+  int dim() const { return 2 * base.dim(); }
+  template <class S>
+  Mat<S> operator()(const Vec<S>& x) const {
+    const int n = base.dim();
+    Mat<S> mu = base(Vec<S>(x.head(n)));
+    Mat<S> out = Mat<S>::Zero(2 * n, 2 * n);
+    out.topLeftCorner(n, n) = mu;
+    out.bottomRightCorner(n, n) = mu;
+    return out;
+  }
+};
+}  // namespace detail
 
 /// Divergence of the reduced non-holonomic field with respect to the Sasaki
 /// volume of μ0 (lem:div), by AD through geometry's SasakiMetric.
@@ -297,6 +321,10 @@ template <class S, class Sys>
 S sasaki_divergence_nh(const Sys& sys, const VecX& f0, const Vec<S>& z) {
   ReducedMetric<Sys> g0{sys, f0};
   geometry::SasakiMetric<ReducedMetric<Sys>> sig{g0};
+  if (NHDIFF_MUTANT("sasaki_offdiag_dropped"))  // σ read as diag(μ0, μ0)
+    return geometry::divergence(
+        detail::SasakiDiagonal<ReducedMetric<Sys>>{g0},
+        [&](const auto& y) { return nonholonomic_field(sys, f0, y); }, z);
   return geometry::divergence(
       sig, [&](const auto& y) { return nonholonomic_field(sys, f0, y); }, z);
 }

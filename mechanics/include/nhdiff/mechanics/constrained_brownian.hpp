@@ -31,6 +31,7 @@
 #include "nhdiff/mechanics/chaplygin.hpp"
 #include "nhdiff/mechanics/concepts.hpp"
 #include "nhdiff/stochastic/sde.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -45,10 +46,11 @@ Mat<S> constrained_brownian_noise(const Sys& sys, const Vec<S>& q) {
   Mat<S> U = Mat<S>::Identity(m, m);
   for (int a = 0; a < m; ++a) {
     Vec<S> v = U.col(a);
-    for (int b = 0; b < a; ++b) {
-      Vec<S> ub = U.col(b);
-      v -= (v.dot(mu0 * ub)) * ub;
-    }
+    if (!NHDIFF_MUTANT("cbm_gram_schmidt_skipped"))  // only normalised, not orthogonalised
+      for (int b = 0; b < a; ++b) {
+        Vec<S> ub = U.col(b);
+        v -= (v.dot(mu0 * ub)) * ub;
+      }
     U.col(a) = v / sqrt(v.dot(mu0 * v));
   }
   return Mat<S>(H * U);
@@ -72,7 +74,8 @@ Vec<S> constrained_brownian_drift(const Sys& sys, const Vec<S>& q) {
     const Vec<S> xa = X.col(a);
     nab += geometry::contract(G, xa, xa);
   }
-  return Vec<S>(S(-0.5) * (orthogonal_projection_D(sys, q) * nab));
+  const S half(NHDIFF_MUTANT("cbm_drift_half") ? -1.0 : -0.5);
+  return Vec<S>(half * (orthogonal_projection_D(sys, q) * nab));
 }
 
 template <class Sys>

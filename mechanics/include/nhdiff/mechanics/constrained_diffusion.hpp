@@ -17,6 +17,7 @@
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -49,6 +50,7 @@ Mat<S> orthogonal_projection(const M& g, const C& alpha, const Vec<S>& q) {
     throw DomainError(os.str());
   }
   Mat<S> P = Mat<S>::Identity(n, n) - mi * a.transpose() * linalg::spd_solve(gram, a);
+  if (NHDIFF_MUTANT("pi_identity")) P = Mat<S>::Identity(n, n);
   return P;
 }
 

@@ -33,6 +33,7 @@
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/stochastic/sde.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -84,8 +85,12 @@ void frame_fields(const M& g, const FramePoint<N>& x, std::array<FramePoint<N>, 
     const VecN<N> w = x.e.col(i);
     MatN<N> Gt;
     for (int a = 0; a < N; ++a) Gt.row(a) = (w.transpose() * G[a]);
+    if (NHDIFF_MUTANT("christoffel_transposed"))  // Γ^a_kl read as Γ^l_ka
+      for (int a = 0; a < N; ++a)
+        for (int l = 0; l < N; ++l) Gt(a, l) = w.dot(G[l].col(a));
     L[i].q = w;
     L[i].e = -(Gt * x.e);
+    if (NHDIFF_MUTANT("frame_connection_sign")) L[i].e = Gt * x.e;
   }
 }
 

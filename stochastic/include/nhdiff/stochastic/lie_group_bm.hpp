@@ -19,6 +19,7 @@
 #include "nhdiff/geometry/lie_group.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/stochastic/sde.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -71,6 +72,7 @@ struct LeftInvariantGroup {
   /// The modular vector V (algebra coordinates): ⟨V, Z⟩ = tr(ad_Z).
   VecX modular_vector() const {
     const int k = dim();
+    if (NHDIFF_MUTANT("modular_vector_dropped")) return VecX::Zero(k);
     VecX tr(k);
     for (int a = 0; a < k; ++a) {
       VecX e = VecX::Unit(k, a);
