@@ -7,7 +7,9 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/measure.hpp"
@@ -17,8 +19,11 @@
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 #include "structured_points.hpp"
+#include "symbolic_anchors.hpp"
 
 namespace nhdiff::verify {
 
@@ -104,34 +109,147 @@ Population population(std::mt19937_64& rng, int n_robot, int n_random) {
 }
 
 // ---------------------------------------------------------------------------
+// Sub-check helpers (issue #8 items 3 and 6).
+
+/// A wrong alternative must miss by this many tolerances to count as
+/// rejected: two decades, so that it is rejected by the formula it gets
+/// wrong and not by rounding at the edge of the tolerance.
+constexpr double kPowerMargin = 100.0;
+/// Rank floor of the guards: a singular value below this (the matrices
+/// have O(1) entries, rounding puts ~1e-16 in a zero singular value)
+/// would mean a rank drop, not rounding.
+constexpr double kRankFloor = 1e-3;
+
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(4);
+  os << x;
+  return os.str();
+}
+
+/// s_max / s_min of a matrix of full rank (its condition number).
+double cond(const MatX& M) {
+  const VecX s = Eigen::JacobiSVD<MatX>(M).singularValues();
+  return s(0) / s(s.size() - 1);
+}
+
+/// Two error sources added: the sum of two policy tolerances.
+tol::Tol plus(const tol::Tol& a, const tol::Tol& b) {
+  return tol::fixed(a.value + b.value, a.why + " + " + b.why);
+}
+
+/// Condition of the solves an AD evaluation of a Chaplygin model goes
+/// through at x (fibre point f0): the fibre block A_F of the connection
+/// (horizontal lift), μ and μ0 (inverse metrics, Christoffel symbols).
+double chap_kappa(const ChaplyginModel& m, const VecX& x) {
+  const VecX q = m.lift(x);
+  const int k = m.dim_group();
+  return max_of({cond(m.connection(q).rightCols(k)), cond(m.metric(q)), cond(m.reduced_metric_base(x))});
+}
+
+/// Tolerance of an identity whose sides are AD evaluations of about `ops`
+/// flops on O(1) data (relative residuals), through solves of size ≤ n with
+/// measured condition kappa.
+tol::Tol ad_tol(double ops, double n, double kappa) {
+  return plus(tol::rounding(ops, 1.0), tol::algebraic(n, kappa));
+}
+
+/// The committed SymPy derivation of the robot (verify/symbolic/robot_chaplygin.py,
+/// out/robot_chaplygin.json): b and the J·Curv pairing at three parameter sets.
+struct RobotAnchorCase {
+  RobotParams p;
+  double b = 0, b_printed = 0, pairing_v10 = 0, pairing_v01 = 0;
+};
+
+const std::vector<RobotAnchorCase>& robot_anchor() {
+  static const std::vector<RobotAnchorCase> cases = [] {
+    const auto j = nlohmann::json::parse(symbolic_anchor_json("robot_chaplygin"));
+    std::vector<RobotAnchorCase> out;
+    for (const auto& c : j.at("numbers").at("cases")) {
+      RobotAnchorCase a;
+      const auto& q = c.at("params");
+      a.p.m0 = q.at("m0").get<double>();
+      a.p.mw = q.at("mw").get<double>();
+      a.p.Jw = q.at("Jw").get<double>();
+      a.p.J0 = q.at("J0").get<double>();
+      a.p.l = q.at("l").get<double>();
+      a.p.R = q.at("R").get<double>();
+      a.p.c = q.at("c").get<double>();
+      a.b = c.at("b").at(0).get<double>();
+      if (c.at("b").at(1).get<double>() != a.b)
+        throw std::runtime_error("robot_chaplygin anchor: b must have equal components");
+      a.b_printed = c.at("b_printed").get<double>();
+      a.pairing_v10 = c.at("pairing_v10").get<double>();
+      a.pairing_v01 = c.at("pairing_v01").get<double>();
+      out.push_back(a);
+    }
+    if (out.empty()) throw std::runtime_error("robot_chaplygin anchor: no cases");
+    return out;
+  }();
+  return cases;
+}
+
+/// μ0 of the robot in (ψ1, ψ2) by the closed form of the SymPy derivation
+/// (out/robot_chaplygin.json, closed_forms.mu0), typed here: constant,
+/// with equal diagonal entries.
+MatX robot_mu0_closed_form(const RobotParams& p) {
+  const double R2 = p.R * p.R, c2 = p.c * p.c;
+  const double d = p.J0 * R2 / (4 * c2) + p.Jw + R2 * p.m0 / 4 + R2 * p.mw / 2;
+  const double o = R2 * (-p.J0 + c2 * (p.m0 + 2 * p.mw)) / (4 * c2);
+  MatX M(2, 2);
+  M << d, o, o, d;
+  return M;
+}
+
+// ---------------------------------------------------------------------------
 Result check_xi_i(const Context& ctx) {
   // D = ker A = span{ξ1, ξ2}: A ξ_i = 0, A has full rank 3 (so ker A has
   // dimension 2), and the horizontal lift built from A alone reproduces ξ_i.
   auto rng = ctx.rng();
   const int npts = ctx.quick ? 200 : 2000;
-  auto res = Extremum::max("|A xi_i|, |hl(d_psi_i) - xi_i|");
+  auto res_A = Extremum::max("|A xi_i|");
+  auto res_H = Extremum::max("|hl(d_psi_i) - xi_i|");
+  auto miss = Extremum::max("|A xi_1| with the d_theta coefficient flipped");
   auto min_sv = Extremum::min("smallest singular value of A", 1e300);
+  auto kappa = Extremum::max("cond(A_F)", 1.0);
+  auto scale = Extremum::max("|A| |xi|", 1.0);
   for (int s = 0; s < npts; ++s) {
     RobotParams p = rand_robot(rng, s);
     auto m = make_robot_model(p);
     VecX q = rand_vec(rng, 5, 4.0);
     MatX A = m->connection(q);
     VecX x1 = robot_xi1(p, q), x2 = robot_xi2(p, q);
-    res.add(max_abs(A * x1));
-    res.add(max_abs(A * x2));
+    res_A.add(max_abs(A * x1));
+    res_A.add(max_abs(A * x2));
     MatX H = m->horizontal_lift(q);
-    res.add(max_abs(H.col(0) - x1));
-    res.add(max_abs(H.col(1) - x2));
+    res_H.add(max_abs(H.col(0) - x1));
+    res_H.add(max_abs(H.col(1) - x2));
+    VecX x1f = x1;
+    x1f(4) = -x1f(4);
+    miss.add(max_abs(A * x1f));
     Eigen::JacobiSVD<MatX> svd(A);
     min_sv.add(svd.singularValues()(2));
+    kappa.add(cond(A.rightCols(3)));
+    scale.add(max_abs(A) * max_of({max_abs(x1), max_abs(x2)}));
   }
+  // A ξ: 5 products and 4 sums per entry plus the trigonometric entries of A
+  // and ξ (a few roundings each): 20 operations on numbers of size |A||ξ|.
+  const tol::Tol tA = tol::rounding(20, scale);
+  // hl = (I; −A_F^{-1} A_M): a 3×3 solve with measured cond(A_F).
+  const tol::Tol tH = tol::algebraic(3, kappa, scale);
+  Checks c;
+  c.guard("rank A = 3", min_sv > kRankFloor,
+          "smallest singular value of A " + num(min_sv) + " > " + num(kRankFloor) +
+              ", so ker A = span{xi1, xi2} has rank 2");
+  c.evidence("A xi_i = 0 with the printed xi_i", Method::closed_form, res_A, tA,
+             "A from the robot's constraint one-form, xi_i the printed fields of e:xi_i");
+  c.evidence("hl^A(d_psi_i) = xi_i", Method::closed_form, res_H, tH,
+             "horizontal lift built from A alone against the printed xi_i");
+  c.power("xi_1 with its d_theta coefficient's sign flipped is rejected", miss, kPowerMargin * tA.value,
+          "the orientation slip +R/(2c) d_theta must leave ker A");
   std::ostringstream os;
-  os << npts << " random (parameter set, q) pairs, " << ctx.seed_line()
-     << "; residual = max |A xi_i| and max |hl^A(d_psi_i) - xi_i| (entries O(1), |x|,|y| <= 4, a few"
-        " flops each: rounding ~1e-15, tolerance 1e-12); rank A = 3 everywhere (min singular value "
-     << min_sv << "), so ker A = span{xi1, xi2} has rank 2";
-  if (!(min_sv > 1e-3)) return identity_result(1.0, 0.0, os.str() + " — rank drop");
-  return identity_result(res, 1e-12, os.str());
+  os << npts << " random (parameter set, q) pairs, 1 in 5 with l = 0, |x|, |y| <= 4, " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_robot_JK(const Context& ctx) {
@@ -142,6 +260,8 @@ Result check_robot_JK(const Context& ctx) {
   auto res_printed = Extremum::max("printed <J, Curv> error");
   auto res_corr = Extremum::max("corrected <J, Curv> residual");
   auto scale = Extremum::max("|printed <J, Curv>|");
+  auto terms = Extremum::max("sum |J_a Curv^a|", 1.0);
+  auto kappa = Extremum::max("cond(A_F)", 1.0);
   for (int s = 0; s < npts; ++s) {
     RobotParams p = rand_robot(rng, s);
     auto m = make_robot_model(p);
@@ -149,22 +269,50 @@ Result check_robot_JK(const Context& ctx) {
     VecX v = rand_vec(rng, 2, 1.0);
     VecX J = m->momentum(q, v(0) * robot_xi1(p, q) + v(1) * robot_xi2(p, q));
     auto C = m->curvature(q);
-    double pair = 0.0;
-    for (int a = 0; a < 3; ++a) pair += J(a) * C[a](0, 1);
+    double pair = 0.0, t = 0.0;
+    for (int a = 0; a < 3; ++a) {
+      pair += J(a) * C[a](0, 1);
+      t += std::abs(J(a) * C[a](0, 1));
+    }
     const double printed = p.m0 * p.l * std::pow(p.R, 3) / (4 * p.c * p.c) * (v(1) - v(0));
     res_printed.add(std::abs(pair - printed));
     res_corr.add(std::abs(pair + printed));
     scale.add(std::abs(printed));
+    terms.add(t);
+    kappa.add(cond(m->connection(q).rightCols(3)));
   }
+  // The committed SymPy derivation at its three parameter sets, v = (1, 0), (0, 1).
+  auto res_sym = Extremum::max("<J, Curv> vs SymPy anchor");
+  for (const auto& a : robot_anchor()) {
+    auto m = make_robot_model(a.p);
+    VecX q = rand_vec(rng, 5, 4.0);
+    auto C = m->curvature(q);
+    for (int i = 0; i < 2; ++i) {
+      VecX J = m->momentum(q, i == 0 ? robot_xi1(a.p, q) : robot_xi2(a.p, q));
+      double pair = 0.0;
+      for (int k = 0; k < 3; ++k) pair += J(k) * C[k](0, 1);
+      res_sym.add(std::abs(pair - (i == 0 ? a.pairing_v10 : a.pairing_v01)));
+    }
+  }
+  // Curv by AD of the bracket of horizontal lifts (~10^3 flops through the
+  // 3×3 solve of hl), J = μ(v, ξ_Q): rounding on the size of the terms plus
+  // the solve's error (measured cond(A_F)).
+  const tol::Tol t = plus(tol::rounding(1e3, terms), tol::algebraic(3, kappa, terms));
+  Checks c;
+  c.evidence("corrected pairing m0 l R^3/(4c^2)(v1 - v2)", Method::closed_form, res_corr, t,
+             "AD pairing against the sign-corrected closed form; l = 0 sets give 0");
+  c.evidence("pairing vs the SymPy anchor", Method::symbolic, res_sym, t,
+             std::to_string(robot_anchor().size()) +
+                 " parameter sets of verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json), "
+                 "v = (1,0) and (0,1), at a random q");
+  c.power("printed pairing m0 l R^3/(4c^2)(v2 - v1) is rejected", res_printed, kPowerMargin * t.value,
+          "printed values up to " + num(scale) +
+              "; the sign is decided on the convention-free drift b (e:b-rob), whose printed sign is also wrong");
+  const bool printed_wrong = c.subchecks().back().ok;
   std::ostringstream os;
   os << npts << " random (parameters, q, v), 1 in 5 with l = 0, " << ctx.seed_line()
-     << "; Curv by AD of the bracket of horizontal lifts (CLAIMS.md convention Curv = -A([hor X, hor Y]))."
-        " Printed value: max error "
-     << res_printed << " (values up to " << scale << "); corrected value m0 l R^3/(4c^2)(v1 - v2): residual "
-     << res_corr << ", tolerance 1e-12 (O(1) quantities through ~10^3 flops of AD)."
-        " The sign is decided on the convention-free drift b (see e:b-rob), whose printed sign is also wrong;"
-        " l = 0 sets give 0.";
-  return identity_result(res_corr, 1e-12, os.str(), /*corrected=*/res_printed > 1e-6);
+     << "; Curv by AD of the bracket of horizontal lifts (CLAIMS.md convention Curv = -A([hor X, hor Y]))";
+  return c.result(os.str(), /*corrected=*/printed_wrong);
 }
 
 Result check_u_i(const Context& ctx) {
@@ -173,6 +321,8 @@ Result check_u_i(const Context& ctx) {
   auto rng = ctx.rng();
   const int npts = ctx.quick ? 200 : 2000;
   auto res = Extremum::max("u_a residual");
+  auto miss = Extremum::max("u_a of mu restricted to the base coordinates");
+  auto kappa = Extremum::max("cond(A_F)", 1.0);
   for (int s = 0; s < npts; ++s) {
     RobotParams p = rand_robot(rng, s);
     auto m = make_robot_model(p);
@@ -189,12 +339,26 @@ Result check_u_i(const Context& ctx) {
     u2 << -k / std::sqrt(n2), 1.0 / std::sqrt(n2);
     res.add(max_abs(U.col(0) - u1) * std::sqrt(d1));
     res.add(max_abs(U.col(1) - u2) * std::sqrt(n2));
+    // Alternative: Gram–Schmidt for the base block of μ (the lift forgotten).
+    const MatX G = m->metric(m->lift(x)).topLeftCorner(2, 2);
+    VecX w1(2), w2(2);
+    w1 << 1.0 / std::sqrt(G(0, 0)), 0.0;
+    const double g = G(0, 1) / G(0, 0), nn = std::sqrt(G(1, 1) - G(0, 1) * G(0, 1) / G(0, 0));
+    w2 << -g / nn, 1.0 / nn;
+    miss.add(max_of({max_abs(w1 - u1) * std::sqrt(d1), max_abs(w2 - u2) * std::sqrt(n2)}));
+    kappa.add(cond(m->connection(m->lift(x)).rightCols(3)));
   }
+  // 2×2 Gram–Schmidt and the printed formulas: ~50 flops of O(1) relative
+  // size; μ0 = Hᵀ μ H through the 3×3 solve of hl (measured cond(A_F)).
+  const tol::Tol t = ad_tol(50, 3, kappa);
+  Checks c;
+  c.evidence("u_a (Gram-Schmidt of mu0) = printed u_a", Method::closed_form, res, t,
+             "relative to |u_a|");
+  c.power("Gram-Schmidt of the base block of mu (lift forgotten) is rejected", miss, kPowerMargin * t.value,
+          "mu0 = mu on horizontal lifts, not mu on d_psi");
   std::ostringstream os;
-  os << npts << " random (parameters, x, fibre point), " << ctx.seed_line()
-     << "; residual = max |u_a(machinery) - u_a(printed)| relative to |u_a|; tolerance 1e-12 (rounding of a"
-        " 2x2 Gram-Schmidt of O(1) entries)";
-  return identity_result(res, 1e-12, os.str());
+  os << npts << " random (parameters, x, fibre point), " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_lem_b(const Context& ctx) {
@@ -204,24 +368,34 @@ Result check_lem_b(const Context& ctx) {
   Population pop = population(rng, ctx.quick ? 10 : 30, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 7 : 20;
   auto res = Extremum::max("b vs mu0^-1 beta residual");
+  auto miss = Extremum::max("b vs -mu0^-1 beta");
   auto scale = Extremum::max("|b|");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
       VecX x = rand_vec(rng, 2, 4.0);
       VecX b = m->drift(x), bb = m->drift_from_beta(x);
       res.add(max_abs(b - bb) / (1.0 + max_abs(b)));
+      miss.add(max_abs(b + bb) / (1.0 + max_abs(b)));
       scale.add(max_abs(b));
+      kappa.add(chap_kappa(*m, x));
       ++n;
     }
+  // Both sides AD through second derivatives of μ (~10^4 flops on O(1) data),
+  // through the solves of hl, μ^{-1}, μ0^{-1} (measured condition).
+  const tol::Tol t = ad_tol(1e4, 5, kappa);
+  Checks c;
+  c.evidence("b (e:AM, convention free) = mu0^-1 beta (e:beta2)", Method::other_formula, res, t,
+             "relative to 1+|b|; |b| up to " + num(scale));
+  c.power("b = -mu0^-1 beta (curvature sign convention flipped) is rejected", miss, kPowerMargin * t.value,
+          "random systems have beta != 0");
   std::ostringstream os;
   os << n << " points over " << pop.models.size()
      << " systems (robots with random parameters incl. l = 0, rolling disk, random abelian Chaplygin"
         " systems with non-closed beta), "
-     << ctx.seed_line() << "; |b| up to " << scale
-     << "; residual relative to 1+|b|; tolerance 1e-10 (both sides AD through second derivatives of mu,"
-        " ~10^4 flops on O(1) data)";
-  return identity_result(res, 1e-10, os.str());
+     << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_b_rob(const Context& ctx) {
@@ -233,6 +407,7 @@ Result check_b_rob(const Context& ctx) {
   auto res_corr = Extremum::max("corrected b residual");
   auto b_l0 = Extremum::max("|b| at l = 0");
   auto scale = Extremum::max("|printed b|");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
   int verdict_errors = 0, n_measure = 0;
   for (int s = 0; s < nsets; ++s) {
     RobotParams p = rand_robot(rng, s);
@@ -246,6 +421,7 @@ Result check_b_rob(const Context& ctx) {
       res_corr.add(std::abs(b(i) + pb) / (1 + std::abs(pb)));
     }
     scale.add(std::abs(pb));
+    kappa.add(chap_kappa(*m, x));
     if (p.l == 0.0) b_l0.add(max_abs(b));
     if (s < (ctx.quick ? 10 : 40)) {
       MeasureOptions mo;
@@ -257,15 +433,42 @@ Result check_b_rob(const Context& ctx) {
       if (mr.preserved_measure != expect || !mr.beta_closed) ++verdict_errors;
     }
   }
+  // The committed SymPy derivation at its three parameter sets.
+  auto res_sym = Extremum::max("b vs SymPy anchor");
+  auto miss_sym = Extremum::max("b vs the anchor's printed b");
+  for (const auto& a : robot_anchor()) {
+    auto m = make_robot_model(a.p);
+    m->set_fibre_point(rand_vec(rng, 3, 3.0));
+    VecX x = rand_vec(rng, 2, 4.0);
+    VecX b = m->drift(x);
+    kappa.add(chap_kappa(*m, x));
+    for (int i = 0; i < 2; ++i) {
+      res_sym.add(std::abs(b(i) - a.b) / (1 + std::abs(a.b)));
+      miss_sym.add(std::abs(b(i) - a.b_printed) / (1 + std::abs(a.b)));
+    }
+  }
+  // AD through second derivatives of μ (~10^4 flops) and the solves of hl
+  // and μ0^{-1} (measured condition); relative to 1+|b|.
+  const tol::Tol t = ad_tol(1e4, 5, kappa);
+  Checks c;
+  c.evidence("b = -(printed e:b-rob)", Method::closed_form, res_corr, t,
+             "relative to 1+|b|, |b| up to " + num(scale));
+  c.evidence("b vs the SymPy anchor", Method::symbolic, res_sym, t,
+             std::to_string(robot_anchor().size()) +
+                 " parameter sets of verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json) at random "
+                 "(x, fibre point)");
+  c.evidence("b = 0 at l = 0", Method::closed_form, b_l0, t, "max |b| over the l = 0 sets");
+  c.evidence("measure verdict: beta closed, periods zero iff l = 0", Method::closed_form, verdict_errors,
+             tol::fixed(0.5, "a count of wrong verdicts: none allowed (any count >= 1 exceeds 0.5)"),
+             std::to_string(verdict_errors) + " wrong of " + std::to_string(n_measure) +
+                 " sets (b is proportional to l)");
+  c.power("printed sign of b is rejected", res_printed, kPowerMargin * t.value, "relative error of the print");
+  const bool printed_wrong = c.subchecks().back().ok;
+  c.power("the anchor's printed b is rejected by the machinery", miss_sym, kPowerMargin * t.value,
+          "b_printed of out/robot_chaplygin.json");
   std::ostringstream os;
-  os << nsets << " random parameter sets (1 in 5 with l = 0) at random (x, fibre point), " << ctx.seed_line()
-     << ". Printed b: max relative error " << res_printed << " (|b| up to " << scale
-     << "); corrected b = -(printed): residual " << res_corr
-     << ", tolerance 1e-10 (AD through second derivatives, ~10^4 flops). max |b| at l = 0: " << b_l0
-     << ". Measure verdict (beta closed, periods zero iff l = 0) on " << n_measure
-     << " sets: " << verdict_errors << " wrong.";
-  if (verdict_errors > 0 || b_l0 > 1e-12) return identity_result(1.0, 0.0, os.str());
-  return identity_result(res_corr, 1e-10, os.str(), /*corrected=*/res_printed > 1e-6);
+  os << nsets << " random parameter sets (1 in 5 with l = 0) at random (x, fibre point), " << ctx.seed_line();
+  return c.result(os.str(), /*corrected=*/printed_wrong);
 }
 
 Result check_beta2(const Context& ctx) {
@@ -273,14 +476,18 @@ Result check_beta2(const Context& ctx) {
   Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
   auto res = Extremum::max("beta1 vs beta2 residual");
+  auto miss = Extremum::max("beta1 vs -beta2");
   auto scale = Extremum::max("|beta|");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
       VecX x = rand_vec(rng, 2, 4.0);
       VecX b1 = m->beta_by_divergence(x), b2 = m->beta(x);
       res.add(max_abs(b1 - b2) / (1.0 + max_abs(b2)));
+      miss.add(max_abs(b1 + b2) / (1.0 + max_abs(b2)));
       scale.add(max_abs(b2));
+      kappa.add(chap_kappa(*m, x));
       ++n;
     }
   // Structured points (exact zeros; the particle with constant metric).
@@ -290,18 +497,25 @@ Result check_beta2(const Context& ctx) {
     for (const VecX& x : structured::base_points()) {
       VecX b1 = m.beta_by_divergence(x), b2 = m.beta(x);
       res_s.add(max_abs(b1 - b2) / (1.0 + max_abs(b2)));
+      kappa.add(chap_kappa(m, x));
       ++n_s;
     }
   });
-  res.add(res_s);
+  // AD through second derivatives (~10^4 flops on O(1) data) and the solves
+  // of hl, μ^{-1}, μ0^{-1}; relative to 1+|β|.
+  const tol::Tol t = ad_tol(1e4, 5, kappa);
+  Checks c;
+  c.evidence("e:beta1 (-div X^nh, Sasaki volume) = e:beta2 (frame formula)", Method::other_formula, res, t,
+             "random points, relative to 1+|beta|, |beta| up to " + num(scale));
+  c.evidence("e:beta1 = e:beta2 at structured points", Method::other_formula, res_s, t,
+             std::to_string(n_s) + " points (origin, axes, zero fibre point) over " + std::to_string(nsys_s) +
+                 " systems including the non-holonomic particles");
+  c.power("beta2 with its sign flipped is rejected", miss, kPowerMargin * t.value,
+          "random systems have beta != 0");
   std::ostringstream os;
-  os << n << " random points over " << pop.models.size() << " systems and " << n_s
-     << " structured points (origin, axes, zero fibre point) over " << nsys_s
-     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << ctx.seed_line()
-     << "; beta by e:beta1 (-div of X^nh for the Sasaki volume, by AD through geometry::SasakiMetric) vs"
-        " e:beta2 (orthonormal-frame formula with J and Curv); |beta| up to "
-     << scale << "; relative residual, tolerance 1e-10 (AD, ~10^4 flops)";
-  return identity_result(res, 1e-10, os.str());
+  os << n << " random points over " << pop.models.size() << " systems, " << ctx.seed_line()
+     << "; beta by e:beta1 (by AD through geometry::SasakiMetric) vs e:beta2 (orthonormal frame, J and Curv)";
+  return c.result(os.str());
 }
 
 Result check_lem_div(const Context& ctx) {
@@ -312,8 +526,26 @@ Result check_lem_div(const Context& ctx) {
   const int per = ctx.quick ? 8 : 20;
   auto res_lin = Extremum::max("fibre-linearity residual of div");
   auto res_formula = Extremum::max("div formula residual");
+  auto miss = Extremum::max("div vs +sum Xi(u_i)(X, u_i^h)");
   auto scale = Extremum::max("|div|");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
+  auto formula = [](const ChaplyginModel& m, const VecX& x, const VecX& u) {
+    VecX z(4);
+    z << x, u;
+    VecX X = m.nonholonomic_field(z);
+    MatX Ufr = m.frame(x);
+    Tensor3<double> G = m.christoffel_base(x);
+    double f = 0.0;
+    for (int k = 0; k < 2; ++k) {
+      MatX Xi = m.correction(m.lift(x), Ufr.col(k));  // Ξ(u_k), 4×4 on T_{(x,·)}TM
+      VecX uh(4);  // horizontal lift of u_k at (x, u): (u_k, −Γ(u, u_k))
+      uh.head(2) = Ufr.col(k);
+      uh.tail(2) = -geometry::contract(G, u, VecX(Ufr.col(k)));
+      f -= X.dot(Xi * uh);
+    }
+    return f;
+  };
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
       VecX x = rand_vec(rng, 2, 4.0);
@@ -327,22 +559,11 @@ Result check_lem_div(const Context& ctx) {
       };
       const double du = div(u), dw = div(w), dmix = div(a * u + c * w);
       res_lin.add(std::abs(dmix - a * du - c * dw) / (1 + std::abs(dmix)));
-      // formula side
-      VecX z(4);
-      z << x, u;
-      VecX X = m->nonholonomic_field(z);
-      MatX Ufr = m->frame(x);
-      double f = 0.0;
-      for (int i = 0; i < 2; ++i) {
-        MatX Xi = m->correction(m->lift(x), Ufr.col(i));  // Ξ(u_i), 4×4 on T_{(x,·)}TM
-        VecX uh(4);  // horizontal lift of u_i at (x, u): (u_i, −Γ(u, u_i))
-        Tensor3<double> G = m->christoffel_base(x);
-        uh.head(2) = Ufr.col(i);
-        uh.tail(2) = -geometry::contract(G, u, VecX(Ufr.col(i)));
-        f -= X.dot(Xi * uh);
-      }
+      const double f = formula(*m, x, u);
       res_formula.add(std::abs(du - f) / (1 + std::abs(du)));
+      miss.add(std::abs(du + f) / (1 + std::abs(du)));
       scale.add(std::abs(du));
+      kappa.add(chap_kappa(*m, x));
       ++n;
     }
   // Structured points: velocities with exact zeros at base points with exact
@@ -351,7 +572,8 @@ Result check_lem_div(const Context& ctx) {
   int n_s = 0;
   const int nsys_s = structured::for_each_model(pop.models, [&](const ChaplyginModel& m) {
     const auto us = structured::velocities();
-    for (const VecX& x : structured::base_points())
+    for (const VecX& x : structured::base_points()) {
+      kappa.add(chap_kappa(m, x));
       for (size_t i = 0; i < us.size(); ++i) {
         const VecX& u = us[i];
         const VecX& w = us[(i + 1) % us.size()];
@@ -362,33 +584,28 @@ Result check_lem_div(const Context& ctx) {
         };
         const double du = div(u), dmix = div(2.0 * u - 3.0 * w);
         res_s.add(std::abs(dmix - 2.0 * du + 3.0 * div(w)) / (1 + std::abs(dmix)));
-        VecX z(4);
-        z << x, u;
-        VecX X = m.nonholonomic_field(z);
-        MatX Ufr = m.frame(x);
-        Tensor3<double> G = m.christoffel_base(x);
-        double f = 0.0;
-        for (int k = 0; k < 2; ++k) {
-          MatX Xi = m.correction(m.lift(x), Ufr.col(k));
-          VecX uh(4);
-          uh.head(2) = Ufr.col(k);
-          uh.tail(2) = -geometry::contract(G, u, VecX(Ufr.col(k)));
-          f -= X.dot(Xi * uh);
-        }
-        res_s.add(std::abs(du - f) / (1 + std::abs(du)));
+        res_s.add(std::abs(du - formula(m, x, u)) / (1 + std::abs(du)));
         ++n_s;
       }
+    }
   });
-  res_formula.add(res_s);
+  // Both sides AD of the Sasaki metric's Christoffel symbols resp. J and
+  // Curv (~10^4 flops on O(1) data) through the solves of hl, μ^{-1},
+  // μ0^{-1}; relative to 1+|div|.
+  const tol::Tol t = ad_tol(1e4, 5, kappa);
+  Checks c;
+  c.evidence("div_sigma X is fibre linear", Method::closed_form, res_lin, t,
+             "div(a u + c w) = a div(u) + c div(w) exactly, at random (x, u, w, a, c)");
+  c.evidence("div_sigma X = -sum_i Xi(u_i)(X(u), u_i^h)", Method::other_formula, res_formula, t,
+             "AD of the Sasaki metric (geometry layer) vs Xi from J and Curv; |div| up to " + num(scale));
+  c.evidence("linearity and formula at structured points", Method::other_formula, res_s, t,
+             std::to_string(n_s) + " (x, u) with exact zeros over " + std::to_string(nsys_s) +
+                 " systems including the non-holonomic particles");
+  c.power("the formula with the opposite sign is rejected", miss, kPowerMargin * t.value,
+          "div = +sum Xi(u_i)(X, u_i^h)");
   std::ostringstream os;
-  os << n << " random points (x, u, w, a, c) over " << pop.models.size() << " systems and " << n_s
-     << " structured (x, u) with exact zeros over " << nsys_s
-     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << ctx.seed_line()
-     << "; div_sigma X by AD of the Sasaki metric's Christoffel symbols (geometry layer) vs -sum_i"
-        " Xi(u_i)(X(u), u_i^h) with Xi from J and Curv; |div| up to "
-     << scale << "; fibre-linearity residual " << res_lin << ", formula residual " << res_formula
-     << ", both relative to 1+|div|, tolerance 1e-10 (AD, ~10^4 flops)";
-  return identity_result(max_of({res_lin, res_formula}), 1e-10, os.str());
+  os << n << " random points (x, u, w, a, c) over " << pop.models.size() << " systems, " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_JK(const Context& ctx) {
@@ -401,7 +618,9 @@ Result check_JK(const Context& ctx) {
   const int per = ctx.quick ? 8 : 20;
   auto res_fib = Extremum::max("fibre-independence residual of Xi");
   auto res_ab = Extremum::max("abelian-form residual of Xi");
+  auto miss = Extremum::max("abelian form with Curv = +dA");
   auto scale = Extremum::max("|Xi|");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = pop.models[k];
@@ -413,6 +632,8 @@ Result check_JK(const Context& ctx) {
       MatX X1 = m->correction(q1, u), X2 = m->correction(q2, u);
       res_fib.add(max_abs(X1 - X2) / (1 + max_abs(X1)));
       scale.add(max_abs(X1));
+      for (const VecX* q : {&q1, &q2})
+        kappa.add(max_of({cond(m->connection(*q).rightCols(kg)), cond(m->metric(*q))}));
       if (pop.abelian[k]) {
         auto dA = m->connection_derivative(q1);  // dA[l](a, j) = ∂_l A^a_j
         MatX H = m->horizontal_lift(q1);
@@ -427,28 +648,43 @@ Result check_JK(const Context& ctx) {
               Xab(i, j) += J(a) * c;
             }
         res_ab.add(max_abs(Xab - X1.topLeftCorner(mb, mb)) / (1 + max_abs(X1)));
+        miss.add(max_abs(Xab + X1.topLeftCorner(mb, mb)) / (1 + max_abs(X1)));
       }
       ++n;
     }
   }
+  // AD first derivatives (~10^3 flops) through the 3×3 (or 2×2) solve of hl.
+  const tol::Tol t = ad_tol(1e3, 5, kappa);
+  Checks c;
+  c.evidence("Xi(u) independent of the point of the fibre", Method::other_formula, res_fib, t,
+             "Xi from J and Curv at two random points of pi^-1(x), robots (SE(2) non-abelian) included; "
+             "relative to 1+|Xi|, |Xi| up to " + num(scale));
+  c.evidence("abelian G: Xi = J . dA(hl, hl)", Method::other_formula, res_ab, t,
+             "dA by AD of the connection matrix vs the bracket of horizontal lifts");
+  c.power("abelian form with the opposite curvature sign is rejected", miss, kPowerMargin * t.value,
+          "Xi = -J . dA(hl, hl)");
   std::ostringstream os;
   os << n << " (system, x, u, two fibre points) samples over " << pop.models.size()
-     << " systems (robots: SE(2) non-abelian; rolling disk and random systems: abelian R^2), " << ctx.seed_line()
-     << "; |Xi| up to " << scale << "; fibre-independence residual " << res_fib
-     << ", abelian-form residual (J . dA(hl, hl)) " << res_ab
-     << ", relative to 1+|Xi|, tolerance 1e-11 (AD first derivatives, ~10^3 flops)";
-  return identity_result(max_of({res_fib, res_ab}), 1e-11, os.str());
+     << " systems (robots: SE(2) non-abelian; rolling disk and random systems: abelian R^2), " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_mu0_isometry(const Context& ctx) {
-  // For d ∈ D_q spanned WITHOUT hl (ξ-fields for the robot, the null space
-  // of A by SVD for the others): μ(d, d) = μ0(Tπ d, Tπ d), and μ0 is the
-  // same at two points of the fibre.
+  // For d ∈ D_q spanned WITHOUT hl (the null space of A by SVD): μ(d, d) =
+  // μ0(Tπ d, Tπ d), and μ0 is the same at two points of the fibre.  Since
+  // μ0 = Hᵀ μ H is built from the horizontal lift H, the isometry on hl(u)
+  // holds by construction (a consistency check); on the SVD null space it
+  // tests hl = (Tπ|D)^{-1}; the robot's μ0 is compared with the closed form
+  // of the SymPy derivation, and the invariance of μ and A gives the
+  // well-definedness.
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 10 : 30;
   auto res_iso = Extremum::max("mu0 isometry residual");
   auto res_well = Extremum::max("mu0 well-definedness residual");
+  auto res_hl = Extremum::max("mu(hl u, hl u) - mu0(u, u)");
+  auto miss = Extremum::max("isometry with mu restricted to the base coordinates");
+  auto kappa = Extremum::max("cond(A), cond(A_F)", 1.0);
   int n = 0;
   for (auto& m : pop.models) {
     const int mb = m->dim_base(), kg = m->dim_group();
@@ -456,51 +692,138 @@ Result check_mu0_isometry(const Context& ctx) {
       VecX x = rand_vec(rng, mb, 4.0);
       VecX q = lift_point<double>(x, rand_vec(rng, kg, 4.0));
       VecX q2 = lift_point<double>(x, rand_vec(rng, kg, 4.0));
-      Eigen::JacobiSVD<MatX> svd(m->connection(q), Eigen::ComputeFullV);
+      const MatX A = m->connection(q);
+      Eigen::JacobiSVD<MatX> svd(A, Eigen::ComputeFullV);
       MatX N = svd.matrixV().rightCols(mb);  // basis of ker A
       VecX d = N * rand_vec(rng, mb, 1.0);
-      const double lhs = d.dot(m->metric(q) * d);
+      const MatX mu = m->metric(q);
+      const double lhs = d.dot(mu * d);
       VecX dx = d.head(mb);
       MatX mu0 = m->reduced_metric(q), mu0b = m->reduced_metric(q2);
       const double rhs = dx.dot(mu0 * dx);
       res_iso.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
       res_well.add(max_abs(mu0 - mu0b) / (1 + max_abs(mu0)));
+      miss.add(std::abs(lhs - dx.dot(mu.topLeftCorner(mb, mb) * dx)) / (1 + std::abs(lhs)));
+      const VecX hu = m->horizontal_lift(q) * dx;
+      res_hl.add(std::abs(hu.dot(mu * hu) - rhs) / (1 + std::abs(rhs)));
+      kappa.add(max_of({cond(A), cond(A.rightCols(kg)), cond(m->connection(q2).rightCols(kg))}));
       ++n;
     }
   }
+  // The robot: μ0 against the closed form of verify/symbolic/robot_chaplygin.py.
+  const int nrob = ctx.quick ? 20 : 100;
+  auto res_cf = Extremum::max("robot mu0 vs closed form");
+  for (int s = 0; s < nrob; ++s) {
+    RobotParams p = rand_robot(rng, s);
+    auto m = make_robot_model(p);
+    VecX q = rand_vec(rng, 5, 4.0);
+    const MatX mu0 = m->reduced_metric(q), ref = robot_mu0_closed_form(p);
+    res_cf.add(max_abs(mu0 - ref) / (1 + max_abs(ref)));
+    kappa.add(cond(m->connection(q).rightCols(3)));
+  }
+  // 5×5 products (~10^2 flops), an SVD null space and the solve of hl, with
+  // measured condition; relative residuals.
+  const tol::Tol t = plus(tol::rounding(100, 1.0), tol::algebraic(5, kappa));
+  Checks c;
+  c.evidence("mu(d, d) = mu0(T pi d, T pi d), d in ker A by SVD", Method::other_formula, res_iso, t,
+             "d from the SVD null space of A, not from hl: tests hl = (T pi|D)^-1 and mu0");
+  c.evidence("mu0 is the same at two points of the fibre", Method::other_formula, res_well, t,
+             "mu0 = H^T mu H evaluated at q and at a second random q2 over the same x (G-invariance of mu, A)");
+  c.evidence("robot: mu0 = closed form of the SymPy derivation", Method::closed_form, res_cf, t,
+             std::to_string(nrob) +
+                 " random robots at random q; closed_forms.mu0 of out/robot_chaplygin.json, typed in");
+  c.consistency("mu(hl u, hl u) = mu0(u, u)", res_hl, t, "mu0 is defined as H^T mu H: holds by construction");
+  c.power("mu0 = mu restricted to the base coordinates is rejected", miss, kPowerMargin * t.value,
+          "the lift forgotten: mu(d_x, d_x) instead of mu(hl, hl)");
   std::ostringstream os;
-  os << n << " samples over " << pop.models.size() << " systems, " << ctx.seed_line()
-     << "; isometry residual |mu(d,d) - mu0(Tpi d, Tpi d)| " << res_iso << ", well-definedness residual "
-     << res_well << " (relative); tolerance 1e-12 (rounding of 5x5 products and an SVD)";
-  return identity_result(max_of({res_iso, res_well}), 1e-12, os.str());
+  os << n << " samples over " << pop.models.size() << " systems, " << ctx.seed_line();
+  return c.result(os.str());
+}
+
+/// One random positive density N = exp(trig polynomial) with 3 modes.
+MatX rand_modes(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> U(-1, 1), P(0, 6.283185307179586);
+  std::uniform_int_distribution<int> K(-2, 2);
+  MatX modes(3, 4);
+  for (int r = 0; r < 3; ++r) modes.row(r) << 0.7 * U(rng), P(rng), K(rng), K(rng);
+  return modes;
+}
+
+/// Central step of the finite-difference divergence in e:N1 (an algorithm
+/// parameter): truncation C h² ~ 1e-8 C against rounding |g| ε / h ~ 2e-12 |g|.
+constexpr double kFdStep = 1e-4;
+
+/// div_σ(N X) at z by central differences of the coordinate formula
+/// (1/ρ) Σ_i ∂_i(ρ N X^i), ρ = √det σ = det μ0(x) (the Sasaki volume on TM
+/// in (x, u)); `flat` drops ρ (the mistake of the power test).  `mag`
+/// returns max_i |ρ N X^i| / ρ at z (the size of the differenced values).
+double fd_div_NX(const ChaplyginModel& m, const VecX& z, const MatX& modes, double h, bool flat,
+                 double* mag = nullptr) {
+  auto rho = [&](const VecX& y) {
+    return flat ? 1.0 : m.reduced_metric_base(VecX(y.head(2))).determinant();
+  };
+  auto g = [&](const VecX& y) {
+    const VecX x = y.head(2);
+    return VecX(rho(y) * std::exp(ChaplyginModel::trig_log_density(x, modes)) * m.nonholonomic_field(y));
+  };
+  double s = 0.0;
+  for (int i = 0; i < 4; ++i) {
+    VecX e = VecX::Zero(4);
+    e(i) = h;
+    s += (g(z + e)(i) - g(z - e)(i)) / (2 * h);
+  }
+  const double r0 = rho(z);
+  if (mag) *mag = max_abs(g(z)) / r0;
+  return s / r0;
 }
 
 Result check_N1(const Context& ctx) {
   // div_σ(N X) = N (⟨d log N, X⟩ + div_σ X) for random positive densities
-  // N = exp(trig polynomial), both sides by AD (product through the
-  // divergence vs separate gradient and divergence).
+  // N = exp(trig polynomial).  Both sides by AD (product through the
+  // divergence vs separate gradient and divergence) share geometry's
+  // divergence, so their agreement is the Leibniz rule of that code
+  // (consistency); the evidence is div_σ(N X) by central differences of the
+  // coordinate formula with the volume density det μ0, against the right
+  // side.
   auto rng = ctx.rng();
   Population pop = population(rng, ctx.quick ? 6 : 20, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 9 : 20;
   auto res = Extremum::max("div(N X) residual");
+  auto res_fd = Extremum::max("finite-difference div(N X) vs N(<d log N, X> + div X)");
+  auto trunc = Extremum::max("measured third-derivative constant (step doubling)");
+  auto fd_scale = Extremum::max("size of the differenced values", 1.0);
+  auto miss = Extremum::max("flat divergence vs N(<d log N, X> + div X)");
   auto scale = Extremum::max("|div(N X)|");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
-  std::uniform_real_distribution<double> U(-1, 1), P(0, 6.283185307179586);
-  std::uniform_int_distribution<int> K(-2, 2);
+  const double h = kFdStep;
+  auto sample = [&](const ChaplyginModel& m, const VecX& x, const VecX& u, const MatX& modes,
+                    Extremum& leibniz) {
+    VecX z(4);
+    z << x, u;
+    const double lhs = m.trig_density_divergence(z, modes);
+    const double N = std::exp(ChaplyginModel::trig_log_density(x, modes));
+    VecX X = m.nonholonomic_field(z);
+    const double rhs =
+        N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(2)) + m.sasaki_divergence(z));
+    leibniz.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
+    double mag = 0.0;
+    const double fd = fd_div_NX(m, z, modes, h, false, &mag), fd2 = fd_div_NX(m, z, modes, 2 * h, false);
+    const double w = 1 + std::abs(rhs);
+    res_fd.add(std::abs(fd - rhs) / w);
+    // Richardson: the error C h² at h and 4 C h² at 2h differ by 3 C h².
+    trunc.add(std::abs(fd2 - fd) / (3 * h * h) / w);
+    // 8 values of size mag (4 differences), each /(2h): 4 mag ε / h.
+    fd_scale.add(4 * mag / w);
+    miss.add(std::abs(fd_div_NX(m, z, modes, h, true) - rhs) / w);
+    scale.add(std::abs(lhs));
+    kappa.add(chap_kappa(m, x));
+  };
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
-      MatX modes(3, 4);
-      for (int r = 0; r < 3; ++r) modes.row(r) << 0.7 * U(rng), P(rng), K(rng), K(rng);
+      const MatX modes = rand_modes(rng);
       VecX x = rand_vec(rng, 2, 4.0), u = rand_vec(rng, 2, 1.5);
-      VecX z(4);
-      z << x, u;
-      const double lhs = m->trig_density_divergence(z, modes);
-      const double N = std::exp(ChaplyginModel::trig_log_density(x, modes));
-      VecX X = m->nonholonomic_field(z);
-      const double rhs =
-          N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(2)) + m->sasaki_divergence(z));
-      res.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
-      scale.add(std::abs(lhs));
+      sample(*m, x, u, modes, res);
       ++n;
     }
   // Structured z = (x, u) with exact zeros, one random N each.
@@ -509,27 +832,32 @@ Result check_N1(const Context& ctx) {
   const int nsys_s = structured::for_each_model(pop.models, [&](const ChaplyginModel& m) {
     for (const VecX& x : structured::base_points())
       for (const VecX& u : structured::velocities()) {
-        MatX modes(3, 4);
-        for (int r = 0; r < 3; ++r) modes.row(r) << 0.7 * U(rng), P(rng), K(rng), K(rng);
-        VecX z(4);
-        z << x, u;
-        const double lhs = m.trig_density_divergence(z, modes);
-        const double N = std::exp(ChaplyginModel::trig_log_density(x, modes));
-        VecX X = m.nonholonomic_field(z);
-        const double rhs =
-            N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(2)) + m.sasaki_divergence(z));
-        res_s.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
+        const MatX modes = rand_modes(rng);
+        sample(m, x, u, modes, res_s);
         ++n_s;
       }
   });
-  res.add(res_s);
+  const tol::Tol t_ad = ad_tol(1e4, 5, kappa);
+  const tol::Tol t_fd = plus(tol::finite_difference(2, h, trunc, fd_scale), t_ad);
+  Checks c;
+  c.evidence("div_sigma(N X) by finite differences = N(<d log N, X> + div_sigma X)", Method::finite_differences,
+             res_fd, t_fd,
+             "central differences (h = " + num(h) + ") of det(mu0) N X^i, divided by det(mu0) = sqrt det sigma, "
+             "at " + std::to_string(n) + " random and " + std::to_string(n_s) +
+                 " structured points; relative to 1+|rhs|; third-derivative constant measured by step doubling");
+  c.consistency("Leibniz rule of the AD divergence at random points", res, t_ad,
+                "div(N X) and div X both by geometry::divergence: agreement is that code's product rule");
+  c.consistency("Leibniz rule of the AD divergence at structured points", res_s, t_ad,
+                std::to_string(n_s) + " z with exact zeros over " + std::to_string(nsys_s) +
+                    " systems including the non-holonomic particles");
+  c.power("the flat divergence sum_i d_i(N X^i) (volume density dropped) is rejected", miss,
+          kPowerMargin * t_fd.value, "same differences without det(mu0)");
+  c.info("consequence", "L_X(N vol_sigma) = div(N X) vol_sigma vanishes iff <d log N, X> + div X = 0; "
+                        "|div(N X)| up to " + num(scale));
   std::ostringstream os;
   os << n << " random (system, z, random N) samples over " << pop.models.size() << " systems and " << n_s
-     << " structured z with exact zeros over " << nsys_s
-     << " systems including the non-holonomic particle (structured residual " << res_s << "), " << ctx.seed_line()
-     << "; |div(N X)| up to " << scale << "; relative residual, tolerance 1e-10 (AD, ~10^4 flops)."
-        " Hence L_X(N vol_sigma) = div(N X) vol_sigma vanishes iff <d log N, X> + div X = 0.";
-  return identity_result(res, 1e-10, os.str());
+     << " structured z, " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_prop_pm(const Context& ctx) {
@@ -607,23 +935,30 @@ Result check_prop_pm(const Context& ctx) {
         }
     });
   }
-  div_res.add(div_s);
-  std::ostringstream os;
-  os << ctx.seed_line() << "; " << n_s
-     << " structured points of TM (exact zeros) on the non-holonomic particles f = y and f = 0.8 sin y"
-        " (beta != 0, N = (1 + f^2)^(-1/2)), the robot with l = 0 and the rolling disk: max |div(N X)| "
-     << div_s << "; " << n_with
-     << " systems with beta exact (robot l = 0, rolling disk: beta = 0; Chaplygin ball: beta != 0, N non-constant,"
-        " max |div(N X)| "
-     << ball_div << "): max |div(N X)| "
-     << div_res << " at sampled points of TM (tolerance 1e-10, AD); " << n_without
-     << " without (robot l != 0: beta closed, smallest max period " << min_period
-     << "; random Chaplygin systems: smallest max |d beta| " << min_dbeta
-     << "); wrong verdicts: " << wrong
-     << ". Without exactness no N exists: <d log N, X> + div X = (d log N - beta)(u) cannot vanish when beta"
-        " has a non-zero period or d beta != 0.";
-  if (wrong > 0) return identity_result(1.0, 0.0, os.str());
-  return identity_result(div_res, 1e-10, os.str());
+  // div_σ(e^F X) by AD through the Sasaki metric, F by 20-point
+  // Gauss–Legendre line integration of β (analytic integrands: quadrature
+  // error below rounding), ~10^4 flops on O(1) data.
+  const tol::Tol t = tol::rounding(1e4, 1.0);
+  Checks c;
+  c.evidence("measure verdicts", Method::closed_form, wrong,
+             tol::fixed(0.5, "a count of wrong verdicts: none allowed (any count >= 1 exceeds 0.5)"),
+             std::to_string(wrong) + " wrong over " + std::to_string(n_with) + " systems with beta exact and " +
+                 std::to_string(n_without) +
+                 " without (robot l != 0: beta closed with periods; random systems: d beta != 0); the expected "
+                 "verdicts follow from b proportional to l (e:b-rob) and the construction of the random systems");
+  c.evidence("div(N X) = 0 with N = e^F, beta exact", Method::other_formula, div_res, t,
+             "robot l = 0, rolling disk (beta = 0), Chaplygin ball (beta != 0, N non-constant, max |div(N X)| " +
+                 num(ball_div) + ") at sampled points of TM; N from the line integral of beta, div by AD");
+  c.evidence("div(N X) = 0 at structured points", Method::other_formula, div_s, t,
+             std::to_string(n_s) +
+                 " points of TM with exact zeros on the non-holonomic particles f = y and f = 0.8 sin y (beta != 0,"
+                 " N = (1 + f^2)^(-1/2)), the robot with l = 0 and the rolling disk");
+  c.info("margins of the no-measure verdicts",
+         "robot l != 0: smallest max period " + num(min_period) + "; random Chaplygin systems: smallest max |d beta| " +
+             num(min_dbeta) +
+             ". Without exactness no N exists: <d log N, X> + div X = (d log N - beta)(u) cannot vanish when beta"
+             " has a non-zero period or d beta != 0");
+  return c.result(ctx.seed_line());
 }
 
 Result check_lm_nh_vf(const Context& ctx) {
@@ -634,6 +969,8 @@ Result check_lm_nh_vf(const Context& ctx) {
   const int per = ctx.quick ? 8 : 20;
   auto res_t = Extremum::max("|T tau X - u|");
   auto res_v = Extremum::max("vertical-part residual");
+  auto miss = Extremum::max("vertical part with +sum Xi");
+  auto kappa = Extremum::max("cond(Omega_M - Xi), cond(Omega_M), metric solves", 1.0);
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
@@ -656,15 +993,25 @@ Result check_lm_nh_vf(const Context& ctx) {
         rhs -= X.dot(Xi * uh) * Ufr.col(i);
       }
       res_v.add(max_abs(K - rhs) / (1 + max_abs(K)));
+      miss.add(max_abs(K + rhs) / (1 + max_abs(K)));
+      const MatX Wnh = m->omega_nh(z);
+      kappa.add(max_of({cond(Wnh), cond(Wnh + Xi), chap_kappa(*m, x)}));
       ++n;
     }
+  // X, X0 by 4×4 solves (measured condition) of AD right-hand sides
+  // (~10^3 flops on O(1) data).
+  const tol::Tol t = ad_tol(1e3, 5, kappa);
+  Checks c;
+  c.evidence("T tau X = T tau X0 = u", Method::closed_form, res_t, t,
+             "X from i_X(Omega_M - Xi) = dH, X0 from i_X0 Omega_M = dH (Omega_M = geometry's riemannian_omega): "
+             "both second-order fields");
+  c.evidence("K(X - X0) = -sum_i Xi(u)(X, u_i^h) u_i", Method::other_formula, res_v, t,
+             "difference of the two solves against the correction form on horizontal lifts; relative");
+  c.power("the vertical part with the opposite sign is rejected", miss, kPowerMargin * t.value,
+          "K(X - X0) = +sum_i Xi(u)(X, u_i^h) u_i");
   std::ostringstream os;
-  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line()
-     << "; X from i_X(Omega_M - Xi) = dH, X0 from i_X0 Omega_M = dH (Omega_M = geometry's riemannian_omega);"
-        " |T tau X - u| residual "
-     << res_t << ", vertical-part residual " << res_v << " (relative); tolerance 1e-11 (linear solve of a"
-        " 4x4 system of O(1) entries)";
-  return identity_result(max_of({res_t, res_v}), 1e-11, os.str());
+  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 }  // namespace

@@ -3,7 +3,9 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <random>
+#include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
@@ -13,12 +15,72 @@
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
 #include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
+#include "symbolic_anchors.hpp"
 
 namespace nhdiff::verify {
 namespace {
 
 using namespace nhdiff::mechanics;
+
+// ---- sub-check helpers (issue #8 items 3 and 6) ----------------------------
+
+/// A wrong alternative must miss by this many tolerances to count as
+/// rejected (two decades: rejected by the formula, not by rounding).
+constexpr double kPowerMargin = 100.0;
+
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(4);
+  os << x;
+  return os.str();
+}
+
+/// s_max / s_min of a matrix of full rank.
+double cond(const MatX& M) {
+  const VecX s = Eigen::JacobiSVD<MatX>(M).singularValues();
+  return s(0) / s(s.size() - 1);
+}
+
+tol::Tol plus(const tol::Tol& a, const tol::Tol& b) {
+  return tol::fixed(a.value + b.value, a.why + " + " + b.why);
+}
+
+/// The committed SymPy derivation of the snakeboard's constraint forms
+/// (verify/symbolic/snakeboard_constraints.py, out/snakeboard_constraints.json):
+/// ω1, ω2 and the printed ω2 at six (q, r).
+struct SnakeAnchorPoint {
+  VecX q;
+  double r = 0;
+  VecX omega1, omega2, omega2_printed;
+};
+
+const std::vector<SnakeAnchorPoint>& snake_anchor() {
+  static const std::vector<SnakeAnchorPoint> pts = [] {
+    const auto j = nlohmann::json::parse(symbolic_anchor_json("snakeboard_constraints"));
+    auto vec = [](const nlohmann::json& a) {
+      const auto v = a.get<std::vector<double>>();
+      return VecX(Eigen::Map<const VecX>(v.data(), static_cast<Eigen::Index>(v.size())));
+    };
+    std::vector<SnakeAnchorPoint> out;
+    for (const auto& e : j.at("numbers").at("forms_at_points")) {
+      SnakeAnchorPoint p;
+      p.q = vec(e.at("q"));
+      p.r = e.at("r").get<double>();
+      p.omega1 = vec(e.at("omega1"));
+      p.omega2 = vec(e.at("omega2"));
+      p.omega2_printed = vec(e.at("omega2_printed"));
+      if (p.q.size() != 5 || p.omega1.size() != 5 || p.omega2.size() != 5 || p.omega2_printed.size() != 5)
+        throw std::runtime_error("snakeboard_constraints anchor: q and the forms must have 5 entries");
+      out.push_back(p);
+    }
+    if (out.empty()) throw std::runtime_error("snakeboard_constraints anchor: no points");
+    return out;
+  }();
+  return pts;
+}
 
 Result check_sb_cbm(const Context& ctx) {
   auto rng = ctx.rng();
@@ -32,6 +94,8 @@ Result check_sb_cbm(const Context& ctx) {
   auto res_perp = Extremum::max("|Pi nabla_ua ua|");
   auto res_closed = Extremum::max("closed forms of nabla_ua ua vs AD");
   auto res_pinab = Extremum::max("|Pi ua - ua|");
+  auto scale = Extremum::max("size of the entries (frame, mu, nabla u)", 1.0);
+  auto kappa = Extremum::max("cond(mu), cond of Pi's Gram matrix", 1.0);
   int n = 0;
   for (int s = 0; s < npts; ++s) {
     SnakeboardParams p;
@@ -70,7 +134,21 @@ Result check_sb_cbm(const Context& ctx) {
     VecX n2 = p.Jpsi * p.Jpsi * c * c * c / (eta * eps * eps) * dth, n3 = c / eps * dth;
     res_closed.add(max_abs(Nab.col(1) - n2));
     res_closed.add(max_abs(Nab.col(2) - n3));
+    scale.add(max_of({max_abs(Up) * max_abs(Up) * max_abs(mu), max_abs(W) * max_abs(Up), max_abs(Nab)}));
+    MatX Pn = W;
+    for (int i = 0; i < Pn.rows(); ++i) Pn.row(i) /= Pn.row(i).norm();
+    kappa.add(max_of({cond(mu), cond(MatX(Pn * mu.inverse() * Pn.transpose()))}));
     ++n;
+  }
+  // The committed SymPy derivation: the forms at its six (q, r).
+  auto res_sym = Extremum::max("forms vs SymPy anchor");
+  auto res_sym_printed = Extremum::max("printed forms vs SymPy anchor's printed omega_2");
+  for (const auto& a : snake_anchor()) {
+    SnakeboardParams p;
+    p.r = a.r;
+    const MatX W = snakeboard_forms(p, a.q), Wp = snakeboard_forms(p, a.q, /*printed_sign=*/true);
+    res_sym.add(max_of({max_abs(W.row(0).transpose() - a.omega1), max_abs(W.row(1).transpose() - a.omega2)}));
+    res_sym_printed.add(max_abs(Wp.row(1).transpose() - a.omega2_printed));
   }
   // The singular set: the rank check reports it, and the printed forms give
   // an integrable D.
@@ -89,20 +167,43 @@ Result check_sb_cbm(const Context& ctx) {
   q0 << 0.4, 0.1, 0.2, -0.3, 0.9;
   const double frob_printed = make_snakeboard_nh_model(SnakeboardParams{}, true)->frobenius_defect(q0);
   const double frob = make_snakeboard_nh_model(SnakeboardParams{})->frobenius_defect(q0);
+  // Closed forms and AD first derivatives of O(1) trigonometric entries
+  // (~10^3 flops on numbers of the measured size), through the solves of
+  // μ^{-1} and Π (size 5, measured condition).
+  const tol::Tol t = plus(tol::rounding(1e3, scale), tol::algebraic(5, kappa, scale));
+  // The anchor: SymPy evaluated the same trigonometric entries to 16 digits
+  // (~10 roundings of O(1) numbers per entry, on both sides).
+  const tol::Tol t_sym = tol::rounding(20, 1.0);
+  // A D that is integrable has Frobenius defect 0 up to rounding (the
+  // printed forms: ~1e-15); a non-holonomic one an O(r) bracket defect.
+  // 1e-3 lies ten decades above the rounding and two below r = 0.5.
+  const double kFrobFloor = 1e-3;
+  Checks c;
+  c.guard("singular set cos(phi) = 0 reported by the rank check", reported);
+  c.evidence("corrected omega_1, omega_2 annihilate the printed u_a", Method::closed_form, res_span, t,
+             "omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy + r cos(phi) d theta");
+  c.evidence("forms = SymPy anchor (contact geometry of the two axles)", Method::symbolic, res_sym, t_sym,
+             std::to_string(snake_anchor().size()) +
+                 " (q, r) of verify/symbolic/snakeboard_constraints.py (out/snakeboard_constraints.json): omega_1, "
+                 "omega_2 derived from the lateral velocity of the axle midpoints, without using s");
+  c.evidence("printed omega_2 as the anchor reads it", Method::symbolic, res_sym_printed, t_sym,
+             "snakeboard_forms(printed_sign) = omega2_printed of the anchor (the print is coded as printed)");
+  c.evidence("u_a orthonormal for mu", Method::closed_form, res_orth, t, "|u^T mu u - I|");
+  c.evidence("nabla_u1 u1 = 0", Method::closed_form, res_nab1, t, "geometry's covariant derivative");
+  c.evidence("nabla_ua ua in D^perp", Method::closed_form, res_perp, t, "|Pi nabla_ua ua|");
+  c.evidence("Pi u_a = u_a", Method::closed_form, res_pinab, t,
+             "so Pi nabla_{Pi ua} ua = Pi nabla_ua ua = 0");
+  c.evidence("printed closed forms of nabla_u2 u2, nabla_u3 u3", Method::closed_form, res_closed, t,
+             "Jpsi^2 c^3/(eta eps^2)(d_theta a d_x + d_theta b d_y) and (c/eps)(...) vs AD");
+  c.power("the printed omega_2 (- r cos(phi) d theta) is rejected", res_span_printed, kPowerMargin * t.value,
+          "it does not annihilate s; with it D would even be integrable (Frobenius defect " + num(frob_printed) +
+              ")");
+  const bool printed_wrong = c.subchecks().back().ok;
+  c.power("an integrable D is rejected: the corrected D is non-holonomic", frob, kFrobFloor,
+          "Frobenius defect at q0 = (0.4, 0.1, 0.2, -0.3, 0.9)");
   std::ostringstream os;
-  os << npts << " random (parameters, q) with |cos phi| >= " << delta << ", " << ctx.seed_line()
-     << ". Printed forms: max |omega(u_a)| = " << res_span_printed
-     << " (printed omega_2 = ... - r cos(phi) d theta does not annihilate s; with it D would even be integrable:"
-        " Frobenius defect "
-     << frob_printed << "); corrected omega_2 (+ r cos(phi) d theta): max |omega(u_a)| " << res_span
-     << ", Frobenius defect " << frob << " (non-holonomic). Frame: |u^T mu u - I| " << res_orth
-     << "; |nabla_u1 u1| " << res_nab1 << "; |Pi nabla_ua ua| " << res_perp << " (so nabla_ua ua in D^perp and"
-     << " Pi nabla_{Pi ua} ua = 0, |Pi ua - ua| " << res_pinab << "); printed closed forms of nabla_u2 u2,"
-     << " nabla_u3 u3 vs AD: " << res_closed << ". Singular set cos(phi) = 0 reported by the rank check: "
-     << (reported ? "yes" : "NO") << ". Tolerance 1e-12 (O(1) trigonometric entries, AD first derivatives)";
-  const double res = max_of({res_span, res_orth, res_nab1, res_perp, res_closed, res_pinab});
-  if (!reported || !(frob > 1e-3)) return identity_result(1.0, 0.0, os.str());
-  return identity_result(res, 1e-12, os.str(), /*corrected=*/res_span_printed > 1e-6);
+  os << npts << " random (parameters, q) with |cos phi| >= " << delta << ", " << ctx.seed_line();
+  return c.result(os.str(), /*corrected=*/printed_wrong);
 }
 
 /// Uniform random unit quaternion (normalised standard-normal 4-vector).
@@ -148,13 +249,15 @@ struct BallTest {
 };
 
 BallQuadPoint ball_point(const ChaplyginBallParams& p, const Eigen::Quaterniond& q, double haar_w,
-                         const std::vector<BallTest>& tests, Extremum& drift_res, Extremum& drift_scale) {
+                         const std::vector<BallTest>& tests, Extremum& drift_res, Extremum& drift_scale,
+                         Extremum& kappa) {
   const double D = p.m * p.r * p.r;
   const Eigen::Matrix3d Ainv = (p.inertia() + D * Eigen::Matrix3d::Identity()).inverse();
   const Eigen::Quaterniond c = atlas_centre(q);
   auto mc = make_chaplygin_ball_model(p, c);
   const VecX phi = gibbs_coordinates(c, q);
   const MatX mu0 = mc->reduced_metric_base(phi), mi = mu0.inverse();
+  kappa.add(cond(mu0));
   const Tensor3<double> G = mc->christoffel_base(phi);
   const VecX b = mc->drift(phi);
   // (a) b against μ0^{-1} d log ρ
@@ -211,7 +314,7 @@ struct BallSymmetry {
 };
 
 BallSymmetry ball_symmetry(const ChaplyginBallParams& p, const std::vector<BallTest>& tests, int n,
-                           Extremum& drift_res, Extremum& drift_scale) {
+                           Extremum& drift_res, Extremum& drift_scale, Extremum& kappa) {
   std::vector<double> t, wt;
   gauss_legendre_01(n, t, wt);
   std::vector<BallQuadPoint> pts;
@@ -222,7 +325,7 @@ BallSymmetry ball_symmetry(const ChaplyginBallParams& p, const std::vector<BallT
         const Eigen::Quaterniond q = Eigen::AngleAxisd(al, Eigen::Vector3d::UnitZ()) *
                                      Eigen::AngleAxisd(th, Eigen::Vector3d::UnitY()) *
                                      Eigen::AngleAxisd(ps, Eigen::Vector3d::UnitZ());
-        pts.push_back(ball_point(p, q, wt[ib] / (n * n), tests, drift_res, drift_scale));
+        pts.push_back(ball_point(p, q, wt[ib] / (n * n), tests, drift_res, drift_scale, kappa));
       }
   const int K = static_cast<int>(tests.size());
   BallSymmetry out;
@@ -286,6 +389,7 @@ Result check_chaplygin_ball(const Context& ctx) {
   auto dbeta_max = Extremum::max("|d beta|");
   auto div_max = Extremum::max("|div(N X)|");
   auto jac_dev = Extremum::max("Jacobian deviation from 1");
+  auto kappa_mu0 = Extremum::max("cond(mu0)", 1.0);
   int n = 0;
   for (int k = 0; k < nsets; ++k) {
     ChaplyginBallParams p;
@@ -310,6 +414,7 @@ Result check_chaplygin_ball(const Context& ctx) {
       const double F = ball_potential(p, q);
       beta_max.add(max_abs(mc->beta(phi)));
       dbeta_max.add(max_abs(mc->dbeta(phi)));
+      kappa_mu0.add(cond(mc->reduced_metric_base(phi)));
       // reference density and Jacobians
       MatX R = ball_rotation<double>(c, phi);
       MatX E = ball_body_jacobian<double>(c, phi);
@@ -350,21 +455,8 @@ Result check_chaplygin_ball(const Context& ctx) {
     res_alt.add(spread(dalt, "log N - log N_ref, rho against d^3omega"));
     res_flip.add(spread(dflip, "log N - log N_ref, beta flipped"));
   }
-  std::ostringstream os;
-  os << nsets << " random ball parameter sets x " << per << " uniform random rotations (atlas of Gibbs charts), "
-     << ctx.seed_line() << ". beta != 0 (max |beta| " << beta_max << "), d beta = 0 (max " << dbeta_max
-     << "), H1(SO(3); R) = 0, so beta is exact. log N (line integral of beta) minus log N_ref: half-spread "
-     << res << " (constant up to this; tolerance 1e-8: 20-point Gauss-Legendre on segments of length <= 5 of"
-        " an analytic integrand). Power: rho taken against d^3omega instead of d^3M gives half-spread >= "
-     << res_alt << ", beta with flipped sign >= " << res_flip
-     << " (both must exceed 1e-3). max |div(N X)| at sampled points of TM " << div_max
-     << " (tolerance 1e-8). The Jacobian |det E||det dM/dphidot|/L to the Liouville volume deviates from 1 by at"
-        " most "
-     << jac_dev
-     << " (L = det mu0 = det(E)^2 det I(gamma)), so N = rho = (1 - D<gamma,(I+D)^-1 gamma>)^(-1/2) relative to the"
-        " Liouville volume of mu0, up to a constant.";
   // The diffusion half (reversibility): b = grad_{μ0} log ρ pointwise, and the
-  // ρ-symmetry of A = ½Δ^{μ0} + ½b by Haar quadrature at two resolutions.
+  // ρ-symmetry of A = ½Δ^{μ0} + ½b by Haar quadrature at three resolutions.
   ChaplyginBallParams pb;  // defaults: the asymmetric ball of `nhdiff simulate`
   std::vector<BallTest> tests;
   std::uniform_real_distribution<double> Cc(0.5, 1.5);
@@ -382,44 +474,78 @@ Result check_chaplygin_ball(const Context& ctx) {
   // product rule converges spectrally for these analytic integrands (the
   // defect falls by ~10^2 per step of 4 nodes), so the error of the middle
   // rule is estimated by its change to the fine one, and the fine rule's
-  // error is smaller still.  Tolerance for the fine rule's defect: 10× the
-  // largest change (middle → fine) of the normalised inner products ⟨Af, g⟩,
-  // ⟨f, Ag⟩ plus 1e-12 (rounding of ~10^4 O(1) terms).  The coarse rule
-  // enters the detail only, to show the convergence.
+  // error is smaller still.  Tolerance for the fine rule's defect: the
+  // quadrature rule of the policy on the largest change (middle → fine) of
+  // the normalised inner products ⟨Af, g⟩, ⟨f, Ag⟩, plus the rounding of
+  // ~10^4 O(1) terms.  The coarse rule enters the detail only, to show the
+  // convergence.
   const int n_lo = ctx.quick ? 8 : 10, n_mid = ctx.quick ? 12 : 14, n_hi = ctx.quick ? 16 : 18;
   auto drift_res = Extremum::max("|b - mu0^-1 d log rho|"), drift_scale = Extremum::max("|b|");
-  const BallSymmetry lo = ball_symmetry(pb, tests, n_lo, drift_res, drift_scale);
-  const BallSymmetry mid = ball_symmetry(pb, tests, n_mid, drift_res, drift_scale);
-  const BallSymmetry hi = ball_symmetry(pb, tests, n_hi, drift_res, drift_scale);
+  const BallSymmetry lo = ball_symmetry(pb, tests, n_lo, drift_res, drift_scale, kappa_mu0);
+  const BallSymmetry mid = ball_symmetry(pb, tests, n_mid, drift_res, drift_scale, kappa_mu0);
+  const BallSymmetry hi = ball_symmetry(pb, tests, n_hi, drift_res, drift_scale, kappa_mu0);
   auto qerr = Extremum::max("change of the inner products between the rules");
   for (std::size_t i = 0; i < hi.s1.size(); ++i) {
     qerr.add(std::abs(hi.s1[i] - mid.s1[i]));
     qerr.add(std::abs(hi.s2[i] - mid.s2[i]));
   }
-  const double sym_tol = 10 * double(qerr) + 1e-12;
-  // b vs μ0^{-1} d log ρ: both by AD of O(1) data through ~10^3 flops: 1e-10 relative.
-  const double drift_tol = 1e-10 * (1 + double(drift_scale));
-  const bool diffusion_ok = double(drift_res) <= drift_tol && hi.defect <= sym_tol &&
-                            hi.defect_flip > 100 * sym_tol && hi.defect_flat > 100 * sym_tol &&
-                            double(drift_scale) > 1e-3;
-  os << " Diffusion half (reversibility, default ball " << pb.m << ", r " << pb.r << ", I = (" << pb.I1 << ", "
-     << pb.I2 << ", " << pb.I3 << ")): b (e:AM) vs grad_mu0 log rho with rho Chaplygin's density: max |b - mu0^-1 d log"
-        " rho| "
-     << drift_res << " at the " << (n_lo * n_lo * n_lo + n_mid * n_mid * n_mid + n_hi * n_hi * n_hi)
-     << " quadrature rotations (max |b| "
-     << drift_scale << ", tolerance " << drift_tol << "); rho-symmetry of A = 1/2 Delta^mu0 + 1/2 b by the ZYZ Euler product"
-        " rule for Haar (trapezoid in the two azimuths, Gauss-Legendre in cos theta), "
-     << tests.size() << " random test functions u.Rv + c (s.Rt)^2, all ordered pairs: normalised defect "
-     << hi.defect << " at " << n_hi << "^3 nodes (" << mid.defect << " at " << n_mid << "^3, " << lo.defect << " at "
-     << n_lo << "^3), change of the inner products from " << n_mid << "^3 to " << n_hi << "^3 " << qerr
-     << ", tolerance " << sym_tol
-     << ". Power: with -b the defect is " << hi.defect_flip << ", with N = 1 " << hi.defect_flat
-     << " (both must exceed 100x the tolerance). Zero entropy production with the density set to rho holds by"
-        " construction and is not counted as evidence.";
-  if (!(res_alt > 1e-3) || !(res_flip > 1e-3) || !(beta_max > 1e-3) || dbeta_max > 1e-9 || div_max > 1e-8 ||
-      !diffusion_ok)
-    return identity_result(max_of({res, 1.0}), 1e-8, os.str() + " — power/auxiliary test failed");
-  return identity_result(max_of({res, hi.defect}), max_of({1e-8, sym_tol}), os.str());
+  const tol::Tol sym_tol = plus(tol::quadrature(qerr), tol::rounding(1e4, 1.0));
+  // b vs μ0^{-1} d log ρ: both by AD of O(1) data through ~10^3 flops and the
+  // 3×3 solve with μ0 (measured condition), on numbers of size 1 + |b|.
+  const tol::Tol drift_tol = plus(tol::rounding(1e3, 1 + double(drift_scale)),
+                                  tol::algebraic(3, kappa_mu0, 1 + double(drift_scale)));
+  // The line integral F of β: 20-point Gauss–Legendre on segments of length
+  // ≤ 5 of an analytic integrand (the existing bound of this check; the
+  // rule's error is far below it, the measured half-spread shows rounding).
+  const tol::Tol t_line = tol::fixed(1e-8, "20-point Gauss-Legendre on segments of length <= 5 of an analytic "
+                                           "integrand: quadrature error bound");
+  // dβ by AD of β (second derivatives through the Gibbs chart, ~10^4 flops)
+  // and the μ0 solve, on numbers of size 1 + |β|.
+  const tol::Tol t_dbeta =
+      plus(tol::rounding(1e4, 1 + double(beta_max)), tol::algebraic(3, kappa_mu0, 1 + double(beta_max)));
+  // A wrong density differs from ρ by a non-constant O(0.1) function of γ:
+  // a half-spread above 1e-3 (five decades above t_line) rejects it.
+  constexpr double kSpreadPowerFloor = 1e-3;
+  // β and b must be visibly non-zero for the branch to be non-trivial.
+  constexpr double kNontrivialFloor = 1e-3;
+  Checks c;
+  c.guard("beta != 0 (the measure-exists branch is not trivial)", beta_max > kNontrivialFloor,
+          "max |beta| " + num(beta_max));
+  c.guard("b != 0 on the default ball", double(drift_scale) > kNontrivialFloor, "max |b| " + num(drift_scale));
+  c.evidence("N = e^F equals Chaplygin's density rho up to a constant", Method::closed_form, res, t_line,
+             "half-spread of log N - log N_ref over random rotations (N_ref = rho |det E| |det dM/dphidot| / L, "
+             "rho = (1 - D<gamma,(I+D)^-1 gamma>)^(-1/2), Chaplygin 1903 / Borisov-Mamaev 2001)");
+  c.evidence("d beta = 0", Method::closed_form, dbeta_max, t_dbeta,
+             "H1(SO(3); R) = 0, so beta is exact");
+  c.evidence("div(N X) = 0 at sampled points of TM", Method::other_formula, div_max, t_line,
+             "N = e^F by line integration of beta, div by AD through the Sasaki metric");
+  c.evidence("b = grad_mu0 log rho (e:AM drift vs Chaplygin's density)", Method::closed_form, drift_res,
+             drift_tol,
+             "at the " + std::to_string(n_lo * n_lo * n_lo + n_mid * n_mid * n_mid + n_hi * n_hi * n_hi) +
+                 " quadrature rotations; d log rho by AD through gamma = R^T e3");
+  c.evidence("<A f, g>_rho = <f, A g>_rho by Haar quadrature", Method::quadrature, hi.defect, sym_tol,
+             std::to_string(tests.size()) + " random test functions u.Rv + c (s.Rt)^2, all ordered pairs: "
+             "normalised defect at " + std::to_string(n_hi) + "^3 nodes (" + num(mid.defect) + " at " +
+                 std::to_string(n_mid) + "^3, " + num(lo.defect) + " at " + std::to_string(n_lo) +
+                 "^3); ZYZ Euler product rule (trapezoid in the azimuths, Gauss-Legendre in cos theta); change of "
+                 "the inner products " + std::to_string(n_mid) + "^3 -> " + std::to_string(n_hi) + "^3: " +
+                 num(qerr));
+  c.power("rho against d^3omega instead of d^3M is rejected", res_alt, kSpreadPowerFloor,
+          "smallest half-spread over the parameter sets");
+  c.power("beta with flipped sign is rejected", res_flip, kSpreadPowerFloor,
+          "smallest half-spread over the parameter sets");
+  c.power("symmetry with -b is rejected", hi.defect_flip, kPowerMargin * sym_tol.value, "normalised defect");
+  c.power("symmetry with N = 1 is rejected", hi.defect_flat, kPowerMargin * sym_tol.value, "normalised defect");
+  c.info("Jacobian to the Liouville volume",
+         "|det E||det dM/dphidot|/L deviates from 1 by at most " + num(jac_dev) +
+             " (L = det mu0 = det(E)^2 det I(gamma)), so N = rho relative to the Liouville volume of mu0");
+  c.info("entropy production",
+         "zero entropy production with the density set to rho holds by construction and is not counted as evidence");
+  std::ostringstream os;
+  os << nsets << " random ball parameter sets x " << per << " uniform random rotations (atlas of Gibbs charts), "
+     << ctx.seed_line() << "; diffusion half on the default ball (m " << pb.m << ", r " << pb.r << ", I = ("
+     << pb.I1 << ", " << pb.I2 << ", " << pb.I3 << "))";
+  return c.result(os.str());
 }
 
 }  // namespace

@@ -17,7 +17,9 @@
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
 #include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -108,14 +110,123 @@ double transversality(const MatX& A, const MatX& B) {
   return s(s.size() - 1);
 }
 
+// ---- sub-check helpers (issue #8 items 3 and 6) ----------------------------
+
+/// A wrong alternative must miss by this many tolerances to count as
+/// rejected (two decades: rejected by the formula, not by rounding).
+constexpr double kPowerMargin = 100.0;
+/// Guards on subspaces: a zero singular value of orthonormalised bases with
+/// O(1) entries shows as ~1e-16; these floors leave many decades of margin
+/// and still reject a rank drop.
+constexpr double kTransversalityFloor = 1e-6;
+constexpr double kNondegeneracyFloor = 1e-8;
+
+std::string num(double x) {
+  std::ostringstream os;
+  os.precision(4);
+  os << x;
+  return os.str();
+}
+
+/// s_max / s_min of a matrix of full rank.
+double cond(const MatX& M) {
+  const VecX s = Eigen::JacobiSVD<MatX>(M).singularValues();
+  return s(0) / s(s.size() - 1);
+}
+
+/// s_max / s_{rank−1}: the condition of a matrix of rank `rank` on its row
+/// space (what the accuracy of its SVD null space depends on).
+double cond_rank(const MatX& M, int rank) {
+  const VecX s = Eigen::JacobiSVD<MatX>(M).singularValues();
+  return s(0) / s(rank - 1);
+}
+
+/// Condition of the Gram matrix Φ μ^{-1} Φᵀ that Π = I − μ^{-1}Φᵀ(Φμ^{-1}Φᵀ)^{-1}Φ
+/// is solved with, for Φ with its rows scaled to unit length: Π does not
+/// change under a row scaling of Φ, and the error of the Cholesky solve is
+/// governed by the best-scaled condition (van der Sluis), not by the raw
+/// one, which the constraint rows' units (R, c, ...) inflate.
+double cond_gram(const MatX& Phi, const MatX& mu) {
+  MatX P = Phi;
+  for (int i = 0; i < P.rows(); ++i) P.row(i) /= P.row(i).norm();
+  return cond(MatX(P * mu.inverse() * P.transpose()));
+}
+
+tol::Tol plus(const tol::Tol& a, const tol::Tol& b) {
+  return tol::fixed(a.value + b.value, a.why + " + " + b.why);
+}
+
+/// Tolerance of a comparison of AD evaluations (~ops flops on O(1) data,
+/// relative residuals) through solves/SVDs of size ≤ n with measured
+/// condition kappa.
+tol::Tol ad_tol(double ops, double n, double kappa) {
+  return plus(tol::rounding(ops, 1.0), tol::algebraic(n, kappa));
+}
+
+/// K∘P_ver in coordinates at (q, v): K(δq, δv) = δv + Γ(v, δq), n×2n.
+MatX connector(const NonholonomicModel& m, const VecX& q, const VecX& v) {
+  const int n = m.dim_q();
+  MatX K(n, 2 * n);
+  K << geometry::contract_first(m.christoffel(q), v), MatX::Identity(n, n);
+  return K;
+}
+
+/// Ω(X_i, Y_j) = μ(Tτ X_i, K Y_j) − μ(Tτ Y_j, K X_i) (Omega_expression),
+/// written here from the model's metric and Christoffel symbols: a second
+/// route to Ω, independent of riemannian_omega's coordinate formula
+/// ∂_j μ_ik v^k dq^i∧dq^j + μ_ij dq^i∧dv^j that C^Ω is computed from.
+MatX omega_by_connector(const NonholonomicModel& m, const VecX& q, const VecX& v, const MatX& X,
+                        const MatX& Y) {
+  const int n = m.dim_q();
+  const MatX mu = m.metric(q), K = connector(m, q, v);
+  return MatX(X.topRows(n).transpose() * mu * (K * Y) - (K * X).transpose() * mu * Y.topRows(n));
+}
+
+/// Null space of (W C)ᵀ: the Ω-orthogonal complement of span C for the
+/// 2n×2n form matrix W (as c_omega_basis does for the model's Ω).
+MatX omega_complement(const MatX& W, const MatX& C) {
+  Eigen::JacobiSVD<MatX> svd(MatX((W * C).transpose()), Eigen::ComputeFullV);
+  return svd.matrixV().rightCols(W.rows() - C.cols());
+}
+
+/// Central step of the finite differences along curves in D (an algorithm
+/// parameter): truncation ~ C h² = 1e-8 C, rounding ~ |g| ε / h = 2e-12 |g|.
+constexpr double kFdStep = 1e-4;
+
+/// (g(h) − g(−h))/(2h) for g(t) = Φ(q + t δq)(v + t δv): the derivative of
+/// the constraint along the curve with velocity X = (δq, δv); zero iff X is
+/// tangent to D = {Φ(q) v = 0} (v ∈ D_q).
+VecX fd_constraint(const NonholonomicModel& m, const VecX& q, const VecX& v, const VecX& X, double h) {
+  const int n = m.dim_q();
+  const VecX dq = X.head(n), dv = X.tail(n);
+  return (m.constraint_forms(q + h * dq) * (v + h * dv) - m.constraint_forms(q - h * dq) * (v - h * dv)) /
+         (2 * h);
+}
+
 Result check_C(const Context& ctx) {
+  // T(TQ)|D = C ⊕ C^Ω.  C^Ω is computed (c_omega_basis) as the null space of
+  // (W C)ᵀ with W = riemannian_omega, so Ω(C, C^Ω) = 0 in that W holds by
+  // construction (consistency).  Independent evidence: (1) C ⊂ T D by finite
+  // differences of the constraint forms along curves with velocity c_i;
+  // (2) Ω(C, C^Ω) = 0 with Ω by the connector formula (Omega_expression),
+  // not by riemannian_omega.  Power: C^Ω computed for the Ω without its ∂μ
+  // term fails (2); C without its ∂Π term fails (1).
   auto rng = ctx.rng();
   NHPop pop = nh_population(rng, ctx.quick ? 4 : 12);
   const int per = ctx.quick ? 10 : 30;
   auto res = Extremum::max("|C^T Omega C^Omega|");
+  auto res_expr = Extremum::max("|Omega_expression(C, C^Omega)|");
+  auto miss_expr = Extremum::max("|Omega_expression(C, C^Omega_flat)|");
+  auto res_fd = Extremum::max("finite-difference constraint derivative along C");
+  auto trunc = Extremum::max("measured third-derivative constant (step doubling)");
+  auto fd_scale = Extremum::max("size of the differenced constraint values", 1.0);
+  auto miss_fd = Extremum::max("finite-difference constraint derivative along C without dPi");
+  auto res_proj = Extremum::max("|Phi T tau C|");
   auto min_trans = Extremum::min("transversality of C and C^Omega", 1e300);
   auto min_nondeg = Extremum::min("smallest singular value of Omega on C", 1e300);
+  auto kappa = Extremum::max("cond of (W C)^T on its row space, of Pi's solves", 1.0);
   int n = 0, rank_errors = 0;
+  const double h = kFdStep;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = *pop.models[k];
     const int nq = m.dim_q(), r = m.rank();
@@ -125,25 +236,71 @@ Result check_C(const Context& ctx) {
       MatX C = m.c_basis(q, v), CO = m.c_omega_basis(q, v), W = m.omega(q, v);
       Eigen::FullPivLU<MatX> luC(C);
       if (luC.rank() != 2 * r || CO.cols() != 2 * nq - 2 * r) ++rank_errors;
-      res.add(max_abs(C.transpose() * W * CO) / (1 + max_abs(W)));
+      const double wsc = 1 + max_abs(W);
+      res.add(max_abs(C.transpose() * W * CO) / wsc);
+      res_expr.add(max_abs(omega_by_connector(m, q, v, C, CO)) / wsc);
+      // The Ω without its ∂μ term (μ_ij dq^i∧dv^j only): a plausible slip.
+      const MatX mu = m.metric(q);
+      MatX W0 = MatX::Zero(2 * nq, 2 * nq);
+      W0.topRightCorner(nq, nq) = mu;
+      W0.bottomLeftCorner(nq, nq) = -mu;
+      miss_expr.add(max_abs(omega_by_connector(m, q, v, C, omega_complement(W0, C))) / wsc);
+      // C ⊂ T D by finite differences; C without ∂Π[b] v as the alternative.
+      const MatX Phi = m.constraint_forms(q);
+      const double psc = max_abs(Phi);
+      MatX C0 = C;
+      C0.block(nq, 0, nq, r).setZero();
+      for (int i = 0; i < 2 * r; ++i) {
+        const VecX X = C.col(i);
+        const double w = 1 + psc * max_abs(X);
+        const VecX d1 = fd_constraint(m, q, v, X, h), d2 = fd_constraint(m, q, v, X, 2 * h);
+        res_fd.add(max_abs(d1) / w);
+        trunc.add(max_abs(d2 - d1) / (3 * h * h) / w);  // C h² at h, 4 C h² at 2h
+        fd_scale.add(nq * psc * (max_abs(v) + h * max_abs(X)) / w);
+        miss_fd.add(max_abs(fd_constraint(m, q, v, C0.col(i), h)) / w);
+      }
+      res_proj.add(max_abs(Phi * C.topRows(nq)) / (1 + psc));
       min_trans.add(transversality(C, CO));
       MatX Qc = orth(C);
       auto sv = Eigen::JacobiSVD<MatX>(Qc.transpose() * W * Qc).singularValues();
       min_nondeg.add(sv(sv.size() - 1) / (1 + W.norm()));
+      kappa.add(max_of({cond_rank(MatX((W * C).transpose()), 2 * r), cond(mu),
+                        cond_gram(Phi, mu)}));
       ++n;
     }
   }
+  // SVD null space of (W C)ᵀ (size 2n ≤ 10, measured condition) of AD entries
+  // (~10^3 flops on O(1) data); relative to 1+|W|.
+  const tol::Tol t = ad_tol(1e3, 10, kappa);
+  const tol::Tol t_fd = plus(tol::finite_difference(2, h, trunc, fd_scale), t);
+  Checks c;
+  c.guard("rank C = 2r and dim C^Omega = 2n - 2r", rank_errors == 0,
+          std::to_string(rank_errors) + " errors");
+  c.guard("C and C^Omega transverse", min_trans > kTransversalityFloor,
+          "smallest singular value of [C | C^Omega] (orthonormalised) " + num(min_trans) + " > " +
+              num(kTransversalityFloor) + ": C ∩ C^Omega = 0");
+  c.guard("Omega|C non-degenerate", min_nondeg > kNondegeneracyFloor,
+          "smallest relative singular value " + num(min_nondeg) + " > " + num(kNondegeneracyFloor));
+  c.evidence("Omega(C, C^Omega) = 0 with Omega by the connector formula", Method::other_formula, res_expr, t,
+             "Omega(X, Y) = mu(T tau X, K Y) - mu(T tau Y, K X) (Omega_expression, Christoffel symbols) against "
+             "C^Omega from riemannian_omega; relative to 1+|W|");
+  c.evidence("C is tangent to D (finite differences of the constraint forms)", Method::finite_differences,
+             res_fd, t_fd,
+             "d/dt Phi(q + t dq)(v + t dv) at t = 0 by central differences, h = " + num(h) +
+                 ", for every column (dq, dv) of C (built from dPi by AD); third-derivative constant measured "
+                 "by step doubling; relative to 1 + |Phi||X|");
+  c.consistency("Omega(C, C^Omega) = 0 in riemannian_omega", res, t,
+                "C^Omega is the SVD null space of (W C)^T for this W: holds by construction");
+  c.consistency("T tau C in D", res_proj, t, "T tau C spanned by the SVD null space of Phi: by construction");
+  c.power("C^Omega for Omega without its d mu term is rejected", miss_expr, kPowerMargin * t.value,
+          "null space of (W0 C)^T, W0 = mu dq^i ^ dv^j only, tested with the connector formula");
+  c.power("C without its dPi[b] v term is rejected", miss_fd, kPowerMargin * t_fd.value,
+          "columns (b_i, 0): not tangent to D where Pi varies");
   std::ostringstream os;
   os << n << " points (q, v in D) over " << pop.models.size()
      << " systems (robot, snakeboard away from cos(phi)=0, random non-Chaplygin on R^4, rolling disk), "
-     << ctx.seed_line() << "; rank C = 2r and dim C^Omega = 2n-2r at every point (" << rank_errors
-     << " errors); C ∩ C^Omega = 0: smallest singular value of [C | C^Omega] (orthonormalised) " << min_trans
-     << "; Omega|C non-degenerate: smallest relative singular value " << min_nondeg
-     << ". Residual = max |Omega(C, C^Omega)| relative to |Omega| (Omega = geometry's riemannian_omega),"
-        " tolerance 1e-12 (rounding of an SVD null space)";
-  if (rank_errors > 0 || !(min_trans > 1e-6) || !(min_nondeg > 1e-8))
-    return identity_result(1.0, 0.0, os.str());
-  return identity_result(res, 1e-12, os.str());
+     << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_second_c(const Context& ctx) {
@@ -156,7 +313,11 @@ Result check_second_c(const Context& ctx) {
   const int per = ctx.quick ? 10 : 30;
   auto res = Extremum::max("|L C^Omega|");
   auto res_printed = Extremum::max("printed |L C^Omega|");
+  auto kappa = Extremum::max("cond of (W C)^T on its row space, of mu", 1.0);
   int n = 0, dim_errors = 0;
+  // Rank threshold of the dimension count (an algorithm parameter): the
+  // entries are O(1), a zero pivot is rounding ~1e-15.
+  constexpr double kLuThreshold = 1e-10;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = *pop.models[k];
     const int nq = m.dim_q(), r = m.rank();
@@ -184,22 +345,29 @@ Result check_second_c(const Context& ctx) {
       Lp << B.transpose() * mu * Gt, B.transpose() * mu;
       res_printed.add(max_abs(Lp * CO) / sc);
       Eigen::FullPivLU<MatX> lu(L);
-      lu.setThreshold(1e-10);
+      lu.setThreshold(kLuThreshold);
       if (2 * nq - lu.rank() != 2 * nq - 2 * r) ++dim_errors;
+      const MatX C = m.c_basis(q, v), W = m.omega(q, v);
+      kappa.add(max_of({cond_rank(MatX((W * C).transpose()), 2 * r), cond(mu)}));
       ++n;
     }
   }
+  // C^Ω an SVD null space (size 2n ≤ 10, measured condition); Π and the
+  // Christoffel symbols by AD (~10^3 flops on O(1) data); relative to 1+|μ|.
+  const tol::Tol t = ad_tol(1e3, 10, kappa);
+  Checks c;
+  c.guard("the corrected set has dimension 2n - 2r", dim_errors == 0,
+          std::to_string(dim_errors) + " errors (LU rank threshold " + num(kLuThreshold) + ")");
+  c.evidence("corrected description: T tau X in D^perp, mu(b, K X) = mu(T tau X, II(b, v))",
+             Method::other_formula, res, t,
+             "C^Omega = Omega-orthogonal complement of C (riemannian_omega, C = {X in T D : T tau X in D}) "
+             "against the conditions derived from Omega_expression with II the second fundamental form of D");
+  c.power("printed description (K P_ver X in D^perp) is rejected", res_printed, kPowerMargin * t.value,
+          "max violation of mu(b_j, K X) = 0 on C^Omega");
+  const bool printed_wrong = c.subchecks().back().ok;
   std::ostringstream os;
-  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line()
-     << "; C^Omega = Omega-orthogonal complement of C (C = {X in T D : T tau X in D}). Printed description"
-        " (K P_ver X in D^perp): max violation "
-     << res_printed
-     << ". Corrected description (T tau X in D^perp and mu(b, K X) = mu(T tau X, II(b, v)) for b in D,"
-        " II the second fundamental form of D): residual "
-     << res << ", and that set has dimension 2n-2r at every point (" << dim_errors
-     << " errors); tolerance 1e-11 (rounding, Pi and Christoffel symbols by AD)";
-  if (dim_errors > 0) return identity_result(1.0, 0.0, os.str());
-  return identity_result(res, 1e-11, os.str(), /*corrected=*/res_printed > 1e-6);
+  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line();
+  return c.result(os.str(), /*corrected=*/printed_wrong);
 }
 
 Result check_Pi(const Context& ctx) {
@@ -207,6 +375,8 @@ Result check_Pi(const Context& ctx) {
   NHPop pop = nh_population(rng, ctx.quick ? 4 : 12);
   const int per = ctx.quick ? 10 : 30;
   auto res = Extremum::max("P vs Pi residual");
+  auto miss = Extremum::max("P vs Euclidean projection onto D");
+  auto kappa = Extremum::max("cond [C | C^Omega], cond of Pi's solves", 1.0);
   int n = 0;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = *pop.models[k];
@@ -218,14 +388,26 @@ Result check_Pi(const Context& ctx) {
       VecX lhs = (m.projection_P(q, v) * X).head(nq);
       VecX rhs = m.projection(q) * X.head(nq);
       res.add(max_abs(lhs - rhs) / (1 + max_abs(rhs)));
+      const MatX B = m.distribution_basis(q);  // Euclidean-orthonormal basis of D_q
+      miss.add(max_abs(lhs - B * (B.transpose() * X.head(nq))) / (1 + max_abs(rhs)));
+      MatX Bm(2 * nq, 2 * nq);
+      Bm << m.c_basis(q, v), m.c_omega_basis(q, v);
+      const MatX mu = m.metric(q), Phi = m.constraint_forms(q);
+      kappa.add(max_of({cond(Bm), cond(mu), cond_gram(Phi, mu)}));
       ++n;
     }
   }
+  // P from the LU inverse of [C | C^Ω] (size 2n ≤ 10, measured condition),
+  // Π from solves with μ and Φμ^{-1}Φᵀ; relative residual.
+  const tol::Tol t = ad_tol(1e3, 10, kappa);
+  Checks c;
+  c.evidence("T tau (P X) = Pi (T tau X)", Method::other_formula, res, t,
+             "P built from bases of C and C^Omega, Pi = mu-orthogonal projection from the constraint forms");
+  c.power("the Euclidean orthogonal projection onto D is rejected", miss, kPowerMargin * t.value,
+          "B B^T with B a Euclidean-orthonormal basis of D_q in place of Pi");
   std::ostringstream os;
-  os << n << " (q, v, X) samples over " << pop.models.size() << " systems, " << ctx.seed_line()
-     << "; T tau(P X) vs Pi(T tau X), P built from bases of C and C^Omega, Pi = mu-orthogonal projection from"
-        " the constraint forms; relative residual, tolerance 1e-11 (LU of a 2n x 2n basis matrix)";
-  return identity_result(res, 1e-11, os.str());
+  os << n << " (q, v, X) samples over " << pop.models.size() << " systems, " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_nh_dynamics(const Context& ctx) {
@@ -236,14 +418,19 @@ Result check_nh_dynamics(const Context& ctx) {
   NHPop pop = nh_population(rng, ctx.quick ? 3 : 10);
   const int per = ctx.quick ? 12 : 40;
   auto res_field = Extremum::max("field residual |P X_H - (v, qddot)|");
+  auto miss = Extremum::max("|X_H - (v, qddot)| (P dropped)");
   auto res_traj = Extremum::max("trajectory difference");
   auto res_energy = Extremum::max("relative energy drift");
   auto res_constr = Extremum::max("constraint violation");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0, ntraj = 0;
-  const double tol = 1e-10;
+  const double tol = 1e-10;  // Odeint's abs/rel step tolerance (an algorithm parameter)
+  // Accepted Dormand–Prince steps on [0, 2] at tolerance 1e-10 for these O(1)
+  // systems: O(100) (estimated; the integrator does not report its count).
+  constexpr double kSteps = 100;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = *pop.models[k];
-    const int nq = m.dim_q();
+    const int nq = m.dim_q(), nc = nq - m.rank();
     for (int s = 0; s < per; ++s) {
       VecX q, v;
       sample_point(rng, m, pop.names[k], q, v);
@@ -251,6 +438,15 @@ Result check_nh_dynamics(const Context& ctx) {
       VecX a = m.multiplier_acceleration(q, v);
       res_field.add(max_abs(XC.head(nq) - v));
       res_field.add(max_abs(XC.tail(nq) - a) / (1 + max_abs(a)));
+      miss.add(max_abs(m.hamiltonian_field(q, v).tail(nq) - a) / (1 + max_abs(a)));
+      const MatX mu = m.metric(q), Phi = m.constraint_forms(q);
+      MatX Kkt = MatX::Zero(nq + nc, nq + nc);
+      Kkt.topLeftCorner(nq, nq) = mu;
+      Kkt.topRightCorner(nq, nc) = Phi.transpose();
+      Kkt.bottomLeftCorner(nc, nq) = Phi;
+      MatX Bm(2 * nq, 2 * nq);
+      Bm << m.c_basis(q, v), m.c_omega_basis(q, v);
+      kappa.add(max_of({cond(Kkt), cond(Bm), cond(m.omega(q, v))}));
       ++n;
     }
     if (pop.names[k] == "snakeboard") continue;  // trajectories could reach cos(phi) = 0
@@ -268,17 +464,23 @@ Result check_nh_dynamics(const Context& ctx) {
     }
     ++ntraj;
   }
+  // Two independent solves (KKT system; Ω and [C | C^Ω]) of AD entries
+  // (~10^4 flops through the Christoffel symbols), size ≤ 2n = 10.
+  const tol::Tol t = ad_tol(1e4, 10, kappa);
+  const tol::Tol t_ode = tol::ode(tol, kSteps);
+  Checks c;
+  c.evidence("P X_H = (v, qddot of the Lagrange multipliers)", Method::other_formula, res_field, t,
+             "P from C and C^Omega vs the multiplier equations (independent of C, C^Omega and P)");
+  c.evidence("trajectories of P X_H = multiplier trajectories", Method::ode, res_traj, t_ode,
+             std::to_string(ntraj) + " trajectories on [0, 2] by Odeint runge_kutta_dopri5, abs/rel tolerance " +
+                 num(tol) + " (snakeboard excluded: it could reach cos(phi) = 0)");
+  c.evidence("energy preserved", Method::ode, res_energy, t_ode, "relative energy drift along P X_H");
+  c.evidence("constraints preserved", Method::ode, res_constr, t_ode, "|Phi v|/|v| along P X_H");
+  c.power("the unconstrained field X_H is rejected", miss, kPowerMargin * t.value,
+          "geodesic spray without P against the multiplier acceleration");
   std::ostringstream os;
-  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line()
-     << "; field residual |P X_H - (v, qddot_multiplier)| " << res_field
-     << " (tolerance 1e-10: two independent linear solves through AD Christoffel symbols); " << ntraj
-     << " trajectories on [0, 2] by Odeint runge_kutta_dopri5, abs/rel tolerance " << tol
-     << ": P X_H vs multiplier trajectory max difference " << res_traj << ", relative energy drift "
-     << res_energy << ", constraint violation |Phi v|/|v| " << res_constr
-     << " (tolerance 1e-7 = 1000 x the per-step tolerance, the number of accepted steps being O(100))";
-  const double worst = max_of({res_traj, res_energy, res_constr});
-  if (worst > 1e-7) return identity_result(worst, 1e-7, os.str());
-  return identity_result(res_field, 1e-10, os.str());
+  os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 /// Chaplygin pairs (ChaplyginModel + NonholonomicModel of the same data).
@@ -310,8 +512,14 @@ Result check_C_G(const Context& ctx) {
   auto pairs = chap_pairs(rng, ctx.quick ? 8 : 25);
   const int per = ctx.quick ? 12 : 30;
   auto res = Extremum::max("distance of ker and C");
+  auto miss = Extremum::max("distance of ker and C without dPi");
   auto min_trans = Extremum::min("transversality of C and V", 1e300);
+  auto kappa = Extremum::max("cond of A T on its row space, of [C], of Pi's solves", 1.0);
   int n = 0, dim_err = 0;
+  // Step of the central differences of the generators (an algorithm
+  // parameter): the generators of these actions are affine in q, so the
+  // differences are exact up to rounding |ξ| ε / h.
+  constexpr double kGenStep = 1e-3;
   for (auto& pr : pairs) {
     const int nq = pr.nh->dim_q(), r = pr.nh->rank(), kg = pr.ch->dim_group();
     for (int s = 0; s < per; ++s) {
@@ -325,11 +533,12 @@ Result check_C_G(const Context& ctx) {
       if (ker.cols() != 2 * r) ++dim_err;
       MatX C = pr.nh->c_basis(q, v);
       res.add(subspace_distance(ker, C));
-      // lifted generators (ξ_Q, Dξ_Q v); Dξ_Q by central differences (the
-      // generators of these actions are affine in q, so differences are exact
-      // up to rounding).
+      MatX C0 = C;
+      C0.block(nq, 0, nq, r).setZero();  // (b_i, 0): the ∂Π[b_i] v term dropped
+      miss.add(subspace_distance(ker, C0));
+      // lifted generators (ξ_Q, Dξ_Q v); Dξ_Q by central differences
       MatX Z = pr.ch->generators(q), V(2 * nq, kg);
-      const double h = 1e-3;
+      const double h = kGenStep;
       for (int a = 0; a < kg; ++a) {
         VecX dz = VecX::Zero(nq);
         for (int l = 0; l < nq; ++l) {
@@ -340,18 +549,28 @@ Result check_C_G(const Context& ctx) {
         V.col(a) << Z.col(a), dz;
       }
       min_trans.add(transversality(C, V));
+      const MatX mu = pr.nh->metric(q), Phi = pr.nh->constraint_forms(q);
+      kappa.add(max_of({cond_rank(AT, kg), cond(C), cond(T), cond(mu),
+                        cond_gram(Phi, mu)}));
       ++n;
     }
   }
+  // Two SVD/QR constructions of the same 2r-dimensional subspace (size
+  // 2n ≤ 10, measured condition) from AD entries (~10^3 flops).
+  const tol::Tol t = ad_tol(1e3, 10, kappa);
+  Checks c;
+  c.guard("ker((tau o iota)^*A) has dimension 2r", dim_err == 0, std::to_string(dim_err) + " errors");
+  c.guard("C transverse to the lifted orbit directions", min_trans > kTransversalityFloor,
+          "smallest singular value " + num(min_trans) + " > " + num(kTransversalityFloor));
+  c.evidence("C = ker((tau o iota)^*A) in T D", Method::other_formula, res, t,
+             "sine of the largest principal angle between the kernel of A o T tau on T D (SVD) and C "
+             "(from dPi by AD)");
+  c.power("C without its dPi[b] v term is rejected", miss, kPowerMargin * t.value,
+          "columns (b_i, 0), (0, b_j)");
   std::ostringstream os;
   os << n << " points over " << pairs.size() << " Chaplygin systems (robots with random parameters, rolling"
-     << " disk, random abelian systems), " << ctx.seed_line()
-     << "; residual = sine of the largest principal angle between ker((tau o iota)^*A) in T D and C;"
-        " dimension 2r at every point ("
-     << dim_err << " errors); C transverse to the lifted orbit directions (smallest singular value " << min_trans
-     << "); tolerance 1e-11 (SVD null spaces)";
-  if (dim_err > 0 || !(min_trans > 1e-6)) return identity_result(1.0, 0.0, os.str());
-  return identity_result(res, 1e-11, os.str());
+     << " disk, random abelian systems), " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 Result check_prop_comp(const Context& ctx) {
@@ -362,6 +581,8 @@ Result check_prop_comp(const Context& ctx) {
   const int per = ctx.quick ? 12 : 30;
   auto res_form = Extremum::max("form residual");
   auto res_field = Extremum::max("field residual");
+  auto miss = Extremum::max("form residual with Xi dropped");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
   for (auto& pr : pairs) {
     const int nq = pr.nh->dim_q(), mb = pr.ch->dim_base(), kg = pr.ch->dim_group();
@@ -381,18 +602,31 @@ Result check_prop_comp(const Context& ctx) {
       MatX lhs = C.transpose() * W * C;
       MatX rhs = (TTpi * C).transpose() * Wnh * (TTpi * C);
       res_form.add(max_abs(lhs - rhs) / (1 + max_abs(lhs)));
+      const MatX WM = Wnh + pr.ch->correction(q, u);  // Ω_M alone
+      miss.add(max_abs(lhs - (TTpi * C).transpose() * WM * (TTpi * C)) / (1 + max_abs(lhs)));
       VecX XC = pr.nh->constrained_field(q, v);
       VecX Xnh = pr.ch->nonholonomic_field(z);
       res_field.add(max_abs(TTpi * XC - Xnh) / (1 + max_abs(Xnh)));
+      MatX Bm(2 * nq, 2 * nq);
+      Bm << C, pr.nh->c_omega_basis(q, v);
+      kappa.add(max_of({cond(Bm), cond(W), cond(Wnh), cond(pr.ch->connection(q).rightCols(kg)),
+                        cond(pr.ch->metric(q)), cond(pr.ch->reduced_metric_base(x))}));
       ++n;
     }
   }
+  // Independent constructions on Q and on M: AD (~10^4 flops on O(1) data)
+  // and solves of size ≤ 2n = 10 with measured condition; relative.
+  const tol::Tol t = ad_tol(1e4, 10, kappa);
+  Checks c;
+  c.evidence("Omega^C = pull-back of Omega_nh = Omega_M - Xi", Method::other_formula, res_form, t,
+             "Omega on C at (q, hl u) by riemannian_omega on TQ vs Omega_M - Xi on TM (Xi by e:JK)");
+  c.evidence("T(T pi) X^C_H = X^nh", Method::other_formula, res_field, t,
+             "P X_H on TQ vs the reduced field from i_X Omega_nh = dh0");
+  c.power("the pull-back of Omega_M alone (Xi dropped) is rejected", miss, kPowerMargin * t.value,
+          "robots and random systems have Xi != 0");
   std::ostringstream os;
-  os << n << " points over " << pairs.size() << " Chaplygin systems, " << ctx.seed_line()
-     << "; Omega^C vs pull-back of Omega_nh = Omega_M - Xi (Xi by e:JK): residual " << res_form
-     << "; T(T pi) X^C_H vs X^nh (reduced field from i_X Omega_nh = dh0): residual " << res_field
-     << " (relative); tolerance 1e-10 (independent constructions on Q and on M, AD + linear solves)";
-  return identity_result(max_of({res_form, res_field}), 1e-10, os.str());
+  os << n << " points over " << pairs.size() << " Chaplygin systems, " << ctx.seed_line();
+  return c.result(os.str());
 }
 
 }  // namespace
