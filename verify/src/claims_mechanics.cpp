@@ -22,6 +22,7 @@
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/tolerance.hpp"
+#include "claims_mechanics_common.hpp"
 #include "structured_points.hpp"
 #include "symbolic_anchors.hpp"
 
@@ -33,6 +34,7 @@ void register_mechanics_examples_claims(Registry& r);  // claims_mechanics_examp
 namespace {
 
 using namespace nhdiff::mechanics;
+using namespace mcheck;
 
 VecX rand_vec(std::mt19937_64& rng, int n, double a) {
   std::uniform_real_distribution<double> U(-a, a);
@@ -111,32 +113,10 @@ Population population(std::mt19937_64& rng, int n_robot, int n_random) {
 // ---------------------------------------------------------------------------
 // Sub-check helpers (issue #8 items 3 and 6).
 
-/// A wrong alternative must miss by this many tolerances to count as
-/// rejected: two decades, so that it is rejected by the formula it gets
-/// wrong and not by rounding at the edge of the tolerance.
-constexpr double kPowerMargin = 100.0;
 /// Rank floor of the guards: a singular value below this (the matrices
 /// have O(1) entries, rounding puts ~1e-16 in a zero singular value)
 /// would mean a rank drop, not rounding.
 constexpr double kRankFloor = 1e-3;
-
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(4);
-  os << x;
-  return os.str();
-}
-
-/// s_max / s_min of a matrix of full rank (its condition number).
-double cond(const MatX& M) {
-  const VecX s = Eigen::JacobiSVD<MatX>(M).singularValues();
-  return s(0) / s(s.size() - 1);
-}
-
-/// Two error sources added: the sum of two policy tolerances.
-tol::Tol plus(const tol::Tol& a, const tol::Tol& b) {
-  return tol::fixed(a.value + b.value, a.why + " + " + b.why);
-}
 
 /// Condition of the solves an AD evaluation of a Chaplygin model goes
 /// through at x (fibre point f0): the fibre block A_F of the connection
@@ -145,13 +125,6 @@ double chap_kappa(const ChaplyginModel& m, const VecX& x) {
   const VecX q = m.lift(x);
   const int k = m.dim_group();
   return max_of({cond(m.connection(q).rightCols(k)), cond(m.metric(q)), cond(m.reduced_metric_base(x))});
-}
-
-/// Tolerance of an identity whose sides are AD evaluations of about `ops`
-/// flops on O(1) data (relative residuals), through solves of size ≤ n with
-/// measured condition kappa.
-tol::Tol ad_tol(double ops, double n, double kappa) {
-  return plus(tol::rounding(ops, 1.0), tol::algebraic(n, kappa));
 }
 
 /// The committed SymPy derivation of the robot (verify/symbolic/robot_chaplygin.py,

@@ -13,6 +13,7 @@
 #include "nhdiff/mechanics/nh_model.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "claims_mechanics_common.hpp"
 #include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
@@ -24,29 +25,9 @@ namespace nhdiff::verify {
 namespace {
 
 using namespace nhdiff::mechanics;
+using namespace mcheck;
 
 // ---- sub-check helpers (issue #8 items 3 and 6) ----------------------------
-
-/// A wrong alternative must miss by this many tolerances to count as
-/// rejected (two decades: rejected by the formula, not by rounding).
-constexpr double kPowerMargin = 100.0;
-
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(4);
-  os << x;
-  return os.str();
-}
-
-/// s_max / s_min of a matrix of full rank.
-double cond(const MatX& M) {
-  const VecX s = Eigen::JacobiSVD<MatX>(M).singularValues();
-  return s(0) / s(s.size() - 1);
-}
-
-tol::Tol plus(const tol::Tol& a, const tol::Tol& b) {
-  return tol::fixed(a.value + b.value, a.why + " + " + b.why);
-}
 
 /// The committed SymPy derivation of the snakeboard's constraint forms
 /// (verify/symbolic/snakeboard_constraints.py, out/snakeboard_constraints.json):
@@ -135,9 +116,7 @@ Result check_sb_cbm(const Context& ctx) {
     res_closed.add(max_abs(Nab.col(1) - n2));
     res_closed.add(max_abs(Nab.col(2) - n3));
     scale.add(max_of({max_abs(Up) * max_abs(Up) * max_abs(mu), max_abs(W) * max_abs(Up), max_abs(Nab)}));
-    MatX Pn = W;
-    for (int i = 0; i < Pn.rows(); ++i) Pn.row(i) /= Pn.row(i).norm();
-    kappa.add(max_of({cond(mu), cond(MatX(Pn * mu.inverse() * Pn.transpose()))}));
+    kappa.add(max_of({cond(mu), cond_gram(W, mu)}));
     ++n;
   }
   // The committed SymPy derivation: the forms at its six (q, r).
@@ -495,10 +474,12 @@ Result check_chaplygin_ball(const Context& ctx) {
   const tol::Tol drift_tol = plus(tol::rounding(1e3, 1 + double(drift_scale)),
                                   tol::algebraic(3, kappa_mu0, 1 + double(drift_scale)));
   // The line integral F of β: 20-point Gauss–Legendre on segments of length
-  // ≤ 5 of an analytic integrand (the existing bound of this check; the
-  // rule's error is far below it, the measured half-spread shows rounding).
-  const tol::Tol t_line = tol::fixed(1e-8, "20-point Gauss-Legendre on segments of length <= 5 of an analytic "
-                                           "integrand: quadrature error bound");
+  // ≤ 5 of an analytic integrand.  This bound is the check's earlier one,
+  // kept (not derived: a Bernstein-ellipse estimate needs the distance of
+  // β's complex singularities from the segments, which is not computed
+  // here); the measured half-spread sits at rounding level far below it.
+  const tol::Tol t_line = tol::fixed(1e-8, "bound of the 20-point Gauss-Legendre line integral of beta on "
+                                           "segments <= 5 (the check's earlier bound, not derived)");
   // dβ by AD of β (second derivatives through the Gibbs chart, ~10^4 flops)
   // and the μ0 solve, on numbers of size 1 + |β|.
   const tol::Tol t_dbeta =

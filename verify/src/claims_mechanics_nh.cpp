@@ -15,6 +15,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "claims_mechanics_common.hpp"
 #include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
@@ -25,6 +26,7 @@ namespace nhdiff::verify {
 namespace {
 
 using namespace nhdiff::mechanics;
+using namespace mcheck;
 
 VecX rvec(std::mt19937_64& rng, int n, double a) {
   std::uniform_real_distribution<double> U(-a, a);
@@ -112,56 +114,11 @@ double transversality(const MatX& A, const MatX& B) {
 
 // ---- sub-check helpers (issue #8 items 3 and 6) ----------------------------
 
-/// A wrong alternative must miss by this many tolerances to count as
-/// rejected (two decades: rejected by the formula, not by rounding).
-constexpr double kPowerMargin = 100.0;
 /// Guards on subspaces: a zero singular value of orthonormalised bases with
 /// O(1) entries shows as ~1e-16; these floors leave many decades of margin
 /// and still reject a rank drop.
 constexpr double kTransversalityFloor = 1e-6;
 constexpr double kNondegeneracyFloor = 1e-8;
-
-std::string num(double x) {
-  std::ostringstream os;
-  os.precision(4);
-  os << x;
-  return os.str();
-}
-
-/// s_max / s_min of a matrix of full rank.
-double cond(const MatX& M) {
-  const VecX s = Eigen::JacobiSVD<MatX>(M).singularValues();
-  return s(0) / s(s.size() - 1);
-}
-
-/// s_max / s_{rank−1}: the condition of a matrix of rank `rank` on its row
-/// space (what the accuracy of its SVD null space depends on).
-double cond_rank(const MatX& M, int rank) {
-  const VecX s = Eigen::JacobiSVD<MatX>(M).singularValues();
-  return s(0) / s(rank - 1);
-}
-
-/// Condition of the Gram matrix Φ μ^{-1} Φᵀ that Π = I − μ^{-1}Φᵀ(Φμ^{-1}Φᵀ)^{-1}Φ
-/// is solved with, for Φ with its rows scaled to unit length: Π does not
-/// change under a row scaling of Φ, and the error of the Cholesky solve is
-/// governed by the best-scaled condition (van der Sluis), not by the raw
-/// one, which the constraint rows' units (R, c, ...) inflate.
-double cond_gram(const MatX& Phi, const MatX& mu) {
-  MatX P = Phi;
-  for (int i = 0; i < P.rows(); ++i) P.row(i) /= P.row(i).norm();
-  return cond(MatX(P * mu.inverse() * P.transpose()));
-}
-
-tol::Tol plus(const tol::Tol& a, const tol::Tol& b) {
-  return tol::fixed(a.value + b.value, a.why + " + " + b.why);
-}
-
-/// Tolerance of a comparison of AD evaluations (~ops flops on O(1) data,
-/// relative residuals) through solves/SVDs of size ≤ n with measured
-/// condition kappa.
-tol::Tol ad_tol(double ops, double n, double kappa) {
-  return plus(tol::rounding(ops, 1.0), tol::algebraic(n, kappa));
-}
 
 /// K∘P_ver in coordinates at (q, v): K(δq, δv) = δv + Γ(v, δq), n×2n.
 MatX connector(const NonholonomicModel& m, const VecX& q, const VecX& v) {
