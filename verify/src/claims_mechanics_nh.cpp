@@ -234,7 +234,7 @@ Result check_C(const Context& ctx) {
   c.guard("rank C = 2r and dim C^Omega = 2n - 2r", rank_errors == 0,
           std::to_string(rank_errors) + " errors");
   c.guard("C and C^Omega transverse", min_trans > kTransversalityFloor,
-          "smallest singular value of [C | C^Omega] (orthonormalised) " + num(min_trans) + " > " +
+          "smallest singular value of [C, C^Omega] (orthonormalised) " + num(min_trans) + " > " +
               num(kTransversalityFloor) + ": C ∩ C^Omega = 0");
   c.guard("Omega|C non-degenerate", min_nondeg > kNondegeneracyFloor,
           "smallest relative singular value " + num(min_nondeg) + " > " + num(kNondegeneracyFloor));
@@ -333,7 +333,7 @@ Result check_Pi(const Context& ctx) {
   const int per = ctx.quick ? 10 : 30;
   auto res = Extremum::max("P vs Pi residual");
   auto miss = Extremum::max("P vs Euclidean projection onto D");
-  auto kappa = Extremum::max("cond [C | C^Omega], cond of Pi's solves", 1.0);
+  auto kappa = Extremum::max("cond [C, C^Omega], cond of Pi's solves", 1.0);
   int n = 0;
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = *pop.models[k];
@@ -425,10 +425,12 @@ Result check_nh_dynamics(const Context& ctx) {
   // (~10^4 flops through the Christoffel symbols), size ≤ 2n = 10.
   const tol::Tol t = ad_tol(1e4, 10, kappa);
   const tol::Tol t_ode = tol::ode(tol, kSteps);
+  // The trajectory comparison differences two solves, each within t_ode.
+  const tol::Tol t_ode2 = tol::ode(tol, 2 * kSteps);
   Checks c;
   c.evidence("P X_H = (v, qddot of the Lagrange multipliers)", Method::other_formula, res_field, t,
              "P from C and C^Omega vs the multiplier equations (independent of C, C^Omega and P)");
-  c.evidence("trajectories of P X_H = multiplier trajectories", Method::ode, res_traj, t_ode,
+  c.evidence("trajectories of P X_H = multiplier trajectories", Method::ode, res_traj, t_ode2,
              std::to_string(ntraj) + " trajectories on [0, 2] by Odeint runge_kutta_dopri5, abs/rel tolerance " +
                  num(tol) + " (snakeboard excluded: it could reach cos(phi) = 0)");
   c.evidence("energy preserved", Method::ode, res_energy, t_ode, "relative energy drift along P X_H");
