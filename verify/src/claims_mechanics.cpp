@@ -891,6 +891,7 @@ Result check_prop_pm(const Context& ctx) {
   // and the rolling disk; div_σ(N X) with N = e^F, F by line integration of
   // β from the origin, at z with exact zeros.
   auto div_s = Extremum::max("|div(N X)| at structured points");
+  auto miss_flat = Extremum::max("|div X| (N = 1) at structured points");
   int n_s = 0;
   {
     std::vector<std::unique_ptr<ChaplyginModel>> exact;
@@ -904,6 +905,7 @@ Result check_prop_pm(const Context& ctx) {
           VecX z(4);
           z << x, u;
           div_s.add(std::abs(m.density_divergence(z, VecX::Zero(2))));
+          miss_flat.add(std::abs(m.sasaki_divergence(z)));  // N = 1
           ++n_s;
         }
     });
@@ -926,6 +928,8 @@ Result check_prop_pm(const Context& ctx) {
              std::to_string(n_s) +
                  " points of TM with exact zeros on the non-holonomic particles f = y and f = 0.8 sin y (beta != 0,"
                  " N = (1 + f^2)^(-1/2)), the robot with l = 0 and the rolling disk");
+  c.power("N = 1 (the volume itself, beta ignored) is rejected", miss_flat, kPowerMargin * t.value,
+          "max |div_sigma X| at the structured points: non-zero on the non-holonomic particles (beta != 0)");
   c.info("margins of the no-measure verdicts",
          "robot l != 0: smallest max period " + num(min_period) + "; random Chaplygin systems: smallest max |d beta| " +
              num(min_dbeta) +
