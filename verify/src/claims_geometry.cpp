@@ -15,37 +15,38 @@ void register_geometry_frame_claim(Registry& r);
 
 namespace {
 using namespace nhdiff::geometry;
-using geo::kEps;
-
-// Algebraic identities among O(1) quantities built with μ⁻¹ (condition
-// number κ(μ) ≤ 20 on RandomMetric, checked below) from sums of at most n³
-// products, n ≤ 6: rounding ≤ n³·κ·ε ≈ 216·20·2.2e-16 ≈ 1e-12 relative to
-// the scale (1 + max |entry|).
-constexpr double kAlgTol = 1e-12;
 
 using geo::cond;
+
+// Finite-difference step of the Koszul route (a parameter of the
+// independent computation, not a tolerance): central differences of μ with
+// h = 1e-4 have truncation ~|∂³μ| h²/6 ≈ 1e-9 and rounding |μ|ε/h ≈ 2e-12.
+constexpr double kFdStep = 1e-4;
 
 // ---------------------------------------------------------------- hv_dec
 Result check_hv_dec(const Context& ctx) {
   auto rng = ctx.rng();
   const int N = geo::n_points(ctx);
   OdeOptions opt;
-  opt.abs_tol = 1e-12;
-  opt.rel_tol = 1e-12;
-  // Global error of the controlled RKF78 run over t ∈ [0, 1] (≤ ~50 steps,
-  // each with local error ≤ tol·(1+|x|)): bounded by 100·tol (safety factor
-  // 100) relative to the scale, plus rounding of the O(n³) right-hand side.
-  const double ode_tol = 100 * opt.abs_tol + 1e-12;
+  opt.abs_tol = geo::kOdeStepTol;
+  opt.rel_tol = geo::kOdeStepTol;
   auto alg = Extremum::max("projector/kernel identity residual");
   auto ode_pt = Extremum::max("ODE parallel transport residual");
   auto ode_flow_q = Extremum::max("base curve residual");
   auto metric_pres = Extremum::max("mu(v,w) conservation residual");
+  auto fd_res = Extremum::max("hv_dec/K vs Koszul finite differences (normalised)");
+  auto fd_change = Extremum::max("measured truncation of the mu differences");
+  auto mu_scale = Extremum::max("max |mu|");
+  auto miss_flip = Extremum::min("sign-flipped K vs Koszul (normalised)");
+  auto miss_first = Extremum::min("first-kind Christoffel K vs Koszul (normalised)");
   auto kmax = Extremum::max("cond(mu)");
+  auto steps = Extremum::max("RKF78 steps (upper bound) of one sample's two solves");
   for (int i = 0; i < N; ++i) {
     const int n = geo::sample_dim(i);
     geo::TQPoint p = geo::sample_tq(n, rng);
     const auto& g = p.g;
-    kmax.add(cond(g(p.q)));
+    const MatX mu_q = g(p.q);
+    kmax.add(cond(mu_q));
     VecX A = random_vector(n, rng), B = random_vector(n, rng), w = random_vector(n, rng);
     VecX X = join<double>(A, B);
     HVSplit<double> hv = hv_dec(g, p.q, p.v, X);
@@ -65,14 +66,37 @@ Result check_hv_dec(const Context& ctx) {
     upd(max_abs(connector(g, p.q, p.v, hv.hor)));             // K kills Hor
     upd(max_abs(connector(g, p.q, p.v, vertical_lift(w)) - w));
 
+    // Independent route: the Levi-Civita connector from the Koszul formula
+    // with ∂μ by central differences of the metric's values (no AD, no
+    // christoffel()): K(A, B) = B + Γ̃(v, A), hor = (A, −Γ̃(v, A)),
+    // ver = (0, B + Γ̃(v, A)).  Residuals are divided by the amplification of
+    // an error in ∂μ (koszul_amplification), so that they are errors of ∂μ.
+    double change = 0;
+    const VecX Gfd = geo::koszul_fd_contract(g, p.q, p.v, A, kFdStep, change);
+    const double amp = geo::koszul_amplification(mu_q, p.v, A);
+    fd_change.add(change);
+    mu_scale.add(max_abs(mu_q));
+    const VecX K_lib = connector(g, p.q, p.v, X), K_fd = B + Gfd;
+    fd_res.add(max_of({max_abs(K_lib - K_fd), max_abs(VecX(VecX(hv.hor.tail(n)) + Gfd)),
+                       max_abs(VecX(VecX(hv.ver.tail(n)) - K_fd))}) /
+               amp);
+    // Plausible mistakes the route rejects: the sign of Γ flipped in K, and
+    // the Christoffel symbols of the first kind (μ⁻¹ not applied).
+    const VecX Gamma_lib = K_lib - B;
+    miss_flip.add(max_abs(VecX(B - Gamma_lib - K_fd)) / amp);
+    miss_first.add(max_abs(VecX(B + mu_q * Gamma_lib - K_fd)) / amp);
+
     // Parallel transport along c(t) = q + tA' + ½t²Z by the ODE horiz_cond,
     // against the flow of the horizontal part of hv_dec applied to
     // (ċ(t), arbitrary vertical junk) — which must not depend on the junk.
     VecX A1 = 0.5 * A, Z = 0.5 * random_vector(n, rng), J1 = random_vector(n, rng),
          J2 = random_vector(n, rng);
     VecX q0 = p.q;
-    auto curve = [q0, A1, Z](const auto& t) {
+    long curve_calls = 0, flow_calls = 0;
+    long* cc = &curve_calls;
+    auto curve = [q0, A1, Z, cc](const auto& t) {
       using S = std::decay_t<decltype(t)>;
+      ++*cc;
       Vec<S> c(q0.size());
       for (int k = 0; k < q0.size(); ++k) c(k) = q0(k) + t * A1(k) + 0.5 * t * t * Z(k);
       return c;
@@ -81,7 +105,9 @@ Result check_hv_dec(const Context& ctx) {
     V0.col(0) = p.v;
     V0.col(1) = w;
     MatX V1 = parallel_transport(g, curve, 0.0, 1.0, V0, opt);
+    const long pt_calls = curve_calls;
     auto flow = [&](double t, const VecX& x) {
+      ++flow_calls;
       VecX qq = x.head(n), vv = x.segment(n, n), ww = x.segment(2 * n, n);
       VecX cd = curve_velocity(curve, t);
       VecX h1 = hv_dec(g, qq, vv, join<double>(cd, std::sin(3 * t) * J1)).hor;
@@ -93,10 +119,17 @@ Result check_hv_dec(const Context& ctx) {
     VecX x0(3 * n);
     x0 << p.q, p.v, w;
     VecX x1 = integrate_ode(flow, x0, 0.0, 1.0, opt);
+    // Each right-hand side of horiz_cond (parallel_transport) evaluates the
+    // curve twice (c(t) and its velocity by AD), and RKF78 evaluates 13
+    // stages per attempted step: (calls/2)/13 counts the attempted steps,
+    // an upper bound of the accepted ones; the flow's evaluations are
+    // counted directly.
+    steps.add((0.5 * static_cast<double>(pt_calls) + static_cast<double>(flow_calls)) /
+              geo::kRkf78Stages);
     const double s1 = 1.0 + max_abs(V1);
-    ode_flow_q.add(max_abs(x1.head(n) - curve(1.0)) / s1);
-    ode_pt.add(max_abs(x1.segment(n, n) - V1.col(0)) / s1);
-    ode_pt.add(max_abs(x1.segment(2 * n, n) - V1.col(1)) / s1);
+    ode_flow_q.add(max_abs(VecX(x1.head(n) - curve(1.0))) / s1);
+    ode_pt.add(max_abs(VecX(x1.segment(n, n) - V1.col(0))) / s1);
+    ode_pt.add(max_abs(VecX(x1.segment(2 * n, n) - V1.col(1))) / s1);
     // Metric compatibility along the transport: μ(v, w) is conserved.
     MatX mu0 = g(p.q), mu1 = g(curve(1.0));
     const VecX v1 = V1.col(0), w1 = V1.col(1);
@@ -104,23 +137,51 @@ Result check_hv_dec(const Context& ctx) {
     metric_pres.add(std::abs(v1.dot(mu1 * w1) - p.v.dot(mu0 * w)) / ip_sc);
     metric_pres.add(std::abs(v1.dot(mu1 * v1) - p.v.dot(mu0 * p.v)) / ip_sc);
   }
-  std::vector<geo::SubCheck> subs = {
-      {"projector/kernel identities", alg, kAlgTol},
-      {"flow of hv_dec hor part vs ODE parallel transport (v, w)", ode_pt, ode_tol},
-      {"base curve of that flow", ode_flow_q, ode_tol},
-      {"mu(v,w) conserved by ODE transport", metric_pres, ode_tol},
-      {"cond(mu) within the bound the tolerance assumes", kmax, geo::kCondBound, true}};
-  return geo::combine(
-      subs,
-      fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6 (max cond {:.3g}); "
-                  "P_hor^2=P_hor, P_ver^2=P_ver, P_hor+P_ver=1, Ver=ker Ttau, K(hor)=0, "
-                  "K(vl w)=w; then v, w transported along a quadratic curve over [0,1] by "
-                  "horiz_cond (RKF78, abs=rel=1e-12) vs the flow of the hv_dec horizontal part "
-                  "with t-dependent vertical junk added.",
-                  N, ctx.seed, kmax.value()),
-      "Tolerances: algebraic = n^3 kappa eps with n<=6, kappa<=20 (1e-12, relative to "
-      "1+max|P|); ODE = 100 x requested tolerance (safety factor 100 for the global error "
-      "of <= ~50 controlled steps) + 1e-12 rounding.");
+  // Tolerances.  Projector/kernel identities: entries of products of
+  // matrices with at most 2n ≤ 12 terms, each rounded once, relative to the
+  // scale 1 + max|P|: rounding(n³ = 216) is a generous count of the
+  // operations.  Finite differences: the error of ∂μ is at most the
+  // measured truncation (∂μ(h) vs ∂μ(2h), the largest over the samples)
+  // plus rounding |μ|ε/h, i.e. finite_difference(2, h, D, |μ|) with D h² =
+  // that truncation.  ODE: two controlled RKF78 solves (per-step tolerance
+  // 1e-12 relative to 1 + |x|) whose errors add at most linearly over the
+  // counted steps (an upper bound, the largest over the samples).
+  const tol::Tol t_alg = tol::rounding(216.0);
+  const double D = double(fd_change) / (kFdStep * kFdStep);
+  const tol::Tol t_fd = tol::finite_difference(2, kFdStep, D, mu_scale);
+  const tol::Tol t_ode = tol::ode(opt.abs_tol, steps);
+  Checks c;
+  c.evidence("hv_dec and K vs the Koszul formula by finite differences of mu",
+             Method::finite_differences, fd_res, t_fd,
+             "K(A,B), the vertical and horizontal parts of hv_dec against B + Gamma~(v,A) with "
+             "Gamma^k_ij = 1/2 mu^kl (d_i mu_jl + d_j mu_il - d_l mu_ij), d mu by central "
+             "differences (h = 1e-4) of the metric's values; residual divided by the amplification "
+             "1.5 |mu^-1| n^2 |v| |A| (an error of d mu)");
+  c.evidence("flow of hv_dec hor part vs ODE parallel transport (v, w)", Method::ode, ode_pt, t_ode,
+             "the library's horiz_cond ODE (parallel_transport) against integrate_ode of the "
+             "horizontal part of hv_dec(c', junk): the slot and sign of Gamma in hv_dec; both use "
+             "christoffel(), whose values the finite-difference sub-check tests");
+  c.evidence("base curve of that flow", Method::closed_form, ode_flow_q, t_ode,
+             "the base curve of the flow against c(1) in closed form");
+  c.evidence("mu(v,w) conserved by ODE transport", Method::ode, metric_pres, t_ode,
+             "metric compatibility of the connection whose transport the library integrates");
+  c.consistency("projector/kernel identities", alg, t_alg,
+                "P_hor^2 = P_hor, P_ver^2 = P_ver, P_hor + P_ver = I, Ver = ker T tau, K(hor) = 0, "
+                "K(vl w) = w: all built from the same Gamma~ (P_ver = [[0,0],[Gamma~, I]], P_hor = "
+                "[[I,0],[-Gamma~,0]]), so they hold by construction");
+  c.power("sign-flipped K rejected", miss_flip, t_fd,
+          "min over the points of |B - Gamma~(v,A) - K_fd| (normalised) must exceed the "
+          "finite-difference tolerance");
+  c.power("first-kind Christoffel symbols (mu^-1 not applied) rejected", miss_first, t_fd,
+          "min over the points of |B + mu Gamma~(v,A) - K_fd| (normalised)");
+  c.info("conditioning", fmt::format("max cond(mu) {:.3g}; max measured truncation of d mu {:.3g}; "
+                                     "at most {:.3g} RKF78 steps per sample (counted)",
+                                     kmax.value(), fd_change.value(), steps.value()));
+  return c.result(fmt::format(
+      "{} seeded points (seed {}), RandomMetric in dims 2..6; v, w transported along a quadratic "
+      "curve over [0,1] by horiz_cond (RKF78, abs = rel = 1e-12) vs the flow of the hv_dec "
+      "horizontal part with t-dependent vertical junk added.",
+      N, ctx.seed));
 }
 
 // ------------------------------------------------------ prop_Omega_formula
@@ -166,19 +227,28 @@ Result check_omega(const Context& ctx) {
                                     VecX(VecX::Unit(2 * n, b)));
     r_basis.add(max_abs(We - W) / sc);
   }
-  std::vector<geo::SubCheck> subs = {
-      {"Omega_expression(X,Y) vs riemannian_omega", r_expr, kAlgTol},
-      {"Omega_expression on basis vs riemannian_omega matrix", r_basis, kAlgTol},
-      {"formula (A,B,C,D) vs riemannian_omega", r_formula, kAlgTol},
-      {"riemannian_omega vs -d(theta) by AD", r_dtheta, kAlgTol},
-      {"cond(mu) within the bound the tolerance assumes", kmax, geo::kCondBound, true}};
-  return geo::combine(
-      subs,
-      fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6 (max cond {:.3g}), "
-                  "random X, Y in T(TQ); Omega = -d theta, wedge and d without 1/2.",
-                  N, ctx.seed, kmax.value()),
-      "Tolerance n^3 kappa eps (n<=6, kappa<=20) = 1e-12 relative to "
-      "(1+max|Omega|)(1+|X|)(1+|Y|).");
+  // Tolerances.  Omega_expression goes through the connector, i.e. the
+  // Christoffel symbols (a solve with μ of measured condition κ):
+  // algebraic(n = 6, κ_max).  −dθ by AD and the literal formula are sums of
+  // at most 2n² = 72 products of the entries, no solve: rounding(72).  All
+  // relative to the scales in the detail.
+  const tol::Tol t_conn = tol::algebraic(geo::kMaxDim, kmax);
+  const tol::Tol t_sum = tol::rounding(2.0 * geo::kMaxDim * geo::kMaxDim);
+  Checks c;
+  c.evidence("Omega_expression(X,Y) vs riemannian_omega", Method::other_formula, r_expr, t_conn,
+             "mu(T tau X, KY) - mu(T tau Y, KX) through the connector (Christoffel symbols) against "
+             "the coordinate matrix built from d mu; relative to (1+max|Omega|)(1+|X|)(1+|Y|)");
+  c.evidence("Omega_expression on basis vs riemannian_omega matrix", Method::other_formula, r_basis,
+             t_conn, "the same two routes on all coordinate basis pairs; relative to 1+max|Omega|");
+  c.evidence("riemannian_omega vs -d(theta) by AD", Method::other_formula, r_dtheta, t_sum,
+             "exterior derivative of the Liouville form theta = mu_ij qdot^j dq^i by AD; relative "
+             "to 1+max|Omega|");
+  c.consistency("formula (A,B,C,D) vs riemannian_omega", r_formula, t_sum,
+                "the check writes out the same coordinate formula that riemannian_omega codes");
+  c.info("conditioning", fmt::format("max cond(mu) {:.3g}", kmax.value()));
+  return c.result(fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, random X, Y "
+                              "in T(TQ); Omega = -d theta, wedge and d without 1/2.",
+                              N, ctx.seed));
 }
 
 // ------------------------------------------------------------ sigma_volume
@@ -215,25 +285,35 @@ Result check_sigma_volume(const Context& ctx) {
   // Orientation: Ω^m/m! must be a positive multiple of the σ-volume in the
   // symplectic ordering; a sign error shows as pf/det μ = −1.
   const double orient = std::abs(min_of({0.0, min_pf}));
-  std::vector<geo::SubCheck> subs = {
-      {"sqrt det sigma vs Pf(Omega) in symplectic ordering (rel. / (2n cond sigma))", r_sd_pf,
-       16 * kEps},
-      {"Pf(Omega) vs det mu (rel. / (2n cond sigma))", r_pf_det, 16 * kEps},
-      {"orientation: negative Pf/det mu", orient, 16 * kEps}};
-  return geo::combine(
-      subs,
-      fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0, I); "
-                  "sigma built from T tau and K (sasaki_metric), Omega^m/m! coefficient on "
-                  "dq1^dv1^...^dqm^dvm = Pfaffian of Omega in that ordering. The statement "
-                  "holds, but the paper's proof is wrong in coordinates: it uses "
-                  "sigma(dq^i, dqdot^j) = 0 and sigma(dq^i, dq^j) = mu_ij, whereas the "
-                  "off-diagonal block is mu Gamma~ (max |entry| {:.3g} here) and the qq block "
-                  "is mu + Gamma~^T mu Gamma~ (max deviation from mu {:.3g}); "
-                  "det sigma = det(mu)^2 still holds because sigma = T^T diag(mu, mu) T with "
-                  "T = [[I, 0], [Gamma~, I]] unimodular.",
-                  N, ctx.seed, max_offdiag.value(), max_qq_dev.value()),
-      "Tolerance 16 eps on the relative error divided by 2n cond(sigma) (LU determinant and "
-      "Parlett-Reid Pfaffian backward error).");
+  // Tolerance: the relative error of an LU determinant / Parlett–Reid
+  // Pfaffian of a 2n×2n matrix is ≲ 2n·κ(σ)·ε; residuals are divided by
+  // 2n·κ(σ) of their own sample, so the bound is rounding of one
+  // operation (safety 10 for the constant of the bound).
+  const tol::Tol t_det = tol::rounding(1.0);
+  Checks c;
+  c.evidence("sqrt det sigma vs Pf(Omega) in symplectic ordering", Method::other_formula, r_sd_pf,
+             t_det,
+             "det of the Sasaki matrix (built from T tau and K) by LU against the Pfaffian of Omega "
+             "(built from d mu); relative error divided by 2n cond(sigma)");
+  c.evidence("Pf(Omega) vs det mu", Method::other_formula, r_pf_det, t_det,
+             "Pfaffian by skew elimination against the LU determinant of mu; relative error divided "
+             "by 2n cond(sigma)");
+  c.evidence("orientation: negative Pf/det mu", Method::other_formula, orient, t_det,
+             "Pf/det mu must be +1: a sign error of the ordering shows as -1");
+  c.info("proof in coordinates",
+         fmt::format("off-diagonal block mu Gamma~ max |entry| {:.3g}, qq block minus mu max {:.3g}",
+                     max_offdiag.value(), max_qq_dev.value()));
+  return c.result(fmt::format(
+      "{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0, I); "
+      "sigma built from T tau and K (sasaki_metric), Omega^m/m! coefficient on "
+      "dq1^dv1^...^dqm^dvm = Pfaffian of Omega in that ordering. The statement "
+      "holds, but the paper's proof is wrong in coordinates: it uses "
+      "sigma(dq^i, dqdot^j) = 0 and sigma(dq^i, dq^j) = mu_ij, whereas the "
+      "off-diagonal block is mu Gamma~ (max |entry| {:.3g} here) and the qq block "
+      "is mu + Gamma~^T mu Gamma~ (max deviation from mu {:.3g}); "
+      "det sigma = det(mu)^2 still holds because sigma = T^T diag(mu, mu) T with "
+      "T = [[I, 0], [Gamma~, I]] unimodular.",
+      N, ctx.seed, max_offdiag.value(), max_qq_dev.value()));
 }
 
 }  // namespace

@@ -4,11 +4,15 @@
 
 #include <algorithm>
 #include <random>
+#include <vector>
 
 #include "eigen_reduce.hpp"
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
+#include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify::geo {
 
@@ -42,48 +46,52 @@ inline double cond(const MatX& mu) {
   return max_coeff(es.eigenvalues()) / min_coeff(es.eigenvalues());
 }
 
-/// The algebraic tolerances assume κ(μ) ≤ kCondBound (n³κε ≤ 1e-12); each
-/// claim reports the largest κ met as a sub-check against this bound.
-inline constexpr double kCondBound = 20.0;
-
 /// Max-abs scale of a matrix plus one (so that residuals are relative for
 /// large entries and absolute for small ones).
 inline double scale_of(const MatX& A) { return 1.0 + max_abs(A); }
 
-}  // namespace nhdiff::verify::geo
-
-namespace nhdiff::verify::geo {
-
-/// One sub-check of a claim: its worst residual and its tolerance.
-struct SubCheck {
-  std::string name;
-  double residual = 0.0;
-  double tol = 0.0;
-  /// A guard (e.g. "κ(μ) within the bound the tolerance assumes") is listed
-  /// but reported only when violated.
-  bool guard = false;
-};
-
-/// Combine sub-checks: the reported residual/tolerance is that of the
-/// sub-check closest to (or furthest beyond) its tolerance; the detail lists
-/// them all.
-inline Result combine(const std::vector<SubCheck>& subs, const std::string& head,
-                      const std::string& tail) {
-  std::string d = head + " Sub-checks (residual / tolerance):";
-  size_t worst = 0;
-  double wr = -1.0;
-  for (size_t i = 0; i < subs.size(); ++i) {
-    const double ratio = subs[i].residual / subs[i].tol;
-    d += fmt::format(" [{}] {:.3g} / {:.3g};", subs[i].name, subs[i].residual, subs[i].tol);
-    // Guards compete only when violated (ratio > 1 or NaN).
-    const double eff = subs[i].guard && ratio <= 1.0 ? -0.5 : ratio;
-    if (!(eff <= wr)) {
-      wr = eff;
-      worst = i;
-    }
+/// Christoffel symbols of the second kind contracted with two vectors,
+/// Γ̃(v, a)^k = Γ^k_ij v^i a^j, from the Koszul formula
+/// Γ^k_ij = ½ μ^{kl}(∂_i μ_jl + ∂_j μ_il − ∂_l μ_ij) with ∂μ by central
+/// differences of the metric's values (step h): a route independent of the
+/// library's christoffel() (automatic differentiation).  `dmu_change`
+/// receives max |∂μ(h) − ∂μ(2h)| / 3, the measured truncation error of the
+/// h-differences (central differences: error ≈ c h², so D_h − D_2h ≈ −3c h²).
+template <class M>
+VecX koszul_fd_contract(const M& g, const VecX& q, const VecX& v, const VecX& a, double h,
+                        double& dmu_change) {
+  const int n = static_cast<int>(q.size());
+  std::vector<MatX> d(n);
+  dmu_change = 0;
+  for (int l = 0; l < n; ++l) {
+    const VecX e = VecX::Unit(n, l);
+    const MatX d1 = (g(VecX(q + h * e)) - g(VecX(q - h * e))) / (2 * h);
+    const MatX d2 = (g(VecX(q + 2 * h * e)) - g(VecX(q - 2 * h * e))) / (4 * h);
+    d[l] = d1;
+    dmu_change = max_of({dmu_change, max_abs(d1 - d2) / 3.0});
   }
-  d += fmt::format(" Reported: [{}]. ", subs[worst].name) + tail;
-  return identity_result(subs[worst].residual, subs[worst].tol, d);
+  MatX dv = MatX::Zero(n, n), da = MatX::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    dv += v(i) * d[i];
+    da += a(i) * d[i];
+  }
+  VecX c = dv * a + da * v;
+  for (int l = 0; l < n; ++l) c(l) -= v.dot(d[l] * a);
+  return 0.5 * g(q).ldlt().solve(c);
 }
+
+/// Amplification of an error δ in the entries of ∂μ into Γ̃(v, a) by the
+/// Koszul formula: ½ · 3 terms · ‖μ⁻¹‖_∞ · n² |v|_∞ |a|_∞.
+inline double koszul_amplification(const MatX& mu, const VecX& v, const VecX& a) {
+  const MatX mi = mu.inverse();
+  const int n = static_cast<int>(mu.rows());
+  return 1.5 * max_coeff(mi.cwiseAbs().rowwise().sum()) * n * n * max_abs(v) * max_abs(a);
+}
+
+/// The checks' RKF78 runs (abs = rel tolerance per step) and the factor that
+/// turns counted right-hand-side evaluations into an upper bound of the
+/// accepted steps (RKF78 evaluates 13 stages per attempted step).
+inline constexpr double kOdeStepTol = 1e-12;
+inline constexpr double kRkf78Stages = 13.0;
 
 }  // namespace nhdiff::verify::geo
