@@ -18,9 +18,8 @@ Result check_hor_om(const Context& ctx) {
   auto rng = ctx.rng();
   const int N = geo::n_points(ctx);
   OdeOptions opt;
-  opt.abs_tol = 1e-12;
-  opt.rel_tol = 1e-12;
-  const double ode_tol = 100 * opt.abs_tol + 1e-12;
+  opt.abs_tol = geo::kOdeStepTol;
+  opt.rel_tol = geo::kOdeStepTol;
   auto r_flow = Extremum::max("parallel frame flow residual");
   auto r_defect = Extremum::max("frame defect after the flow");
   auto r_omega_h = Extremum::max("omega on horizontal vectors");
@@ -30,6 +29,7 @@ Result check_hor_om(const Context& ctx) {
   auto r_eq_hl = Extremum::max("equivariance residual of hl");
   auto power = Extremum::min("defect rate of the flipped-sign lift", 1e300);
   auto kmu = Extremum::max("cond(mu)");
+  auto steps = Extremum::max("RKF78 steps (upper bound) of one sample's two solves");
   for (int it = 0; it < N; ++it) {
     const int n = geo::sample_dim(it);
     RandomMetric g = RandomMetric::sample(n, rng);
@@ -84,44 +84,70 @@ Result check_hor_om(const Context& ctx) {
     // ODE (parallel_transport, column by column) and compare with the flow
     // of the vector field (q, e) ↦ hl_(q,e)(ċ(t)) of e:hor-om-coord.
     VecX A = 0.5 * random_vector(n, rng), Z = 0.5 * random_vector(n, rng);
-    auto curve = [q, A, Z](const auto& t) {
+    long curve_calls = 0, flow_calls = 0;
+    long* cc = &curve_calls;
+    auto curve = [q, A, Z, cc](const auto& t) {
       using S = std::decay_t<decltype(t)>;
+      ++*cc;
       Vec<S> c(q.size());
       for (int k = 0; k < q.size(); ++k) c(k) = q(k) + t * A(k) + 0.5 * t * t * Z(k);
       return c;
     };
     MatX E1 = parallel_transport(g, curve, 0.0, 1.0, e, opt);
+    const long pt_calls = curve_calls;
     auto flow = [&](double t, const VecX& y) {
+      ++flow_calls;
       Frame<double> f = frame_split(y);
       return frame_horizontal_lift(g, f.q, f.e, curve_velocity(curve, t));
     };
     VecX y1 = integrate_ode(flow, x, 0.0, 1.0, opt);
+    // Each right-hand side of the transport ODE evaluates the curve twice
+    // (c(t) and its velocity by AD), RKF78 13 stages per attempted step:
+    // (calls/2)/13 attempted steps bound the accepted ones; the flow's
+    // evaluations are counted directly.
+    steps.add((0.5 * static_cast<double>(pt_calls) + static_cast<double>(flow_calls)) /
+              geo::kRkf78Stages);
     VecX ref = frame_join<double>(curve(1.0), E1);
     const double s1 = 1.0 + max_abs(ref);
     r_flow.add(max_abs(y1 - ref) / s1);
     r_defect.add(frame_defect(g, y1));
     (void)D;
   }
-  const double tol_alg = 1e-12;  // n³κε, n ≤ 6, κ(μ) ≤ 20, frames O(1)
-  std::vector<geo::SubCheck> subs = {
-      {"omega(hl(w)) = 0 and omega(L_i) = 0", r_omega_h, tol_alg},
-      {"omega(0, eA) = A for A in so(d)", r_omega_v, tol_alg},
-      {"L_i tangent to F: d(e'mu e)(L_i) = 0", r_tangent, tol_alg},
-      {"T R_G L(x) = L(xG) G^T", r_eq_L, tol_alg},
-      {"T R_G hl_x(w) = hl_xG(w)", r_eq_hl, tol_alg},
-      {"flow of e:hor-om-coord lift vs ODE parallel frame", r_flow, ode_tol},
-      {"frame defect |e'mu e - I| after the flow", r_defect, ode_tol},
-      {"cond(mu) within the bound the algebraic tolerance assumes", kmu, geo::kCondBound, true},
-      {"power: lift with flipped Gamma sign leaves F (1/smallest defect rate)", 1.0 / power, 1.0 / (1e3 * tol_alg)}};
-  return geo::combine(
-      subs,
+  // Tolerances.  The lift, L, and ω go through the Christoffel symbols
+  // (a solve with μ of measured condition κ, n ≤ 6): algebraic(6, κ_max),
+  // relative to 1 + max|L|.  ODE: two controlled RKF78 solves (per-step
+  // tolerance 1e-12 relative to 1 + |x|), errors adding at most linearly
+  // over the counted steps (upper bound, largest over the samples).
+  const tol::Tol t_alg = tol::algebraic(geo::kMaxDim, kmu);
+  const tol::Tol t_ode = tol::ode(opt.abs_tol, steps);
+  Checks c;
+  c.evidence("flow of e:hor-om-coord lift vs ODE parallel frame", Method::ode, r_flow, t_ode,
+             "frames transported column by column by the library's parallel_transport ODE against "
+             "integrate_ode of (q, e) -> hl_(q,e)(c'(t)); relative to 1 + max|reference|");
+  c.evidence("frame defect |e'mu e - I| after the flow", Method::ode, r_defect, t_ode,
+             "the flow of the lift keeps frames mu-orthonormal (metric compatibility)");
+  c.evidence("L_i tangent to F: d(e'mu e)(L_i) = 0", Method::other_formula, r_tangent, t_alg,
+             "Jacobian of the Gram map (q, e) -> e'mu(q)e by AD of the metric, applied to the L_i "
+             "built from the Christoffel symbols");
+  c.consistency("omega(hl(w)) = 0 and omega(L_i) = 0", r_omega_h, t_alg,
+                "connection form and lift are built from the same Gamma: holds by construction");
+  c.consistency("omega(0, eA) = A for A in so(d)", r_omega_v, t_alg,
+                "omega of a vertical vector is e^-1 times its e-part: by construction");
+  c.consistency("T R_G L(x) = L(xG) G^T", r_eq_L, t_alg,
+                "the lift is linear in e, so right translation commutes with it by construction "
+                "(T R_G by AD of the action)");
+  c.consistency("T R_G hl_x(w) = hl_xG(w)", r_eq_hl, t_alg, "as above");
+  c.power("lift with flipped Gamma sign leaves F", power, t_alg,
+          "smallest defect rate |d(e'mu e)(L_flipped)| over the points must exceed the tangency "
+          "tolerance");
+  c.info("conditioning", fmt::format("max cond(mu) {:.3g}; at most {:.3g} RKF78 steps per sample "
+                                     "(counted)", kmu.value(), steps.value()));
+  return c.result(
       fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, random mu-orthonormal "
                   "frames (both orientations), Haar-random G in O(d), T R_G by AD; parallel "
                   "frames along quadratic curves over [0,1] by RKF78 (abs=rel=1e-12). Power: the lift "
                   "with the sign of Gamma flipped has d(e'mu e)(L) >= {:.3g} at every point.",
-                  N, ctx.seed, power.value()),
-      "Tolerances: algebraic 1e-12 = n^3 kappa eps (n<=6, kappa<=20); ODE 100 x requested "
-      "tolerance (safety factor 100 for the global error) + 1e-12 rounding.");
+                  N, ctx.seed, power.value()));
 }
 
 }  // namespace

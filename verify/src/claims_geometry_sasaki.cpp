@@ -12,7 +12,9 @@
 namespace nhdiff::verify {
 namespace {
 using namespace nhdiff::geometry;
-using geo::kEps;
+// Finite-difference step of the Koszul route (a parameter, not a
+// tolerance): truncation ~|∂³μ| h²/6 ≈ 1e-9, rounding |μ|ε/h ≈ 2e-12.
+constexpr double kFdStep = 1e-4;
 
 Result check_sasaki(const Context& ctx) {
   auto rng = ctx.rng();
@@ -28,7 +30,11 @@ Result check_sasaki(const Context& ctx) {
   auto r_vv = Extremum::max("nabla vv residual");
   auto min_off = Extremum::min("max-entry of the off-diagonal block", 1e300);
   auto kmax = Extremum::max("cond(sigma)");
-  auto power = Extremum::max("sign-flipped Kowalski residual");
+  auto power = Extremum::min("sign-flipped Kowalski residual");
+  auto fd_res = Extremum::max("sigma-complement of Ver vs Koszul lift (normalised)");
+  auto fd_change = Extremum::max("measured truncation of the mu differences");
+  auto mu_scale = Extremum::max("max |mu|");
+  auto fd_miss = Extremum::min("sign-flipped off-diagonal block vs Koszul lift (normalised)");
   auto kmu = Extremum::max("cond(mu)");
   for (int it = 0; it < N; ++it) {
     const int n = geo::sample_dim(it);
@@ -65,6 +71,19 @@ Result check_sasaki(const Context& ctx) {
     r_ii.add(std::abs(hA.dot(sig * vz)) / s3);
     r_ii.add(std::abs(vw.dot(sig * hC)) / s3);
     r_iii.add(std::abs(vw.dot(sig * vz) - w.dot(mu * z)) / s3);
+    // Independent route for Hor ⊥σ Ver: the σ-orthogonal complement of
+    // Ver = {(0, z)} solved from σ's blocks, (A, B) with σ_vq A + σ_vv B = 0,
+    // against the horizontal lift (A, −Γ̃(v, A)) whose Γ̃ comes from the
+    // Koszul formula with ∂μ by central differences (no AD, no christoffel()).
+    double change = 0;
+    const VecX Gfd = geo::koszul_fd_contract(g, q, v, A, kFdStep, change);
+    const double amp = geo::koszul_amplification(mu, v, A);
+    fd_change.add(change);
+    mu_scale.add(max_abs(mu));
+    const MatX svv = sig.bottomRightCorner(n, n), svq = sig.bottomLeftCorner(n, n);
+    const VecX Bsig = -svv.ldlt().solve(VecX(svq * A));
+    fd_res.add(max_abs(VecX(Bsig + Gfd)) / amp);
+    fd_miss.add(max_abs(VecX(-Bsig + Gfd)) / amp);
 
     // Kowalski's formulas at u = (q, v), vector fields X, Y on Q.
     RandomVectorField Xf = RandomVectorField::sample(n, rng), Yf = RandomVectorField::sample(n, rng);
@@ -109,37 +128,56 @@ Result check_sasaki(const Context& ctx) {
     Eigen::SelfAdjointEigenSolver<MatX> es(sig, Eigen::EigenvaluesOnly);
     kmax.add(max_coeff(es.eigenvalues()) / min_coeff(es.eigenvalues()));
   }
-  // Tolerances.  Algebraic parts: n³κ(μ)ε ≤ 1e-12 (n ≤ 6, κ(μ) ≤ 20).
-  // Kowalski: Christoffel symbols of the 2n-dimensional σ use σ⁻¹ and ∂σ,
-  // which contains ∂Γ (second derivatives of μ by nested AD); each entry is
-  // a sum of (2n)³ ≤ 1728 products, so rounding ≤ (2n)³·κ(σ)·ε relative to
-  // the scale; with the largest κ(σ) met (printed) this gives the bound.
-  const double tol_alg = 1e-12;
-  const double tol_kow = 1728.0 * kmax * kEps;
-  std::vector<geo::SubCheck> subs = {
-      {"sasaki_metric vs explicit blocks [[mu+G~'muG~, G~'mu],[muG~, mu]]", r_block, tol_alg},
-      {"sigma(X,Y) vs mu(TtauX,TtauY)+mu(KX,KY)", r_def, tol_alg},
-      {"(i) Ttau isometry on Hor", r_i, tol_alg},
-      {"(ii) Hor perp Ver", r_ii, tol_alg},
-      {"(iii) vl isometry", r_iii, tol_alg},
-      {"nabla_{X^h}Y^h = (nabla_X Y)^h - 1/2 (R(X,Y)v)^v", r_hh, tol_kow},
-      {"nabla_{X^h}Y^v = (nabla_X Y)^v + 1/2 (R(v,Y)X)^h", r_hv, tol_kow},
-      {"nabla_{X^v}Y^h = 1/2 (R(v,X)Y)^h", r_vh, tol_kow},
-      {"nabla_{X^v}Y^v = 0", r_vv, tol_kow},
-      {"cond(mu) within the bound the algebraic tolerance assumes", kmu, geo::kCondBound, true},
-      {"power: sign-flipped curvature terms must be rejected (1/residual)", 1.0 / power, 1.0 / (1e3 * tol_kow)}};
-  return geo::combine(
-      subs,
+  // Tolerances.  Algebraic parts (σ and the lifts through the Christoffel
+  // symbols, a solve with μ of measured condition κ(μ), n ≤ 6):
+  // algebraic(6, κ(μ)_max).  Kowalski: the Christoffel symbols of the
+  // 2n-dimensional σ solve with σ (measured κ(σ)) and use ∂σ, which contains
+  // ∂Γ (nested AD): algebraic(2n = 12, κ(σ)_max), relative to
+  // 1 + max|entries|.  Finite differences: the error of ∂μ is at most the
+  // measured truncation (∂μ(h) vs ∂μ(2h)) plus rounding |μ|ε/h; residuals
+  // are divided by the Koszul amplification, and the σ-block solve adds
+  // n³κ(μ)ε, far below.
+  const tol::Tol t_alg = tol::algebraic(geo::kMaxDim, kmu);
+  const tol::Tol t_kow = tol::algebraic(2 * geo::kMaxDim, kmax);
+  const tol::Tol t_fd = tol::finite_difference(2, kFdStep, double(fd_change) / (kFdStep * kFdStep),
+                                               mu_scale);
+  Checks c;
+  c.evidence("Hor perp_sigma Ver: sigma-complement of Ver vs Koszul lift by finite differences",
+             Method::finite_differences, fd_res, t_fd,
+             "B solving sigma_vq A + sigma_vv B = 0 against -Gamma~(v,A) from the Koszul formula "
+             "with d mu by central differences (h = 1e-4); residual divided by 1.5 |mu^-1| n^2 |v| "
+             "|A| (an error of d mu)");
+  c.evidence("nabla_{X^h}Y^h = (nabla_X Y)^h - 1/2 (R(X,Y)v)^v", Method::other_formula, r_hh, t_kow,
+             "Levi-Civita of sigma by christoffel() of SasakiMetric (AD of sigma) against Kowalski's "
+             "formula from the base connection and curvature");
+  c.evidence("nabla_{X^h}Y^v = (nabla_X Y)^v + 1/2 (R(v,Y)X)^h", Method::other_formula, r_hv, t_kow);
+  c.evidence("nabla_{X^v}Y^h = 1/2 (R(v,X)Y)^h", Method::other_formula, r_vh, t_kow);
+  c.evidence("nabla_{X^v}Y^v = 0", Method::other_formula, r_vv, t_kow);
+  c.consistency("sasaki_metric vs explicit blocks [[mu+G~'muG~, G~'mu],[muG~, mu]]", r_block, t_alg,
+                "T'muT + K'muK with K = [Gamma~ | I] expanded by hand: the same product");
+  c.consistency("sigma(X,Y) vs mu(TtauX,TtauY)+mu(KX,KY)", r_def, t_alg,
+                "sasaki_metric is built from connector_matrix, the matrix of connector()");
+  c.consistency("(i) Ttau isometry on Hor", r_i, t_alg,
+                "K(hl A) = 0 and T tau hl A = A by construction of hl and K from the same Gamma~");
+  c.consistency("(ii) Hor perp Ver", r_ii, t_alg, "K(hl A) = 0 by construction");
+  c.consistency("(iii) vl isometry", r_iii, t_alg, "K(vl w) = w and T tau vl w = 0 by construction");
+  c.power("sign-flipped curvature terms rejected", power, t_kow,
+          "smallest Kowalski residual over the points with the signs of the curvature terms of "
+          "nabla_{X^h}Y^h and nabla_{X^v}Y^h flipped");
+  c.power("sign-flipped off-diagonal block rejected", fd_miss, t_fd,
+          "sigma with Gamma~ -> -Gamma~ in K: the complement of Ver would be (A, +Gamma~ A)");
+  c.info("conditioning", fmt::format("max cond(mu) {:.3g}, max cond(sigma) {:.3g}, smallest max-entry "
+                                     "of mu Gamma~ {:.3g}",
+                                     kmu.value(), kmax.value(), min_off.value()));
+  return c.result(
       fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0,I), random "
                   "non-constant vector fields X, Y; Levi-Civita of sigma = christoffel() "
                   "applied to SasakiMetric<M>; R(X,Y) = [nabla_X, nabla_Y] - nabla_[X,Y]. "
                   "Off-diagonal block mu Gamma~ is non-zero at every point (smallest max-entry "
                   "{:.3g}): sigma is not block-diagonal in (q, qdot). max cond(sigma) {:.3g}. Power: "
-                  "with the signs of the curvature terms flipped the Kowalski residual is "
-                  "{:.3g}, far above tolerance.",
-                  N, ctx.seed, min_off.value(), kmax.value(), power.value()),
-      "Tolerances: algebraic 1e-12 = n^3 kappa(mu) eps; Kowalski (2n)^3 kappa(sigma) eps with "
-      "the largest kappa(sigma) met, relative to 1 + max|entries|.");
+                  "with the signs of the curvature terms flipped the smallest Kowalski residual is "
+                  "{:.3g}.",
+                  N, ctx.seed, min_off.value(), kmax.value(), power.value()));
 }
 
 }  // namespace
