@@ -100,7 +100,7 @@ EnsembleOptions frame_options(std::uint64_t seed, long paths, int n_fine, double
 /// Bias budget of a weak-order-1 scheme measured on coupled runs at h and
 /// 2h: the bias at h is ≈ (estimate at 2h) − (estimate at h); budget =
 /// |Δ| + 3 se(Δ).
-double bias_budget(const EnsembleResult& r, int c) { return std::abs(r.mean(0, c)) + 3.0 * r.stderr_(0, c); }
+double bias_budget(const EnsembleResult& r, int c) { return coupled_bias(r.mean(0, c), r.stderr_(0, c)); }
 
 /// Mean z_t and z_t² of one sphere System (the alternatives), by run_ensemble.
 EnsembleResult sphere_moments(const stochastic::System& sys, const std::string& scheme, bool raw,
@@ -128,7 +128,7 @@ EnsembleResult hyperbolic_mean(const stochastic::System& sys, const std::string&
 }
 
 Result check_SL(const Context& ctx) {
-  std::vector<Sub> subs;
+  Checks c;
   std::mt19937_64 rng(ctx.seed);
 
   // ---------------------------------------------------------- (1) identity
@@ -136,11 +136,13 @@ Result check_SL(const Context& ctx) {
     const int reps = 60;  // per dimension, n = 2 and 3: 120 random points
     auto worst = Extremum::max("generator identity residual");
     auto ito_gap_min = Extremum::min("Itô reading gap", 1e300);
+    auto kappa = Extremum::max("cond(mu)");
     int count = 0;
     for (int n : {2, 3}) {
       for (int r = 0; r < reps; ++r) {
         auto g = geometry::RandomMetric::sample(n, rng);
         VecX q = geometry::random_point(n, rng);
+        kappa.add(spd_cond(g(q)));
         MatX e = geometry::random_frame(g, q, rng);
         auto f = RandomFunction::sample(n, rng);
         VecX x = geometry::frame_join<double>(q, e);
@@ -161,18 +163,20 @@ Result check_SL(const Context& ctx) {
         ++count;
       }
     }
-    // Both sides are exact derivatives (AD) evaluated in double; they differ
-    // by rounding of O(10³) flops on O(1) numbers through a metric inverse of
-    // condition ≤ ~20: a few 1e-14 relative.  Tolerance 1e-11 relative.
-    subs.push_back(identity_sub(
-        "generator identity", worst, 1e-11,
-        std::to_string(count) +
-            " random (metric, point, frame, test function) with n = 2, 3; max |½ΣL_iL_i(f∘ρ) − ½Δf| / "
-            "(1 + |½Δf| + ½max|Hess f|) = " + fmt_num(worst) +
-            " (rounding; tolerance 1e-11 relative = ~5e4 ulp)"));
-    subs.push_back(power_sub("power (generator: Itô reading)", ito_gap_min, 0.0, 1e-11, 100.0,
-                             "min over the sampled points of |½Σ e_iᵀ Hess f e_i − ½Δf| (relative): the Itô "
-                             "reading ½μ^{ij}∂_ij f drops the first-order part"));
+    // Both sides are exact derivatives (AD) evaluated in double through a
+    // metric inverse (Christoffel symbols, Laplace–Beltrami): they differ by
+    // rounding of a solve of size n ≤ 3 with the measured condition κ(μ):
+    // algebraic(3, κ_max), relative to the scale below.
+    const tol::Tol t_gen = tol::algebraic(3, kappa);
+    c.evidence("generator identity", Method::other_formula, worst, t_gen,
+               std::to_string(count) +
+                   " random (metric, point, frame, test function) with n = 2, 3; ½ΣL_iL_i(f∘ρ) by nested AD "
+                   "through canonical_horizontal_field against ½Δf by laplace_beltrami; max |difference| / "
+                   "(1 + |½Δf| + ½max|Hess f|)");
+    // The Itô reading must miss by two decades more than the tolerance.
+    c.power("generator: Itô reading rejected", ito_gap_min, 100.0 * t_gen.value,
+            "min over the sampled points of |½Σ e_iᵀ Hess f e_i − ½Δf| (relative): the Itô reading "
+            "½μ^{ij}∂_ij f drops the first-order part; threshold 100 x the identity's tolerance");
   }
 
   // ---------------------------------------------------------- (2) S²
@@ -181,7 +185,7 @@ Result check_SL(const Context& ctx) {
   const long paths = ctx.quick ? 20000 : 200000;
   const int n_fine = 40;
   const double t = 0.5, z0 = 0.5;
-  const double k = 4.0;
+  const double k = kK;
   const auto heun = stochastic::make_scheme("euler-heun");
   {
     const stochastic::System sys = stochastic::sphere_frame_system();
@@ -211,10 +215,11 @@ Result check_SL(const Context& ctx) {
                          "same Brownian path for the bias budget |Δ|+3se(Δ); " +
                          fmt_num(run.mean(0, 6)) + " chart switches per path; " + std::to_string(lost) +
                          " paths lost";
-    subs.push_back(stat_sub("S2 E z_t", lost == 0 ? run.mean(0, 0) : std::nan(""), ez, run.stderr_(0, 0), k, b1,
-                            common + "; at 2h: " + fmt_num(run.mean(0, 4), 6)));
-    subs.push_back(stat_sub("S2 E z_t^2", run.mean(0, 1), ez2, run.stderr_(0, 1), k, b2,
-                            "same paths; at 2h: " + fmt_num(run.mean(0, 5), 6)));
+    c.guard("S2 no path lost", lost == 0, std::to_string(lost) + " paths lost (the sphere System never stops one)");
+    c.evidence_stat("S2 E z_t", Method::monte_carlo, lost == 0 ? run.mean(0, 0) : std::nan(""), ez,
+                    run.stderr_(0, 0), k, b1, common + "; at 2h: " + fmt_num(run.mean(0, 4), 6));
+    c.evidence_stat("S2 E z_t^2", Method::monte_carlo, run.mean(0, 1), ez2, run.stderr_(0, 1), k, b2,
+                    "same paths; at 2h: " + fmt_num(run.mean(0, 5), 6));
     const double tol1 = k * run.stderr_(0, 0) + b1;
     const double tol2 = k * run.stderr_(0, 1) + b2;
     // The alternatives: the same System's library variants, same seed (the
@@ -223,20 +228,20 @@ Result check_SL(const Context& ctx) {
     flipped.connection = FrameConnection::flipped;
     flipped.reorthonormalize = false;
     auto fl = sphere_moments(stochastic::sphere_frame_system(flipped), "euler-heun", false, x0, o);
-    subs.push_back(power_sub("power S2 sign-flipped connection E z_t^2", fl.mean(0, 1), ez2, tol2, 3.0,
-                             "Heun with +Γ̃(e_i)e in place of −Γ̃(e_i)e (frames leave F), same noise"));
+    power_alt(c, "S2 sign-flipped connection E z_t^2", fl.mean(0, 1), ez2, tol2, kPowerFactor,
+                             "Heun with +Γ̃(e_i)e in place of −Γ̃(e_i)e (frames leave F), same noise");
     FrameSystemOptions plain;
     plain.reorthonormalize = false;
     auto ito = sphere_moments(stochastic::sphere_frame_system(plain), "euler-maruyama", true, x0, o);
-    subs.push_back(power_sub("info S2 Itô reading E z_t^2", ito.mean(0, 1), ez2, tol2, 3.0,
-                             "Euler–Maruyama (Itô reading), no re-orthonormalisation, same noise"));
+    info_alt(c, "S2 Itô reading E z_t^2", ito.mean(0, 1), ez2, tol2,
+             "Euler–Maruyama (Itô reading), no re-orthonormalisation, same noise");
     FrameSystemOptions nocon;
     nocon.connection = FrameConnection::none;
     auto nc = sphere_moments(stochastic::sphere_frame_system(nocon), "euler-heun", false, x0, o);
-    subs.push_back(power_sub("info S2 no connection E z_t", nc.mean(0, 0), ez, tol1, 3.0,
+    info_alt(c, "S2 no connection E z_t", nc.mean(0, 0), ez, tol1,
                              "connection term dropped but frames re-orthonormalised, same noise. Expected NOT to be "
                              "rejected: in 2-d conformal charts μ^{jk}Γ^i_jk = 0, so the base process of any "
-                             "re-orthonormalised frame process with frame-independent Itô drift has generator ½Δ"));
+                             "re-orthonormalised frame process with frame-independent Itô drift has generator ½Δ");
   }
 
   // ---------------------------------------------------------- (3) H²
@@ -260,28 +265,28 @@ Result check_SL(const Context& ctx) {
     const long stopped = paths - static_cast<long>(run.survivors[0]);
     const SurvivalBias drop = survival_bias(stopped, paths, run.mean(0, 3) + k * run.stderr_(0, 3), k);
     const double b = bias_budget(run, 1) + drop.bound;
-    subs.push_back(stat_sub(
-        "H2 E cosh d(o,X_t)", run.mean(0, 0), expect, run.stderr_(0, 0), k, b,
+    c.evidence_stat(
+        "H2 E cosh d(o,X_t)", Method::monte_carlo, run.mean(0, 0), expect, run.stderr_(0, 0), k, b,
         std::to_string(paths) + " paths, " + std::to_string(n_fine) + " Euler–Heun steps to t = " + fmt_num(t) +
             " in the half-plane from (0.3, 1.5), o = (0, 1), stochastic::hyperbolic_frame_system on "
             "run_coupled_ensemble (coarsen-2 member for the bias |Δ|+3se(Δ)); " + std::to_string(stopped) +
             " paths stopped; " + drop.text() + " with E f² ≤ survivors' mean of cosh² d + 4 se; at 2h: " +
-            fmt_num(run.mean(0, 2), 6)));
+            fmt_num(run.mean(0, 2), 6));
     const double tol = k * run.stderr_(0, 0) + b;
     FrameSystemOptions plain;
     plain.reorthonormalize = false;
     auto ito = hyperbolic_mean(stochastic::hyperbolic_frame_system(plain), "euler-maruyama", true, x0, o_pt, o);
-    subs.push_back(power_sub("power H2 Itô reading", ito.mean(0, 0), expect, tol, 3.0,
-                             "Euler–Maruyama (Itô reading), no re-orthonormalisation, same noise"));
+    power_alt(c, "H2 Itô reading", ito.mean(0, 0), expect, tol, kPowerFactor,
+              "Euler–Maruyama (Itô reading), no re-orthonormalisation, same noise");
     FrameSystemOptions flipped;
     flipped.connection = FrameConnection::flipped;
     flipped.reorthonormalize = false;
     auto fl = hyperbolic_mean(stochastic::hyperbolic_frame_system(flipped), "euler-heun", false, x0, o_pt, o);
-    subs.push_back(power_sub("power H2 sign-flipped connection", fl.mean(0, 0), expect, tol, 3.0,
-                             "Heun with +Γ̃(e_i)e, same noise"));
+    power_alt(c, "H2 sign-flipped connection", fl.mean(0, 0), expect, tol, kPowerFactor,
+              "Heun with +Γ̃(e_i)e, same noise");
   }
-  return combine(subs, std::string(ctx.quick ? "quick" : "full") + " mode, seed " +
-                           std::to_string(ctx.seed) + "; k-sigma rule k = 4 plus measured bias budget");
+  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+                  "; k-sigma rule k = 4 (tol::kSigma) plus measured bias budget");
 }
 
 }  // namespace

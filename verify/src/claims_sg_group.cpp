@@ -48,6 +48,7 @@ struct GroupIdentityStats {
   Extremum min_auto = Extremum::min("max_i |nabla_u_i u_i|, smallest", 1e300);
   Extremum max_auto = Extremum::max("max_i |nabla_u_i u_i|");
   Extremum principal_auto = Extremum::max("|nabla_u_i u_i| in a principal basis");
+  Extremum kappa = Extremum::max("cond(mu)");
   int count = 0;
 };
 
@@ -63,6 +64,7 @@ GroupIdentityStats group_identities(const geometry::lie::MatrixGroup& grp, Chart
     MatX O = geometry::random_orthogonal(k, rng);
     MatX C = G.orthonormal_basis(O);
     VecX q = geometry::random_point(k, rng, qradius);
+    st.kappa.add(spd_cond(G(q)));
     VecX a = geometry::random_vector(k, rng), w = geometry::random_vector(k, rng);
     auto f = [&](const auto& p) {
       using std::sin;
@@ -109,37 +111,39 @@ GroupIdentityStats group_identities(const geometry::lie::MatrixGroup& grp, Chart
 }
 
 Result check_motG(const Context& ctx) {
-  std::vector<Sub> subs;
+  Checks c;
   std::mt19937_64 rng(ctx.seed);
   const int reps = 50;
   auto so3 = group_identities(stochastic::so3_matrix_group(), stochastic::SO3ExpChart{}, reps, 1.2, rng);
   auto aff = group_identities(stochastic::affine_matrix_group(), stochastic::AffineChart{}, reps, 1.0, rng);
-  // Exact AD derivatives in double through a matrix exponential / inverse:
-  // rounding of O(10⁴) flops on O(1) numbers, condition of μ ≤ ~50.
-  const double tol = 1e-10;
-  subs.push_back(identity_sub(
-      "SO(3) generator", so3.gen, tol,
-      std::to_string(so3.count) + " random non-bi-invariant left-invariant metrics, orthonormal bases, points "
-      "(rotation-vector chart) and test functions: max |½Σu_iu_i f − ½Δf − ½Vf| relative = " + fmt_num(so3.gen) +
-      "; V = modular vector, |V| = " + fmt_num(so3.max_V) + " (unimodular: Brownian motion)"));
-  subs.push_back(identity_sub("SO(3) Σ∇u_iu_i = V", so3.nabla, tol,
-                              "Levi-Civita covariant derivative by AD vs V: " + fmt_num(so3.nabla)));
-  subs.push_back(identity_sub(
-      "ax+b generator", aff.gen, tol,
-      std::to_string(aff.count) + " random left-invariant metrics on ax+b (chart a = e^s): max residual " +
-          fmt_num(aff.gen) + "; |V| up to " + fmt_num(aff.max_V) + " ≠ 0 (not unimodular: extra drift ½V)"));
-  subs.push_back(identity_sub("ax+b Σ∇u_iu_i = V", aff.nabla, tol, fmt_num(aff.nabla)));
-  subs.push_back(power_sub("power ax+b drift", aff.max_V, 0.0, tol, 1e6,
-                           "the non-unimodular group's drift ½Σ∇u_iu_i is far from 0"));
+  // Exact AD derivatives in double through a matrix exponential and the
+  // metric inverse: rounding of a solve of size 3 with the measured
+  // condition κ(μ) (largest over both groups): algebraic(3, κ_max).
+  const tol::Tol tol = tol::algebraic(3, max_of({so3.kappa, aff.kappa}));
+  // Power tests of the identities: the wrong statement must miss by six
+  // decades more than the rounding tolerance (it is O(0.1..1), not rounding).
+  const double power_thr = 1e6 * tol.value;
+  c.evidence("SO(3) generator", Method::other_formula, so3.gen, tol,
+             std::to_string(so3.count) + " random non-bi-invariant left-invariant metrics, orthonormal bases, points "
+             "(rotation-vector chart) and test functions: ½Σu_iu_i f by nested AD of the left fields against "
+             "½Δf (laplace_beltrami) + ½Vf (modular vector from tr ad), relative; |V| = " + fmt_num(so3.max_V) +
+             " (unimodular: Brownian motion)");
+  c.evidence("SO(3) Σ∇u_iu_i = V", Method::other_formula, so3.nabla, tol,
+             "Levi-Civita covariant derivative by AD of the metric vs the modular vector from tr ad");
+  c.evidence("ax+b generator", Method::other_formula, aff.gen, tol,
+             std::to_string(aff.count) + " random left-invariant metrics on ax+b (chart a = e^s); |V| up to " +
+                 fmt_num(aff.max_V) + " ≠ 0 (not unimodular: extra drift ½V)");
+  c.evidence("ax+b Σ∇u_iu_i = V", Method::other_formula, aff.nabla, tol);
+  c.power("ax+b drift ½Σ∇u_iu_i = 0 rejected", aff.max_V, power_thr,
+          "the non-unimodular group's drift ½Σ∇u_iu_i is far from 0: |V| = " + fmt_num(aff.max_V));
   // What the paper's wording gets right: individual u_i are NOT geodesic
   // for a generic orthonormal basis; only the sum vanishes.
-  subs.push_back(power_sub(
-      "power SO(3) u_i not auto-parallel", so3.min_auto, 0.0, tol, 1e6,
-      "min over samples of max_i |∇_{u_i}u_i|_μ for a random orthonormal basis = " + fmt_num(so3.min_auto) +
-          " (max " + fmt_num(so3.max_auto) + "), while for the principal-axes basis it is " +
-          fmt_num(so3.principal_auto) + ": 'u_i auto-parallel' holds only for eigenbases of the inertia"));
-  subs.push_back(identity_sub("SO(3) principal basis auto-parallel", so3.principal_auto, tol,
-                              "max |∇_{u_i}u_i| for the principal-axes basis"));
+  c.power("SO(3) 'u_i auto-parallel' rejected", so3.min_auto, power_thr,
+          "min over samples of max_i |∇_{u_i}u_i|_μ for a random orthonormal basis = " + fmt_num(so3.min_auto) +
+              " (max " + fmt_num(so3.max_auto) + "), while for the principal-axes basis it is " +
+              fmt_num(so3.principal_auto) + ": 'u_i auto-parallel' holds only for eigenbases of the inertia");
+  c.evidence("SO(3) principal basis auto-parallel", Method::closed_form, so3.principal_auto, tol,
+             "max |∇_{u_i}u_i| for the principal-axes basis, which is 0 in closed form (⟨u_i,[u_i,Z]⟩ = 0)");
 
   // ---------- simulation on ax+b: Hamiltonian (group) construction vs
   // Eells–Elworthy–Malliavin Brownian motion of the same metric.
@@ -194,8 +198,8 @@ Result check_motG(const Context& ctx) {
     const long lost = paths - static_cast<long>(r.survivors[0]);
     const double grp_mean = lost == 0 ? r.mean(0, 0) : std::nan(""), grp_se = r.stderr_(0, 0);
     const double bm_mean = r.mean(0, 1), bm_se = r.stderr_(0, 1);
-    const double k = 4.0;
-    const double bias = std::abs(r.mean(0, 3)) + 3 * r.stderr_(0, 3);
+    const double k = kK;
+    const double bias = coupled_bias(r.mean(0, 3), r.stderr_(0, 3));
     const double exp_group = q0(0) + t * gen_group, exp_bm = q0(0) + t * gen_bm;
     std::string common = std::to_string(paths) + " paths to t = " + fmt_num(t) + ", seed " +
                          std::to_string(ctx.seed ^ 0xAFF) + "; ½Σu_iu_i s = " + fmt_num(gen_group) +
@@ -203,13 +207,14 @@ Result check_motG(const Context& ctx) {
                          "frame_bundle_system (euler-heun) on one run_coupled_ensemble; " +
                          std::to_string(lost) + " paths lost (none can stop; any would fail this check)";
     // Lie–Euler moves s by exactly Σ c_i^1 ΔW^i: no discretisation bias.
-    subs.push_back(stat_sub("ax+b group construction E s_t", grp_mean, exp_group, grp_se, k, 0.0,
-                            common + "; Lie–Euler on the group (exact for s)"));
+    c.guard("ax+b no path lost", lost == 0, std::to_string(lost) + " paths lost (both charts are global)");
+    c.evidence_stat("ax+b group construction E s_t", Method::monte_carlo, grp_mean, exp_group, grp_se, k, 0.0,
+                    common + "; Lie–Euler on the group (exact for s: no bias budget)");
     const double tolg = k * grp_se;
-    subs.push_back(stat_sub("ax+b Brownian motion (frame bundle) E s_t", bm_mean, exp_bm, bm_se, k, bias,
-                            std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(r.mean(0, 2), 6)));
-    subs.push_back(power_sub("power ax+b group ≠ Brownian motion", grp_mean, exp_bm, tolg, 3.0,
-                             "the group construction's mean vs the Brownian-motion prediction (drift ½V)"));
+    c.evidence_stat("ax+b Brownian motion (frame bundle) E s_t", Method::monte_carlo, bm_mean, exp_bm, bm_se, k,
+                    bias, std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(r.mean(0, 2), 6));
+    power_alt(c, "ax+b group ≠ Brownian motion", grp_mean, exp_bm, tolg, kPowerFactor,
+              "the group construction's mean vs the Brownian-motion prediction (drift ½V)");
   }
   // ---------- simulation on SO(3) with a non-bi-invariant metric: group
   // construction and frame-bundle Brownian motion (rotation-vector chart)
@@ -274,10 +279,15 @@ Result check_motG(const Context& ctx) {
     };
     const auto rb_run = stochastic::run_coupled_ensemble({{bm_sys, *heun, f0}, {bm_sys, *heun, f0, 2}}, bobs, 18, o);
     const long stopped = paths - static_cast<long>(rb_run.survivors[0]);
-    const SurvivalBias drop = survival_bias(stopped, paths, 1.0, 4.0);
-    const double k = 4.0;
-    // worst entries
-    Sub worst_g, worst_b;
+    const double k = kK;
+    const SurvivalBias drop = survival_bias(stopped, paths, 1.0, k);
+    // The worst entry of each estimate (largest residual/tolerance; a
+    // non-finite ratio is the worst) becomes its sub-check.
+    struct Entry {
+      double est = 0, expected = 0, se = 0, bias = 0;
+      double tol() const { return kK * se + bias; }
+    };
+    Entry worst_g, worst_b;
     auto rg = Extremum::max("residual/tolerance of E R_t (group construction)", -1);
     auto rb = Extremum::max("residual/tolerance of E R_t (frame-bundle BM)", -1);
     auto tol_g = Extremum::max("tolerance of E R_t (group construction)");
@@ -286,18 +296,16 @@ Result check_motG(const Context& ctx) {
       const double ex = ER(i % 3, i / 3);
       // both schemes are weak order 1: bias budgets from their own runs at h vs 2h
       // the frame-bundle estimate also carries the dropped-path budget
-      const double bias = std::abs(rb_run.mean(0, 9 + i)) + 3 * rb_run.stderr_(0, 9 + i) + drop.bound;
-      const double biasg = std::abs(rg_run.mean(0, 9 + i)) + 3 * rg_run.stderr_(0, 9 + i);
+      const double bias = coupled_bias(rb_run.mean(0, 9 + i), rb_run.stderr_(0, 9 + i)) + drop.bound;
+      const double biasg = coupled_bias(rg_run.mean(0, 9 + i), rg_run.stderr_(0, 9 + i));
       const double gmean = grp_lost == 0 ? rg_run.mean(0, i) : std::nan("");
-      Sub sg = stat_sub("SO(3) group construction E R_t", gmean, ex, rg_run.stderr_(0, i), k, biasg, "");
-      Sub sb = stat_sub("SO(3) frame-bundle Brownian motion E R_t", rb_run.mean(0, i), ex, rb_run.stderr_(0, i),
-                        k, bias, "");
-      // The worst entry is kept; a non-finite ratio is the worst.
-      rg.add(sg.residual / sg.tolerance, i);
+      const Entry sg{gmean, ex, rg_run.stderr_(0, i), biasg};
+      const Entry sb{rb_run.mean(0, i), ex, rb_run.stderr_(0, i), bias};
+      rg.add(std::abs(sg.est - sg.expected) / sg.tol(), i);
       if (rg.where() == i) worst_g = sg;
-      rb.add(sb.residual / sb.tolerance, i);
+      rb.add(std::abs(sb.est - sb.expected) / sb.tol(), i);
       if (rb.where() == i) worst_b = sb;
-      tol_g.add(sg.tolerance);
+      tol_g.add(sg.tol());
       ito_miss.add(std::abs(rg_run.mean(0, 18 + i) - ex));
     }
     const std::string d = std::to_string(paths) + " paths, " + std::to_string(n_fine) + " steps to t = " +
@@ -309,18 +317,21 @@ Result check_motG(const Context& ctx) {
                           " paths reached |q| > 2.8 (edge of the rotation-vector chart) and were stopped, " + drop.text() +
                           " with E f² ≤ 1 (|R_ij| ≤ 1) added to the frame-bundle budget; worst of 9 entries, "
                           "bias budgets from the coupled members at h vs 2h";
-    worst_g.text = d + worst_g.text;
-    subs.push_back(worst_g);
-    subs.push_back(worst_b);
-    subs.push_back(power_sub("power SO(3) Itô reading", ito_miss, 0.0, tol_g, 3.0,
-                             "Euler–Maruyama in the embedding, R ← R(I + Σĉ_iΔW^i): E R_t stays R_0"));
+    c.guard("SO(3) group construction: no path lost", grp_lost == 0,
+            std::to_string(grp_lost) + " lost (the group construction cannot stop)");
+    c.evidence_stat("SO(3) group construction E R_t", Method::monte_carlo, worst_g.est, worst_g.expected, worst_g.se,
+                    k, worst_g.bias, d);
+    c.evidence_stat("SO(3) frame-bundle Brownian motion E R_t", Method::monte_carlo, worst_b.est, worst_b.expected,
+                    worst_b.se, k, worst_b.bias, "worst of 9 entries, same paths");
+    power_alt(c, "SO(3) Itô reading", ito_miss, 0.0, tol_g, kPowerFactor,
+              "Euler–Maruyama in the embedding, R ← R(I + Σĉ_iΔW^i): E R_t stays R_0; largest miss over the 9 "
+              "entries against the largest tolerance of the group construction");
   }
-  return combine(subs,
-                 std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
                      ". Verdict corrected: the Brownian-motion conclusion holds for unimodular G, but the "
                      "printed reason 'u_i is auto-parallel' is false for a generic orthonormal basis; the "
                      "correct reason is Σ_i∇_{u_i}u_i = V = 0 (tr ad = 0)",
-                 true);
+                  true);
 }
 
 }  // namespace

@@ -122,7 +122,7 @@ Result check_re(const Context& ctx) {
   for (int l = 0; l < L; ++l)
     table += " h=1/" + std::to_string(levels[l]) + ": RMS|R−gK| " + fmt_num(d[l], 3) + ", RMS|R−R_ref| " +
              fmt_num(e[l], 3) + ", RMS|R−Kg| " + fmt_num(w[l], 3) + ";";
-  std::vector<Sub> subs;
+  Checks c;
   std::string head = std::to_string(paths) + " paths, t = 1, seed " + std::to_string(ctx.seed) +
                      ", the same Brownian path (W, B) summed onto grids h = 1/16..1/256, reference h = 1/2048."
                      " Both integrations are Heun/Lie–exp schemes of strong order ½ (non-commutative noise)." +
@@ -146,20 +146,27 @@ Result check_re(const Context& ctx) {
   // ≈ 80× the residual.)
   auto cmax = Extremum::max("d_l/h_l on the coarse levels");
   for (int l = 0; l + 1 < L; ++l) cmax.add(d[l] * levels[l] / t);
-  const double predicted = double(cmax) * t / levels[L - 1];
-  subs.push_back(identity_sub("agreement at h = 1/256", d[L - 1], 2.0 * predicted,
-                              "RMS|R − g·K| ≤ 2·C_max·h with C_max = max d_l/h_l = " + fmt_num(double(cmax), 3) +
-                                  " on h = 1/16..1/128 (first-order prediction " + fmt_num(predicted, 3) +
-                                  "; the strong error of one integration is " + fmt_num(e[L - 1], 3) + ")"));
+  const double h_L = t / levels[L - 1];
+  const double predicted = double(cmax) * h_L;
+  // The discretisation prediction C_max h (order 1) with the safety factor 2
+  // argued above.
+  const tol::Tol t_re = tol::discretisation(cmax, h_L, 1.0, 2.0);
+  c.evidence("agreement at h = 1/256", Method::other_formula, d[L - 1], t_re,
+             "RMS|R − g·K|: the full system on Q against the reconstruction g·x^h (horizontal path, then the "
+             "vertical equation), on the same increments; C_max = max d_l/h_l = " + fmt_num(double(cmax), 3) +
+                 " on h = 1/16..1/128 (first-order prediction " + fmt_num(predicted, 3) +
+                 "; the strong error of one integration is " + fmt_num(e[L - 1], 3) + ")");
   // (2) the difference converges at first order, the premise of (1): fitted
-  // order ≥ 0.85 (1 with the pre-asymptotic allowance 0.15 of the orders study);
-  subs.push_back(identity_sub("order of R − gK", 0.85, sd,
-                              "fitted slope " + fmt_num(sd) + " (strong error slope of R: " + fmt_num(se_) +
-                                  "); must be ≥ 0.85 (first order)"));
+  // order ≥ 0.85 (1 with the pre-asymptotic allowance 0.15 of the orders study).
+  constexpr double kMinOrder = 0.85;
+  c.guard("order of R − gK", sd >= kMinOrder,
+          "fitted slope " + fmt_num(sd) + " (strong error slope of R: " + fmt_num(se_) +
+              "); must be ≥ 0.85 (first order): the premise of the tolerance C_max h");
   // (3) power: the wrong order K·g does not converge.
-  subs.push_back(power_sub("power wrong order x^h·g", w[L - 1], 0.0, d[L - 1], 10.0,
-                           "RMS|R − K·g| at h = 1/256 (slope " + fmt_num(sw) + ") stays O(1)"));
-  return combine(subs, head +
+  c.power("wrong order x^h·g rejected", w[L - 1], 10.0 * t_re.value,
+          "RMS|R − K·g| at h = 1/256 (slope " + fmt_num(sw) + ") stays O(1); threshold 10 x the agreement "
+          "tolerance");
+  return c.result(head +
                            " e:g^w is read as δg = T_eR_g(A v_0 δt + Σ A v_α δB^α); the printed display omits "
                            "the differentials δt, δB^α and writes x^w_t for w_t (typographical).");
 }
@@ -265,36 +272,47 @@ Result check_mean_re(const Context& ctx) {
   // The headline: the entry with the largest |E g − c| / tolerance, the
   // estimate at the half grid (h/2) against the ODE at h/2; the bias budget
   // is the measured change of (MC − ODE) from h to h/2 plus 3 se.
-  const double k = 4.0;
-  std::vector<Sub> subs;
+  const double k = kK;
+  Checks c;
   auto worst = Extremum::max("residual/tolerance of a matrix entry", -1);
-  Sub headline;
+  int worst_i = 0;
   auto max_se = Extremum::max("tolerance of a matrix entry");
+  std::vector<int> failing;
   for (int i = 0; i < 9; ++i) {
     const double est = mc1[i].mean, exp_ = ode2(i % 3, i / 3);
-    const double bias = std::abs(dif[i].mean) + 3 * dif[i].se();
-    Sub s = stat_sub("entry (" + std::to_string(i % 3) + "," + std::to_string(i / 3) + ")", est, exp_,
-                     mc1[i].se(), k, bias, "");
-    max_se.add(s.tolerance);
+    const double bias = coupled_bias(dif[i].mean, dif[i].se());
+    const double tol_i = k * mc1[i].se() + bias;
+    max_se.add(tol_i);
+    const double res = std::abs(est - exp_);
     // The worst entry is the headline; a non-finite ratio is the worst.
-    worst.add(s.residual / s.tolerance, i);
-    if (worst.where() == i) headline = s;
-    if (!s.ok) subs.push_back(s);
+    worst.add(res / tol_i, i);
+    if (worst.where() == i) worst_i = i;
+    if (!(res <= tol_i)) failing.push_back(i);
   }
-  headline.name = "worst matrix entry of E[g_t given x^h] vs c(t)";
-  subs.insert(subs.begin(), headline);
+  auto entry = [&](int i, const std::string& name) {
+    c.evidence_stat(name, Method::monte_carlo, mc1[i].mean, ode2(i % 3, i / 3), mc1[i].se(), k,
+                    coupled_bias(dif[i].mean, dif[i].se()),
+                    "entry (" + std::to_string(i % 3) + "," + std::to_string(i / 3) + ")");
+  };
+  c.guard("no path lost", lost == 0, std::to_string(lost) + " paths lost (the vertical system cannot stop)");
+  entry(worst_i, "worst matrix entry of E[g_t given x^h] vs c(t)");
+  for (int i : failing)
+    if (i != worst_i) entry(i, "entry (" + std::to_string(i % 3) + "," + std::to_string(i / 3) + ")");
   const double defect = (ode.transpose() * ode - Mat3::Identity()).norm();
-  subs.push_back(power_sub("power (property) c(t) leaves SO(3)", defect, 0.0, 1e-12, 1e6,
-                           "‖cᵀc − I‖_F = " + fmt_num(defect) + ", det c = " + fmt_num(ode.determinant()) +
-                               ": the mean lives in GL(3), not in SO(3)"));
+  // Had c stayed in SO(3), ‖cᵀc − I‖ would be rounding of 50 products of
+  // 3×3 matrix exponentials (27 operations each): rounding(50·27).
+  c.power("c(t) stays in SO(3) rejected", defect, tol::rounding(50.0 * 27.0),
+          "‖cᵀc − I‖_F = " + fmt_num(defect) + ", det c = " + fmt_num(ode.determinant()) +
+              ": the mean lives in GL(3), not in SO(3)");
   auto maxdiff = [&](const Mat3& m) {
     auto r = Extremum::max("miss of a wrong mean");
     for (int i = 0; i < 9; ++i) r.add(std::abs(mc1[i].mean - m(i % 3, i / 3)));
     return r.value();
   };
-  subs.push_back(power_sub("power Itô reading c' = c b", maxdiff(ode_ito), 0.0, max_se, 3.0,
-                           "dropping ½Σa_α² (the mean of the Itô equation with the same coefficients)"));
-  subs.push_back(power_sub("power sign-flipped c' = c(b − ½Σa²)", maxdiff(ode_flip), 0.0, max_se, 3.0, ""));
+  power_alt(c, "Itô reading c' = c b", maxdiff(ode_ito), 0.0, max_se, kPowerFactor,
+            "dropping ½Σa_α² (the mean of the Itô equation with the same coefficients); largest miss over the "
+            "entries against the largest entry tolerance");
+  power_alt(c, "sign-flipped c' = c(b − ½Σa²)", maxdiff(ode_flip), 0.0, max_se, kPowerFactor, "");
   std::string head = std::string(ctx.quick ? "quick" : "full") + " mode: one horizontal path frozen (" +
                      std::to_string(n) + " Heun steps, t = 1, seed " + std::to_string(ctx.seed ^ 0x4E) + "), " +
                      std::to_string(paths) + " Monte Carlo paths over the vertical noise B only (seed " +
@@ -305,8 +323,7 @@ Result check_mean_re(const Context& ctx) {
                      "the ODE c' = c(b + ½Σa_α²) (derived from the Itô form of δg = g(b dt + a_α δB^α)) by "
                      "matrix exponentials on the same grids; k = 4 and the bias budget per entry from h vs h/2. "
                      "The printed ODE agrees (with ∇ the flat connection of R^{N²}, ∇_{L_*a}L_*a(e) = a²).";
-  Result r = combine(subs, head);
-  return r;
+  return c.result(head);
 }
 
 }  // namespace

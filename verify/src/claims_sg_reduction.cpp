@@ -31,7 +31,7 @@ struct FlatBM {
 
 // ------------------------------------------------------------ prop:S-equiv
 Result check_S_equiv(const Context& ctx) {
-  std::vector<Sub> subs;
+  Checks c;
   std::mt19937_64 rng(ctx.seed);
   // (1) e:S-equiv for Brownian motion in R^n with O(n) and ρ = id, and for
   // the frame-bundle operator of e:SL with the right O(d)-action (turned
@@ -39,6 +39,7 @@ Result check_S_equiv(const Context& ctx) {
   auto eq_flat = Extremum::max("e:S-equiv residual, flat BM");
   auto eq_frame = Extremum::max("e:S-equiv residual, frame bundle");
   auto eq_frame_wrong = Extremum::min("e:S-equiv residual with trivial rho", 1e300);
+  auto kappa = Extremum::max("cond(mu)");
   for (int r = 0; r < 100; ++r) {
     const int n = 2 + r % 3;
     MatX g = geometry::random_orthogonal(n, rng);
@@ -52,6 +53,7 @@ Result check_S_equiv(const Context& ctx) {
     const int d = 2 + r % 2;
     auto met = geometry::RandomMetric::sample(d, rng);
     VecX q = geometry::random_point(d, rng);
+    kappa.add(spd_cond(met(q)));
     VecX fx = geometry::frame_join<double>(q, geometry::random_frame(met, q, rng));
     MatX G = geometry::random_orthogonal(d, rng);
     auto fields = [&](const VecX& y) {
@@ -69,14 +71,20 @@ Result check_S_equiv(const Context& ctx) {
     // operator in the sense of LO08a) must fail: S is equivariant, not invariant
     eq_frame_wrong.add(stochastic::equivariance_residual(fields, fact, G, MatX::Identity(d, d), fx));
   }
-  // Matrix products of O(1) numbers: rounding ~1e-15; the frame fields go
-  // through Christoffel symbols (condition ≤ ~20): 1e-12.
-  subs.push_back(identity_sub("e:S-equiv flat BM, O(n)", eq_flat, 1e-13,
-                              "100 random (g, x), n = 2..4: " + fmt_num(eq_flat)));
-  subs.push_back(identity_sub("e:S-equiv frame bundle, O(d)", eq_frame, 1e-12,
-                              "100 random metrics/frames/G, d = 2, 3: " + fmt_num(eq_frame)));
-  subs.push_back(power_sub("power frame bundle trivial ρ", eq_frame_wrong, 0.0, 1e-12, 1e6,
-                           "min over samples of the e:S-equiv residual with ρ = id (the operator is not invariant)"));
+  // Matrix products of O(1) numbers, n ≤ 4: rounding(n² = 16); the frame
+  // fields go through Christoffel symbols (a solve with the measured κ(μ),
+  // d ≤ 3): algebraic(3, κ_max).
+  const tol::Tol t_flat = tol::rounding(16.0);
+  const tol::Tol t_frame = tol::algebraic(3, kappa);
+  c.consistency("e:S-equiv flat BM, O(n)", eq_flat, t_flat,
+                "100 random (g, x), n = 2..4: constant fields e_i and a linear action, so T g X = ρ(g) X "
+                "holds by construction");
+  c.consistency("e:S-equiv frame bundle, O(d)", eq_frame, t_frame,
+                "100 random metrics/frames/G, d = 2, 3: the canonical fields are linear in e, so right "
+                "translation commutes with them by construction (as in e:L)");
+  c.power("frame bundle with trivial ρ rejected", eq_frame_wrong, 1e6 * t_frame.value,
+          "min over samples of the e:S-equiv residual with ρ = id (the operator is equivariant, not invariant); "
+          "threshold six decades above the rounding tolerance");
 
   // (2) e:A_0 for the radial projection π(x) = |x|: A(π*f)(x) = (A_0 f)(|x|)
   // with A_0 = ½ f'' + (n−1)/(2r) f', and A(π*f) is G-invariant.
@@ -113,13 +121,18 @@ Result check_S_equiv(const Context& ctx) {
     wrong.add(std::abs(lhs - wrong_rhs) / scale + (std::abs(f1) < 1e-3 ? 1e300 : 0.0));
     ++count;
   }
-  subs.push_back(identity_sub("e:A_0 Bessel generator", gen, 1e-12,
-                              std::to_string(count) + " random x ∈ R^n (n = 2..5) and radial test functions: "
-                              "max |A(π*f) − π*(A_0 f)| relative = " + fmt_num(gen) + " (AD, rounding)"));
-  subs.push_back(identity_sub("A preserves invariant functions", inv, 1e-12,
-                              "max |A(π*f)(gx) − A(π*f)(x)| relative = " + fmt_num(inv)));
-  subs.push_back(power_sub("power wrong A_0 drift (n−1)/r", wrong, 0.0, 1e-12, 1e6,
-                           "min relative residual with the doubled drift"));
+  // Both sides exact (AD) in double: A(π*f) sums n ≤ 5 second derivatives
+  // of f(√(x·x)), each a chain of ~20 operations; the closed form A_0 f a
+  // few more: rounding(256) relative to 1 + |A_0 f|.
+  const tol::Tol t_gen = tol::rounding(256.0);
+  c.evidence("e:A_0 Bessel generator", Method::other_formula, gen, t_gen,
+             std::to_string(count) + " random x ∈ R^n (n = 2..5) and radial test functions: A(π*f) by AD of the "
+             "flat generator (generator_apply) against the closed form A_0 f = ½f'' + (n−1)/(2r)f' "
+             "(bessel_generator), relative");
+  c.evidence("A preserves invariant functions", Method::other_formula, inv, t_gen,
+             "max |A(π*f)(gx) − A(π*f)(x)| relative, g random orthogonal");
+  c.power("wrong A_0 drift (n−1)/r rejected", wrong, 1e6 * t_gen.value,
+          "min relative residual with the doubled drift; threshold six decades above the rounding tolerance");
 
   // (3) projected process |x₀ + W_t| (exact sampling) vs the A_0-diffusion
   // (drift-implicit Euler of dR = dB + (n−1)/(2R)dt).
@@ -132,7 +145,9 @@ Result check_S_equiv(const Context& ctx) {
     auto r4 = [](const auto& s) { return s * s * s * s; };
     double rec = std::abs(stochastic::bessel_generator(n, r2, 0.7) - n) +
                  std::abs(stochastic::bessel_generator(n, r4, 0.7) - (2 * n + 4) * 0.49);
-    subs.push_back(identity_sub("A_0 moment recursion", rec, 1e-13, "A_0 r² = n, A_0 r⁴ = (2n+4)r² at r = 0.7 by AD"));
+    // Sum of two AD evaluations of size ≤ 10, each a few operations.
+    c.evidence("A_0 moment recursion", Method::closed_form, rec, tol::rounding(16.0, 10.0),
+               "A_0 r² = n, A_0 r⁴ = (2n+4)r² at r = 0.7 by AD against the closed forms");
     const double m2 = r0 * r0 + n * t;
     const double m4 = std::pow(r0, 4) + (2 * n + 4) * (r0 * r0 * t + n * t * t / 2);
     const long paths = ctx.quick ? 40000 : 400000;
@@ -178,32 +193,34 @@ Result check_S_equiv(const Context& ctx) {
     const stochastic::System flip = stochastic::bessel_system(n, -1.0, true);
     const auto rb = stochastic::run_coupled_ensemble({{bes, *imp, R0}, {bes, *imp, R0, 2}, {flip, *em, R0}}, bobs, 7, o);
     const long lost = paths - static_cast<long>(rb.survivors[0]);
-    const double k = 4.0;
+    const double k = kK;
     std::string common = std::to_string(paths) + " paths, n = 3, r0 = 1, t = 0.5, seed " +
                          std::to_string(ctx.seed ^ 0xBE55);
-    subs.push_back(stat_sub("projected |x0+W_t|: E R^2", ex.mean(0, 0), m2, ex.stderr_(0, 0), k, 0.0,
-                            common + " (exact sampling: flat_brownian_system, one exact step, seed " +
-                                std::to_string(ctx.seed ^ 0xBE56) + ")"));
-    subs.push_back(stat_sub("projected |x0+W_t|: E R^4", ex.mean(0, 1), m4, ex.stderr_(0, 1), k, 0.0, "same samples"));
-    const double bb2 = std::abs(rb.mean(0, 4)) + 3 * rb.stderr_(0, 4), bb4 = std::abs(rb.mean(0, 5)) + 3 * rb.stderr_(0, 5);
+    c.evidence_stat("projected |x0+W_t|: E R^2", Method::monte_carlo, ex.mean(0, 0), m2, ex.stderr_(0, 0), k, 0.0,
+                    common + " (exact sampling: flat_brownian_system, one exact step, seed " +
+                        std::to_string(ctx.seed ^ 0xBE56) + "; no bias)");
+    c.evidence_stat("projected |x0+W_t|: E R^4", Method::monte_carlo, ex.mean(0, 1), m4, ex.stderr_(0, 1), k, 0.0,
+                    "same samples");
+    const double bb2 = coupled_bias(rb.mean(0, 4), rb.stderr_(0, 4)), bb4 = coupled_bias(rb.mean(0, 5), rb.stderr_(0, 5));
     const double b2 = lost == 0 ? rb.mean(0, 0) : std::nan("");
-    subs.push_back(stat_sub("A_0-diffusion E R^2", b2, m2, rb.stderr_(0, 0), k, bb2,
+    c.guard("A_0-diffusion: no path lost", lost == 0, std::to_string(lost) + " paths lost");
+    c.evidence_stat("A_0-diffusion E R^2", Method::monte_carlo, b2, m2, rb.stderr_(0, 0), k, bb2,
                             std::to_string(n_fine) + " drift-implicit Euler steps (h = " + fmt_num(h) +
                                 ") of stochastic::bessel_system on run_coupled_ensemble, bias budget from the "
                                 "coupled coarsen-2 member (" + fmt_num(rb.mean(0, 2), 6) + "); " +
-                                std::to_string(lost) + " paths lost (the implicit step stays > 0, the reflected alternative finite; any loss fails)"));
-    subs.push_back(stat_sub("A_0-diffusion E R^4", rb.mean(0, 1), m4, rb.stderr_(0, 1), k, bb4,
-                            "at 2h " + fmt_num(rb.mean(0, 3), 6)));
-    subs.push_back(power_sub("power sign-flipped Bessel drift E R^2", rb.mean(0, 6), m2, k * rb.stderr_(0, 0) + bb2, 3.0,
-                             "dR = dB − (n−1)/(2R)dt (explicit Euler–Maruyama, reflected at 0), same noise"));
+                                std::to_string(lost) + " paths lost (the implicit step stays > 0, the reflected alternative finite; any loss fails)");
+    c.evidence_stat("A_0-diffusion E R^4", Method::monte_carlo, rb.mean(0, 1), m4, rb.stderr_(0, 1), k, bb4,
+                    "at 2h " + fmt_num(rb.mean(0, 3), 6));
+    power_alt(c, "sign-flipped Bessel drift E R^2", rb.mean(0, 6), m2, k * rb.stderr_(0, 0) + bb2, kPowerFactor,
+              "dR = dB − (n−1)/(2R)dt (explicit Euler–Maruyama, reflected at 0), same noise");
   }
-  return combine(subs, std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
                            "; k = 4 standard errors plus the measured bias budget");
 }
 
 // ----------------------------------------------------- Calogero–Moser
 Result check_calogero(const Context& ctx) {
-  std::vector<Sub> subs;
+  Checks c;
   std::mt19937_64 rng(ctx.seed);
   // (1) e:S-equiv for Brownian motion on Herm(n) under conjugation, ρ = Ad_U
   // in the orthonormal basis (its matrix by AD of the linear map).
@@ -227,8 +244,14 @@ Result check_calogero(const Context& ctx) {
     ortho.add(max_abs(rho.transpose() * rho - MatX::Identity(B.size(), B.size())));
     eq.add(stochastic::equivariance_residual(FlatBM{B.size()}, act, 0, rho, x));
   }
-  subs.push_back(identity_sub("Ad_U orthogonal for the trace form", ortho, 1e-13, fmt_num(ortho)));
-  subs.push_back(identity_sub("e:S-equiv for Ad(U(n))", eq, 1e-13, "30 random U, H, n = 2..4: " + fmt_num(eq)));
+  // ρ by AD of the conjugation (sums of products of O(1) unitary entries,
+  // (n²)² ≤ 256 terms per entry of ρᵀρ): rounding(256).
+  c.evidence("Ad_U orthogonal for the trace form", Method::other_formula, ortho, tol::rounding(256.0),
+             "ρᵀρ = I with ρ the Jacobian (AD) of H ↦ UHU* in the orthonormal basis, U from a QR of a "
+             "random complex matrix");
+  c.consistency("e:S-equiv for Ad(U(n))", eq, tol::rounding(16.0),
+                "30 random U, H, n = 2..4: constant fields and ρ = the action's own Jacobian, so the identity "
+                "holds by construction");
 
   // (2) e:A_0 on symmetric functions: A tr(H^k) = A_0 p_k(λ(H)), k = 2, 3, 4.
   auto gen = Extremum::max("power-sum generator residual");
@@ -271,14 +294,18 @@ Result check_calogero(const Context& ctx) {
   }
   // Eigenvalues from a Hermitian eigensolver carry ~1e-15·|H| error, which
   // 1/(λ_i − λ_j) amplifies by 1/gap (in the scale); AD itself is exact.
-  subs.push_back(identity_sub("e:A_0 on power sums", gen, 1e-11,
-                              std::to_string(count) + " random H (n = 2..4, gaps ≥ 0.05), k = 2, 3, 4: "
-                              "max |A tr(H^k) − A_0 p_k(λ)| / ((1+|A_0p_k|+max|λ|^k)/min(1,gap)) = " +
-                              fmt_num(gen)));
-  subs.push_back(power_sub("power interaction ½ (β = 1 form)", wrong_half, 0.0, 1e-11, 1e3,
-                           "A_0 with Σ_{j≠i} ½/(λ_i − λ_j)"));
-  subs.push_back(power_sub("power sign-flipped interaction", wrong_sign, 0.0, 1e-11, 1e3,
-                           "A_0 with −Σ_{j≠i} 1/(λ_i − λ_j)"));
+  // The eigen-decomposition (size n ≤ 4) has backward error n³ε·|H|; its
+  // amplification 1/gap by the interaction is folded into the residual's
+  // scale, so the bound is algebraic(4, κ = 1).
+  const tol::Tol t_ps = tol::algebraic(4, 1.0);
+  c.evidence("e:A_0 on power sums", Method::other_formula, gen, t_ps,
+             std::to_string(count) + " random H (n = 2..4, gaps ≥ 0.05), k = 2, 3, 4: A tr(H^k) by AD on Herm(n) "
+             "against A_0 p_k(λ) (calogero_generator on the eigenvalues); residual / ((1+|A_0p_k|+max|λ|^k)/"
+             "min(1,gap))");
+  c.power("interaction ½ (β = 1 form) rejected", wrong_half, 1e3 * t_ps.value,
+          "A_0 with Σ_{j≠i} ½/(λ_i − λ_j); threshold three decades above the tolerance");
+  c.power("sign-flipped interaction rejected", wrong_sign, 1e3 * t_ps.value,
+          "A_0 with −Σ_{j≠i} 1/(λ_i − λ_j)");
 
   // (3) simulation, n = 3: exact matrix Brownian motion H_t = H_0 + W_t
   // (W_t = Σ √t N_a T_a) vs the eigenvalue SDE by Euler–Maruyama.
@@ -293,7 +320,7 @@ Result check_calogero(const Context& ctx) {
     const long paths = ctx.quick ? 20000 : 100000;
     const int n_fine = ctx.quick ? 100 : 200;
     const double m2 = lam0.squaredNorm() + n * n * t;
-    const double k = 4.0;
+    const double k = kK;
     // Exact matrix Brownian motion H_t = H_0 + W_t on Herm(3) ≅ R⁹ (one
     // exact Euler–Maruyama step), its own stream (independent of the
     // eigenvalue paths below).
@@ -343,24 +370,24 @@ Result check_calogero(const Context& ctx) {
                          "; normalisation: ⟨A, B⟩ = −tr(AB) on u(n) (= tr on Herm(n)), so E Σλ² grows by n²t "
                          "(for ⟨A,B⟩ = −c tr(AB): dλ = c^{-1/2}dB + c^{-1}Σdt/(λ_i−λ_j), growth n²t/c; the paper "
                          "fixes no normalisation)";
-    subs.push_back(stat_sub("matrix BM E Σλ²", mp.mean(0, 0), m2, mp.stderr_(0, 0), k, 0.0,
-                            common + " (exact sampling of H_t: flat_brownian_system on R⁹, one exact step, seed " +
-                                std::to_string(ctx.seed ^ 0xCA11) + ")"));
-    const double bb2 = std::abs(rc.mean(0, 3)) + 3 * rc.stderr_(0, 3) + drop2.bound;
-    const double bb4 = std::abs(rc.mean(0, 4)) + 3 * rc.stderr_(0, 4) + drop4.bound;
-    subs.push_back(stat_sub("eigenvalue SDE E Σλ²", rc.mean(0, 0), m2, rc.stderr_(0, 0), k, bb2,
+    c.evidence_stat("matrix BM E Σλ²", Method::monte_carlo, mp.mean(0, 0), m2, mp.stderr_(0, 0), k, 0.0,
+                    common + " (exact sampling of H_t: flat_brownian_system on R⁹, one exact step, seed " +
+                        std::to_string(ctx.seed ^ 0xCA11) + "; no bias)");
+    const double bb2 = coupled_bias(rc.mean(0, 3), rc.stderr_(0, 3)) + drop2.bound;
+    const double bb4 = coupled_bias(rc.mean(0, 4), rc.stderr_(0, 4)) + drop4.bound;
+    c.evidence_stat("eigenvalue SDE E Σλ²", Method::monte_carlo, rc.mean(0, 0), m2, rc.stderr_(0, 0), k, bb2,
                             std::to_string(n_fine) + " drift-implicit Euler steps (ordering kept) of "
                             "stochastic::calogero_system on run_coupled_ensemble, bias budget from the coarsen-2 member (" +
                                 fmt_num(rc.mean(0, 2), 6) + "); " + std::to_string(stopped) + " paths stopped; " +
-                                drop2.text() + " with E(Σλ²)² ≤ survivors' mean + 4 se"));
+                                drop2.text() + " with E(Σλ²)² ≤ survivors' mean + 4 se");
     const double se4 = std::sqrt(rc.stderr_(0, 1) * rc.stderr_(0, 1) + mp.stderr_(0, 1) * mp.stderr_(0, 1));
-    subs.push_back(stat_sub("eigenvalue SDE E Σλ⁴ vs matrix BM", rc.mean(0, 1), mp.mean(0, 1), se4, k, bb4,
-                            "two-sample comparison (independent noise), se combined; " + drop4.text() +
-                                " with E(Σλ⁴)² ≤ survivors' mean + 4 se"));
-    subs.push_back(power_sub("power sign-flipped repulsion E Σλ²", rc.mean(0, 6), m2, k * rc.stderr_(0, 0) + bb2, 3.0,
-                             "dλ_i = dB_i − Σ dt/(λ_i − λ_j) (explicit Euler–Maruyama: attraction), same noise"));
+    c.evidence_stat("eigenvalue SDE E Σλ⁴ vs matrix BM", Method::monte_carlo, rc.mean(0, 1), mp.mean(0, 1), se4, k,
+                    bb4, "two-sample comparison (independent noise), se combined; " + drop4.text() +
+                        " with E(Σλ⁴)² ≤ survivors' mean + 4 se");
+    power_alt(c, "sign-flipped repulsion E Σλ²", rc.mean(0, 6), m2, k * rc.stderr_(0, 0) + bb2, kPowerFactor,
+              "dλ_i = dB_i − Σ dt/(λ_i − λ_j) (explicit Euler–Maruyama: attraction), same noise");
   }
-  return combine(subs, std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
                            "; k = 4 standard errors plus the measured bias budget");
 }
 

@@ -1,7 +1,7 @@
 #pragma once
 // Private helpers of the stochastic-geometry claim checks (claims_sg_*.cpp):
-// running statistics, and the rule that folds
-// several sub-checks of one claim into one Result.
+// running statistics, the statistical constants, power tests of simulated
+// alternatives (sub-checks are declared with verify::Checks).
 
 #include <algorithm>
 #include <cmath>
@@ -12,7 +12,9 @@
 
 #include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify::sg {
 
@@ -20,90 +22,48 @@ namespace nhdiff::verify::sg {
 /// and reported to the running claim (see nhdiff/verify/aggregate.hpp).
 using Running = Welford;
 
-/// One part of a claim check.
-struct Sub {
-  std::string name;
-  double residual = 0, tolerance = 0, stderr_ = std::nan("");
-  bool ok = false;
-  std::string text;
-};
+/// Number of standard errors of each statistical comparison of the sg
+/// claims (the policy's single-comparison rule, tol::kSigma = 4).
+inline constexpr double kK = tol::kSigma;
 
-inline Sub identity_sub(std::string name, double residual, double tol, std::string text) {
-  Sub s;
-  s.name = std::move(name);
-  s.residual = residual;
-  s.tolerance = tol;
-  s.ok = std::isfinite(residual) && std::isfinite(tol) && residual <= tol;
-  s.text = std::move(text);
-  return s;
-}
+/// Bias budget of a weak-order-1 scheme from coupled members at h and 2h on
+/// one Brownian path: the measured change |Δ| plus 3 of its standard
+/// errors (the change is itself an estimate; 3 se cover its noise with
+/// probability 0.9973 per comparison).
+inline constexpr double kBiasSe = 3.0;
+inline double coupled_bias(double delta, double delta_se) { return std::abs(delta) + kBiasSe * delta_se; }
 
-/// Statistical part: |est − expected| ≤ k·se + bias.
-inline Sub stat_sub(std::string name, double est, double expected, double se, double k,
-                    double bias, std::string text) {
-  Sub s;
-  s.name = std::move(name);
-  s.residual = std::abs(est - expected);
-  s.stderr_ = se;
-  s.tolerance = k * se + bias;
-  s.ok = std::isfinite(s.residual) && std::isfinite(se) && std::isfinite(s.tolerance) &&
-         s.residual <= s.tolerance;
+/// A wrong alternative must miss the expected value by more than
+/// kPowerFactor times the tolerance of the correct estimate (three
+/// tolerances: far outside what noise and bias allow the right answer).
+inline constexpr double kPowerFactor = 3.0;
+
+/// Power test of a simulated wrong alternative: ok iff
+/// |alt_est − expected| > factor · tol.
+inline SubCheck& power_alt(Checks& c, std::string name, double alt_est, double expected, double tol,
+                           double factor, const std::string& text) {
   std::ostringstream os;
   os.precision(6);
-  os << text << " [estimate " << est << ", expected " << expected << ", se " << se << ", bias budget "
-     << bias << ", k " << k << "]";
-  s.text = os.str();
-  return s;
+  os << text << (text.empty() ? "" : " ") << "[wrong alternative gives " << alt_est << ", expected "
+     << expected << ", threshold " << factor << " x tolerance " << tol << "]";
+  return c.power(std::move(name), std::abs(alt_est - expected), factor * tol, os.str());
 }
 
-/// A power test: the wrong alternative must miss by more than `factor`
-/// times the tolerance of the correct estimate.
-inline Sub power_sub(std::string name, double alt_est, double expected, double tol,
-                     double factor, std::string text) {
-  Sub s;
-  s.name = std::move(name);
-  s.residual = std::abs(alt_est - expected);
-  s.tolerance = factor * tol;
-  s.ok = std::isfinite(s.residual) && s.residual > s.tolerance;
+/// A simulated alternative that is reported only (not expected to be
+/// rejected, or not a plausible mistake): its miss in the text.
+inline SubCheck& info_alt(Checks& c, std::string name, double alt_est, double expected, double tol,
+                          const std::string& text) {
   std::ostringstream os;
   os.precision(6);
-  os << text << " [wrong alternative gives " << alt_est << ", misses by " << s.residual
-     << " > " << factor << " x tolerance " << tol << ": " << (s.ok ? "rejected" : "NOT rejected")
-     << "]";
-  s.text = os.str();
-  return s;
+  os << text << " [alternative gives " << alt_est << ", misses " << expected << " by "
+     << std::abs(alt_est - expected) << " (tolerance of the right estimate " << tol << ")]";
+  return c.info(std::move(name), os.str());
 }
 
-/// Fold sub-checks into one Result: the headline residual/tolerance is the
-/// sub-check (among those not named power…/order…) with the largest residual/tolerance;
-/// the verdict fails if any sub-check (power tests included) fails.
-inline Result combine(const std::vector<Sub>& subs, const std::string& head, bool corrected = false) {
-  Result r;
-  std::ostringstream os;
-  os << head;
-  bool all = true;
-  double worst = -1;
-  for (const auto& s : subs) {
-    const bool info = s.name.rfind("info", 0) == 0;  // reported, no influence on the verdict
-    if (!info) all = all && s.ok;
-    os << " | " << s.name << (info ? "" : (s.ok ? " ok" : " FAILED")) << ": " << s.text;
-    // power tests and order criteria decide the verdict but are not the headline
-    const bool power = s.name.rfind("power", 0) == 0 || s.name.rfind("order", 0) == 0;
-    if (power || info) continue;
-    const double ratio = s.tolerance > 0 ? s.residual / s.tolerance : (s.residual > 0 ? 1e300 : 0);
-    // A NaN ratio (non-finite residual or tolerance) becomes the headline
-    // and stays it; otherwise the largest ratio wins.
-    const bool take = std::isnan(ratio) ? !std::isnan(worst) : ratio > worst;
-    if (take) {
-      worst = ratio;
-      r.residual = s.residual;
-      r.tolerance = s.tolerance;
-      r.stderr_ = s.stderr_;
-    }
-  }
-  r.detail = os.str();
-  r.verdict = all ? (corrected ? Verdict::corrected : Verdict::confirmed) : Verdict::failed;
-  return r;
+/// Spectral condition number of an SPD matrix (NaN-keeping reductions).
+inline double spd_cond(const MatX& m) {
+  Eigen::SelfAdjointEigenSolver<MatX> es(m, Eigen::EigenvaluesOnly);
+  return max_coeff(es.eigenvalues()) / min_coeff(es.eigenvalues());
 }
 
 inline std::string fmt_num(double x, int prec = 4) {
