@@ -14,7 +14,9 @@
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/kolmogorov.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -170,31 +172,41 @@ Result check_kolmogorov(const Context& ctx) {
       cur_other.add(so.max_current(24));
     }
   }
-  // Tolerances.  (2): 1e-11 relative — the two sides are sums of O(1) terms
-  // from second-order AD; rounding is ~1e-15 per operation over a few
-  // hundred operations.  (4),(1),(3) in the gradient case: the Galerkin
-  // truncation error, estimated by the change from K=14 to K=18 (the
-  // scheme converges exponentially, so the K=14 error is below that
-  // change), times 10, plus 1e-12 for quadrature rounding; the trapezoid
-  // rule on 48² points is exact up to the same spectral order.
-  const double tol_trunc = 10 * trunc + 1e-12;
-  const double tol_2 = 1e-11;
-  const double residual = max_of({r2 / tol_2 * tol_trunc, r4, sym_grad, cur_grad});
+  // Tolerances.  (2): the two sides are sums of O(1) terms from
+  // second-order AD through the metric inverse, a few hundred operations:
+  // rounding(500), relative to |½Δφ| + |½div(φb)|.  (4), (1), (3) in the
+  // gradient case: the Galerkin truncation error, estimated by the change
+  // from K = 14 to K = 18 (the scheme converges exponentially, so the K = 14
+  // error is below that change): quadrature(change) = 10 × change, plus the
+  // rounding of the 48² trapezoid sums of O(1) terms: rounding(48²).
+  const tol::Tol t_2 = tol::rounding(500.0);
+  const tol::Tol t_q = tol::quadrature(trunc), t_r = tol::rounding(48.0 * 48.0);
+  tol::Tol t_gal;
+  t_gal.value = t_q.value + t_r.value;
+  t_gal.why = t_q.why + " + " + t_r.why;
+  Checks chk;
+  chk.evidence("(2) A* e^U = 0 pointwise", Method::other_formula, r2, t_2,
+               std::to_string(npts) + " random points: ½Δ e^U (laplace_beltrami) against ½div(e^U b) "
+               "(divergence), both by AD; max relative difference");
+  chk.evidence("(4) Galerkin stationary density vs e^U/Z", Method::spectral, r4, t_gal,
+               "Galerkin K = " + std::to_string(K) + " solve of A*φ = 0 against the closed form e^U/Z, Z by the "
+               "trapezoid rule on " + std::to_string(quad) + "²; max relative error at 50 points per case");
+  chk.evidence("(1) φ-symmetry of A, gradient drift", Method::spectral, sym_grad, t_gal,
+               "⟨Af, h⟩_φ − ⟨f, Ah⟩_φ by quadrature against 0 (reversibility)");
+  chk.evidence("(3) zero stationary current, gradient drift", Method::spectral, cur_grad, t_gal,
+               "max |J| / max φ on a 24² grid against 0 (detailed balance)");
   // Power: the non-gradient drifts must violate symmetry and detailed
   // balance by at least 1000× the gradient-case tolerance.
-  const bool power = sym_other > 1000 * tol_trunc && cur_other > 1000 * tol_trunc && minp > 0;
+  chk.power("non-gradient drift: symmetry defect", sym_other, 1000 * t_gal.value,
+            "smallest φ-symmetry defect over the harmonic and rotational drifts; threshold 1000 x tolerance");
+  chk.power("non-gradient drift: stationary current", cur_other, 1000 * t_gal.value,
+            "smallest max current over the harmonic and rotational drifts; threshold 1000 x tolerance");
+  chk.guard("non-gradient stationary density positive", minp > 0,
+            "min stationary density " + std::to_string(minp.value()));
   std::ostringstream os;
   os << ncases << " random torus metrics/potentials (seed " << ctx.seed << "), Galerkin K=" << K
-     << " vs " << Kfine << " (truncation change " << trunc << ")"
-     << "; (2) max rel |A*e^U| = " << r2 << " at " << npts << " points (tol " << tol_2 << ")"
-     << "; (4) max rel |φ_Galerkin − e^U/Z| = " << r4 << "; (1) φ-symmetry defect gradient "
-     << sym_grad << " vs non-gradient min " << sym_other << "; (3) max |J|/max φ gradient "
-     << cur_grad << " vs non-gradient min " << cur_other << "; min stationary p " << minp
-     << "; tolerance 10×truncation change + 1e-12"
-     << (power ? "" : "; POWER CHECK FAILED (non-gradient drift looked symmetric)");
-  Result r = identity_result(residual, tol_trunc, os.str());
-  if (r2 > tol_2 || !power) r.verdict = Verdict::failed;
-  return r;
+     << " vs " << Kfine << " (truncation change " << trunc << ")";
+  return chk.result(os.str());
 }
 
 // ---- entropy production --------------------------------------------------
@@ -303,8 +315,9 @@ Result check_epr(const Context& ctx) {
   // Bias budget, measured: Euler–Maruyama is weak order 1, so the bias at
   // h/2 is about the paired difference m(h) − m(h/2) on the same Brownian
   // paths; its own uncertainty (2 paired standard errors) is added.
-  const double bias = std::abs(mc.diff) + 2 * mc.diff_se;
-  const double k = 4.0;  // two-sided 4σ: false-failure probability 6e-5
+  constexpr double kBiasSe = 2.0;
+  const double bias = std::abs(mc.diff) + kBiasSe * mc.diff_se;
+  const double k = tol::kSigma;  // two-sided 4σ: false-failure probability 6.3e-5
   std::ostringstream os;
   os << "seed " << ctx.seed << "; quadrature e_p: gradient " << ep_grad << ", non-gradient "
      << ep_rot << " (K=18: " << ep_rot_fine << "); Monte Carlo (midpoint Stratonovich sum of "
@@ -314,20 +327,35 @@ Result check_epr(const Context& ctx) {
      << ", h/2 → " << mc.fine << " ± " << mc.fine_se << " (same paths; paired difference "
      << mc.diff << " ± " << mc.diff_se << "), bias budget " << bias << "; rule |MC(h/2) − e_p| ≤ "
      << k << "σ + bias";
-  Result r = statistical_result(mc.fine, ep_rot, mc.fine_se, k, bias, os.str());
-  // Identity parts: e_p = 0 for the reversible (gradient) case up to
-  // Galerkin truncation (1e-9 here), and stable under refinement K=14 → 18.
-  // (No path estimate for the gradient case: there β − d log φ ≡ 0, so it
-  // would vanish identically and test nothing.)
-  const bool identity_ok = std::abs(ep_grad) < 1e-9 && std::abs(ep_rot - ep_rot_fine) < 1e-8;
+  Checks chk;
+  chk.evidence_stat("Monte Carlo e_p vs quadrature, non-gradient drift", Method::monte_carlo, mc.fine, ep_rot,
+                    mc.fine_se, k, bias,
+                    "(1/T) E ∫(β − d log φ)(∘dX) at h/2 against the Galerkin/quadrature e_p");
+  // Identity parts: e_p = 0 for the reversible (gradient) case up to the
+  // Galerkin truncation, and the non-gradient value stable under refinement
+  // K = 14 → 18.  (No path estimate for the gradient case: there
+  // β − d log φ ≡ 0, so it would vanish identically and test nothing.)
+  // The gradient e_p is a 48² trapezoid sum of squares of (β − d log φ),
+  // which is 0 in exact arithmetic up to the truncation of log φ: bound
+  // by the measured K = 14 → 18 change of the non-gradient value (the same
+  // solver and grid) plus rounding of the sum.
+  const double change = std::abs(ep_rot - ep_rot_fine);
+  const tol::Tol t_q = tol::quadrature(change), t_r = tol::rounding(48.0 * 48.0, std::abs(ep_rot));
+  tol::Tol t_grad;
+  t_grad.value = t_q.value + t_r.value;
+  t_grad.why = t_q.why + " + " + t_r.why;
+  chk.evidence("e_p = 0 for the gradient drift", Method::spectral, std::abs(ep_grad), t_grad,
+               "Galerkin K = 14 and quadrature on 48² against the closed form 0 (reversible)");
+  const tol::Tol t_conv = tol::fixed(
+      1e-8, "Galerkin convergence: 1e-8 is 2e-8 of e_p ~ 0.5 and 1e-6 of the Monte Carlo se ~ 0.01 it is "
+            "compared with, so the quadrature value is exact for that comparison");
+  chk.guard("Galerkin converged for the non-gradient e_p", change < t_conv.value,
+            "|e_p(K=14, 48²) − e_p(K=18, 64²)| = " + std::to_string(change) + " < " + t_conv.text());
   // Power: the null hypothesis "e_p = 0" (reversible) is rejected for the
   // non-gradient drift by a wide margin (≥ 2k σ = 8σ).
-  const bool power = mc.fine > 2 * k * mc.fine_se;
-  if (!identity_ok || !power) {
-    r.verdict = Verdict::failed;
-    r.detail += !identity_ok ? "; identity part FAILED" : "; POWER CHECK FAILED";
-  }
-  return r;
+  chk.power("reversibility (e_p = 0) rejected for the non-gradient drift", mc.fine, 2 * k * mc.fine_se,
+            "the Monte Carlo estimate must exceed 2k = 8 standard errors");
+  return chk.result(os.str());
 }
 
 }  // namespace

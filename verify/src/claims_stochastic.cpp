@@ -10,7 +10,9 @@
 
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -80,14 +82,18 @@ std::string fmt(double x) {
   return os.str();
 }
 
+/// A wrong alternative must miss by this many tolerances of the right
+/// estimate (far outside what noise and the bias budget allow).
+constexpr double kPowerTolerances = 3.0;
+
 // ---- e:A-thm ---------------------------------------------------------------
 Result check_generator(const Context& ctx) {
   std::mt19937_64 g = ctx.rng();
   std::uniform_real_distribution<double> U(-1.5, 1.5);
   // (1) algebra at 200 random (system, point, f): nested-AD Lie derivatives
   //     X_0 f + ½ΣX_i(X_i f) against a_Itô·∇f + ½ΣX_iᵀ∇²f X_i with a_Itô from
-  //     the AD correction.  Both exact; rounding of ~50 terms of size ≤ 10:
-  //     tolerance 1e-12 relative to 1 + |A f| (≈ 50·10·eps·10).
+  //     the AD correction.  Both exact; rounding of ~50 terms of size ≤ 10,
+  //     relative to 1 + |A f|: rounding(50, 10).
   auto id_res = Extremum::max("generator vs Itô-form residual");
   for (int n = 0; n < 200; ++n) {
     auto sde = random_trig(g, Calculus::stratonovich);
@@ -98,7 +104,11 @@ Result check_generator(const Context& ctx) {
     const double a = generator(sde, f, t, x), b = generator_ito_form(sde, f, t, x);
     id_res.add(std::abs(a - b) / (1.0 + std::abs(a)));
   }
-  const double id_tol = 1e-12;
+  const tol::Tol id_tol = tol::rounding(50.0, 10.0);
+  Checks chk;
+  chk.evidence("generator identity", Method::other_formula, id_res, id_tol,
+               "200 random systems/points/f: X0f+½ΣXi(Xif) by nested-AD Lie derivatives against "
+               "a_Ito·∇f+½ΣXiᵀ∇²fXi with a_Ito from the AD Stratonovich correction, relative to 1 + |Af|");
 
   // (2) Monte Carlo: Q(h) = (E f(X_h) − f(x))/h → A f(x) as h → 0, with X
   //     simulated by Euler–Heun (a Stratonovich scheme that uses no
@@ -108,9 +118,7 @@ Result check_generator(const Context& ctx) {
   const int n = 8;  // steps per h at level 0; level 1 halves them
   auto heun = make_scheme("euler-heun");
   std::ostringstream det;
-  det << "identity: max rel |X0f+½ΣXiXif − (a_Ito·∇f+½ΣXiᵀ∇²fXi)| over 200 random systems/points/f "
-         "= "
-      << fmt(id_res) << " (tol " << id_tol << ", rounding). Monte Carlo: " << M
+  det << "Monte Carlo: " << M
       << " paths per case, Euler–Heun with " << n << " steps on [0,h] (h=" << h
       << ") and, on the same Brownian path, " << n
       << " steps on [0,h/2] (run_coupled_ensemble: a fine member on the grid h/(2n), whose state at h/2 is "
@@ -118,9 +126,6 @@ Result check_generator(const Context& ctx) {
       << "(mean exactly 0); seed " << ctx.seed << " ^ (case + 1)"
       << "; estimate R = 2Q(h/2) − Q(h) (Richardson), bias budget |Q(h) − Q(h/2)| (measured), "
          "4-sigma rule, 3 cases.";
-  auto worst_ratio = Extremum::max("|R - Af|/tolerance", -1);
-  double w_est = 0, w_exp = 0, w_se = 0, w_bias = 0;
-  auto min_power = Extremum::min("power of the Itô reading", 1e300);
   for (int c = 0; c < 3; ++c) {
     // Random cases, redrawn (seeded) until the wrong alternative differs
     // from A f by ≥ 0.4, so that the power test is meaningful.
@@ -180,27 +185,16 @@ Result check_generator(const Context& ctx) {
     const double est = 2 * mean(0) - mean(1);
     const double se = std::sqrt((4 * C(0, 0) - 4 * C(0, 1) + C(1, 1)) / M);
     const double bias = std::abs(mean(1) - mean(0));
-    const double tol = 4 * se + bias;
-    const double ratio = std::abs(est - Af) / tol;
-    const double power = std::abs(est - wrong) / tol;
-    min_power.add(power);
-    det << " Case " << c << ": Af=" << fmt(Af) << ", R=2Q(h/2)−Q(h)=" << fmt(est) << "±" << fmt(se)
-        << ", Q(h/2)=" << fmt(mean(0)) << ", Q(h)=" << fmt(mean(1)) << ", budget "
-        << fmt(bias) << ", Itô-reading " << fmt(wrong) << " (off by " << fmt(power)
-        << " tolerances).";
-    worst_ratio.add(ratio, c);
-    if (worst_ratio.where() == c) {
-      w_est = est;
-      w_exp = Af;
-      w_se = se;
-      w_bias = bias;
-    }
+    const double k = tol::kSigma;
+    const double tol = k * se + bias;
+    const std::string cs = "case " + std::to_string(c);
+    chk.evidence_stat(cs + ": Richardson estimate of Af", Method::monte_carlo, est, Af, se, k, bias,
+                      "R=2Q(h/2)−Q(h), Q(h/2)=" + fmt(mean(0)) + ", Q(h)=" + fmt(mean(1)) +
+                          "; Af by nested AD");
+    chk.power(cs + ": Itô reading rejected", std::abs(est - wrong), kPowerTolerances * tol,
+              "the Stratonovich drift read as an Itô drift gives " + fmt(wrong) + "; threshold 3 tolerances");
   }
-  det << " Reported: the worst case. Power: the Itô reading is rejected by ≥ " << fmt(min_power)
-      << " tolerances (required ≥ 3).";
-  Result r = statistical_result(w_est, w_exp, w_se, 4.0, w_bias, det.str());
-  if (!(id_res <= id_tol) || !(min_power >= 3.0)) r.verdict = Verdict::failed;
-  return r;
+  return chk.result(det.str());
 }
 
 // ---- sec3:strat-ito ----------------------------------------------------------
@@ -221,9 +215,7 @@ Result check_strat_ito(const Context& ctx) {
          "zero if the conversion is right), bias budget |D(h) − D(h/2)| (measured), 4-sigma rule. "
          "Power: the unconverted drift (the other calculus' drift read as-is) must be off by ≥ 3 "
          "tolerances in some coordinate, for each direction.";
-  auto worst_ratio = Extremum::max("|2D(h/2) - D(h)|/tolerance", -1);
-  double w_est = 0, w_se = 0, w_bias = 0;
-  auto min_power = Extremum::min("power of the unconverted drift", 1e300);
+  Checks chk;
   // Direction 0: a Stratonovich system S; EM runs on to_ito(S).
   // Direction 1: an Itô system I; Heun runs on to_stratonovich(I).
   for (int dir = 0; dir < 2; ++dir) {
@@ -273,29 +265,22 @@ Result check_strat_ito(const Context& ctx) {
       const double est = 2 * mean(2 + c) - mean(c);
       const double se = std::sqrt((4 * C(2 + c, 2 + c) - 4 * C(2 + c, c) + C(c, c)) / M);
       const double bias = std::abs(mean(c) - mean(2 + c));
-      const double tol = 4 * se + bias;
+      const double k = tol::kSigma;
+      const double tol = k * se + bias;
       const double wr = mean(4 + c), wse = std::sqrt(C(4 + c, 4 + c) / M);
-      const double power = std::abs(wr) / (tol + 4 * wse);
+      const double power = std::abs(wr) / (tol + k * wse);
       dir_power.add(power);
-      det << " " << (dir == 0 ? "S→Itô" : "Itô→S") << " coord " << c
-          << ": 2D(h/2)−D(h)=" << fmt(est) << "±" << fmt(se) << ", D(h/2)=" << fmt(mean(2 + c))
-          << ", D(h)=" << fmt(mean(c)) << ", budget " << fmt(bias) << "; unconverted "
-          << fmt(wr) << "±" << fmt(wse) << " (" << fmt(power) << " tolerances).";
-      const double ratio = std::abs(est) / tol;
-      worst_ratio.add(ratio, 2 * dir + c);
-      if (worst_ratio.where() == 2 * dir + c) {
-        w_est = est;
-        w_se = se;
-        w_bias = bias;
-      }
+      const std::string name = std::string(dir == 0 ? "S→Itô" : "Itô→S") + " coord " + std::to_string(c);
+      chk.evidence_stat(name + ": 2D(h/2)−D(h) = 0", Method::monte_carlo, est, 0.0, se, k, bias,
+                        "D(h/2)=" + fmt(mean(2 + c)) + ", D(h)=" + fmt(mean(c)) + "; unconverted " + fmt(wr) +
+                            "±" + fmt(wse) + " (" + fmt(power) + " tolerances)");
     }
-    min_power.add(dir_power);
+    chk.power(std::string(dir == 0 ? "S→Itô" : "Itô→S") + ": unconverted drift rejected", dir_power,
+              kPowerTolerances,
+              "largest over the coordinates of |D_wrong(h/2)| / (tolerance + 4 se of the alternative); "
+              "threshold 3");
   }
-  det << " Reported: the worst coordinate. Power: unconverted runs rejected by ≥ " << fmt(min_power)
-      << " tolerances (required ≥ 3).";
-  Result r = statistical_result(w_est, 0.0, w_se, 4.0, w_bias, det.str());
-  if (!(min_power >= 3.0)) r.verdict = Verdict::failed;
-  return r;
+  return chk.result(det.str());
 }
 
 }  // namespace
