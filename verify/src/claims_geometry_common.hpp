@@ -16,7 +16,6 @@
 
 namespace nhdiff::verify::geo {
 
-inline constexpr double kEps = 2.220446049250313e-16;
 inline constexpr int kMinDim = 2;
 inline constexpr int kMaxDim = 6;
 
