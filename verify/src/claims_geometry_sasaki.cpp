@@ -154,7 +154,7 @@ Result check_sasaki(const Context& ctx) {
   c.evidence("nabla_{X^v}Y^h = 1/2 (R(v,X)Y)^h", Method::other_formula, r_vh, t_kow);
   c.evidence("nabla_{X^v}Y^v = 0", Method::other_formula, r_vv, t_kow);
   c.consistency("sasaki_metric vs explicit blocks [[mu+G~'muG~, G~'mu],[muG~, mu]]", r_block, t_alg,
-                "T'muT + K'muK with K = [Gamma~ | I] expanded by hand: the same product");
+                "T'muT + K'muK with K = [Gamma~, I] expanded by hand: the same product");
   c.consistency("sigma(X,Y) vs mu(TtauX,TtauY)+mu(KX,KY)", r_def, t_alg,
                 "sasaki_metric is built from connector_matrix, the matrix of connector()");
   c.consistency("(i) Ttau isometry on Hor", r_i, t_alg,
