@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 
 namespace nhdiff::verify {
 
@@ -142,6 +143,10 @@ Result Registry::run(const Claim& c, std::uint64_t global_seed, bool quick) cons
     r.verdict = Verdict::failed;
     r.detail += " [corrected without an erratum entry]";
   }
+  // A verdict rests on at least one independent (evidence) sub-check
+  // (issue #8 item 3): a check that declares none, or only consistency
+  // checks, fails however small its residuals are.
+  require_evidence(r);
   return r;
 }
 

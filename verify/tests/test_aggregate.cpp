@@ -17,6 +17,7 @@
 
 #include "../src/eigen_reduce.hpp"  // private to verify/, tested here
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 using namespace nhdiff::verify;
@@ -222,6 +223,12 @@ TEST_F(NoInjection, RunFailsNonFiniteHeadlineNumbers) {
       r.residual = res;
       r.tolerance = tol;
       r.stderr_ = se;
+      SubCheck ev;  // the verdict needs a declared evidence sub-check
+      ev.name = "e";
+      ev.basis = Basis::evidence;
+      ev.method = Method::closed_form;
+      ev.ok = true;
+      r.subchecks.push_back(ev);
       return r;
     };
   };
@@ -253,7 +260,9 @@ TEST_F(NoInjection, RunFailsAClaimWhoseStreamSawNanEvenIfTheCheckIgnoresIt) {
                   for (int i = 0; i < 400; ++i) e.add(i == 17 || i == 30 ? kNaN : 1e-14);
                   // A check that reads only the finite part (or loses the
                   // NaN later) is still failed by the run.
-                  return identity_result(e.finite_value(), 1e-12, "detail");
+                  Checks c;
+                  c.evidence("residual", Method::closed_form, e.finite_value(), 1e-12);
+                  return c.result("detail");
                 },
                 __FILE__);
   Result r = reg.run(*reg.find("x"), 0, true);
@@ -273,7 +282,9 @@ Result one_stream_check(const Context&) {
     e.add(1e-14);
     w.add(1.0);
   }
-  return identity_result(e, 1e-12, "");
+  Checks c;
+  c.evidence("residual", Method::closed_form, e, 1e-12);
+  return c.result("");
 }
 }  // namespace
 

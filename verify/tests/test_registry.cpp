@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/report.hpp"
 
@@ -43,6 +44,39 @@ TEST(Registry, CorrectedWithoutErratumFails) {
               [](const Context&) { return identity_result(0.0, 1.0, "", /*corrected=*/true); },
               __FILE__);
   EXPECT_EQ(r.run(*r.find("x"), 0, true).verdict, Verdict::failed);
+}
+
+TEST(Registry, VerdictNeedsIndependentEvidence) {
+  // A legacy Result (no declared sub-checks) and a consistency-only one fail
+  // in Registry::run; one evidence sub-check confirms.
+  Registry r;
+  r.add_catalogue_entry("legacy", "ref", "statement");
+  r.add_catalogue_entry("consistency", "ref", "statement");
+  r.add_catalogue_entry("evidence", "ref", "statement");
+  r.add_check("legacy", Kind::identity, [](const Context&) { return identity_result(0.0, 1.0, ""); },
+              __FILE__);
+  r.add_check("consistency", Kind::identity,
+              [](const Context&) {
+                Checks c;
+                c.consistency("P + (I - P) = I", 0.0, 1.0);
+                return c.result("");
+              },
+              __FILE__);
+  r.add_check("evidence", Kind::identity,
+              [](const Context&) {
+                Checks c;
+                c.consistency("P + (I - P) = I", 0.0, 1.0);
+                c.evidence("against finite differences", Method::finite_differences, 0.5, 1.0);
+                return c.result("");
+              },
+              __FILE__);
+  const Result a = r.run(*r.find("legacy"), 0, true);
+  EXPECT_EQ(a.verdict, Verdict::failed);
+  EXPECT_NE(a.detail.find("no declared sub-checks"), std::string::npos) << a.detail;
+  EXPECT_EQ(r.run(*r.find("consistency"), 0, true).verdict, Verdict::failed);
+  const Result c = r.run(*r.find("evidence"), 0, true);
+  EXPECT_EQ(c.verdict, Verdict::confirmed);
+  EXPECT_EQ(c.carried_by, "against finite differences");
 }
 
 TEST(Registry, UnknownIdAndDoubleRegistrationRejected) {
