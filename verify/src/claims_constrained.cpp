@@ -13,8 +13,10 @@
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/sampling.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -104,37 +106,190 @@ Sample draw(std::mt19937_64& rng, int idx) {
 
 MatX random_rotation(int n, std::mt19937_64& rng) { return geometry::random_orthogonal(n, rng); }
 
+// ---- independent ingredients (no Π, no library Christoffel symbols) --------
+
+/// Condition number σ_max/σ_min of a square matrix (JacobiSVD); +inf for a
+/// singular one, NaN for a non-finite one (both make tol::algebraic throw,
+/// so the claim fails with the reason).
+double condition(const MatX& m) {
+  Eigen::JacobiSVD<MatX> svd(m);
+  const VecX& sv = svd.singularValues();
+  return sv(0) / sv(sv.size() - 1);
+}
+
+/// κ of the solves inside Π = I − μ^{-1}αᵀ(αμ^{-1}αᵀ)^{-1}α at q:
+/// cond(μ) · cond(αμ^{-1}αᵀ).
+double projection_kappa(const Sample& s, const VecX& q) {
+  const MatX mu = geometry::metric_matrix(s.g, q);
+  const MatX a = s.alpha(q);
+  return condition(mu) * condition(MatX(a * mu.inverse() * a.transpose()));
+}
+
+/// The explicit frame of D = ker α, built from the forms alone: α's last k
+/// columns are the identity, so E_j = e_j − Σ_a α_a(e_j) e_{n−k+a}
+/// (j < r = n − k) satisfies α(E_j) = 0 and the E_j are independent.
+template <class S>
+Mat<S> d_frame(const RandomForms& al, const Vec<S>& q) {
+  const int n = al.n, k = al.k, r = n - k;
+  const Mat<S> a = al(q);
+  Mat<S> E = Mat<S>::Zero(n, r);
+  for (int j = 0; j < r; ++j) {
+    E(j, j) = S(1.0);
+    for (int b = 0; b < k; ++b) E(r + b, j) = -a(b, j);
+  }
+  return E;
+}
+
+/// Central-difference step of the finite-difference routes below (an
+/// algorithm parameter: near ε^{1/3}, where truncation h² and rounding ε/h
+/// balance for O(1) data).
+constexpr double kFdStep = 1e-5;
+
+/// Jacobian of a vector field F (double) by central differences of step h.
+template <class F>
+MatX fd_jacobian(const F& field, const VecX& q, double h) {
+  const int n = static_cast<int>(q.size());
+  MatX J(field(q).size(), n);
+  for (int l = 0; l < n; ++l) {
+    VecX e = VecX::Unit(n, l) * h;
+    J.col(l) = (field(VecX(q + e)) - field(VecX(q - e))) / (2 * h);
+  }
+  return J;
+}
+
+/// Christoffel symbols Γ^i_jk = ½ μ^{il}(∂_j μ_lk + ∂_k μ_lj − ∂_l μ_jk) from
+/// central differences of the metric matrix (not the library's AD
+/// christoffel).  G[i](j, k) = Γ^i_jk.
+std::vector<MatX> fd_christoffel(const RandomMetric& g, const VecX& q, double h) {
+  const int n = g.dim();
+  std::vector<MatX> dmu(n);  // dmu[l] = ∂_l μ
+  for (int l = 0; l < n; ++l) {
+    VecX e = VecX::Unit(n, l) * h;
+    dmu[l] = (geometry::metric_matrix(g, VecX(q + e)) - geometry::metric_matrix(g, VecX(q - e))) / (2 * h);
+  }
+  const MatX mi = geometry::metric_matrix(g, q).inverse();
+  std::vector<MatX> G(n, MatX::Zero(n, n));
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < n; ++k)
+        for (int l = 0; l < n; ++l)
+          G[i](j, k) += 0.5 * mi(i, l) * (dmu[j](l, k) + dmu[k](l, j) - dmu[l](j, k));
+  return G;
+}
+
+/// Koszul formula by central differences of step h:
+///   2μ(∇_X Y, Z) = X μ(Y,Z) + Y μ(X,Z) − Z μ(X,Y) + μ([X,Y],Z) − μ([X,Z],Y) − μ([Y,Z],X),
+/// with [A,B] = DB·A − DA·B from difference Jacobians and the directional
+/// derivatives as differences along the field's value at q.  Only the
+/// metric matrix and the fields are evaluated (in double).
+template <class FX, class FY, class FZ>
+double koszul(const RandomMetric& g, const FX& X, const FY& Y, const FZ& Z, const VecX& q, double h) {
+  auto mu = [&](const VecX& p) { return MatX(geometry::metric_matrix(g, p)); };
+  auto pair = [&](const auto& A, const auto& B) {
+    return [&, A, B](const VecX& p) { return VecX(A(p)).dot(mu(p) * VecX(B(p))); };
+  };
+  auto along = [&](const auto& phi, const VecX& v) {
+    return (phi(VecX(q + h * v)) - phi(VecX(q - h * v))) / (2 * h);
+  };
+  const VecX x = X(q), y = Y(q), z = Z(q);
+  const MatX m = mu(q);
+  const MatX JX = fd_jacobian(X, q, h), JY = fd_jacobian(Y, q, h), JZ = fd_jacobian(Z, q, h);
+  const VecX XY = JY * x - JX * y, XZ = JZ * x - JX * z, YZ = JZ * y - JY * z;
+  const double twice = along(pair(Y, Z), x) + along(pair(X, Z), y) - along(pair(X, Y), z) +
+                       XY.dot(m * z) - XZ.dot(m * y) - YZ.dot(m * x);
+  return 0.5 * twice;
+}
+
 // ---- e:nabla-nh ------------------------------------------------------------
+// Independent evidence: ∇^nh_X Y (Y a section of D) is characterised by
+//   (a) ∇^nh_X Y ∈ D, i.e. α(∇^nh_X Y) = 0, and
+//   (b) μ(∇^nh_X Y, Z) = μ(∇_X Y, Z) for every Z ∈ D
+// (∇^nh = Π∇ with Π μ-orthogonal).  The n numbers Λ(v) = (μ(v, E_j), α_a(v))
+// determine v, so Λ(∇^nh_X Y) is compared with (K_j, 0), K_j the right side
+// of (b) for Z = E_j by the Koszul formula from finite differences of the
+// metric and the fields — no Π, no AD, no library Christoffel symbols.  Y is
+// built on the explicit frame E of D (Y = Σ_j z_j E_j), not with Π.
 Result check_nabla_nh(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = 100;
-  auto res = Extremum::max("|nabla^nh_X Y - Pi nabla_X Y|");
-  auto res_in_D = Extremum::max("|alpha(nabla^nh_X Y)|");
+  const double h = kFdStep;
+  auto res_k = Extremum::max("|Lambda(nabla^nh_X Y) - (Koszul, 0)|");
+  auto trunc = Extremum::max("step-doubling change of the Koszul values");
+  auto fscale = Extremum::max("size of the differenced values");
+  auto res_c = Extremum::max("|nabla^nh_X Y - Pi nabla_X Y| / (1 + |nabla_X Y|)");
+  auto kappa = Extremum::max("cond(mu) cond(alpha mu^-1 alpha^T)");
+  auto miss_lc = Extremum::max("Levi-Civita nabla_X Y (no projection)");
+  auto miss_eu = Extremum::max("Euclidean projection of nabla_X Y");
+  auto miss_sg = Extremum::max("nabla_X Y + (nabla_X Pi) Y (sign flipped)");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
-    auto X = geometry::RandomVectorField::sample(s.g.dim(), rng);
-    auto Z = geometry::RandomVectorField::sample(s.g.dim(), rng);
-    auto Y = [&](const auto& p) {  // a section of D
+    const int n = s.g.dim(), r = n - s.alpha.rank_codim();
+    auto X = geometry::RandomVectorField::sample(n, rng);
+    auto Z = geometry::RandomVectorField::sample(n, rng);
+    auto Y = [&](const auto& p) {  // a section of D on the explicit frame
       using S = typename std::decay_t<decltype(p)>::Scalar;
-      return Vec<S>(orthogonal_projection(s.g, s.alpha, p) * Vec<S>(Z(p)));
+      const Vec<S> zc = Z(p);
+      return Vec<S>(d_frame(s.alpha, p) * Vec<S>(zc.head(r)));
     };
     auto Xf = [&](const auto& p) { return X(p); };
-    VecX lhs = nonholonomic_connection(s.g, s.alpha, Xf, Y, s.q);
-    VecX rhs = orthogonal_projection(s.g, s.alpha, s.q) *
-               geometry::covariant_derivative(s.g, Xf, Y, s.q);
-    const double scale = 1 + geometry::covariant_derivative(s.g, Xf, Y, s.q).norm();
-    res.add((lhs - rhs).norm() / scale);
-    res_in_D.add((s.alpha(s.q) * lhs).norm() / scale);
+    const VecX lib = nonholonomic_connection(s.g, s.alpha, Xf, Y, s.q);
+    const VecX lc = geometry::covariant_derivative(s.g, Xf, Y, s.q);
+    const MatX P = orthogonal_projection(s.g, s.alpha, s.q);
+    res_c.add((lib - P * lc).norm() / (1 + lc.norm()));
+    kappa.add(projection_kappa(s, s.q));
+    // Λ(v) = (μ(v, E_j))_j ⊕ α(v) and its independent target (K_j, 0).
+    const MatX mu = geometry::metric_matrix(s.g, s.q), al = s.alpha(s.q), E = d_frame(s.alpha, s.q);
+    auto Lambda = [&](const VecX& v) {
+      VecX out(n);
+      out.head(r) = E.transpose() * (mu * v);
+      out.tail(n - r) = al * v;
+      return out;
+    };
+    VecX target = VecX::Zero(n), target2 = VecX::Zero(n);
+    for (int j = 0; j < r; ++j) {
+      auto Ej = [&](const VecX& p) { return VecX(d_frame(s.alpha, p).col(j)); };
+      auto Xd = [&](const VecX& p) { return VecX(X(p)); };
+      auto Yd = [&](const VecX& p) { return VecX(Y(p)); };
+      target(j) = koszul(s.g, Xd, Yd, Ej, s.q, h);
+      target2(j) = koszul(s.g, Xd, Yd, Ej, s.q, 2 * h);
+    }
+    res_k.add((Lambda(lib) - target).lpNorm<Eigen::Infinity>());
+    trunc.add((target2 - target).lpNorm<Eigen::Infinity>());
+    // Differenced values: products μ(A, B) of two fields and the fields
+    // themselves paired with μ: bounded by |μ| (|X||Y| + |X||E| + |Y||E|).
+    const double ex = VecX(X(s.q)).norm(), ey = VecX(Y(s.q)).norm(), ee = E.norm();
+    fscale.add(mu.norm() * (ex * ey + ex * ee + ey * ee));
+    // Plausible mistakes, judged by the same Λ against the same target.
+    const MatX Pe = MatX::Identity(n, n) - al.transpose() * (al * al.transpose()).inverse() * al;
+    miss_lc.add((Lambda(lc) - target).lpNorm<Eigen::Infinity>());
+    miss_eu.add((Lambda(VecX(Pe * lc)) - target).lpNorm<Eigen::Infinity>());
+    miss_sg.add((Lambda(VecX(2 * lc - lib)) - target).lpNorm<Eigen::Infinity>());
   }
-  // Both sides are sums of O(10²) products of O(1) AD quantities: rounding
-  // stays below 1e-13 relative; 1e-11 leaves a factor 100 for conditioning
-  // of the Gram-matrix inverse in Π (its condition number is O(10)).
-  const double tol = 1e-11;
+  // Central differences are O(h²) accurate; the truncation constant is
+  // measured by step doubling, |K(2h) − K(h)| ≈ 3 C h², so D = that / (3h²).
+  const tol::Tol tol_fd = tol::finite_difference(2, h, double(trunc) / (3 * h * h), fscale);
+  // Π∇ and ∇ − (∇Π) agree for Y ∈ D by algebra; their rounding is that of
+  // the two solves inside Π (n ≤ 4), with κ measured.
+  const tol::Tol tol_c = tol::algebraic(4, kappa);
+  Checks c;
+  std::ostringstream ev;
+  ev << "Lambda(v) = (mu(v, E_j), alpha(v)) with E_j the explicit frame of D; targets (Koszul by central "
+        "differences of mu and the fields, 0); max |Lambda difference| over samples (step doubling change "
+     << trunc << ", differenced values up to " << fscale << ")";
+  c.evidence("defining properties: in D and mu-pairing with D = Koszul (finite differences)",
+             Method::finite_differences, res_k, tol_fd, ev.str());
+  c.consistency("nabla^nh_X Y = Pi nabla_X Y for Y in D", res_c, tol_c,
+                "holds by algebra of the coded formula nabla - (nabla Pi), both sides through the library's "
+                "Christoffel symbols and Pi");
+  c.power("Levi-Civita nabla_X Y (projection dropped) rejected", miss_lc, tol_fd,
+          "leaves D: alpha(nabla_X Y) != 0");
+  c.power("Euclidean projection of nabla_X Y rejected", miss_eu, tol_fd,
+          "in D but the mu-pairing with D is wrong");
+  c.power("sign of (nabla_X Pi) Y flipped rejected", miss_sg, tol_fd, "nabla_X Y + (nabla_X Pi) Y");
   std::ostringstream os;
-  os << N << " random (μ, D, X, Y=ΠZ) in dims 3–4 with 1–2 constraints, seed " << ctx.seed
-     << "; max |∇^nh_X Y − Π∇_X Y|/(1+|∇_X Y|) = " << res
-     << ", max |α(∇^nh_X Y)| (stays in D) = " << res_in_D << "; tolerance 1e-11 (rounding)";
-  return identity_result(max_of({res, res_in_D}), tol, os.str());
+  os << N << " random (μ, D, X, Y = Σ_j z_j E_j on the explicit frame of D) in dims 3–4 with 1–2 constraints, "
+     << ctx.seed_line() << "; central-difference step h = " << h;
+  return c.result(os.str());
 }
 
 // ---- prop:Gamma-nh (identity part) and cor:nh-diff ------------------------
@@ -203,20 +358,30 @@ Result check_cor_nh_diff(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = 100;
   auto res = Extremum::max("nh Hessian vs Hessian form residual");
+  auto naive = Extremum::max("form without the first-order correction vs Hessian form");
+  auto kappa = Extremum::max("cond(mu) cond(alpha mu^-1 alpha^T)");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     TestFunction f = TestFunction::sample(s.g.dim(), rng);
     GeneratorForms gf = generator_forms(s, f, rng);
     res.add(std::abs(gf.nh_hessian - gf.hessian) / (1 + std::abs(gf.hessian)));
+    naive.add(std::abs(gf.naive - gf.hessian) / (1 + std::abs(gf.hessian)));
+    kappa.add(projection_kappa(s, s.q));
   }
-  // Third-order AD through Π's inverse Gram matrix: rounding ~1e-13
-  // relative; 1e-10 allows the O(100) conditioning of nested derivatives.
+  // Both sides are AD (exact up to rounding) through the two solves inside
+  // Π (n ≤ 4): the solves' backward error n³κε dominates, κ measured.
+  const tol::Tol tol_id = tol::algebraic(4, kappa);
+  Checks c;
+  c.evidence("½Σ_a Hess^nh f(u_a,u_a) = frame-free generator", Method::other_formula, res, tol_id,
+             "left: Gram–Schmidt frame u_a of D and ∇^nh (nonholonomic_connection); right: "
+             "½Σ[Hess f(Πu_i,Πu_i) + df((∇_{Πu_i}Π)u_i)] in an orthonormal basis of T_qQ; relative to 1+|A f|");
+  c.power("purely second-order form without −½ΣΠ∇_{Πu_i}u_i rejected", naive, tol_id,
+          "½Σ(Πu_i)(Πu_i)f: the first-order correction dropped");
   std::ostringstream os;
-  os << N << " random (μ, D, f) in dims 3–4, seed " << ctx.seed
-     << ": generator of constrained BM vs ½Σ_a Hess^nh f(u_a,u_a) (u_a orthonormal frame field "
-        "of D), purely second order w.r.t. ∇^nh; max rel difference "
-     << res << "; tolerance 1e-10 (rounding of third-order AD)";
-  return identity_result(res, 1e-10, os.str());
+  os << N << " random (μ, D, f) in dims 3–4, " << ctx.seed_line()
+     << ": generator of constrained BM vs ½Σ_a Hess^nh f(u_a,u_a) (u_a orthonormal frame field of D), purely "
+        "second order w.r.t. ∇^nh";
+  return c.result(os.str());
 }
 
 // Frame-bundle Monte Carlo for prop:Gamma-nh.
@@ -229,6 +394,7 @@ struct McOut {
   double estimate, se;        // R on the fine path
   double t_bias, t_bias_se;   // mean of [2y(T/2) − y(T)] − R, fine path
   double h_bias, h_bias_se;   // mean of R_coarse − R_fine
+  bool alive;                 // every path reached T
 };
 
 McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const MatX& e0, double T,
@@ -339,8 +505,8 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
   out.t_bias_se = fin.pass(r.stderr_(0, 1));
   out.h_bias = fin.pass(r.mean(0, 2));
   out.h_bias_se = fin.pass(r.stderr_(0, 2));
-  if (r.survivors.back() != paths)
-    out.estimate = fin.pass(std::numeric_limits<double>::quiet_NaN());
+  out.alive = r.survivors.back() == paths;
+  if (!out.alive) out.estimate = fin.pass(std::numeric_limits<double>::quiet_NaN());
   return out;
 }
 
@@ -350,6 +516,7 @@ Result check_gamma_nh(const Context& ctx) {
   auto r_frames = Extremum::max("paper form in two frames");
   auto r_hess = Extremum::max("paper form vs Hessian form");
   auto r_fb = Extremum::max("frame-bundle generator vs Hessian form");
+  auto kappa = Extremum::max("cond(mu) cond(alpha mu^-1 alpha^T)");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     TestFunction f = TestFunction::sample(s.g.dim(), rng);
@@ -358,8 +525,10 @@ Result check_gamma_nh(const Context& ctx) {
     r_frames.add(std::abs(gf.paper_R1 - gf.paper_R2) / sc);
     r_hess.add(std::abs(gf.paper_R1 - gf.hessian) / sc);
     r_fb.add(std::abs(gf.frame_bundle - gf.hessian) / sc);
+    kappa.add(projection_kappa(s, s.q));
   }
-  const double tol_id = 1e-10;  // rounding of third-order AD (see cor:nh-diff)
+  // AD through the solves of Π (n ≤ 4): n³κε with κ measured (cor:nh-diff).
+  const tol::Tol tol_id = tol::algebraic(4, kappa);
   // Simulation on the frame bundle at one random system/point/frame.
   // Among 12 seeded candidates take the one where the first-order term
   // −½ΣΠ∇_{Πu_i}u_i is largest, so that the power test is sharp.
@@ -386,37 +555,63 @@ Result check_gamma_nh(const Context& ctx) {
   // is below the change of R between levels (T/4,T/2) and (T/2,T); the Heun
   // bias at h/2 is about R_coarse − R_fine (weak order 1).  Each gets two of
   // its own paired standard errors added.
-  const double bias = std::abs(mc.t_bias) + 2 * mc.t_bias_se + std::abs(mc.h_bias) +
-                      2 * mc.h_bias_se;
-  const double k = 4.0;  // two-sided 4σ: false-failure probability 6e-5
+  const double bias = std::abs(mc.t_bias) + 2 * mc.t_bias_se + std::abs(mc.h_bias) + 2 * mc.h_bias_se;
+  const double k = tol::kSigma;  // two-sided 4σ: false-failure probability 6e-5
   const double target = gf.hessian;
-  Result r = statistical_result(mc.estimate, target, mc.se, k, bias, "");
   const double wrong_gap = std::abs(mc.estimate - gf.naive);
+  Checks c;
+  c.evidence("paper's form in a second frame", Method::other_formula, r_frames, tol_id,
+             "two unrelated orthonormal frame fields (identity and a random rotation); relative to 1+|A f|");
+  c.evidence("paper's form = frame-free Hessian form", Method::other_formula, r_hess, tol_id,
+             "relative to 1+|A f|");
+  c.evidence("frame-bundle generator ½Σ(Π_F L_i)² = Hessian form", Method::other_formula, r_fb, tol_id,
+             "second derivatives along the frame-bundle fields by AD; relative to 1+|A f|");
+  std::ostringstream mt;
+  mt << "Stratonovich Heun on (q, e), T = " << T << ", " << steps << " and " << 2 * steps
+     << " steps on the same Brownian paths, " << paths << " paths, seed " << (ctx.seed ^ 0x5a5a)
+     << ", mean-zero control variate from the Stratonovich–Taylor terms to second order incl. Lévy areas, "
+        "Richardson in t; bias budget = t-remainder "
+     << mc.t_bias << " ± " << mc.t_bias_se << " + h-bias " << mc.h_bias << " ± " << mc.h_bias_se
+     << " (each with 2 of its paired standard errors)";
+  c.evidence_stat("frame-bundle Monte Carlo of A f", Method::monte_carlo, mc.estimate, target, mc.se, k, bias,
+                  mt.str());
   // Power: the wrong alternative lies outside the acceptance band by ≥ 50 %.
-  const bool power = wrong_gap > 1.5 * (k * mc.se + bias);
+  std::ostringstream pw;
+  pw << "the form without −½ΣΠ∇_{Πu_i}u_i gives " << gf.naive << "; required gap > 1.5 × (kσ + bias)";
+  c.guard("every path reached T", mc.alive, std::to_string(paths) + " paths started");
+  c.power("purely second-order form rejected by the simulation", wrong_gap, 1.5 * (k * mc.se + bias), pw.str());
   std::ostringstream os;
-  os << "identities at " << N << " random (μ, D, f, frame) in dims 3–4, seed " << ctx.seed
-     << ": paper's form in two frames differ by " << r_frames << ", vs Hessian form " << r_hess
-     << ", vs frame-bundle generator ½Σ(Π_F L_i)² " << r_fb << " (tolerance " << tol_id
-     << "). Frame-bundle simulation (Stratonovich Heun on (q,e), T=" << T << ", " << steps
-     << " and " << 2 * steps << " steps on the same Brownian paths, " << paths
-     << " paths, mean-zero control variate from the Stratonovich–Taylor terms to second order "
-        "incl. Lévy areas, Richardson in t): A f estimate "
-     << mc.estimate << " ± " << mc.se << " vs A f = " << target << "; bias budget " << bias
-     << " (t-remainder " << mc.t_bias << " ± " << mc.t_bias_se << ", h-bias " << mc.h_bias
-     << " ± " << mc.h_bias_se << "); rule " << k << "σ + bias. Power: the form without "
-     << "−½ΣΠ∇_{Πu_i}u_i gives " << gf.naive << ", off by " << wrong_gap
-     << (power ? " (rejected)" : " (NOT rejected: power check failed)");
-  r.detail = os.str();
-  if (r_frames > tol_id || r_hess > tol_id || r_fb > tol_id || !power) r.verdict = Verdict::failed;
-  return r;
+  os << "identities at " << N << " random (μ, D, f, frame) in dims 3–4, " << ctx.seed_line()
+     << "; frame-bundle simulation at the candidate (of 12 seeded) with the largest first-order term";
+  return c.result(os.str());
 }
 
 // ---- e:equ ---------------------------------------------------------------
+// Independent evidence: S^DF(u, w) = hl^ω_u(Π u w), rebuilt from the metric
+// and the explicit frame E of D alone — Π_E = E(EᵀμE)^{-1}Eᵀμ (the
+// μ-orthogonal projection onto span E, no α-formula) and the vertical part
+// −Γ(Π_E u w)·u with Γ by central differences of μ — at (u, k w), pushed by
+// the right action (δq, δe) ↦ (δq, δe·k), against the library's S^DF at u·k.
+VecX independent_sdf(const Sample& s, const MatX& e, const VecX& w, double h) {
+  const int n = s.g.dim();
+  const MatX mu = geometry::metric_matrix(s.g, s.q), E = d_frame(s.alpha, s.q);
+  const MatX PE = E * (E.transpose() * mu * E).inverse() * E.transpose() * mu;
+  const VecX v = PE * (e * w);
+  const std::vector<MatX> G = fd_christoffel(s.g, s.q, h);
+  MatX Gv = MatX::Zero(n, n);  // Gv(i, l) = Γ^i_kl v^k
+  for (int i = 0; i < n; ++i) Gv.row(i) = v.transpose() * G[i];
+  return geometry::frame_join<double>(v, MatX(-(Gv * e)));
+}
+
 Result check_equ(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = 100;
-  auto res = Extremum::max("|S^DF(u k, w) - S^DF(u, k w) k|");
+  const double h = kFdStep;
+  auto res = Extremum::max("|S^DF(u k, w) - [independent S^DF(u, k w)] k| / (1+|S|)");
+  auto trunc = Extremum::max("step-doubling change of the independent S^DF / (1+|S|)");
+  auto fscale = Extremum::max("cond(mu) |v| |e| / (1+|S|)");
+  auto res_c = Extremum::max("|S^DF(u k, w) - S^DF(u, k w) k| / (1+|S|) (library both sides)");
+  auto miss_side = Extremum::max("wrong side: k^T for k");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     const int n = s.g.dim();
@@ -433,15 +628,37 @@ Result check_equ(const Context& ctx) {
       lhs += constrained_frame_field(s.g, s.alpha, xk, i) * w(i);
       rhs0 += constrained_frame_field(s.g, s.alpha, x, i) * kw(i);
     }
-    geometry::Frame<double> d = geometry::frame_split(rhs0);
-    VecX rhs = geometry::frame_join<double>(d.q, MatX(d.e * k));
-    res.add((lhs - rhs).norm() / (1 + lhs.norm()));
+    auto push = [&](const VecX& xi, const MatX& kk) {
+      geometry::Frame<double> d = geometry::frame_split(xi);
+      return geometry::frame_join<double>(d.q, MatX(d.e * kk));
+    };
+    const double sc = 1 + lhs.norm();
+    res_c.add((lhs - push(rhs0, k)).norm() / sc);
+    const VecX ind = independent_sdf(s, e, kw, h), ind2 = independent_sdf(s, e, kw, 2 * h);
+    res.add((lhs - push(ind, k)).norm() / sc);
+    trunc.add((ind2 - ind).norm() / sc);
+    const MatX mu = geometry::metric_matrix(s.g, s.q);
+    fscale.add(condition(mu) * (e * kw).norm() * e.norm() / sc);
+    miss_side.add((lhs - push(independent_sdf(s, e, VecX(k.transpose() * w), h), k)).norm() / sc);
   }
+  // Γ by central differences: O(h²) truncation, constant measured by step
+  // doubling (|Γ(2h) − Γ(h)| ≈ 3 C h²); rounding |μ|ε/h amplified by μ^{-1}
+  // and the contraction with v and e (the cond(μ)|v||e| scale).
+  const tol::Tol tol_fd = tol::finite_difference(2, h, double(trunc) / (3 * h * h), fscale);
+  Checks c;
+  c.evidence("S^DF(u k, w) = S^DF(u, k w)·k against an independent S^DF", Method::finite_differences, res,
+             tol_fd,
+             "right side: Π_E = E(EᵀμE)^{-1}Eᵀμ on the explicit frame E of D and Christoffel symbols by "
+             "central differences of μ");
+  c.consistency("equivariance of the library's S^DF with itself", res_c, tol::rounding(100, 1.0),
+                "S^DF is linear in the frame's columns in the code: both sides evaluate the same products, "
+                "O(10²) operations on O(1) numbers");
+  c.power("wrong side of the action (kᵀ w for k w) rejected", miss_side, tol_fd,
+          "S^DF(u, kᵀ w)·k, the left-action reading");
   std::ostringstream os;
-  os << N << " random (μ, D, frame u, k ∈ O(d) incl. reflections, w) in dims 3–4, seed "
-     << ctx.seed << ": max |S^DF(u·k, w) − S^DF(u, k w)·k| / (1+|S|) = " << res
-     << "; tolerance 1e-12 (a few hundred ulp of O(1) sums)";
-  return identity_result(res, 1e-12, os.str());
+  os << N << " random (μ, D, frame u, k ∈ O(d) incl. reflections, w) in dims 3–4, " << ctx.seed_line()
+     << "; central-difference step h = " << h;
+  return c.result(os.str());
 }
 
 // ---- e:Pi-Pi ---------------------------------------------------------------
@@ -449,7 +666,9 @@ Result check_pi_pi(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   const int N = 100;
   auto res = Extremum::max("|Pi T rho xi - T rho Pi_F xi|");
-  auto res_bad = Extremum::min("defect with Hor and Ver coupled", 1e300);
+  auto res_bad = Extremum::min("defect with Hor and Ver coupled");
+  auto res_id = Extremum::min("defect with Pi replaced by the identity");
+  auto kappa = Extremum::max("cond(B^T nu B) cond(e) cond(mu) cond(alpha mu^-1 alpha^T)");
   for (int t = 0; t < N; ++t) {
     Sample s = draw(rng, t);
     const int n = s.g.dim();
@@ -486,35 +705,46 @@ Result check_pi_pi(const Context& ctx) {
         }
       return Ng;
     };
-    // DF = hl(D) ⊕ Ver in basis coordinates.
+    // DF = hl(D) ⊕ Ver in basis coordinates, D spanned by the explicit frame
+    // of ker α (not by Π's range).
     MatX P = orthogonal_projection(s.g, s.alpha, s.q);
     const int r = n - s.alpha.rank_codim();
-    Eigen::JacobiSVD<MatX> svd(P, Eigen::ComputeFullU);
     MatX B = MatX::Zero(n + nv, r + nv);
-    B.topLeftCorner(n, r) = svd.matrixU().leftCols(r);  // basis of D = range Π
+    B.topLeftCorner(n, r) = d_frame(s.alpha, s.q);
     B.bottomRightCorner(nv, nv).setIdentity();
     for (int variant = 0; variant < 2; ++variant) {
       MatX Ng = nu_gram(variant == 0 ? 0.0 : 0.3);
-      MatX PF = B * (B.transpose() * Ng * B).inverse() * B.transpose() * Ng;
+      const MatX BNB = B.transpose() * Ng * B;
+      MatX PF = B * BNB.inverse() * B.transpose() * Ng;
       VecX cvec = sampling::normal_vector(rng, n + nv);
       VecX xi = E * cvec, xiP = E * (PF * cvec);
-      const double d = (P * xi.head(n) - xiP.head(n)).norm() / (1 + xi.head(n).norm());
-      if (variant == 0)
+      const double sc = 1 + xi.head(n).norm();
+      const double d = (P * xi.head(n) - xiP.head(n)).norm() / sc;
+      if (variant == 0) {
         res.add(d);
-      else
+        res_id.add((xi.head(n) - xiP.head(n)).norm() / sc);
+        kappa.add(condition(BNB) * condition(e) * projection_kappa(s, s.q));
+      } else {
         res_bad.add(d);
+      }
     }
   }
+  // Two small solves on each side (Π: μ and the k×k Gram; Π_F: e^{-1} and
+  // the (r+nv)² Gram BᵀνB, size ≤ 9): n³κε with the product of the measured
+  // condition numbers and n = 9.
+  const tol::Tol tol_id = tol::algebraic(9, kappa);
+  Checks c;
+  c.evidence("Π Tρ ξ = Tρ Π_F ξ", Method::other_formula, res, tol_id,
+             "left: the library's Π; right: Π_F as the ν-orthogonal projection onto hl(D) ⊕ Ver by linear algebra "
+             "(ν = μ∘Tρ + ½tr(ωᵀω) from ambient components, D on the explicit frame of ker α); relative to 1+|Tρξ|");
+  c.power("Π replaced by the identity rejected (at every sample)", res_id, tol_id,
+          "min over samples of |Tρξ − TρΠ_Fξ|/(1+|Tρξ|)");
+  c.power("ν coupling Hor and Ver (hypothesis violated) rejected (at every sample)", res_bad, tol_id,
+          "coupling 0.3 between the q-components and ω_01; min over samples");
   std::ostringstream os;
-  os << N << " random (μ, D, frame u, ξ ∈ T_uF) in dims 3–4, seed " << ctx.seed
-     << "; Π_F computed as the ν-orthogonal projection onto hl(D) ⊕ Ver by linear algebra, ν = "
-        "μ∘Tρ + ½tr(ωᵀω) (ρ a Riemannian submersion, Hor ⊥ Ver): max |ΠTρξ − TρΠ_Fξ|/(1+|Tρξ|) = "
-     << res << " (tolerance 1e-11: rounding of two small linear solves). With a ν coupling Hor "
-               "and Ver (hypothesis violated) the identity fails: min defect "
-     << res_bad;
-  Result rr = identity_result(res, 1e-11, os.str());
-  if (!(res_bad > 1e-4)) rr.verdict = Verdict::failed;  // power: the hypothesis matters
-  return rr;
+  os << N << " random (μ, D, frame u, ξ ∈ T_uF) in dims 3–4, " << ctx.seed_line()
+     << "; ρ a Riemannian submersion for ν, Hor ⊥ Ver";
+  return c.result(os.str());
 }
 
 }  // namespace
