@@ -29,7 +29,9 @@
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/stochastic/kolmogorov.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 #include "symbolic_anchors.hpp"
 
 namespace nhdiff::verify {
@@ -63,9 +65,10 @@ struct TorusTest {
   }
 };
 
-/// A^M f = ½Δ^{μ0} f + ½ b·df at x from the model's μ0, Γ(μ0) and drift b.
+/// A^M f = ½Δ^{μ0} f + ½ b·df at x from the model's μ0, Γ(μ0) and drift b
+/// (drift_sign = −1: the sign-flipped alternative ½Δ^{μ0} − ½b).
 template <class F>
-double base_generator(const ChaplyginModel& m, const F& f, const VecX& x) {
+double base_generator(const ChaplyginModel& m, const F& f, const VecX& x, double drift_sign = 1.0) {
   auto grad = [&](const auto& p) { return ad::gradient([&](const auto& r) { return f(r); }, p); };
   MatX H = ad::jacobian(grad, x);
   VecX df = grad(x);
@@ -78,7 +81,14 @@ double base_generator(const ChaplyginModel& m, const F& f, const VecX& x) {
       for (int k = 0; k < 2; ++k) h -= G(k, i, j) * df(k);
       lap += mi(i, j) * h;
     }
-  return 0.5 * lap + 0.5 * m.drift(x).dot(df);
+  return 0.5 * lap + 0.5 * drift_sign * m.drift(x).dot(df);
+}
+
+/// Condition number σ_max/σ_min (JacobiSVD); +inf for a singular matrix.
+double condition(const MatX& m) {
+  Eigen::JacobiSVD<MatX> svd(m);
+  const VecX& sv = svd.singularValues();
+  return sv(0) / sv(sv.size() - 1);
 }
 
 /// The base diffusion of a model as a torus diffusion for the Kolmogorov tools;
@@ -170,7 +180,7 @@ std::vector<Named> models(std::uint64_t seed) {
 // ---- e:AM --------------------------------------------------------------
 template <class Sys>
 void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& rng, int npts,
-                 Extremum& res, Extremum& fibre_spread) {
+                 Extremum& res, Extremum& fibre_spread, Extremum& flipped, Extremum& kappa) {
   const int n = sys.dim_q();
   SystemMetric<Sys> g{sys};
   ConnectionForms<Sys> alpha{sys};
@@ -184,6 +194,7 @@ void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& r
     VecX x(2);
     x << ang(rng), ang(rng);
     const double AM = base_generator(model, f, x);
+    const double AM_flip = base_generator(model, f, x, -1.0);
     double first = 0;
     for (int fib = 0; fib < 2; ++fib) {  // two points of the fibre over x
       VecX q(n);
@@ -193,6 +204,12 @@ void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& r
       MatX u = orthonormal_frame_field(g, q, MatX::Identity(n, n));
       const double AQ = constrained_generator_hessian(g, alpha, fQ, q, u);
       res.add(std::abs(AQ - AM) / (1 + std::abs(AM)));
+      flipped.add(std::abs(AQ - AM_flip) / (1 + std::abs(AM)));
+      const MatX mu = geometry::metric_matrix(g, q), a = alpha(q);
+      // Q side: the Gram matrix αμ^{-1}αᵀ is formed with μ^{-1}, so their
+      // conditions multiply; the base side's μ0 solve adds its own.
+      kappa.add(condition(mu) * condition(MatX(a * mu.inverse() * a.transpose())) +
+                condition(model.reduced_metric_base(x)));
       if (fib == 0)
         first = AQ;
       else
@@ -206,26 +223,49 @@ Result check_am(const Context& ctx) {
   const int npts = ctx.quick ? 25 : 100;
   auto res = Extremum::max("Q-side vs base generator residual");
   auto spread = Extremum::max("fibre dependence of the Q-side generator");
+  auto flipped = Extremum::max("Q-side vs base generator with -b");
+  auto kappa = Extremum::max("cond(mu) cond(alpha mu^-1 alpha^T) + cond(mu0)");
   RobotParams r0;
   r0.l = 0.0;
   RobotParams r1;
-  am_residual(RobotSystem{r0}, *make_robot_model(r0), rng, npts, res, spread);
-  am_residual(RobotSystem{r1}, *make_robot_model(r1), rng, npts, res, spread);
+  am_residual(RobotSystem{r0}, *make_robot_model(r0), rng, npts, res, spread, flipped, kappa);
+  am_residual(RobotSystem{r1}, *make_robot_model(r1), rng, npts, res, spread, flipped, kappa);
   am_residual(RollingDiskSystem{RollingDiskParams{}}, *make_rolling_disk_model(RollingDiskParams{}),
-              rng, npts, res, spread);
+              rng, npts, res, spread, flipped, kappa);
   const std::uint64_t rs = ctx.seed % 1000003;
   am_residual(RandomChaplyginSystem::sample(rs), *make_random_chaplygin_model(rs), rng, npts, res,
-              spread);
-  // Both sides come from second/third-order AD of O(1) data (Q-side through
-  // Π's inverse Gram matrix); rounding is ~1e-13 relative, 1e-10 leaves the
-  // O(100) conditioning of the nested derivatives.
+              spread, flipped, kappa);
+  // Both sides are AD (exact up to rounding) of O(1) data through solves:
+  // Π's (μ and the k×k Gram, nested: conditions multiply) on Q, μ0's
+  // inverse on the base (adds); n ≤ 5, κ measured, worst over the points.
+  const tol::Tol tol_id = tol::algebraic(5, kappa);
+  Checks c;
+  c.evidence("A^Q(f∘π) = ½Δ^{μ0}f + ½b·df", Method::other_formula, res, tol_id,
+             "left: frame-free generator of constrained BM on Q (constrained_generator_hessian); right: the "
+             "mechanics layer's μ0, Γ(μ0) and convention-free drift b; relative to 1+|A^M f|");
+  c.evidence("A^Q(f∘π) is basic: two points of the fibre", Method::other_formula, spread, tol_id,
+             "the Q-side at a second, random point over x; relative to 1+|A^M f|");
+  c.power("sign-flipped drift ½Δ^{μ0} − ½b rejected", flipped, tol_id,
+          "b ≠ 0 on the robot with l ≠ 0 and the random Chaplygin system");
   std::ostringstream os;
   os << npts << " random (x, two fibre points, f) per system (robot l=0, robot l=" << r1.l
-     << ", rolling disk, random Chaplygin seed " << rs << "), seed " << ctx.seed
-     << ": generator of constrained BM on Q applied to f∘π vs ½Δ^{μ0}f + ½b·df with b the "
-        "mechanics layer's convention-free drift; max rel difference "
-     << res << ", dependence on the fibre point " << spread << "; tolerance 1e-10 (rounding)";
-  return identity_result(max_of({res, spread}), 1e-10, os.str());
+     << ", rolling disk, random Chaplygin seed " << rs << "), " << ctx.seed_line();
+  return c.result(os.str());
+}
+
+// Zero level of the Kolmogorov tools' outputs (densities, currents, entropy
+// production, symmetry defects): 10 × the change of the Galerkin solution
+// from K = 16 to K = 20 (the method converges exponentially, so the change
+// estimates the error of the coarser one: tol::quadrature of that
+// estimate), plus the rounding of evaluating a (2K+1)² = 1089-mode series
+// whose derivatives carry factors up to K (≈ 1.7e4 operations on O(1)
+// numbers).  "Non-zero" means above kNonzeroMargin times that level.
+constexpr int kGalerkinK = 16;
+constexpr double kNonzeroMargin = 100;  // two decades above the zero level
+tol::Tol zero_level(double galerkin_change) {
+  const tol::Tol q = tol::quadrature(galerkin_change);
+  const tol::Tol r = tol::rounding(double((2 * kGalerkinK + 1) * (2 * kGalerkinK + 1)) * kGalerkinK, 1.0);
+  return tol::fixed(q.value + r.value, q.why + " + " + r.why);
 }
 
 // ---- thm:chap-diff and thm:main -----------------------------------------
@@ -245,7 +285,7 @@ BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
   bf.name = nm.name;
   bf.preserved = measure_on_torus(m, {}).preserved_measure;
   auto d = torus_diffusion(m);
-  stochastic::TorusStationary st(d, 16), stf(d, 20);
+  stochastic::TorusStationary st(d, kGalerkinK), stf(d, kGalerkinK + 4);
   std::uniform_real_distribution<double> ang(0, kTwoPi);
   const int quad = 40;
   // Symmetry defect with respect to the stationary density φ.
@@ -309,7 +349,7 @@ struct ParticleFacts {
   double flip_ep = 0, flip_current = 0;  // of the flipped solver's equilibrium (zero: gradient drift)
   double claimed_current = 0;  // max |J|_μ0/max φ of φ = N/Z under −b (anchor)
   double claimed_ep = 0;       // ½∫|−b − grad log φ|² φ vol with φ = N/Z under −b
-  double zero = 0, flip_zero = 0;  // zero levels: 10 × grid convergence + 1e-10
+  double zero = 0, flip_zero = 0;  // zero levels (zero_level of the grid convergence)
   double sym_defect = 0, ep = 0, current = 0;  // of the +b generator w.r.t. the solver's φ (K = 20)
 };
 
@@ -337,7 +377,8 @@ ParticleFacts compute_particle_facts() {
       quad);
   pf.Z_err = std::abs(Zlib / an.Z - 1);
   auto dp = torus_diffusion(*m), dm = torus_diffusion(*m, -1.0);
-  stochastic::TorusStationary p16(dp, 16), p20(dp, 20), m16(dm, 16), m20(dm, 20);
+  stochastic::TorusStationary p16(dp, kGalerkinK), p20(dp, kGalerkinK + 4), m16(dm, kGalerkinK),
+      m20(dm, kGalerkinK + 4);
   auto perr = Extremum::max("|phi/phi_anchor - 1|"), conv = Extremum::max("|phi_16 - phi_20|/phi_20"),
        ferr = Extremum::max("|phi-/phi-_anchor - 1|"), fconv = Extremum::max("|phi-_16 - phi-_20|/phi-_20"),
        gap = Extremum::max("|phi-/phi_anchor - 1|"), gapa = Extremum::max("|phi-_anchor/phi_anchor - 1|"),
@@ -374,8 +415,8 @@ ParticleFacts compute_particle_facts() {
                                      std::sqrt(mu0.determinant());
                             },
                             quad);
-  pf.zero = 10 * pf.conv + 1e-10;
-  pf.flip_zero = 10 * pf.flip_conv + 1e-10;
+  pf.zero = zero_level(pf.conv).value;
+  pf.flip_zero = zero_level(pf.flip_conv).value;
   // Reversibility of the +b generator w.r.t. the solver's equilibrium (the
   // same quantities as BaseFacts, with test functions from a fixed seed: the
   // facts are computed once for both claims).
@@ -420,13 +461,24 @@ std::string describe(const ParticleFacts& p) {
   return os.str();
 }
 
-// Tolerances of the particle's anchor comparisons: b by AD of O(1)
-// trigonometric data against exact values (17 digits) — 1e-12; log N by the
-// library's Gauss–Legendre line integral of the analytic β from 0 — 1e-10
-// (measured ≈ 1e-15); Z by the 40² periodic trapezoid rule of an analytic
-// integrand (spectral) — 1e-10.
-bool particle_anchor_ok(const ParticleFacts& p) {
-  return p.preserved && p.b_max > 0.1 && p.drift_err <= 1e-12 && p.logN_err <= 1e-10 && p.Z_err <= 1e-10;
+// The particle's anchor comparisons (the SymPy derivation does not use the
+// library): b by AD of O(1) trigonometric data against exact values —
+// rounding of ~10² operations; log N by the library's Gauss–Legendre line
+// integral of the analytic β from 0 (geometric convergence: what remains is
+// the rounding of ~10³ operations); Z by the 40² periodic trapezoid rule of
+// an analytic integrand (spectrally accurate: rounding of 1600 terms).
+void particle_anchor_checks(Checks& c, const ParticleFacts& p) {
+  c.guard("particle: measure verdict on T² is 'preserved'", p.preserved, "measure_verdict, torus topology");
+  c.guard("particle: b ≠ 0 (the non-trivial branch)", p.b_max > 0.1,
+          "max|b| at the anchor's points must exceed 0.1");
+  c.evidence("particle: drift b = SymPy anchor", Method::symbolic, p.drift_err, tol::rounding(100, 1.0),
+             "max over the anchor's points of |b_lib − b_anchor|");
+  c.evidence("particle: log N = SymPy anchor", Method::symbolic, p.logN_err, tol::rounding(1000, 1.0),
+             "max over the anchor's points");
+  c.evidence("particle: Z = ∫N vol = SymPy anchor", Method::symbolic, p.Z_err, tol::rounding(1600, 1.0),
+             "|Z_lib/Z_anchor − 1|, Z_lib by the 40² trapezoid rule");
+  c.evidence("particle: solver's equilibrium = anchor's N/Z", Method::spectral, p.phi_err, zero_level(p.conv),
+             "max rel over the anchor's points, Galerkin K = 20");
 }
 
 std::string describe(const std::vector<BaseFacts>& v) {
@@ -438,94 +490,87 @@ std::string describe(const std::vector<BaseFacts>& v) {
   return os.str();
 }
 
-// Zero means below 10× the Galerkin truncation change (K=16 → 20; the
-// method converges exponentially) plus 1e-10 for quadrature rounding;
-// "non-zero" means above 100× that level.
-double zero_level(const BaseFacts& b) { return 10 * b.trunc + 1e-10; }
-
 Result check_chap_diff(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
   for (const auto& nm : models(ctx.seed % 1000003)) facts.push_back(base_facts(nm, rng));
-  auto residual = Extremum::max("symmetry defect / density error (preserved measure)");
-  auto tol = Extremum::max("zero level");
-  bool ok = true, seen_yes = false, seen_no = false;
+  Checks c;
+  bool seen_yes = false, seen_no = false;
   for (const auto& b : facts) {
-    const double z = zero_level(b);
-    tol.add(z);
+    const tol::Tol z = zero_level(b.trunc);
     if (b.preserved) {
       seen_yes = true;
-      residual.add(b.sym_defect);
-      residual.add(b.density_err);
-      ok = ok && b.sym_defect <= z && b.density_err <= z;
+      c.evidence(b.name + ": A^M symmetric w.r.t. its equilibrium", Method::spectral, b.sym_defect, z,
+                 "⟨A f, h⟩_φ − ⟨f, A h⟩_φ with φ the Galerkin equilibrium, 40² quadrature");
+      c.evidence(b.name + ": equilibrium = N vol/∫N", Method::spectral, b.density_err, z,
+                 "max |φ Z/N − 1| at 20 random points, N from the mechanics layer's potential");
     } else {
       seen_no = true;
-      ok = ok && b.sym_defect > 100 * z;
+      c.power(b.name + " (no preserved measure): symmetry rejected", b.sym_defect, kNonzeroMargin * z.value,
+              "required > " + std::to_string(int(kNonzeroMargin)) + " × zero level " + z.text());
     }
   }
+  c.guard("both branches present (a system with and one without a preserved measure)", seen_yes && seen_no);
   // The particle on T² (b ≠ 0) against its SymPy anchor: φ = N/Z within the
   // solver's zero level, and the sign-flipped alternative rejected (its
   // equilibrium, itself matched to the anchor's N^{-1}/Z_flip, differs from
   // N/Z by more than 100× the zero level).
   const ParticleFacts& pf = particle_facts();
-  residual.add(pf.phi_err);
-  residual.add(pf.flip_err);
-  residual.add(pf.sym_defect);
-  tol.add(pf.zero);
-  tol.add(pf.flip_zero);
-  const bool particle_ok = particle_anchor_ok(pf) && pf.phi_err <= pf.zero && pf.flip_err <= pf.flip_zero &&
-                           pf.sym_defect <= pf.zero && pf.flip_gap > 100 * pf.zero;
+  particle_anchor_checks(c, pf);
+  c.evidence("particle: A^M symmetric w.r.t. its equilibrium", Method::spectral, pf.sym_defect,
+             zero_level(pf.conv), "Galerkin K = 20 equilibrium, 40² quadrature");
+  c.evidence("particle: flipped generator's equilibrium = anchor's N^{-1}/Z_flip", Method::spectral, pf.flip_err,
+             zero_level(pf.flip_conv), "the solver is accurate on the power alternative too");
+  c.power("particle: sign-flipped generator ½Δ^{μ0} − ½b rejected (equilibrium ≠ N/Z)", pf.flip_gap,
+          kNonzeroMargin * pf.zero, "max |φ^−/φ_anchor − 1| at the anchor's points");
   std::ostringstream os;
-  os << "Chaplygin diffusions on T², Galerkin K=16 (vs 20), 40² quadrature, seed " << ctx.seed
-     << ": preserved measure ⇔ A^M symmetric w.r.t. its equilibrium, and then the equilibrium "
-        "is N vol/∫N"
+  os << "Chaplygin diffusions on T², Galerkin K=" << kGalerkinK << " (vs " << kGalerkinK + 4
+     << "), 40² quadrature, " << ctx.seed_line()
+     << ": preserved measure ⇔ A^M symmetric w.r.t. its equilibrium, and then the equilibrium is N vol/∫N"
      << describe(facts) << describe(pf);
-  Result r = identity_result(residual, tol, os.str());
-  if (!ok || !seen_yes || !seen_no || !particle_ok) r.verdict = Verdict::failed;
-  return r;
+  return c.result(os.str());
 }
 
 Result check_main(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
   for (const auto& nm : models(ctx.seed % 1000003)) facts.push_back(base_facts(nm, rng));
-  auto residual = Extremum::max("current / entropy production / density error (preserved measure)");
-  auto tol = Extremum::max("zero level");
-  bool ok = true;
+  Checks c;
   for (const auto& b : facts) {
-    const double z = zero_level(b);
-    tol.add(z);
-    const bool reversible = b.current <= z && b.sym_defect <= z;
-    const bool zero_ep = std::abs(b.ep) <= z;
-    if (b.preserved) {
-      residual.add(b.current);
-      residual.add(std::abs(b.ep));
-      residual.add(b.density_err);
-    }
+    const tol::Tol z = zero_level(b.trunc);
     // The three statements must agree, with a wide gap when they are false.
-    ok = ok && (b.preserved == reversible) && (b.preserved == zero_ep);
-    if (!b.preserved) ok = ok && b.ep > 100 * z && b.current > 100 * z;
+    if (b.preserved) {
+      c.evidence(b.name + ": current J = 0", Method::spectral, b.current, z, "max|J|/max φ on a 20² grid");
+      c.evidence(b.name + ": entropy production = 0", Method::spectral, std::abs(b.ep), z, "40² quadrature");
+      c.evidence(b.name + ": A^M symmetric (reversible)", Method::spectral, b.sym_defect, z,
+                 "⟨A f, h⟩_φ − ⟨f, A h⟩_φ");
+      c.evidence(b.name + ": equilibrium = N vol/∫N", Method::spectral, b.density_err, z,
+                 "max |φ Z/N − 1| at 20 random points");
+    } else {
+      const std::string req = "required > " + std::to_string(int(kNonzeroMargin)) + " × zero level " + z.text();
+      c.power(b.name + " (no preserved measure): e_p = 0 rejected", b.ep, kNonzeroMargin * z.value, req);
+      c.power(b.name + " (no preserved measure): J = 0 rejected", b.current, kNonzeroMargin * z.value, req);
+    }
   }
   // The particle on T² (b ≠ 0): J = 0, e_p = 0 and the symmetry of A w.r.t.
   // the solver's equilibrium, which is the anchor's N/Z; power: under −b the
   // claimed N vol carries a current and entropy production far above the
   // zero level (the anchor's closed-form current and 2∫|b|²φ vol).
   const ParticleFacts& pf = particle_facts();
-  residual.add(pf.phi_err);
-  residual.add(pf.current);
-  residual.add(std::abs(pf.ep));
-  residual.add(pf.sym_defect);
-  tol.add(pf.zero);
-  const bool particle_ok = particle_anchor_ok(pf) && pf.phi_err <= pf.zero && pf.current <= pf.zero &&
-                           std::abs(pf.ep) <= pf.zero && pf.sym_defect <= pf.zero &&
-                           pf.claimed_current > 100 * pf.zero && pf.claimed_ep > 100 * pf.zero;
+  particle_anchor_checks(c, pf);
+  const tol::Tol zp = zero_level(pf.conv);
+  c.evidence("particle: current J = 0", Method::spectral, pf.current, zp, "Galerkin K = 20");
+  c.evidence("particle: entropy production = 0", Method::spectral, std::abs(pf.ep), zp, "40² quadrature");
+  c.evidence("particle: A^M symmetric (reversible)", Method::spectral, pf.sym_defect, zp, "40² quadrature");
+  c.power("particle: N vol under −b has a current (flip rejected)", pf.claimed_current, kNonzeroMargin * pf.zero,
+          "the anchor's closed-form current, max|J|/max φ");
+  c.power("particle: N vol under −b produces entropy (flip rejected)", pf.claimed_ep, kNonzeroMargin * pf.zero,
+          "2∫|b|²_{μ0} N/Z vol by 40² quadrature");
   std::ostringstream os;
-  os << "compact base T², Galerkin K=16 (vs 20), seed " << ctx.seed
-     << ": preserved measure ⇔ reversible (J = 0, symmetric) ⇔ e_p = 0, equilibrium N vol/∫N"
-     << describe(facts) << describe(pf);
-  Result r = identity_result(residual, tol, os.str());
-  if (!ok || !particle_ok) r.verdict = Verdict::failed;
-  return r;
+  os << "compact base T², Galerkin K=" << kGalerkinK << " (vs " << kGalerkinK + 4 << "), " << ctx.seed_line()
+     << ": preserved measure ⇔ reversible (J = 0, symmetric) ⇔ e_p = 0, equilibrium N vol/∫N" << describe(facts)
+     << describe(pf);
+  return c.result(os.str());
 }
 
 }  // namespace
