@@ -7,7 +7,7 @@ nhdiff_add_layer(verify
   DEPENDS nhdiff::geometry nhdiff::stochastic nhdiff::mechanics nlohmann_json::nlohmann_json fmt::fmt)
 # Committed SymPy results that claims read (verify/src/symbolic_anchors.hpp):
 # embedded as string literals, the configure step re-runs when one changes.
-set(NHDIFF_EMBEDDED_ANCHORS nh_particle_torus)
+set(NHDIFF_EMBEDDED_ANCHORS nh_particle_torus robot_chaplygin snakeboard_constraints wheels_mean)
 set(NHDIFF_ANCHOR_ENTRIES "")
 foreach(_a IN LISTS NHDIFF_EMBEDDED_ANCHORS)
   set(_f ${CMAKE_CURRENT_SOURCE_DIR}/symbolic/out/${_a}.json)

@@ -14,6 +14,7 @@
 //      prediction with +½b (and the sign of b: the −b alternative must be
 //      rejected) is tested by an experiment that does not contain b.
 #include <cmath>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <sstream>
 
@@ -23,7 +24,10 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
+#include "symbolic_anchors.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -75,7 +79,9 @@ Result check_backward_drift(const Context& ctx) {
     }
     res1.add(acc.norm() / (1 + H.squaredNorm()));
   }
-  const double tol1 = 1e-12;  // O(10²) flops on O(1..10) entries: rounding
+  // AD of the lifted frame (Gram–Schmidt of μ0, the 5×2 lift): O(10²)
+  // operations; the sum is normalised by 1 + |H|², the size of its terms.
+  const tol::Tol tol1 = tol::rounding(100, 1.0);
 
   // (2) Monte Carlo of constrained Brownian motion on Q, from its definition:
   // the System `nhdiff simulate robot` runs (registry hook → mechanics::
@@ -148,63 +154,80 @@ Result check_backward_drift(const Context& ctx) {
       stochastic::run_coupled_ensemble({fine, coarse}, observe, 10, o);
   FiniteCheck fin("Monte Carlo means and standard errors of E[q_T]");
   const VecX q_corr = law.derived(T), q_paper = law.printed(T), q_flip = flipped.derived(T);
-  const double k = 4.0;  // two-sided 4σ per coordinate: false failure ≤ 5 × 6e-5
+  const double k = tol::kSigma;  // two-sided 4σ per coordinate: false failure ≤ 5 × 6e-5
   // Per coordinate c: band_c = k se_c + bias_c + rounding_c, with bias_c =
   // |coarse − fine|_c + 2 se_c(coarse − fine) (Heun is weak order 1, so the
-  // fine bias is about coarse − fine on the same path) and rounding_c =
-  // 1e-12 (1 + |E q_c|): for ψ and θ the noise rows and the drift of the
-  // SDE turn out constant, so the estimator has no variance left (se ~1e-17
-  // measured) and the comparison there is one of rounding (16–24 steps of
-  // O(1) sums, ≲ 1e-14; 1e-12 leaves a factor 100).
+  // fine bias is about coarse − fine on the same path) and rounding_c: for ψ
+  // and θ the noise rows and the drift of the SDE turn out constant, so the
+  // estimator has no variance left (se ~1e-17 measured) and the comparison
+  // there is one of rounding: ≈ 20 roundings per step on each coordinate
+  // (the Heun predictor and corrector, the control variate's terms) over
+  // `steps` steps, on numbers of size 1 + |E q_c|.
   const char* names[5] = {"psi1", "psi2", "x", "y", "theta"};
   double est[5], se[5], bias[5], band[5];
-  int worst = 0;
-  double worst_ratio = -1.0, paper_ratio = 0.0, flip_ratio = 0.0, flip_se_x = 0.0;
-  bool finite_ok = mc.survivors.back() == paths;
-  for (int c = 0; c < 5; ++c) {
-    est[c] = fin.pass(mc.mean(0, c));
-    se[c] = fin.pass(mc.stderr_(0, c));
-    bias[c] = fin.pass(std::abs(mc.mean(0, 5 + c)) + 2 * mc.stderr_(0, 5 + c));
-    band[c] = k * se[c] + bias[c] + 1e-12 * (1 + std::abs(est[c]));
-    const double ratio = std::abs(est[c] - q_corr(c)) / band[c];
-    if (!(ratio <= worst_ratio)) worst_ratio = ratio, worst = c;  // NaN counts as the worst
-    paper_ratio = max_of({paper_ratio, std::abs(est[c] - q_paper(c)) / band[c]});
-    flip_ratio = max_of({flip_ratio, std::abs(est[c] - q_flip(c)) / band[c]});
+  double paper_ratio = 0.0, flip_ratio = 0.0, flip_se_x = 0.0;
+  const bool finite_ok = mc.survivors.back() == paths;
+  Checks c;
+  std::ostringstream id1;
+  id1 << "max over " << N << " random points/parameter sets (l = 0 included) of |Σ_a u_a^h u_a^h q| / (1 + |H|²), "
+                           "AD of the lifted frame; the paper's value 0";
+  c.evidence("Σ_a u_a^h u_a^h q^i = 0", Method::closed_form, res1, tol1, id1.str());
+  // The drift b that the predictions use, at the defaults, against the
+  // committed SymPy derivation (robot_chaplygin.json, case 0 = RobotParams{}).
+  {
+    const auto j = nlohmann::json::parse(symbolic_anchor_json("robot_chaplygin"));
+    const auto& c0 = j.at("numbers").at("cases").at(0);
+    const auto& pp = c0.at("params");
+    const bool defaults = pp.at("m0").get<double>() == p.m0 && pp.at("mw").get<double>() == p.mw &&
+                          pp.at("Jw").get<double>() == p.Jw && pp.at("J0").get<double>() == p.J0 &&
+                          pp.at("l").get<double>() == p.l && pp.at("R").get<double>() == p.R &&
+                          pp.at("c").get<double>() == p.c;
+    c.guard("anchor case 0 has the robot's default parameters", defaults, "robot_chaplygin.json");
+    VecX ba(2);
+    ba << c0.at("b").at(0).get<double>(), c0.at("b").at(1).get<double>();
+    c.evidence("b at the defaults = SymPy anchor", Method::symbolic, (b - ba).lpNorm<Eigen::Infinity>(),
+               tol::rounding(100, ba.lpNorm<Eigen::Infinity>()),
+               "verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json), AD of O(1) data in the library");
+  }
+  for (int cc = 0; cc < 5; ++cc) {
+    est[cc] = fin.pass(mc.mean(0, cc));
+    se[cc] = fin.pass(mc.stderr_(0, cc));
+    bias[cc] = fin.pass(std::abs(mc.mean(0, 5 + cc)) + 2 * mc.stderr_(0, 5 + cc));
+    const tol::Tol rnd = tol::rounding(20.0 * steps, 1 + std::abs(est[cc]));
+    band[cc] = k * se[cc] + bias[cc] + rnd.value;
+    std::ostringstream t;
+    t << "E[" << names[cc] << "_T] vs the derived law; bias budget " << bias[cc] << " (|coarse − fine| + 2 se) + "
+      << rnd.text();
+    c.evidence_stat(std::string("Monte Carlo E[") + names[cc] + "_T] = derived law", Method::monte_carlo, est[cc],
+                    q_corr(cc), se[cc], k, bias[cc] + rnd.value, t.str());
+    paper_ratio = max_of({paper_ratio, std::abs(est[cc] - q_paper(cc)) / band[cc]});
+    flip_ratio = max_of({flip_ratio, std::abs(est[cc] - q_flip(cc)) / band[cc]});
   }
   flip_se_x = std::abs(est[2] - q_flip(2)) / se[2];
-  const bool paper_rejected = paper_ratio > 3;
-  const bool flip_rejected = flip_ratio > 3;
+  c.guard("every path reached T", finite_ok, std::to_string(paths) + " paths started");
+  std::ostringstream pp, pf;
+  pp << "lifted integral curve of ½b: x " << q_paper(2) << ", y " << q_paper(3)
+     << "; max over coordinates of |MC − printed| / band, required > 3";
+  c.power("printed law (lifted integral curve of ½b) rejected", paper_ratio, 3.0, pp.str());
+  pf << "the derived law with −b: x " << q_flip(2) << ", y " << q_flip(3) << ", psi1 " << q_flip(0)
+     << "; required > 3 bands, set by the ψ rows, which have no noise left; in x alone " << flip_se_x << " se, "
+     << std::abs(est[2] - q_flip(2)) / band[2] << " bands";
+  c.power("sign of b: the law with −b rejected", flip_ratio, 3.0, pf.str());
   std::ostringstream os;
-  os << "(1) Σ_a u_a^h u_a^h q^i at " << N << " random points/parameter sets (l = 0 included): max "
-     << res1 << " (tol " << tol1 << "). (2) constrained Brownian motion on Q from its definition "
-     << "(the System of `nhdiff simulate robot`, X_0 = −½ΣΠ∇_{X_a}X_a; b not used), robot "
-        "defaults, "
-     << "q0 = (0.3, −0.2, 0, 0, 0.4); run_coupled_ensemble, Stratonovich Heun, " << steps
-     << " steps to T = " << T << " and a coarsen-2 member on the same paths, " << paths
-     << " paths, seed " << o.seed
-     << ", mean-zero control variate Σ X ΔW + ½Σ DX_b X_a (ΔW^aΔW^b − δ_ab h) subtracted. E[q_T] "
-        "vs the "
-     << "derived law of the Chaplygin diffusion with drift +½b, b = (" << b(0) << ", " << b(1)
-     << "), σ_θ² = " << sig2 << ":";
-  for (int c = 0; c < 5; ++c)
-    os << " " << names[c] << " " << est[c] << " ± " << se[c] << " vs " << q_corr(c) << " (bias "
-       << bias[c] << ")" << (c < 4 ? ";" : ".");
-  os << " Rule " << k << "σ + bias + 1e-12(1+|E q|) per coordinate; worst " << names[worst]
-     << " at " << worst_ratio << " of its band. Printed statement (lifted integral curve of ½b: x "
-     << q_paper(2) << ", y " << q_paper(3) << ") " << (paper_rejected ? "rejected" : "NOT rejected")
-     << " (" << paper_ratio << " bands off, required > 3). Sign of b: the law with −b (x "
-     << q_flip(2) << ", y " << q_flip(3) << ", psi1 " << q_flip(0) << ") "
-     << (flip_rejected ? "rejected" : "NOT rejected") << " (" << flip_ratio
-     << " bands off, required > 3, set by the ψ rows, which have no noise left; in x alone "
-     << flip_se_x << " se, " << std::abs(est[2] - q_flip(2)) / band[2]
-     << " bands). The ψ and θ components are "
-        "linear and follow the printed law; the mean displacement of the cart keeps the "
-        "printed direction (towards its centre of mass) with the damped size"
-     << (finite_ok ? "" : "; SOME PATHS STOPPED");
-  Result r = statistical_result(est[worst], q_corr(worst), se[worst], k,
-                                band[worst] - k * se[worst], os.str(), /*corrected=*/true);
-  if (res1 > tol1 || !paper_rejected || !flip_rejected || !finite_ok) r.verdict = Verdict::failed;
-  return r;
+  os << "constrained Brownian motion on Q from its definition (the System of `nhdiff simulate robot`, X_0 = "
+        "−½ΣΠ∇_{X_a}X_a; b not used), robot defaults, q0 = (0.3, −0.2, 0, 0, 0.4); run_coupled_ensemble, "
+        "Stratonovich Heun, "
+     << steps << " steps to T = " << T << " and a coarsen-2 member on the same paths, " << paths << " paths, seed "
+     << o.seed
+     << ", mean-zero control variate Σ X ΔW + ½Σ DX_b X_a (ΔW^aΔW^b − δ_ab h) subtracted; predictions from the "
+        "Chaplygin diffusion with drift +½b, b = ("
+     << b(0) << ", " << b(1) << "), σ_θ² = " << sig2 << ";";
+  for (int cc = 0; cc < 5; ++cc)
+    os << " " << names[cc] << " " << est[cc] << " ± " << se[cc] << " vs " << q_corr(cc) << (cc < 4 ? ";" : ".");
+  os << " The ψ and θ components are linear and follow the printed law; the mean displacement of the cart keeps "
+        "the printed direction (towards its centre of mass) with the damped size; "
+     << ctx.seed_line();
+  return c.result(os.str(), /*corrected=*/true);
 }
 
 }  // namespace

@@ -29,6 +29,7 @@
 #include <cmath>
 #include <complex>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -36,7 +37,10 @@
 #include "nhdiff/mechanics/systems/wheels.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
+#include "symbolic_anchors.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -129,7 +133,10 @@ Result check_wheels_mean(const Context& ctx) {
   const double kappa = wheels_kappa(p), a = 0.5 * wheels_theta_variance(p, 1.0);
   std::ostringstream os;
   os.precision(4);
-  bool structural_ok = true;
+  Checks ch;
+  // Composite 20-point Gauss–Legendre on ≤ 60 panels (t ≤ 6, width ≤ 0.1)
+  // of smooth integrands is exact to rounding: ~1.2e3 terms of O(1).
+  const tol::Tol tol_quad = tol::rounding(1200, 1.0);
 
   // (0) the shipped model's Itô correction and θ-rows, by AD (System::correction).
   SimulationSpec spec = wheels_simulation(params);
@@ -155,9 +162,37 @@ Result check_wheels_mean(const Context& ctx) {
       res0.add(std::abs(B(4, 1) - std::sqrt(p.D2) * p.R / (2 * p.c)));
     }
   }
-  // AD of trigonometric O(1) entries, results O(0.05..10): rounding, 1e-13.
-  const double tol0 = 1e-13;
-  if (!(res0 <= tol0)) structural_ok = false;
+  // AD of trigonometric entries: ~20 operations per entry on numbers up to
+  // 5 (λ ≤ 2.6, √D_k R/(2c) ≤ 1.7, κ = 0.045).
+  const tol::Tol tol0 = tol::rounding(20, 5.0);
+  ch.evidence("shipped model: Itô correction, θ-row drift and noise = derived closed form", Method::closed_form,
+              res0, tol0,
+              "System::correction/drift/noise of `nhdiff simulate wheels` at 50 random (t, q) against (0, 0, κ sin θ, "
+              "−κ cos θ, 0), λ(t), ∓√D_k R/(2c) (the anchor's ito_drift)");
+  // The library's derived mean against the committed SymPy derivation
+  // (erf closed form at 30 digits, verify/symbolic/wheels_mean.py).
+  {
+    const auto j = nlohmann::json::parse(symbolic_anchor_json("wheels_mean"));
+    auto res_sym = Extremum::max("|wheels_mean - anchor|");
+    int rows = 0;
+    for (const char* set : {"paper_data", "other_data"}) {
+      const auto& d = j.at("numbers").at(set);
+      WheelsParams q;
+      q.rho = d.at("params").at("rho").get<double>();
+      q.D1 = d.at("params").at("D1").get<double>();
+      q.D2 = d.at("params").at("D2").get<double>();
+      q.R = d.at("params").at("R").get<double>();
+      q.c = d.at("params").at("c").get<double>();
+      for (const auto& row : d.at("rows")) {
+        const WheelsMean m = wheels_mean(q, row.at("t").get<double>());
+        res_sym.add(std::abs(m.x - row.at("derived").at(0).get<double>()));
+        res_sym.add(std::abs(m.y - row.at("derived").at(1).get<double>()));
+        ++rows;
+      }
+    }
+    ch.evidence("derived mean (mechanics::wheels_mean) = SymPy anchor", Method::symbolic, res_sym, tol_quad,
+                std::to_string(rows) + " (t, parameter set) rows of out/wheels_mean.json, the paper's data and another set");
+  }
 
   // (i) the printed display against the derived mean.
   const std::vector<double> times = {0.5, 1.0, t1, 2.0, 3.0, T};
@@ -186,20 +221,12 @@ Result check_wheels_mean(const Context& ctx) {
       r.add(std::abs(l1.x + p.rho * std::cos(th)));
       r.add(std::abs(l1.y - p.rho * (std::sin(th) - 1)));
     }
-    // quadrature of O(1) integrands over [0, 6]: 1e-12
-    if (!(r <= 1e-12)) structural_ok = false;
-    os << "(0) shipped model (simulate wheels): Ito correction = (0, 0, kappa sin th, -kappa cos th, 0), "
-          "theta-row drift = lambda(t), theta-row noise constant, at 50 random (t, q): max residual "
-       << res0 << " (tol " << tol0 << ", AD rounding); kappa = " << kappa << " (= the paper's kappa), a = "
-       << a << ". Noise-free limit: derived and printed-line-1 quadratures give the circle, max error " << r
-       << " (tol 1e-12). ";
+    ch.evidence("noise-free limit: derived and printed-line-1 quadratures give the circle", Method::quadrature, r,
+                tol_quad, "D1 = D2 = 1e-300 at t in {0.5, 1, t1, 2, 3, T}");
+    os << "kappa = " << kappa << " (= the paper's kappa), a = " << a << ". ";
   }
   WheelsMean mT = wheels_mean(p, T);
   XY l1T = printed_line1(p, T), l2T = printed_line2(p, T);
-  os << "(i) derived E(x_T, y_T) = " << fmt_xy(mT.x, mT.y) << "; printed line 1 (exact E cos, E sin) "
-     << fmt_xy(l1T.x, l1T.y) << ", printed line 2 (e^{kappa t} cos theta(s)) " << fmt_xy(l2T.x, l2T.y)
-     << "; max |derived - printed| over t in {0.5, 1, t1, 2, 3, T}: line 1 " << gap1 << ", line 2 " << gap2
-     << ". ";
 
   // (ii) Monte Carlo of the shipped model through the ensemble engine.
   // quick: ≈ 2e6 path-steps (≈ 3 s on two cores); full: ≈ 1.8e7 (≈ 25 s).
@@ -223,7 +250,7 @@ Result check_wheels_mean(const Context& ctx) {
   o.seed = ctx.seed ^ 0x9e3779b97f4a7c15ULL;  // an independent stream for the coarse run
   EnsembleResult coarse = run_ensemble(sys, *scheme, spec.x0, o);
 
-  const double k = 4.0;  // 18 comparisons: P(any |z| > 4) ≈ 18 · 6.3e-5 ≈ 1e-3
+  const double k = tol::kSigma;  // 18 comparisons: P(any |z| > 4) ≈ 18 · 6.3e-5 ≈ 1e-3
   double worst_ratio = 0.0, w_est = 0.0, w_exp = 0.0, w_se = 0.0, w_bias = 0.0;
   double max_bias = 0.0, max_se = 0.0, max_bias_th = 0.0, max_se_th = 0.0;
   struct Alt {
@@ -289,33 +316,35 @@ Result check_wheels_mean(const Context& ctx) {
         << " (coarse " << fmt_xy(coarse.mean(i, 0), coarse.mean(i, 1)) << "), derived " << fmt_xy(m.x, m.y)
         << ";";
   }
-  bool all_rejected = true;
-  std::ostringstream pw;
-  pw.precision(3);
+  std::ostringstream ev;
+  ev << "worst of 18 comparisons (x, y, theta at 6 times) by |MC - derived| / band, band = " << k
+     << " se + bias; bias budget |coarse - fine| + 2 se(diff) (Euler-Heun weak order 1, independent runs), max over "
+        "times "
+     << max_bias << " for x, y and " << max_bias_th << " for theta (max se " << max_se << " for x, y, " << max_se_th
+     << " for theta); worst ratio " << worst_ratio << ";" << tab.str();
+  ch.evidence_stat("Monte Carlo of `simulate wheels` = derived mean", Method::monte_carlo, w_est, w_exp, w_se, k, w_bias,
+                   ev.str());
+  ch.guard("every path reached every time", alive, std::to_string(paths) + " paths in each run");
+  ch.power("printed line 1 rejected by the derived mean", gap1, tol_quad,
+           "max |derived - printed line 1| over t in {0.5, 1, t1, 2, 3, T}");
+  ch.power("printed line 2 rejected by the derived mean", gap2, tol_quad,
+           "max |derived - printed line 2| over the same times");
   for (const auto& alt : alts) {
-    // rejected: the gap exceeds three times the acceptance band somewhere
-    const bool rej = alt.max_gap_over_band > 3.0;
-    all_rejected = all_rejected && rej;
-    pw << " " << alt.name << ": " << alt.max_z << " standard errors (" << alt.max_gap_over_band
-       << " bands; at T " << alt.z_at_T << " se; " << (rej ? "rejected" : "NOT rejected") << ");";
+    std::ostringstream t;
+    t.precision(3);
+    t << "max over times and x, y of |MC - alternative| / band (" << alt.max_z << " standard errors; at T "
+      << alt.z_at_T << " se); required > 3 bands";
+    ch.power(std::string(alt.name) + " rejected by the Monte Carlo", alt.max_gap_over_band, 3.0, t.str());
   }
-  const bool theta_sign_rejected = theta_minus_z > 50.0;
-  os << "(ii) Monte Carlo of `nhdiff simulate wheels` (run_ensemble, " << spec.default_scheme << ", lambda at "
-     << "the stage times, grid through t1 and T): " << paths << " paths at " << 2 * steps_coarse
+  ch.power("printed Dynkin sign (E theta_t = pi/2 - int lambda) rejected", theta_minus_z, 50.0,
+           "max over times of |MC theta - alternative| / se, required > 50");
+  os << "(i) derived E(x_T, y_T) = " << fmt_xy(mT.x, mT.y) << "; printed line 1 (exact E cos, E sin) "
+     << fmt_xy(l1T.x, l1T.y) << ", printed line 2 (e^{kappa t} cos theta(s)) " << fmt_xy(l2T.x, l2T.y)
+     << ". (ii) Monte Carlo of `nhdiff simulate wheels` (run_ensemble, " << spec.default_scheme
+     << ", lambda at the stage times, grid through t1 and T): " << paths << " paths at " << 2 * steps_coarse
      << " steps (fine, seed " << ctx.seed << ") and " << paths << " at " << steps_coarse
-     << " steps (coarse, independent stream); observables x, y, theta at 6 times:" << tab.str()
-     << " bias budget |coarse - fine| + 2 se(diff), max over times " << max_bias << " for x, y and " << max_bias_th
-     << " for theta; rule " << k << " se + bias (max se " << max_se << " for x, y, " << max_se_th
-     << " for theta); worst |MC - derived| / band = " << worst_ratio
-     << "; E theta_t = theta(t) as printed (the printed minus sign in Dynkin's formula e:A^u would give pi/2 - "
-        "int lambda, rejected by "
-     << theta_minus_z << " standard errors). (iii) Power, max over times and x, y of |MC - alternative| / se:"
-     << pw.str() << (alive ? "" : " SOME PATHS STOPPED.");
-
-  Result r = statistical_result(w_est, w_exp, w_se, k, w_bias, os.str(), /*corrected=*/true);
-  if (!structural_ok || !all_rejected || !theta_sign_rejected || !alive || !(gap1 > 0.1) || !(gap2 > 0.1))
-    r.verdict = Verdict::failed;
-  return r;
+     << " steps (coarse, independent stream); observables x, y, theta at 6 times; " << ctx.seed_line();
+  return ch.result(os.str(), /*corrected=*/true);
 }
 
 }  // namespace
