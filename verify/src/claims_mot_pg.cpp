@@ -67,8 +67,10 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -222,6 +224,13 @@ MatX momentum_fields(const Sys& sys, const FrameField<Sys>& F, const VecX& q, co
   return X;
 }
 
+/// Condition number σ_max/σ_min (JacobiSVD); +inf for a singular matrix.
+double condition(const MatX& m) {
+  Eigen::JacobiSVD<MatX> svd(m);
+  const VecX& sv = svd.singularValues();
+  return sv(0) / sv(sv.size() - 1);
+}
+
 struct IdentityStats {
   Extremum pi = Extremum::max("|Pi (horizontal lift) - Pi (general form)|");
   Extremum lift = Extremum::max("|T tau X_{h^i} - u_i| / |u|");
@@ -235,6 +244,9 @@ struct IdentityStats {
   Extremum cbm = Extremum::max("|Ito drift of CBM in F - in F'| / scale");
   Extremum frozen = Extremum::max("|b_F - b_{F O(q0)}| / scale (constant rotation)");
   Extremum vv_min = Extremum::min("|v-rows of sum Y Y^T - sum Y' Y'^T| / |sum Y Y^T|, smallest");
+  Extremum kappa_q = Extremum::max("cond(mu) cond(A mu^-1 A^T)");
+  Extremum kappa_tq = Extremum::max("cond(Omega) + cond(mu) cond(A mu^-1 A^T)");
+  int dim_max = 0;
   int points = 0;
 };
 
@@ -255,6 +267,13 @@ void identities_at(const Sys& sys, std::mt19937_64& rng, IdentityStats& st) {
   Ff.mode = FrameMode::frozen;
 
   const MatX P = nonholonomic_projection(ChaplyginAsNH<Sys>{sys}, q, v);
+  {
+    const MatX mu = sys.template metric<double>(q), a = ConnectionForms<Sys>{sys}(q);
+    const double kq = condition(mu) * condition(MatX(a * mu.inverse() * a.transpose()));
+    st.kappa_q.add(kq);
+    st.kappa_tq.add(condition(omega_TQ(ChaplyginAsNH<Sys>{sys}, q, v)) + kq);
+    if (n > st.dim_max) st.dim_max = n;
+  }
   const MatX u = F(q), ur = Fr(q), O = rot(q);
   const MatX X = momentum_fields(sys, F, q, v), Xr = momentum_fields(sys, Fr, q, v);
   const MatX Y = P * X, Yr = P * Xr;
@@ -406,37 +425,43 @@ Result check_mot_pg(const Context& ctx) {
     RandomChaplyginSystem rc = RandomChaplyginSystem::sample(rng());
     identities_at(rc, rng, st);
   }
-  // Rounding: every quantity is a handful of O(1)-conditioned products,
-  // Gram–Schmidt, one LU solve with Ω (2n ≤ 10, condition number ≲ 1e3 at
-  // these points) and P (one SVD and one 2n×2n LU): ≲ 1e3 · 1e-16 · 100
-  // operations ≈ 1e-11 relative.  Tolerance 1e-9 leaves a factor 100.
-  const double tol_id = 1e-9;
-  // "Well above rounding": the smallest relative drift difference must be
-  // 1e4 times the identity tolerance; a generic point gives O(0.1–1).
-  const double min_rel = 1e-5;
-  const bool ids_ok = st.pi <= tol_id && st.lift <= tol_id && st.epi <= tol_id && st.mech <= tol_id &&
-                      st.diff_a <= tol_id && st.diff_qq <= tol_id && st.formula1 <= tol_id &&
-                      st.cbm <= tol_id && st.frozen <= tol_id && st.rel_b_min >= min_rel;
+  // Rounding: on Q every quantity is a handful of products, Gram–Schmidt and
+  // the solves of Π (μ, then the Gram matrix of the forms: conditions
+  // multiply), n ≤ 5; on TQ add the LU solve with Ω (2n ≤ 10) and P's SVD
+  // and LU: n³κε with κ measured, worst over the points.
+  Checks c;
+  const tol::Tol tol_q = tol::algebraic(st.dim_max, st.kappa_q);
+  const tol::Tol tol_tq = tol::algebraic(2 * st.dim_max, st.kappa_tq);
+  c.evidence("Π by horizontal lift = general form", Method::other_formula, st.pi, tol_q,
+             "orthogonal_projection_D (chaplygin.hpp) vs orthogonal_projection (constrained_diffusion.hpp)");
+  c.evidence("Tτ X_{h^i} = u_i", Method::closed_form, st.lift, tol_tq, "X_h from i_X Ω = dh (LU with Ω); / |u|");
+  c.evidence("Tτ P X_{h^i} = Π u_i (e:Pi)", Method::other_formula, st.epi, tol_tq,
+             "P = nonholonomic_projection along C^Ω vs Π on Q; / |u|");
+  c.evidence("Y'_i = Σ O_ji Y_j + Σ h^j P X_{O_ji} (identity (2))", Method::other_formula, st.mech, tol_tq,
+             "both sides with P and Ω from the library, left at the rotated frame; / (1 + |Y|)");
+  c.evidence("a_F = a_F' (diffusion on Q frame free)", Method::closed_form, st.diff_a, tol_q,
+             "Π F Fᵀ Πᵀ with F F ᵀ = μ^{-1}; / |a_F|");
+  c.evidence("q-block of Σ Y_i Y_iᵀ = a_F", Method::other_formula, st.diff_qq, tol_tq, "/ |a_F|");
+  c.evidence("b_F' − b_F = ½Σ dO_ji[Πu'_i] Πu_j (formula (1))", Method::other_formula, st.formula1, tol_q,
+             "left: Itô corrections by the stochastic layer's AD; / (1 + |b_F| + |b_F'|)");
+  c.evidence("constrained BM: Itô drift in F = in F'", Method::other_formula, st.cbm, tol_q,
+             "b_F − ½ΣΠ∇_{Πu_i}u_i in both frames; / (1 + |b_F| + |b_F'|)");
+  c.evidence("control: constant rotation leaves b unchanged", Method::closed_form, st.frozen, tol_q,
+             "O frozen at its value at q; / (1 + |b_F| + |b_F'|)");
+  // "Well above rounding": a generic point gives O(0.1–1); the smallest
+  // relative drift difference must clear three decades above the identity
+  // tolerance of the Q-side quantities.
+  c.power("naive generator frame independent: rejected at every point", st.rel_b_min, 1e3 * tol_q.value,
+          "min over points of |b_F − b_F'| / (|b_F| + |b_F'|) (largest " + std::to_string(st.rel_b_max.value()) +
+              "); the velocity rows of the diffusion on D differ too, relative " +
+              std::to_string(st.vv_min.value()) + " at least");
   os << "(i) " << st.points << " random (q, v in D_q, orthonormal frame F = GS(R), rotation field O(q)) on "
-     << "nh_particle (random a, eps), robot (default parameters), random_chaplygin (random seed), seed "
-     << ctx.seed << "; F' = F O(q). Residuals (tolerance " << tol_id << ", rounding): Pi by horizontal lift vs general form "
-     << st.pi << "; T tau X_{h^i} = u_i "
-     << st.lift << "; T tau P X_{h^i} = Pi u_i (e:Pi) " << st.epi << "; Y'_i = sum O_ji Y_j + sum h^j P X_{O_ji} "
-     << st.mech << "; a_F = a_F' (diffusion on Q) " << st.diff_a << "; q-block of sum Y_i Y_i^T = a_F "
-     << st.diff_qq << "; b_F' - b_F = 1/2 sum dO_ji[Pi u'_i] Pi u_j " << st.formula1
-     << "; Ito drift of constrained BM (b_F - 1/2 sum Pi nabla_{Pi u_i} u_i) in F vs F' " << st.cbm
-     << "; control, O frozen at its value at q (constant rotation): |b_F - b_F'| " << st.frozen
-     << ". Frame dependence of the naive generator: |b_F - b_F'| / (|b_F| + |b_F'|) between " << st.rel_b_min
-     << " and " << st.rel_b_max << " (required >= " << min_rel
-     << "); the velocity rows of the diffusion on D differ too, relative " << st.vv_min
-     << " at least (from the vertical term in Y'_i). ";
+     << "nh_particle (random a, eps), robot (default parameters), random_chaplygin (random seed), " << ctx.seed_line()
+     << "; F' = F O(q). ";
 
-  if (!ids_ok) {  // no Monte Carlo on top of a failed (or non-finite) identity part
-    Result r = identity_result(max_of({st.pi, st.lift, st.epi, st.mech, st.diff_a, st.diff_qq,
-                                       st.formula1, st.cbm, st.frozen}),
-                               tol_id, os.str() + "(ii) not run: part (i) failed.");
-    r.verdict = Verdict::failed;
-    return r;
+  if (!c.all_ok()) {  // no Monte Carlo on top of a failed (or non-finite) identity part
+    c.info("Monte Carlo", "not run: part (i) failed");
+    return c.result(os.str());
   }
 
   // (ii) Monte Carlo on the non-holonomic particle.  Among a few seeded
@@ -480,32 +505,28 @@ Result check_mot_pg(const Context& ctx) {
   const double k = 5.0;  // two-sided 5σ: 5.7e-7 per comparison, 3 comparisons
   // Naive: the frames must differ in E f1 by more than the band.
   const double band_naive = k * pn.se[0] + pn.bias[0];
-  const bool naive_differs = std::abs(pn.est[0]) > band_naive;
-  // Constrained BM: both observables agree; the worse one is the headline.
-  int worst = 0;
-  double ratio[2];
-  for (int c = 0; c < 2; ++c) ratio[c] = std::abs(pc.est[c]) / (k * pc.se[c] + pc.bias[c]);
-  if (!(ratio[1] <= ratio[0])) worst = 1;  // NaN counts as the worse
+  std::ostringstream nv;
+  nv << "naive pair: E[w.(q_T - q'_T)] = " << pn.est[0] << " +- " << pn.se[0] << " (bias budget " << pn.bias[0]
+     << ", " << std::abs(pn.est[0]) / pn.se[0] << " se), E[|q_T-q0|^2 - |q'_T-q0|^2] = " << pn.est[1] << " +- "
+     << pn.se[1] << "; required |E| > " << k << " se + bias";
+  c.power("naive equation frame independent: rejected by the Monte Carlo", std::abs(pn.est[0]), band_naive, nv.str());
+  // Constrained BM: both observables agree.
+  const char* obs[2] = {"E[w.(q_T - q'_T)]", "E[|q_T-q0|^2 - |q'_T-q0|^2]"};
+  for (int cc = 0; cc < 2; ++cc)
+    c.evidence_stat(std::string("constrained BM (prop:Gamma-nh) in two frames: ") + obs[cc] + " = 0",
+                    Method::monte_carlo, pc.est[cc], 0.0, pc.se[cc], k, pc.bias[cc],
+                    "paired (same W); bias budget |coarse - fine| + 2 se(diff)");
   // Power: the constrained pair's acceptance band for f1 would reject the
   // naive pair's difference by a margin of 50 %.
-  const double power = std::abs(pn.est[0]) / (k * pc.se[0] + pc.bias[0]);
-  const bool power_ok = power > 1.5;
-  os << "(ii) Monte Carlo, nh_particle a = " << part.a << ", eps = " << part.eps << ", q0 = ("
-     << q0.transpose() << "), |b_F - b_F'|(q0) = " << db.norm() << ": the two frames' equations as one "
+  c.power("naive difference outside the constrained pair's band", std::abs(pn.est[0]),
+          1.5 * (k * pc.se[0] + pc.bias[0]), "required > 1.5 x (k se + bias) of the constrained pair");
+  c.guard("every path reached T", pn.alive && pc.alive, std::to_string(paths) + " paths per run");
+  os << "(ii) Monte Carlo, nh_particle a = " << part.a << ", eps = " << part.eps << ", q0 = (" << q0.transpose()
+     << "), |b_F - b_F'|(q0) = " << db.norm() << ": the two frames' equations as one "
      << "Stratonovich SDE on Q x Q driven by the same W (the closed q-part of e:mot-PG, by the e:Pi step of "
      << "(i)), run_ensemble euler-heun, T = " << T << ", " << paths << " paths at " << 2 * steps
-     << " steps (fine) and " << steps << " steps (coarse, independent stream); bias budget |coarse - fine| + "
-     << "2 se(diff); rule " << k << " se + bias. Naive: E[w.(q_T - q'_T)] = " << pn.est[0] << " +- " << pn.se[0]
-     << " (bias budget " << pn.bias[0] << ", " << std::abs(pn.est[0]) / pn.se[0] << " se; "
-     << (naive_differs ? "differs" : "does NOT differ beyond the band") << "), E[|q_T-q0|^2 - |q'_T-q0|^2] = "
-     << pn.est[1] << " +- " << pn.se[1] << ". Constrained BM (prop:Gamma-nh) in the same two frames: "
-     << "E[w.(q_T - q'_T)] = " << pc.est[0] << " +- " << pc.se[0] << " (bias " << pc.bias[0]
-     << "), E[|q_T-q0|^2 - |q'_T-q0|^2] = " << pc.est[1] << " +- " << pc.se[1] << " (bias " << pc.bias[1]
-     << "): agree. Power: the naive difference is " << power << " times the constrained pair's acceptance "
-     << "band for f1 (required > 1.5)" << ((pn.alive && pc.alive) ? "" : "; SOME PATHS STOPPED") << ".";
-  Result r = statistical_result(pc.est[worst], 0.0, pc.se[worst], k, pc.bias[worst], os.str());
-  if (!naive_differs || !power_ok || !pn.alive || !pc.alive) r.verdict = Verdict::failed;
-  return r;
+     << " steps (fine) and " << steps << " steps (coarse, independent stream); rule " << k << " se + bias.";
+  return c.result(os.str());
 }
 
 }  // namespace
