@@ -37,7 +37,9 @@
 #include "nhdiff/stochastic/schemes.hpp"
 #include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/aggregate.hpp"
+#include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -47,6 +49,34 @@ using namespace nhdiff::mechanics;
 // Sample points keep |cos φ| ≥ 0.1: the connection and the frame are smooth
 // there, and the KKT matrix of the lift has condition number ≲ 1e3.
 constexpr double kDelta = 0.1;
+
+// Thresholds of the power tests against the prints (what "the print is
+// wrong" must clear at every point, far above any rounding): relative gaps
+// of 0.1 % (e:sb_X, the σ² coefficient of e:XIto) and 1e-6 (e:E[g]).
+constexpr double kPrintGap = 1e-3;
+constexpr double kPrintGapEg = 1e-6;
+
+/// Condition number σ_max/σ_min (JacobiSVD); +inf for a singular matrix.
+double condition(const MatX& m) {
+  Eigen::JacobiSVD<MatX> svd(m);
+  const VecX& sv = svd.singularValues();
+  return sv(0) / sv(sv.size() - 1);
+}
+
+/// κ of the solves behind the snakeboard quantities at q: μ^{-1} nested in
+/// the KKT Gram C μ^{-1} Cᵀ of the horizontal lift (C = [Φ; Tπ]) and in the
+/// constraint Gram Φ μ^{-1} Φᵀ of Π (conditions multiply), plus the
+/// connection form's Vᵀ μ V (adds).
+double snakeboard_kappa(const SnakeboardParams& p, const VecX& q) {
+  SnakeboardSystem sys{p};
+  const MatX mu = sys.metric<double>(q), mi = mu.inverse();
+  const MatX Phi = sys.constraint_forms<double>(q), Tpi = base_projection_matrix<double>(sys);
+  MatX C(Phi.rows() + Tpi.rows(), Phi.cols());
+  C << Phi, Tpi;
+  const MatX V = sys.action_generators<double>(q);
+  const double kkt = condition(MatX(C * mi * C.transpose())), pi = condition(MatX(Phi * mi * Phi.transpose()));
+  return condition(mu) * (kkt > pi ? kkt : pi) + condition(MatX(V.transpose() * mu * V));
+}
 
 struct Sample {
   SnakeboardParams p;
@@ -144,8 +174,10 @@ Result check_sb_X(const Context& ctx) {
   auto basic = Extremum::max("fibre dependence of the projected generator");
   auto gap = Extremum::min("relative gap of the printed diffusion", 1e300);
   auto gap_sigma = Extremum::min("relative gap of the print when sigma = 1", 1e300);
+  auto kappa = Extremum::max("condition of the solves");
   for (int k = 0; k < npts; ++k) {
     Sample s = random_sample(rng);
+    kappa.add(snakeboard_kappa(s.p, s.q));
     SnakeboardMetric g{s.p};
     MatX mu = g(s.q);
     BaseGenerator G1 = projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, MatX::Identity(5, 5)));
@@ -181,21 +213,32 @@ Result check_sb_X(const Context& ctx) {
     // Even at σ = 1 the print is wrong unless Jφ = Jψ.
     gap_sigma.add(std::abs(1.0 / s.p.Jpsi - 1.0 / s.p.Jphi) * s.p.Jphi);
   }
+  // AD second derivatives (exact up to rounding) through the KKT and Π
+  // solves, n = 5, κ measured (worst over the points).
+  const tol::Tol tol_id = tol::algebraic(5, kappa);
+  Checks c;
+  c.evidence("derived generator of X = corrected e:sb_X", Method::closed_form, res, tol_id,
+             "σ²A_nh + hl(U) on φ, ψ and centred products vs drift U, diffusion diag(σ²/Jφ, σ²/η(φ)); relative to "
+             "|a| + |U|");
+  c.evidence("same generator in two orthonormal bases", Method::other_formula, frame, tol_id,
+             "L^{-T} of μ = LLᵀ, and rotated by a random O");
+  c.evidence("projected generator independent of the fibre point", Method::other_formula, basic, tol_id,
+             "(x, y, θ) moved by (1.3, −0.7, 0.9)");
+  c.consistency("Tπ hl(U) = U", lift, tol_id, "a constraint of the lift's KKT system");
+  std::ostringstream pg;
+  pg << "min over points of the relative gap of the printed diffusion matrix (noise J_psi^{-1/2} dW^1 d_phi + "
+        "eta^{-1/2} dW^2 d_psi, no sigma); required > "
+     << kPrintGap;
+  c.power("printed e:sb_X rejected at every point", gap, kPrintGap, pg.str());
+  std::ostringstream gs;
+  gs << "with sigma = 1 the print would still be wrong by |1/Jpsi - 1/Jphi| Jphi >= " << gap_sigma.value();
+  c.info("print at sigma = 1", gs.str());
   std::ostringstream os;
   os << npts << " random (parameters, gait, sigma in [0.05, 1], t in [0, 10], q with |cos phi| >= " << kDelta
      << "), " << ctx.seed_line()
      << ". Derived from the frame-free generator of constrained Brownian motion (times sigma^2) plus hl(U) applied"
-        " to phi, psi and centred products: drift U, diffusion diag(sigma^2/Jphi, sigma^2/eta(phi)); relative "
-        "residual against that (corrected) form "
-     << res << "; same generator in two orthonormal bases " << frame << "; fibre independence " << basic
-     << "; |T pi hl(U) - U| " << lift << ". The printed equation has the noise J_psi^{-1/2} dW^1 d_phi + "
-        "eta^{-1/2} dW^2 d_psi without sigma: relative gap of its diffusion matrix >= "
-     << gap << " at every point; with sigma = 1 it would still be wrong by |1/Jpsi - 1/Jphi| Jphi >= " << gap_sigma
-     << ". Tolerance 1e-10 relative (AD second derivatives of O(1) trigonometric data, KKT solve of condition"
-        " <= 1e3 at |cos phi| >= 0.1, times 1e-16 rounding, with margin).";
-  const double r = max_of({res, frame, basic, lift});
-  if (!(gap.value() > 1e-3)) return identity_result(1.0, 0.0, os.str() + " THE PRINT AGREES?");
-  return identity_result(r, 1e-10, os.str(), /*corrected=*/true);
+        " to phi, psi and centred products";
+  return c.result(os.str(), /*corrected=*/true);
 }
 
 // ------------------------------------------------------------------ e:XIto
@@ -208,8 +251,10 @@ Result check_XIto(const Context& ctx) {
   auto gap = Extremum::min("relative gap of the printed Ito drift", 1e300);
   auto relgap_term = Extremum::min("printed sigma^2 term / derived", 1e300);
   auto relgap_term_max = Extremum::max("printed sigma^2 term / derived");
+  auto kappa = Extremum::max("condition of the solves");
   for (int k = 0; k < npts; ++k) {
     Sample s = random_sample(rng);
+    kappa.add(snakeboard_kappa(s.p, s.q));
     SnakeboardSystem sys{s.p};
     SnakeboardMetric g{s.p};
     const MatX mu = g(s.q);
@@ -262,21 +307,24 @@ Result check_XIto(const Context& ctx) {
     VecX ito = sde.drift(s.t, x) + stochastic::stratonovich_correction(sde, s.t, x);
     res_engine.add(max_abs(VecX(ito.segment(5, 5)) - drift) / scale);
   }
+  const tol::Tol tol_id = tol::algebraic(5, kappa);  // AD through the KKT and Π solves, κ measured
+  Checks c;
+  c.evidence("Itô drift of X^h = corrected e:XIto", Method::closed_form, res_drift, tol_id,
+             "b^i H_i + ½ a^ij (DH_j) H_i from the derived generator of X and the generic lift H_i = hl(∂_i) by AD; "
+             "relative to |drift| + |diffusion|");
+  c.evidence("diffusion of X^h = σ²(u1 u1ᵀ + u2 u2ᵀ) of the printed frame", Method::other_formula, res_diff,
+             tol_id, "relative");
+  c.evidence("shipped X^h equation's Itô drift = derived", Method::other_formula, res_engine, tol_id,
+             "snakeboard_joint_system rows 5..9, Stratonovich + AD correction; relative");
+  std::ostringstream pg;
+  pg << "printed/derived coefficient in [" << relgap_term.value() << ", " << relgap_term_max.value()
+     << "] = 1/Jpsi^2 (the print lacks the factor Jpsi^2 of nabla_u2 u2); |min - 1| required > " << kPrintGap
+     << "; relative gap of the printed drift at least " << gap.value()
+     << " (zero only where d_theta a = d_theta b = 0)";
+  c.power("printed σ² term c³/(2ηε²) ∂_θ a rejected", std::abs(relgap_term.value() - 1.0), kPrintGap, pg.str());
   std::ostringstream os;
-  os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta << "), " << ctx.seed_line()
-     << ". Ito drift of X^h = b^i H_i + 1/2 a^ij (DH_j) H_i from the derived generator of X (e:sb_X) and the "
-        "generic horizontal lift H_i = hl(d_i) (AD): relative residual against the corrected closed form "
-     << res_drift << "; diffusion vs sigma^2(u1 u1^T + u2 u2^T) of the printed frame " << res_diff
-     << "; the shipped X^h equation (snakeboard_joint_system, Stratonovich + AD correction) " << res_engine
-     << ". The printed sigma^2 term c^3/(2 eta eps^2) d_theta a (and d_theta b) lacks the factor Jpsi^2 of "
-        "nabla_u2 u2 (which the paper prints correctly): printed/derived coefficient in ["
-     << relgap_term << ", " << relgap_term_max << "] = 1/Jpsi^2; relative gap of the printed drift up to "
-     << "min over points " << gap
-     << " (zero only where d_theta a = d_theta b = 0). Tolerance 1e-10 relative (AD, KKT solve, rounding).";
-  const double r = max_of({res_drift, res_diff, res_engine});
-  // The print must be wrong somewhere: the ratio printed/derived = 1/Jpsi^2 ≠ 1.
-  if (!(std::abs(relgap_term.value() - 1.0) > 1e-3)) return identity_result(1.0, 0.0, os.str() + " PRINT AGREES?");
-  return identity_result(r, 1e-10, os.str(), /*corrected=*/true);
+  os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta << "), " << ctx.seed_line();
+  return c.result(os.str(), /*corrected=*/true);
 }
 
 // ------------------------------------------------------------------ e:E[g]
@@ -291,8 +339,10 @@ Result check_Eg(const Context& ctx) {
   auto rot_rate = Extremum::max("rotation block decay rate sigma^2 c^2/(2 eps)");
   auto literal_gap = Extremum::max("literal b(phi, psi) vs b(phi, theta)");
   auto shipped = Extremum::max("shipped smooth mean generator vs generic");
+  auto kappa = Extremum::max("condition of the solves");
   for (int k = 0; k < npts; ++k) {
     Sample s = random_sample(rng);
+    kappa.add(snakeboard_kappa(s.p, s.q));
     SnakeboardSystem sys{s.p};
     MatX A = nh_connection_matrix<double>(sys, s.q);
     MatX Uf = snakeboard_frame_printed(s.p, s.q);
@@ -336,28 +386,28 @@ Result check_Eg(const Context& ctx) {
     rot_rate.add(s2 * c.c * c.c / (2.0 * c.eps));
     literal_gap.add(max_abs(snakeboard_mean_printed_rhs(s.p, s.q, abg, true) - pr));
   }
+  const tol::Tol tol_id = tol::algebraic(5, kappa);  // KKT and VᵀμV solves, κ measured
+  Checks c;
+  c.evidence("prop:mean-re with the generic connection = corrected e:E[g]", Method::closed_form, res, tol_id,
+             "E[g](A(hl U) + ½Σ_a (σ A u_a)²) vs E[g] σ²/(2ε) [[−c², 0, −c(b − x c)], [0, −c², c(a + y c)], [0, 0, 0]]; "
+             "relative to |dg| + σ²");
+  c.evidence("printed frame: u1, u2 horizontal, u3 vertical for the generic connection", Method::other_formula,
+             res_struct, tol_id, "|A u1| + |A u2| + |(A u3)_Q − u3| + |A V − I|");
+  c.evidence("shipped smooth mean generator = generic derivation", Method::other_formula, shipped, tol_id,
+             "snakeboard_mean_generator_smooth (what snakeboard_joint_system runs); relative");
+  c.evidence("printed translation = √ε × derived", Method::closed_form, trans_ratio, tol_id,
+             "the print's σ² c/(2√ε) for σ² c/(2ε); relative to the derived translation");
+  std::ostringstream pg;
+  pg << "min over points of the relative gap of the printed derivative, required > " << kPrintGapEg
+     << "; (ii) the print sets d gamma/dt = 0 and keeps E[g] in SE(2), but the linear part contracts at the rate "
+        "sigma^2 c^2/(2 eps) (up to "
+     << rot_rate.value() << " here); (iii) the literal b(phi, psi) vs b(phi, theta) changes the value by up to "
+     << literal_gap.value();
+  c.power("printed e:E[g] rejected at every point", gap, kPrintGapEg, pg.str());
   std::ostringstream os;
   os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta
-     << ", E[g] = (a, b, gamma) in SE(2)), " << ctx.seed_line()
-     << ". Generic connection form of H = D cap (D cap V)^perp: |A u1| + |A u2| + |(A u3)_Q - u3| + |A V - I| <= "
-     << res_struct
-     << " (the printed u1, u2 are horizontal, u3 vertical). prop:mean-re: d/dt E[g] = E[g](A(hl U) + 1/2 sum_a "
-        "(sigma A u_a)^2) = E[g] sigma^2/(2 eps) [[-c^2, 0, -c(b - x c)], [0, -c^2, c(a + y c)], [0, 0, 0]]: "
-        "relative residual of the generic derivation against this closed form "
-     << res << "; the shipped smooth closed form of snakeboard_joint_system against the generic derivation "
-     << shipped << ". The print differs by relative " << gap
-     << " at least: (i) its translation rows carry sigma^2 c/(2 sqrt(eps)) instead of sigma^2 c/(2 eps) "
-        "(printed = sqrt(eps) x derived, residual "
-     << trans_ratio << "); (ii) it sets d gamma/dt = 0 and keeps E[g] in SE(2), but the linear part of E[g] "
-        "contracts at the rate sigma^2 c^2/(2 eps) (up to "
-     << rot_rate << " here), so E[g] leaves SE(2) and the (a, b, gamma) parametrisation cannot hold it; (iii) "
-        "the second row's b(phi_t, psi_t) is a misprint for b(phi_t, theta_t) (the literal reading changes the "
-        "value by up to "
-     << literal_gap
-     << "). The Monte Carlo of e:Z checks the derived ODE. Tolerance 1e-10 relative (KKT solves, rounding).";
-  const double r = max_of({res, res_struct, trans_ratio, shipped});
-  if (!(gap.value() > 1e-6)) return identity_result(1.0, 0.0, os.str() + " PRINT AGREES?");
-  return identity_result(r, 1e-10, os.str(), /*corrected=*/true);
+     << ", E[g] = (a, b, gamma) in SE(2)), " << ctx.seed_line() << ". The Monte Carlo of e:Z checks the derived ODE";
+  return c.result(os.str(), /*corrected=*/true);
 }
 
 // ------------------------------------------------------------------ e:Z
@@ -395,7 +445,7 @@ Result check_Z(const Context& ctx) {
   o.steps = steps;
   o.seed = ctx.seed ^ 0x9e3779b97f4a7c15ULL;
   const auto coarse = stochastic::run_ensemble(sys, *scheme, snakeboard_joint_start(q0), o);
-  const double k = 4.0;
+  const double k = tol::kSigma;
   auto worst = Extremum::max("|E[Gamma - Z]| / (k se + bias)");
   auto bias_max = Extremum::max("bias budget");
   auto se_max = Extremum::max("se of Gamma - Z");
@@ -440,17 +490,22 @@ Result check_Z(const Context& ctx) {
      << " and means are conditional on survival (survival depends on W1 only, so E[Gamma 1_surv] = "
         "E[Z 1_surv]). Z = E[g|X] (x^h, y^h, 1)^T in homogeneous coordinates (E[g] is affine, not in SE(2)); "
         "theta is not reconstructed this way."
-     << tab.str() << " Rule |E[Gamma - Z]| <= " << k
-     << " se + bias (bias = |coarse - fine| + 2 se(diff)); worst ratio " << worst << ", max bias " << bias_max
-     << ", max se " << se_max << ". Power: with the printed E[g] ODE, |E[Gamma - Z]| reaches " << pw_printed
-     << " se; with E[g] = e (no reconstruction) " << pw_naive << " se.";
+     << tab.str();
+  Checks c;
+  std::ostringstream ev;
+  ev << "worst of " << 2 * o.times.size() << " comparisons (x, y at " << o.times.size()
+     << " times) by |E[Gamma - Z]| / (k se + bias), bias = |coarse - fine| + 2 se(diff); worst ratio " << worst.value()
+     << ", max bias " << bias_max.value() << ", max se " << se_max.value();
+  c.guard("every comparison finite", std::isfinite(worst.value()), "a NaN ratio would hide behind a finite worst");
+  c.evidence_stat("E[Gamma_t] = E[E[g_t|X] X^h_t] (derived e:E[g])", Method::monte_carlo, w_est, 0.0, w_se, k, w_bias,
+                  ev.str());
   // Power is required against the print only; E[g] = e is reported (the
   // board's fibre motion is small at this sigma, so it is rejected weakly).
-  const bool power = pw_printed.value() > k;
-  Result r = statistical_result(w_est, 0.0, w_se, k, w_bias, os.str());
-  if (!(worst.value() <= 1.0) || !power) r.verdict = Verdict::failed;
-  if (!power) r.detail += " INSUFFICIENT POWER.";
-  return r;
+  c.power("printed e:E[g] ODE rejected", pw_printed, k, "max over times and x, y of |E[Gamma - Z_printed]| / se");
+  std::ostringstream nv;
+  nv << "with E[g] = e (no reconstruction) |E[Gamma - X^h]| reaches " << pw_naive.value() << " se";
+  c.info("no reconstruction", nv.str());
+  return c.result(os.str());
 }
 
 }  // namespace

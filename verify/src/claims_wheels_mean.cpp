@@ -269,6 +269,7 @@ Result check_wheels_mean(const Context& ctx) {
   };
   auto theta_minus_z = Extremum::max("|MC theta - printed Dynkin sign| / se");  // the printed Dynkin sign: E theta_t = pi/2 - int lambda
   bool alive = true;
+  auto all_ratios = Extremum::max("|MC - derived| / band");
   std::ostringstream tab;
   tab.precision(4);
   for (std::size_t i = 0; i < times.size(); ++i) {
@@ -287,6 +288,7 @@ Result check_wheels_mean(const Context& ctx) {
       const double bias = std::abs(diff) + 2.0 * se_diff;
       const double band = k * se + bias;
       const double ratio = std::abs(est - want[c]) / band;
+      all_ratios.add(ratio);
       if (!(ratio <= worst_ratio)) {  // NaN is taken as the worst
         worst_ratio = ratio, w_est = est, w_exp = want[c], w_se = se, w_bias = bias;
       }
@@ -324,6 +326,7 @@ Result check_wheels_mean(const Context& ctx) {
      << " for theta); worst ratio " << worst_ratio << ";" << tab.str();
   ch.evidence_stat("Monte Carlo of `simulate wheels` = derived mean", Method::monte_carlo, w_est, w_exp, w_se, k, w_bias,
                    ev.str());
+  ch.guard("every comparison finite", std::isfinite(all_ratios.value()), "a NaN ratio would hide behind a finite worst");
   ch.guard("every path reached every time", alive, std::to_string(paths) + " paths in each run");
   ch.power("printed line 1 rejected by the derived mean", gap1, tol_quad,
            "max |derived - printed line 1| over t in {0.5, 1, t1, 2, 3, T}");
