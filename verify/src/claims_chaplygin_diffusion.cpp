@@ -28,6 +28,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/stochastic/kolmogorov.hpp"
+#include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -84,12 +85,6 @@ double base_generator(const ChaplyginModel& m, const F& f, const VecX& x, double
   return 0.5 * lap + 0.5 * drift_sign * m.drift(x).dot(df);
 }
 
-/// Condition number σ_max/σ_min (JacobiSVD); +inf for a singular matrix.
-double condition(const MatX& m) {
-  Eigen::JacobiSVD<MatX> svd(m);
-  const VecX& sv = svd.singularValues();
-  return sv(0) / sv(sv.size() - 1);
-}
 
 /// The base diffusion of a model as a torus diffusion for the Kolmogorov tools;
 /// drift_sign = −1 gives the generator ½Δ^{μ0} − ½b (the sign-flipped
@@ -208,8 +203,8 @@ void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& r
       const MatX mu = geometry::metric_matrix(g, q), a = alpha(q);
       // Q side: the Gram matrix αμ^{-1}αᵀ is formed with μ^{-1}, so their
       // conditions multiply; the base side's μ0 solve adds its own.
-      kappa.add(condition(mu) * condition(MatX(a * mu.inverse() * a.transpose())) +
-                condition(model.reduced_metric_base(x)));
+      kappa.add(condition_number(mu) * condition_number(MatX(a * mu.inverse() * a.transpose())) +
+                condition_number(model.reduced_metric_base(x)));
       if (fib == 0)
         first = AQ;
       else

@@ -12,6 +12,7 @@
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
+#include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -108,21 +109,13 @@ MatX random_rotation(int n, std::mt19937_64& rng) { return geometry::random_orth
 
 // ---- independent ingredients (no Π, no library Christoffel symbols) --------
 
-/// Condition number σ_max/σ_min of a square matrix (JacobiSVD); +inf for a
-/// singular one, NaN for a non-finite one (both make tol::algebraic throw,
-/// so the claim fails with the reason).
-double condition(const MatX& m) {
-  Eigen::JacobiSVD<MatX> svd(m);
-  const VecX& sv = svd.singularValues();
-  return sv(0) / sv(sv.size() - 1);
-}
 
 /// κ of the solves inside Π = I − μ^{-1}αᵀ(αμ^{-1}αᵀ)^{-1}α at q:
 /// cond(μ) · cond(αμ^{-1}αᵀ).
 double projection_kappa(const Sample& s, const VecX& q) {
   const MatX mu = geometry::metric_matrix(s.g, q);
   const MatX a = s.alpha(q);
-  return condition(mu) * condition(MatX(a * mu.inverse() * a.transpose()));
+  return condition_number(mu) * condition_number(MatX(a * mu.inverse() * a.transpose()));
 }
 
 /// The explicit frame of D = ker α, built from the forms alone: α's last k
@@ -638,7 +631,7 @@ Result check_equ(const Context& ctx) {
     res.add((lhs - push(ind, k)).norm() / sc);
     trunc.add((ind2 - ind).norm() / sc);
     const MatX mu = geometry::metric_matrix(s.g, s.q);
-    fscale.add(condition(mu) * (e * kw).norm() * e.norm() / sc);
+    fscale.add(condition_number(mu) * (e * kw).norm() * e.norm() / sc);
     miss_side.add((lhs - push(independent_sdf(s, e, VecX(k.transpose() * w), h), k)).norm() / sc);
   }
   // Γ by central differences: O(h²) truncation, constant measured by step
@@ -723,7 +716,7 @@ Result check_pi_pi(const Context& ctx) {
       if (variant == 0) {
         res.add(d);
         res_id.add((xi.head(n) - xiP.head(n)).norm() / sc);
-        kappa.add(condition(BNB) * condition(e) * projection_kappa(s, s.q));
+        kappa.add(condition_number(BNB) * condition_number(e) * projection_kappa(s, s.q));
       } else {
         res_bad.add(d);
       }

@@ -66,6 +66,7 @@
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
+#include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/sampling.hpp"
@@ -224,12 +225,6 @@ MatX momentum_fields(const Sys& sys, const FrameField<Sys>& F, const VecX& q, co
   return X;
 }
 
-/// Condition number σ_max/σ_min (JacobiSVD); +inf for a singular matrix.
-double condition(const MatX& m) {
-  Eigen::JacobiSVD<MatX> svd(m);
-  const VecX& sv = svd.singularValues();
-  return sv(0) / sv(sv.size() - 1);
-}
 
 struct IdentityStats {
   Extremum pi = Extremum::max("|Pi (horizontal lift) - Pi (general form)|");
@@ -269,9 +264,9 @@ void identities_at(const Sys& sys, std::mt19937_64& rng, IdentityStats& st) {
   const MatX P = nonholonomic_projection(ChaplyginAsNH<Sys>{sys}, q, v);
   {
     const MatX mu = sys.template metric<double>(q), a = ConnectionForms<Sys>{sys}(q);
-    const double kq = condition(mu) * condition(MatX(a * mu.inverse() * a.transpose()));
+    const double kq = condition_number(mu) * condition_number(MatX(a * mu.inverse() * a.transpose()));
     st.kappa_q.add(kq);
-    st.kappa_tq.add(condition(omega_TQ(ChaplyginAsNH<Sys>{sys}, q, v)) + kq);
+    st.kappa_tq.add(condition_number(omega_TQ(ChaplyginAsNH<Sys>{sys}, q, v)) + kq);
     if (n > st.dim_max) st.dim_max = n;
   }
   const MatX u = F(q), ur = Fr(q), O = rot(q);

@@ -36,6 +36,7 @@
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
 #include "nhdiff/verify/sampling.hpp"
+#include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -56,12 +57,6 @@ constexpr double kDelta = 0.1;
 constexpr double kPrintGap = 1e-3;
 constexpr double kPrintGapEg = 1e-6;
 
-/// Condition number σ_max/σ_min (JacobiSVD); +inf for a singular matrix.
-double condition(const MatX& m) {
-  Eigen::JacobiSVD<MatX> svd(m);
-  const VecX& sv = svd.singularValues();
-  return sv(0) / sv(sv.size() - 1);
-}
 
 /// κ of the solves behind the snakeboard quantities at q: μ^{-1} nested in
 /// the KKT Gram C μ^{-1} Cᵀ of the horizontal lift (C = [Φ; Tπ]) and in the
@@ -74,8 +69,8 @@ double snakeboard_kappa(const SnakeboardParams& p, const VecX& q) {
   MatX C(Phi.rows() + Tpi.rows(), Phi.cols());
   C << Phi, Tpi;
   const MatX V = sys.action_generators<double>(q);
-  const double kkt = condition(MatX(C * mi * C.transpose())), pi = condition(MatX(Phi * mi * Phi.transpose()));
-  return condition(mu) * (kkt > pi ? kkt : pi) + condition(MatX(V.transpose() * mu * V));
+  const double kkt = condition_number(MatX(C * mi * C.transpose())), pi = condition_number(MatX(Phi * mi * Phi.transpose()));
+  return condition_number(mu) * (kkt > pi ? kkt : pi) + condition_number(MatX(V.transpose() * mu * V));
 }
 
 struct Sample {
