@@ -74,17 +74,7 @@ struct Row {
   std::string note;
 };
 
-double slope_of(const std::vector<double>& log2e) {
-  const int L = static_cast<int>(log2e.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (int l = 0; l < L; ++l) {
-    sx += l;
-    sy += log2e[l];
-    sxx += l * l;
-    sxy += l * log2e[l];
-  }
-  return -(L * sxy - sx * sy) / (L * sxx - sx * sx);
-}
+double slope_of(const std::vector<double>& log2e) { return order_from_log2_errors(log2e); }
 
 void judge(Row& r) {
   // NaN-safe: a NaN end makes the width comparison false, and the row fails.

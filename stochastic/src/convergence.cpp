@@ -10,18 +10,6 @@
 namespace nhdiff::stochastic {
 namespace {
 
-double slope_of(const std::vector<double>& log2e) {
-  const int L = static_cast<int>(log2e.size());
-  double sx = 0, sy = 0, sxx = 0, sxy = 0;
-  for (int l = 0; l < L; ++l) {
-    sx += l;
-    sy += log2e[l];
-    sxx += l * l;
-    sxy += l * log2e[l];
-  }
-  return -(L * sxy - sx * sy) / (L * sxx - sx * sx);
-}
-
 void validate(const System& sys, const VecX& x0, const StrongOrderOptions& o) {
   if (o.paths < 2) throw InputError("strong_order: paths must be >= 2 (got " + std::to_string(o.paths) + ")");
   if (o.levels < 3) throw InputError("strong_order: levels must be >= 3 for a slope with a spread");
@@ -45,7 +33,7 @@ OrderEstimate estimate(const std::vector<std::vector<double>>& e2, int levels, i
       for (int i : idx) s += e2[i][l];
       lg[l] = 0.5 * std::log2(s / idx.size());
     }
-    return slope_of(lg);
+    return order_from_log2_errors(lg);
   };
   OrderEstimate r;
   std::vector<int> all(M);
@@ -101,6 +89,19 @@ OrderEstimate run(const System& sys, const Scheme& scheme, const VecX& x0, const
 }
 
 }  // namespace
+
+double order_from_log2_errors(const std::vector<double>& log2e) {
+  const int L = static_cast<int>(log2e.size());
+  if (L < 2) throw InputError("order_from_log2_errors: needs at least two levels");
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (int l = 0; l < L; ++l) {
+    sx += l;
+    sy += log2e[l];
+    sxx += l * l;
+    sxy += l * log2e[l];
+  }
+  return -(L * sxy - sx * sy) / (L * sxx - sx * sx);
+}
 
 OrderEstimate strong_order(const System& sys, const Scheme& scheme, const VecX& x0,
                            const ExactOnPath& exact, const StrongOrderOptions& opt) {

@@ -67,6 +67,10 @@ OrderEstimate strong_order(const System& sys, const Scheme& scheme, const VecX& 
                            const Scheme& reference, int extra_levels,
                            const StrongOrderOptions& opt = {});
 
+/// Minus the least-squares slope of log2 errors against level 0, 1, ...:
+/// the measured order when each level halves the step.
+double order_from_log2_errors(const std::vector<double>& log2_errors);
+
 struct OrderRule {
   double allowance = 0.15;
   double max_width = 0.3;
