@@ -41,9 +41,13 @@ orders: build
 # build-mutants/ (NHDIFF_MUTANTS=ON, never installed), runs the quick claims
 # with no mutant and under each mutant of verify/mutants/mutants.tsv, writes
 # papers/mutants.md; fails when a mutant survives.  Not part of CI.
+# --two-stage: the slow claims run only under mutants the others miss (a
+# survivor is still declared only after every claim ran); MUTANT_ARGS= runs
+# every claim under every mutant.
 MUTANT_JOBS ?= 2
+MUTANT_ARGS ?= --two-stage
 mutants: deps
-	/usr/bin/env python3 scripts/mutants.py --jobs $(MUTANT_JOBS) --build-jobs $(JOBS)
+	/usr/bin/env python3 scripts/mutants.py --jobs $(MUTANT_JOBS) --build-jobs $(JOBS) $(MUTANT_ARGS)
 
 clean:
 	rm -rf $(BUILD)

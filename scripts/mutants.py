@@ -156,6 +156,11 @@ def main():
     ap.add_argument("--only", default="", help="comma-separated mutants (default: all); no table")
     ap.add_argument("--filter", default="", help="claim filter for nhdiff verify (debugging; no table)")
     ap.add_argument("--timeout", type=float, default=1800.0, help="seconds per verify run")
+    ap.add_argument("--reuse", default="",
+                    help="results JSON of an earlier run (--json-out): keep its results, rerun only the "
+                         "mutants of --only (and the unmutated run), then write the whole table")
+    ap.add_argument("--table-only", action="store_true",
+                    help="with --reuse: run nothing, write the table from the reused results")
     ap.add_argument("--two-stage", action="store_true",
                     help="run the slow claims (>= --heavy-seconds in the unmutated run) only under the "
                          "mutants that the other claims do not kill (saves CPU; the table says so)")
@@ -172,9 +177,22 @@ def main():
         if unknown:
             die("--only: unknown mutants: " + ", ".join(sorted(unknown)))
         mutants = [m for m in mutants if m["name"] in want]
-    partial = bool(args.only or args.filter)
+    partial = bool((args.only and not args.reuse) or args.filter)
+    reused = {}
+    all_mutants = mutants
+    if args.reuse:
+        with open(args.reuse, encoding="utf-8") as f:
+            reused = {(None if k == "None" else k): v for k, v in json.load(f).items()}
+        if args.only or args.table_only:
+            all_mutants = read_list()
+            check_list(all_mutants)
 
     t_start = time.time()
+    if args.table_only:
+        if not args.reuse:
+            die("--table-only needs --reuse")
+        args.no_build = True
+        mutants = []
     build_s = 0.0 if args.no_build else build(args.build_dir, args.build_jobs)
     exe = os.path.join(args.build_dir, "nhdiff")
     if not os.access(exe, os.X_OK):
@@ -184,7 +202,13 @@ def main():
     results = {}
     heavy = []
 
+    def save():  # after every run, so that an interrupted run keeps what it has
+        if args.json_out:
+            with open(args.json_out, "w", encoding="utf-8") as f:
+                json.dump({str(k): v for k, v in results.items()}, f, indent=1)
+
     def report(label, r):
+        save()
         nfail = sum(v == "failed" for v in (r["verdicts"] or {}).values())
         print(f"  {label:32s} {r['seconds']:6.0f} s  rc {r['rc']}  failed claims {nfail}"
               f"  hook hits {r['hits']}", flush=True)
@@ -221,7 +245,7 @@ def main():
                 if name is not None and r["verdicts"] is not None:
                     r["not_run"] = sorted(set(results[None]["verdicts"]) - set(r["verdicts"]))
         else:
-            futs = {pool.submit(run_verify, exe, None, args): None}
+            futs = {} if args.table_only else {pool.submit(run_verify, exe, None, args): None}
             for m in mutants:
                 futs[pool.submit(run_verify, exe, m["name"], args)] = m["name"]
             for fut in cf.as_completed(futs):
@@ -229,7 +253,17 @@ def main():
                 results[futs[fut]] = r
                 report(futs[fut] or "(no mutant)", r)
 
+    if None not in results:
+        results[None] = reused[None]
+    for m in all_mutants:
+        if m["name"] not in results:
+            if m["name"] not in reused:
+                die(f"--reuse: no result for mutant {m['name']}")
+            results[m["name"]] = reused[m["name"]]
+    mutants = all_mutants
     base = results[None]
+    if not heavy:  # reused two-stage results: the slow claims are those some mutant did not run
+        heavy = sorted(set().union(*[set(r.get("not_run") or []) for k, r in results.items() if k]))
     bad = []
     if not base["banner"]:
         bad.append("the program did not announce itself as an instrumented build")

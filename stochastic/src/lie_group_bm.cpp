@@ -47,7 +47,7 @@ System group_bm_system(const geometry::lie::MatrixGroup& grp, const MatX& C, boo
     const Eigen::Map<const MatX> g(x.data(), N, N);
     B.resize(N * N, static_cast<int>(xi.size()));
     for (std::size_t i = 0; i < xi.size(); ++i) {
-      const MatX v = g * xi[i];
+      const MatX v = NHDIFF_MUTANT("group_action_side") ? MatX(xi[i] * g) : MatX(g * xi[i]);
       B.col(static_cast<int>(i)) = Eigen::Map<const VecX>(v.data(), N * N);
     }
   };

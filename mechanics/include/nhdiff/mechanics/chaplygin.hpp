@@ -296,35 +296,12 @@ Vec<S> beta_form(const Sys& sys, const VecX& f0, const Vec<S>& x) {
   return beta;
 }
 
-namespace detail {
-/// diag(μ0, μ0) on TM: the Sasaki metric without its off-diagonal block
-/// (only the mutant sasaki_offdiag_dropped uses it).
-template <class G0>
-struct SasakiDiagonal {
-  const G0& base;
-  int dim() const { return 2 * base.dim(); }
-  template <class S>
-  Mat<S> operator()(const Vec<S>& x) const {
-    const int n = base.dim();
-    Mat<S> mu = base(Vec<S>(x.head(n)));
-    Mat<S> out = Mat<S>::Zero(2 * n, 2 * n);
-    out.topLeftCorner(n, n) = mu;
-    out.bottomRightCorner(n, n) = mu;
-    return out;
-  }
-};
-}  // namespace detail
-
 /// Divergence of the reduced non-holonomic field with respect to the Sasaki
 /// volume of μ0 (lem:div), by AD through geometry's SasakiMetric.
 template <class S, class Sys>
 S sasaki_divergence_nh(const Sys& sys, const VecX& f0, const Vec<S>& z) {
   ReducedMetric<Sys> g0{sys, f0};
   geometry::SasakiMetric<ReducedMetric<Sys>> sig{g0};
-  if (NHDIFF_MUTANT("sasaki_offdiag_dropped"))  // σ read as diag(μ0, μ0)
-    return geometry::divergence(
-        detail::SasakiDiagonal<ReducedMetric<Sys>>{g0},
-        [&](const auto& y) { return nonholonomic_field(sys, f0, y); }, z);
   return geometry::divergence(
       sig, [&](const auto& y) { return nonholonomic_field(sys, f0, y); }, z);
 }

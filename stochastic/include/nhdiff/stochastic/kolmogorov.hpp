@@ -20,6 +20,7 @@
 #include <functional>
 
 #include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -43,9 +44,14 @@ TorusDiffusion make_torus_diffusion(const M& g, const B& b) {
     MatX mi = geometry::metric_inverse(g, q);
     Tensor3<double> G = geometry::christoffel(g, q);
     VecX c = 0.5 * VecX(b(q));
+    // The Itô correction of ½Δ: −½ μ^jk Γ^i_jk.
+    double w = 0.5;
+    if (NHDIFF_MUTANT("ito_as_stratonovich")) w = 0.0;
+    if (NHDIFF_MUTANT("strat_correction_sign")) w = -w;
+    if (NHDIFF_MUTANT("strat_correction_half")) w *= 2.0;
     for (int i = 0; i < 2; ++i)
       for (int j = 0; j < 2; ++j)
-        for (int k = 0; k < 2; ++k) c(i) -= 0.5 * mi(j, k) * G(i, j, k);
+        for (int k = 0; k < 2; ++k) c(i) -= w * mi(j, k) * G(i, j, k);
     return c;
   };
   d.dlog_volume = [g](const VecX& q) {
