@@ -153,8 +153,11 @@ Result check_motG(const Context& ctx) {
     auto G = stochastic::make_left_invariant_group(stochastic::affine_matrix_group(), Gm,
                                                    stochastic::AffineChart{});
     MatX C = G.orthonormal_basis(geometry::random_orthogonal(2, rng));
+    // b_0 = 2: the law of s = log a does not depend on b_0 (left-invariant
+    // metric, fields g·ĉ_i), while E b_t separates the side of the action
+    // by (e^{S11 t/2} − 1)(r(a_0 − 1) − b_0) ≈ −2.1 (see below).
     VecX q0(2);
-    q0 << 0.2, -0.1;
+    q0 << 0.2, 2.0;
     auto s_fun = [](const auto& p) { return p(0); };
     // Predicted drifts of s = log a from the general machinery:
     // group construction ½Σu_iu_i s, Brownian motion ½Δs.
@@ -190,11 +193,12 @@ Result check_motG(const Context& ctx) {
     o.seed = ctx.seed ^ 0xAFF;
     o.threads = 0;
     const auto obs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
-      y.resize(4);
-      y << std::log(x[0](0)), x[1](0), x[2](0), x[2](0) - x[1](0);  // vec g: g(0,0) first
+      y.resize(5);
+      // vec g (column major): g(0,0) = a first, g(0,1) = b third.
+      y << std::log(x[0](0)), x[1](0), x[2](0), x[2](0) - x[1](0), x[0](2);
     };
     const auto r = stochastic::run_coupled_ensemble(
-        {{grp_sys, *lie, g0v}, {bm_sys, *heun, f0}, {bm_sys, *heun, f0, 2}}, obs, 4, o);
+        {{grp_sys, *lie, g0v}, {bm_sys, *heun, f0}, {bm_sys, *heun, f0, 2}}, obs, 5, o);
     const long lost = paths - static_cast<long>(r.survivors[0]);
     const double grp_mean = lost == 0 ? r.mean(0, 0) : std::nan(""), grp_se = r.stderr_(0, 0);
     const double bm_mean = r.mean(0, 1), bm_se = r.stderr_(0, 1);
@@ -215,6 +219,26 @@ Result check_motG(const Context& ctx) {
                     bias, std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(r.mean(0, 2), 6));
     power_alt(c, "ax+b group ≠ Brownian motion", grp_mean, exp_bm, tolg, kPowerFactor,
               "the group construction's mean vs the Brownian-motion prediction (drift ½V)");
+    // The side of the action, in closed form.  With S = C Cᵀ (the algebra
+    // coefficients of the noise fields), δg = g Σĉ_i∘δW^i gives
+    // da = a Σ C_1i∘dW^i, db = a Σ C_2i∘dW^i, Itô drift of b = ½ a S12, so
+    // E a_t = a_0 e^{S11 t/2} and E b_t = b_0 + a_0 (S12/S11)(e^{S11 t/2} − 1).
+    // The left action δg = Σĉ_i g∘δW^i instead gives db = Σ(C_1i b + C_2i)∘dW^i,
+    // E b_t = (b_0 + S12/S11) e^{S11 t/2} − S12/S11.
+    {
+      const MatX S = C * C.transpose();
+      const double a0 = std::exp(q0(0)), b0 = q0(1), rr = S(0, 1) / S(0, 0), E = std::exp(0.5 * S(0, 0) * t);
+      const double b_right = b0 + a0 * rr * (E - 1.0), b_left = (b0 + rr) * E - rr;
+      const double b_mean = lost == 0 ? r.mean(0, 4) : std::nan(""), b_se = r.stderr_(0, 4);
+      c.evidence_stat("ax+b group construction E b_t (side of the action)", Method::monte_carlo, b_mean, b_right,
+                      b_se, k, 0.0,
+                      "closed form b_0 + a_0 (S12/S11)(e^{S11 t/2} − 1), S = C Cᵀ. No bias budget: a Lie–Euler step "
+                      "g exp(ξ), ξ = [[x, y], [0, 0]], gives b' = b + a y (e^x − 1)/x with (x, y) Gaussian of "
+                      "covariance hS, so E b' = E b + E a (S12/S11)(e^{S11 h/2} − 1) and E a_n = a_0 e^{S11 nh/2}: "
+                      "the sum telescopes to the closed form at every step size");
+      power_alt(c, "ax+b left action rejected (E b_t)", b_mean, b_left, k * b_se, kPowerFactor,
+                "the left-multiplied group motion's mean (b_0 + S12/S11)e^{S11 t/2} − S12/S11 = " + fmt_num(b_left));
+    }
   }
   // ---------- simulation on SO(3) with a non-bi-invariant metric: group
   // construction and frame-bundle Brownian motion (rotation-vector chart)
