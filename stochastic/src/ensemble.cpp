@@ -239,9 +239,21 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& i
   in.get();
   std::string k(klen, '\0');
   in.read(k.data(), static_cast<std::streamsize>(klen));
-  if (k != key)
-    throw InputError("--resume: checkpoint " + file + " was made with other arguments (its run: " + k +
-                     "; this run: " + key + ")");
+  if (k != key) {
+    // Name the first differing item of the two descriptions (space-separated).
+    std::istringstream a(k), b(key);
+    std::string ta, tb;
+    for (;;) {
+      const bool ga = static_cast<bool>(a >> ta), gb = static_cast<bool>(b >> tb);
+      if (!ga || !gb || ta != tb) {
+        if (!ga) ta = "(nothing)";
+        if (!gb) tb = "(nothing)";
+        break;
+      }
+    }
+    throw InputError("--resume: checkpoint " + file + " was made with other arguments (it has " + ta +
+                     ", this run " + tb + ")");
+  }
   std::int64_t nb = 0;
   std::size_t nt = 0;
   int d = 0;
