@@ -41,16 +41,22 @@ EnsembleOptions options() {
   o.batch = 16;
   return o;
 }
+/// The system, scheme and start every test here runs.
+struct Trig2Run {
+  System sys = erase(test_systems::trig2(), "trig2");
+  std::unique_ptr<Scheme> heun = make_scheme("euler-heun");
+  VecX x0 = (VecX(2) << 0.4, -0.2).finished();
+};
 std::string temp_file(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("nhdiff_ckpt_test_" + name)).string();
 }
 }  // namespace
 
 TEST(Checkpoint, CheckpointingDoesNotChangeTheNumbers) {
-  System sys = erase(test_systems::trig2(), "trig2");
-  auto heun = make_scheme("euler-heun");
-  VecX x0(2);
-  x0 << 0.4, -0.2;
+  const Trig2Run run;
+  const System& sys = run.sys;
+  const Scheme* heun = run.heun.get();
+  const VecX& x0 = run.x0;
   EnsembleOptions o = options();
   const EnsembleResult plain = run_ensemble(sys, *heun, x0, o);
   const std::string f = temp_file("plain");
@@ -74,10 +80,10 @@ TEST(Checkpoint, InterruptedRunResumesToTheSameNumbers) {
   // fails after a given number of calls (a run that dies mid-way keeps its
   // finished blocks in the checkpoint, as a killed one keeps the last
   // group).  The resume runs the intact system.
-  System sys = erase(test_systems::trig2(), "trig2");
-  auto heun = make_scheme("euler-heun");
-  VecX x0(2);
-  x0 << 0.4, -0.2;
+  const Trig2Run run;
+  const System& sys = run.sys;
+  const Scheme* heun = run.heun.get();
+  const VecX& x0 = run.x0;
   EnsembleOptions o = options();
   const EnsembleResult plain = run_ensemble(sys, *heun, x0, o);
   // Euler–Heun calls the drift twice per step: 2 × 20 × 16 calls per block.
@@ -113,10 +119,10 @@ TEST(Checkpoint, InterruptedRunResumesToTheSameNumbers) {
 
 TEST(Checkpoint, CancelledRunKeepsItsBlocks) {
   // Cancellation (Ctrl-C from the command line) also leaves a checkpoint.
-  System sys = erase(test_systems::trig2(), "trig2");
-  auto heun = make_scheme("euler-heun");
-  VecX x0(2);
-  x0 << 0.4, -0.2;
+  const Trig2Run run;
+  const System& sys = run.sys;
+  const Scheme* heun = run.heun.get();
+  const VecX& x0 = run.x0;
   EnsembleOptions o = options();
   const std::string f = temp_file("cancel");
   std::remove(f.c_str());
@@ -137,10 +143,10 @@ TEST(Checkpoint, CancelledRunKeepsItsBlocks) {
 }
 
 TEST(Checkpoint, ResumeRefusesAnotherRunsCheckpoint) {
-  System sys = erase(test_systems::trig2(), "trig2");
-  auto heun = make_scheme("euler-heun");
-  VecX x0(2);
-  x0 << 0.4, -0.2;
+  const Trig2Run run;
+  const System& sys = run.sys;
+  const Scheme* heun = run.heun.get();
+  const VecX& x0 = run.x0;
   EnsembleOptions o = options();
   const std::string f = temp_file("other");
   std::remove(f.c_str());
@@ -182,10 +188,10 @@ TEST(Checkpoint, ResumeRefusesAnotherRunsCheckpoint) {
 TEST(Parts, SplitOverProcessesMergesToTheSameNumbers) {
   // What `mpirun -np K` does, in one process: parts 1..K−1 run their
   // blocks and hand over their nodes; part 0 receives all and reports.
-  System sys = erase(test_systems::trig2(), "trig2");
-  auto heun = make_scheme("euler-heun");
-  VecX x0(2);
-  x0 << 0.4, -0.2;
+  const Trig2Run run;
+  const System& sys = run.sys;
+  const Scheme* heun = run.heun.get();
+  const VecX& x0 = run.x0;
   EnsembleOptions o = options();
   const EnsembleResult one = run_ensemble(sys, *heun, x0, o);
   for (int K : {2, 3, 7}) {
