@@ -94,10 +94,20 @@ include(cmake/nhdiffAbi.cmake)
 # never in global flags.
 add_library(nhdiff_dev INTERFACE)
 target_compile_options(nhdiff_dev INTERFACE -Wall -Wextra $<$<BOOL:${NHDIFF_WERROR}>:-Werror>)
-# GCC 12 reports -Warray-bounds false positives inside Eigen's AVX code
-# (Vector3d cross products) once AVX is on; they are not in nhdiff's code.
-if(NHDIFF_ARCH_FLAGS AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+# GCC 12 reports -Warray-bounds false positives inside Eigen's AVX and
+# AVX-512 code (Vector3d cross products, unaligned loads of fixed-size
+# vectors) once AVX is on (by NHDIFF_NATIVE or by CMAKE_CXX_FLAGS); they are
+# not in nhdiff's code.
+if(NHDIFF_ABI_HAS_AVX AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   target_compile_options(nhdiff_dev INTERFACE -Wno-array-bounds)
+endif()
+# GCC 12's avx512fintrin.h initialises the results of _mm512_undefined_*()
+# from themselves (a GCC 12 header problem), which -Wuninitialized reports in every
+# translation unit that inlines them (xsimd and Eigen do, with AVX-512 on).
+# Only then are these two warnings turned off; other builds keep them.
+if(NHDIFF_ABI_HAS_AVX512F AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND
+   CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(nhdiff_dev INTERFACE -Wno-uninitialized -Wno-maybe-uninitialized)
 endif()
 
 if(NHDIFF_BUILD_TESTS)
