@@ -11,7 +11,7 @@ set key outside right top box opaque
 set grid
 set size ratio -1
 set multiplot
-set object 1 rect from -0.005778265599988521,-0.016109280120234156 to 0.053559832250275066,0.032331866932167198 fs empty border lc rgb 'gray40' dt 3 front
+set object 1 rect from -0.005778265599988521,-0.016109280120234156 to 0.053559832250275066,0.032331866932167205 fs empty border lc rgb 'gray40' dt 3 front
 plot \
   'fig2_snakeboard.dat' index 0 using 2:3 with lines lw 2 lc rgb 'blue' title 'noise-free', \
   'fig2_snakeboard.dat' index 1 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'magenta' title '±2 s.e., sigma = 0.1, stopped', \
@@ -28,7 +28,7 @@ set origin 0.62,0.080000000000000002
 set size 0.35999999999999999,0.35999999999999999
 set size ratio -1
 set xrange [-0.005778265599988521:0.053559832250275066]
-set yrange [-0.016109280120234156:0.032331866932167198]
+set yrange [-0.016109280120234156:0.032331866932167205]
 unset key
 unset xlabel
 unset ylabel
@@ -63,7 +63,7 @@ set key outside right top box opaque
 set grid
 set size ratio -1
 set multiplot
-set object 1 rect from -0.005778265599988521,-0.016109280120234156 to 0.053559832250275066,0.032331866932167198 fs empty border lc rgb 'gray40' dt 3 front
+set object 1 rect from -0.005778265599988521,-0.016109280120234156 to 0.053559832250275066,0.032331866932167205 fs empty border lc rgb 'gray40' dt 3 front
 plot \
   'fig2_snakeboard.dat' index 0 using 2:3 with lines lw 2 lc rgb 'blue' title 'noise-free', \
   'fig2_snakeboard.dat' index 1 using 2:3:4:5:6:7 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'magenta' title '±2 s.e., sigma = 0.1, stopped', \
@@ -80,7 +80,7 @@ set origin 0.62,0.080000000000000002
 set size 0.35999999999999999,0.35999999999999999
 set size ratio -1
 set xrange [-0.005778265599988521:0.053559832250275066]
-set yrange [-0.016109280120234156:0.032331866932167198]
+set yrange [-0.016109280120234156:0.032331866932167205]
 unset key
 unset xlabel
 unset ylabel
