@@ -270,13 +270,11 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& i
   in >> word >> K;
   if (word != "nodes") throw InputError("--resume: checkpoint " + file + " is malformed (nodes)");
   std::vector<std::pair<MergeTree::Range, BlockStats>> nodes;
-  std::int64_t covered_end = -1;
   for (std::size_t n = 0; n < K; ++n) {
     std::int64_t lo = 0, hi = 0;
     in >> word >> lo >> hi;
     if (word != "node" || !(0 <= lo && lo < hi && hi <= nblocks))
       throw InputError("--resume: checkpoint " + file + " has a bad node");
-    (void)covered_end;
     BlockStats st;
     st.max_defect = read_double(in, file);
     st.at.resize(ntimes);
