@@ -193,12 +193,18 @@ Result check_motG(const Context& ctx) {
     o.seed = ctx.seed ^ 0xAFF;
     o.threads = 0;
     const auto obs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
-      y.resize(5);
-      // vec g (column major): g(0,0) = a first, g(0,1) = b third.
-      y << std::log(x[0](0)), x[1](0), x[2](0), x[2](0) - x[1](0), x[0](2);
+      y.resize(7);
+      // vec g (column major): g(0,0) = a first, g(0,1) = b third.  Members 3
+      // and 4: the same group system read by a Euclidean scheme (Euler–Heun
+      // on the flattened matrix, noise columns vec(g ĉ_i)) at h and 2h.
+      y << std::log(x[0](0)), x[1](0), x[2](0), x[2](0) - x[1](0), x[0](2), x[3](2), x[4](2) - x[3](2);
     };
-    const auto r = stochastic::run_coupled_ensemble(
-        {{grp_sys, *lie, g0v}, {bm_sys, *heun, f0}, {bm_sys, *heun, f0, 2}}, obs, 5, o);
+    const auto r = stochastic::run_coupled_ensemble({{grp_sys, *lie, g0v},
+                                                     {bm_sys, *heun, f0},
+                                                     {bm_sys, *heun, f0, 2},
+                                                     {grp_sys, *heun, g0v},
+                                                     {grp_sys, *heun, g0v, 2}},
+                                                    obs, 7, o);
     const long lost = paths - static_cast<long>(r.survivors[0]);
     const double grp_mean = lost == 0 ? r.mean(0, 0) : std::nan(""), grp_se = r.stderr_(0, 0);
     const double bm_mean = r.mean(0, 1), bm_se = r.stderr_(0, 1);
@@ -238,6 +244,18 @@ Result check_motG(const Context& ctx) {
                       "the sum telescopes to the closed form at every step size");
       power_alt(c, "ax+b left action rejected (E b_t)", b_mean, b_left, k * b_se, kPowerFactor,
                 "the left-multiplied group motion's mean (b_0 + S12/S11)e^{S11 t/2} − S12/S11 = " + fmt_num(b_left));
+      // The same law through the flattened system that Euclidean schemes
+      // read (group_bm_system's noise columns vec(g ĉ_i)): Euler–Heun is weak
+      // order 1, so its bias enters as the h-versus-2h difference (coupled
+      // members, coupled_bias), and the side of the action is tested again.
+      const double bh_mean = r.mean(0, 5), bh_se = r.stderr_(0, 5);
+      const double bh_bias = coupled_bias(r.mean(0, 6), r.stderr_(0, 6));
+      c.evidence_stat("ax+b group system under euler-heun E b_t (side of the action)", Method::monte_carlo,
+                      bh_mean, b_right, bh_se, k, bh_bias,
+                      "group_bm_system's flattened noise integrated by Euler–Heun, " + std::to_string(n_fine) +
+                          " steps; bias budget |E b(h) − E b(2h)| + " + fmt_num(kBiasSe) + " se = " + fmt_num(bh_bias));
+      power_alt(c, "ax+b left action rejected (euler-heun, E b_t)", bh_mean, b_left, k * bh_se + bh_bias,
+                kPowerFactor, "the left-multiplied law's mean " + fmt_num(b_left));
     }
   }
   // ---------- simulation on SO(3) with a non-bi-invariant metric: group

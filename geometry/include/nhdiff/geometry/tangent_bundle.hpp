@@ -9,6 +9,7 @@
 // A tangent vector X ∈ T_{(q,q̇)}TQ is stored as a 2n-vector (A, B) meaning
 // A^i ∂/∂q^i + B^i ∂/∂q̇^i.
 #include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::geometry {
 
@@ -114,7 +115,12 @@ Mat<S> sasaki_metric(const M& g, const Vec<S>& q, const Vec<S>& v) {
   Mat<S> T = Mat<S>::Zero(n, 2 * n);
   T.leftCols(n).setIdentity();
   Mat<S> K = connector_matrix(g, q, v);
-  return Mat<S>(T.transpose() * mu * T + K.transpose() * mu * K);
+  Mat<S> sigma = T.transpose() * mu * T + K.transpose() * mu * K;
+  if (NHDIFF_MUTANT("sasaki_offdiag_dropped")) {  // σ read as block-diagonal
+    sigma.topRightCorner(n, n).setZero();
+    sigma.bottomLeftCorner(n, n).setZero();
+  }
+  return sigma;
 }
 
 /// The Sasaki metric as a metric object on TQ (dimension 2n), so that the
