@@ -397,6 +397,7 @@ std::string load_average() {
 }
 
 int write_performance_md(const std::string& file, std::int64_t mean_paths) {
+  const std::string load_before = load_average();
   std::map<std::string, Timing> r;
   for (Workload w : {Workload::w1, Workload::w2})
     for (int th : {1, 2})
@@ -425,12 +426,27 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
      << "- load average at the end of the timings (/proc/loadavg): " << load_average()
      << " on " << std::thread::hardware_concurrency()
      << " hardware threads (the 2-thread rows speed up only while the cores are not busy with other jobs)\n"
-     << "- the machine was shared with other jobs (compilers) while this ran; treat the numbers "
-        "as indicative; the CPU-time ratios are the steadier figures\n"
+     << "- load average before the timings: " << load_before
+     << " (the bench itself adds up to 2 to the load after; a higher value before means other jobs shared "
+        "the machine, and then the CPU-time ratios are the steadier figures)\n"
      << "- batch engine: the model's optional `coefficients` member (drift and noise at one "
         "point, sincos shared); odeint-style: separate drift and noise functors, as in the "
         "Odeint example's system pair\n\n"
      << ratio_table(r, true) << "\n";
+  // The issue's targets, judged on this run's rows.
+  md << "## Targets (issue #12), judged on the rows above\n\n"
+        "| workload | batch × floor, 1 thread (CPU; target ≤ 1.25) | batch 2-thread speed-up (wall, 1 thread / 2 "
+        "threads; target ≥ 1.85) | batch × odeint-style, 1 thread (CPU) |\n|---|---:|---:|---:|\n";
+  for (Workload w : {Workload::w1, Workload::w2}) {
+    const Timing b1 = r[key(Impl::batch, w, 1)], b2 = r[key(Impl::batch, w, 2)];
+    const Timing f1 = r[key(Impl::floor, w, 1)], o1 = r[key(Impl::odeint, w, 1)];
+    const double xf = b1.cpu / f1.cpu, sp = b1.wall / b2.wall, xo = b1.cpu / o1.cpu;
+    char buf[256];
+    std::snprintf(buf, sizeof buf, "| %s | %.2f (%s) | %.2f (%s) | %.3f |\n", name_of(w), xf,
+                  xf <= 1.25 ? "met" : "not met", sp, sp >= 1.85 ? "met" : "not met", xo);
+    md << buf;
+  }
+  md << "\n";
   md << "## Cross-check: means of (x_T, y_T) from the batch engine\n\n"
         "| workload | paths | mean x_T | stderr | mean y_T | stderr |\n|---|---:|---:|---:|---:|---:|\n";
   for (Workload w : {Workload::w1, Workload::w2}) {

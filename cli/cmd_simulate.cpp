@@ -2,8 +2,8 @@
 // Contract (DESIGN.md):
 //   simulate SYSTEM [--param k=v ...] [--start coord=v ...] [--paths M]
 //            [--steps N] [--t-end T] [--scheme NAME] [--seed N] [--threads K]
-//            [--times t1,t2,...] [--out FILE] [--resume FILE] [--json]
-// JSON: {"system","scheme","params":{...},"start":{...},"paths","steps","dt",
+//            [--times t1,t2,...] [--out FILE] [--resume FILE] [--engine E] [--json]
+// JSON: {"system","scheme","engine","params":{...},"start":{...},"paths","steps","dt",
 //        "seed","times":[...],"mean":[[...]...],"stderr":[[...]...],
 //        "coords":[...],"exploded":[...], ...}.  Results do not depend on
 // --threads.  Which systems run is decided by the registry entry's
@@ -40,6 +40,7 @@ struct SimArgs {
   std::string times;
   std::string out;
   std::string resume;
+  std::string engine = "auto";
   bool json = false;
 };
 
@@ -91,6 +92,7 @@ int run_simulate(const SimArgs& a) {
   q.scheme = a.scheme;
   q.seed = a.seed;
   q.threads = a.threads;
+  q.engine = a.engine;
   if (!a.times.empty()) q.times = parse_times(a.times);
   q.progress = isatty(2) && static_cast<double>(a.paths) * a.steps > 3e6;  // ≳ 3 s
   // --out FILE checkpoints the statistics of finished blocks to FILE.ckpt;
@@ -123,6 +125,7 @@ int run_simulate(const SimArgs& a) {
   nlohmann::json j;
   j["system"] = a.system;
   j["scheme"] = run.scheme;
+  j["engine"] = run.engine;
   j["noise_class"] = stochastic::to_string(spec.system.noise_class);
   nlohmann::json pj = nlohmann::json::object();
   for (const auto& p : info.params) pj[p.name] = params.at(p.name);
@@ -232,6 +235,10 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   sub->add_option("--resume", args->resume,
                   "continue the run whose --out was FILE from FILE.ckpt (same arguments; same final "
                   "numbers as an uninterrupted run)");
+  sub->add_option("--engine", args->engine,
+                  "auto (default: the compiled batch kernels where the system has them for the "
+                  "scheme), batch (those or an error), ensemble (the type-erased engine)")
+      ->capture_default_str();
   sub->add_flag("--json", args->json, "print JSON only");
   sub->callback([args, &exit_code] { exit_code = run_simulate(*args); });
 }

@@ -337,7 +337,7 @@ PyMetric make_metric(const std::string& name, int n) {
 // ---- simulate ------------------------------------------------------------------
 
 struct PyResult {
-  std::string system, scheme, noise_class;
+  std::string system, scheme, engine, noise_class;
   py::dict params, start;
   long long paths = 0;
   int steps = 0;
@@ -366,8 +366,12 @@ T int_arg(const py::object& o, const char* name) {
 PyResult simulate(const py::object& system, const py::object& paths, const py::object& steps,
                   const py::object& t_end, const py::object& scheme, const py::object& seed,
                   const py::object& threads, const py::object& times, const py::object& start,
-                  const py::object& sample_paths, const py::dict& kw) {
+                  const py::object& sample_paths, const py::object& engine, const py::dict& kw) {
   nhdiff::mechanics::SimulateRequest q;
+  if (!engine.is_none()) {
+    if (!py::isinstance<py::str>(engine)) throw InputError("--engine: expected 'auto', 'batch' or 'ensemble'");
+    q.engine = engine.cast<std::string>();
+  }
   if (py::isinstance<PySystem>(system)) {
     const PySystem& s = system.cast<const PySystem&>();
     if (!kw.empty())
@@ -450,6 +454,7 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
   PyResult out;
   out.system = q.system;
   out.scheme = run.scheme;
+  out.engine = run.engine;
   out.noise_class = nhdiff::stochastic::to_string(run.spec.system.noise_class);
   for (const auto& p : info.params) out.params[py::str(p.name)] = q.params.at(p.name);
   for (std::size_t i = 0; i < run.spec.start_coords.size(); ++i)
@@ -728,6 +733,7 @@ PYBIND11_MODULE(nhdiff, m) {
                        "Monte Carlo ensemble result; arrays are (times, coords) unless noted.")
       .def_readonly("system", &PyResult::system)
       .def_readonly("scheme", &PyResult::scheme)
+      .def_readonly("engine", &PyResult::engine)
       .def_readonly("noise_class", &PyResult::noise_class)
       .def_readonly("params", &PyResult::params)
       .def_readonly("start", &PyResult::start)
@@ -775,18 +781,19 @@ PYBIND11_MODULE(nhdiff, m) {
       [](const py::object& system, const py::object& paths, const py::object& steps,
          const py::object& t_end, const py::object& scheme, const py::object& seed,
          const py::object& threads, const py::object& times, const py::object& start,
-         const py::object& sample_paths, const py::kwargs& kw) {
+         const py::object& sample_paths, const py::object& engine, const py::kwargs& kw) {
         return simulate(system, paths, steps, t_end, scheme, seed, threads, times, start,
-                        sample_paths, kw);
+                        sample_paths, engine, kw);
       },
       py::arg("system"), py::kw_only(), py::arg("paths") = 10000, py::arg("steps") = 1000,
       py::arg("t_end") = py::none(), py::arg("scheme") = py::none(), py::arg("seed") = 1,
       py::arg("threads") = 1, py::arg("times") = py::none(), py::arg("start") = py::none(),
-      py::arg("sample_paths") = 0,
+      py::arg("sample_paths") = 0, py::arg("engine") = py::none(),
       "Monte Carlo ensemble as `nhdiff simulate` (same defaults, bitwise the same numbers); "
       "system is a name (parameters as further keywords) or an nhdiff.System.  The GIL is "
       "released during the run; Ctrl-C stops it (KeyboardInterrupt).  sample_paths=N keeps "
-      "paths 0..N-1 for result.paths_sample(k).");
+      "paths 0..N-1 for result.paths_sample(k) (on the type-erased engine).  engine= 'auto', "
+      "'batch' or 'ensemble' as --engine; result.engine says which ran.");
 
   m.def("verify", &verify, py::arg("filter") = py::none(), py::arg("quick") = true,
         py::arg("seed") = 20260101ULL,

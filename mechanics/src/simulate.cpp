@@ -29,6 +29,18 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
                      " runs on a matrix Lie group; use lie-euler or rkmk");
   scheme->check(spec.system);  // one-line refusal naming the noise class
   out.scheme = scheme->name();
+  if (q.engine != "auto" && q.engine != "batch" && q.engine != "ensemble")
+    throw InputError("--engine " + q.engine + ": use auto, batch or ensemble");
+  std::string why_not;  // why the batch kernels cannot run this request
+  if (!spec.batch)
+    why_not = "system " + info.name + " has no batch kernels";
+  else if (out.scheme != spec.batch_scheme)
+    why_not = "the batch kernels of " + info.name + " run " + spec.batch_scheme + ", not " + out.scheme;
+  else if (q.record_paths > 0)
+    why_not = "the batch kernels keep no sample paths";
+  if (q.engine == "batch" && !why_not.empty()) throw InputError("--engine batch: " + why_not);
+  const bool use_batch = why_not.empty() && q.engine != "ensemble";
+  out.engine = use_batch ? "batch" : "ensemble";
 
   stochastic::EnsembleOptions o;
   o.paths = q.paths;
@@ -54,7 +66,7 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
       return std::string(buf);
     };
     std::ostringstream key;
-    key << "system=" << info.name << " scheme=" << out.scheme << " paths=" << q.paths
+    key << "system=" << info.name << " scheme=" << out.scheme << " engine=" << out.engine << " paths=" << q.paths
         << " steps=" << q.steps << " t_end=" << hexd(out.t_end) << " seed=" << q.seed;
     for (const auto& [k, v] : q.params) key << " param:" << k << "=" << hexd(v);
     for (int i = 0; i < spec.x0.size(); ++i) key << " x0[" << i << "]=" << hexd(spec.x0(i));
@@ -66,7 +78,11 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   o.parts = q.parts;
   o.part = q.part;
   o.gather = q.gather;
-  out.result = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
+  if (use_batch) {
+    out.result = spec.batch(o);
+  } else {
+    out.result = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
+  }
   return out;
 }
 

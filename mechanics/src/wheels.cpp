@@ -1,5 +1,6 @@
 // The stochastic built-in systems: wheels (Section 5.2) and sphere (e:SL).
 #include "nhdiff/mechanics/systems/wheels.hpp"
+#include "nhdiff/mechanics/systems/wheels_sde.hpp"
 
 #include <boost/math/quadrature/gauss.hpp>
 #include <algorithm>
@@ -156,6 +157,8 @@ SimulationSpec wheels_simulation(const ParamMap& params, const ParamMap& start) 
   s.x0 = apply_start("wheels", s.coords, s.x0, start);
   s.start_coords = s.coords;
   s.start = s.x0;
+  s.batch_scheme = "euler-heun";
+  s.batch = [p, x0 = s.x0](const stochastic::EnsembleOptions& o) { return wheels_batch_run(p, x0, o); };
   return s;
 }
 

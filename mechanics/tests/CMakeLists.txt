@@ -8,7 +8,7 @@ nhdiff_add_test(mechanics_tests
 target_compile_definitions(mechanics_tests PRIVATE NHDIFF_SYMBOLIC_DIR="${NHDIFF_SYMBOLIC_OUT}")
 target_sources(mechanics_tests PRIVATE test_potential_quadrature.cpp)
 nhdiff_add_test(wheels_tests
-  SOURCES test_wheels.cpp test_wheels_plan.cpp
+  SOURCES test_wheels.cpp test_wheels_plan.cpp test_wheels_batch.cpp
   LIBS nhdiff::mechanics nlohmann_json::nlohmann_json)
 target_compile_definitions(wheels_tests PRIVATE NHDIFF_SYMBOLIC_DIR="${NHDIFF_SYMBOLIC_OUT}")
 nhdiff_add_test(constrained_brownian_tests

@@ -287,8 +287,12 @@ def test_builtin_metrics_curvature():
 
 def test_paths_sample():
     a = nhdiff.simulate("wheels", paths=150, steps=40, times=[0.5, 1.0], sample_paths=150)
-    b = nhdiff.simulate("wheels", paths=150, steps=40, times=[0.5, 1.0])
+    assert a.engine == "ensemble"  # sample paths are kept by the type-erased engine
+    b = nhdiff.simulate("wheels", paths=150, steps=40, times=[0.5, 1.0], engine="ensemble")
     assert same_bits(a.mean, b.mean)  # keeping paths changes no statistic
+    assert nhdiff.simulate("wheels", paths=150, steps=40).engine == "batch"
+    with pytest.raises(ValueError, match="--engine batch: the batch kernels keep no sample paths"):
+        nhdiff.simulate("wheels", paths=10, steps=4, sample_paths=2, engine="batch")
     k = a.paths_sample(150)
     assert k.shape == (150, 2, 5) and np.all(np.isfinite(k))
     # Their plain average is the engine's Welford mean: 150 terms of size

@@ -74,11 +74,7 @@ std::vector<double> make_grid(double t0, double t_end, int steps,
 }
 
 namespace {
-struct BlockStats {
-  std::vector<RunningStats> at;       // per output time
-  std::vector<std::int64_t> stopped;  // per output time
-  double max_defect = 0.0;
-};
+using detail::BlockStats;
 
 /// left ← left ∘ right (the merge of a node's two children, left first).
 void merge_into(BlockStats& L, const BlockStats& R) {
@@ -431,59 +427,22 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
   for (const CoupledMember& mb : members) stacked += mb.system->dim;
   const int odim = observe ? observe_dim : stacked;
   const int batch = std::max(1, opt.batch);
-  const std::int64_t nblocks = (opt.paths + batch - 1) / batch;
   const Philox rng(opt.seed);
   if (opt.record_paths < 0) throw InputError("record_paths must be ≥ 0");
   if (!opt.checkpoint.empty() && opt.record_paths > 0)
     throw InputError("checkpoint: kept sample paths (record_paths > 0) are not checkpointed; "
                      "run without one of them");
-  if (opt.resume && opt.checkpoint.empty())
-    throw InputError("--resume needs the checkpoint file");
-  if (opt.parts < 1 || opt.part < 0 || opt.part >= opt.parts)
-    throw InputError("ensemble: part must lie in [0, parts) and parts be >= 1 (got part " +
-                     std::to_string(opt.part) + " of " + std::to_string(opt.parts) + ")");
-  if (opt.parts > 1 && (!opt.gather || !opt.checkpoint.empty() || opt.record_paths > 0))
-    throw InputError("ensemble: a run split over processes needs gather, and takes no checkpoint "
-                     "or record_paths");
-  // This part's blocks: [part_lo, part_hi), contiguous equal shares.
-  const std::int64_t part_lo = nblocks * opt.part / opt.parts;
-  const std::int64_t part_hi = nblocks * (opt.part + 1) / opt.parts;
-  // Finished blocks go into the fixed merge tree (bounded memory); with a
-  // checkpoint, a resumed run starts from the nodes the file holds.
-  MergeTree tree(nblocks);
-  std::mutex tree_mu;
-  std::vector<MergeTree::Range> resumed;  // block ranges not to run again (sorted)
-  if (opt.resume) {
-    std::ifstream probe(opt.checkpoint);
-    if (probe) {
-      probe.close();
-      for (auto& [r, st] : read_checkpoint(opt.checkpoint, opt.checkpoint_key, nblocks, times.size(), odim)) {
-        resumed.push_back(r);
-        tree.insert(r, std::move(st));
-      }
-      std::sort(resumed.begin(), resumed.end());
-    }
-  }
-  auto already_done = [&](std::int64_t b) {
-    auto it = std::upper_bound(resumed.begin(), resumed.end(), MergeTree::Range{b, nblocks + 1});
-    if (it == resumed.begin()) return false;
-    --it;
-    return it->first <= b && b < it->second;
-  };
-  std::int64_t resumed_blocks = 0;
-  for (const auto& r : resumed) resumed_blocks += r.second - r.first;
+  if (opt.parts > 1 && opt.record_paths > 0)
+    throw InputError("ensemble: a run split over processes takes no record_paths");
   // Kept paths: each is written by the one block that runs it.
   std::vector<MatX> kept(static_cast<std::size_t>(std::min(opt.record_paths, opt.paths)),
                          MatX::Constant(static_cast<int>(times.size()), odim,
                                         std::numeric_limits<double>::quiet_NaN()));
   const std::int64_t nkept = static_cast<std::int64_t>(kept.size());
 
-  auto run_block = [&](std::int64_t b) {
+  auto run_block = [&](std::int64_t b, BlockStats& bs) {
     const std::int64_t p0 = b * batch;
     const int nb = static_cast<int>(std::min<std::int64_t>(batch, opt.paths - p0));
-    BlockStats bs;
-    bs.at.assign(times.size(), RunningStats(odim));
-    bs.stopped.assign(times.size(), 0);
     // Per member: states and integrals as structure of arrays over the
     // block's paths; for coarsened members the pending summed increment.
     std::vector<MatX> X(K), A(K);
@@ -600,6 +559,66 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
           }
       }
     }
+  };
+  detail::BlockPlan plan;
+  plan.paths = opt.paths;
+  plan.block_size = batch;
+  plan.times = times;
+  plan.grid = grid;
+  plan.odim = odim;
+  EnsembleResult r = detail::drive_blocks(plan, opt, run_block);
+  r.sample_paths = std::move(kept);
+  return r;
+}
+
+namespace detail {
+
+EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
+                            const std::function<void(std::int64_t block, BlockStats& out)>& run_block) {
+  const std::vector<double>& times = plan.times;
+  const std::vector<double>& grid = plan.grid;
+  const int odim = plan.odim;
+  if (plan.block_size < 1 || plan.paths < 1) throw std::logic_error("drive_blocks: empty plan");
+  const std::int64_t nblocks = (plan.paths + plan.block_size - 1) / plan.block_size;
+  if (opt.resume && opt.checkpoint.empty())
+    throw InputError("--resume needs the checkpoint file");
+  if (opt.parts < 1 || opt.part < 0 || opt.part >= opt.parts)
+    throw InputError("ensemble: part must lie in [0, parts) and parts be >= 1 (got part " +
+                     std::to_string(opt.part) + " of " + std::to_string(opt.parts) + ")");
+  if (opt.parts > 1 && (!opt.gather || !opt.checkpoint.empty()))
+    throw InputError("ensemble: a run split over processes needs gather, and takes no checkpoint");
+  // This part's blocks: [part_lo, part_hi), contiguous equal shares.
+  const std::int64_t part_lo = nblocks * opt.part / opt.parts;
+  const std::int64_t part_hi = nblocks * (opt.part + 1) / opt.parts;
+  // Finished blocks go into the fixed merge tree (bounded memory); with a
+  // checkpoint, a resumed run starts from the nodes the file holds.
+  MergeTree tree(nblocks);
+  std::mutex tree_mu;
+  std::vector<MergeTree::Range> resumed;  // block ranges not to run again (sorted)
+  if (opt.resume) {
+    std::ifstream probe(opt.checkpoint);
+    if (probe) {
+      probe.close();
+      for (auto& [r, st] : read_checkpoint(opt.checkpoint, opt.checkpoint_key, nblocks, times.size(), odim)) {
+        resumed.push_back(r);
+        tree.insert(r, std::move(st));
+      }
+      std::sort(resumed.begin(), resumed.end());
+    }
+  }
+  auto already_done = [&](std::int64_t b) {
+    auto it = std::upper_bound(resumed.begin(), resumed.end(), MergeTree::Range{b, nblocks + 1});
+    if (it == resumed.begin()) return false;
+    --it;
+    return it->first <= b && b < it->second;
+  };
+  std::int64_t resumed_blocks = 0;
+  for (const auto& r : resumed) resumed_blocks += r.second - r.first;
+  auto run_one = [&](std::int64_t b) {
+    BlockStats bs;
+    bs.at.assign(times.size(), RunningStats(odim));
+    bs.stopped.assign(times.size(), 0);
+    run_block(b, bs);
     std::lock_guard<std::mutex> lk(tree_mu);
     tree.insert({b, b + 1}, std::move(bs));
   };
@@ -640,7 +659,7 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
       if (b >= part_hi || failed.load() || stop.load()) break;
       if (already_done(b)) continue;
       try {
-        run_block(b);
+        run_one(b);
         const std::int64_t d = done.fetch_add(1) + 1;
         if (!opt.checkpoint.empty() && d % group == 0) checkpoint_now(d);
       } catch (...) {
@@ -713,7 +732,7 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
   EnsembleResult r;
   r.times = times;
   r.grid = grid;
-  r.paths = opt.paths;
+  r.paths = plan.paths;
   const int nt = static_cast<int>(times.size());
   r.mean = MatX::Zero(nt, odim);
   r.stderr_ = MatX::Zero(nt, odim);
@@ -727,13 +746,14 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
       r.stderr_.row(i) = st.stderr_of_mean().transpose();
     }
     r.cov.push_back(st.covariance());
-    const double p = static_cast<double>(all.stopped[i]) / static_cast<double>(opt.paths);
+    const double p = static_cast<double>(all.stopped[i]) / static_cast<double>(plan.paths);
     r.p_stopped(i) = p;
-    r.p_stopped_stderr(i) = std::sqrt(p * (1 - p) / static_cast<double>(opt.paths));
+    r.p_stopped_stderr(i) = std::sqrt(p * (1 - p) / static_cast<double>(plan.paths));
   }
   r.max_defect = all.max_defect;
-  r.sample_paths = std::move(kept);
   return r;
 }
+
+}  // namespace detail
 
 }  // namespace nhdiff::stochastic

@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <random>
+#include <string>
 
 #include "nhdiff/stochastic/batch_engine.hpp"
 #include "workloads.hpp"
@@ -267,37 +269,113 @@ TEST(BatchEngine, BitwiseIdenticalForOneTwoAndThreeThreads) {
   EXPECT_EQ(r1.survivors[2], 3000);
 }
 
-TEST(BatchEngine, MergeTreeIsIndependentOfArrivalOrder) {
-  // 13 blocks (not a power of two) delivered in order and shuffled.
-  auto leaf = [](int b) {
-    detail::BatchNode n;
-    n.at.assign(1, Moments(2));
-    n.stopped.assign(1, b % 3);
-    std::mt19937_64 g(b);
-    std::normal_distribution<double> N;
-    for (int i = 0; i < 10 + b; ++i) {
-      const double y[2] = {N(g) + b, N(g) * 0.1};
-      n.at[0].add(y);
-    }
-    return n;
-  };
-  std::vector<int> order(13);
-  for (int i = 0; i < 13; ++i) order[i] = i;
-  detail::MergeTree t1(13);
-  for (int b : order) t1.add(b, leaf(b));
-  std::shuffle(order.begin(), order.end(), std::mt19937(1));
-  detail::MergeTree t2(13);
-  for (int b : order) t2.add(b, leaf(b));
-  EXPECT_EQ(t1.pending(), 0u);
-  EXPECT_EQ(t2.pending(), 0u);
-  const Moments &a = t1.root().at[0], &b = t2.root().at[0];
-  EXPECT_EQ(a.count(), b.count());
-  EXPECT_EQ(a.count(), 13 * 10 + 78);
-  for (int i = 0; i < 2; ++i) {
-    EXPECT_EQ(a.mean(i), b.mean(i));
-    for (int j = 0; j < 2; ++j) EXPECT_EQ(a.cov(i, j), b.cov(i, j));
+// The batch engine runs on the type-erased engine's driver: a run cancelled
+// midway keeps its finished blocks in the checkpoint, and the resumed run
+// (another thread count) ends bitwise equal to the uninterrupted one.
+TEST(BatchEngine, CheckpointResumeEndsBitwiseEqual) {
+  const workloads::NoisyWheels m;
+  EnsembleOptions o;
+  o.paths = 64 * 400 + 7;  // ~0.4 s on one thread: the cancel at the first poll (50 ms) comes midway
+  o.steps = 200;
+  o.t_end = 1.0;
+  o.times = {0.5, 1.0};
+  o.seed = 11;
+  o.threads = 2;
+  const EnsembleResult full = run_batch_ensemble(m, m.start(), o, BatchScheme::automatic);
+  const std::string file = ::testing::TempDir() + "batch_resume.ckpt";
+  std::remove(file.c_str());
+  EnsembleOptions c = o;
+  c.checkpoint = file;
+  c.checkpoint_key = "wheels test";
+  c.checkpoint_group = 4;
+  c.threads = 1;
+  std::atomic<int> polls{0};
+  c.cancel = [&] { return ++polls > 0; };  // stop at the first poll
+  EXPECT_THROW((void)run_batch_ensemble(m, m.start(), c, BatchScheme::automatic), Cancelled);
+  EnsembleOptions r = c;
+  r.cancel = nullptr;
+  r.resume = true;
+  r.threads = 2;
+  const EnsembleResult resumed = run_batch_ensemble(m, m.start(), r, BatchScheme::automatic);
+  ASSERT_EQ(resumed.mean.rows(), 2);
+  EXPECT_TRUE(bitwise_equal(full.mean, resumed.mean));
+  EXPECT_TRUE(bitwise_equal(full.stderr_, resumed.stderr_));
+  for (int i = 0; i < 2; ++i) EXPECT_TRUE(bitwise_equal(full.cov[i], resumed.cov[i]));
+  // Another key is refused, naming the difference.
+  EnsembleOptions k = r;
+  k.checkpoint_key = "other";
+  try {
+    (void)run_batch_ensemble(m, m.start(), k, BatchScheme::automatic);
+    ADD_FAILURE() << "a checkpoint with another key was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("other arguments"), std::string::npos) << e.what();
   }
-  EXPECT_EQ(t1.root().stopped[0], t2.root().stopped[0]);
+  std::remove(file.c_str());
+}
+
+// What `mpirun -np K` does, in one process, on batch kernels.
+TEST(BatchEngine, SplitOverProcessesMergesToTheSameNumbers) {
+  const workloads::NoisyWheels m;
+  EnsembleOptions o;
+  o.paths = 64 * 13 + 5;
+  o.steps = 40;
+  o.t_end = 1.0;
+  o.seed = 3;
+  const EnsembleResult one = run_batch_ensemble(m, m.start(), o, BatchScheme::automatic);
+  for (int K : {2, 3}) {
+    std::vector<std::string> blobs(K);
+    for (int part = K - 1; part >= 0; --part) {
+      EnsembleOptions p = o;
+      p.parts = K;
+      p.part = part;
+      p.threads = 1 + part % 2;
+      p.gather = [&, part](const std::string& mine) {
+        blobs[part] = mine;
+        return part == 0 ? blobs : std::vector<std::string>{};
+      };
+      const EnsembleResult r = run_batch_ensemble(m, m.start(), p, BatchScheme::automatic);
+      if (part == 0) {
+        EXPECT_TRUE(bitwise_equal(one.mean, r.mean));
+        EXPECT_TRUE(bitwise_equal(one.cov[0], r.cov[0]));
+      } else {
+        EXPECT_EQ(r.paths, 0);
+      }
+    }
+  }
+}
+
+// A per-path output map (EnsembleOptions::observe) equals the compiled one.
+struct ProductObs {
+  template <class S, class T>
+  Eigen::Matrix<S, 2, 1> operator()(const T&, const Eigen::Matrix<S, 5, 1>& x) const {
+    Eigen::Matrix<S, 2, 1> y;
+    y << x(2) * x(3), x(4);
+    return y;
+  }
+};
+TEST(BatchEngine, DynamicObservableEqualsCompiledObservable) {
+  const workloads::NoisyWheels m;
+  EnsembleOptions o;
+  o.paths = 500;
+  o.steps = 30;
+  o.t_end = 1.0;
+  o.seed = 5;
+  o.observe_dim = 2;
+  o.observe = [](double, const VecX& x, VecX& y) {
+    y.resize(2);
+    y << x(2) * x(3), x(4);
+  };
+  const EnsembleResult a = run_batch_ensemble(m, m.start(), o, BatchScheme::automatic);
+  EnsembleOptions c = o;
+  c.observe = nullptr;
+  const EnsembleResult b = run_batch_ensemble(m, m.start(), c, BatchScheme::automatic, ProductObs{});
+  EXPECT_TRUE(bitwise_equal(a.mean, b.mean));
+  EnsembleOptions bad = o;
+  bad.record_paths = 3;
+  EXPECT_THROW((void)run_batch_ensemble(m, m.start(), bad, BatchScheme::automatic), InputError);
+  bad = o;
+  bad.batch = 10;
+  EXPECT_THROW((void)run_batch_ensemble(m, m.start(), bad, BatchScheme::automatic), InputError);
 }
 
 TEST(BatchEngine, GbmMeanMatchesTheSchemeAndTheExactExpectation) {

@@ -500,6 +500,16 @@ Result check_Z(const Context& ctx) {
   std::ostringstream nv;
   nv << "with E[g] = e (no reconstruction) |E[Gamma - X^h]| reaches " << pw_naive.value() << " se";
   c.info("no reconstruction", nv.str());
+  // Dropped paths (verify/budget.hpp's rule: budget them, or show that no
+  // budget is needed).  The stop |cos phi| < delta is an event of the phi
+  // path, which is X-measurable (phi is a coordinate of X^h, driven by W1
+  // alone), and Z = E[g|X] X^h; so E[(Gamma - Z) 1{tau > t}] =
+  // E[(E[g|X] - E[g|X]) X^h 1{tau > t}] = 0 exactly: the conditional mean
+  // that the check tests is zero on survivors too, at any P(tau <= t).
+  std::ostringstream dp;
+  dp << "P(tau <= t) up to " << fine.p_stopped(fine.p_stopped.size() - 1)
+     << "; no survival-bias budget: the stop is X-measurable, so the identity holds conditionally on it";
+  c.info("dropped paths", dp.str());
   return c.result(os.str());
 }
 

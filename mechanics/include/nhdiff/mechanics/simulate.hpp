@@ -57,6 +57,13 @@ struct SimulateRequest {
   /// is refused in one line.
   std::string checkpoint;
   bool resume = false;
+  /// "auto" (default): the batch kernels when the system has them
+  /// (SimulationSpec::batch) for this scheme and no sample paths are kept,
+  /// else the type-erased engine; "batch": the kernels or an InputError
+  /// saying why not; "ensemble": always the type-erased engine.  The two
+  /// engines draw different (equally valid) normals, so their numbers agree
+  /// in law, not bitwise.
+  std::string engine = "auto";
   /// Split over processes (EnsembleOptions::parts/part/gather; mpirun).
   int parts = 1;
   int part = 0;
@@ -67,6 +74,7 @@ struct SimulateRun {
   const SystemInfo* info = nullptr;
   SimulationSpec spec;
   std::string scheme;  ///< the scheme's name as run
+  std::string engine;  ///< "batch" or "ensemble": the engine that ran
   double t_end = 0.0;
   stochastic::EnsembleResult result;
 };

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/sde.hpp"
 
 namespace nhdiff::mechanics {
@@ -32,6 +33,13 @@ struct SimulationSpec {
   /// simulate --json as "start"): names and values, same length.
   std::vector<std::string> start_coords;
   VecX start;
+  /// Optional: the same system compiled for the batch engine
+  /// (stochastic/batch_engine.hpp; a StaticSde run by run_batch_ensemble from
+  /// x0 with the observe map above).  simulate uses it for runs with the
+  /// scheme `batch_scheme` that keep no sample paths (SimulateRequest::engine
+  /// chooses otherwise).
+  std::function<stochastic::EnsembleResult(const stochastic::EnsembleOptions&)> batch;
+  std::string batch_scheme;
 };
 
 /// x0 with the entries named in `start` replaced; `names[i]` names entry i.

@@ -26,18 +26,20 @@
 // of the number of paths.
 //
 // Determinism: path p's increments depend on (seed, p, step) only; a block's
-// statistics are accumulated in path order; blocks are merged in a fixed
-// binary tree over block index, built incrementally as blocks finish (a
-// node is merged with its sibling as soon as both exist; a sibling wholly
-// beyond the last block is empty).  Hence results are bitwise identical for
-// any thread count, and only O(threads · log blocks) partial nodes are held.
+// statistics are accumulated in path order; blocks are merged in the fixed
+// midpoint tree over block index of the type-erased engine (the two share
+// one driver, detail::drive_blocks in ensemble.hpp, hence also checkpoints,
+// resume and the split over MPI ranks).  Results are bitwise identical for
+// any thread count and rank count, and only O(threads · log blocks) partial
+// nodes are held.
 //
 // Stopping: a path whose state turns non-finite, leaves the declared domain
 // (M::in_domain) or whose observable is non-finite is frozen and counted in
 // p_stopped; means are conditional on survival (as in run_ensemble).
 //
-// Cancellation: BatchOptions::cancel is polled between blocks; when it reads
-// true the run throws Cancelled once the blocks in flight have finished.
+// Cancellation: BatchOptions::cancel (or EnsembleOptions::cancel) is polled
+// while blocks run; when it reads true no further block starts and the run
+// throws Cancelled once the blocks in flight have finished.
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -47,6 +49,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <thread>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -209,8 +212,12 @@ void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& gr
         euler_maruyama_step<S>(m, t, h, x, dW);
       else
         euler_heun_step<S>(m, t, h, x, dW);
-      auto ok = simd::value_to_mask(simd::load<S>(blk.alive() + l));
-      for (int i = 0; i < M::dim; ++i) ok = simd::mask_and(ok, simd::is_finite(x(i)));
+      // All coordinates finite iff their sum is (a NaN or ±inf anywhere
+      // makes the sum non-finite; finite coordinates whose sum overflows
+      // are ≳ 1e308, an explosion by any measure): one test per lane.
+      S sum = x(0);
+      for (int i = 1; i < M::dim; ++i) sum += x(i);
+      auto ok = simd::mask_and(simd::value_to_mask(simd::load<S>(blk.alive() + l)), simd::is_finite(sum));
       if constexpr (HasDomain<M>) ok = simd::mask_and(ok, m.in_domain(x));
       for (int i = 0; i < M::dim; ++i)
         simd::store<S>(simd::select(ok, x(i), x_old(i)), blk.coord(i) + l);
@@ -250,70 +257,6 @@ class Moments {
   std::vector<double> mean_, c_, d_;
 };
 
-namespace detail {
-/// Statistics of a set of blocks at every output time.
-struct BatchNode {
-  std::vector<Moments> at;
-  std::vector<std::int64_t> stopped;
-  void merge(const BatchNode& o) {
-    for (std::size_t i = 0; i < at.size(); ++i) {
-      at[i].merge(o.at[i]);
-      stopped[i] += o.stopped[i];
-    }
-  }
-};
-
-/// The fixed binary tree over block indices, merged as blocks arrive in
-/// any order.  Leaf b is node (0, b); node (L, k) covers blocks
-/// [k·2^L, (k+1)·2^L) and is merge(left = (L−1, 2k), right = (L−1, 2k+1)).
-class MergeTree {
- public:
-  explicit MergeTree(std::int64_t nblocks) : nblocks_(nblocks) {
-    while ((std::int64_t{1} << top_) < nblocks_) ++top_;
-  }
-  void add(std::int64_t block, BatchNode node) {
-    int level = 0;
-    std::int64_t idx = block;
-    std::unique_lock<std::mutex> lock(mu_);
-    while (level < top_) {
-      const std::int64_t sib = idx ^ 1;
-      if ((sib << level) >= nblocks_) {  // empty sibling: the parent is this node
-        idx >>= 1;
-        ++level;
-        continue;
-      }
-      auto it = pending_.find({level, sib});
-      if (it == pending_.end()) {
-        pending_.emplace(std::make_pair(level, idx), std::move(node));
-        return;
-      }
-      BatchNode other = std::move(it->second);
-      pending_.erase(it);
-      lock.unlock();  // merge outside the lock; the result is the same
-      if (idx & 1) {
-        other.merge(node);
-        node = std::move(other);
-      } else {
-        node.merge(other);
-      }
-      lock.lock();
-      idx >>= 1;
-      ++level;
-    }
-    root_ = std::move(node);
-  }
-  BatchNode& root() { return root_; }
-  std::size_t pending() const { return pending_.size(); }
-
- private:
-  std::int64_t nblocks_;
-  int top_ = 0;
-  std::mutex mu_;
-  std::map<std::pair<int, std::int64_t>, BatchNode> pending_;
-  BatchNode root_;
-};
-}  // namespace detail
-
 // ---------------------------------------------------------------------------
 // The runner
 // ---------------------------------------------------------------------------
@@ -322,18 +265,36 @@ class MergeTree {
 /// covariances of the observable at the output times (same result type as
 /// run_ensemble).  S = double runs the scalar reference (same increments,
 /// C library transcendental functions).
+///
+/// This overload takes the type-erased engine's options and runs on the same
+/// driver (detail::drive_blocks), so it has the same threads, fixed merge
+/// tree, checkpoints and resume (opt.checkpoint / checkpoint_key / resume),
+/// process split (opt.parts / part / gather), cancel hook and progress line.
+/// opt.batch is the block size (a multiple of BatchNormals::kChunk).  With
+/// the default observable, opt.observe (a per-path std::function, called once
+/// per path and output time, never per step) may set the output map.  Not
+/// supported: record_paths, track_defect, scheme_options (InputError).
 template <class S = simd::Batch, StaticSde M, class Obs = StateObservable>
-EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const BatchOptions& opt,
-                                  const Obs& observe = {}) {
+EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const EnsembleOptions& opt,
+                                  BatchScheme scheme_choice, const Obs& observe = {}) {
   using ObsVec = decltype(observe(0.0, std::declval<const StateOf<M, S>&>()));
-  constexpr int odim = ObsVec::RowsAtCompileTime;
-  static_assert(odim > 0, "the observable must return a fixed-size column vector");
+  constexpr int odim_static = ObsVec::RowsAtCompileTime;
+  static_assert(odim_static > 0, "the observable must return a fixed-size column vector");
+  constexpr bool default_obs = std::is_same_v<Obs, StateObservable>;
   constexpr int W = simd::lanes<S>::value;
-  const BatchScheme scheme = resolve_scheme<M>(opt.scheme);
+  const BatchScheme scheme = resolve_scheme<M>(scheme_choice);
   if (opt.paths < 1) throw InputError("--paths must be ≥ 1");
-  if (opt.block <= 0 || opt.block % BatchNormals::kChunk != 0)
-    throw InputError("batch engine: block must be a positive multiple of " +
+  if (opt.steps < 1) throw InputError("--steps must be ≥ 1");
+  if (opt.batch <= 0 || opt.batch % BatchNormals::kChunk != 0)
+    throw InputError("batch engine: block size (EnsembleOptions::batch) must be a positive multiple of " +
                      std::to_string(BatchNormals::kChunk));
+  if (opt.record_paths != 0) throw InputError("batch engine: record_paths is not supported");
+  if (opt.track_defect) throw InputError("batch engine: track_defect is not supported");
+  const bool dyn_obs = static_cast<bool>(opt.observe);
+  if (dyn_obs && !default_obs)
+    throw InputError("batch engine: give either a compiled observable or EnsembleOptions::observe, not both");
+  if (dyn_obs && opt.observe_dim < 1) throw InputError("EnsembleOptions: observe_dim must be set with observe");
+  const int odim = dyn_obs ? opt.observe_dim : odim_static;
 
   std::vector<double> times = opt.times.empty() ? std::vector<double>{opt.t_end} : opt.times;
   for (double t : times)
@@ -355,106 +316,75 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
     out_index[i] = static_cast<int>(it - grid.begin());
   }
 
-  const int B = opt.block;
-  const std::int64_t nblocks = (opt.paths + B - 1) / B;
+  const int B = opt.batch;
   const BatchNormals rng(opt.seed);
-  detail::MergeTree tree(nblocks);
-
-  auto run_block = [&](std::int64_t b, PathBlock<M>& blk, std::vector<double>& y) {
+  auto run_block = [&](std::int64_t b, detail::BlockStats& bs) {
+    // Scratch per block (a few KB, against B × steps path-steps of work).
+    PathBlock<M> blk(B);
+    std::vector<double> y(static_cast<std::size_t>(odim) * B);
+    VecX yv(odim), xs(M::dim);
     const std::int64_t p0 = b * B;
     const int nb = static_cast<int>(std::min<std::int64_t>(B, opt.paths - p0));
-    detail::BatchNode node;
-    node.at.assign(nt, Moments(odim));
-    node.stopped.assign(nt, 0);
     blk.fill(x0);
     int s = 0;
     for (int i = 0; i < nt; ++i) {
       advance_block<S>(m, scheme, grid, s, out_index[i], rng, static_cast<std::uint64_t>(p0), blk);
       s = out_index[i];
       const double t = grid[s];
-      // observable, lanes → y[c * B + l]
-      for (int l = 0; l < B; l += W) {
-        StateOf<M, S> x;
-        for (int c = 0; c < M::dim; ++c) x(c) = simd::load<S>(blk.coord(c) + l);
-        const ObsVec v = observe(t, x);
-        for (int c = 0; c < odim; ++c) simd::store<S>(v(c), y.data() + c * B + l);
+      if (!dyn_obs) {  // compiled observable, lanes → y[c * B + l]
+        for (int l = 0; l < B; l += W) {
+          StateOf<M, S> x;
+          for (int c = 0; c < M::dim; ++c) x(c) = simd::load<S>(blk.coord(c) + l);
+          const ObsVec v = observe(t, x);
+          for (int c = 0; c < odim; ++c) simd::store<S>(v(c), y.data() + c * B + l);
+        }
       }
-      double yl[odim];
       for (int l = 0; l < nb; ++l) {
         bool ok = blk.alive()[l] == 1.0;
-        for (int c = 0; c < odim && ok; ++c) {
-          yl[c] = y[c * B + l];
-          ok = std::isfinite(yl[c]);
+        if (ok) {
+          if (dyn_obs) {
+            for (int c = 0; c < M::dim; ++c) xs(c) = blk.coord(c)[l];
+            opt.observe(t, xs, yv);
+            ok = yv.size() == odim && yv.allFinite();
+          } else {
+            for (int c = 0; c < odim; ++c) yv(c) = y[c * B + l];
+            ok = yv.allFinite();
+          }
         }
         if (!ok) {
           blk.alive()[l] = 0.0;
-          ++node.stopped[i];
+          ++bs.stopped[i];
           continue;
         }
-        node.at[i].add(yl);
+        bs.at[i].add(yv);
       }
     }
-    tree.add(b, std::move(node));
   };
+  detail::BlockPlan plan;
+  plan.paths = opt.paths;
+  plan.block_size = B;
+  plan.times = times;
+  plan.grid = grid;
+  plan.odim = odim;
+  return detail::drive_blocks(plan, opt, run_block);
+}
 
-  int nthreads = opt.threads > 0
-                     ? opt.threads
-                     : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  nthreads = static_cast<int>(std::min<std::int64_t>(nthreads, nblocks));
-  std::atomic<std::int64_t> next{0};
-  std::atomic<bool> failed{false}, cancelled{false};
-  std::exception_ptr error;
-  auto worker = [&] {
-    try {
-      PathBlock<M> blk(B);
-      std::vector<double> y(static_cast<std::size_t>(odim) * B);
-      for (;;) {
-        if (failed.load(std::memory_order_relaxed)) return;
-        if (opt.cancel && opt.cancel->load(std::memory_order_relaxed)) {
-          cancelled.store(true);
-          return;
-        }
-        const std::int64_t b = next.fetch_add(1);
-        if (b >= nblocks) return;
-        run_block(b, blk, y);
-      }
-    } catch (...) {
-      if (!failed.exchange(true)) error = std::current_exception();
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int i = 1; i < nthreads; ++i) pool.emplace_back(worker);
-  worker();
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
-  if (cancelled.load()) throw Cancelled();
-
-  const detail::BatchNode& all = tree.root();
-  EnsembleResult r;
-  r.times = times;
-  r.grid = grid;
-  r.paths = opt.paths;
-  r.mean = MatX::Zero(nt, odim);
-  r.stderr_ = MatX::Zero(nt, odim);
-  r.p_stopped = VecX::Zero(nt);
-  r.p_stopped_stderr = VecX::Zero(nt);
-  for (int i = 0; i < nt; ++i) {
-    const Moments& st = all.at[i];
-    r.survivors.push_back(st.count());
-    MatX C = MatX::Zero(odim, odim);
-    for (int a = 0; a < odim; ++a)
-      for (int c = 0; c < odim; ++c) C(a, c) = st.cov(a, c);
-    if (st.count() > 0)
-      for (int a = 0; a < odim; ++a) {
-        r.mean(i, a) = st.mean(a);
-        r.stderr_(i, a) = std::sqrt(C(a, a) / static_cast<double>(st.count()));
-      }
-    r.cov.push_back(C);
-    const double p = static_cast<double>(all.stopped[i]) / static_cast<double>(opt.paths);
-    r.p_stopped(i) = p;
-    r.p_stopped_stderr(i) = std::sqrt(p * (1.0 - p) / static_cast<double>(opt.paths));
-  }
-  return r;
+/// The same with the batch engine's own options (BatchOptions::block is the
+/// block size; cancel is polled between blocks).
+template <class S = simd::Batch, StaticSde M, class Obs = StateObservable>
+EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const BatchOptions& bopt,
+                                  const Obs& observe = {}) {
+  EnsembleOptions o;
+  o.paths = bopt.paths;
+  o.steps = bopt.steps;
+  o.t0 = bopt.t0;
+  o.t_end = bopt.t_end;
+  o.times = bopt.times;
+  o.seed = bopt.seed;
+  o.threads = bopt.threads;
+  o.batch = bopt.block;
+  if (bopt.cancel) o.cancel = [c = bopt.cancel] { return c->load(std::memory_order_relaxed); };
+  return run_batch_ensemble<S>(m, x0, o, bopt.scheme, observe);
 }
 
 }  // namespace nhdiff::stochastic

@@ -232,4 +232,35 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
                                     const CoupledObserve& observe, int observe_dim,
                                     const EnsembleOptions& opt);
 
+namespace detail {
+/// Statistics of one block (or of a node of the merge tree) at every
+/// output time.
+struct BlockStats {
+  std::vector<RunningStats> at;       ///< per output time
+  std::vector<std::int64_t> stopped;  ///< per output time
+  double max_defect = 0.0;
+};
+
+/// The shape of a run, for drive_blocks.
+struct BlockPlan {
+  std::int64_t paths = 0;
+  std::int64_t block_size = 0;  ///< paths per block (the last block may be short)
+  std::vector<double> times;    ///< sorted output times
+  std::vector<double> grid;     ///< the step grid (reported in the result)
+  int odim = 0;                 ///< observables per path
+};
+
+/// The engine's driver, shared by run_coupled_ensemble and the batch engine
+/// (batch_engine.hpp): hands out blocks to opt.threads workers, merges the
+/// finished blocks in the fixed tree, writes and resumes checkpoints, splits
+/// over processes (opt.parts / part / gather), polls opt.cancel, prints
+/// opt.progress, and assembles the result.  run_block(b, out) runs block b
+/// (paths [b·block_size, …)) and fills `out` (sized: times × odim, zero);
+/// it is called concurrently from the worker threads, once per block — the
+/// one type-erased call per block.  opt.paths, steps, times, seed and
+/// observe are not read here: the caller has used them to build the plan.
+EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
+                            const std::function<void(std::int64_t block, BlockStats& out)>& run_block);
+}  // namespace detail
+
 }  // namespace nhdiff::stochastic

@@ -1,0 +1,15 @@
+// The noisy wheels on the batch engine (systems/wheels_sde.hpp).
+#include "nhdiff/mechanics/systems/wheels_sde.hpp"
+
+#include "nhdiff/stochastic/batch_engine.hpp"
+
+namespace nhdiff::mechanics {
+
+stochastic::EnsembleResult wheels_batch_run(const WheelsParams& p, const VecX& x0,
+                                            const stochastic::EnsembleOptions& o) {
+  if (x0.size() != WheelsSde::dim) throw InputError("wheels: the start must have 5 coordinates");
+  const stochastic::StateOf<WheelsSde, double> x = x0;
+  return stochastic::run_batch_ensemble(WheelsSde{p}, x, o, stochastic::BatchScheme::euler_heun);
+}
+
+}  // namespace nhdiff::mechanics

@@ -1,0 +1,115 @@
+// The wheels' batch kernels (systems/wheels_sde.hpp) against the type-erased
+// wheels_system, and `simulate wheels` on both engines.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "nhdiff/mechanics/simulate.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/mechanics/systems/wheels.hpp"
+#include "nhdiff/mechanics/systems/wheels_sde.hpp"
+
+using namespace nhdiff;
+using namespace nhdiff::mechanics;
+using namespace nhdiff::stochastic;
+
+// Drift and noise equal wheels_system's (the robot's ξ1, ξ2 through the
+// robot model) at random states and at times on every piece of λ, for
+// non-default parameters (a mistake in ρ ± c, R/(2c) or √D would show).
+TEST(WheelsBatch, CoefficientsEqualTheTypeErasedSystem) {
+  WheelsParams p;
+  p.rho = 1.7;
+  p.D1 = 0.6;
+  p.D2 = 1.9;
+  p.R = 0.45;
+  p.c = 0.23;
+  const System sys = wheels_system(p);
+  const WheelsSde m{p};
+  std::mt19937_64 g(7);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  const double t1 = wheels_t1(), T = wheels_T();
+  for (double t : {0.0, 0.3 * t1, t1, 0.5 * (t1 + T), T, T + 1.0}) {
+    for (int k = 0; k < 20; ++k) {
+      Eigen::Matrix<double, 5, 1> x;
+      for (int i = 0; i < 5; ++i) x(i) = U(g);
+      VecX a, xs = x;
+      MatX B;
+      sys.drift(t, xs, a);
+      sys.noise(t, xs, B);
+      const auto c = m.coefficients(t, x);
+      for (int i = 0; i < 5; ++i) {
+        EXPECT_NEAR(c.drift(i), a(i), 1e-13 * (1 + std::abs(a(i)))) << "t " << t << " row " << i;
+        for (int j = 0; j < 2; ++j) EXPECT_NEAR(c.noise(i, j), B(i, j), 1e-14) << "t " << t;
+      }
+      EXPECT_EQ(m.drift(t, x), c.drift);
+      EXPECT_EQ(m.noise(t, x), c.noise);
+    }
+  }
+  EXPECT_EQ(m.breakpoints(), sys.breakpoints);
+}
+
+// simulate wheels runs on the batch kernels by default; the type-erased
+// engine (--engine ensemble) gives the same law: means within 5 combined
+// standard errors (same scheme and grid: no bias term between them), and
+// both within 5 se + the Euler–Heun bias budget of the exact mean
+// (wheels_mean, e:A^u).  The budget 0.02: at 1000 steps the peers' mean
+// (7 × 500000 paths, issue #12) misses the exact one by 0.0011, a first-order
+// bias C·h with C ≈ 0.17 (h = T/1000); at h = T/200 that is ≈ 0.006, and the
+// budget allows 3 times it.
+TEST(WheelsBatch, SimulateRunsOnTheBatchKernelsWithTheSameLaw) {
+  SimulateRequest q;
+  q.system = "wheels";
+  q.params = resolve_params(system_registry().at("wheels"), {});
+  q.paths = 20000;
+  q.steps = 200;
+  q.seed = 9;
+  q.threads = 2;
+  const SimulateRun b = run_simulation(q);
+  EXPECT_EQ(b.engine, "batch");
+  EXPECT_EQ(b.scheme, "euler-heun");
+  SimulateRequest qe = q;
+  qe.engine = "ensemble";
+  qe.paths = 4000;
+  const SimulateRun e = run_simulation(qe);
+  EXPECT_EQ(e.engine, "ensemble");
+  ASSERT_EQ(b.result.grid, e.result.grid);
+  const WheelsMean exact = wheels_mean(WheelsParams{}, wheels_T());
+  for (int c : {2, 3}) {
+    const double se = std::hypot(b.result.stderr_(0, c), e.result.stderr_(0, c));
+    EXPECT_LT(std::abs(b.result.mean(0, c) - e.result.mean(0, c)), 5 * se) << "coord " << c;
+    const double want = c == 2 ? exact.x : exact.y;
+    EXPECT_LT(std::abs(b.result.mean(0, c) - want), 5 * b.result.stderr_(0, c) + 0.02) << "coord " << c;
+  }
+  // Thread count does not change the batch numbers.
+  SimulateRequest q1 = q;
+  q1.threads = 1;
+  q1.paths = 3000;
+  SimulateRequest q3 = q1;
+  q3.threads = 3;
+  EXPECT_EQ(run_simulation(q1).result.mean, run_simulation(q3).result.mean);
+}
+
+TEST(WheelsBatch, EngineChoiceIsRefusedWithTheReason) {
+  SimulateRequest q;
+  q.system = "wheels";
+  q.params = resolve_params(system_registry().at("wheels"), {});
+  q.paths = 10;
+  q.steps = 4;
+  q.scheme = "euler-maruyama";  // accepted by the type-erased engine (Itô conversion), not by the kernels
+  q.engine = "batch";
+  try {
+    (void)run_simulation(q);
+    ADD_FAILURE() << "euler-maruyama on the batch kernels was accepted";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("run euler-heun, not euler-maruyama"), std::string::npos) << err.what();
+  }
+  q.scheme = "";
+  q.record_paths = 2;
+  EXPECT_THROW((void)run_simulation(q), InputError);
+  q.engine = "auto";  // sample paths: the type-erased engine
+  EXPECT_EQ(run_simulation(q).engine, "ensemble");
+  q.engine = "fast";
+  EXPECT_THROW((void)run_simulation(q), InputError);
+}
