@@ -6,8 +6,9 @@
 //   work_precision [--quick] [--out papers/work_precision.md] [--png papers/figures/work_precision.png]
 //
 // Problems:
-//   GBM        dX = 0.6 X dt + 0.7 X dW (Itô), X_0 = 1, T = 1; f = (X, X²),
-//              E X_T = e^{0.6}, E X_T² = e^{1.2 + 0.49}; X_T = exp(0.355 T + 0.7 W_T) on the path.
+//   GBM        dX = 0.6 X dt + 0.3 X dW (Itô), X_0 = 1, T = 1; f = (X, X²),
+//              E X_T = e^{0.6}, E X_T² = e^{1.2 + 0.09}; X_T = exp(0.555 T + 0.3 W_T) on the path.
+//              (σ = 0.3 keeps sd X_T² ≈ 2.4, so 40000 paths resolve weak errors of 0.03.)
 //   SO(3)      δR = R Σ σ ê_i ∘ δW^i, σ = 0.5, T = 1 (group_bm_system); E R_T = e^{−σ² T} I.
 //   W1 wheels  noisy wheels of Section 5.2 at the paper's data (wheels_system), q_0 = (0,0,1,0,π/2),
 //              T = 3π/2 + √(π/2); f = (x_T, y_T), exact E from the e:A^u derivation
@@ -29,6 +30,21 @@ using namespace nhdiff;
 using namespace nhdiff::stochastic;
 
 namespace {
+/// Where the costs were measured: CPU model, load average at the end.
+std::string machine_line() {
+  std::string model = "unknown CPU", load = "?";
+  std::ifstream cpu("/proc/cpuinfo");
+  for (std::string line; std::getline(cpu, line);)
+    if (line.rfind("model name", 0) == 0) {
+      const auto c = line.find(':');
+      model = c == std::string::npos ? line : line.substr(c + 2);
+      break;
+    }
+  std::ifstream la("/proc/loadavg");
+  la >> load;
+  return model + ", 1-minute load average " + load + " at the end";
+}
+
 struct GbmDrift {
   template <class S>
   Vec<S> operator()(const S&, const Vec<S>& x) const {
@@ -39,7 +55,7 @@ struct GbmNoise {
   template <class S>
   Mat<S> operator()(const S&, const Vec<S>& x) const {
     Mat<S> B(1, 1);
-    B(0, 0) = 0.7 * x(0);
+    B(0, 0) = 0.3 * x(0);
     return B;
   }
 };
@@ -95,9 +111,9 @@ int main(int argc, char** argv) {
     };
     p.observe_dim = 2;
     p.exact_mean = VecX(2);
-    p.exact_mean << std::exp(0.6), std::exp(1.2 + 0.49);
+    p.exact_mean << std::exp(0.6), std::exp(1.2 + 0.09);
     p.exact_path = [](const BrownianPath& path) {
-      return VecX(VecX::Constant(1, std::exp((0.6 - 0.245) * 1.0 + 0.7 * path.total(0)(0))));
+      return VecX(VecX::Constant(1, std::exp((0.6 - 0.045) * 1.0 + 0.3 * path.total(0)(0))));
     };
     auto rows = work_precision(p, o);
     all.insert(all.end(), rows.begin(), rows.end());
@@ -146,7 +162,7 @@ int main(int argc, char** argv) {
      << "Weak error = max over the observable's components of |Monte Carlo mean − exact| at T, with its\n"
      << "standard error (" << o.paths << " paths, seed " << o.seed << "); strong error = RMS |X_T − X_T^exact| on "
      << o.strong_paths << " Brownian paths where the exact solution on a path is known. Cost = wall clock of\n"
-     << "the type-erased engine per path on one thread (this machine, shared; indicative). A weak error below\n"
+     << "the type-erased engine per path on one thread (" << machine_line() << "). A weak error below\n"
      << "about 2 se is Monte Carlo noise, not discretisation error. `stochastic::work_precision()` builds this\n"
      << "table for a user's own `System`; `cheapest(rows, tol)` picks the cheapest row with error + 2 se ≤ tol.\n\n"
      << work_precision_markdown(all) << "\n## Cheapest scheme per tolerance\n\n| problem | tolerance | scheme | steps | ns / path |\n|---|---:|---|---:|---:|\n";
