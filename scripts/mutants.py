@@ -36,6 +36,18 @@ HOOK = re.compile(r'NHDIFF_MUTANT\("([A-Za-z0-9_]+)"\)')
 REACHED = re.compile(r"mutant '([^']*)' hook reached (\d+) times")
 
 
+def source_revision():
+    """' at commit X' (plus ' with local changes') for the table's run line; '' outside git."""
+    try:
+        rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                             text=True, check=True).stdout.strip()
+        dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], cwd=ROOT,
+                               capture_output=True, text=True, check=True).stdout.strip()
+    except (OSError, subprocess.CalledProcessError):
+        return ""
+    return f" at commit {rev}" + (" with local changes" if dirty else "")
+
+
 def die(msg, code=2):
     print("mutants: " + msg, file=sys.stderr)
     sys.exit(code)
@@ -320,7 +332,8 @@ def main():
             "must pass) and once under each mutant (`NHDIFF_MUTANT=name`). A mutant is killed by",
             "the claims whose verdict is `failed` under it; its hook must be reached at least once.",
             "",
-            f"Run: {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}, "
+            f"Run: {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}"
+            f"{source_revision()}, "
             f"quick mode, default seed; unmutated run: "
             + (f"{len(base['verdicts'])} claims, none failed" if not base_failed else
                "FAILED: " + ", ".join(base_failed))

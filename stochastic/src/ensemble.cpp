@@ -560,13 +560,7 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
       }
     }
   };
-  detail::BlockPlan plan;
-  plan.paths = opt.paths;
-  plan.block_size = batch;
-  plan.times = times;
-  plan.grid = grid;
-  plan.odim = odim;
-  EnsembleResult r = detail::drive_blocks(plan, opt, run_block);
+  EnsembleResult r = detail::drive_blocks({opt.paths, batch, times, grid, odim}, opt, run_block);
   r.sample_paths = std::move(kept);
   return r;
 }

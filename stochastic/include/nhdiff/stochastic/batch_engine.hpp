@@ -360,13 +360,7 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
       }
     }
   };
-  detail::BlockPlan plan;
-  plan.paths = opt.paths;
-  plan.block_size = B;
-  plan.times = times;
-  plan.grid = grid;
-  plan.odim = odim;
-  return detail::drive_blocks(plan, opt, run_block);
+  return detail::drive_blocks({opt.paths, B, times, grid, odim}, opt, run_block);
 }
 
 /// The same with the batch engine's own options (BatchOptions::block is the
