@@ -368,6 +368,8 @@ Result check_chaplygin_ball(const Context& ctx) {
   auto dbeta_max = Extremum::max("|d beta|");
   auto div_max = Extremum::max("|div(N X)|");
   auto jac_dev = Extremum::max("Jacobian deviation from 1");
+  auto quad_change = Extremum::max("|F(20-point rule) - F(30-point rule)|");
+  auto f_max = Extremum::max("|F|");
   auto kappa_mu0 = Extremum::max("cond(mu0)", 1.0);
   int n = 0;
   for (int k = 0; k < nsets; ++k) {
@@ -391,6 +393,24 @@ Result check_chaplygin_ball(const Context& ctx) {
       z << phi, phidot;
       // machinery
       const double F = ball_potential(p, q);
+      // Quadrature error estimate of ball_potential's 20-point composite rule:
+      // the same two segments (identity → atlas centre c, then c → q, line
+      // integrals from the Gibbs origin of each chart) with 30 points.
+      {
+        auto seg = [&](const Eigen::Quaterniond& centre, const VecX& x) {
+          auto m = make_chaplygin_ball_model(p, centre);
+          auto b = [&](const VecX& w) { return VecX(m->beta(w)); };
+          const VecX o = VecX::Zero(3);
+          return line_integral_potential<double>(b, o, x, 20) - line_integral_potential<double>(b, o, x, 30);
+        };
+        double d = seg(c, phi);
+        if (c.vec().norm() > 0) {
+          const Eigen::Quaterniond id = Eigen::Quaterniond::Identity();
+          d += seg(id, VecX(gibbs_coordinates(id, c)));
+        }
+        quad_change.add(std::abs(d));
+        f_max.add(std::abs(F));
+      }
       beta_max.add(max_abs(mc->beta(phi)));
       dbeta_max.add(max_abs(mc->dbeta(phi)));
       kappa_mu0.add(cond(mc->reduced_metric_base(phi)));
@@ -473,19 +493,25 @@ Result check_chaplygin_ball(const Context& ctx) {
   // 3×3 solve with μ0 (measured condition), on numbers of size 1 + |b|.
   const tol::Tol drift_tol = plus(tol::rounding(1e3, 1 + double(drift_scale)),
                                   tol::algebraic(3, kappa_mu0, 1 + double(drift_scale)));
-  // The line integral F of β: 20-point Gauss–Legendre on segments of length
-  // ≤ 5 of an analytic integrand.  This bound is the check's earlier one,
-  // kept (not derived: a Bernstein-ellipse estimate needs the distance of
-  // β's complex singularities from the segments, which is not computed
-  // here); the measured half-spread sits at rounding level far below it.
-  const tol::Tol t_line = tol::fixed(1e-8, "bound of the 20-point Gauss-Legendre line integral of beta on "
-                                           "segments <= 5 (the check's earlier bound, not derived)");
+  // The line integral F of β (line_integral_potential: 20-point
+  // Gauss–Legendre on pieces of coordinate length ≤ 1 of an analytic
+  // integrand): its quadrature error is estimated by the change to a
+  // 30-point rule on the same segments (the policy's quadrature rule), plus
+  // the rounding of F and of log N_ref (~10^3 flops on numbers of size
+  // 1 + |F|).  The half-spread of log N − log N_ref is at most the largest
+  // error of one sample.
+  const tol::Tol t_line = plus(tol::quadrature(quad_change), tol::rounding(1e3, 1 + double(f_max)));
+  // div(N X) differentiates e^F X (AD through the line integral): the rule
+  // change of F does not bound that of ∇F, so this sub-check keeps the
+  // earlier fixed bound (not derived; its residual sits at rounding level).
+  const tol::Tol t_div = tol::fixed(1e-8, "earlier bound for div(N X) through the 20-point line integral "
+                                          "(not derived: the rule change of grad F is not measured)");
   // dβ by AD of β (second derivatives through the Gibbs chart, ~10^4 flops)
   // and the μ0 solve, on numbers of size 1 + |β|.
   const tol::Tol t_dbeta =
       plus(tol::rounding(1e4, 1 + double(beta_max)), tol::algebraic(3, kappa_mu0, 1 + double(beta_max)));
   // A wrong density differs from ρ by a non-constant O(0.1) function of γ:
-  // a half-spread above 1e-3 (five decades above t_line) rejects it.
+  // a half-spread above 1e-3 (many decades above t_line) rejects it.
   constexpr double kSpreadPowerFloor = 1e-3;
   // β and b must be visibly non-zero for the branch to be non-trivial.
   constexpr double kNontrivialFloor = 1e-3;
@@ -498,7 +524,7 @@ Result check_chaplygin_ball(const Context& ctx) {
              "rho = (1 - D<gamma,(I+D)^-1 gamma>)^(-1/2), Chaplygin 1903 / Borisov-Mamaev 2001)");
   c.evidence("d beta = 0", Method::closed_form, dbeta_max, t_dbeta,
              "H1(SO(3); R) = 0, so beta is exact");
-  c.evidence("div(N X) = 0 at sampled points of TM", Method::other_formula, div_max, t_line,
+  c.evidence("div(N X) = 0 at sampled points of TM", Method::other_formula, div_max, t_div,
              "N = e^F by line integration of beta, div by AD through the Sasaki metric");
   c.evidence("b = grad_mu0 log rho (e:AM drift vs Chaplygin's density)", Method::closed_form, drift_res,
              drift_tol,
