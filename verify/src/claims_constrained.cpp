@@ -15,6 +15,7 @@
 #include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
+#include "nhdiff/verify/finite_difference.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/tolerance.hpp"
@@ -150,24 +151,11 @@ MatX fd_jacobian(const F& field, const VecX& q, double h) {
   return J;
 }
 
-/// Christoffel symbols Γ^i_jk = ½ μ^{il}(∂_j μ_lk + ∂_k μ_lj − ∂_l μ_jk) from
-/// central differences of the metric matrix (not the library's AD
+/// Christoffel symbols by the Koszul formula from central differences of the
+/// metric matrix (verify/finite_difference.hpp; not the library's AD
 /// christoffel).  G[i](j, k) = Γ^i_jk.
 std::vector<MatX> fd_christoffel(const RandomMetric& g, const VecX& q, double h) {
-  const int n = g.dim();
-  std::vector<MatX> dmu(n);  // dmu[l] = ∂_l μ
-  for (int l = 0; l < n; ++l) {
-    VecX e = VecX::Unit(n, l) * h;
-    dmu[l] = (geometry::metric_matrix(g, VecX(q + e)) - geometry::metric_matrix(g, VecX(q - e))) / (2 * h);
-  }
-  const MatX mi = geometry::metric_matrix(g, q).inverse();
-  std::vector<MatX> G(n, MatX::Zero(n, n));
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k)
-        for (int l = 0; l < n; ++l)
-          G[i](j, k) += 0.5 * mi(i, l) * (dmu[j](l, k) + dmu[k](l, j) - dmu[l](j, k));
-  return G;
+  return christoffel_fd([&](const VecX& p) { return MatX(geometry::metric_matrix(g, p)); }, q, h);
 }
 
 /// Koszul formula by central differences of step h:

@@ -11,6 +11,7 @@
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
+#include "nhdiff/verify/finite_difference.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/tolerance.hpp"
 
@@ -60,15 +61,9 @@ template <class M>
 VecX koszul_fd_contract(const M& g, const VecX& q, const VecX& v, const VecX& a, double h,
                         double& dmu_change) {
   const int n = static_cast<int>(q.size());
-  std::vector<MatX> d(n);
-  dmu_change = 0;
-  for (int l = 0; l < n; ++l) {
-    const VecX e = VecX::Unit(n, l);
-    const MatX d1 = (g(VecX(q + h * e)) - g(VecX(q - h * e))) / (2 * h);
-    const MatX d2 = (g(VecX(q + 2 * h * e)) - g(VecX(q - 2 * h * e))) / (4 * h);
-    d[l] = d1;
-    dmu_change = max_of({dmu_change, max_abs(d1 - d2) / 3.0});
-  }
+  const MetricDerivatives D = metric_derivatives_fd([&](const VecX& p) { return MatX(g(p)); }, q, h);
+  const std::vector<MatX>& d = D.at_h;
+  dmu_change = D.truncation;
   MatX dv = MatX::Zero(n, n), da = MatX::Zero(n, n);
   for (int i = 0; i < n; ++i) {
     dv += v(i) * d[i];

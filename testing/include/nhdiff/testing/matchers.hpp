@@ -39,6 +39,7 @@
 #include "nhdiff/geometry/tensor.hpp"
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/stochastic/convergence.hpp"
+#include "nhdiff/verify/finite_difference.hpp"
 #include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::stochastic {
@@ -147,14 +148,11 @@ class MetricCompatibleMatcher {
         *os << "non-finite metric or connection at q = " << detail::point(q);
         return false;
       }
+      const verify::MetricDerivatives D =
+          verify::metric_derivatives_fd([&](const VecX& p) { return MatX(g_(p)); }, q, h_);
       for (int k = 0; k < n; ++k) {
-        auto central = [&](double h) {
-          VecX qp = q, qm = q;
-          qp(k) += h;
-          qm(k) -= h;
-          return MatX((g_(qp) - g_(qm)) / (2 * h));
-        };
-        const MatX d1 = central(h_), d2 = central(2 * h_);
+        const MatX& d1 = D.at_h[k];
+        const MatX& d2 = D.at_2h[k];
         // (4 d1 − d2)/3 cancels the h² term; |d1 − d2| estimates the
         // truncation of d1 (3/4 of it, taken whole).
         const MatX dg = (4 * d1 - d2) / 3.0;
