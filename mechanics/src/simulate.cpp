@@ -29,18 +29,7 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
                      " runs on a matrix Lie group; use lie-euler or rkmk");
   scheme->check(spec.system);  // one-line refusal naming the noise class
   out.scheme = scheme->name();
-  if (q.engine != "auto" && q.engine != "batch" && q.engine != "ensemble")
-    throw InputError("--engine " + q.engine + ": use auto, batch or ensemble");
-  std::string why_not;  // why the batch kernels cannot run this request
-  if (!spec.batch)
-    why_not = "system " + info.name + " has no batch kernels";
-  else if (out.scheme != spec.batch_scheme)
-    why_not = "the batch kernels of " + info.name + " run " + spec.batch_scheme + ", not " + out.scheme;
-  else if (q.record_paths > 0)
-    why_not = "the batch kernels keep no sample paths";
-  if (q.engine == "batch" && !why_not.empty()) throw InputError("--engine batch: " + why_not);
-  const bool use_batch = why_not.empty() && q.engine != "ensemble";
-  out.engine = use_batch ? "batch" : "ensemble";
+  out.engine = choose_engine(spec, out.scheme, q.record_paths, q.engine);
 
   stochastic::EnsembleOptions o;
   o.paths = q.paths;
@@ -78,12 +67,32 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   o.parts = q.parts;
   o.part = q.part;
   o.gather = q.gather;
-  if (use_batch) {
-    out.result = spec.batch(o);
-  } else {
-    out.result = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
-  }
+  out.result = run_spec_ensemble(spec, *scheme, out.engine, o);
   return out;
+}
+
+std::string choose_engine(const SimulationSpec& spec, const std::string& scheme, std::int64_t record_paths,
+                          const std::string& engine) {
+  if (engine != "auto" && engine != "batch" && engine != "ensemble")
+    throw InputError("--engine " + engine + ": use auto, batch or ensemble");
+  std::string why_not;  // why the batch kernels cannot run this request
+  if (!spec.batch)
+    why_not = "system " + spec.system.name + " has no batch kernels";
+  else if (scheme != spec.batch_scheme)
+    why_not = "the batch kernels of " + spec.system.name + " run " + spec.batch_scheme + ", not " + scheme;
+  else if (record_paths > 0)
+    why_not = "the batch kernels keep no sample paths";
+  if (engine == "batch" && !why_not.empty()) throw InputError("--engine batch: " + why_not);
+  return why_not.empty() && engine != "ensemble" ? "batch" : "ensemble";
+}
+
+stochastic::EnsembleResult run_spec_ensemble(const SimulationSpec& spec, const stochastic::Scheme& scheme,
+                                             const std::string& engine, const stochastic::EnsembleOptions& o) {
+  if (engine == "batch") {
+    if (!spec.batch) throw InputError("run_spec_ensemble: system " + spec.system.name + " has no batch kernels");
+    return spec.batch(o);
+  }
+  return stochastic::run_ensemble(spec.system, scheme, spec.x0, o);
 }
 
 }  // namespace nhdiff::mechanics

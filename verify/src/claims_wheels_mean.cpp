@@ -242,21 +242,19 @@ Result check_wheels_mean(const Context& ctx) {
     y.resize(3);
     y << x(2), x(3), x(4);
   };
-  // The engine `nhdiff simulate wheels` runs: its compiled batch kernels
-  // (SimulationSpec::batch, Euler–Heun) when the entry has them, else the
-  // type-erased engine on the same model.
+  // The engine `nhdiff simulate wheels` runs (choose_engine: its compiled
+  // batch kernels for Euler–Heun).
   auto scheme = make_scheme(spec.default_scheme);
-  const bool on_batch = spec.batch && spec.batch_scheme == scheme->name();
-  auto simulate = [&](const EnsembleOptions& opt) {
-    return on_batch ? spec.batch(opt) : run_ensemble(sys, *scheme, spec.x0, opt);
-  };
+  const std::string engine = choose_engine(spec, scheme->name(), 0);
+  auto simulate = [&](const EnsembleOptions& opt) { return run_spec_ensemble(spec, *scheme, engine, opt); };
   o.steps = 2 * steps_coarse;
   o.seed = ctx.seed;
   EnsembleResult fine = simulate(o);
   o.steps = steps_coarse;
   o.seed = ctx.seed ^ 0x9e3779b97f4a7c15ULL;  // an independent stream for the coarse run
   EnsembleResult coarse = simulate(o);
-  os << "Monte Carlo on the " << (on_batch ? "batch kernels" : "type-erased engine") << " of `simulate wheels`. ";
+  os << "Monte Carlo on the " << (engine == "batch" ? "batch kernels" : "type-erased engine")
+     << " of `simulate wheels`. ";
 
   const double k = tol::kSigma;  // 18 comparisons: P(any |z| > 4) ≈ 18 · 6.3e-5 ≈ 1e-3
   double worst_ratio = 0.0, w_est = 0.0, w_exp = 0.0, w_se = 0.0, w_bias = 0.0;

@@ -42,6 +42,20 @@ struct SimulationSpec {
   std::string batch_scheme;
 };
 
+/// The engine that runs `spec` with the scheme named `scheme`: "batch" when
+/// the spec has batch kernels for that scheme, no sample paths are kept
+/// (record_paths = 0) and `engine` is "auto" or "batch"; "ensemble"
+/// otherwise.  InputError, with the reason, for engine "batch" when the
+/// kernels cannot run the request, and for an engine other than auto, batch
+/// or ensemble.  `nhdiff simulate --engine` and the claims decide by it.
+std::string choose_engine(const SimulationSpec& spec, const std::string& scheme,
+                          std::int64_t record_paths, const std::string& engine = "auto");
+
+/// The ensemble of `spec` from spec.x0 on `engine` (choose_engine's result):
+/// spec.batch(o), or run_ensemble(spec.system, scheme, spec.x0, o).
+stochastic::EnsembleResult run_spec_ensemble(const SimulationSpec& spec, const stochastic::Scheme& scheme,
+                                             const std::string& engine, const stochastic::EnsembleOptions& o);
+
 /// x0 with the entries named in `start` replaced; `names[i]` names entry i.
 /// An unknown name is an InputError naming it and listing the known ones.
 VecX apply_start(const std::string& system, const std::vector<std::string>& names, VecX x0,

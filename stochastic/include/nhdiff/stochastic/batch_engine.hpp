@@ -33,7 +33,8 @@
 // any thread count and rank count, and only O(threads · log blocks) partial
 // nodes are held.
 //
-// Stopping: a path whose state turns non-finite, leaves the declared domain
+// Stopping: a path whose state turns non-finite (tested on the sum of its
+// coordinates, so also one whose coordinates sum past ~1e308), leaves the declared domain
 // (M::in_domain) or whose observable is non-finite is frozen and counted in
 // p_stopped; means are conditional on survival (as in run_ensemble).
 //
@@ -273,7 +274,8 @@ class Moments {
 /// opt.batch is the block size (a multiple of BatchNormals::kChunk).  With
 /// the default observable, opt.observe (a per-path std::function, called once
 /// per path and output time, never per step) may set the output map.  Not
-/// supported: record_paths, track_defect, scheme_options (InputError).
+/// supported: record_paths and track_defect (InputError); scheme_options is
+/// not read (the batch schemes have no options).
 template <class S = simd::Batch, StaticSde M, class Obs = StateObservable>
 EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const EnsembleOptions& opt,
                                   BatchScheme scheme_choice, const Obs& observe = {}) {
@@ -345,7 +347,10 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
           if (dyn_obs) {
             for (int c = 0; c < M::dim; ++c) xs(c) = blk.coord(c)[l];
             opt.observe(t, xs, yv);
-            ok = yv.size() == odim && yv.allFinite();
+            if (yv.size() != odim)
+              throw InputError("EnsembleOptions::observe returned " + std::to_string(yv.size()) +
+                               " values; observe_dim is " + std::to_string(odim));
+            ok = yv.allFinite();
           } else {
             for (int c = 0; c < odim; ++c) yv(c) = y[c * B + l];
             ok = yv.allFinite();
