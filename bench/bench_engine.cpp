@@ -320,6 +320,65 @@ Timing time_impl(Impl i, Workload w, int threads) {
   return {1e9 * s / n, 1e9 * c / n};
 }
 
+// ---- higher-order batch kernels on trig5 ------------------------------------------
+// trig5 (workloads.hpp: 5 coordinates, diagonal Stratonovich noise), T = 1,
+// 1000 steps, one thread: the cost per path-step of each batch scheme, the
+// Itô schemes including their one-pass conversion of the drift.
+constexpr int kTrig5Steps = 1000;
+const BatchScheme kTrig5Schemes[] = {BatchScheme::euler_heun, BatchScheme::euler_maruyama, BatchScheme::srk15,
+                                     BatchScheme::weak2};
+Timing time_trig5(BatchScheme s, std::int64_t paths = 4096) {
+  BatchOptions o;
+  o.paths = paths;
+  o.steps = kTrig5Steps;
+  o.t_end = 1.0;
+  o.seed = 3;
+  o.threads = 1;
+  o.scheme = s;
+  const auto t0 = std::chrono::steady_clock::now();
+  const std::clock_t c0 = std::clock();
+  sink += run_batch_ensemble(workloads::Trig5{}, workloads::Trig5::start(), o).mean(0, 0);
+  const double c = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+  const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double n = static_cast<double>(paths) * kTrig5Steps;
+  return {1e9 * w / n, 1e9 * c / n};
+}
+void BM_Trig5Scheme(benchmark::State& state) {
+  const BatchScheme s = kTrig5Schemes[state.range(0)];
+  Timing best;
+  for (auto _ : state) best.keep_best(time_trig5(s));
+  state.counters["ns_per_path_step"] = best.wall;
+  state.SetLabel("trig5 batch " + to_string(s));
+}
+BENCHMARK(BM_Trig5Scheme)->DenseRange(0, 3)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+std::string trig5_table() {
+  std::map<BatchScheme, Timing> r;
+  for (BatchScheme s : kTrig5Schemes)
+    for (int rep = 0; rep < 3; ++rep) r[s].keep_best(time_trig5(s));
+  const double eh = r[BatchScheme::euler_heun].cpu;
+  std::ostringstream md;
+  md << "## Higher-order batch schemes on trig5 (issue #12, item 6)\n\n"
+        "trig5: 5 coordinates, diagonal Stratonovich noise (bench/workloads.hpp), T = 1, "
+     << kTrig5Steps
+     << " steps, 4096 paths, 1 thread, best of 3. The Itô schemes run on the drift converted by one "
+        "forward-dual pass of the noise per drift evaluation (batch_schemes.hpp). srk15 is Rößler's SRI "
+        "(3 drift + 4 noise evaluations per step, 2k normals), weak2 Platen's explicit weak-2 scheme "
+        "(2 drift + 3 noise evaluations, k + k(k-1)/2 normals); their orders are measured in "
+        "stochastic/tests/test_batch_schemes.cpp.\n\n"
+        "| scheme | CPU ns / path-step | × euler-heun | target |\n|---|---:|---:|---|\n";
+  for (BatchScheme s : kTrig5Schemes) {
+    const double x = r[s].cpu / eh;
+    std::string target = "—";
+    if (s == BatchScheme::srk15) target = x <= 3.0 ? "≤ 3 (met)" : "≤ 3 (not met)";
+    if (s == BatchScheme::weak2) target = x <= 6.0 ? "≤ 6 (met)" : "≤ 6 (not met)";
+    char buf[200];
+    std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %s |\n", to_string(s).c_str(), r[s].cpu, x, target.c_str());
+    md << buf;
+  }
+  return md.str();
+}
+
 std::map<std::string, Timing> g_results;  // "impl|workload|threads" → ns
 std::string key(Impl i, Workload w, int th) {
   return std::string(name_of(i)) + "|" + name_of(w) + "|" + std::to_string(th);
@@ -447,6 +506,7 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
     md << buf;
   }
   md << "\n";
+  md << trig5_table() << "\n";
   md << "## Cross-check: means of (x_T, y_T) from the batch engine\n\n"
         "| workload | paths | mean x_T | stderr | mean y_T | stderr |\n|---|---:|---:|---:|---:|---:|\n";
   for (Workload w : {Workload::w1, Workload::w2}) {

@@ -182,4 +182,31 @@ struct Gbm {
   }
 };
 
+/// trig5, the diagonal-noise benchmark of bench_schemes (Stratonovich):
+///   dx_i = (sin x_{i+1 mod 5} − 0.1 x_i) dt + (0.3 + 0.2 cos x_i) ∘ dW_i,
+/// x0 = (0.3, …, 0.3).  Every scheme runs it (srk15 included).
+struct Trig5 {
+  static constexpr int dim = 5;
+  static constexpr int noise_dim = 5;
+  static constexpr NoiseClass noise_class = NoiseClass::diagonal;
+  static constexpr Calculus calculus = Calculus::stratonovich;
+  static Eigen::Matrix<double, 5, 1> start() { return Eigen::Matrix<double, 5, 1>::Constant(0.3); }
+  template <class S, class T>
+  Eigen::Matrix<S, 5, 1> drift(const T&, const Eigen::Matrix<S, 5, 1>& x) const {
+    using std::sin;
+    Eigen::Matrix<S, 5, 1> v;
+    for (int i = 0; i < 5; ++i) v(i) = sin(x((i + 1) % 5)) - 0.1 * x(i);
+    return v;
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 5, 5> noise(const T&, const Eigen::Matrix<S, 5, 1>& x) const {
+    using std::cos;
+    Eigen::Matrix<S, 5, 5> B;
+    for (int i = 0; i < 5; ++i)
+      for (int j = 0; j < 5; ++j) B(i, j) = S(0.0);
+    for (int i = 0; i < 5; ++i) B(i, i) = 0.3 + 0.2 * cos(x(i));
+    return B;
+  }
+};
+
 }  // namespace nhdiff::workloads

@@ -6,6 +6,6 @@ nhdiff_add_test(stochastic_core_tests
   SOURCES test_sde_core.cpp test_ensemble.cpp test_coupled.cpp test_checkpoint.cpp test_work_precision.cpp
   LIBS nhdiff::stochastic)
 nhdiff_add_test(stochastic_engine_tests
-  SOURCES test_batch_engine.cpp
+  SOURCES test_batch_engine.cpp test_batch_schemes.cpp
   LIBS nhdiff::stochastic)
 target_include_directories(stochastic_engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)

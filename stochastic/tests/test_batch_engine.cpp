@@ -431,12 +431,17 @@ TEST(BatchEngine, StopsPathsThatLeaveTheDomain) {
   EXPECT_GT(r.mean(1, 0), 0.0);  // survivors are positive
 }
 
-TEST(BatchEngine, RefusesASchemeOfTheOtherCalculus) {
+TEST(BatchEngine, RefusesSrk15OnGeneralNoiseAndABadBlock) {
   BatchOptions o;
   o.paths = 16;
-  o.scheme = BatchScheme::euler_maruyama;
-  EXPECT_THROW(run_batch_ensemble(workloads::Gbm{}, Eigen::Matrix<double, 1, 1>(1.0), o),
-               InputError);
+  o.scheme = BatchScheme::srk15;
+  try {
+    (void)run_batch_ensemble(workloads::NoisyWheels{}, workloads::NoisyWheels::start(), o);
+    ADD_FAILURE() << "srk15 ran W1's general noise";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("srk15 needs additive, scalar or diagonal noise"), std::string::npos)
+        << e.what();
+  }
   o.scheme = BatchScheme::automatic;
   o.block = 10;  // not a multiple of the Philox chunk
   EXPECT_THROW(run_batch_ensemble(workloads::Gbm{}, Eigen::Matrix<double, 1, 1>(1.0), o),

@@ -12,11 +12,12 @@
 //   EnsembleResult r = run_batch_ensemble(sde, x0, o);          // identity observable
 //   EnsembleResult q = run_batch_ensemble(sde, x0, o, my_obs);  // y = my_obs(t, x)
 //
-// Scheme: Euler–Maruyama for an Itô system, Euler–Heun for a Stratonovich
-// one (BatchScheme::automatic); naming the scheme of the other calculus is
-// refused (this first slice has no calculus conversion on batches).  The
-// Euler–Heun stage is evaluated at nextafter(t + h, t), as in schemes.cpp,
-// so a control jumping at a grid point acts with its left value.
+// Schemes (batch_schemes.hpp): euler-maruyama, euler-heun, srk15 and weak2;
+// BatchScheme::automatic is Euler–Maruyama for an Itô system and Euler–Heun
+// for a Stratonovich one.  A scheme of the other calculus runs on the
+// converted drift (one forward-dual pass of the noise per direction).  Stages
+// at the end of a step are evaluated at nextafter(t + h, t), as in
+// schemes.cpp, so a control jumping at a grid point acts with its left value.
 //
 // Layout and memory: a block of `block` consecutive paths is held
 // structure-of-arrays (coordinate-major, path-minor) in per-thread scratch;
@@ -55,12 +56,11 @@
 #include <vector>
 
 #include "nhdiff/stochastic/batch_random.hpp"
+#include "nhdiff/stochastic/batch_schemes.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/static_sde.hpp"
 
 namespace nhdiff::stochastic {
-
-enum class BatchScheme { automatic, euler_maruyama, euler_heun };
 
 /// simd::kWidth as compiled into the library.  A program whose own
 /// simd::kWidth differs was compiled for another instruction set than the
@@ -91,61 +91,20 @@ struct StateObservable {
   }
 };
 
-/// The scheme a run uses (automatic → by calculus); throws InputError for a
-/// scheme of the other calculus.
+/// The scheme a run uses: automatic → Euler–Maruyama for an Itô system,
+/// Euler–Heun for a Stratonovich one.  A scheme of the other calculus runs
+/// on the converted drift (batch_schemes.hpp).  InputError for srk15 on
+/// noise that is not additive, scalar or diagonal.
 template <StaticSde M>
 BatchScheme resolve_scheme(BatchScheme s) {
-  const BatchScheme natural =
-      M::calculus == Calculus::ito ? BatchScheme::euler_maruyama : BatchScheme::euler_heun;
-  if (s == BatchScheme::automatic) return natural;
-  if (s != natural)
-    throw InputError(std::string("batch engine: scheme ") +
-                     (s == BatchScheme::euler_heun ? "euler-heun" : "euler-maruyama") +
-                     " needs a " + (s == BatchScheme::euler_heun ? "stratonovich" : "ito") +
-                     " system; this system is " + to_string(M::calculus) +
-                     " (no calculus conversion on batches yet)");
+  if (s == BatchScheme::automatic)
+    return M::calculus == Calculus::ito ? BatchScheme::euler_maruyama : BatchScheme::euler_heun;
+  if (s == BatchScheme::srk15 && M::noise_class != NoiseClass::additive &&
+      M::noise_class != NoiseClass::scalar && M::noise_class != NoiseClass::diagonal)
+    throw InputError(std::string("batch engine: scheme srk15 needs additive, scalar or diagonal noise; "
+                                 "this system declares ") +
+                     to_string(M::noise_class) + " noise (use euler-heun, euler-maruyama or weak2)");
   return s;
-}
-
-// ---------------------------------------------------------------------------
-// One step of one chunk (lanes<S> paths; S = double is the scalar reference)
-// ---------------------------------------------------------------------------
-
-/// x ← x + a(t, x) h + Σ_j X_j(t, x) ΔW^j   (Itô).
-template <class S, StaticSde M>
-inline void euler_maruyama_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
-  const Coefficients<M, S> c = coefficients_of(m, t, x);
-  const StateOf<M, S>& a = c.drift;
-  const NoiseOf<M, S>& B = c.noise;
-  for (int i = 0; i < M::dim; ++i) {
-    S xi = x(i) + h * a(i);
-    for (int j = 0; j < M::noise_dim; ++j) xi += B(i, j) * dW[j];
-    x(i) = xi;
-  }
-}
-
-/// Euler–Heun (Stratonovich): predictor y = x + a h + B ΔW, then
-/// x ← x + ½(a + a(t⁺, y)) h + ½(B + B(t⁺, y)) ΔW with t⁺ = nextafter(t + h, t).
-template <class S, StaticSde M>
-inline void euler_heun_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
-  const Coefficients<M, S> c1 = coefficients_of(m, t, x);
-  const StateOf<M, S>& a = c1.drift;
-  const NoiseOf<M, S>& B = c1.noise;
-  StateOf<M, S> y;
-  for (int i = 0; i < M::dim; ++i) {
-    S yi = x(i) + h * a(i);
-    for (int j = 0; j < M::noise_dim; ++j) yi += B(i, j) * dW[j];
-    y(i) = yi;
-  }
-  const double te = std::nextafter(t + h, t);
-  const Coefficients<M, S> c2 = coefficients_of(m, te, y);
-  const StateOf<M, S>& a2 = c2.drift;
-  const NoiseOf<M, S>& B2 = c2.noise;
-  for (int i = 0; i < M::dim; ++i) {
-    S xi = x(i) + (0.5 * h) * (a(i) + a2(i));
-    for (int j = 0; j < M::noise_dim; ++j) xi += 0.5 * (B(i, j) + B2(i, j)) * dW[j];
-    x(i) = xi;
-  }
 }
 
 // ---------------------------------------------------------------------------
@@ -162,7 +121,7 @@ class PathBlock {
       : size_(size),
         x_(static_cast<std::size_t>(M::dim) * size),
         alive_(static_cast<std::size_t>(size)),
-        z_(static_cast<std::size_t>(M::noise_dim) * size) {
+        z_(static_cast<std::size_t>(batch_max_normals_per_step(M::noise_dim)) * size) {
     if (size <= 0 || size % BatchNormals::kChunk != 0)
       throw InputError("batch engine: block size must be a positive multiple of " +
                        std::to_string(BatchNormals::kChunk));
@@ -190,29 +149,24 @@ class PathBlock {
   std::vector<double> x_, alive_, z_;
 };
 
-/// Advance the block whose lane 0 is path `first_path` over grid steps
-/// [s_begin, s_end) (step s goes from grid[s] to grid[s + 1]).  `scheme`
-/// must be resolved (resolve_scheme).  Stopped lanes stay frozen.
-template <class S = simd::Batch, StaticSde M>
-void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& grid, int s_begin,
-                   int s_end, const BatchNormals& rng, std::uint64_t first_path,
-                   PathBlock<M>& blk) {
+namespace detail {
+template <BatchScheme Sch, class S, StaticSde M>
+void advance_block_with(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
+                        const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
   constexpr int W = simd::lanes<S>::value;
+  constexpr int nz = batch_normals_per_step(Sch, M::noise_dim);
   const int n = blk.size();
   double* z = blk.normals();
   for (int s = s_begin; s < s_end; ++s) {
-    const double t = grid[s], h = grid[s + 1] - grid[s], sh = std::sqrt(h);
-    rng.generate<S>(first_path, n, static_cast<std::uint64_t>(s), M::noise_dim, z, n);
+    const double t = grid[s], h = grid[s + 1] - grid[s];
+    rng.generate<S>(first_path, n, static_cast<std::uint64_t>(s), nz, z, n);
     for (int l = 0; l < n; l += W) {
       StateOf<M, S> x, x_old;
       for (int i = 0; i < M::dim; ++i) x(i) = simd::load<S>(blk.coord(i) + l);
       x_old = x;
-      S dW[M::noise_dim];
-      for (int j = 0; j < M::noise_dim; ++j) dW[j] = sh * simd::load<S>(z + j * n + l);
-      if (scheme == BatchScheme::euler_maruyama)
-        euler_maruyama_step<S>(m, t, h, x, dW);
-      else
-        euler_heun_step<S>(m, t, h, x, dW);
+      S inc[nz];
+      batch_increments<S>(Sch, M::noise_dim, h, z + l, n, inc);
+      batch_step<S>(m, Sch, t, h, x, inc);
       // All coordinates finite iff their sum is (a NaN or ±inf anywhere
       // makes the sum non-finite; finite coordinates whose sum overflows
       // are ≳ 1e308, an explosion by any measure): one test per lane.
@@ -225,6 +179,32 @@ void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& gr
       simd::store<S>(simd::mask_to_value<S>(ok), blk.alive() + l);
     }
   }
+}
+}  // namespace detail
+
+/// Advance the block whose lane 0 is path `first_path` over grid steps
+/// [s_begin, s_end) (step s goes from grid[s] to grid[s + 1]).  `scheme`
+/// must be resolved (resolve_scheme).  Stopped lanes stay frozen.
+template <class S = simd::Batch, StaticSde M>
+void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& grid, int s_begin,
+                   int s_end, const BatchNormals& rng, std::uint64_t first_path,
+                   PathBlock<M>& blk) {
+  switch (scheme) {
+    case BatchScheme::euler_maruyama:
+      return detail::advance_block_with<BatchScheme::euler_maruyama, S>(m, grid, s_begin, s_end, rng,
+                                                                        first_path, blk);
+    case BatchScheme::euler_heun:
+      return detail::advance_block_with<BatchScheme::euler_heun, S>(m, grid, s_begin, s_end, rng,
+                                                                    first_path, blk);
+    case BatchScheme::srk15:
+      return detail::advance_block_with<BatchScheme::srk15, S>(m, grid, s_begin, s_end, rng, first_path,
+                                                               blk);
+    case BatchScheme::weak2:
+      return detail::advance_block_with<BatchScheme::weak2, S>(m, grid, s_begin, s_end, rng, first_path,
+                                                               blk);
+    case BatchScheme::automatic: break;
+  }
+  throw std::logic_error("advance_block: unresolved scheme");
 }
 
 // ---------------------------------------------------------------------------
