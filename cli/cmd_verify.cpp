@@ -3,8 +3,13 @@
 
 #include <chrono>
 #include <cmath>
+#include <condition_variable>
+#include <mutex>
+#include <thread>
 #include <iomanip>
+#include <atomic>
 #include <iostream>
+#include <memory>
 #include <regex>
 #include <sstream>
 #include <unistd.h>
@@ -21,6 +26,7 @@ struct VerifyOptions {
   bool quick = false;
   bool json = false;
   bool ctest = false;
+  int jobs = 0;  ///< claims run at once; ≤ 0: hardware concurrency
   std::uint64_t seed = 20260101;
 };
 
@@ -84,15 +90,47 @@ int run_verify(const VerifyOptions& o) {
               << std::setw(12) << "kind" << std::setw(11) << "residual" << std::setw(11)
               << "tolerance" << std::setw(11) << "stderr" << "verdict\n";
   }
-  for (const Claim* c : selected) {
+  // Claims run on `jobs` worker threads, taken in catalogue order; rows are
+  // printed in that order as soon as a claim and all before it are done.
+  // Each claim's numbers do not depend on this (its seed derives from the
+  // global seed and its id; ensembles are thread-count independent; the
+  // NaN accounting of verify/aggregate.hpp is per thread).
+  const std::size_t n_sel = selected.size();
+  std::vector<Result> results(n_sel);
+  std::vector<double> seconds(n_sel, 0.0);
+  std::vector<char> done(n_sel, 0);
+  std::mutex mu;
+  std::condition_variable cv;
+  std::vector<std::thread> pool;
+  if (!o.list) {
+    int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
+    jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(n_sel, 1))));
+    auto next = std::make_shared<std::atomic<std::size_t>>(0);
+    for (int w = 0; w < jobs; ++w)
+      pool.emplace_back([&, next] {
+        for (std::size_t i; (i = next->fetch_add(1)) < n_sel;) {
+          const auto t0 = std::chrono::steady_clock::now();
+          Result r = reg.run(*selected[i], o.seed, o.quick);
+          const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::lock_guard<std::mutex> lk(mu);
+          results[i] = std::move(r);
+          seconds[i] = secs;
+          done[i] = 1;
+          cv.notify_all();
+        }
+      });
+  }
+  for (std::size_t idx = 0; idx < n_sel; ++idx) {
+    const Claim* c = selected[idx];
     Result r;
     double secs = 0;
     if (o.list) {
       r.verdict = c->check ? Verdict::confirmed : Verdict::pending;  // placeholder
     } else {
-      auto t0 = std::chrono::steady_clock::now();
-      r = reg.run(*c, o.seed, o.quick);
-      secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      std::unique_lock<std::mutex> lk(mu);
+      cv.wait(lk, [&] { return done[idx] != 0; });
+      r = std::move(results[idx]);
+      secs = seconds[idx];
     }
     nlohmann::json j;
     j["id"] = c->id;
@@ -152,6 +190,7 @@ int run_verify(const VerifyOptions& o) {
       std::cout.flush();
     }
   }
+  for (auto& t : pool) t.join();
   out["summary"] = {{"confirmed", counts[0]},
                     {"corrected", counts[1]},
                     {"failed", counts[2]},
@@ -182,6 +221,8 @@ void add_verify_command(CLI::App& app, int& exit_code) {
                   "Global seed; each claim's seed derives from it and the claim id")
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--json", opts->json, "Machine-readable output on stdout");
+  sub->add_option("--jobs", opts->jobs,
+                  "Claims run at once (default: the hardware threads); the verdicts and numbers do not depend on it");
   sub->add_flag("--ctest", opts->ctest, "With --list: id<TAB>exact-regex per checked claim")
       ->group("");  // hidden: used by the ctest discovery script
   sub->callback([opts, &exit_code] { exit_code = run_verify(*opts); });

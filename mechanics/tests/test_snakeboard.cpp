@@ -88,6 +88,35 @@ TEST(SnakeboardConnection, MeanGeneratorClosedForm) {
   }
 }
 
+// The batch engine's joint state (SnakeboardJointSde, run by e:Z) is the
+// erased snakeboard_joint_system: drift, noise and stopping rule at random
+// states and times, in double and on SIMD lanes.
+TEST(SnakeboardSde, JointStaticSdeEqualsTheErasedJointSystem) {
+  SnakeboardParams p;
+  p.sigma = 0.4;
+  const auto sys = snakeboard_joint_system(p);
+  const SnakeboardJointSde m{p};
+  std::mt19937_64 gen(3);
+  std::uniform_real_distribution<double> U(-1.5, 1.5);
+  for (int trial = 0; trial < 20; ++trial) {
+    stochastic::StateOf<SnakeboardJointSde, double> x;
+    for (int i = 0; i < kSnakeboardJointDim; ++i) x(i) = U(gen);
+    const double t = 0.1 * trial;
+    VecX a;
+    MatX B;
+    sys.drift(t, VecX(x), a);
+    sys.noise(t, VecX(x), B);
+    EXPECT_LT((VecX(m.drift(t, x)) - a).cwiseAbs().maxCoeff(), 1e-14 * (1 + a.cwiseAbs().maxCoeff()));
+    EXPECT_LT((MatX(m.noise(t, x)) - B).cwiseAbs().maxCoeff(), 1e-14 * (1 + B.cwiseAbs().maxCoeff()));
+    EXPECT_EQ(static_cast<bool>(m.in_domain(x)), sys.in_domain(t, VecX(x)));
+    stochastic::StateOf<SnakeboardJointSde, simd::Batch> xb;
+    for (int i = 0; i < kSnakeboardJointDim; ++i) xb(i) = simd::Batch(x(i));
+    const auto ab = m.drift(t, xb);
+    for (int i = 0; i < kSnakeboardJointDim; ++i)
+      EXPECT_NEAR(ab(i).get(0), a(i), 1e-13 * (1 + std::abs(a(i)))) << "row " << i;
+  }
+}
+
 // Γ^u and X^h share φ and ψ (same W¹, W²) and Γ^u starts on X^h.
 TEST(SnakeboardSde, JointStateSharesTheBaseAndStopsAtTheSingularSet) {
   SnakeboardParams p;

@@ -19,7 +19,8 @@
 //    (c' = c(A(V_0) + ½Σ_a A(V_a)²) in the matrix representation of SE(2)),
 //    snakeboard_mean_generator (e:E[g]);
 //  * Monte Carlo of Γ^u and of (X^h, E[g|X]) with common random numbers
-//    through the shipped engine (snakeboard_joint_system, run_ensemble):
+//    on the batch engine (SnakeboardJointSde: the functors of
+//    snakeboard_joint_system on SIMD lanes, snakeboard_joint_batch_run):
 //    E[Γ_t] = E[E[g_t|X]·X^h_t] in homogeneous coordinates (e:Z).
 #include <cmath>
 #include <random>
@@ -422,11 +423,9 @@ Result check_Z(const Context& ctx) {
   p.sigma = 0.3;
   VecX q0(5);
   q0 << 0.0, 0.0, 3.0, -2.0, 0.5;  // away from the origin: see the detail
-  const stochastic::System sys = snakeboard_joint_system(p);
-  const auto scheme = stochastic::make_scheme("euler-heun");
+  // The joint state on the batch engine (SnakeboardJointSde: the functors
+  // of snakeboard_joint_system on SIMD lanes, Euler–Heun).
   stochastic::EnsembleOptions o;
-  // ~1.5 µs per path-step of the joint state (closed smooth forms):
-  // quick 10000 x 300 path-steps ≈ 5 s on one core.
   o.paths = ctx.quick ? 10000 : 100000;
   const int steps = ctx.quick ? 100 : 200;
   o.t_end = ctx.quick ? 2.0 : 4.0;
@@ -436,10 +435,10 @@ Result check_Z(const Context& ctx) {
   o.threads = 0;
   o.seed = ctx.seed;
   o.steps = 2 * steps;
-  const auto fine = stochastic::run_ensemble(sys, *scheme, snakeboard_joint_start(q0), o);
+  const auto fine = snakeboard_joint_batch_run(p, snakeboard_joint_start(q0), o);
   o.steps = steps;
   o.seed = ctx.seed ^ 0x9e3779b97f4a7c15ULL;
-  const auto coarse = stochastic::run_ensemble(sys, *scheme, snakeboard_joint_start(q0), o);
+  const auto coarse = snakeboard_joint_batch_run(p, snakeboard_joint_start(q0), o);
   const double k = tol::kSigma;
   auto worst = Extremum::max("|E[Gamma - Z]| / (k se + bias)");
   auto bias_max = Extremum::max("bias budget");
@@ -474,7 +473,7 @@ Result check_Z(const Context& ctx) {
   std::ostringstream os;
   os << "Direct Monte Carlo of Gamma^u (e:sb_gamma_u) and of (X^h, E[g|X]) (the mean reconstruction ODE of "
         "e:E[g] as derived, along each path of X^h) with common random numbers in one state "
-        "(snakeboard_joint_system; Gamma^u and X^h share W1, W2), Euler-Heun through run_ensemble; built-in "
+        "(SnakeboardJointSde; Gamma^u and X^h share W1, W2), Euler-Heun on the batch engine; built-in "
         "parameters with sigma = "
      << p.sigma << ", start (phi, psi, x, y, theta) = (0, 0, 3, -2, 0.5) (the identity holds from any start; away "
                    "from the origin the linear part of E[g] acts on a long vector, which gives the check power "

@@ -30,7 +30,9 @@
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/mechanics/nh_symmetry.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/sde.hpp"
+#include "nhdiff/stochastic/static_sde.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -66,7 +68,9 @@ Mat<S> snakeboard_mean_generator_smooth(const SnakeboardParams& p, const Vec<S>&
   xi(2) = U(4, 2);
   geometry::lie::SE2 G;
   Mat<S> X = G.template hat<S>(xi);
-  return Mat<S>(0.5 * p.sigma * p.sigma * X * X);
+  // lazyProduct: coefficient-wise, valid for every scalar (Eigen's GEMV path
+  // compares scalars, which a SIMD batch cannot do).
+  return Mat<S>((0.5 * p.sigma * p.sigma) * X.lazyProduct(X));
 }
 
 /// The printed right-hand side of e:E[g] for (a_t, b_t, γ_t) at the
@@ -125,7 +129,7 @@ struct SnakeboardJointDrift {
       G(0, j) = x(10 + j);
       G(1, j) = x(13 + j);
     }
-    Mat<S> dG = G * snakeboard_mean_generator_smooth(p, h);
+    Mat<S> dG = G.lazyProduct(snakeboard_mean_generator_smooth(p, h));
     for (int j = 0; j < 3; ++j) {
       out(10 + j) = dG(0, j);
       out(13 + j) = dG(1, j);
@@ -198,6 +202,40 @@ inline VecX snakeboard_joint_start(const VecX& q0) {
   x(14) = 1.0;
   return x;
 }
+
+/// The joint state as a StaticSde (stochastic/static_sde.hpp) for the batch
+/// engine: the same functors SnakeboardJointDrift / SnakeboardJointNoise,
+/// evaluated on a dynamic-size copy of the state in the lane scalar S (so
+/// the batch kernels and the erased system compute one formula), stopped
+/// at |cos φ| < p.delta like snakeboard_joint_system.
+struct SnakeboardJointSde {
+  static constexpr int dim = kSnakeboardJointDim;
+  static constexpr int noise_dim = 3;
+  static constexpr stochastic::NoiseClass noise_class = stochastic::NoiseClass::general;
+  static constexpr stochastic::Calculus calculus = stochastic::Calculus::stratonovich;
+  SnakeboardParams p;
+  template <class S, class T>
+  Eigen::Matrix<S, dim, 1> drift(const T& t, const Eigen::Matrix<S, dim, 1>& x) const {
+    const Vec<S> xv = x;
+    return SnakeboardJointDrift{p}(S(t), xv);
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, dim, noise_dim> noise(const T& t, const Eigen::Matrix<S, dim, 1>& x) const {
+    const Vec<S> xv = x;
+    return SnakeboardJointNoise{p}(S(t), xv);
+  }
+  template <class S>
+  auto in_domain(const Eigen::Matrix<S, dim, 1>& x) const {
+    using std::abs;
+    using std::cos;
+    return abs(cos(x(0))) >= S(p.delta);
+  }
+};
+
+/// Ensemble of the joint state on the batch engine (Euler–Heun;
+/// mechanics/src/snakeboard_batch.cpp), from x0 (snakeboard_joint_start).
+stochastic::EnsembleResult snakeboard_joint_batch_run(const SnakeboardParams& p, const VecX& x0,
+                                                      const stochastic::EnsembleOptions& o);
 
 /// Type-erased systems (mechanics/src/snakeboard_sde.cpp; one TU so the AD
 /// instantiations compile once).  Both stop a path at |cos φ| < p.delta.
