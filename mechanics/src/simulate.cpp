@@ -27,9 +27,12 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   if (spec.lie_group_only && !scheme->lie_group())
     throw InputError("--scheme " + scheme->name() + ": system " + info.name +
                      " runs on a matrix Lie group; use lie-euler or rkmk");
-  scheme->check(spec.system);  // one-line refusal naming the noise class
   out.scheme = scheme->name();
   out.engine = choose_engine(spec, out.scheme, q.record_paths, q.engine);
+  // One-line refusal naming the noise class (or the missing AD member) from
+  // the type-erased engine; the batch kernels were chosen only for schemes
+  // they run (weak2 there needs no AD coefficients).
+  if (out.engine != "batch") scheme->check(spec.system);
 
   stochastic::EnsembleOptions o;
   o.paths = q.paths;
@@ -78,8 +81,11 @@ std::string choose_engine(const SimulationSpec& spec, const std::string& scheme,
   std::string why_not;  // why the batch kernels cannot run this request
   if (!spec.batch)
     why_not = "system " + spec.system.name + " has no batch kernels";
-  else if (scheme != spec.batch_scheme)
-    why_not = "the batch kernels of " + spec.system.name + " run " + spec.batch_scheme + ", not " + scheme;
+  else if (std::find(spec.batch_schemes.begin(), spec.batch_schemes.end(), scheme) == spec.batch_schemes.end()) {
+    std::string list;
+    for (const auto& b : spec.batch_schemes) list += (list.empty() ? "" : ", ") + b;
+    why_not = "the batch kernels of " + spec.system.name + " run " + list + ", not " + scheme;
+  }
   else if (record_paths > 0)
     why_not = "the batch kernels keep no sample paths";
   if (engine == "batch" && !why_not.empty()) throw InputError("--engine batch: " + why_not);
@@ -90,7 +96,7 @@ stochastic::EnsembleResult run_spec_ensemble(const SimulationSpec& spec, const s
                                              const std::string& engine, const stochastic::EnsembleOptions& o) {
   if (engine == "batch") {
     if (!spec.batch) throw InputError("run_spec_ensemble: system " + spec.system.name + " has no batch kernels");
-    return spec.batch(o);
+    return spec.batch(o, scheme.name());
   }
   return stochastic::run_ensemble(spec.system, scheme, spec.x0, o);
 }

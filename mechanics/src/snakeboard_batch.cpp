@@ -1,4 +1,5 @@
-// The snakeboard's joint state (e:Z) on the batch engine (snakeboard_sde.hpp).
+// The snakeboard on the batch engine (snakeboard_sde.hpp): Γ^u for simulate,
+// the joint state for e:Z.
 #include "nhdiff/mechanics/snakeboard_sde.hpp"
 #include "nhdiff/stochastic/batch_engine.hpp"
 
@@ -12,6 +13,15 @@ stochastic::EnsembleResult snakeboard_joint_batch_run(const SnakeboardParams& p,
                      " coordinates (snakeboard_joint_start)");
   const stochastic::StateOf<SnakeboardJointSde, double> x = x0;
   return stochastic::run_batch_ensemble(SnakeboardJointSde{p}, x, o, stochastic::BatchScheme::euler_heun);
+}
+
+stochastic::EnsembleResult snakeboard_gamma_batch_run(const SnakeboardParams& p, const VecX& q0,
+                                                      const stochastic::EnsembleOptions& o,
+                                                      const std::string& scheme) {
+  validate(p);
+  if (q0.size() != 5) throw InputError("snakeboard: the start must have 5 coordinates (phi, psi, x, y, theta)");
+  const stochastic::StateOf<SnakeboardGammaSde, double> x = q0;
+  return stochastic::run_batch_ensemble(SnakeboardGammaSde{p}, x, o, stochastic::parse_batch_scheme(scheme));
 }
 
 }  // namespace nhdiff::mechanics

@@ -59,6 +59,10 @@ SimulationSpec snakeboard_simulation(const SnakeboardParams& p, const ParamMap& 
   s.start_coords = s.coords;
   s.start = s.x0;
   s.default_scheme = "euler-heun";
+  s.batch_schemes = {"euler-heun", "euler-maruyama", "weak2"};  // srk15 refuses general noise
+  s.batch = [p, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme) {
+    return snakeboard_gamma_batch_run(p, x0, o, scheme);
+  };
   return s;
 }
 

@@ -157,8 +157,10 @@ SimulationSpec wheels_simulation(const ParamMap& params, const ParamMap& start) 
   s.x0 = apply_start("wheels", s.coords, s.x0, start);
   s.start_coords = s.coords;
   s.start = s.x0;
-  s.batch_scheme = "euler-heun";
-  s.batch = [p, x0 = s.x0](const stochastic::EnsembleOptions& o) { return wheels_batch_run(p, x0, o); };
+  s.batch_schemes = {"euler-heun", "euler-maruyama", "weak2"};  // srk15 refuses general noise
+  s.batch = [p, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme) {
+    return wheels_batch_run(p, x0, o, scheme);
+  };
   return s;
 }
 

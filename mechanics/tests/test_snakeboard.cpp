@@ -5,7 +5,9 @@
 #include <cmath>
 #include <random>
 
+#include "nhdiff/mechanics/simulate.hpp"
 #include "nhdiff/mechanics/simulation.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/snakeboard_sde.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
@@ -115,6 +117,50 @@ TEST(SnakeboardSde, JointStaticSdeEqualsTheErasedJointSystem) {
     for (int i = 0; i < kSnakeboardJointDim; ++i)
       EXPECT_NEAR(ab(i).get(0), a(i), 1e-13 * (1 + std::abs(a(i)))) << "row " << i;
   }
+}
+
+// simulate snakeboard runs Γ^u on the batch kernels (SnakeboardGammaSde, the
+// functors of snakeboard_gamma_system) for euler-heun, euler-maruyama and
+// weak2; the type-erased engine gives the same law for the same scheme and
+// grid: means within 5 combined standard errors (no bias term between them).
+TEST(SnakeboardSde, SimulateRunsGammaOnTheBatchKernelsWithTheSameLaw) {
+  SnakeboardParams p;
+  const auto sys = snakeboard_gamma_system(p);
+  const SnakeboardGammaSde m{p};
+  std::mt19937_64 gen(4);
+  std::uniform_real_distribution<double> U(-1.5, 1.5);
+  for (int trial = 0; trial < 10; ++trial) {
+    stochastic::StateOf<SnakeboardGammaSde, double> x;
+    for (int i = 0; i < 5; ++i) x(i) = U(gen);
+    VecX a;
+    MatX B;
+    sys.drift(0.2 * trial, VecX(x), a);
+    sys.noise(0.2 * trial, VecX(x), B);
+    EXPECT_LT((VecX(m.drift(0.2 * trial, x)) - a).cwiseAbs().maxCoeff(), 1e-14 * (1 + a.cwiseAbs().maxCoeff()));
+    EXPECT_LT((MatX(m.noise(0.2 * trial, x)) - B).cwiseAbs().maxCoeff(), 1e-14 * (1 + B.cwiseAbs().maxCoeff()));
+  }
+  SimulateRequest q;
+  q.system = "snakeboard";
+  q.params = resolve_params(system_registry().at("snakeboard"), {});
+  q.paths = 8000;
+  q.steps = 100;
+  q.seed = 3;
+  q.threads = 2;
+  for (const char* sch : {"euler-heun", "euler-maruyama"}) {
+    q.scheme = sch;
+    q.engine = "auto";
+    const SimulateRun b = run_simulation(q);
+    EXPECT_EQ(b.engine, "batch") << sch;
+    q.engine = "ensemble";
+    const SimulateRun e = run_simulation(q);
+    for (int c = 0; c < 5; ++c) {
+      const double se = std::hypot(b.result.stderr_(0, c), e.result.stderr_(0, c));
+      EXPECT_LT(std::abs(b.result.mean(0, c) - e.result.mean(0, c)), 5 * se) << sch << " coord " << c;
+    }
+  }
+  q.scheme = "weak2";  // the erased snakeboard has no AD weak-2 terms; the kernels need none
+  q.engine = "auto";
+  EXPECT_EQ(run_simulation(q).engine, "batch");
 }
 
 // Γ^u and X^h share φ and ψ (same W¹, W²) and Γ^u starts on X^h.

@@ -97,17 +97,32 @@ TEST(WheelsBatch, EngineChoiceIsRefusedWithTheReason) {
   q.params = resolve_params(system_registry().at("wheels"), {});
   q.paths = 10;
   q.steps = 4;
-  q.scheme = "euler-maruyama";  // accepted by the type-erased engine (Itô conversion), not by the kernels
-  q.engine = "batch";
-  try {
-    (void)run_simulation(q);
-    ADD_FAILURE() << "euler-maruyama on the batch kernels was accepted";
-  } catch (const InputError& err) {
-    EXPECT_NE(std::string(err.what()).find("run euler-heun, not euler-maruyama"), std::string::npos) << err.what();
+  // Every scheme of the kernels' list runs there (the Itô ones on the
+  // converted drift); the exact mean (e:A^u) within 5 se + the budget of the
+  // test above (Euler–Maruyama is weak order 1 like Euler–Heun; weak2's
+  // bias is O(h²)).
+  const WheelsMean exact = wheels_mean(WheelsParams{}, wheels_T());
+  for (const char* sch : {"euler-maruyama", "weak2"}) {
+    SimulateRequest r = q;
+    r.scheme = sch;
+    r.paths = 20000;
+    r.steps = 200;
+    const SimulateRun run = run_simulation(r);
+    EXPECT_EQ(run.engine, "batch") << sch;
+    for (int c : {2, 3}) {
+      const double want = c == 2 ? exact.x : exact.y;
+      EXPECT_LT(std::abs(run.result.mean(0, c) - want), 5 * run.result.stderr_(0, c) + 0.02) << sch << " coord " << c;
+    }
   }
   q.scheme = "";
+  q.engine = "batch";
   q.record_paths = 2;
-  EXPECT_THROW((void)run_simulation(q), InputError);
+  try {
+    (void)run_simulation(q);
+    ADD_FAILURE() << "sample paths on the batch kernels were accepted";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("keep no sample paths"), std::string::npos) << err.what();
+  }
   q.engine = "auto";  // sample paths: the type-erased engine
   EXPECT_EQ(run_simulation(q).engine, "ensemble");
   q.engine = "fast";

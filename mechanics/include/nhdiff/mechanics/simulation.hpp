@@ -35,11 +35,13 @@ struct SimulationSpec {
   VecX start;
   /// Optional: the same system compiled for the batch engine
   /// (stochastic/batch_engine.hpp; a StaticSde run by run_batch_ensemble from
-  /// x0 with the observe map above).  simulate uses it for runs with the
-  /// scheme `batch_scheme` that keep no sample paths (SimulateRequest::engine
-  /// chooses otherwise).
-  std::function<stochastic::EnsembleResult(const stochastic::EnsembleOptions&)> batch;
-  std::string batch_scheme;
+  /// x0 with the observe map above), called with the scheme's name.
+  /// simulate uses it for runs with a scheme in `batch_schemes` that keep no
+  /// sample paths (SimulateRequest::engine chooses otherwise).  The batch
+  /// srk15 and weak2 are the derivative-free members of those orders
+  /// (docs/sde.md), not the type-erased engine's schemes of the same name.
+  std::function<stochastic::EnsembleResult(const stochastic::EnsembleOptions&, const std::string& scheme)> batch;
+  std::vector<std::string> batch_schemes;
 };
 
 /// The engine that runs `spec` with the scheme named `scheme`: "batch" when

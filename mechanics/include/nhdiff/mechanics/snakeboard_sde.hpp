@@ -232,6 +232,39 @@ struct SnakeboardJointSde {
   }
 };
 
+/// Γ^u as a StaticSde (the functors of snakeboard_gamma_system on a
+/// dynamic-size copy of the state, stopped at |cos φ| < p.delta), for
+/// `nhdiff simulate snakeboard` on the batch engine.
+struct SnakeboardGammaSde {
+  static constexpr int dim = 5;
+  static constexpr int noise_dim = 3;
+  static constexpr stochastic::NoiseClass noise_class = stochastic::NoiseClass::general;
+  static constexpr stochastic::Calculus calculus = stochastic::Calculus::stratonovich;
+  SnakeboardParams p;
+  template <class S, class T>
+  Eigen::Matrix<S, 5, 1> drift(const T& t, const Eigen::Matrix<S, 5, 1>& q) const {
+    const Vec<S> qv = q;
+    return SnakeboardGammaDrift{p}(S(t), qv);
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 5, 3> noise(const T& t, const Eigen::Matrix<S, 5, 1>& q) const {
+    const Vec<S> qv = q;
+    return SnakeboardGammaNoise{p}(S(t), qv);
+  }
+  template <class S>
+  auto in_domain(const Eigen::Matrix<S, 5, 1>& q) const {
+    using std::abs;
+    using std::cos;
+    return abs(cos(q(0))) >= S(p.delta);
+  }
+};
+
+/// Ensemble of Γ^u on the batch engine with the named batch scheme
+/// (mechanics/src/snakeboard_batch.cpp).
+stochastic::EnsembleResult snakeboard_gamma_batch_run(const SnakeboardParams& p, const VecX& q0,
+                                                      const stochastic::EnsembleOptions& o,
+                                                      const std::string& scheme);
+
 /// Ensemble of the joint state on the batch engine (Euler–Heun;
 /// mechanics/src/snakeboard_batch.cpp), from x0 (snakeboard_joint_start).
 stochastic::EnsembleResult snakeboard_joint_batch_run(const SnakeboardParams& p, const VecX& x0,

@@ -86,10 +86,12 @@ struct WheelsSde {
   }
 };
 
-/// `nhdiff simulate wheels` on the batch kernels (Euler–Heun), with the
-/// type-erased engine's options (threads, checkpoints, parts, cancel,
-/// observe); compiled once, in mechanics/src/wheels_batch.cpp.
+/// `nhdiff simulate wheels` on the batch kernels (scheme: a batch scheme
+/// name, batch_schemes.hpp), with the type-erased engine's options (threads,
+/// checkpoints, parts, cancel, observe); compiled once, in
+/// mechanics/src/wheels_batch.cpp.
 stochastic::EnsembleResult wheels_batch_run(const WheelsParams& p, const VecX& x0,
-                                            const stochastic::EnsembleOptions& o);
+                                            const stochastic::EnsembleOptions& o,
+                                            const std::string& scheme = "euler-heun");
 
 }  // namespace nhdiff::mechanics
