@@ -219,7 +219,7 @@ double run_odeint(Workload w, std::int64_t paths, int threads) {
 // ---- (iv) the floor -----------------------------------------------------------------
 /// Philox normals + the model's sincos calls per path-step, in blocks of 256
 /// lanes, the angles fed by the normals so nothing is optimised away.
-double floor_block(Workload w, std::uint64_t p0, const std::vector<double>& grid, PathBlock<workloads::Snakeboard>& blk) {
+[[gnu::flatten]] double floor_block(Workload w, std::uint64_t p0, const std::vector<double>& grid, PathBlock<workloads::Snakeboard>& blk) {
   constexpr int W = simd::kWidth;
   const int n = blk.size();
   const BatchNormals rng(1);

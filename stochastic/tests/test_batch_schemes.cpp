@@ -34,8 +34,12 @@ namespace {
 // c_i t + σ_i W_i, so x_i(T) = asin(tanh(atanh(sin x0_i) + c_i T + σ_i W_i(T))).
 // Ito = true declares the same process with its Itô drift
 // cos x (c − ½σ² sin x).
+// The test models opt out of the flattened block loop (batch_engine.hpp):
+// the kernels' source is the same, only GCC's inlining differs, and the
+// flattened loops of ten models would cost minutes of compile time here.
 template <bool Ito>
 struct GdDiag {
+  static constexpr bool batch_flatten = false;
   static constexpr int dim = 2;
   static constexpr int noise_dim = 2;
   static constexpr NoiseClass noise_class = NoiseClass::diagonal;
@@ -74,6 +78,7 @@ struct GdDiag {
 // Scalar noise on R²: dx = a x dt + σ J x ∘ dW (J the rotation generator),
 // x(T) = e^{aT} R(σ W_T) x0.
 struct RotationScalar {
+  static constexpr bool batch_flatten = false;
   static constexpr int dim = 2;
   static constexpr int noise_dim = 1;
   static constexpr NoiseClass noise_class = NoiseClass::scalar;
@@ -99,6 +104,7 @@ struct RotationScalar {
 // Linear dx = A x dt + Σ_j B_j x dW_j in calculus Cal, declared class NC.
 template <int D, int K, NoiseClass NC, Calculus Cal>
 struct Linear {
+  static constexpr bool batch_flatten = false;
   static constexpr int dim = D;
   static constexpr int noise_dim = K;
   static constexpr NoiseClass noise_class = NC;

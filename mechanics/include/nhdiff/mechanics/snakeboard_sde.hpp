@@ -209,6 +209,7 @@ inline VecX snakeboard_joint_start(const VecX& q0) {
 /// the batch kernels and the erased system compute one formula), stopped
 /// at |cos φ| < p.delta like snakeboard_joint_system.
 struct SnakeboardJointSde {
+  static constexpr bool batch_flatten = false;  // dynamic-size functors: see batch_engine.hpp
   static constexpr int dim = kSnakeboardJointDim;
   static constexpr int noise_dim = 3;
   static constexpr stochastic::NoiseClass noise_class = stochastic::NoiseClass::general;
@@ -236,6 +237,7 @@ struct SnakeboardJointSde {
 /// dynamic-size copy of the state, stopped at |cos φ| < p.delta), for
 /// `nhdiff simulate snakeboard` on the batch engine.
 struct SnakeboardGammaSde {
+  static constexpr bool batch_flatten = false;  // dynamic-size functors: see batch_engine.hpp
   static constexpr int dim = 5;
   static constexpr int noise_dim = 3;
   static constexpr stochastic::NoiseClass noise_class = stochastic::NoiseClass::general;

@@ -151,22 +151,22 @@ class PathBlock {
 
 namespace detail {
 template <BatchScheme Sch, class S, StaticSde M>
-void advance_block_with(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
+inline void advance_block_body(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
                         const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
   constexpr int W = simd::lanes<S>::value;
   constexpr int nz = batch_normals_per_step(Sch, M::noise_dim);
   const int n = blk.size();
   double* z = blk.normals();
   for (int s = s_begin; s < s_end; ++s) {
-    const double t = grid[s], h = grid[s + 1] - grid[s];
+    const StepTimes st(grid[s], grid[s + 1] - grid[s]);
     rng.generate<S>(first_path, n, static_cast<std::uint64_t>(s), nz, z, n);
     for (int l = 0; l < n; l += W) {
       StateOf<M, S> x, x_old;
       for (int i = 0; i < M::dim; ++i) x(i) = simd::load<S>(blk.coord(i) + l);
       x_old = x;
       S inc[nz];
-      batch_increments<S>(Sch, M::noise_dim, h, z + l, n, inc);
-      batch_step<S>(m, Sch, t, h, x, inc);
+      batch_increments<S>(Sch, M::noise_dim, st, z + l, n, inc);
+      batch_step<S>(m, Sch, st, x, inc);
       // All coordinates finite iff their sum is (a NaN or ±inf anywhere
       // makes the sum non-finite; finite coordinates whose sum overflows
       // are ≳ 1e308, an explosion by any measure): one test per lane.
@@ -179,6 +179,35 @@ void advance_block_with(const M& m, const std::vector<double>& grid, int s_begin
       simd::store<S>(simd::mask_to_value<S>(ok), blk.alive() + l);
     }
   }
+}
+
+/// The block loop compiled with every call inlined (GCC's flatten: the
+/// transcendental functions and the model's functors become one loop body,
+/// nothing spilled around calls), or without when the model opts out
+/// (`static constexpr bool batch_flatten = false;`, for functors on
+/// dynamic-size Eigen types, whose flattened code takes minutes to compile).
+template <BatchScheme Sch, class S, StaticSde M>
+#if defined(__GNUC__)
+[[gnu::flatten]]
+#endif
+void advance_block_flat(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
+                        const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
+  advance_block_body<Sch, S>(m, grid, s_begin, s_end, rng, first_path, blk);
+}
+template <BatchScheme Sch, class S, StaticSde M>
+void advance_block_plain(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
+                         const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
+  advance_block_body<Sch, S>(m, grid, s_begin, s_end, rng, first_path, blk);
+}
+template <class M>
+concept OptsOutOfFlatten = requires { M::batch_flatten; } && !M::batch_flatten;
+template <BatchScheme Sch, class S, StaticSde M>
+void advance_block_with(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
+                        const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
+  if constexpr (OptsOutOfFlatten<M>)
+    advance_block_plain<Sch, S>(m, grid, s_begin, s_end, rng, first_path, blk);
+  else
+    advance_block_flat<Sch, S>(m, grid, s_begin, s_end, rng, first_path, blk);
 }
 }  // namespace detail
 

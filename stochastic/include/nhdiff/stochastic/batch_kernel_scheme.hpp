@@ -61,7 +61,7 @@ class BatchKernelScheme final : public Scheme {
       for (int j = 0; j < k; ++j) r[k + j] = inc.dZ(j);
     if (s_ == BatchScheme::weak2)
       for (int p = 0; p < k * (k - 1) / 2; ++p) r[k + p] = inc.V(p);
-    batch_step<double>(m_, s_, t, h, xs, r);
+    batch_step<double>(m_, s_, StepTimes(t, h), xs, r);
     x = xs;
   }
 

@@ -245,7 +245,7 @@ class BatchNormals {
       const S r = sqrt(a);
       const S ang = two_pi * b;
       if constexpr (simd::is_batch_v<S>) {
-        const auto sc = xsimd::sincos(ang);
+        const auto sc = simd::sincos(ang);
         simd::store<S>(r * sc.second, z0 + l);
         if (z1) simd::store<S>(r * sc.first, z1 + l);
       } else {

@@ -63,12 +63,12 @@ namespace nhdiff::ad {
 /// them for the conversion passes of the batch kernels.
 template <class A>
 inline Dual<xsimd::batch<double, A>> sin(const Dual<xsimd::batch<double, A>>& x) {
-  const auto sc = xsimd::sincos(x.a);
+  const auto sc = simd::sincos(x.a);
   return Dual<xsimd::batch<double, A>>(sc.first, sc.second * x.d);
 }
 template <class A>
 inline Dual<xsimd::batch<double, A>> cos(const Dual<xsimd::batch<double, A>>& x) {
-  const auto sc = xsimd::sincos(x.a);
+  const auto sc = simd::sincos(x.a);
   return Dual<xsimd::batch<double, A>>(sc.second, -sc.first * x.d);
 }
 }  // namespace nhdiff::ad
@@ -205,10 +205,18 @@ inline StateOf<M, S> drift_in(const M& m, double t, const StateOf<M, S>& x) {
 // Kernels: one step of one chunk (S = double: one path)
 // ---------------------------------------------------------------------------
 
+/// The times of one step, computed once per step for all chunks: t, h, √h
+/// and t⁺ = nextafter(t + h, t), the end-of-step stage time.
+struct StepTimes {
+  double t, h, sh, te;
+  StepTimes(double t_, double h_) : t(t_), h(h_), sh(std::sqrt(h_)), te(std::nextafter(t_ + h_, t_)) {}
+};
+
 /// x ← x + a(t, x) h + Σ_j X_j(t, x) ΔW^j, a the Itô drift.
 template <class S, StaticSde M>
-inline void euler_maruyama_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
-  const Coefficients<M, S> c = coefficients_in<Calculus::ito, S>(m, t, x);
+inline void euler_maruyama_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW) {
+  const double h = st.h;
+  const Coefficients<M, S> c = coefficients_in<Calculus::ito, S>(m, st.t, x);
   for (int i = 0; i < M::dim; ++i) {
     S xi = x(i) + h * c.drift(i);
     for (int j = 0; j < M::noise_dim; ++j) xi += c.noise(i, j) * dW[j];
@@ -220,17 +228,17 @@ inline void euler_maruyama_step(const M& m, double t, double h, StateOf<M, S>& x
 /// x ← x + ½(a + a(t⁺, y)) h + ½(B + B(t⁺, y)) ΔW, a the Stratonovich drift,
 /// t⁺ = nextafter(t + h, t).
 template <class S, StaticSde M>
-inline void euler_heun_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
+inline void euler_heun_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW) {
   constexpr Calculus St = Calculus::stratonovich;
-  const Coefficients<M, S> c1 = coefficients_in<St, S>(m, t, x);
+  const double h = st.h;
+  const Coefficients<M, S> c1 = coefficients_in<St, S>(m, st.t, x);
   StateOf<M, S> y;
   for (int i = 0; i < M::dim; ++i) {
     S yi = x(i) + h * c1.drift(i);
     for (int j = 0; j < M::noise_dim; ++j) yi += c1.noise(i, j) * dW[j];
     y(i) = yi;
   }
-  const double te = std::nextafter(t + h, t);
-  const Coefficients<M, S> c2 = coefficients_in<St, S>(m, te, y);
+  const Coefficients<M, S> c2 = coefficients_in<St, S>(m, st.te, y);
   for (int i = 0; i < M::dim; ++i) {
     S xi = x(i) + (0.5 * h) * (c1.drift(i) + c2.drift(i));
     for (int j = 0; j < M::noise_dim; ++j) xi += 0.5 * (c1.noise(i, j) + c2.noise(i, j)) * dW[j];
@@ -279,10 +287,10 @@ inline StateOf<M, S> noise_sum(const NoiseOf<M, S>& B) {
 /// For diagonal noise column j of g_s reads coordinate j of H¹_s only, so
 /// one vector H¹_s carries the stage of every Brownian motion.
 template <class S, StaticSde M>
-inline void srk15_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW, const S* dZ) {
+inline void srk15_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW, const S* dZ) {
   constexpr Calculus Ito = Calculus::ito;
   constexpr int k = M::noise_dim;
-  const double sh = std::sqrt(h), te = std::nextafter(t + h, t);
+  const double t = st.t, h = st.h, sh = st.sh, te = st.te;
   S I0h[k], w1[k], w2[k], w3[k], w4[k];
   for (int j = 0; j < k; ++j) {
     const S W = dW[j];
@@ -342,10 +350,10 @@ inline void srk15_step(const M& m, double t, double h, StateOf<M, S>& x, const S
 /// Additive, scalar and diagonal noise: R± are one vector each
 /// (x + a h ± √h Σ_j b^j) and the U terms vanish exactly.
 template <class S, StaticSde M>
-inline void weak2_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW, const S* V) {
+inline void weak2_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW, const S* V) {
   constexpr Calculus Ito = Calculus::ito;
   constexpr int k = M::noise_dim, d = M::dim;
-  const double sh = std::sqrt(h), te = std::nextafter(t + h, t);
+  const double t = st.t, h = st.h, sh = st.sh, te = st.te;
   const Coefficients<M, S> c = coefficients_in<Ito, S>(m, t, x);
   const StateOf<M, S>& a = c.drift;
   const NoiseOf<M, S>& B = c.noise;
@@ -411,8 +419,8 @@ inline void weak2_step(const M& m, double t, double h, StateOf<M, S>& x, const S
 /// n of the chunk at z[n * stride]): inc[0..k) = ΔW (three-point ΔŴ for
 /// weak2), inc[k..) = ΔZ (srk15) or V (weak2).
 template <class S>
-inline void batch_increments(BatchScheme s, int k, double h, const double* z, int stride, S* inc) {
-  const double sh = std::sqrt(h);
+inline void batch_increments(BatchScheme s, int k, const StepTimes& st, const double* z, int stride, S* inc) {
+  const double h = st.h, sh = st.sh;
   if (s == BatchScheme::weak2) {
     const double a = std::sqrt(3.0 * h);
     for (int j = 0; j < k; ++j) {
@@ -435,15 +443,34 @@ inline void batch_increments(BatchScheme s, int k, double h, const double* z, in
 /// One step of the resolved scheme s on one chunk, increments from
 /// batch_increments.
 template <class S, StaticSde M>
-inline void batch_step(const M& m, BatchScheme s, double t, double h, StateOf<M, S>& x, const S* inc) {
+inline void batch_step(const M& m, BatchScheme s, const StepTimes& st, StateOf<M, S>& x, const S* inc) {
   switch (s) {
-    case BatchScheme::euler_maruyama: euler_maruyama_step<S>(m, t, h, x, inc); return;
-    case BatchScheme::euler_heun: euler_heun_step<S>(m, t, h, x, inc); return;
-    case BatchScheme::srk15: srk15_step<S>(m, t, h, x, inc, inc + M::noise_dim); return;
-    case BatchScheme::weak2: weak2_step<S>(m, t, h, x, inc, inc + M::noise_dim); return;
+    case BatchScheme::euler_maruyama: euler_maruyama_step<S>(m, st, x, inc); return;
+    case BatchScheme::euler_heun: euler_heun_step<S>(m, st, x, inc); return;
+    case BatchScheme::srk15: srk15_step<S>(m, st, x, inc, inc + M::noise_dim); return;
+    case BatchScheme::weak2: weak2_step<S>(m, st, x, inc, inc + M::noise_dim); return;
     case BatchScheme::automatic: break;
   }
   throw std::logic_error("batch_step: unresolved scheme");
+}
+
+/// The kernels with (t, h) instead of StepTimes (one nextafter and one
+/// square root per call).
+template <class S, StaticSde M>
+inline void euler_maruyama_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
+  euler_maruyama_step<S>(m, StepTimes(t, h), x, dW);
+}
+template <class S, StaticSde M>
+inline void euler_heun_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
+  euler_heun_step<S>(m, StepTimes(t, h), x, dW);
+}
+template <class S, StaticSde M>
+inline void srk15_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW, const S* dZ) {
+  srk15_step<S>(m, StepTimes(t, h), x, dW, dZ);
+}
+template <class S, StaticSde M>
+inline void weak2_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW, const S* V) {
+  weak2_step<S>(m, StepTimes(t, h), x, dW, V);
 }
 
 }  // namespace nhdiff::stochastic

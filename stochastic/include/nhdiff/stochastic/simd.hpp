@@ -69,7 +69,15 @@ inline xsimd::batch<T, A> select(const xsimd::batch_bool<T, A>& mask, T a,
 
 /// (sin x, cos x): one call for batches (xsimd::sincos shares the range
 /// reduction), the pair of functions otherwise (GCC fuses them for double).
+///
+/// For batches the call is forced inline together with xsimd's body
+/// (always_inline + flatten: GCC otherwise keeps xsimd::sincos out of line,
+/// and the call, with the state spilled around it, cost a third of a
+/// Euler–Heun step of W1 in bench_engine).
 template <class S>
+#if defined(__GNUC__)
+[[gnu::always_inline, gnu::flatten]]
+#endif
 inline std::pair<S, S> sincos(const S& x) {
   if constexpr (is_batch_v<S>) {
     return xsimd::sincos(x);
