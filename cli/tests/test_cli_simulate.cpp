@@ -115,15 +115,19 @@ TEST(CliSimulate, StartSetsNamedCoordinatesAndEchoes) {
   j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["start"]["x"], 2.0);
   EXPECT_NEAR(j["start"]["theta"].get<double>(), M_PI / 2, 1e-15);
-  // ... on its compiled batch kernels; --engine ensemble takes the
-  // type-erased engine, and the kernels refuse a scheme they do not run.
+  // ... on its compiled batch kernels (euler-maruyama too, on the converted
+  // drift); --engine ensemble takes the type-erased engine, and --engine
+  // batch is refused, with the reason, for a system without kernels.
   EXPECT_EQ(j["engine"], "batch");
   r = run("simulate wheels --paths 10 --steps 4 --t-end 0.1 --engine ensemble --json");
   ASSERT_EQ(r.status, 0);
   EXPECT_EQ(nlohmann::json::parse(r.out)["engine"], "ensemble");
-  r = run("simulate wheels --paths 10 --steps 4 --scheme euler-maruyama --engine batch --json", true);
+  r = run("simulate wheels --paths 10 --steps 4 --scheme euler-maruyama --engine batch --json");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["engine"], "batch");
+  r = run("simulate sphere --paths 10 --steps 4 --engine batch --json", true);
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.out.find("not euler-maruyama"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("has no batch kernels"), std::string::npos) << r.out;
 
   // sphere: x y z are aliases of the parameters x0 y0 z0.
   r = run("simulate sphere --start x=0.6 z=0.8 --paths 10 --steps 4 --t-end 0.1 --json");
