@@ -7,9 +7,12 @@
 // gnuplot ran and failed; 2 for bad input.  Without gnuplot the .dat and .gp
 // files are still written, the ledger and stderr say that the images were not
 // rendered, and that alone does not change the exit status.
+#include <algorithm>
+#include <atomic>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <thread>
 
 #include "commands.hpp"
@@ -26,6 +29,7 @@ struct ReportOptions {
   bool figures_only = false;
   bool no_figures = false;
   int threads = 0;
+  int jobs = 0;  ///< claims run at once; ≤ 0: hardware concurrency
   std::uint64_t seed = 20260101;
 };
 
@@ -79,10 +83,31 @@ int run_report(const ReportOptions& o) {
   if (o.figures_only) return failed ? 1 : 0;
 
   const Registry& reg = Registry::instance();
+  // The claims run two (or --jobs) at a time, as in `nhdiff verify`; the
+  // ledger keeps catalogue order and each claim's numbers do not depend on it.
+  std::vector<const Claim*> claims;
+  for (const auto& c : reg.claims()) claims.push_back(&c);
+  std::vector<Result> results(claims.size());
+  {
+    std::atomic<std::size_t> next{0};
+    std::mutex mu;
+    auto work = [&] {
+      for (std::size_t i; (i = next.fetch_add(1)) < claims.size();) {
+        Result r = reg.run(*claims[i], o.seed, o.quick);
+        std::lock_guard<std::mutex> lk(mu);
+        std::cerr << "report: " << claims[i]->id << " " << to_string(r.verdict) << "\n";
+        results[i] = std::move(r);
+      }
+    };
+    const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+    std::vector<std::thread> pool;
+    for (int w = 1; w < jobs; ++w) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+  }
   std::vector<RunRecord> runs;
-  for (const auto& c : reg.claims()) {
-    std::cerr << "report: " << c.id << "\n";
-    RunRecord r{&c, reg.run(c, o.seed, o.quick)};
+  for (std::size_t i = 0; i < claims.size(); ++i) {
+    RunRecord r{claims[i], std::move(results[i])};
     failed += r.result.verdict == Verdict::failed;
     runs.push_back(std::move(r));
   }
@@ -106,6 +131,7 @@ void add_report_command(CLI::App& app, int& exit_code) {
       "Regenerate the reproduction ledger, errata and figures (papers/) from the registry");
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--quick", o->quick, "Use the CI-sized counts (claims and figures)");
+  sub->add_option("--jobs", o->jobs, "Claims run at once (default: the hardware threads); numbers do not depend on it");
   sub->add_flag("--figures-only", o->figures_only,
                 "Only compute and write the figures (OUT/figures/); leave the ledger alone");
   sub->add_flag("--no-figures", o->no_figures, "Skip the figures");
