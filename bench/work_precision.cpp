@@ -22,6 +22,8 @@
 #include <string>
 
 #include "nhdiff/mechanics/systems/wheels.hpp"
+#include "nhdiff/mechanics/systems/wheels_sde.hpp"
+#include "nhdiff/stochastic/batch_work_precision.hpp"
 #include "nhdiff/stochastic/lie_group_bm.hpp"
 #include "nhdiff/stochastic/sde.hpp"
 #include "nhdiff/stochastic/work_precision.hpp"
@@ -44,6 +46,24 @@ std::string machine_line() {
   la >> load;
   return model + ", 1-minute load average " + load + " at the end";
 }
+
+/// The GBM above as a StaticSde, for the batch kernels' rows.
+struct GbmStatic {
+  static constexpr int dim = 1;
+  static constexpr int noise_dim = 1;
+  static constexpr NoiseClass noise_class = NoiseClass::scalar;
+  static constexpr Calculus calculus = Calculus::ito;
+  template <class S, class T>
+  Eigen::Matrix<S, 1, 1> drift(const T&, const Eigen::Matrix<S, 1, 1>& x) const {
+    return Eigen::Matrix<S, 1, 1>(0.6 * x(0));
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 1, 1> noise(const T&, const Eigen::Matrix<S, 1, 1>& x) const {
+    return Eigen::Matrix<S, 1, 1>(0.3 * x(0));
+  }
+};
+const std::vector<BatchScheme> kBatchSchemes = {BatchScheme::euler_maruyama, BatchScheme::euler_heun,
+                                                BatchScheme::srk15, BatchScheme::weak2};
 
 struct GbmDrift {
   template <class S>
@@ -117,6 +137,8 @@ int main(int argc, char** argv) {
     };
     auto rows = work_precision(p, o);
     all.insert(all.end(), rows.begin(), rows.end());
+    rows = batch_work_precision(GbmStatic{}, p, kBatchSchemes, o);
+    all.insert(all.end(), rows.begin(), rows.end());
   }
   // SO(3)
   {
@@ -154,6 +176,8 @@ int main(int argc, char** argv) {
     ow.schemes = {"euler-maruyama", "euler-heun", "milstein", "srk15"};
     auto rows = work_precision(p, ow);
     all.insert(all.end(), rows.begin(), rows.end());
+    rows = batch_work_precision(mechanics::WheelsSde{wp}, p, kBatchSchemes, o);
+    all.insert(all.end(), rows.begin(), rows.end());
   }
 
   std::ostringstream md;
@@ -162,7 +186,9 @@ int main(int argc, char** argv) {
      << "Weak error = max over the observable's components of |Monte Carlo mean − exact| at T, with its\n"
      << "standard error (" << o.paths << " paths, seed " << o.seed << "); strong error = RMS |X_T − X_T^exact| on "
      << o.strong_paths << " Brownian paths where the exact solution on a path is known. Cost = wall clock of\n"
-     << "the type-erased engine per path on one thread (" << machine_line() << "). A weak error below\n"
+     << "the engine per path on one thread (" << machine_line() << "); rows marked (batch) are the batch\n"
+     << "engine's kernels (`stochastic::batch_work_precision()`, the same problems), the others the type-erased\n"
+     << "engine. The batch srk15 and weak2 are Rößler's SRI and Platen's explicit weak-2 scheme (docs/sde.md). A weak error below\n"
      << "about 2 se is Monte Carlo noise, not discretisation error. `stochastic::work_precision()` builds this\n"
      << "table for a user's own `System`; `cheapest(rows, tol)` picks the cheapest row with error + 2 se ≤ tol.\n\n"
      << work_precision_markdown(all) << "\n## Cheapest scheme per tolerance\n\n| problem | tolerance | scheme | steps | ns / path |\n|---|---:|---|---:|---:|\n";

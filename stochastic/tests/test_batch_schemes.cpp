@@ -21,6 +21,7 @@
 
 #include "nhdiff/stochastic/batch_engine.hpp"
 #include "nhdiff/stochastic/batch_kernel_scheme.hpp"
+#include "nhdiff/stochastic/batch_work_precision.hpp"
 #include "nhdiff/stochastic/convergence.hpp"
 #include "workloads.hpp"
 
@@ -476,4 +477,46 @@ TEST(BatchSchemes, RunnerMeansAgreeWithTheExactExpectation) {
       EXPECT_LT(err, 4 * r.stderr_(0, i)) << to_string(s) << " coordinate " << i;
     }
   }
+}
+
+TEST(BatchSchemes, WorkPrecisionRowsForTheKernels) {
+  // batch_work_precision on the gd process (exact mean by Gauss–Hermite,
+  // exact path): finite rows for every scheme, the strong column of srk15
+  // falling by about 2^1.5 per halving (the order study above, here as the
+  // table users read), and one refused row for srk15 on general noise.
+  const GdDiag<true> m;
+  std::vector<double> gx, gw;
+  gauss_hermite(40, gx, gw);
+  WorkPrecisionProblem p;
+  p.name = "gd";
+  p.x0 = GdDiag<true>::start();
+  p.t_end = 1.0;
+  p.exact_mean = VecX::Zero(2);
+  for (int q = 0; q < 40; ++q) p.exact_mean += gw[q] * m.exact(1.0, VecX::Constant(2, gx[q]));
+  p.exact_path = [&](const BrownianPath& path) { return m.exact(1.0, path.total(0)); };
+  WorkPrecisionOptions o;
+  o.steps = {8, 16, 32};
+  o.paths = 4096;
+  o.strong_paths = 200;
+  const auto rows = batch_work_precision(m, p, {BatchScheme::euler_maruyama, BatchScheme::srk15, BatchScheme::weak2}, o);
+  ASSERT_EQ(rows.size(), 9u);
+  for (const auto& r : rows) {
+    EXPECT_TRUE(r.refused.empty()) << r.scheme;
+    EXPECT_TRUE(std::isfinite(r.weak_error) && std::isfinite(r.weak_se) && r.ns_per_path > 0) << r.scheme;
+    // The row assembly (the orders are tested above): 4 se plus 0.05, a scale
+    // above the schemes' biases here (Euler–Maruyama at h = 1/8: ≈ 0.01)
+    // and far below a wrong mean or a wrong component (|E x| ≈ 0.5).
+    EXPECT_LT(r.weak_error, 4 * r.weak_se + 0.05) << r.scheme << " " << r.steps;
+  }
+  EXPECT_TRUE(std::isnan(rows[6].strong_error));  // weak2: no strong column
+  const double ratio = rows[3].strong_error / rows[5].strong_error;  // srk15 at 8 and 32 steps
+  EXPECT_GT(ratio, 4.0) << "2^(1.5·2) = 8; 4 allows the pre-asymptotic spread of 200 paths";
+  const auto refused = batch_work_precision(workloads::NoisyWheels{}, [] {
+    WorkPrecisionProblem q;
+    q.x0 = workloads::NoisyWheels::start();
+    q.exact_mean = VecX::Zero(5);
+    return q;
+  }(), {BatchScheme::srk15}, o);
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_NE(refused[0].refused.find("srk15 needs additive, scalar or diagonal noise"), std::string::npos);
 }
