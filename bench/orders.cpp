@@ -215,86 +215,9 @@ Row strong_row(const StrongCase& c, const std::string& scheme_name, double decla
 }
 
 // ---------------- weak study (exact expectations of the scheme) ----------------
-// Gauss–Hermite nodes/weights for the standard normal (probabilists'), n nodes.
-void gauss_hermite(int n, std::vector<double>& x, std::vector<double>& w) {
-  // Golub–Welsch on the Jacobi matrix of the probabilists' Hermite polynomials.
-  MatX J = MatX::Zero(n, n);
-  for (int i = 1; i < n; ++i) J(i, i - 1) = J(i - 1, i) = std::sqrt(static_cast<double>(i));
-  Eigen::SelfAdjointEigenSolver<MatX> es(J);
-  x.resize(n);
-  w.resize(n);
-  for (int i = 0; i < n; ++i) {
-    x[i] = es.eigenvalues()(i);
-    w[i] = es.eigenvectors()(0, i) * es.eigenvectors()(0, i);
-  }
-}
-
-// E[M] and E[M⊗M] of one step of a linear system, by quadrature over the
-// Gaussian variables (ξ for ΔW, η for the area) or enumeration (weak2).
-void step_moments(const System& sys, const Scheme& sch, const SchemeOptions& opt, double h,
-                  MatX& EM, MatX& EMM) {
-  const int d = sys.dim, k = sys.noise_dim;
-  EM = MatX::Zero(d, d);
-  EMM = MatX::Zero(d * d, d * d);
-  Workspace ws;
-  auto accumulate = [&](const Increment& inc, double w) {
-    MatX Mx(d, d);
-    for (int c = 0; c < d; ++c) {
-      VecX x = VecX::Unit(d, c);
-      sch.step(sys, opt, 0.0, h, inc, x, ws);
-      Mx.col(c) = x;
-    }
-    EM += w * Mx;
-    EMM += w * Eigen::kroneckerProduct(Mx, Mx).eval();
-  };
-  Increment inc;
-  if (sch.random_kind() == RandomKind::three_point) {
-    inc.resize(k, false, true);
-    const int np = k * (k - 1) / 2;
-    const double a = std::sqrt(3.0 * h);
-    const double vals[3] = {-a, 0.0, a}, probs[3] = {1.0 / 6, 2.0 / 3, 1.0 / 6};
-    int total = 1;
-    for (int j = 0; j < k; ++j) total *= 3;
-    for (int code = 0; code < total; ++code)
-      for (int sgn = 0; sgn < (1 << np); ++sgn) {
-        double w = 1.0;
-        int cc = code;
-        for (int j = 0; j < k; ++j) {
-          inc.dW(j) = vals[cc % 3];
-          w *= probs[cc % 3];
-          cc /= 3;
-        }
-        for (int p = 0; p < np; ++p) {
-          inc.V(p) = (sgn >> p) & 1 ? h : -h;
-          w *= 0.5;
-        }
-        accumulate(inc, w);
-      }
-    return;
-  }
-  const bool area = sch.random_kind() == RandomKind::gaussian_area;
-  const int nv = area ? 2 * k : k;
-  std::vector<double> gx, gw;
-  gauss_hermite(6, gx, gw);  // exact for polynomials of degree ≤ 11
-  inc.resize(k, area, false);
-  int total = 1;
-  for (int v = 0; v < nv; ++v) total *= 6;
-  const double sh = std::sqrt(h);
-  for (int code = 0; code < total; ++code) {
-    double w = 1.0;
-    int cc = code;
-    std::vector<double> z(nv);
-    for (int v = 0; v < nv; ++v) {
-      z[v] = gx[cc % 6];
-      w *= gw[cc % 6];
-      cc /= 6;
-    }
-    for (int j = 0; j < k; ++j) inc.dW(j) = sh * z[j];
-    if (area)
-      for (int j = 0; j < k; ++j) inc.dZ(j) = 0.5 * h * sh * (z[j] + z[k + j] / std::sqrt(3.0));
-    accumulate(inc, w);
-  }
-}
+// E[M] and E[M⊗M] of one step of a linear system: linear_step_moments
+// (stochastic/convergence.hpp), 6 Gauss–Hermite nodes (exact for
+// polynomials of degree ≤ 11) or enumeration (weak2).
 
 Row weak_linear_row(const std::string& problem, const std::string& noise, const MatX& A,
                     const std::vector<MatX>& B, NoiseClass nc, const VecX& x0, double T,
@@ -318,7 +241,7 @@ Row weak_linear_row(const std::string& problem, const std::string& noise, const 
     const int n = base_steps << l;
     const double h = T / n;
     MatX EM, EMM;
-    step_moments(sys, *sch, opt, h, EM, EMM);
+    linear_step_moments(sys, *sch, opt, h, 6, EM, EMM);
     VecX e1 = EM.pow(static_cast<double>(n)) * x0 - m1;
     VecX e2 = EMM.pow(static_cast<double>(n)) * xx - m2;
     lg[l] = std::log2(std::max(e1.cwiseAbs().maxCoeff(), e2.cwiseAbs().maxCoeff()));

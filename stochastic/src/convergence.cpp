@@ -1,5 +1,7 @@
 #include "nhdiff/stochastic/convergence.hpp"
 
+#include <unsupported/Eigen/KroneckerProduct>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -135,6 +137,88 @@ bool order_consistent(const OrderEstimate& e, double declared, const OrderRule& 
   }
   if (why) *why = os.str();
   return ok;
+}
+
+
+void gauss_hermite(int n, std::vector<double>& x, std::vector<double>& w) {
+  if (n < 1) throw InputError("gauss_hermite: the number of nodes must be ≥ 1");
+  // Golub–Welsch on the Jacobi matrix of the probabilists' Hermite polynomials.
+  MatX J = MatX::Zero(n, n);
+  for (int i = 1; i < n; ++i) J(i, i - 1) = J(i - 1, i) = std::sqrt(static_cast<double>(i));
+  Eigen::SelfAdjointEigenSolver<MatX> es(J);
+  x.resize(n);
+  w.resize(n);
+  for (int i = 0; i < n; ++i) {
+    x[i] = es.eigenvalues()(i);
+    w[i] = es.eigenvectors()(0, i) * es.eigenvectors()(0, i);
+  }
+}
+
+void linear_step_moments(const System& sys, const Scheme& sch, const SchemeOptions& opt, double h, int nodes,
+                         MatX& EM, MatX& EMM) {
+  if (!(h > 0)) throw InputError("linear_step_moments: the step h must be positive");
+  const int d = sys.dim, k = sys.noise_dim;
+  EM = MatX::Zero(d, d);
+  EMM = MatX::Zero(d * d, d * d);
+  Workspace ws;
+  auto accumulate = [&](const Increment& inc, double w) {
+    MatX Mx(d, d);
+    for (int c = 0; c < d; ++c) {
+      VecX x = VecX::Unit(d, c);
+      sch.step(sys, opt, 0.0, h, inc, x, ws);
+      Mx.col(c) = x;
+    }
+    EM += w * Mx;
+    EMM += w * Eigen::kroneckerProduct(Mx, Mx).eval();
+  };
+  Increment inc;
+  if (sch.random_kind() == RandomKind::three_point) {
+    inc.resize(k, false, true);
+    const int np = k * (k - 1) / 2;
+    const double a = std::sqrt(3.0 * h);
+    const double vals[3] = {-a, 0.0, a}, probs[3] = {1.0 / 6, 2.0 / 3, 1.0 / 6};
+    int total = 1;
+    for (int j = 0; j < k; ++j) total *= 3;
+    for (int code = 0; code < total; ++code)
+      for (int sgn = 0; sgn < (1 << np); ++sgn) {
+        double w = 1.0;
+        int cc = code;
+        for (int j = 0; j < k; ++j) {
+          inc.dW(j) = vals[cc % 3];
+          w *= probs[cc % 3];
+          cc /= 3;
+        }
+        for (int p = 0; p < np; ++p) {
+          inc.V(p) = (sgn >> p) & 1 ? h : -h;
+          w *= 0.5;
+        }
+        accumulate(inc, w);
+      }
+    return;
+  }
+  if (nodes < 1) throw InputError("linear_step_moments: nodes must be ≥ 1");
+  const bool area = sch.random_kind() == RandomKind::gaussian_area;
+  const int nv = area ? 2 * k : k;
+  std::vector<double> gx, gw;
+  gauss_hermite(nodes, gx, gw);
+  inc.resize(k, area, false);
+  int total = 1;
+  for (int v = 0; v < nv; ++v) total *= nodes;
+  const double sh = std::sqrt(h);
+  std::vector<double> z(nv);
+  for (int code = 0; code < total; ++code) {
+    double w = 1.0;
+    int cc = code;
+    for (int v = 0; v < nv; ++v) {
+      z[v] = gx[cc % nodes];
+      w *= gw[cc % nodes];
+      cc /= nodes;
+    }
+    for (int j = 0; j < k; ++j) inc.dW(j) = sh * z[j];
+    if (area)
+      for (int j = 0; j < k; ++j) inc.dZ(j) = 0.5 * h * sh * (z[j] + z[k + j] / std::sqrt(3.0));
+    accumulate(inc, w);
+  }
 }
 
 }  // namespace nhdiff::stochastic

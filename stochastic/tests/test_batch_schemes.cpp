@@ -172,89 +172,6 @@ LinAdditiveStrat additive_linear() {
   return m;
 }
 
-/// Gauss–Hermite nodes and weights for E f(ξ), ξ ~ N(0, 1) (Golub–Welsch).
-void gauss_hermite(int n, std::vector<double>& x, std::vector<double>& w) {
-  MatX J = MatX::Zero(n, n);
-  for (int i = 1; i < n; ++i) J(i, i - 1) = J(i - 1, i) = std::sqrt(static_cast<double>(i));
-  Eigen::SelfAdjointEigenSolver<MatX> es(J);
-  x.resize(n);
-  w.resize(n);
-  for (int i = 0; i < n; ++i) {
-    x[i] = es.eigenvalues()(i);
-    w[i] = es.eigenvectors()(0, i) * es.eigenvectors()(0, i);
-  }
-}
-
-/// E[M] and E[M ⊗ M] of the one-step map x ↦ M x of a scheme on a linear
-/// system: enumeration of the three-/two-point variables (weak2), or
-/// Gauss–Hermite quadrature over the Gaussian variables (exact: on a linear
-/// system the kernels' map is a polynomial of degree ≤ 3 in them, so
-/// M ⊗ M has degree ≤ 6, and 7 nodes integrate degree 13).
-void step_moments(const System& sys, const Scheme& sch, double h, MatX& EM, MatX& EMM) {
-  const int d = sys.dim, k = sys.noise_dim;
-  EM = MatX::Zero(d, d);
-  EMM = MatX::Zero(d * d, d * d);
-  Workspace ws;
-  const SchemeOptions opt;
-  auto accumulate = [&](const Increment& inc, double w) {
-    MatX Mx(d, d);
-    for (int c = 0; c < d; ++c) {
-      VecX x = VecX::Unit(d, c);
-      sch.step(sys, opt, 0.0, h, inc, x, ws);
-      Mx.col(c) = x;
-    }
-    EM += w * Mx;
-    EMM += w * Eigen::kroneckerProduct(Mx, Mx).eval();
-  };
-  Increment inc;
-  if (sch.random_kind() == RandomKind::three_point) {
-    inc.resize(k, false, true);
-    const int np = k * (k - 1) / 2;
-    const double a = std::sqrt(3.0 * h);
-    const double vals[3] = {-a, 0.0, a}, probs[3] = {1.0 / 6, 2.0 / 3, 1.0 / 6};
-    int total = 1;
-    for (int j = 0; j < k; ++j) total *= 3;
-    for (int code = 0; code < total; ++code)
-      for (int sgn = 0; sgn < (1 << np); ++sgn) {
-        double w = 1.0;
-        int cc = code;
-        for (int j = 0; j < k; ++j) {
-          inc.dW(j) = vals[cc % 3];
-          w *= probs[cc % 3];
-          cc /= 3;
-        }
-        for (int p = 0; p < np; ++p) {
-          inc.V(p) = (sgn >> p) & 1 ? h : -h;
-          w *= 0.5;
-        }
-        accumulate(inc, w);
-      }
-    return;
-  }
-  const bool area = sch.random_kind() == RandomKind::gaussian_area;
-  const int nv = area ? 2 * k : k, nq = 7;
-  std::vector<double> gx, gw;
-  gauss_hermite(nq, gx, gw);
-  inc.resize(k, area, false);
-  int total = 1;
-  for (int v = 0; v < nv; ++v) total *= nq;
-  const double sh = std::sqrt(h);
-  std::vector<double> z(nv);
-  for (int code = 0; code < total; ++code) {
-    double w = 1.0;
-    int cc = code;
-    for (int v = 0; v < nv; ++v) {
-      z[v] = gx[cc % nq];
-      w *= gw[cc % nq];
-      cc /= nq;
-    }
-    for (int j = 0; j < k; ++j) inc.dW(j) = sh * z[j];
-    if (area)
-      for (int j = 0; j < k; ++j) inc.dZ(j) = 0.5 * h * sh * (z[j] + z[k + j] / std::sqrt(3.0));
-    accumulate(inc, w);
-  }
-}
-
 /// Weak order of `scheme` on a linear system from T/8 to T/64: the errors
 /// of E x_T and E x_T ⊗ x_T against the exact moments (max norm).
 template <class L>
@@ -272,7 +189,10 @@ double weak_order(const L& m, BatchScheme scheme, const VecX& x0, double T, std:
   std::vector<double> lg;
   for (int n = n_lo; n <= n_hi; n *= 2) {
     MatX EM, EMM;
-    step_moments(sys, *sch, T / n, EM, EMM);
+    // 7 Gauss–Hermite nodes: on a linear system the kernels' map is a
+    // polynomial of degree ≤ 3 in the Gaussian variables, so M ⊗ M has
+    // degree ≤ 6 and 7 nodes (exact to degree 13) integrate it exactly.
+    linear_step_moments(sys, *sch, SchemeOptions{}, T / n, 7, EM, EMM);
     const VecX e1 = EM.pow(static_cast<double>(n)) * x0 - m1;
     const VecX e2 = EMM.pow(static_cast<double>(n)) * xx - m2;
     const double e = std::max(e1.cwiseAbs().maxCoeff(), e2.cwiseAbs().maxCoeff());

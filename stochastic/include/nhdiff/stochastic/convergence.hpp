@@ -67,6 +67,21 @@ OrderEstimate strong_order(const System& sys, const Scheme& scheme, const VecX& 
                            const Scheme& reference, int extra_levels,
                            const StrongOrderOptions& opt = {});
 
+/// Gauss–Hermite nodes and weights for E f(ξ), ξ ~ N(0, 1) (probabilists'
+/// Hermite polynomials, Golub–Welsch): exact for polynomials of degree
+/// ≤ 2n − 1.
+void gauss_hermite(int n, std::vector<double>& x, std::vector<double>& w);
+
+/// E[M] and E[M ⊗ M] of the one-step map x ↦ M x of `scheme` on a linear
+/// system (dx = A x dt + Σ_j B_j x dW_j: the map of every scheme here is
+/// linear in x), by exact enumeration of the three-point ΔŴ and two-point V
+/// (RandomKind::three_point) or by Gauss–Hermite quadrature with `nodes`
+/// nodes per Gaussian variable (ΔW, and the area variable of gaussian_area
+/// schemes).  With them E x_n = (E M)^n x0 and E x_n ⊗ x_n = (E M⊗M)^n x0⊗x0
+/// exactly: the weak-order studies need no Monte Carlo.
+void linear_step_moments(const System& sys, const Scheme& scheme, const SchemeOptions& opt, double h, int nodes,
+                         MatX& EM, MatX& EMM);
+
 /// Minus the least-squares slope of log2 errors against level 0, 1, ...:
 /// the measured order when each level halves the step.
 double order_from_log2_errors(const std::vector<double>& log2_errors);
