@@ -146,7 +146,12 @@ class PathBlock {
 
  private:
   int size_;
-  std::vector<double> x_, alive_, z_;
+  // 64-byte aligned (a cache line; every coordinate array starts on one,
+  // since size is a multiple of 16 doubles): with malloc's 16-byte
+  // alignment half of the heap states put each SIMD load across a cache
+  // line, and W1 ran 20 % slower from one process to the next.
+  using Aligned = std::vector<double, xsimd::aligned_allocator<double, 64>>;
+  Aligned x_, alive_, z_;
 };
 
 namespace detail {
