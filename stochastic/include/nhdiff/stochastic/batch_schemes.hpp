@@ -129,6 +129,7 @@ namespace detail {
 template <class S, StaticSde M>
 inline void diagonal_noise_and_drift(const M& m, double t, const StateOf<M, S>& x, NoiseOf<M, S>& B,
                                      StateOf<M, S>& c) {
+  static_assert(M::noise_dim == M::dim, "a model declaring diagonal noise must have noise_dim == dim");
   using D = ad::Dual<S>;
   StateOf<M, D> xd;
   for (int i = 0; i < M::dim; ++i) xd(i) = D(x(i), S(1.0));
