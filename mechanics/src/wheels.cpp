@@ -10,7 +10,6 @@
 
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
-#include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/wheels_plan.hpp"
 #include "nhdiff/stochastic/frame_bm.hpp"
 
@@ -20,41 +19,6 @@ double wheels_t1() { return std::sqrt(M_PI / 2); }
 double wheels_T() { return 1.5 * M_PI + wheels_t1(); }
 
 namespace {
-template <class S>
-S lambda_of(const S& t) {
-  const double t1 = wheels_t1(), T = wheels_T();
-  if (t < t1) return S(2.0) * t;
-  if (t <= T) return S(2.0) * (t - T) / (t1 - T);
-  return S(0.0);
-}
-
-struct WheelsDrift {
-  WheelsParams w;
-  RobotParams rp;
-  template <class S>
-  Vec<S> operator()(const S& t, const Vec<S>& q) const {
-    const S lam = lambda_of(t);
-    return -lam * ((w.rho + w.c) / w.R * robot_xi1(rp, q) + (w.rho - w.c) / w.R * robot_xi2(rp, q));
-  }
-};
-struct WheelsNoise {
-  WheelsParams w;
-  RobotParams rp;
-  template <class S>
-  Mat<S> operator()(const S&, const Vec<S>& q) const {
-    Mat<S> B(5, 2);
-    B.col(0) = std::sqrt(w.D1) * robot_xi1(rp, q);
-    B.col(1) = std::sqrt(w.D2) * robot_xi2(rp, q);
-    return B;
-  }
-};
-
-RobotParams robot_of(const WheelsParams& p) {
-  RobotParams rp;
-  rp.R = p.R;
-  rp.c = p.c;
-  return rp;
-}
 
 double param(const ParamMap& m, const char* k) {
   auto it = m.find(k);
@@ -70,7 +34,7 @@ void positive(double v, const char* k) {
 }
 }  // namespace
 
-double wheels_lambda(double t) { return lambda_of(t); }
+double wheels_lambda(double t) { return WheelsSde::lambda(t); }
 
 double wheels_theta_mean(double t) {
   const double t1 = wheels_t1(), T = wheels_T();
@@ -127,14 +91,9 @@ WheelsMean wheels_mean(const WheelsParams& p, double t) {
   return {p.rho + sum.real(), sum.imag()};
 }
 
-stochastic::System wheels_system(const WheelsParams& p) {
-  using namespace stochastic;
-  const RobotParams rp = robot_of(p);
-  auto sde = make_sde(5, 2, NoiseClass::general, Calculus::stratonovich, WheelsDrift{p, rp},
-                      WheelsNoise{p, rp});
-  sde.breakpoints = {wheels_t1(), wheels_T()};
-  return erase(sde, "wheels");
-}
+// The one model of the noisy wheels (systems/wheels_sde.hpp), erased for the
+// Scheme-based tools; the batch engine runs the same type.
+stochastic::System wheels_system(const WheelsParams& p) { return stochastic::to_system(WheelsSde{p}, "wheels"); }
 
 SimulationSpec wheels_simulation(const ParamMap& params, const ParamMap& start) {
   WheelsParams p;

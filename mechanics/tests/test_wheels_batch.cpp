@@ -1,5 +1,5 @@
-// The wheels' batch kernels (systems/wheels_sde.hpp) against the type-erased
-// wheels_system, and `simulate wheels` on both engines.
+// The one wheels model (systems/wheels_sde.hpp) against the robot's
+// constraint fields, and `simulate wheels` on both engines.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -8,6 +8,7 @@
 
 #include "nhdiff/mechanics/simulate.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/wheels.hpp"
 #include "nhdiff/mechanics/systems/wheels_sde.hpp"
 
@@ -15,39 +16,53 @@ using namespace nhdiff;
 using namespace nhdiff::mechanics;
 using namespace nhdiff::stochastic;
 
-// Drift and noise equal wheels_system's (the robot's ξ1, ξ2 through the
-// robot model) at random states and at times on every piece of λ, for
+// The one wheels model (WheelsSde) against the equation of Section 5.2 built
+// here from the robot's constraint fields ξ1, ξ2 (robot_xi1/2 of the robot
+// model, an independent route): drift −λ(t)((ρ+c)/R ξ1 + (ρ−c)/R ξ2), noise
+// √D_k ξ_k, at random states and at times on every piece of λ, for
 // non-default parameters (a mistake in ρ ± c, R/(2c) or √D would show).
-TEST(WheelsBatch, CoefficientsEqualTheTypeErasedSystem) {
+// wheels_system, the erased view of the same type, agrees bitwise.
+TEST(WheelsBatch, ModelIsTheRobotConstraintFieldsEquation) {
   WheelsParams p;
   p.rho = 1.7;
   p.D1 = 0.6;
   p.D2 = 1.9;
   p.R = 0.45;
   p.c = 0.23;
+  RobotParams rp;
+  rp.R = p.R;
+  rp.c = p.c;
   const System sys = wheels_system(p);
   const WheelsSde m{p};
   std::mt19937_64 g(7);
   std::uniform_real_distribution<double> U(-3.0, 3.0);
   const double t1 = wheels_t1(), T = wheels_T();
   for (double t : {0.0, 0.3 * t1, t1, 0.5 * (t1 + T), T, T + 1.0}) {
+    const double lam = t < t1 ? 2 * t : t <= T ? 2 * (t - T) / (t1 - T) : 0.0;
     for (int k = 0; k < 20; ++k) {
       Eigen::Matrix<double, 5, 1> x;
       for (int i = 0; i < 5; ++i) x(i) = U(g);
-      VecX a, xs = x;
-      MatX B;
-      sys.drift(t, xs, a);
-      sys.noise(t, xs, B);
+      const VecX xs = x;
+      const VecX xi1 = robot_xi1(rp, xs), xi2 = robot_xi2(rp, xs);
+      const VecX a = -lam * ((p.rho + p.c) / p.R * xi1 + (p.rho - p.c) / p.R * xi2);
       const auto c = m.coefficients(t, x);
       for (int i = 0; i < 5; ++i) {
         EXPECT_NEAR(c.drift(i), a(i), 1e-13 * (1 + std::abs(a(i)))) << "t " << t << " row " << i;
-        for (int j = 0; j < 2; ++j) EXPECT_NEAR(c.noise(i, j), B(i, j), 1e-14) << "t " << t;
+        EXPECT_NEAR(c.noise(i, 0), std::sqrt(p.D1) * xi1(i), 1e-14) << "t " << t;
+        EXPECT_NEAR(c.noise(i, 1), std::sqrt(p.D2) * xi2(i), 1e-14) << "t " << t;
       }
       EXPECT_EQ(m.drift(t, x), c.drift);
       EXPECT_EQ(m.noise(t, x), c.noise);
+      VecX ae;
+      MatX Be;
+      sys.drift(t, xs, ae);
+      sys.noise(t, xs, Be);
+      EXPECT_EQ(ae, VecX(m.drift(t, x)));
+      EXPECT_EQ(Be, MatX(m.noise(t, x)));
     }
   }
   EXPECT_EQ(m.breakpoints(), sys.breakpoints);
+  EXPECT_EQ(sys.name, "wheels");
 }
 
 // simulate wheels runs on the batch kernels by default; the type-erased

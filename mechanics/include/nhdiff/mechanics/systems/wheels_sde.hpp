@@ -1,16 +1,17 @@
 #pragma once
-// The noisy wheels of Section 5.2 (systems/wheels.hpp) as a StaticSde
-// (stochastic/static_sde.hpp): the description the batch engine compiles
-// into vector kernels, so that `nhdiff simulate wheels` runs on them.
+// The noisy wheels of Section 5.2 (systems/wheels.hpp) as a model
+// (stochastic/model.hpp): the one description of the equation.  The batch
+// engine compiles it into vector kernels (`nhdiff simulate wheels`), and
+// wheels_system is its erased view (to_system) for the Scheme-based tools.
 //
-// It is the equation of wheels_system written out: with ξ1, ξ2 the
-// constraint fields of the robot (e:xi_i; they depend on R and c only),
+// With ξ1, ξ2 the constraint fields of the robot (e:xi_i; they depend on R
+// and c only),
 //   ξ1 = (1, 0, −(R/2) cos θ, −(R/2) sin θ, −R/(2c)),
 //   ξ2 = (0, 1, −(R/2) cos θ, −(R/2) sin θ,  R/(2c)),
 //   δq = −λ(t)((ρ+c)/R ξ1 + (ρ−c)/R ξ2) δt + √D1 ξ1 δW¹ + √D2 ξ2 δW²,
 // λ(t) = 2t on [0, t1), 2(t − T)/(t1 − T) on [t1, T], 0 after T.
-// mechanics/tests/test_wheels_batch.cpp checks drift and noise against
-// wheels_system (robot_xi1/2 through the robot model) at random states and
+// mechanics/tests/test_wheels_batch.cpp checks drift and noise against this
+// equation built from robot_xi1/2 of the robot model at random states and
 // times on every piece of λ.
 #include <cmath>
 #include <vector>
