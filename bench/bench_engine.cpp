@@ -327,7 +327,8 @@ Timing time_impl(Impl i, Workload w, int threads) {
 constexpr int kTrig5Steps = 1000;
 const BatchScheme kTrig5Schemes[] = {BatchScheme::euler_heun, BatchScheme::euler_maruyama, BatchScheme::srk15,
                                      BatchScheme::weak2};
-Timing time_trig5(BatchScheme s, std::int64_t paths = 4096) {
+template <class M = workloads::Trig5>
+Timing time_trig5(BatchScheme s, std::int64_t paths = 4096, const M& model = {}) {
   BatchOptions o;
   o.paths = paths;
   o.steps = kTrig5Steps;
@@ -337,7 +338,7 @@ Timing time_trig5(BatchScheme s, std::int64_t paths = 4096) {
   o.scheme = s;
   const auto t0 = std::chrono::steady_clock::now();
   const std::clock_t c0 = std::clock();
-  sink += run_batch_ensemble(workloads::Trig5{}, workloads::Trig5::start(), o).mean(0, 0);
+  sink += run_batch_ensemble(model, M::start(), o).mean(0, 0);
   const double c = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
   const double w = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const double n = static_cast<double>(paths) * kTrig5Steps;
@@ -378,6 +379,57 @@ std::string trig5_table() {
   }
   return md.str();
 }
+
+// ---- model dimensions and lanes (model.hpp) ---------------------------------
+// trig5 declared three ways (workloads::Trig5Of): static dimensions on SIMD
+// lanes (the engine's normal case), runtime dimensions (Eigen::Dynamic:
+// heap-sized intermediates) on lanes, and static dimensions one path at a
+// time (simd_lanes = false, the route of a model whose functors cannot take
+// a batch).  Euler–Heun, 1 thread, best of 3.
+std::string model_dims_table() {
+  using Static = workloads::Trig5Of<5, true>;
+  using Runtime = workloads::Trig5Of<Eigen::Dynamic, true>;
+  using Scalar = workloads::Trig5Of<5, false>;
+  Timing st, rt, sc;
+  for (int rep = 0; rep < 3; ++rep) {
+    st.keep_best(time_trig5(BatchScheme::euler_heun, 4096, Static{}));
+    rt.keep_best(time_trig5(BatchScheme::euler_heun, 512, Runtime{}));
+    sc.keep_best(time_trig5(BatchScheme::euler_heun, 1024, Scalar{}));
+  }
+  std::ostringstream md;
+  md << "## Model dimensions and lanes (trig5, euler-heun, 1 thread)\n\n"
+        "One equation (bench/workloads.hpp, Trig5Of) declared with static dimensions on SIMD lanes, with "
+        "runtime dimensions (Eigen::Dynamic, model.hpp) on lanes, and with static dimensions one path at a "
+        "time (`simd_lanes = false`); paths 4096, 512 and 1024, "
+     << kTrig5Steps
+     << " steps, best of 3. The runtime-dimension row pays for heap-sized states and noise matrices at "
+        "every stage; the same numbers come out bitwise (stochastic/tests/test_model.cpp).\n\n"
+        "| declaration | CPU ns / path-step | × static on lanes |\n|---|---:|---:|\n";
+  char buf[200];
+  std::snprintf(buf, sizeof buf, "| static dimensions, %d lanes | %.1f | 1.00 |\n", simd::kWidth, st.cpu);
+  md << buf;
+  std::snprintf(buf, sizeof buf, "| runtime dimensions (runtime-dims), %d lanes | %.1f | %.2f |\n", simd::kWidth,
+                rt.cpu, rt.cpu / st.cpu);
+  md << buf;
+  std::snprintf(buf, sizeof buf, "| static dimensions, one path at a time | %.1f | %.2f |\n", sc.cpu,
+                sc.cpu / st.cpu);
+  md << buf;
+  return md.str();
+}
+void BM_ModelDims(benchmark::State& state) {
+  Timing best;
+  for (auto _ : state) {
+    switch (state.range(0)) {
+      case 0: best.keep_best(time_trig5(BatchScheme::euler_heun, 4096, workloads::Trig5Of<5, true>{})); break;
+      case 1: best.keep_best(time_trig5(BatchScheme::euler_heun, 512, workloads::Trig5Of<Eigen::Dynamic, true>{})); break;
+      default: best.keep_best(time_trig5(BatchScheme::euler_heun, 1024, workloads::Trig5Of<5, false>{})); break;
+    }
+  }
+  state.counters["ns_per_path_step"] = best.wall;
+  const char* names[] = {"static dims, lanes", "runtime dims, lanes", "static dims, one path at a time"};
+  state.SetLabel(std::string("trig5 euler-heun ") + names[state.range(0)]);
+}
+BENCHMARK(BM_ModelDims)->DenseRange(0, 2)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 std::map<std::string, Timing> g_results;  // "impl|workload|threads" → ns
 std::string key(Impl i, Workload w, int th) {
@@ -507,6 +559,7 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
   }
   md << "\n";
   md << trig5_table() << "\n";
+  md << model_dims_table() << "\n";
   md << "## Cross-check: means of (x_T, y_T) from the batch engine\n\n"
         "| workload | paths | mean x_T | stderr | mean y_T | stderr |\n|---|---:|---:|---:|---:|---:|\n";
   for (Workload w : {Workload::w1, Workload::w2}) {

@@ -185,28 +185,36 @@ struct Gbm {
 /// trig5, the diagonal-noise benchmark of bench_schemes (Stratonovich):
 ///   dx_i = (sin x_{i+1 mod 5} − 0.1 x_i) dt + (0.3 + 0.2 cos x_i) ∘ dW_i,
 /// x0 = (0.3, …, 0.3).  Every scheme runs it (srk15 included).
-struct Trig5 {
-  static constexpr int dim = 5;
-  static constexpr int noise_dim = 5;
+template <int D = 5, bool Lanes = true>
+struct Trig5Of {
+  // The same equation with static (D = 5) or runtime (D = Eigen::Dynamic)
+  // dimensions, on SIMD lanes or (Lanes = false) one path at a time: the
+  // rows of bench_engine's model-dimensions table.
+  static constexpr bool simd_lanes = Lanes;
+  static constexpr int dim = D;
+  static constexpr int noise_dim = D;
   static constexpr NoiseClass noise_class = NoiseClass::diagonal;
   static constexpr Calculus calculus = Calculus::stratonovich;
-  static Eigen::Matrix<double, 5, 1> start() { return Eigen::Matrix<double, 5, 1>::Constant(0.3); }
+  int runtime_dim() const { return 5; }
+  int runtime_noise_dim() const { return 5; }
+  static Eigen::Matrix<double, D, 1> start() { return Eigen::Matrix<double, D, 1>::Constant(5, 0.3); }
   template <class S, class T>
-  Eigen::Matrix<S, 5, 1> drift(const T&, const Eigen::Matrix<S, 5, 1>& x) const {
+  Eigen::Matrix<S, D, 1> drift(const T&, const Eigen::Matrix<S, D, 1>& x) const {
     using std::sin;
-    Eigen::Matrix<S, 5, 1> v;
+    Eigen::Matrix<S, D, 1> v = stochastic::new_state<S>(*this);
     for (int i = 0; i < 5; ++i) v(i) = sin(x((i + 1) % 5)) - 0.1 * x(i);
     return v;
   }
   template <class S, class T>
-  Eigen::Matrix<S, 5, 5> noise(const T&, const Eigen::Matrix<S, 5, 1>& x) const {
+  Eigen::Matrix<S, D, D> noise(const T&, const Eigen::Matrix<S, D, 1>& x) const {
     using std::cos;
-    Eigen::Matrix<S, 5, 5> B;
+    Eigen::Matrix<S, D, D> B = stochastic::new_noise<S>(*this);
     for (int i = 0; i < 5; ++i)
       for (int j = 0; j < 5; ++j) B(i, j) = S(0.0);
     for (int i = 0; i < 5; ++i) B(i, i) = 0.3 + 0.2 * cos(x(i));
     return B;
   }
 };
+using Trig5 = Trig5Of<>;
 
 }  // namespace nhdiff::workloads

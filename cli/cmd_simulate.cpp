@@ -159,6 +159,9 @@ int run_simulate(const SimArgs& a) {
   j["exploded"] = std::vector<double>(r.p_stopped.data(), r.p_stopped.data() + r.p_stopped.size());
   j["exploded_stderr"] = std::vector<double>(r.p_stopped_stderr.data(),
                                              r.p_stopped_stderr.data() + r.p_stopped_stderr.size());
+  // Of "exploded", the fraction stopped because the state or observable turned non-finite (the rest left the
+  // system's domain).
+  j["exploded_nonfinite"] = std::vector<double>(r.p_nonfinite.data(), r.p_nonfinite.data() + r.p_nonfinite.size());
   j["survivors"] = r.survivors;
   j["angles"] = "means of angle coordinates are of unwrapped values";
 

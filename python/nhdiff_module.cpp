@@ -344,7 +344,7 @@ struct PyResult {
   double t_end = 0, dt = 0;
   unsigned long long seed = 0;
   int threads = 1;
-  py::array_t<double> times, grid, mean, stderr_, cov, exploded, exploded_stderr;
+  py::array_t<double> times, grid, mean, stderr_, cov, exploded, exploded_stderr, exploded_nonfinite;
   py::array_t<long long> survivors;
   std::vector<std::string> coords;
   py::array_t<double> kept;  ///< (sample_paths, times, coords)
@@ -477,6 +477,7 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
       for (int b = 0; b < d; ++b) c(i, a, b) = r.cov[i](a, b);
   out.exploded = vec_array(r.p_stopped);
   out.exploded_stderr = vec_array(r.p_stopped_stderr);
+  out.exploded_nonfinite = vec_array(r.p_nonfinite);
   out.survivors = py::array_t<long long>(static_cast<py::ssize_t>(r.survivors.size()));
   for (std::size_t i = 0; i < r.survivors.size(); ++i)
     out.survivors.mutable_data()[i] = r.survivors[i];
@@ -751,6 +752,8 @@ PYBIND11_MODULE(nhdiff, m) {
       .def_readonly("cov", &PyResult::cov, "covariance matrices, shape (times, coords, coords)")
       .def_readonly("exploded", &PyResult::exploded, "fraction of paths stopped by each time")
       .def_readonly("exploded_stderr", &PyResult::exploded_stderr)
+      .def_readonly("exploded_nonfinite", &PyResult::exploded_nonfinite,
+                    "of exploded, the fraction stopped because the state turned non-finite (the rest left the domain)")
       .def_readonly("survivors", &PyResult::survivors)
       .def(
           "paths_sample",

@@ -81,6 +81,7 @@ void merge_into(BlockStats& L, const BlockStats& R) {
   for (std::size_t i = 0; i < L.at.size(); ++i) {
     L.at[i].merge(R.at[i]);
     L.stopped[i] += R.stopped[i];
+    L.nonfinite[i] += R.nonfinite[i];
   }
   L.max_defect = std::max(L.max_defect, R.max_defect);
 }
@@ -164,12 +165,13 @@ class MergeTree {
 
 // ---- checkpoint files -------------------------------------------------------
 // Text, exact: every double as a C99 hex float.  Layout:
-//   nhdiff-ensemble-checkpoint 1
+//   nhdiff-ensemble-checkpoint 2
 //   key <bytes>            (then the key, then a newline)
 //   blocks <n> times <T> dim <d>
 //   nodes <K>
 //   node <lo> <hi> <max_defect>      (K times, each followed by, per time:)
-//     <stopped> <count> <mean: d numbers> <co-moment: d*d numbers, column-major>
+//     <stopped> <non-finite> <count> <mean: d numbers> <co-moment: d*d numbers, column-major>
+// (Format 1 had no non-finite count; its files are refused by name.)
 constexpr const char* kCheckpointMagic = "nhdiff-ensemble-checkpoint";
 
 std::string hex(double x) {
@@ -190,14 +192,14 @@ double read_double(std::istream& in, const std::string& file) {
 
 void serialize_nodes(std::ostream& out, const std::string& key, std::int64_t nblocks, std::size_t ntimes,
                      int dim, const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
-  out << kCheckpointMagic << " 1\nkey " << key.size() << "\n" << key << "\n"
+  out << kCheckpointMagic << " 2\nkey " << key.size() << "\n" << key << "\n"
       << "blocks " << nblocks << " times " << ntimes << " dim " << dim << "\n"
       << "nodes " << nodes.size() << "\n";
   for (const auto& [r, st] : nodes) {
     out << "node " << r.first << " " << r.second << " " << hex(st.max_defect) << "\n";
     for (std::size_t i = 0; i < ntimes; ++i) {
       const RunningStats& rs = st.at[i];
-      out << st.stopped[i] << " " << rs.count();
+      out << st.stopped[i] << " " << st.nonfinite[i] << " " << rs.count();
       for (int j = 0; j < dim; ++j) out << " " << hex(rs.count() > 0 ? rs.mean()(j) : 0.0);
       for (int j = 0; j < dim * dim; ++j)
         out << " " << hex(rs.count() > 0 && rs.comoment().size() ? rs.comoment().data()[j] : 0.0);
@@ -227,8 +229,10 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& i
   std::string magic, word;
   int version = 0;
   in >> magic >> version;
-  if (magic != kCheckpointMagic || version != 1)
-    throw InputError("--resume: " + file + " is not an nhdiff ensemble checkpoint");
+  if (magic != kCheckpointMagic) throw InputError("--resume: " + file + " is not an nhdiff ensemble checkpoint");
+  if (version != 2)
+    throw InputError("--resume: " + file + " is an nhdiff ensemble checkpoint of format " + std::to_string(version) +
+                     "; this nhdiff reads format 2 (rerun without --resume)");
   std::size_t klen = 0;
   in >> word >> klen;
   if (word != "key") throw InputError("--resume: checkpoint " + file + " is malformed (key)");
@@ -275,10 +279,12 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& i
     st.max_defect = read_double(in, file);
     st.at.resize(ntimes);
     st.stopped.resize(ntimes);
+    st.nonfinite.resize(ntimes);
     for (std::size_t i = 0; i < ntimes; ++i) {
-      std::int64_t stopped = 0, count = 0;
-      if (!(in >> stopped >> count) || stopped < 0 || count < 0)
+      std::int64_t stopped = 0, nonfinite = 0, count = 0;
+      if (!(in >> stopped >> nonfinite >> count) || stopped < 0 || count < 0 || nonfinite < 0 || nonfinite > stopped)
         throw InputError("--resume: checkpoint " + file + " has bad counts");
+      st.nonfinite[i] = nonfinite;
       VecX mean(dim);
       MatX m2(dim, dim);
       for (int j = 0; j < dim; ++j) mean(j) = read_double(in, file);
@@ -470,6 +476,8 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
       }
     }
     std::vector<char> alive(nb, 1);
+    std::vector<char> nonfinite(nb, 0);  // stopped because a state or the observable turned non-finite
+    bool last_nonfinite = false;         // the reason of advance's last `false`
     std::vector<Workspace> ws(K);
     Increment inc;
     std::vector<VecX> xs(K), accs(K);
@@ -479,8 +487,8 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
       if (mb.integral) before = x;
       mb.scheme->step(*mb.system, mb.scheme_options, t, h, in, x, ws[m]);
       if (mb.system->post_step) mb.system->post_step(t + h, x);
-      if (!x.allFinite() || (mb.system->in_domain && !mb.system->in_domain(t + h, x)))
-        return false;
+      last_nonfinite = !x.allFinite();
+      if (last_nonfinite || (mb.system->in_domain && !mb.system->in_domain(t + h, x))) return false;
       X[m].col(j) = x;
       if (mb.integral) {
         acc = A[m].col(j);
@@ -499,7 +507,7 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
         for (std::size_t m = 0; m < K && alive[j]; ++m) {
           const int c = members[m].coarsen;
           if (c == 1) {
-            if (!advance(m, j, t, h, inc)) alive[j] = 0;
+            if (!advance(m, j, t, h, inc)) alive[j] = 0, nonfinite[j] = last_nonfinite;
             continue;
           }
           Increment& pi = pend[m][static_cast<std::size_t>(j)];
@@ -510,13 +518,14 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
           } else {
             append_increment(pi, ph, inc, h, area);
           }
-          if ((s + 1) % c == 0 && !advance(m, j, grid[s + 1 - c], ph, pi)) alive[j] = 0;
+          if ((s + 1) % c == 0 && !advance(m, j, grid[s + 1 - c], ph, pi)) alive[j] = 0, nonfinite[j] = last_nonfinite;
         }
       }
       while (next_out < times.size() && out_index[next_out] == s + 1) {
         for (int j = 0; j < nb; ++j) {
           if (!alive[j]) {
             ++bs.stopped[next_out];
+            bs.nonfinite[next_out] += nonfinite[j];
             continue;
           }
           if (observe) {
@@ -527,7 +536,9 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
             observe(grid[s + 1], xs, accs, y);
             if (!y.allFinite()) {
               alive[j] = 0;
+              nonfinite[j] = 1;
               ++bs.stopped[next_out];
+              ++bs.nonfinite[next_out];
               continue;
             }
           } else if (K == 1) {
@@ -612,6 +623,7 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
     BlockStats bs;
     bs.at.assign(times.size(), RunningStats(odim));
     bs.stopped.assign(times.size(), 0);
+    bs.nonfinite.assign(times.size(), 0);
     run_block(b, bs);
     std::lock_guard<std::mutex> lk(tree_mu);
     tree.insert({b, b + 1}, std::move(bs));
@@ -732,6 +744,7 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
   r.stderr_ = MatX::Zero(nt, odim);
   r.p_stopped = VecX::Zero(nt);
   r.p_stopped_stderr = VecX::Zero(nt);
+  r.p_nonfinite = VecX::Zero(nt);
   for (int i = 0; i < nt; ++i) {
     const RunningStats& st = all.at[i];
     r.survivors.push_back(st.count());
@@ -743,6 +756,7 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
     const double p = static_cast<double>(all.stopped[i]) / static_cast<double>(plan.paths);
     r.p_stopped(i) = p;
     r.p_stopped_stderr(i) = std::sqrt(p * (1 - p) / static_cast<double>(plan.paths));
+    r.p_nonfinite(i) = static_cast<double>(all.nonfinite[i]) / static_cast<double>(plan.paths);
   }
   r.max_defect = all.max_defect;
   return r;

@@ -3,8 +3,9 @@
 // S = double behind the Scheme interface):
 //   - the noise-induced drift ½ Σ (DX_j) X_j against the AD tool of sde.hpp,
 //     for the one-pass (diagonal, scalar) and k-pass (general) rules;
-//   - strong orders with exact solutions: srk15 1.5 on diagonal and scalar
-//     noise, read in either calculus; Euler–Heun 1 and Euler–Maruyama 0.5;
+//   - strong orders with exact solutions: srk15 1.5 and Milstein 1 on
+//     diagonal and scalar noise, read in either calculus; Euler–Heun 1 and
+//     Euler–Maruyama 0.5;
 //   - weak orders by exact moment propagation on linear systems (no Monte
 //     Carlo): weak2 2 on general, diagonal and additive noise in either
 //     calculus, the Euler schemes 1 across the calculus conversion;
@@ -252,11 +253,12 @@ TEST(BatchSchemes, NoiseDriftEqualsTheAdCorrectionForEveryPassRule) {
 
 // ---- strong orders -----------------------------------------------------------
 
-TEST(BatchSchemes, Srk15HasStrongOrderOneAndAHalfInEitherCalculus) {
-  // Pass rule of bench/orders (order_consistent: the 99.9% bootstrap interval
-  // widened by 0.15 holds 1.5, width ≤ 0.3).  Mutants killed: a wrong
-  // tableau entry or a dropped area term (order 1 or less), a wrong
-  // conversion (converges to another process: order ≈ 0).
+/// Strong order of the kernel of scheme s on the gd process declared in
+/// each calculus (diagonal noise, seeds seed and seed + 1) and on the scalar
+/// rotation (seed + 2), against the exact solutions, by the pass rule of
+/// bench/orders (order_consistent: the 99.9% bootstrap interval widened by
+/// 0.15 holds the declared order, width ≤ 0.3).
+void expect_strong_order_on_gd_and_rotation(BatchScheme s, double declared, std::uint64_t seed) {
   const GdDiag<false> strat;
   const GdDiag<true> ito;
   auto exact = [&](const BrownianPath& p) {
@@ -265,17 +267,25 @@ TEST(BatchSchemes, Srk15HasStrongOrderOneAndAHalfInEitherCalculus) {
   std::string why;
   for (int calc = 0; calc < 2; ++calc) {
     const System sys = calc ? kernel_system(ito, "gd-ito") : kernel_system(strat, "gd");
-    const auto sch = calc ? kernel_scheme(ito, BatchScheme::srk15) : kernel_scheme(strat, BatchScheme::srk15);
-    const OrderEstimate e = strong_order(sys, *sch, GdDiag<false>::start(), exact, strong_options(3 + calc));
-    EXPECT_TRUE(order_consistent(e, 1.5, {}, &why)) << sys.name << ": " << why << " " << e.note;
-    std::printf("srk15 kernel on %s: strong order %.3f [%.3f, %.3f]\n", sys.name.c_str(), e.order, e.lo, e.hi);
+    const auto sch = calc ? kernel_scheme(ito, s) : kernel_scheme(strat, s);
+    const OrderEstimate e = strong_order(sys, *sch, GdDiag<false>::start(), exact, strong_options(seed + calc));
+    EXPECT_TRUE(order_consistent(e, declared, {}, &why)) << to_string(s) << " on " << sys.name << ": " << why << " "
+                                                         << e.note;
+    std::printf("%s kernel on %s: strong order %.3f [%.3f, %.3f]\n", to_string(s).c_str(), sys.name.c_str(), e.order,
+                e.lo, e.hi);
   }
   const RotationScalar rot;
   const OrderEstimate e = strong_order(
-      kernel_system(rot, "rotation"), *kernel_scheme(rot, BatchScheme::srk15), RotationScalar::start(),
-      [&](const BrownianPath& p) { return rot.exact(1.0, p.total(0)(0)); }, strong_options(5));
-  EXPECT_TRUE(order_consistent(e, 1.5, {}, &why)) << "rotation: " << why << " " << e.note;
-  std::printf("srk15 kernel on rotation: strong order %.3f [%.3f, %.3f]\n", e.order, e.lo, e.hi);
+      kernel_system(rot, "rotation"), *kernel_scheme(rot, s), RotationScalar::start(),
+      [&](const BrownianPath& p) { return rot.exact(1.0, p.total(0)(0)); }, strong_options(seed + 2));
+  EXPECT_TRUE(order_consistent(e, declared, {}, &why)) << to_string(s) << " on rotation: " << why << " " << e.note;
+  std::printf("%s kernel on rotation: strong order %.3f [%.3f, %.3f]\n", to_string(s).c_str(), e.order, e.lo, e.hi);
+}
+
+TEST(BatchSchemes, Srk15HasStrongOrderOneAndAHalfInEitherCalculus) {
+  // Mutants killed: a wrong tableau entry or a dropped area term (order 1
+  // or less), a wrong conversion (converges to another process: order ≈ 0).
+  expect_strong_order_on_gd_and_rotation(BatchScheme::srk15, 1.5, 3);
 }
 
 TEST(BatchSchemes, EulerKernelsKeepTheirStrongOrdersAcrossTheConversion) {
@@ -296,6 +306,28 @@ TEST(BatchSchemes, EulerKernelsKeepTheirStrongOrdersAcrossTheConversion) {
   EXPECT_TRUE(order_consistent(em, 0.5, {}, &why)) << why << " " << em.note;
   std::printf("euler-heun kernel %.3f [%.3f, %.3f], euler-maruyama kernel %.3f [%.3f, %.3f]\n", eh.order, eh.lo,
               eh.hi, em.order, em.lo, em.hi);
+}
+
+TEST(BatchSchemes, MilsteinHasStrongOrderOneOnCommutativeNoiseInEitherCalculus) {
+  // Milstein's double sum from one dual pass along B ΔW (batch_schemes.hpp).
+  // Mutants killed: the ½ dropped or doubled, the pass along the wrong
+  // vector, the derivative term left out (each gives order ½ on
+  // multiplicative noise), a missing conversion of the Itô-declared drift
+  // (another limit: order ≈ 0).  Diagonal noise (two Brownian motions) and
+  // scalar rotation noise.
+  expect_strong_order_on_gd_and_rotation(BatchScheme::milstein, 1.0, 13);
+  // General noise is refused by name, by the engine and by kernel_scheme.
+  BatchOptions o;
+  o.paths = 16;
+  o.block = 16;
+  o.scheme = BatchScheme::milstein;
+  try {
+    (void)run_batch_ensemble(general_linear<LinGeneralStrat>(), Eigen::Vector2d(1.0, -0.5), o);
+    ADD_FAILURE() << "milstein ran general noise";
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("milstein needs commutative noise"), std::string::npos) << err.what();
+  }
+  EXPECT_THROW((void)kernel_scheme(general_linear<LinGeneralStrat>(), BatchScheme::milstein), InputError);
 }
 
 // ---- weak orders -------------------------------------------------------------
@@ -329,6 +361,7 @@ TEST(BatchSchemes, EulerKernelsHaveWeakOrderOneAcrossTheConversion) {
   const VecX x2 = (VecX(2) << 1.0, -0.5).finished();
   EXPECT_NEAR(weak_order(general_linear<LinGeneralStrat>(), BatchScheme::euler_maruyama, x2, 1.0), 1.0, 0.2);
   EXPECT_NEAR(weak_order(general_linear<LinGeneralIto>(), BatchScheme::euler_heun, x2, 1.0), 1.0, 0.2);
+  EXPECT_NEAR(weak_order(diagonal_linear(), BatchScheme::milstein, x2, 1.0), 1.0, 0.2);
   // srk15's weak order is that of its strong order, 1.5: the error ratios
   // per halving at h = 1/64 … 1/512 are 3.05, 2.99, 2.95 (2^1.5 = 2.83;
   // weak order 2 would give 4).  The kernel scheme declares weak 1.5.
@@ -361,6 +394,7 @@ TEST(BatchSchemes, BatchKernelsEqualTheScalarReferenceToRounding) {
   check(workloads::Trig5{}, workloads::Trig5::start(), BatchScheme::srk15);
   check(workloads::Trig5{}, workloads::Trig5::start(), BatchScheme::weak2);
   check(workloads::Trig5{}, workloads::Trig5::start(), BatchScheme::euler_maruyama);
+  check(workloads::Trig5{}, workloads::Trig5::start(), BatchScheme::milstein);
   check(workloads::NoisyWheels{}, workloads::NoisyWheels::start(), BatchScheme::weak2);
   check(workloads::Snakeboard{}, workloads::Snakeboard::start(), BatchScheme::euler_heun);
 }

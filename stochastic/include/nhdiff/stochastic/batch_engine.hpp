@@ -1,18 +1,24 @@
 #pragma once
-// The batch engine: a StaticSde (static_sde.hpp) compiled into kernels that
-// advance blocks of paths, one path per SIMD lane, with fixed-size state and
-// no type erasure, virtual call or heap allocation per path-step.
+// The batch engine: a model (model.hpp, SdeModel) compiled into kernels that
+// advance blocks of paths, one path per SIMD lane, with no type erasure,
+// virtual call or heap allocation per path-step when the model's
+// dimensions are static.  A model whose functors do not take the SIMD batch
+// runs on the same kernels one path at a time (lane_scalar_t<M> = double);
+// a model with runtime dimensions (Eigen::Dynamic) runs with heap-sized
+// intermediates.
 //
 //   #include "nhdiff/stochastic/batch_engine.hpp"
 //   using namespace nhdiff::stochastic;
-//   MySde sde;                                     // models StaticSde
+//   MySde sde;                                     // models SdeModel
 //   BatchOptions o;
 //   o.paths = 1'000'000; o.steps = 1000; o.t_end = 2.0;
 //   o.times = {1.0, 2.0}; o.seed = 7; o.threads = 2;
 //   EnsembleResult r = run_batch_ensemble(sde, x0, o);          // identity observable
 //   EnsembleResult q = run_batch_ensemble(sde, x0, o, my_obs);  // y = my_obs(t, x)
 //
-// Schemes (batch_schemes.hpp): euler-maruyama, euler-heun, srk15 and weak2;
+// Schemes (batch_schemes.hpp): euler-maruyama, euler-heun, milstein, srk15,
+// weak2, euler-implicit, and lie-euler and rkmk for group models
+// (group_model.hpp);
 // BatchScheme::automatic is Euler–Maruyama for an Itô system and Euler–Heun
 // for a Stratonovich one.  A scheme of the other calculus runs on the
 // converted drift (one forward-dual pass of the noise per direction).  Stages
@@ -37,7 +43,8 @@
 // Stopping: a path whose state turns non-finite (tested on the sum of its
 // coordinates, so also one whose coordinates sum past ~1e308), leaves the declared domain
 // (M::in_domain) or whose observable is non-finite is frozen and counted in
-// p_stopped; means are conditional on survival (as in run_ensemble).
+// p_stopped, the non-finite ones also in p_nonfinite; the other lanes of its
+// chunk go on; means are conditional on survival (as in run_ensemble).
 //
 // Cancellation: BatchOptions::cancel (or EnsembleOptions::cancel) is polled
 // while blocks run; when it reads true no further block starts and the run
@@ -58,7 +65,7 @@
 #include "nhdiff/stochastic/batch_random.hpp"
 #include "nhdiff/stochastic/batch_schemes.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
-#include "nhdiff/stochastic/static_sde.hpp"
+#include "nhdiff/stochastic/model.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -95,7 +102,7 @@ struct StateObservable {
 /// Euler–Heun for a Stratonovich one.  A scheme of the other calculus runs
 /// on the converted drift (batch_schemes.hpp).  InputError for srk15 on
 /// noise that is not additive, scalar or diagonal.
-template <StaticSde M>
+template <SdeModel M>
 BatchScheme resolve_scheme(BatchScheme s) {
   if (s == BatchScheme::automatic)
     return M::calculus == Calculus::ito ? BatchScheme::euler_maruyama : BatchScheme::euler_heun;
@@ -104,6 +111,19 @@ BatchScheme resolve_scheme(BatchScheme s) {
     throw InputError(std::string("batch engine: scheme srk15 needs additive, scalar or diagonal noise; "
                                  "this system declares ") +
                      to_string(M::noise_class) + " noise (use euler-heun, euler-maruyama or weak2)");
+  if (s == BatchScheme::milstein && M::noise_class == NoiseClass::general)
+    throw InputError(
+        "batch engine: scheme milstein needs commutative noise (additive, scalar, diagonal or commutative); "
+        "this system declares general noise (use euler-heun, euler-maruyama or weak2)");
+  if (s == BatchScheme::euler_implicit && !implicit_euler_applies_v<M>)
+    throw InputError(std::string("batch engine: scheme euler-implicit needs a model declared Itô or with additive "
+                                 "noise (its Newton Jacobian differentiates the Itô drift once); this system is "
+                                 "Stratonovich with ") +
+                     to_string(M::noise_class) + " noise");
+  if (batch_scheme_on_group(s) && !GroupSdeModel<M>)
+    throw InputError("batch engine: scheme " + to_string(s) +
+                     " needs a group model (group_model.hpp: the state is a group element); "
+                     "this system is not one (use euler-heun, euler-maruyama, srk15 or weak2)");
   return s;
 }
 
@@ -112,24 +132,24 @@ BatchScheme resolve_scheme(BatchScheme s) {
 // ---------------------------------------------------------------------------
 
 /// States of `size` consecutive paths: coordinate i of lane l at
-/// x[i * size + l]; alive[l] is 1.0 while the path runs, 0.0 once stopped.
-/// Also holds the step's normals.  Allocated once per thread.
-template <StaticSde M>
+/// x[i * size + l]; alive[l] is 1.0 while the path runs, and once stopped
+/// its reason: 0.0 it left the domain, −1.0 its state or observable turned
+/// non-finite.
+/// Also holds the step's normals.  Allocated once per block.
+template <SdeModel M>
 class PathBlock {
  public:
+  /// A block for a model of static dimensions.
   explicit PathBlock(int size)
-      : size_(size),
-        x_(static_cast<std::size_t>(M::dim) * size),
-        alive_(static_cast<std::size_t>(size)),
-        z_(static_cast<std::size_t>(batch_max_normals_per_step(M::noise_dim)) * size) {
-    if (size <= 0 || size % BatchNormals::kChunk != 0)
-      throw InputError("batch engine: block size must be a positive multiple of " +
-                       std::to_string(BatchNormals::kChunk));
-  }
+    requires StaticDimsModel<M>
+      : PathBlock(size, M::dim, M::noise_dim) {}
+  /// A block for model m (its runtime dimensions).
+  PathBlock(const M& m, int size) : PathBlock(size, dim_of(m), noise_dim_of(m)) {}
   int size() const { return size_; }
+  int dim() const { return dim_; }
   /// Every lane at x0, alive.
   void fill(const StateOf<M, double>& x0) {
-    for (int i = 0; i < M::dim; ++i) std::fill_n(coord(i), size_, x0(i));
+    for (int i = 0; i < dim_; ++i) std::fill_n(coord(i), size_, x0(i));
     std::fill(alive_.begin(), alive_.end(), 1.0);
   }
   double* coord(int i) { return x_.data() + static_cast<std::ptrdiff_t>(i) * size_; }
@@ -139,13 +159,24 @@ class PathBlock {
   double* normals() { return z_.data(); }
   /// State of lane l (for tests and inspection).
   StateOf<M, double> state(int l) const {
-    StateOf<M, double> s;
-    for (int i = 0; i < M::dim; ++i) s(i) = coord(i)[l];
+    StateOf<M, double> s(dim_);
+    for (int i = 0; i < dim_; ++i) s(i) = coord(i)[l];
     return s;
   }
 
  private:
+  PathBlock(int size, int dim, int k)
+      : size_(size),
+        dim_(dim),
+        x_(static_cast<std::size_t>(dim) * std::max(size, 0)),
+        alive_(static_cast<std::size_t>(std::max(size, 0))),
+        z_(static_cast<std::size_t>(batch_max_normals_per_step(k)) * std::max(size, 0)) {
+    if (size <= 0 || size % BatchNormals::kChunk != 0)
+      throw InputError("batch engine: block size must be a positive multiple of " +
+                       std::to_string(BatchNormals::kChunk));
+  }
   int size_;
+  int dim_;
   // 64-byte aligned (a cache line; every coordinate array starts on one,
   // since size is a multiple of 16 doubles): with malloc's 16-byte
   // alignment half of the heap states put each SIMD load across a cache
@@ -155,33 +186,45 @@ class PathBlock {
 };
 
 namespace detail {
-template <BatchScheme Sch, class S, StaticSde M>
+template <BatchScheme Sch, class S, SdeModel M>
 inline void advance_block_body(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
                         const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
   constexpr int W = simd::lanes<S>::value;
-  constexpr int nz = batch_normals_per_step(Sch, M::noise_dim);
+  // Normals per path-step; their array is sized at compile time (for
+  // runtime-sized noise, by the engine's capacity, check_model_dims).
+  constexpr int kNz = M::noise_dim > 0 ? batch_normals_per_step(Sch, M::noise_dim)
+                                       : batch_max_normals_per_step(kMaxDynamicNoiseDim);
+  const int d = dim_of(m), k = noise_dim_of(m);
+  const int nz = batch_normals_per_step(Sch, k);
   const int n = blk.size();
   double* z = blk.normals();
   for (int s = s_begin; s < s_end; ++s) {
     const StepTimes st(grid[s], grid[s + 1] - grid[s]);
     rng.generate<S>(first_path, n, static_cast<std::uint64_t>(s), nz, z, n);
     for (int l = 0; l < n; l += W) {
-      StateOf<M, S> x, x_old;
-      for (int i = 0; i < M::dim; ++i) x(i) = simd::load<S>(blk.coord(i) + l);
-      x_old = x;
-      S inc[nz];
-      batch_increments<S>(Sch, M::noise_dim, st, z + l, n, inc);
+      StateOf<M, S> x = new_state<S>(m);
+      for (int i = 0; i < d; ++i) x(i) = simd::load<S>(blk.coord(i) + l);
+      const StateOf<M, S> x_old = x;
+      S inc[kNz];
+      batch_increments<S>(Sch, k, st, z + l, n, inc);
       batch_step<S>(m, Sch, st, x, inc);
       // All coordinates finite iff their sum is (a NaN or ±inf anywhere
       // makes the sum non-finite; finite coordinates whose sum overflows
       // are ≳ 1e308, an explosion by any measure): one test per lane.
       S sum = x(0);
-      for (int i = 1; i < M::dim; ++i) sum += x(i);
-      auto ok = simd::mask_and(simd::value_to_mask(simd::load<S>(blk.alive() + l)), simd::is_finite(sum));
+      for (int i = 1; i < d; ++i) sum += x(i);
+      const S code = simd::load<S>(blk.alive() + l);
+      const auto was = simd::value_to_mask(code), fin = simd::is_finite(sum);
+      auto ok = simd::mask_and(was, fin);
       if constexpr (HasDomain<M>) ok = simd::mask_and(ok, m.in_domain(x));
-      for (int i = 0; i < M::dim; ++i)
+      for (int i = 0; i < d; ++i)
         simd::store<S>(simd::select(ok, x(i), x_old(i)), blk.coord(i) + l);
-      simd::store<S>(simd::mask_to_value<S>(ok), blk.alive() + l);
+      // The stop reason of a lane stopped now (−1 non-finite, 0 domain); a
+      // lane stopped before keeps its code.
+      simd::store<S>(simd::select(ok, S(1.0),
+                                  simd::select(simd::mask_and(was, simd::mask_not(fin)), S(-1.0),
+                                               simd::select(was, S(0.0), code))),
+                     blk.alive() + l);
     }
   }
 }
@@ -191,7 +234,7 @@ inline void advance_block_body(const M& m, const std::vector<double>& grid, int 
 /// nothing spilled around calls), or without when the model opts out
 /// (`static constexpr bool batch_flatten = false;`, for functors on
 /// dynamic-size Eigen types, whose flattened code takes minutes to compile).
-template <BatchScheme Sch, class S, StaticSde M>
+template <BatchScheme Sch, class S, SdeModel M>
 #if defined(__GNUC__)
 [[gnu::flatten]]
 #endif
@@ -199,14 +242,14 @@ void advance_block_flat(const M& m, const std::vector<double>& grid, int s_begin
                         const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
   advance_block_body<Sch, S>(m, grid, s_begin, s_end, rng, first_path, blk);
 }
-template <BatchScheme Sch, class S, StaticSde M>
+template <BatchScheme Sch, class S, SdeModel M>
 void advance_block_plain(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
                          const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
   advance_block_body<Sch, S>(m, grid, s_begin, s_end, rng, first_path, blk);
 }
 template <class M>
 concept OptsOutOfFlatten = requires { M::batch_flatten; } && !M::batch_flatten;
-template <BatchScheme Sch, class S, StaticSde M>
+template <BatchScheme Sch, class S, SdeModel M>
 void advance_block_with(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
                         const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
   if constexpr (OptsOutOfFlatten<M>)
@@ -219,10 +262,12 @@ void advance_block_with(const M& m, const std::vector<double>& grid, int s_begin
 /// Advance the block whose lane 0 is path `first_path` over grid steps
 /// [s_begin, s_end) (step s goes from grid[s] to grid[s + 1]).  `scheme`
 /// must be resolved (resolve_scheme).  Stopped lanes stay frozen.
-template <class S = simd::Batch, StaticSde M>
+template <class S = simd::Batch, SdeModel M>
 void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& grid, int s_begin,
                    int s_end, const BatchNormals& rng, std::uint64_t first_path,
                    PathBlock<M>& blk) {
+  static_assert(std::is_same_v<S, double> || BatchSdeModel<M>,
+                "advance_block: this model's functors do not take simd::Batch; run it with S = double");
   switch (scheme) {
     case BatchScheme::euler_maruyama:
       return detail::advance_block_with<BatchScheme::euler_maruyama, S>(m, grid, s_begin, s_end, rng,
@@ -230,12 +275,31 @@ void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& gr
     case BatchScheme::euler_heun:
       return detail::advance_block_with<BatchScheme::euler_heun, S>(m, grid, s_begin, s_end, rng,
                                                                     first_path, blk);
+    case BatchScheme::milstein:
+      if constexpr (M::noise_class != NoiseClass::general)
+        return detail::advance_block_with<BatchScheme::milstein, S>(m, grid, s_begin, s_end, rng, first_path,
+                                                                    blk);
+      break;
     case BatchScheme::srk15:
       return detail::advance_block_with<BatchScheme::srk15, S>(m, grid, s_begin, s_end, rng, first_path,
                                                                blk);
     case BatchScheme::weak2:
       return detail::advance_block_with<BatchScheme::weak2, S>(m, grid, s_begin, s_end, rng, first_path,
                                                                blk);
+    case BatchScheme::euler_implicit:
+      if constexpr (implicit_euler_applies_v<M>)
+        return detail::advance_block_with<BatchScheme::euler_implicit, S>(m, grid, s_begin, s_end, rng,
+                                                                          first_path, blk);
+      break;
+    case BatchScheme::lie_euler:
+    case BatchScheme::rkmk:
+      if constexpr (GroupSdeModel<M>) {
+        if (scheme == BatchScheme::lie_euler)
+          return detail::advance_block_with<BatchScheme::lie_euler, S>(m, grid, s_begin, s_end, rng, first_path,
+                                                                       blk);
+        return detail::advance_block_with<BatchScheme::rkmk, S>(m, grid, s_begin, s_end, rng, first_path, blk);
+      }
+      break;
     case BatchScheme::automatic: break;
   }
   throw std::logic_error("advance_block: unresolved scheme");
@@ -276,7 +340,7 @@ class Moments {
 // The runner
 // ---------------------------------------------------------------------------
 
-/// Run paths of a static SDE from x0 and return means, standard errors and
+/// Run paths of a model from x0 and return means, standard errors and
 /// covariances of the observable at the output times (same result type as
 /// run_ensemble).  S = double runs the scalar reference (same increments,
 /// C library transcendental functions).
@@ -290,14 +354,24 @@ class Moments {
 /// per path and output time, never per step) may set the output map.  Not
 /// supported: record_paths and track_defect (InputError); scheme_options is
 /// not read (the batch schemes have no options).
-template <class S = simd::Batch, StaticSde M, class Obs = StateObservable>
+template <class SL = void, SdeModel M, class Obs = StateObservable>
 EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const EnsembleOptions& opt,
                                   BatchScheme scheme_choice, const Obs& observe = {}) {
+  // SL = void: the model's lane scalar (SIMD lanes when its functors take
+  // them, one path at a time otherwise); double: the scalar reference.
+  using S = std::conditional_t<std::is_void_v<SL>, lane_scalar_t<M>, SL>;
+  static_assert(std::is_same_v<S, double> || BatchSdeModel<M>,
+                "run_batch_ensemble: this model's functors do not take simd::Batch");
   using ObsVec = decltype(observe(0.0, std::declval<const StateOf<M, S>&>()));
-  constexpr int odim_static = ObsVec::RowsAtCompileTime;
-  static_assert(odim_static > 0, "the observable must return a fixed-size column vector");
   constexpr bool default_obs = std::is_same_v<Obs, StateObservable>;
+  constexpr int odim_static = ObsVec::RowsAtCompileTime;
+  static_assert(odim_static > 0 || default_obs, "the observable must return a fixed-size column vector");
   constexpr int W = simd::lanes<S>::value;
+  check_model_dims(m, true);
+  const int d = dim_of(m);
+  if (x0.size() != d)
+    throw InputError("batch engine: the start has " + std::to_string(x0.size()) + " coordinates; the model has " +
+                     std::to_string(d));
   const BatchScheme scheme = resolve_scheme<M>(scheme_choice);
   if (opt.paths < 1) throw InputError("--paths must be ≥ 1");
   if (opt.steps < 1) throw InputError("--steps must be ≥ 1");
@@ -310,7 +384,7 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
   if (dyn_obs && !default_obs)
     throw InputError("batch engine: give either a compiled observable or EnsembleOptions::observe, not both");
   if (dyn_obs && opt.observe_dim < 1) throw InputError("EnsembleOptions: observe_dim must be set with observe");
-  const int odim = dyn_obs ? opt.observe_dim : odim_static;
+  const int odim = dyn_obs ? opt.observe_dim : odim_static > 0 ? odim_static : d;
 
   std::vector<double> times = opt.times.empty() ? std::vector<double>{opt.t_end} : opt.times;
   for (double t : times)
@@ -336,9 +410,9 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
   const BatchNormals rng(opt.seed);
   auto run_block = [&](std::int64_t b, detail::BlockStats& bs) {
     // Scratch per block (a few KB, against B × steps path-steps of work).
-    PathBlock<M> blk(B);
+    PathBlock<M> blk(m, B);
     std::vector<double> y(static_cast<std::size_t>(odim) * B);
-    VecX yv(odim), xs(M::dim);
+    VecX yv(odim), xs(d);
     const std::int64_t p0 = b * B;
     const int nb = static_cast<int>(std::min<std::int64_t>(B, opt.paths - p0));
     blk.fill(x0);
@@ -349,17 +423,18 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
       const double t = grid[s];
       if (!dyn_obs) {  // compiled observable, lanes → y[c * B + l]
         for (int l = 0; l < B; l += W) {
-          StateOf<M, S> x;
-          for (int c = 0; c < M::dim; ++c) x(c) = simd::load<S>(blk.coord(c) + l);
+          StateOf<M, S> x = new_state<S>(m);
+          for (int c = 0; c < d; ++c) x(c) = simd::load<S>(blk.coord(c) + l);
           const ObsVec v = observe(t, x);
           for (int c = 0; c < odim; ++c) simd::store<S>(v(c), y.data() + c * B + l);
         }
       }
       for (int l = 0; l < nb; ++l) {
-        bool ok = blk.alive()[l] == 1.0;
+        const double code = blk.alive()[l];
+        bool ok = code == 1.0, nonfinite = code == -1.0;
         if (ok) {
           if (dyn_obs) {
-            for (int c = 0; c < M::dim; ++c) xs(c) = blk.coord(c)[l];
+            for (int c = 0; c < d; ++c) xs(c) = blk.coord(c)[l];
             opt.observe(t, xs, yv);
             if (yv.size() != odim)
               throw InputError("EnsembleOptions::observe returned " + std::to_string(yv.size()) +
@@ -371,8 +446,10 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
           }
         }
         if (!ok) {
-          blk.alive()[l] = 0.0;
+          if (code == 1.0) nonfinite = true;  // alive until now: its observable is non-finite
+          blk.alive()[l] = nonfinite ? -1.0 : 0.0;
           ++bs.stopped[i];
+          bs.nonfinite[i] += nonfinite;
           continue;
         }
         bs.at[i].add(yv);
@@ -384,7 +461,7 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
 
 /// The same with the batch engine's own options (BatchOptions::block is the
 /// block size; cancel is polled between blocks).
-template <class S = simd::Batch, StaticSde M, class Obs = StateObservable>
+template <class S = void, SdeModel M, class Obs = StateObservable>
 EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const BatchOptions& bopt,
                                   const Obs& observe = {}) {
   EnsembleOptions o;

@@ -4,7 +4,7 @@
 // strong_order (convergence.hpp), the weak-order studies of bench/orders,
 // work_precision — measure the very kernels the batch engine runs.
 //
-//   MySde m;                                   // models StaticSde
+//   MySde m;                                   // models SdeModel
 //   System sys = kernel_system(m);             // dimensions, breakpoints
 //   auto sch = kernel_scheme(m, BatchScheme::srk15);
 //   OrderEstimate e = strong_order(sys, *sch, x0, exact, o);
@@ -23,10 +23,17 @@
 
 namespace nhdiff::stochastic {
 
-template <StaticSde M>
+template <SdeModel M>
 class BatchKernelScheme final : public Scheme {
  public:
   BatchKernelScheme(M m, BatchScheme s) : m_(std::move(m)), s_(s) {
+    check_model_dims(m_, true);
+    if (s == BatchScheme::milstein && M::noise_class == NoiseClass::general)
+      throw InputError("kernel_scheme: milstein needs commutative noise; the model declares general noise");
+    if (s == BatchScheme::euler_implicit && !implicit_euler_applies_v<M>)
+      throw InputError("kernel_scheme: euler-implicit needs a model declared Itô or with additive noise");
+    if (batch_scheme_on_group(s) && !GroupSdeModel<M>)
+      throw InputError("kernel_scheme: " + to_string(s) + " needs a group model (group_model.hpp)");
     if (s == BatchScheme::automatic)
       s_ = M::calculus == Calculus::ito ? BatchScheme::euler_maruyama : BatchScheme::euler_heun;
   }
@@ -42,11 +49,17 @@ class BatchKernelScheme final : public Scheme {
     switch (s_) {
       case BatchScheme::euler_maruyama: return {true, c == NoiseClass::additive ? 1.0 : 0.5, 1.0};
       case BatchScheme::euler_heun: return {true, commutative ? 1.0 : 0.5, 1.0};
+      case BatchScheme::milstein:
+        if (commutative) return {true, 1.0, 1.0};
+        return {};
       case BatchScheme::srk15:
         if (c == NoiseClass::additive || c == NoiseClass::scalar || c == NoiseClass::diagonal)
           return {true, 1.5, 1.5};  // weak 1.5 measured (test_batch_schemes.cpp)
         return {};
       case BatchScheme::weak2: return {true, std::numeric_limits<double>::quiet_NaN(), 2.0};
+      case BatchScheme::euler_implicit: return {true, c == NoiseClass::additive ? 1.0 : 0.5, 1.0};
+      case BatchScheme::lie_euler:
+      case BatchScheme::rkmk: return {true, commutative ? 1.0 : 0.5, 1.0};
       case BatchScheme::automatic: break;
     }
     return {};
@@ -54,8 +67,8 @@ class BatchKernelScheme final : public Scheme {
   void step(const System&, const SchemeOptions&, double t, double h, const Increment& inc, VecX& x,
             Workspace&) const override {
     StateOf<M, double> xs = x;
-    constexpr int k = M::noise_dim;
-    double r[batch_max_normals_per_step(k)];
+    const int k = noise_dim_of(m_);
+    double r[batch_max_normals_per_step(noise_capacity_v<M>)];
     for (int j = 0; j < k; ++j) r[j] = inc.dW(j);
     if (s_ == BatchScheme::srk15)
       for (int j = 0; j < k; ++j) r[k + j] = inc.dZ(j);
@@ -74,12 +87,13 @@ class BatchKernelScheme final : public Scheme {
 /// to_system: drift and noise at double, the calculus correction from the
 /// batch engine's own conversion (noise_drift), breakpoints and domain.
 /// Cheap to compile; the Scheme-based tools run kernel_scheme(m, s) on it.
-template <StaticSde M>
+template <SdeModel M>
 System kernel_system(const M& m, std::string name = "static-sde") {
   System s;
   s.name = std::move(name);
-  s.dim = M::dim;
-  s.noise_dim = M::noise_dim;
+  check_model_dims(m);
+  s.dim = dim_of(m);
+  s.noise_dim = noise_dim_of(m);
   s.noise_class = M::noise_class;
   s.calculus = M::calculus;
   s.drift = [m](double t, const VecX& x, VecX& out) {
@@ -104,7 +118,7 @@ System kernel_system(const M& m, std::string name = "static-sde") {
 }
 
 /// The kernel of scheme s for model m as a Scheme (see the header comment).
-template <StaticSde M>
+template <SdeModel M>
 std::unique_ptr<Scheme> kernel_scheme(const M& m, BatchScheme s) {
   return std::make_unique<BatchKernelScheme<M>>(m, s);
 }

@@ -7,8 +7,12 @@
 //   scheme          converges to   noise classes               strong  weak
 //   euler-maruyama  Itô            all                         0.5/1*  1
 //   euler-heun      Stratonovich   all                         0.5/1** 1
+//   milstein        Stratonovich   additive, scalar, diagonal, commutative  1  1
 //   srk15           Itô            additive, scalar, diagonal  1.5     1.5
 //   weak2           Itô            all                         —       2
+//   euler-implicit  Itô            all (declared Itô, or additive)  0.5/1*  1
+//   lie-euler       Stratonovich   group models (group_model.hpp)  0.5/1**  1
+//   rkmk            Stratonovich   group models                0.5/1** 1
 //   (* 1 for additive noise; ** 1 for commutative noise)
 //
 // Calculus conversion.  A scheme reads the drift in its own calculus.  When
@@ -50,11 +54,13 @@
 // Steps whose stages lie at the end of the step evaluate the coefficients
 // at nextafter(t + h, t) (their left limit there), as schemes.cpp does.
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
 #include "nhdiff/geometry/autodiff.hpp"
-#include "nhdiff/stochastic/static_sde.hpp"
+#include "nhdiff/stochastic/group_model.hpp"
+#include "nhdiff/stochastic/model.hpp"
 
 namespace nhdiff::ad {
 /// sin and cos of a dual over a SIMD batch from one xsimd::sincos (one range
@@ -75,34 +81,51 @@ inline Dual<xsimd::batch<double, A>> cos(const Dual<xsimd::batch<double, A>>& x)
 
 namespace nhdiff::stochastic {
 
-enum class BatchScheme { automatic, euler_maruyama, euler_heun, srk15, weak2 };
+enum class BatchScheme { automatic, euler_maruyama, euler_heun, milstein, srk15, weak2, euler_implicit, lie_euler, rkmk };
 
 inline std::string to_string(BatchScheme s) {
   switch (s) {
     case BatchScheme::automatic: return "automatic";
     case BatchScheme::euler_maruyama: return "euler-maruyama";
     case BatchScheme::euler_heun: return "euler-heun";
+    case BatchScheme::milstein: return "milstein";
     case BatchScheme::srk15: return "srk15";
     case BatchScheme::weak2: return "weak2";
+    case BatchScheme::euler_implicit: return "euler-implicit";
+    case BatchScheme::lie_euler: return "lie-euler";
+    case BatchScheme::rkmk: return "rkmk";
   }
   return "?";
 }
 
-/// "euler-maruyama" (em), "euler-heun" (heun), "srk15", "weak2", "automatic"
+/// "euler-maruyama" (em), "euler-heun" (heun), "milstein", "srk15",
+/// "weak2", "euler-implicit", "lie-euler", "rkmk" (lie-heun), "automatic"
 /// (auto); anything else is an InputError naming --scheme.
 inline BatchScheme parse_batch_scheme(const std::string& n) {
   if (n == "euler-maruyama" || n == "em") return BatchScheme::euler_maruyama;
   if (n == "euler-heun" || n == "heun") return BatchScheme::euler_heun;
+  if (n == "milstein") return BatchScheme::milstein;
   if (n == "srk15") return BatchScheme::srk15;
   if (n == "weak2") return BatchScheme::weak2;
+  if (n == "euler-implicit") return BatchScheme::euler_implicit;
+  if (n == "lie-euler") return BatchScheme::lie_euler;
+  if (n == "rkmk" || n == "lie-heun") return BatchScheme::rkmk;
   if (n == "automatic" || n == "auto") return BatchScheme::automatic;
   throw InputError("--scheme " + n +
-                   ": the batch engine runs euler-maruyama, euler-heun, srk15 or weak2");
+                   ": the batch engine runs euler-maruyama, euler-heun, milstein, srk15, weak2, euler-implicit, lie-euler or "
+                   "rkmk");
 }
 
 /// The calculus a (resolved) scheme converges to.
 constexpr Calculus batch_scheme_calculus(BatchScheme s) {
-  return s == BatchScheme::euler_heun ? Calculus::stratonovich : Calculus::ito;
+  return s == BatchScheme::euler_heun || s == BatchScheme::milstein || s == BatchScheme::lie_euler ||
+                 s == BatchScheme::rkmk
+             ? Calculus::stratonovich
+             : Calculus::ito;
+}
+/// Whether the scheme steps on a group (needs a GroupSdeModel).
+constexpr bool batch_scheme_on_group(BatchScheme s) {
+  return s == BatchScheme::lie_euler || s == BatchScheme::rkmk;
 }
 
 /// Standard normals drawn per path and step: k for the Euler schemes, 2k
@@ -126,16 +149,18 @@ namespace detail {
 /// Diagonal noise, one dual pass along 1 = (1, …, 1): for X_j = β_j(t, x_j) e_j
 /// the pass returns β_j (value) and ∂_j β_j (derivative), so B and
 /// c_j = ½ β_j ∂_j β_j come together, with no separate noise evaluation.
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void diagonal_noise_and_drift(const M& m, double t, const StateOf<M, S>& x, NoiseOf<M, S>& B,
                                      StateOf<M, S>& c) {
-  static_assert(M::noise_dim == M::dim, "a model declaring diagonal noise must have noise_dim == dim");
+  static_assert(M::noise_dim == M::dim || M::dim == Eigen::Dynamic || M::noise_dim == Eigen::Dynamic,
+                "a model declaring diagonal noise must have noise_dim == dim");  // runtime: check_model_dims
   using D = ad::Dual<S>;
-  StateOf<M, D> xd;
-  for (int i = 0; i < M::dim; ++i) xd(i) = D(x(i), S(1.0));
+  const int d = dim_of(m), k = noise_dim_of(m);
+  StateOf<M, D> xd = new_state<D>(m);
+  for (int i = 0; i < d; ++i) xd(i) = D(x(i), S(1.0));
   const NoiseOf<M, D> Bd = m.noise(t, xd);
-  for (int i = 0; i < M::dim; ++i) {
-    for (int j = 0; j < M::noise_dim; ++j) B(i, j) = Bd(i, j).a;
+  for (int i = 0; i < d; ++i) {
+    for (int j = 0; j < k; ++j) B(i, j) = Bd(i, j).a;
     c(i) = 0.5 * Bd(i, i).a * Bd(i, i).d;
   }
 }
@@ -144,57 +169,60 @@ inline void diagonal_noise_and_drift(const M& m, double t, const StateOf<M, S>& 
 /// c = ½ Σ_j (DX_j) X_j at (t, x), given B = noise(t, x) (see the header
 /// comment for the number of dual passes per noise class; diagonal noise
 /// uses the pass along 1 of detail::diagonal_noise_and_drift).
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline StateOf<M, S> noise_drift(const M& m, double t, const StateOf<M, S>& x, const NoiseOf<M, S>& B) {
   using D = ad::Dual<S>;
-  StateOf<M, S> c;
-  for (int i = 0; i < M::dim; ++i) c(i) = S(0.0);
+  const int d = dim_of(m), k = noise_dim_of(m);
+  StateOf<M, S> c = new_state<S>(m);
+  for (int i = 0; i < d; ++i) c(i) = S(0.0);
   if constexpr (M::noise_class == NoiseClass::additive) {
     return c;
   } else if constexpr (M::noise_class == NoiseClass::diagonal) {
-    NoiseOf<M, S> Bv;
+    NoiseOf<M, S> Bv = new_noise<S>(m);
     detail::diagonal_noise_and_drift<S>(m, t, x, Bv, c);
     return c;
   } else if constexpr (M::noise_class == NoiseClass::scalar) {
-    StateOf<M, D> xd;
-    for (int i = 0; i < M::dim; ++i) xd(i) = D(x(i), B(i, 0));
+    StateOf<M, D> xd = new_state<D>(m);
+    for (int i = 0; i < d; ++i) xd(i) = D(x(i), B(i, 0));
     const NoiseOf<M, D> Bd = m.noise(t, xd);
-    for (int i = 0; i < M::dim; ++i) c(i) = 0.5 * Bd(i, 0).d;
+    for (int i = 0; i < d; ++i) c(i) = 0.5 * Bd(i, 0).d;
     return c;
   } else {
-    for (int j = 0; j < M::noise_dim; ++j) {
-      StateOf<M, D> xd;
-      for (int i = 0; i < M::dim; ++i) xd(i) = D(x(i), B(i, j));
+    for (int j = 0; j < k; ++j) {
+      StateOf<M, D> xd = new_state<D>(m);
+      for (int i = 0; i < d; ++i) xd(i) = D(x(i), B(i, j));
       const NoiseOf<M, D> Bd = m.noise(t, xd);
-      for (int i = 0; i < M::dim; ++i) c(i) += 0.5 * Bd(i, j).d;
+      for (int i = 0; i < d; ++i) c(i) += 0.5 * Bd(i, j).d;
     }
     return c;
   }
 }
 
 /// Drift read in calculus `To` and the noise at (t, x).
-template <Calculus To, class S, StaticSde M>
+template <Calculus To, class S, SdeModel M>
 inline Coefficients<M, S> coefficients_in(const M& m, double t, const StateOf<M, S>& x) {
   if constexpr (To == M::calculus || M::noise_class == NoiseClass::additive) {
     return coefficients_of(m, t, x);
   } else {
     Coefficients<M, S> c;
-    StateOf<M, S> nd;
+    StateOf<M, S> nd = new_state<S>(m);
     if constexpr (M::noise_class == NoiseClass::diagonal) {
       c.drift = m.drift(t, x);
+      c.noise = new_noise<S>(m);
       detail::diagonal_noise_and_drift<S>(m, t, x, c.noise, nd);
     } else {
       c = coefficients_of(m, t, x);
       nd = noise_drift<S>(m, t, x, c.noise);
     }
-    for (int i = 0; i < M::dim; ++i)
+    const int d = dim_of(m);
+    for (int i = 0; i < d; ++i)
       c.drift(i) = To == Calculus::ito ? c.drift(i) + nd(i) : c.drift(i) - nd(i);
     return c;
   }
 }
 
 /// The drift alone in calculus `To` (the noise only where the conversion needs it).
-template <Calculus To, class S, StaticSde M>
+template <Calculus To, class S, SdeModel M>
 inline StateOf<M, S> drift_in(const M& m, double t, const StateOf<M, S>& x) {
   if constexpr (To == M::calculus || M::noise_class == NoiseClass::additive)
     return m.drift(t, x);
@@ -214,13 +242,14 @@ struct StepTimes {
 };
 
 /// x ← x + a(t, x) h + Σ_j X_j(t, x) ΔW^j, a the Itô drift.
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void euler_maruyama_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW) {
   const double h = st.h;
+  const int d = dim_of(m), k = noise_dim_of(m);
   const Coefficients<M, S> c = coefficients_in<Calculus::ito, S>(m, st.t, x);
-  for (int i = 0; i < M::dim; ++i) {
+  for (int i = 0; i < d; ++i) {
     S xi = x(i) + h * c.drift(i);
-    for (int j = 0; j < M::noise_dim; ++j) xi += c.noise(i, j) * dW[j];
+    for (int j = 0; j < k; ++j) xi += c.noise(i, j) * dW[j];
     x(i) = xi;
   }
 }
@@ -228,44 +257,80 @@ inline void euler_maruyama_step(const M& m, const StepTimes& st, StateOf<M, S>& 
 /// Euler–Heun: predictor y = x + a h + B ΔW, then
 /// x ← x + ½(a + a(t⁺, y)) h + ½(B + B(t⁺, y)) ΔW, a the Stratonovich drift,
 /// t⁺ = nextafter(t + h, t).
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void euler_heun_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW) {
   constexpr Calculus St = Calculus::stratonovich;
   const double h = st.h;
+  const int d = dim_of(m), k = noise_dim_of(m);
   const Coefficients<M, S> c1 = coefficients_in<St, S>(m, st.t, x);
-  StateOf<M, S> y;
-  for (int i = 0; i < M::dim; ++i) {
+  StateOf<M, S> y = new_state<S>(m);
+  for (int i = 0; i < d; ++i) {
     S yi = x(i) + h * c1.drift(i);
-    for (int j = 0; j < M::noise_dim; ++j) yi += c1.noise(i, j) * dW[j];
+    for (int j = 0; j < k; ++j) yi += c1.noise(i, j) * dW[j];
     y(i) = yi;
   }
   const Coefficients<M, S> c2 = coefficients_in<St, S>(m, st.te, y);
-  for (int i = 0; i < M::dim; ++i) {
+  for (int i = 0; i < d; ++i) {
     S xi = x(i) + (0.5 * h) * (c1.drift(i) + c2.drift(i));
-    for (int j = 0; j < M::noise_dim; ++j) xi += 0.5 * (c1.noise(i, j) + c2.noise(i, j)) * dW[j];
+    for (int j = 0; j < k; ++j) xi += 0.5 * (c1.noise(i, j) + c2.noise(i, j)) * dW[j];
     x(i) = xi;
+  }
+}
+
+/// Milstein (Stratonovich, commutative noise):
+///   x ← x + a h + B ΔW + ½ Σ_{j1, j2} (DX_{j2}) X_{j1} ΔW_{j1} ΔW_{j2},
+/// a the Stratonovich drift.  The double sum is (D B)[v] ΔW with
+/// v = B ΔW = Σ_{j1} X_{j1} ΔW_{j1}: one forward-dual pass of the noise
+/// along v gives every column's derivative at once (none for additive
+/// noise, where the scheme is Euler's).  Without Lévy areas this is order 1
+/// only for commutative noise; resolve_scheme refuses general noise.
+template <class S, SdeModel M>
+inline void milstein_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW) {
+  const double h = st.h;
+  const int d = dim_of(m), k = noise_dim_of(m);
+  const Coefficients<M, S> c = coefficients_in<Calculus::stratonovich, S>(m, st.t, x);
+  StateOf<M, S> v = new_state<S>(m);
+  for (int i = 0; i < d; ++i) {
+    S vi = c.noise(i, 0) * dW[0];
+    for (int j = 1; j < k; ++j) vi += c.noise(i, j) * dW[j];
+    v(i) = vi;
+  }
+  if constexpr (M::noise_class == NoiseClass::additive) {
+    for (int i = 0; i < d; ++i) x(i) = x(i) + h * c.drift(i) + v(i);
+  } else {
+    using D = ad::Dual<S>;
+    StateOf<M, D> xd = new_state<D>(m);
+    for (int i = 0; i < d; ++i) xd(i) = D(x(i), v(i));
+    const NoiseOf<M, D> Bd = m.noise(st.t, xd);
+    for (int i = 0; i < d; ++i) {
+      S q = Bd(i, 0).d * dW[0];
+      for (int j = 1; j < k; ++j) q += Bd(i, j).d * dW[j];
+      x(i) = x(i) + h * c.drift(i) + v(i) + 0.5 * q;
+    }
   }
 }
 
 namespace detail {
 /// out(i) = Σ_j B(i, j) w[j].
-template <class S, StaticSde M>
-inline StateOf<M, S> noise_times(const NoiseOf<M, S>& B, const S* w) {
-  StateOf<M, S> out;
-  for (int i = 0; i < M::dim; ++i) {
+template <class S, SdeModel M>
+inline StateOf<M, S> noise_times(const M& m, const NoiseOf<M, S>& B, const S* w) {
+  const int d = dim_of(m), k = noise_dim_of(m);
+  StateOf<M, S> out = new_state<S>(m);
+  for (int i = 0; i < d; ++i) {
     S v = B(i, 0) * w[0];
-    for (int j = 1; j < M::noise_dim; ++j) v += B(i, j) * w[j];
+    for (int j = 1; j < k; ++j) v += B(i, j) * w[j];
     out(i) = v;
   }
   return out;
 }
 /// out(i) = Σ_j B(i, j) (the sum of the noise fields).
-template <class S, StaticSde M>
-inline StateOf<M, S> noise_sum(const NoiseOf<M, S>& B) {
-  StateOf<M, S> out;
-  for (int i = 0; i < M::dim; ++i) {
+template <class S, SdeModel M>
+inline StateOf<M, S> noise_sum(const M& m, const NoiseOf<M, S>& B) {
+  const int d = dim_of(m), k = noise_dim_of(m);
+  StateOf<M, S> out = new_state<S>(m);
+  for (int i = 0; i < d; ++i) {
     S v = B(i, 0);
-    for (int j = 1; j < M::noise_dim; ++j) v += B(i, j);
+    for (int j = 1; j < k; ++j) v += B(i, j);
     out(i) = v;
   }
   return out;
@@ -287,12 +352,13 @@ inline StateOf<M, S> noise_sum(const NoiseOf<M, S>& B) {
 ///   β⁴ = (−2, 5/3, −2/3, 1).
 /// For diagonal noise column j of g_s reads coordinate j of H¹_s only, so
 /// one vector H¹_s carries the stage of every Brownian motion.
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void srk15_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW, const S* dZ) {
   constexpr Calculus Ito = Calculus::ito;
-  constexpr int k = M::noise_dim;
+  constexpr int K = noise_capacity_v<M>;
+  const int k = noise_dim_of(m), d = dim_of(m);
   const double t = st.t, h = st.h, sh = st.sh, te = st.te;
-  S I0h[k], w1[k], w2[k], w3[k], w4[k];
+  S I0h[K], w1[K], w2[K], w3[K], w4[K];
   for (int j = 0; j < k; ++j) {
     const S W = dW[j];
     const S Ijj = 0.5 * (W * W - h);
@@ -307,30 +373,30 @@ inline void srk15_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
   const Coefficients<M, S> c1 = coefficients_in<Ito, S>(m, t, x);
   const StateOf<M, S>& f1 = c1.drift;
   const NoiseOf<M, S>& g1 = c1.noise;
-  const StateOf<M, S> g1s = detail::noise_sum<S, M>(g1);
-  StateOf<M, S> H;
-  for (int i = 0; i < M::dim; ++i) H(i) = x(i) + h * f1(i);
+  const StateOf<M, S> g1s = detail::noise_sum<S>(m, g1);
+  StateOf<M, S> H = new_state<S>(m);
+  for (int i = 0; i < d; ++i) H(i) = x(i) + h * f1(i);
   const StateOf<M, S> f2 = drift_in<Ito, S>(m, te, H);
-  for (int i = 0; i < M::dim; ++i) H(i) = x(i) + (0.25 * h) * f1(i) - (0.5 * sh) * g1s(i);
+  for (int i = 0; i < d; ++i) H(i) = x(i) + (0.25 * h) * f1(i) - (0.5 * sh) * g1s(i);
   const NoiseOf<M, S> g2 = m.noise(t + 0.25 * h, H);
-  const StateOf<M, S> g2s = detail::noise_sum<S, M>(g2);
+  const StateOf<M, S> g2s = detail::noise_sum<S>(m, g2);
   {
-    NoiseOf<M, S> g12;
-    for (int i = 0; i < M::dim; ++i)
+    NoiseOf<M, S> g12 = new_noise<S>(m);
+    for (int i = 0; i < d; ++i)
       for (int j = 0; j < k; ++j) g12(i, j) = g1(i, j) + 0.5 * g2(i, j);
-    const StateOf<M, S> z = detail::noise_times<S, M>(g12, I0h);
-    for (int i = 0; i < M::dim; ++i) H(i) = x(i) + (0.25 * h) * (f1(i) + f2(i)) + z(i);
+    const StateOf<M, S> z = detail::noise_times<S>(m, g12, I0h);
+    for (int i = 0; i < d; ++i) H(i) = x(i) + (0.25 * h) * (f1(i) + f2(i)) + z(i);
   }
   const StateOf<M, S> f3 = drift_in<Ito, S>(m, t + 0.5 * h, H);
-  for (int i = 0; i < M::dim; ++i) H(i) = x(i) + h * f1(i) + sh * g1s(i);
+  for (int i = 0; i < d; ++i) H(i) = x(i) + h * f1(i) + sh * g1s(i);
   const NoiseOf<M, S> g3 = m.noise(te, H);
-  const StateOf<M, S> g3s = detail::noise_sum<S, M>(g3);
-  for (int i = 0; i < M::dim; ++i)
+  const StateOf<M, S> g3s = detail::noise_sum<S>(m, g3);
+  for (int i = 0; i < d; ++i)
     H(i) = x(i) + (0.25 * h) * f3(i) + sh * (2.0 * g1s(i) - g2s(i) + 0.5 * g3s(i));
   const NoiseOf<M, S> g4 = m.noise(t + 0.25 * h, H);
-  const StateOf<M, S> n1 = detail::noise_times<S, M>(g1, w1), n2 = detail::noise_times<S, M>(g2, w2),
-                      n3 = detail::noise_times<S, M>(g3, w3), n4 = detail::noise_times<S, M>(g4, w4);
-  for (int i = 0; i < M::dim; ++i)
+  const StateOf<M, S> n1 = detail::noise_times<S>(m, g1, w1), n2 = detail::noise_times<S>(m, g2, w2),
+                      n3 = detail::noise_times<S>(m, g3, w3), n4 = detail::noise_times<S>(m, g4, w4);
+  for (int i = 0; i < d; ++i)
     x(i) = x(i) + h * ((1.0 / 6.0) * (f1(i) + f2(i)) + (2.0 / 3.0) * f3(i)) + n1(i) + n2(i) + n3(i) + n4(i);
 }
 
@@ -350,31 +416,31 @@ inline void srk15_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
 /// ½ Σ_{j1 j2} L^{j1} b^{j2} (ΔŴ_{j1} ΔŴ_{j2} + V_{j1 j2}).
 /// Additive, scalar and diagonal noise: R± are one vector each
 /// (x + a h ± √h Σ_j b^j) and the U terms vanish exactly.
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void weak2_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW, const S* V) {
   constexpr Calculus Ito = Calculus::ito;
-  constexpr int k = M::noise_dim, d = M::dim;
+  const int k = noise_dim_of(m), d = dim_of(m);
   const double t = st.t, h = st.h, sh = st.sh, te = st.te;
   const Coefficients<M, S> c = coefficients_in<Ito, S>(m, t, x);
   const StateOf<M, S>& a = c.drift;
   const NoiseOf<M, S>& B = c.noise;
-  StateOf<M, S> Y = x, base;
+  StateOf<M, S> Y = x, base = new_state<S>(m);
   {
-    const StateOf<M, S> bw = detail::noise_times<S, M>(B, dW);
+    const StateOf<M, S> bw = detail::noise_times<S>(m, B, dW);
     for (int i = 0; i < d; ++i) {
       base(i) = x(i) + h * a(i);
       Y(i) = base(i) + bw(i);
     }
   }
   const StateOf<M, S> a2 = drift_in<Ito, S>(m, te, Y);
-  StateOf<M, S> out;
+  StateOf<M, S> out = new_state<S>(m);
   for (int i = 0; i < d; ++i) out(i) = x(i) + (0.5 * h) * (a(i) + a2(i));
   const double q = 0.25 / sh;
   constexpr bool combined = M::noise_class == NoiseClass::additive || M::noise_class == NoiseClass::scalar ||
                             M::noise_class == NoiseClass::diagonal;
   if constexpr (combined) {
-    const StateOf<M, S> bs = detail::noise_sum<S, M>(B);
-    StateOf<M, S> Rp, Rm;
+    const StateOf<M, S> bs = detail::noise_sum<S>(m, B);
+    StateOf<M, S> Rp = new_state<S>(m), Rm = new_state<S>(m);
     for (int i = 0; i < d; ++i) {
       Rp(i) = base(i) + sh * bs(i);
       Rm(i) = base(i) - sh * bs(i);
@@ -388,7 +454,7 @@ inline void weak2_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
   } else {
     auto Vrj = [&](int r, int j) -> S { return r > j ? V[r * (r - 1) / 2 + j] : -V[j * (j - 1) / 2 + r]; };
     for (int j = 0; j < k; ++j) {
-      StateOf<M, S> Rp, Rm;
+      StateOf<M, S> Rp = new_state<S>(m), Rm = new_state<S>(m);
       for (int i = 0; i < d; ++i) {
         Rp(i) = base(i) + sh * B(i, j);
         Rm(i) = base(i) - sh * B(i, j);
@@ -399,7 +465,7 @@ inline void weak2_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
         out(i) += (Bp(i, j) + Bm(i, j) + 2.0 * B(i, j)) * w + (Bp(i, j) - Bm(i, j)) * w2;
     }
     for (int r = 0; r < k; ++r) {
-      StateOf<M, S> Up, Um;
+      StateOf<M, S> Up = new_state<S>(m), Um = new_state<S>(m);
       for (int i = 0; i < d; ++i) {
         Up(i) = x(i) + sh * B(i, r);
         Um(i) = x(i) - sh * B(i, r);
@@ -414,6 +480,211 @@ inline void weak2_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
     }
   }
   x = out;
+}
+
+namespace detail {
+/// Ω = ξ_0(t, g) h + Σ_j ξ_j(t, g) ΔW^j.
+template <class S, GroupSdeModel M>
+inline GroupMatrix<S, M::group_n> algebra_increment(const M& m, double t, double h, const GroupMatrix<S, M::group_n>& g,
+                                                    const S* dW) {
+  constexpr int N = M::group_n;
+  const int k = noise_dim_of(m);
+  const GroupMatrix<S, N> x0 = m.drift_algebra(t, g);
+  GroupMatrix<S, N> om;
+  for (int r = 0; r < N; ++r)
+    for (int c = 0; c < N; ++c) om(r, c) = h * x0(r, c);
+  for (int j = 0; j < k; ++j) {
+    const GroupMatrix<S, N> xj = m.noise_algebra(t, g, j);
+    for (int r = 0; r < N; ++r)
+      for (int c = 0; c < N; ++c) om(r, c) += dW[j] * xj(r, c);
+  }
+  return om;
+}
+template <class S, int N, class V>
+inline void store_vec(const GroupMatrix<S, N>& g, V& x) {
+  for (int c = 0; c < N; ++c)
+    for (int r = 0; r < N; ++r) x(r + N * c) = g(r, c);
+}
+}  // namespace detail
+
+/// Lie–Euler (Stratonovich, on the group): g ← g exp(ξ_0 h + Σ_j ξ_j ΔW^j),
+/// the fields at (t, g).  Keeps g on the group to the exponential's rounding.
+template <class S, SdeModel M>
+inline void lie_euler_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW) {
+  if constexpr (GroupSdeModel<M>) {
+    constexpr int N = M::group_n;
+    const GroupMatrix<S, N> g = group::unvec<N>(x);
+    const GroupMatrix<S, N> om = detail::algebra_increment<S>(m, st.t, st.h, g, dW);
+    detail::store_vec<S, N>(group::mul<S, N>(g, group::exp<M::group_kind, S, N>(om)), x);
+  } else {
+    (void)m, (void)st, (void)x, (void)dW;
+    throw std::logic_error("lie_euler_step: not a group model");
+  }
+}
+
+/// RKMK (Lie–Heun, Stratonovich): Ω₁ from the fields at (t, g),
+/// g̃ = g exp(Ω₁), Ω₂ from the fields at (t⁺, g̃), g ← g exp(½(Ω₁ + Ω₂)),
+/// t⁺ = nextafter(t + h, t), as the type-erased rkmk.
+template <class S, SdeModel M>
+inline void rkmk_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW) {
+  if constexpr (GroupSdeModel<M>) {
+    constexpr int N = M::group_n;
+    constexpr GroupKind K = M::group_kind;
+    const GroupMatrix<S, N> g = group::unvec<N>(x);
+    const GroupMatrix<S, N> om1 = detail::algebra_increment<S>(m, st.t, st.h, g, dW);
+    const GroupMatrix<S, N> gt = group::mul<S, N>(g, group::exp<K, S, N>(om1));
+    const GroupMatrix<S, N> om2 = detail::algebra_increment<S>(m, st.te, st.h, gt, dW);
+    GroupMatrix<S, N> om;
+    for (int r = 0; r < N; ++r)
+      for (int c = 0; c < N; ++c) om(r, c) = 0.5 * (om1(r, c) + om2(r, c));
+    detail::store_vec<S, N>(group::mul<S, N>(g, group::exp<K, S, N>(om)), x);
+  } else {
+    (void)m, (void)st, (void)x, (void)dW;
+    throw std::logic_error("rkmk_step: not a group model");
+  }
+}
+
+// ---------------------------------------------------------------------------
+// Drift-implicit Euler
+// ---------------------------------------------------------------------------
+
+/// Newton iterations of the drift-implicit solve: a fixed count, so that
+/// every lane of a chunk runs the same loop; a lane stops updating once its
+/// step is below kImplicitStepTolerance relative.
+inline constexpr int kImplicitNewtonIterations = 8;
+inline constexpr double kImplicitStepTolerance = 1e-15;
+/// Step halvings that keep a Newton iterate inside a declared domain.
+inline constexpr int kImplicitDomainHalvings = 30;
+/// A lane is accepted when the residual of its implicit equation is within
+/// this many ulps of the size of its terms (rounding of a sum of a few
+/// terms is a few ulps; Newton's last step leaves the residual at that
+/// level); otherwise it is set non-finite, and the engine stops it.
+inline constexpr double kImplicitResidualUlps = 1024;
+
+/// A model's own solve of its implicit equation z = y + h a(t, z) (a the
+/// Itô drift), e.g. a closed-form root; used instead of Newton when present.
+template <class M, class S>
+concept HasImplicitSolve = requires(const M& m, double t, double h, const StateOf<M, S>& y) {
+  { m.implicit_solve(t, h, y) } -> std::convertible_to<StateOf<M, S>>;
+};
+
+/// Whether euler-implicit can run M: its Newton Jacobian differentiates the
+/// Itô drift once, so the drift must be the declared one (declared Itô) or
+/// need no conversion (additive noise).
+template <class M>
+inline constexpr bool implicit_euler_applies_v = M::calculus == Calculus::ito || M::noise_class == NoiseClass::additive;
+
+/// Drift-implicit Euler (Itô): x' = x + h a(t⁺, x') + B(t, x) ΔW,
+/// t⁺ = nextafter(t + h, t).  With y = x + B ΔW the equation
+/// F(z) = z − y − h a(t⁺, z) = 0 is solved by the model's implicit_solve
+/// when it has one, otherwise by Newton from the explicit predictor
+/// z = y + h a(t, x): J = I − h Da(z) by d forward-dual passes of the drift,
+/// J δ = F by unpivoted Gaussian elimination (J is near I for the step sizes
+/// where the scheme is meant to run; a zero pivot makes the lane
+/// non-finite), kImplicitNewtonIterations iterations with a per-lane mask;
+/// for a model with a domain, a predictor outside it is replaced by x and
+/// each Newton step is halved until the iterate stays inside.
+/// A lane whose residual stays above the rounding level (no root, a
+/// diverged iteration) is set non-finite and stopped by the engine; the
+/// other lanes of its chunk go on.
+template <class S, SdeModel M>
+inline void implicit_euler_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW) {
+  if constexpr (!implicit_euler_applies_v<M>) {
+    (void)m, (void)st, (void)x, (void)dW;
+    throw std::logic_error("implicit_euler_step: the model is neither declared Itô nor additive");
+  } else {
+    using std::abs;
+    const int d = dim_of(m), k = noise_dim_of(m);
+    const double h = st.h;
+    const NoiseOf<M, S> B = m.noise(st.t, x);
+    StateOf<M, S> y = new_state<S>(m);
+    for (int i = 0; i < d; ++i) {
+      S yi = x(i);
+      for (int j = 0; j < k; ++j) yi += B(i, j) * dW[j];
+      y(i) = yi;
+    }
+    if constexpr (HasImplicitSolve<M, S>) {
+      x = m.implicit_solve(st.te, h, y);
+      return;
+    } else {
+      using D = ad::Dual<S>;
+      StateOf<M, S> z = new_state<S>(m);
+      {
+        const StateOf<M, S> a0 = m.drift(st.t, x);
+        for (int i = 0; i < d; ++i) z(i) = y(i) + h * a0(i);
+        if constexpr (HasDomain<M>) {  // a predictor outside the domain: start from x
+          const auto in = m.in_domain(z);
+          for (int i = 0; i < d; ++i) z(i) = simd::select(in, z(i), x(i));
+        }
+      }
+      Eigen::Matrix<S, M::dim, M::dim> J;
+      if constexpr (M::dim == Eigen::Dynamic) J.resize(d, d);
+      StateOf<M, S> F = new_state<S>(m), a = new_state<S>(m);
+      auto active = S(1.0) > S(0.0);
+      for (int it = 0; it < kImplicitNewtonIterations; ++it) {
+        for (int c = 0; c < d; ++c) {  // column c of Da, and a itself, by one dual pass each
+          StateOf<M, D> zd = new_state<D>(m);
+          for (int i = 0; i < d; ++i) zd(i) = D(z(i), S(i == c ? 1.0 : 0.0));
+          const StateOf<M, D> da = m.drift(st.te, zd);
+          for (int i = 0; i < d; ++i) {
+            J(i, c) = S(i == c ? 1.0 : 0.0) - h * da(i).d;
+            if (c == 0) a(i) = da(i).a;
+          }
+        }
+        for (int i = 0; i < d; ++i) F(i) = z(i) - y(i) - h * a(i);
+        // J δ = F: forward elimination without pivoting, then back substitution.
+        for (int p = 0; p < d; ++p)
+          for (int r = p + 1; r < d; ++r) {
+            const S l = J(r, p) / J(p, p);
+            for (int c = p + 1; c < d; ++c) J(r, c) -= l * J(p, c);
+            F(r) -= l * F(p);
+          }
+        for (int r = d - 1; r >= 0; --r) {
+          S v = F(r);
+          for (int c = r + 1; c < d; ++c) v -= J(r, c) * F(c);
+          F(r) = v / J(r, r);  // δ_r
+        }
+        // With a declared domain the step is halved (up to
+        // kImplicitDomainHalvings times, the same count on every lane) until
+        // the iterate stays inside, so the iteration keeps to the branch
+        // of roots the path is on (Bessel: the positive root; Calogero: the
+        // ordered cone); a lane that cannot step stays where it is.
+        S lam = S(1.0);
+        if constexpr (HasDomain<M>) {
+          StateOf<M, S> cand = new_state<S>(m);
+          for (int i = 0; i < d; ++i) cand(i) = z(i) - F(i);
+          auto inside = m.in_domain(cand);
+          for (int q = 0; q < kImplicitDomainHalvings; ++q) {
+            lam = simd::select(inside, lam, 0.5 * lam);
+            for (int i = 0; i < d; ++i) cand(i) = z(i) - lam * F(i);
+            inside = simd::mask_or(inside, m.in_domain(cand));
+          }
+          lam = simd::select(inside, lam, S(0.0));
+        }
+        S big = S(0.0), zmax = S(0.0);
+        for (int r = 0; r < d; ++r) {
+          const S dr = lam * F(r);
+          const S zr = simd::select(active, z(r) - dr, z(r));
+          const S step = abs(dr), az = abs(zr);
+          big = simd::select(step > big, step, big);
+          zmax = simd::select(az > zmax, az, zmax);
+          z(r) = zr;
+        }
+        active = simd::mask_and(active, big > kImplicitStepTolerance * (S(1.0) + zmax));
+      }
+      // Acceptance: the residual of the equation at the final z.
+      const StateOf<M, S> af = m.drift(st.te, z);
+      S res = S(0.0), scale = S(1.0);
+      for (int i = 0; i < d; ++i) {
+        const S ri = abs(z(i) - y(i) - h * af(i)), si = abs(z(i)) + abs(y(i)) + abs(h * af(i));
+        res = simd::select(ri > res, ri, res);
+        scale = simd::select(si > scale, si, scale);
+      }
+      const auto ok = res <= (kImplicitResidualUlps * 2.220446049250313e-16) * scale;
+      const S nan = S(std::numeric_limits<double>::quiet_NaN());
+      for (int i = 0; i < d; ++i) x(i) = simd::select(ok, z(i), nan);
+    }
+  }
 }
 
 /// The increments of one step from the step's standard normals z (normal
@@ -443,13 +714,17 @@ inline void batch_increments(BatchScheme s, int k, const StepTimes& st, const do
 
 /// One step of the resolved scheme s on one chunk, increments from
 /// batch_increments.
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void batch_step(const M& m, BatchScheme s, const StepTimes& st, StateOf<M, S>& x, const S* inc) {
   switch (s) {
     case BatchScheme::euler_maruyama: euler_maruyama_step<S>(m, st, x, inc); return;
     case BatchScheme::euler_heun: euler_heun_step<S>(m, st, x, inc); return;
-    case BatchScheme::srk15: srk15_step<S>(m, st, x, inc, inc + M::noise_dim); return;
-    case BatchScheme::weak2: weak2_step<S>(m, st, x, inc, inc + M::noise_dim); return;
+    case BatchScheme::milstein: milstein_step<S>(m, st, x, inc); return;
+    case BatchScheme::srk15: srk15_step<S>(m, st, x, inc, inc + noise_dim_of(m)); return;
+    case BatchScheme::weak2: weak2_step<S>(m, st, x, inc, inc + noise_dim_of(m)); return;
+    case BatchScheme::euler_implicit: implicit_euler_step<S>(m, st, x, inc); return;
+    case BatchScheme::lie_euler: lie_euler_step<S>(m, st, x, inc); return;
+    case BatchScheme::rkmk: rkmk_step<S>(m, st, x, inc); return;
     case BatchScheme::automatic: break;
   }
   throw std::logic_error("batch_step: unresolved scheme");
@@ -457,19 +732,19 @@ inline void batch_step(const M& m, BatchScheme s, const StepTimes& st, StateOf<M
 
 /// The kernels with (t, h) instead of StepTimes (one nextafter and one
 /// square root per call).
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void euler_maruyama_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
   euler_maruyama_step<S>(m, StepTimes(t, h), x, dW);
 }
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void euler_heun_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW) {
   euler_heun_step<S>(m, StepTimes(t, h), x, dW);
 }
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void srk15_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW, const S* dZ) {
   srk15_step<S>(m, StepTimes(t, h), x, dW, dZ);
 }
-template <class S, StaticSde M>
+template <class S, SdeModel M>
 inline void weak2_step(const M& m, double t, double h, StateOf<M, S>& x, const S* dW, const S* V) {
   weak2_step<S>(m, StepTimes(t, h), x, dW, V);
 }

@@ -25,15 +25,15 @@
 
 namespace nhdiff::stochastic {
 
-template <StaticSde M>
+template <SdeModel M>
 std::vector<WorkPrecisionRow> batch_work_precision(const M& m, const WorkPrecisionProblem& problem,
                                                    const std::vector<BatchScheme>& schemes,
                                                    const WorkPrecisionOptions& opt = {}) {
-  if (problem.x0.size() != M::dim)
+  if (problem.x0.size() != dim_of(m))
     throw InputError("batch_work_precision: x0 has " + std::to_string(problem.x0.size()) +
-                     " coordinates; the model has " + std::to_string(M::dim));
+                     " coordinates; the model has " + std::to_string(dim_of(m)));
   if (opt.steps.empty()) throw InputError("batch_work_precision: no step counts");
-  const int odim = problem.observe ? problem.observe_dim : M::dim;
+  const int odim = problem.observe ? problem.observe_dim : dim_of(m);
   if (problem.exact_mean.size() != odim)
     throw InputError("batch_work_precision: exact_mean has " + std::to_string(problem.exact_mean.size()) +
                      " entries; the observable has " + std::to_string(odim));

@@ -143,6 +143,11 @@ struct EnsembleResult {
   std::vector<MatX> cov;
   std::vector<std::int64_t> survivors;
   VecX p_stopped, p_stopped_stderr;  ///< P(τ ≤ t_i) and its standard error
+  /// Of p_stopped, the share stopped because the state or the observable
+  /// turned non-finite (an explosion, a singular solve, a lane whose
+  /// implicit equation had no root); the rest, p_stopped − p_nonfinite,
+  /// left the declared domain.
+  VecX p_nonfinite;
   double max_defect = 0.0;           ///< when track_defect
   /// With record_paths: one times × observables matrix per kept path; the
   /// rows from the first output time at which the path was stopped are NaN.
@@ -236,8 +241,9 @@ namespace detail {
 /// Statistics of one block (or of a node of the merge tree) at every
 /// output time.
 struct BlockStats {
-  std::vector<RunningStats> at;       ///< per output time
-  std::vector<std::int64_t> stopped;  ///< per output time
+  std::vector<RunningStats> at;         ///< per output time
+  std::vector<std::int64_t> stopped;    ///< per output time, every reason
+  std::vector<std::int64_t> nonfinite;  ///< per output time, of those: state or observable non-finite
   double max_defect = 0.0;
 };
 

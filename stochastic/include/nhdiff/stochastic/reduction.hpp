@@ -21,8 +21,9 @@
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
-#include "nhdiff/stochastic/schemes.hpp"
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/stochastic/model.hpp"
+#include "nhdiff/stochastic/schemes.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -193,6 +194,80 @@ using ImplicitSolve = std::function<void(double t_next, double h, const VecX& y,
 /// Scheme (name "euler-implicit", Itô, weak order 1, strong 1 for additive
 /// noise); `solve` is the system's implicit equation.
 std::unique_ptr<Scheme> drift_implicit_euler(ImplicitSolve solve);
+
+// ------------------------------------------- the reduced diffusions as models
+//
+// The same equations as models (model.hpp) for the batch engine, where the
+// drift-implicit Euler scheme is `euler-implicit` (batch_schemes.hpp):
+// BesselModel solves its implicit equation in closed form (implicit_solve,
+// the root of bessel_implicit_step), CalogeroModel by the engine's Newton
+// iteration.
+
+/// dR = dB + (n − 1)/(2R) dt (Itô), stopped when R leaves (0, ∞).
+struct BesselModel {
+  static constexpr int dim = 1;
+  static constexpr int noise_dim = 1;
+  static constexpr NoiseClass noise_class = NoiseClass::additive;
+  static constexpr Calculus calculus = Calculus::ito;
+  int n = 3;
+  template <class S, class T>
+  Eigen::Matrix<S, 1, 1> drift(const T&, const Eigen::Matrix<S, 1, 1>& r) const {
+    return Eigen::Matrix<S, 1, 1>(S(0.5 * (n - 1)) / r(0));
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 1, 1> noise(const T&, const Eigen::Matrix<S, 1, 1>&) const {
+    return Eigen::Matrix<S, 1, 1>(S(1.0));
+  }
+  template <class S>
+  auto in_domain(const Eigen::Matrix<S, 1, 1>& r) const {
+    return r(0) > S(0.0);
+  }
+  /// The positive root of z = y + (n − 1)h/(2z).
+  template <class S>
+  Eigen::Matrix<S, 1, 1> implicit_solve(double, double h, const Eigen::Matrix<S, 1, 1>& y) const {
+    using std::sqrt;
+    return Eigen::Matrix<S, 1, 1>(0.5 * (y(0) + sqrt(y(0) * y(0) + 2.0 * (n - 1) * h)));
+  }
+};
+
+/// dλ_i = dB_i + coef Σ_{j≠i} dt/(λ_i − λ_j) (Itô), N particles (static, or
+/// Eigen::Dynamic with the runtime count n), stopped when the order
+/// λ_1 < … < λ_n breaks.
+template <int N = Eigen::Dynamic>
+struct CalogeroModel {
+  static constexpr int dim = N;
+  static constexpr int noise_dim = N;
+  static constexpr NoiseClass noise_class = NoiseClass::additive;
+  static constexpr Calculus calculus = Calculus::ito;
+  int n = N > 0 ? N : 3;
+  double coef = 1.0;
+  int runtime_dim() const { return n; }
+  int runtime_noise_dim() const { return n; }
+  template <class S, class T>
+  Eigen::Matrix<S, N, 1> drift(const T&, const Eigen::Matrix<S, N, 1>& l) const {
+    Eigen::Matrix<S, N, 1> a = new_state<S>(*this);
+    for (int i = 0; i < n; ++i) {
+      S v = S(0.0);
+      for (int j = 0; j < n; ++j)
+        if (j != i) v += coef / (l(i) - l(j));
+      a(i) = v;
+    }
+    return a;
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, N, N> noise(const T&, const Eigen::Matrix<S, N, 1>&) const {
+    Eigen::Matrix<S, N, N> B = new_noise<S>(*this);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j) B(i, j) = S(i == j ? 1.0 : 0.0);
+    return B;
+  }
+  template <class S>
+  auto in_domain(const Eigen::Matrix<S, N, 1>& l) const {
+    auto ok = l(1) > l(0);
+    for (int i = 1; i + 1 < n; ++i) ok = simd::mask_and(ok, l(i + 1) > l(i));
+    return ok;
+  }
+};
 
 System bessel_system(int n, double sign = 1.0, bool reflect = false);
 /// The positive root of R' = y + (n−1)h/(2R') (bessel_implicit_step).

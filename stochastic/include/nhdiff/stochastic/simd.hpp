@@ -102,6 +102,17 @@ inline xsimd::batch_bool<T, A> mask_and(const xsimd::batch_bool<T, A>& a,
                                         const xsimd::batch_bool<T, A>& b) {
   return a && b;
 }
+/// Lane-wise or, and not.
+inline bool mask_or(bool a, bool b) { return a || b; }
+template <class T, class A>
+inline xsimd::batch_bool<T, A> mask_or(const xsimd::batch_bool<T, A>& a, const xsimd::batch_bool<T, A>& b) {
+  return a || b;
+}
+inline bool mask_not(bool a) { return !a; }
+template <class T, class A>
+inline xsimd::batch_bool<T, A> mask_not(const xsimd::batch_bool<T, A>& a) {
+  return !a;
+}
 
 // ---- lanes and memory -------------------------------------------------------------
 /// Broadcast / load / store, written once for plain doubles and batches so
