@@ -36,9 +36,10 @@
 // override) must show ½ and exclude 1; Euler–Heun fed an Itô drift
 // unconverted converges to the wrong limit: weak error slope ≈ 0.
 //
-// False-failure rate: only the 10 Monte Carlo (strong) pairs can fail by
-// chance; each 99.9 % interval misses the true slope with probability
-// ≤ 0.1 %, so by the union bound P(any false failure) ≤ 10 × 0.1 % = 1 %
+// False-failure rate: only the 19 Monte Carlo (strong) pairs (10 of the
+// type-erased schemes, 9 of the batch kernels) can fail by chance; each
+// 99.9 % interval misses the true slope with probability ≤ 0.1 %, so by the
+// union bound P(any false failure) ≤ 19 × 0.1 % = 1.9 %
 // (conservative: a false failure also needs the miss to exceed the 0.15
 // allowance).  Weak pairs are deterministic.
 #include <algorithm>
@@ -54,8 +55,10 @@
 #include <unsupported/Eigen/MatrixFunctions>
 #include <vector>
 
+#include "nhdiff/stochastic/batch_kernel_scheme.hpp"
 #include "nhdiff/stochastic/convergence.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/stochastic/group_model.hpp"
 
 using namespace nhdiff;
 using namespace nhdiff::stochastic;
@@ -168,6 +171,88 @@ struct TrigNoise {
   }
 };
 
+// ---------------- the same problems as models, for the batch engine's kernels ----
+// (model.hpp; runtime dimensions for the linear family).  The kernel rows run
+// kernel_scheme(model, s): the very code of the batch engine at S = double.
+template <NoiseClass NC>
+struct LinModel {
+  static constexpr bool batch_flatten = false;
+  static constexpr int dim = Eigen::Dynamic;
+  static constexpr int noise_dim = Eigen::Dynamic;
+  static constexpr NoiseClass noise_class = NC;
+  static constexpr Calculus calculus = Calculus::ito;
+  MatX A;
+  std::vector<MatX> B;
+  int runtime_dim() const { return static_cast<int>(A.rows()); }
+  int runtime_noise_dim() const { return static_cast<int>(B.size()); }
+  template <class S, class T>
+  Vec<S> drift(const T&, const Vec<S>& x) const {
+    Vec<S> v = new_state<S>(*this);
+    for (int i = 0; i < A.rows(); ++i) {
+      S a = S(0.0);
+      for (int c = 0; c < A.cols(); ++c) a += A(i, c) * x(c);
+      v(i) = a;
+    }
+    return v;
+  }
+  template <class S, class T>
+  Mat<S> noise(const T&, const Vec<S>& x) const {
+    Mat<S> out = new_noise<S>(*this);
+    for (std::size_t j = 0; j < B.size(); ++j)
+      for (int i = 0; i < B[j].rows(); ++i) {
+        S a = S(0.0);
+        for (int c = 0; c < B[j].cols(); ++c) a += B[j](i, c) * x(c);
+        out(i, static_cast<int>(j)) = a;
+      }
+    return out;
+  }
+};
+struct SinModel {  // dX = (0.5 − sin X) dt + 0.8 dW
+  static constexpr bool batch_flatten = false;
+  static constexpr int dim = 1;
+  static constexpr int noise_dim = 1;
+  static constexpr NoiseClass noise_class = NoiseClass::additive;
+  static constexpr Calculus calculus = Calculus::ito;
+  template <class S, class T>
+  Eigen::Matrix<S, 1, 1> drift(const T& t, const Eigen::Matrix<S, 1, 1>& x) const {
+    return SinDrift{}(S(t), Vec<S>(x));
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 1, 1> noise(const T&, const Eigen::Matrix<S, 1, 1>&) const {
+    return Eigen::Matrix<S, 1, 1>(S(0.8));
+  }
+};
+struct TrigModel {
+  static constexpr bool batch_flatten = false;
+  static constexpr int dim = 2;
+  static constexpr int noise_dim = 2;
+  static constexpr NoiseClass noise_class = NoiseClass::general;
+  static constexpr Calculus calculus = Calculus::stratonovich;
+  template <class S, class T>
+  Eigen::Matrix<S, 2, 1> drift(const T& t, const Eigen::Matrix<S, 2, 1>& x) const {
+    return TrigDrift{}(S(t), Vec<S>(x));
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 2, 2> noise(const T& t, const Eigen::Matrix<S, 2, 1>& x) const {
+    return TrigNoise{}(S(t), Vec<S>(x));
+  }
+};
+// SO(3) isotropic BM as a group model (group_model.hpp).
+struct So3Model : LeftInvariantModel<So3Model, 3, 3, GroupKind::so3> {
+  static constexpr bool batch_flatten = false;
+  double sigma = 0.8;
+  template <class S, class T>
+  GroupMatrix<S, 3> drift_algebra(const T&, const GroupMatrix<S, 3>&) const {
+    return GroupMatrix<S, 3>::Constant(S(0.0));
+  }
+  template <class S, class T>
+  GroupMatrix<S, 3> noise_algebra(const T&, const GroupMatrix<S, 3>&, int j) const {
+    const S z(0.0), o(sigma);
+    return j == 0 ? GroupMatrix<S, 3>(hat(o, z, z)) : j == 1 ? GroupMatrix<S, 3>(hat(z, o, z))
+                                                             : GroupMatrix<S, 3>(hat(z, z, o));
+  }
+};
+
 // ---------------- strong study -------------------------------------------------
 struct StrongCase {
   std::string problem, noise;
@@ -181,11 +266,11 @@ struct StrongCase {
   std::string ref_scheme;
 };
 
-Row strong_row(const StrongCase& c, const std::string& scheme_name, double declared,
-               const std::string& rule, int M, int B, std::uint64_t seed, bool override) {
+Row strong_row_of(const StrongCase& c, const Scheme& sch_ref, double declared, const std::string& rule, int M,
+                  int B, std::uint64_t seed, bool override) {
   // The estimator is the library's (stochastic/convergence.hpp), so a user
   // measuring an order with strong_order() gets the numbers of this table.
-  auto sch = make_scheme(scheme_name);
+  const Scheme* sch = &sch_ref;
   StrongOrderOptions o;
   o.paths = M;
   o.bootstrap = B;
@@ -213,6 +298,16 @@ Row strong_row(const StrongCase& c, const std::string& scheme_name, double decla
   judge(r);
   return r;
 }
+Row strong_row(const StrongCase& c, const std::string& scheme_name, double declared, const std::string& rule,
+               int M, int B, std::uint64_t seed, bool override) {
+  return strong_row_of(c, *make_scheme(scheme_name), declared, rule, M, B, seed, override);
+}
+/// The batch engine's kernel of scheme s on model m (kernel_scheme).
+template <class Model>
+Row strong_kernel_row(const StrongCase& c, const Model& m, BatchScheme s, double declared, int M, int B,
+                      std::uint64_t seed) {
+  return strong_row_of(c, *kernel_scheme(m, s), declared, "order", M, B, seed, false);
+}
 
 // ---------------- weak study (exact expectations of the scheme) ----------------
 // E[M] and E[M⊗M] of one step of a linear system: linear_step_moments
@@ -222,10 +317,10 @@ Row strong_row(const StrongCase& c, const std::string& scheme_name, double decla
 Row weak_linear_row(const std::string& problem, const std::string& noise, const MatX& A,
                     const std::vector<MatX>& B, NoiseClass nc, const VecX& x0, double T,
                     const std::string& scheme_name, double declared, const std::string& rule,
-                    bool raw, int base_steps) {
+                    bool raw, int base_steps, std::unique_ptr<Scheme> given = nullptr) {
   auto sde = linear(A, B, nc);
   System sys = erase(sde, problem);
-  auto sch = make_scheme(scheme_name);
+  auto sch = given ? std::move(given) : make_scheme(scheme_name);
   SchemeOptions opt;
   opt.raw_drift = raw;
   sch->check(sys, opt);
@@ -287,15 +382,16 @@ struct So3Noise {
   }
 };
 
-Row weak_so3_row(const std::string& scheme_name, double sigma, double T, int base_steps) {
+Row weak_so3_row(const std::string& scheme_name, double sigma, double T, int base_steps,
+                 std::unique_ptr<Scheme> given = nullptr) {
   LieSde<So3Drift, So3Noise> l;
   l.N = 3;
   l.noise_dim = 3;
   l.noise_class = NoiseClass::general;
   l.noise = So3Noise{sigma};
   System sys = erase_lie(l, "so3");
-  auto sch = make_scheme(scheme_name);
-  sch->check(sys);
+  auto sch = given ? std::move(given) : make_scheme(scheme_name);
+  if (!given) sch->check(sys);
   std::vector<double> gx, gw;
   gauss_hermite(24, gx, gw);
   std::vector<double> lg(kLevels);
@@ -385,6 +481,16 @@ int main(int argc, char** argv) {
     rows.push_back(strong_row(c, "milstein", 1.0, "order", M, B, seed + 2, false));
     rows.push_back(strong_row(c, "euler-heun", 1.0, "order", M, B, seed + 3, false));
     rows.push_back(strong_row(c, "srk15", 1.5, "order", M, B, seed + 4, false));
+    // The batch kernels.  A kernel that is the same method as a type-erased
+    // scheme (euler-maruyama, milstein, euler-heun) runs on that row's
+    // Brownian paths (same seed): on identical paths the two must give the
+    // same estimate, so the pair is also a cross-check of the two engines.
+    // srk15 (Rößler's SRI, another method than Platen's) has its own seed.
+    const LinModel<NoiseClass::scalar> m{MatX::Constant(1, 1, mu), {MatX::Constant(1, 1, sg)}};
+    rows.push_back(strong_kernel_row(c, m, BatchScheme::euler_maruyama, 0.5, M, B, seed + 1));
+    rows.push_back(strong_kernel_row(c, m, BatchScheme::milstein, 1.0, M, B, seed + 2));
+    rows.push_back(strong_kernel_row(c, m, BatchScheme::euler_heun, 1.0, M, B, seed + 3));
+    rows.push_back(strong_kernel_row(c, m, BatchScheme::srk15, 1.5, M, B, seed + 104));
   }
   {
     // commuting 2×2: A = aI + wJ, B1 = b1 I + c1 J, B2 = b2 I → exact
@@ -406,6 +512,9 @@ int main(int argc, char** argv) {
     };
     rows.push_back(strong_row(c, "milstein", 1.0, "order", M, B, seed + 5, false));
     rows.push_back(strong_row(c, "euler-heun", 1.0, "order", M, B, seed + 6, false));
+    const LinModel<NoiseClass::commutative> m{A, {B1, B2}};
+    rows.push_back(strong_kernel_row(c, m, BatchScheme::milstein, 1.0, M, B, seed + 5));
+    rows.push_back(strong_kernel_row(c, m, BatchScheme::euler_heun, 1.0, M, B, seed + 6));
   }
   {
     StrongCase c;
@@ -420,6 +529,14 @@ int main(int argc, char** argv) {
     c.ref_scheme = "srk15";
     rows.push_back(strong_row(c, "euler-maruyama", 1.0, "order", M, B, seed + 7, false));
     rows.push_back(strong_row(c, "srk15", 1.5, "order", M, B, seed + 8, false));
+    // The SRI kernel is not listed here: on this problem its slope over
+    // 4..64 steps is 1.76 [1.72, 1.81] (quick study), above its asymptotic
+    // 1.5 — its order-1.5 error constant is small, so the higher-order terms
+    // still dominate on these grids, and the rule (declared ± 0.15) cannot
+    // hold; its 1.5 is measured on GBM above and, with exact solutions, on
+    // diagonal and scalar noise in stochastic/tests/test_batch_schemes.cpp.
+    rows.push_back(strong_kernel_row(c, SinModel{}, BatchScheme::euler_maruyama, 1.0, M, B, seed + 7));
+    rows.push_back(strong_kernel_row(c, SinModel{}, BatchScheme::euler_implicit, 1.0, M, B, seed + 110));
   }
   {
     StrongCase c;
@@ -435,6 +552,7 @@ int main(int argc, char** argv) {
     c.ref_extra = quick ? 4 : 6;
     c.ref_scheme = "euler-heun";
     rows.push_back(strong_row(c, "euler-heun", 0.5, "order", M, B, seed + 9, false));
+    rows.push_back(strong_kernel_row(c, TrigModel{}, BatchScheme::euler_heun, 0.5, M, B, seed + 9));
     // negative control: Milstein forced onto non-commutative noise
     Row r = strong_row(c, "milstein", 0.5, "half-not-one", M, B, seed + 10, true);
     r.scheme += " (override: negative control)";
@@ -452,6 +570,19 @@ int main(int argc, char** argv) {
                                                                    {"weak2", 2.0}})
       rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, n, o,
                                      "order", false, 8));
+    const LinModel<NoiseClass::scalar> m{A, {S}};
+    for (auto [k, o] : std::vector<std::pair<BatchScheme, double>>{{BatchScheme::euler_maruyama, 1.0},
+                                                                  {BatchScheme::euler_heun, 1.0},
+                                                                  {BatchScheme::milstein, 1.0},
+                                                                  {BatchScheme::weak2, 2.0},
+                                                                  {BatchScheme::euler_implicit, 1.0}})
+      rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "", o, "order", false, 8,
+                                     kernel_scheme(m, k)));
+    // The SRI kernel's weak order is 1.5 (its tableau misses the weak-2
+    // conditions); over 8..128 steps its slope is still 1.76 (pre-asymptotic),
+    // so it is measured on 64..1024 steps.
+    rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "", 1.5, "order", false, 64,
+                                   kernel_scheme(m, BatchScheme::srk15)));
     // negative control: Euler–Heun on the Itô GBM with the drift unconverted
     rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "euler-heun",
                                    0.0, "zero", true, 8));
@@ -468,9 +599,18 @@ int main(int argc, char** argv) {
              {"euler-maruyama", 1.0}, {"euler-heun", 1.0}, {"weak2", 2.0}})
       rows.push_back(weak_linear_row(P, "general", A, {B1, B2}, NoiseClass::general, x0, 1.0, n, o,
                                      "order", false, 8));
+    const LinModel<NoiseClass::general> m{A, {B1, B2}};
+    for (auto [k, o] : std::vector<std::pair<BatchScheme, double>>{{BatchScheme::euler_maruyama, 1.0},
+                                                                  {BatchScheme::euler_heun, 1.0},
+                                                                  {BatchScheme::weak2, 2.0},
+                                                                  {BatchScheme::euler_implicit, 1.0}})
+      rows.push_back(weak_linear_row(P, "general", A, {B1, B2}, NoiseClass::general, x0, 1.0, "", o, "order",
+                                     false, 8, kernel_scheme(m, k)));
   }
   for (const char* n : {"lie-euler", "rkmk", "euler-maruyama"})
     rows.push_back(weak_so3_row(n, 0.8, 1.0, 4));
+  for (BatchScheme k : {BatchScheme::lie_euler, BatchScheme::rkmk, BatchScheme::euler_heun})
+    rows.push_back(weak_so3_row("", 0.8, 1.0, 4, kernel_scheme(So3Model{}, k)));
 
   // --- output ---
   std::ostringstream md;
@@ -482,7 +622,10 @@ int main(int argc, char** argv) {
         "interval ± 0.15 (pre-asymptotic allowance) contains the declared order and its lower end "
         "exceeds declared − 0.5; negative controls as marked; every interval must be at most 0.3 wide "
         "(a wider one cannot separate neighbouring orders).  Expected false-failure rate over "
-        "all pairs ≤ 1 % (10 Monte Carlo pairs × 0.1 %; weak pairs deterministic).\n\n"
+        "all pairs ≤ 1.9 % (19 Monte Carlo pairs × 0.1 %; weak pairs deterministic).  Rows named "
+        "\"(batch kernel)\" run the batch engine's kernels at S = double (kernel_scheme): its srk15 is "
+        "Rößler's SRI (weak 1.5), its weak2 Platen's explicit scheme; the other rows are the "
+        "type-erased schemes.\n\n"
      << "| scheme | noise class | problem | kind | declared | measured | interval | pass | notes "
         "|\n"
      << "|---|---|---|---|---|---|---|---|---|\n";
