@@ -1,6 +1,11 @@
 // Ensemble runner (ensemble.hpp).
 #include "nhdiff/stochastic/ensemble.hpp"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+#include <zlib.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -9,6 +14,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -171,7 +177,11 @@ class MergeTree {
 //   nodes <K>
 //   node <lo> <hi> <max_defect>      (K times, each followed by, per time:)
 //     <stopped> <non-finite> <count> <mean: d numbers> <co-moment: d*d numbers, column-major>
-// (Format 1 had no non-finite count; its files are refused by name.)
+//   crc32 <8 hex digits>             (zlib's CRC-32 of every byte before this line)
+// (Format 1 had no non-finite count and no checksum; its files are refused
+// by name.)  A run with a checkpoint holds an flock on FILE.lock for its
+// lifetime, so a second run on the same file is refused at start; the
+// kernel drops the lock of a killed run, so --resume after a kill proceeds.
 constexpr const char* kCheckpointMagic = "nhdiff-ensemble-checkpoint";
 
 std::string hex(double x) {
@@ -190,8 +200,35 @@ double read_double(std::istream& in, const std::string& file) {
   return x;
 }
 
+/// The CRC-32 (zlib's) of a byte string, as 8 hex digits.
+std::string crc32_hex(const std::string& bytes) {
+  uLong c = crc32(0L, Z_NULL, 0);
+  std::size_t off = 0;
+  while (off < bytes.size()) {  // zlib takes at most UINT_MAX bytes a call
+    const std::size_t n = std::min<std::size_t>(bytes.size() - off, 1u << 30);
+    c = crc32(c, reinterpret_cast<const Bytef*>(bytes.data() + off), static_cast<uInt>(n));
+    off += n;
+  }
+  char buf[16];
+  std::snprintf(buf, sizeof buf, "%08lx", static_cast<unsigned long>(c));
+  return buf;
+}
+
+void serialize_body(std::ostream& out, const std::string& key, std::int64_t nblocks, std::size_t ntimes, int dim,
+                    const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes);
+
+/// The nodes as a checkpoint text: the body, then "crc32 <8 hex digits>"
+/// over every byte before that line.
 void serialize_nodes(std::ostream& out, const std::string& key, std::int64_t nblocks, std::size_t ntimes,
                      int dim, const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
+  std::ostringstream body;
+  serialize_body(body, key, nblocks, ntimes, dim, nodes);
+  const std::string b = body.str();
+  out << b << "crc32 " << crc32_hex(b) << "\n";
+}
+
+void serialize_body(std::ostream& out, const std::string& key, std::int64_t nblocks, std::size_t ntimes, int dim,
+                    const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
   out << kCheckpointMagic << " 2\nkey " << key.size() << "\n" << key << "\n"
       << "blocks " << nblocks << " times " << ntimes << " dim " << dim << "\n"
       << "nodes " << nodes.size() << "\n";
@@ -211,7 +248,11 @@ void serialize_nodes(std::ostream& out, const std::string& key, std::int64_t nbl
 void write_checkpoint(const std::string& file, const std::string& key, std::int64_t nblocks,
                       std::size_t ntimes, int dim,
                       const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
-  const std::string tmp = file + ".tmp";
+  // A temp name of this process's own (two processes writing beside the
+  // same file never share one; the run lock refuses the second run anyway).
+  static std::atomic<unsigned> serial{0};
+  const std::string tmp = file + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." +
+                          std::to_string(serial.fetch_add(1));
   {
     std::ofstream out(tmp, std::ios::trunc);
     if (!out) throw InputError("checkpoint: cannot write " + tmp);
@@ -219,13 +260,46 @@ void write_checkpoint(const std::string& file, const std::string& key, std::int6
     out.flush();
     if (!out) throw InputError("checkpoint: writing " + tmp + " failed");
   }
-  if (std::rename(tmp.c_str(), file.c_str()) != 0)
+  if (std::rename(tmp.c_str(), file.c_str()) != 0) {
+    std::remove(tmp.c_str());
     throw InputError("checkpoint: cannot rename " + tmp + " to " + file);
+  }
 }
 
+std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in, const std::string& file,
+                                                                const std::string& key, std::int64_t nblocks,
+                                                                std::size_t ntimes, int dim);
+
+/// Verify the checksum line of a checkpoint text, then parse its body.
 std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& in, const std::string& file,
                                                                  const std::string& key, std::int64_t nblocks,
                                                                  std::size_t ntimes, int dim) {
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (text.rfind(kCheckpointMagic, 0) != 0)
+    throw InputError("--resume: " + file + " is not an nhdiff ensemble checkpoint");
+  {
+    std::istringstream head(text.substr(0, 64));
+    std::string magic;
+    int version = 0;
+    head >> magic >> version;
+    if (version != 2)
+      throw InputError("--resume: " + file + " is an nhdiff ensemble checkpoint of format " +
+                       std::to_string(version) + "; this nhdiff reads format 2 (rerun without --resume)");
+  }
+  const std::size_t pos = text.rfind("\ncrc32 ");
+  if (pos == std::string::npos || text.size() < pos + 8 + 8 || text.back() != '\n')
+    throw InputError("--resume: checkpoint " + file + " is truncated (no checksum line at its end)");
+  const std::string body = text.substr(0, pos + 1), want = text.substr(pos + 7, text.size() - pos - 8);
+  if (crc32_hex(body) != want)
+    throw InputError("--resume: checkpoint " + file + " is corrupt: its checksum " + want + " does not match its " +
+                     "contents (" + crc32_hex(body) + "); it was changed or damaged after it was written");
+  std::istringstream bin(body);
+  return parse_body(bin, file, key, nblocks, ntimes, dim);
+}
+
+std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in, const std::string& file,
+                                                                const std::string& key, std::int64_t nblocks,
+                                                                std::size_t ntimes, int dim) {
   std::string magic, word;
   int version = 0;
   in >> magic >> version;
@@ -302,6 +376,32 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& i
       throw InputError("--resume: checkpoint " + file + " has overlapping nodes");
   return nodes;
 }
+
+/// The run's exclusive flock on FILE.lock (nothing for an empty name); a
+/// lock another process holds is a one-line refusal.
+class CheckpointLock {
+ public:
+  explicit CheckpointLock(const std::string& checkpoint) {
+    if (checkpoint.empty()) return;
+    const std::string name = checkpoint + ".lock";
+    fd_ = ::open(name.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError("checkpoint: cannot open the lock file " + name);
+    if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+      ::close(fd_);
+      fd_ = -1;
+      throw InputError("checkpoint " + checkpoint + " is in use by another run (it holds " + name +
+                       "); wait for it to end, or use another --out");
+    }
+  }
+  ~CheckpointLock() {
+    if (fd_ >= 0) ::close(fd_);  // releases the lock; the file stays (harmless, reused)
+  }
+  CheckpointLock(const CheckpointLock&) = delete;
+  CheckpointLock& operator=(const CheckpointLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
 
 std::vector<std::pair<MergeTree::Range, BlockStats>> read_checkpoint(const std::string& file,
                                                                      const std::string& key,
@@ -599,6 +699,7 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
   // checkpoint, a resumed run starts from the nodes the file holds.
   MergeTree tree(nblocks);
   std::mutex tree_mu;
+  const CheckpointLock lock(opt.checkpoint);
   std::vector<MergeTree::Range> resumed;  // block ranges not to run again (sorted)
   if (opt.resume) {
     std::ifstream probe(opt.checkpoint);

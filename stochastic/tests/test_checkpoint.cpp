@@ -1,7 +1,9 @@
 // Checkpointed and resumed ensembles (EnsembleOptions::checkpoint/resume):
 // a run interrupted at any block and resumed ends with bitwise the numbers
 // of an uninterrupted run, for any thread count; a checkpoint made with
-// other arguments is refused; checkpoints are written by atomic rename.
+// other arguments is refused; checkpoints are written by atomic rename,
+// carry a checksum (an edited or truncated file is refused), and a run
+// holds a lock on its checkpoint (a second run on it is refused).
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,9 +11,14 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
 #include <string>
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
 
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "test_systems.hpp"
@@ -68,7 +75,8 @@ TEST(Checkpoint, CheckpointingDoesNotChangeTheNumbers) {
   const EnsembleResult ck = run_ensemble(sys, *heun, x0, o);
   expect_same(plain, ck);
   EXPECT_TRUE(std::filesystem::exists(f));
-  EXPECT_FALSE(std::filesystem::exists(f + ".tmp")) << "written by rename";
+  for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(f).parent_path()))
+    EXPECT_NE(e.path().string().rfind(f + ".tmp", 0), 0u) << "written by rename, no temp left: " << e.path();
   // Resuming a finished run runs nothing and gives the same numbers.
   o.resume = true;
   expect_same(plain, run_ensemble(sys, *heun, x0, o));
@@ -219,4 +227,73 @@ TEST(Parts, SplitOverProcessesMergesToTheSameNumbers) {
   EXPECT_THROW((void)run_ensemble(sys, *heun, x0, bad), InputError);
   bad.part = 1;  // no gather
   EXPECT_THROW((void)run_ensemble(sys, *heun, x0, bad), InputError);
+}
+
+// Integrity and ownership: a checkpoint whose contents were changed after
+// it was written (one digit of a count), a truncated one, and one of the
+// old format are refused with the reason; while another holder has the
+// lock on FILE.lock a run on FILE is refused at start, and once the lock
+// is released (as the kernel does for a killed run) the run proceeds.
+TEST(Checkpoint, EditedTruncatedAndLockedCheckpointsAreRefused) {
+  const Trig2Run run;
+  EnsembleOptions o = options();
+  const std::string f = temp_file("integrity");
+  std::remove(f.c_str());
+  o.checkpoint = f;
+  o.checkpoint_key = "trig2 integrity";
+  const EnsembleResult plain = run_ensemble(run.sys, *run.heun, run.x0, o);
+  std::string text;
+  {
+    std::ifstream in(f);
+    text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  ASSERT_NE(text.find("\ncrc32 "), std::string::npos);
+  auto refused_with = [&](const std::string& contents, const std::string& why) {
+    {
+      std::ofstream out(f, std::ios::trunc);
+      out << contents;
+    }
+    EnsembleOptions r = o;
+    r.resume = true;
+    try {
+      (void)run_ensemble(run.sys, *run.heun, run.x0, r);
+      ADD_FAILURE() << "accepted a checkpoint that should be refused for: " << why;
+    } catch (const InputError& e) {
+      EXPECT_NE(std::string(e.what()).find(why), std::string::npos) << why << ": " << e.what();
+    }
+  };
+  // One digit of the first node's first count line, changed.
+  std::string edited = text;
+  const std::size_t node = edited.find("\nnode ");
+  ASSERT_NE(node, std::string::npos);
+  const std::size_t line = edited.find('\n', node + 1) + 1;
+  ASSERT_TRUE(edited[line] >= '0' && edited[line] <= '9');
+  edited[line] = edited[line] == '9' ? '8' : static_cast<char>(edited[line] + 1);
+  refused_with(edited, "is corrupt");
+  refused_with(text.substr(0, text.size() / 2), "is truncated");
+  std::string v1 = text;
+  v1.replace(v1.find(" 2\n"), 3, " 1\n");
+  refused_with(v1, "format 1");
+  // The intact file still resumes to the same numbers.
+  {
+    std::ofstream out(f, std::ios::trunc);
+    out << text;
+  }
+  EnsembleOptions r = o;
+  r.resume = true;
+  expect_same(plain, run_ensemble(run.sys, *run.heun, run.x0, r));
+  // Another holder of the lock: refused at start, without touching the file.
+  const int fd = ::open((f + ".lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  try {
+    (void)run_ensemble(run.sys, *run.heun, run.x0, r);
+    ADD_FAILURE() << "a second run on a locked checkpoint was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("is in use by another run"), std::string::npos) << e.what();
+  }
+  ::close(fd);  // what the kernel does when the holder dies
+  expect_same(plain, run_ensemble(run.sys, *run.heun, run.x0, r));
+  std::remove(f.c_str());
+  std::remove((f + ".lock").c_str());
 }
