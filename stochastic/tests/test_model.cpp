@@ -333,3 +333,73 @@ TEST(Model, StopReasonsAreCountedApartOnBothEngines) {
   EXPECT_TRUE(bitwise_equal(r.mean, b.mean));
   std::remove(file.c_str());
 }
+
+namespace {
+// x = (W, Y), dW = dW, dY = W dt (Itô, additive): under Euler–Maruyama
+// Y_n = h Σ_{k<n} W_{t_k}, Gaussian with mean 0 and the exact variance
+// h³ Σ_{j,k<n} min(j, k) of the scheme (1/3 as h → 0).
+struct BrownianArea {
+  static constexpr int dim = 2;
+  static constexpr int noise_dim = 1;
+  static constexpr NoiseClass noise_class = NoiseClass::additive;
+  static constexpr Calculus calculus = Calculus::ito;
+  template <class S, class T>
+  Eigen::Matrix<S, 2, 1> drift(const T&, const Eigen::Matrix<S, 2, 1>& x) const {
+    return Eigen::Matrix<S, 2, 1>(S(0.0), x(0));
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 2, 1> noise(const T&, const Eigen::Matrix<S, 2, 1>&) const {
+    return Eigen::Matrix<S, 2, 1>(S(1.0), S(0.0));
+  }
+};
+}  // namespace
+
+// The standard error every statistical verdict scales with, calibrated
+// against known σ: for W_1 (σ = 1) and for the scheme's Y_n = ∫W (σ² =
+// h³ Σ min(j, k)), the reported se·√M must be σ within 4 of its own
+// sampling errors (the sample SD of a Gaussian has relative SD 1/√(2M):
+// 4/√(2·20000) = 2 %) — a se off by √2, or computed from the wrong count,
+// fails.  Then 50 independent seeds: Σ z² of the means (z = mean/se, true
+// mean 0) is χ² with 50 degrees of freedom, inside [20, 90] (its 0.0005 and
+// 0.9995 quantiles are ≈ 24 and ≈ 86) — paths correlated across blocks or
+// a se that ignores them fail.  Both engines.
+TEST(Model, StandardErrorIsCalibratedOnBothEngines) {
+  EnsembleOptions o;
+  o.paths = 20000;
+  o.steps = 50;
+  o.t_end = 1.0;
+  o.seed = 77;
+  o.threads = 2;
+  o.batch = 64;
+  const int n = o.steps;
+  const double h = 1.0 / n;
+  double s = 0;
+  for (int j = 0; j < n; ++j)
+    for (int k = 0; k < n; ++k) s += std::min(j, k);
+  const double sigma_y = std::sqrt(h * h * h * s), tol = 4.0 / std::sqrt(2.0 * o.paths);
+  const Eigen::Vector2d x0(0.0, 0.0);
+  const System sys = to_system<false>(BrownianArea{}, "area");
+  const auto em = make_scheme("euler-maruyama");
+  for (int engine = 0; engine < 2; ++engine) {
+    const EnsembleResult r = engine == 0 ? run_batch_ensemble(BrownianArea{}, x0, o, BatchScheme::euler_maruyama)
+                                         : run_ensemble(sys, *em, VecX(x0), o);
+    const double root_m = std::sqrt(static_cast<double>(o.paths));
+    ASSERT_TRUE(std::isfinite(r.stderr_(0, 0)) && std::isfinite(r.stderr_(0, 1)));
+    EXPECT_LT(std::abs(r.stderr_(0, 0) * root_m - 1.0), tol) << "engine " << engine;
+    EXPECT_LT(std::abs(r.stderr_(0, 1) * root_m / sigma_y - 1.0), tol) << "engine " << engine;
+    EXPECT_LT(std::abs(r.mean(0, 1)), 4 * r.stderr_(0, 1)) << "engine " << engine;
+    double chi2 = 0;
+    EnsembleOptions q = o;
+    q.paths = 2000;
+    for (int k = 0; k < 50; ++k) {
+      q.seed = 1000 + k;
+      const EnsembleResult e = engine == 0 ? run_batch_ensemble(BrownianArea{}, x0, q, BatchScheme::euler_maruyama)
+                                           : run_ensemble(sys, *em, VecX(x0), q);
+      const double z = e.mean(0, 1) / e.stderr_(0, 1);
+      chi2 += z * z;
+    }
+    ASSERT_TRUE(std::isfinite(chi2));
+    EXPECT_GT(chi2, 20.0) << "engine " << engine;
+    EXPECT_LT(chi2, 90.0) << "engine " << engine;
+  }
+}
