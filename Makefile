@@ -35,6 +35,7 @@ bench: build
 	$(BUILD)/bench/bench_engine --performance-md=papers/performance.md
 	$(BUILD)/bench/work_precision --out papers/work_precision.md --png papers/figures/work_precision.png
 	$(BUILD)/bench/nhdiff_bench
+	$(BUILD)/bench/bench_cbm
 
 orders: build
 	$(BUILD)/bench/orders --out papers/orders.md

@@ -21,6 +21,10 @@ if(benchmark_FOUND)
   target_link_libraries(nhdiff_bench PRIVATE nhdiff::mechanics nhdiff::stochastic
                                              benchmark::benchmark nhdiff_dev)
   set_target_properties(nhdiff_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  # Constrained Brownian motion on the batch engine vs the type-erased engine (issue #21).
+  add_executable(bench_cbm bench_cbm.cpp)
+  target_link_libraries(bench_cbm PRIVATE nhdiff::mechanics nhdiff::stochastic benchmark::benchmark nhdiff_dev)
+  set_target_properties(bench_cbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   # Batch engine vs the type-erased engine, an Odeint-style loop and the
   # floor (issue #12); --performance-md=FILE writes papers/performance.md.
   add_executable(bench_engine bench_engine.cpp)

@@ -1,16 +1,38 @@
 #pragma once
 // Private: the one template behind robot_simulation & co. (simulation.hpp);
 // included by one .cpp per system so that the AD instantiations of erase()
-// compile in parallel and once.  The template itself is public
-// (system_info.hpp: constrained_brownian_simulation).
+// and of the batch engine compile in parallel and once.  The type-erased
+// part is public (system_info.hpp: constrained_brownian_simulation); a
+// system whose metric and connection take SIMD batches (it declares
+// `static constexpr bool simd_lanes = true;`) also gets its batch kernels:
+// the lane-safe model of constrained_brownian_model.hpp, which simulate
+// prefers for the schemes listed.
+#include <string>
+
+#include "nhdiff/mechanics/constrained_brownian_model.hpp"
 #include "nhdiff/mechanics/system_info.hpp"
+#include "nhdiff/stochastic/batch_engine.hpp"
 
 namespace nhdiff::mechanics::detail {
 
 template <class Sys>
+concept LaneSafeSystem = requires { Sys::simd_lanes; } && Sys::simd_lanes;
+
+template <class Sys>
 SimulationSpec chaplygin_simulation(const Sys& sys, const std::string& name,
                                     const std::vector<std::string>& coords, const ParamMap& start) {
-  return constrained_brownian_simulation(sys, name, coords, start);
+  SimulationSpec s = constrained_brownian_simulation(sys, name, coords, start);
+  if constexpr (LaneSafeSystem<Sys>) {
+    // General noise (the X_a do not commute where the curvature is non-zero):
+    // the Euler schemes and Platen's derivative-free weak2.
+    s.batch_schemes = {"euler-heun", "euler-maruyama", "weak2"};
+    s.batch = [sys, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme) {
+      const ConstrainedBrownianModel<Sys> m{sys};
+      const stochastic::StateOf<ConstrainedBrownianModel<Sys>, double> q0 = x0;
+      return stochastic::run_batch_ensemble(m, q0, o, stochastic::parse_batch_scheme(scheme));
+    };
+  }
+  return s;
 }
 
 }  // namespace nhdiff::mechanics::detail

@@ -280,9 +280,12 @@ void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& gr
         return detail::advance_block_with<BatchScheme::milstein, S>(m, grid, s_begin, s_end, rng, first_path,
                                                                     blk);
       break;
-    case BatchScheme::srk15:
-      return detail::advance_block_with<BatchScheme::srk15, S>(m, grid, s_begin, s_end, rng, first_path,
-                                                               blk);
+    case BatchScheme::srk15:  // compiled only for the classes it runs (resolve_scheme refuses the others)
+      if constexpr (M::noise_class == NoiseClass::additive || M::noise_class == NoiseClass::scalar ||
+                    M::noise_class == NoiseClass::diagonal)
+        return detail::advance_block_with<BatchScheme::srk15, S>(m, grid, s_begin, s_end, rng, first_path,
+                                                                 blk);
+      break;
     case BatchScheme::weak2:
       return detail::advance_block_with<BatchScheme::weak2, S>(m, grid, s_begin, s_end, rng, first_path,
                                                                blk);

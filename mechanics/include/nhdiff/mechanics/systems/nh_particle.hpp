@@ -22,6 +22,8 @@ namespace nhdiff::mechanics {
 class ChaplyginModel;
 
 struct NonholonomicParticleSystem {
+  /// metric and connection take SIMD batches (the batch engine runs it on lanes)
+  static constexpr bool simd_lanes = true;
   double a = 1.0;    ///< linear part of f
   double eps = 0.0;  ///< amplitude of the periodic part of f
   int dim_q() const { return 3; }

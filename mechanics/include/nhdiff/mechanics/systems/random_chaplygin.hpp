@@ -22,6 +22,8 @@ namespace nhdiff::mechanics {
 class ChaplyginModel;
 
 struct RandomChaplyginSystem {
+  /// metric and connection take SIMD batches (the batch engine runs it on lanes)
+  static constexpr bool simd_lanes = true;
   double eps = 0.4;
   double c = 0.5;
   MatX b, phi, a0, phi2;           // 4×4, 4×4, 2×2, 2×2

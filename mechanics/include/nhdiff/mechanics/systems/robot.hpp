@@ -176,6 +176,8 @@ Vec<S> robot_act(const Vec<S>& g, const Vec<S>& q) {
 /// and f = (x, y, theta) the fibre.
 struct RobotSystem {
   RobotParams p;
+  /// metric and connection take SIMD batches (the batch engine runs it on lanes)
+  static constexpr bool simd_lanes = true;
   RobotMetric metric_obj() const { return RobotMetric{p}; }
   int dim_q() const { return 5; }
   int dim_base() const { return 2; }

@@ -29,6 +29,8 @@ struct RollingDiskParams {
 
 struct RollingDiskSystem {
   RollingDiskParams p;
+  /// metric and connection take SIMD batches (the batch engine runs it on lanes)
+  static constexpr bool simd_lanes = true;
   int dim_q() const { return 4; }
   int dim_base() const { return 2; }
   int dim_group() const { return 2; }

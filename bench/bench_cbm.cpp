@@ -1,0 +1,106 @@
+// Constrained Brownian motion of a Chaplygin system on the batch engine
+// (mechanics/constrained_brownian_model.hpp, SIMD lanes) against the
+// type-erased engine (constrained_brownian_sde → erase → run_ensemble),
+// Euler–Heun, one thread, ns per path-step, for the non-holonomic particle
+// (ż = f(y) ẋ, f = a y + ε sin y) and the robot of Section 5.1.  The ratio
+// erased / batch is printed per system after the run (same process, same
+// machine).  Issue #21's targets on an AVX-512 build: particle ≤ 150 ns,
+// robot ≤ 600 ns per path-step.
+//
+//   bench_cbm [google benchmark flags]
+#include <benchmark/benchmark.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+
+#include "nhdiff/mechanics/constrained_brownian.hpp"
+#include "nhdiff/mechanics/constrained_brownian_model.hpp"
+#include "nhdiff/mechanics/systems/nh_particle.hpp"
+#include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/stochastic/batch_engine.hpp"
+#include "nhdiff/stochastic/schemes.hpp"
+
+using namespace nhdiff;
+using namespace nhdiff::mechanics;
+using namespace nhdiff::stochastic;
+
+namespace {
+
+constexpr int kSteps = 100;
+std::map<std::string, double> g_ns;  // "system|engine" → ns per path-step
+double sink = 0;
+
+template <class Sys, int N, int Mb>
+double time_batch(const Sys& sys, std::int64_t paths) {
+  const ConstrainedBrownianModel<Sys, N, Mb> m{sys};
+  EnsembleOptions o;
+  o.paths = paths;
+  o.steps = kSteps;
+  o.seed = 1;
+  o.threads = 1;
+  const Eigen::Matrix<double, N, 1> q0 = Eigen::Matrix<double, N, 1>::Constant(0.1);
+  const auto t0 = std::chrono::steady_clock::now();
+  sink += run_batch_ensemble(m, q0, o, BatchScheme::euler_heun).mean(0, 0);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return 1e9 * s / (static_cast<double>(paths) * kSteps);
+}
+
+template <class Sys>
+double time_erased(const Sys& sys, std::int64_t paths) {
+  static const System erased = erase<false>(constrained_brownian_sde(sys), "cbm");
+  EnsembleOptions o;
+  o.paths = paths;
+  o.steps = kSteps;
+  o.seed = 1;
+  o.threads = 1;
+  const VecX q0 = VecX::Constant(sys.dim_q(), 0.1);
+  const auto heun = make_scheme("euler-heun");
+  const auto t0 = std::chrono::steady_clock::now();
+  sink += run_ensemble(erased, *heun, q0, o).mean(0, 0);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return 1e9 * s / (static_cast<double>(paths) * kSteps);
+}
+
+NonholonomicParticleSystem particle() {
+  NonholonomicParticleSystem p;
+  p.a = 1.0;
+  p.eps = 0.3;
+  return p;
+}
+
+void BM_Cbm(benchmark::State& state) {
+  const bool robot = state.range(0) == 1, batch = state.range(1) == 0;
+  double best = 1e300;
+  for (auto _ : state) {
+    double ns;
+    if (robot)
+      ns = batch ? time_batch<RobotSystem, 5, 2>(RobotSystem{RobotParams{}}, 2048)
+                 : time_erased(RobotSystem{RobotParams{}}, 64);
+    else
+      ns = batch ? time_batch<NonholonomicParticleSystem, 3, 2>(particle(), 4096) : time_erased(particle(), 128);
+    best = std::min(best, ns);
+  }
+  state.counters["ns_per_path_step"] = best;
+  const std::string key = std::string(robot ? "robot" : "particle") + "|" + (batch ? "batch" : "erased");
+  state.SetLabel(key);
+  g_ns[key] = best;
+}
+BENCHMARK(BM_Cbm)->ArgsProduct({{0, 1}, {0, 1}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  std::printf("\nconstrained Brownian motion, euler-heun, 1 thread, %d lanes (ns per path-step, best of 3):\n",
+              simd::kWidth);
+  for (const char* s : {"particle", "robot"}) {
+    const double b = g_ns[std::string(s) + "|batch"], e = g_ns[std::string(s) + "|erased"];
+    if (b > 0 && e > 0)
+      std::printf("  %-8s batch %9.1f   type-erased %9.1f   erased / batch %6.1f\n", s, b, e, e / b);
+  }
+  return sink == 12345.678 ? 1 : 0;
+}

@@ -1,0 +1,155 @@
+#pragma once
+// Constrained Brownian motion of a G-Chaplygin system as a model
+// (stochastic/model.hpp) for the batch engine: the equation of
+// constrained_brownian.hpp,
+//     δq = X_0 δt + Σ_a X_a ∘ δW^a,   X_a = H u_a,   X_0 = −½ Σ_a Π ∇_{X_a} X_a,
+// (u_a) the Gram–Schmidt frame of μ0 = Hᵀ μ H, H the horizontal lift,
+// Π = H μ0⁻¹ Hᵀ μ, computed with the lane-safe algebra of
+// stochastic/lane_linalg.hpp, so that it runs on SIMD lanes (S =
+// simd::Batch) and under forward duals of them:
+//   H:  the fibre block A_F of the connection solved by Gaussian elimination
+//       with the pivot chosen lane by lane (no comparison of a batch);
+//   u:  Gram–Schmidt in μ0 (square roots, no branch);
+//   Π:  Cholesky of μ0 without pivoting (μ0 is SPD);
+//   ∇:  the drift needs no Christoffel symbols and no μ⁻¹: Π applies μ
+//       first, and μ Γ(X, X) = (Dμ[X]) X − ½ ∇_q(Xᵀ μ X)|_X fixed, so
+//       X_0 = −½ H μ0⁻¹ Hᵀ Σ_a [μ (DX_a) X_a + (Dμ[X_a]) X_a − ½ g_a],
+//       g_a(l) = X_aᵀ (∂_l μ) X_a: m dual passes of the noise along the X_a,
+//       m dual passes of μ along the X_a and n along the coordinates.
+// A lane whose fibre block is singular or whose μ0 loses rank turns
+// non-finite and is stopped by the engine with that reason; the other
+// lanes go on.  Nothing here pivots on a value, so no derivative is lost.
+//
+// The system's metric<S> and connection<S> must compile for the batch type
+// and its duals (no branch on a coordinate value: use simd::select); the
+// built-in systems do.  N and Mb are the dimensions of Q and of the base
+// when known at compile time (the intermediates are still the system's own
+// dynamic-size matrices).  mechanics/tests/test_cbm_model.cpp checks the
+// model against constrained_brownian_sde (the scalar route) point by point.
+#include <Eigen/Core>
+
+#include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/geometry/types.hpp"
+#include "nhdiff/stochastic/lane_linalg.hpp"
+#include "nhdiff/stochastic/model.hpp"
+
+namespace nhdiff::mechanics {
+
+template <class Sys, int N = Eigen::Dynamic, int Mb = Eigen::Dynamic>
+struct ConstrainedBrownianModel {
+  static constexpr bool batch_flatten = false;  // the system's dynamic-size functors
+  static constexpr int dim = N;
+  static constexpr int noise_dim = Mb;
+  static constexpr stochastic::NoiseClass noise_class = stochastic::NoiseClass::general;
+  static constexpr stochastic::Calculus calculus = stochastic::Calculus::stratonovich;
+  Sys sys;
+  int runtime_dim() const { return sys.dim_q(); }
+  int runtime_noise_dim() const { return sys.dim_base(); }
+
+  /// H(q), n × m: [I_m; −A_F⁻¹ A_B].
+  template <class S>
+  Mat<S> horizontal_lift(const Vec<S>& q) const {
+    const int n = sys.dim_q(), m = sys.dim_base(), k = sys.dim_group();
+    const Mat<S> A = sys.template connection<S>(q);
+    Mat<S> AF(k, k), AB(k, m);
+    for (int r = 0; r < k; ++r) {
+      for (int c = 0; c < k; ++c) AF(r, c) = A(r, m + c);
+      for (int c = 0; c < m; ++c) AB(r, c) = A(r, c);
+    }
+    const Mat<S> Hb = stochastic::lane::solve(AF, AB);
+    Mat<S> H(n, m);
+    for (int r = 0; r < m; ++r)
+      for (int c = 0; c < m; ++c) H(r, c) = S(r == c ? 1.0 : 0.0);
+    for (int r = 0; r < k; ++r)
+      for (int c = 0; c < m; ++c) H(m + r, c) = -Hb(r, c);
+    return H;
+  }
+
+  /// The frame X = H U (column a = X_a) on the system's dynamic types.
+  template <class S>
+  Mat<S> frame(const Vec<S>& q) const {
+    const Mat<S> H = horizontal_lift(q);
+    const Mat<S> mu = sys.template metric<S>(q);
+    const Mat<S> mu0 = stochastic::lane::tmul(H, stochastic::lane::mul(mu, H));
+    return stochastic::lane::mul(H, stochastic::lane::gram_schmidt(mu0));
+  }
+
+  template <class S>
+  Vec<S> drift_dynamic(const Vec<S>& q) const {
+    using D = ad::Dual<S>;
+    const int n = sys.dim_q(), m = sys.dim_base();
+    const Mat<S> H = horizontal_lift(q);
+    const Mat<S> mu = sys.template metric<S>(q);
+    const Mat<S> mu0 = stochastic::lane::tmul(H, stochastic::lane::mul(mu, H));
+    const Mat<S> X = stochastic::lane::mul(H, stochastic::lane::gram_schmidt(mu0));
+    // ∂_l μ, l = 1..n (shared by every X_a).
+    std::vector<Mat<S>> dmu(static_cast<std::size_t>(n));
+    for (int l = 0; l < n; ++l) {
+      Vec<D> qd(n);
+      for (int i = 0; i < n; ++i) qd(i) = D(q(i), S(i == l ? 1.0 : 0.0));
+      const Mat<D> md = sys.template metric<D>(qd);
+      Mat<S> d(n, n);
+      for (int r = 0; r < n; ++r)
+        for (int c = 0; c < n; ++c) d(r, c) = md(r, c).d;
+      dmu[static_cast<std::size_t>(l)] = d;
+    }
+    Vec<S> w(n);  // Σ_a [μ (DX_a) X_a + (Dμ[X_a]) X_a − ½ g_a]
+    for (int i = 0; i < n; ++i) w(i) = S(0.0);
+    for (int a = 0; a < m; ++a) {
+      Vec<D> qd(n);
+      for (int i = 0; i < n; ++i) qd(i) = D(q(i), X(i, a));
+      const Mat<D> Xd = frame<D>(qd);  // its dual part, column a: (DX_a) X_a
+      Vec<S> dxa(n), xa(n);
+      for (int i = 0; i < n; ++i) {
+        dxa(i) = Xd(i, a).d;
+        xa(i) = X(i, a);
+      }
+      for (int i = 0; i < n; ++i) {
+        S v = S(0.0);
+        for (int j = 0; j < n; ++j) {
+          S dmux = S(0.0);  // (Dμ[X_a])_{ij} = Σ_l ∂_l μ_ij X_a^l
+          for (int l = 0; l < n; ++l) dmux += dmu[static_cast<std::size_t>(l)](i, j) * xa(l);
+          v += mu(i, j) * dxa(j) + dmux * xa(j);
+        }
+        S g = S(0.0);  // X_aᵀ (∂_i μ) X_a
+        for (int r = 0; r < n; ++r)
+          for (int c = 0; c < n; ++c) g += xa(r) * dmu[static_cast<std::size_t>(i)](r, c) * xa(c);
+        w(i) += v - 0.5 * g;
+      }
+    }
+    // X_0 = −½ H μ0⁻¹ Hᵀ w.
+    Mat<S> Htw(m, 1);
+    for (int c = 0; c < m; ++c) {
+      S v = S(0.0);
+      for (int i = 0; i < n; ++i) v += H(i, c) * w(i);
+      Htw(c, 0) = v;
+    }
+    const Mat<S> z = stochastic::lane::spd_solve(mu0, Htw);
+    Vec<S> out(n);
+    for (int i = 0; i < n; ++i) {
+      S v = S(0.0);
+      for (int c = 0; c < m; ++c) v += H(i, c) * z(c, 0);
+      out(i) = -0.5 * v;
+    }
+    return out;
+  }
+
+  template <class S, class T>
+  Eigen::Matrix<S, N, 1> drift(const T&, const Eigen::Matrix<S, N, 1>& q) const {
+    const Vec<S> qv = q;
+    return drift_dynamic<S>(qv);
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, N, Mb> noise(const T&, const Eigen::Matrix<S, N, 1>& q) const {
+    const Vec<S> qv = q;
+    return frame<S>(qv);
+  }
+};
+
+/// The model of sys with its dimensions taken at run time.
+template <class Sys>
+ConstrainedBrownianModel<Sys> constrained_brownian_model(const Sys& sys) {
+  return ConstrainedBrownianModel<Sys>{sys};
+}
+
+}  // namespace nhdiff::mechanics
