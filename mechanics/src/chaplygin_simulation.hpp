@@ -7,6 +7,7 @@
 // `static constexpr bool simd_lanes = true;`) also gets its batch kernels:
 // the lane-safe model of constrained_brownian_model.hpp, which simulate
 // prefers for the schemes listed.
+#include <stdexcept>
 #include <string>
 
 #include "nhdiff/mechanics/constrained_brownian_model.hpp"
@@ -18,17 +19,22 @@ namespace nhdiff::mechanics::detail {
 template <class Sys>
 concept LaneSafeSystem = requires { Sys::simd_lanes; } && Sys::simd_lanes;
 
-template <class Sys>
+/// N, Mb: the dimensions of Q and of the base, when the caller knows them
+/// (the model's intermediates are then fixed-size: half the cost per
+/// path-step of runtime dimensions on the robot).
+template <int N = Eigen::Dynamic, int Mb = Eigen::Dynamic, class Sys>
 SimulationSpec chaplygin_simulation(const Sys& sys, const std::string& name,
                                     const std::vector<std::string>& coords, const ParamMap& start) {
+  if ((N != Eigen::Dynamic && sys.dim_q() != N) || (Mb != Eigen::Dynamic && sys.dim_base() != Mb))
+    throw std::logic_error("chaplygin_simulation: the declared dimensions differ from the system's");
   SimulationSpec s = constrained_brownian_simulation(sys, name, coords, start);
   if constexpr (LaneSafeSystem<Sys>) {
     // General noise (the X_a do not commute where the curvature is non-zero):
     // the Euler schemes and Platen's derivative-free weak2.
     s.batch_schemes = {"euler-heun", "euler-maruyama", "weak2"};
     s.batch = [sys, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme) {
-      const ConstrainedBrownianModel<Sys> m{sys};
-      const stochastic::StateOf<ConstrainedBrownianModel<Sys>, double> q0 = x0;
+      const ConstrainedBrownianModel<Sys, N, Mb> m{sys};
+      const stochastic::StateOf<ConstrainedBrownianModel<Sys, N, Mb>, double> q0 = x0;
       return stochastic::run_batch_ensemble(m, q0, o, stochastic::parse_batch_scheme(scheme));
     };
   }

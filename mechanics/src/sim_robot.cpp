@@ -7,7 +7,7 @@ namespace nhdiff::mechanics {
 SimulationSpec robot_simulation(const RobotParams& p, const std::vector<std::string>& coords,
                                 const ParamMap& start) {
   validate(p);
-  return detail::chaplygin_simulation(RobotSystem{p}, "robot", coords, start);
+  return detail::chaplygin_simulation<5, 2>(RobotSystem{p}, "robot", coords, start);
 }
 
 }  // namespace nhdiff::mechanics

@@ -8,7 +8,7 @@ SimulationSpec rolling_disk_simulation(const RollingDiskParams& p,
                                        const std::vector<std::string>& coords,
                                        const ParamMap& start) {
   validate(p);
-  return detail::chaplygin_simulation(RollingDiskSystem{p}, "rolling_disk", coords, start);
+  return detail::chaplygin_simulation<4, 2>(RollingDiskSystem{p}, "rolling_disk", coords, start);
 }
 
 }  // namespace nhdiff::mechanics

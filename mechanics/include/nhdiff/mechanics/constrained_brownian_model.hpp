@@ -23,10 +23,15 @@
 // The system's metric<S> and connection<S> must compile for the batch type
 // and its duals (no branch on a coordinate value: use simd::select); the
 // built-in systems do.  N and Mb are the dimensions of Q and of the base
-// when known at compile time (the intermediates are still the system's own
-// dynamic-size matrices).  mechanics/tests/test_cbm_model.cpp checks the
+// when known at compile time: then every intermediate of the construction
+// is fixed-size (only the system's own metric and connection return
+// dynamic-size matrices); with Eigen::Dynamic the same code runs on
+// heap-sized ones.  mechanics/tests/test_cbm_model.cpp checks the
 // model against constrained_brownian_sde (the scalar route) point by point.
 #include <Eigen/Core>
+#include <array>
+#include <type_traits>
+#include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/geometry/types.hpp"
@@ -42,22 +47,35 @@ struct ConstrainedBrownianModel {
   static constexpr int noise_dim = Mb;
   static constexpr stochastic::NoiseClass noise_class = stochastic::NoiseClass::general;
   static constexpr stochastic::Calculus calculus = stochastic::Calculus::stratonovich;
+  /// The fibre dimension when both are known.
+  static constexpr int K = (N == Eigen::Dynamic || Mb == Eigen::Dynamic) ? Eigen::Dynamic : N - Mb;
+  template <class S>
+  using MatNN = Eigen::Matrix<S, N, N>;
+  template <class S>
+  using MatNM = Eigen::Matrix<S, N, Mb>;
+  template <class S>
+  using MatMM = Eigen::Matrix<S, Mb, Mb>;
+  template <class S>
+  using VecN = Eigen::Matrix<S, N, 1>;
+
   Sys sys;
   int runtime_dim() const { return sys.dim_q(); }
   int runtime_noise_dim() const { return sys.dim_base(); }
 
-  /// H(q), n × m: [I_m; −A_F⁻¹ A_B].
+  /// H(q), n × m: [I_m; −A_F⁻¹ A_B] (intermediates of static size where
+  /// N and Mb are).
   template <class S>
-  Mat<S> horizontal_lift(const Vec<S>& q) const {
+  MatNM<S> horizontal_lift(const Vec<S>& q) const {
     const int n = sys.dim_q(), m = sys.dim_base(), k = sys.dim_group();
     const Mat<S> A = sys.template connection<S>(q);
-    Mat<S> AF(k, k), AB(k, m);
+    auto AF = stochastic::lane::sized<Eigen::Matrix<S, K, K>>(k, k);
+    auto AB = stochastic::lane::sized<Eigen::Matrix<S, K, Mb>>(k, m);
     for (int r = 0; r < k; ++r) {
       for (int c = 0; c < k; ++c) AF(r, c) = A(r, m + c);
       for (int c = 0; c < m; ++c) AB(r, c) = A(r, c);
     }
-    const Mat<S> Hb = stochastic::lane::solve(AF, AB);
-    Mat<S> H(n, m);
+    const Eigen::Matrix<S, K, Mb> Hb = stochastic::lane::solve(AF, AB);
+    auto H = stochastic::lane::sized<MatNM<S>>(n, m);
     for (int r = 0; r < m; ++r)
       for (int c = 0; c < m; ++c) H(r, c) = S(r == c ? 1.0 : 0.0);
     for (int r = 0; r < k; ++r)
@@ -65,70 +83,65 @@ struct ConstrainedBrownianModel {
     return H;
   }
 
-  /// The frame X = H U (column a = X_a) on the system's dynamic types.
+  /// The frame X = H U (column a = X_a).
   template <class S>
-  Mat<S> frame(const Vec<S>& q) const {
-    const Mat<S> H = horizontal_lift(q);
-    const Mat<S> mu = sys.template metric<S>(q);
-    const Mat<S> mu0 = stochastic::lane::tmul(H, stochastic::lane::mul(mu, H));
+  MatNM<S> frame(const Vec<S>& q) const {
+    const MatNM<S> H = horizontal_lift(q);
+    const MatNN<S> mu = sys.template metric<S>(q);
+    const MatMM<S> mu0 = stochastic::lane::tmul(H, stochastic::lane::mul(mu, H));
     return stochastic::lane::mul(H, stochastic::lane::gram_schmidt(mu0));
   }
 
   template <class S>
-  Vec<S> drift_dynamic(const Vec<S>& q) const {
+  VecN<S> drift_dynamic(const Vec<S>& q) const {
     using D = ad::Dual<S>;
     const int n = sys.dim_q(), m = sys.dim_base();
-    const Mat<S> H = horizontal_lift(q);
-    const Mat<S> mu = sys.template metric<S>(q);
-    const Mat<S> mu0 = stochastic::lane::tmul(H, stochastic::lane::mul(mu, H));
-    const Mat<S> X = stochastic::lane::mul(H, stochastic::lane::gram_schmidt(mu0));
+    const MatNM<S> H = horizontal_lift(q);
+    const MatNN<S> mu = sys.template metric<S>(q);
+    const MatMM<S> mu0 = stochastic::lane::tmul(H, stochastic::lane::mul(mu, H));
+    const MatNM<S> X = stochastic::lane::mul(H, stochastic::lane::gram_schmidt(mu0));
     // ∂_l μ, l = 1..n (shared by every X_a).
-    std::vector<Mat<S>> dmu(static_cast<std::size_t>(n));
+    std::conditional_t<N == Eigen::Dynamic, std::vector<MatNN<S>>, std::array<MatNN<S>, (N > 0 ? N : 1)>> dmu;
+    if constexpr (N == Eigen::Dynamic) dmu.resize(static_cast<std::size_t>(n));
+    Vec<D> qd(n);
     for (int l = 0; l < n; ++l) {
-      Vec<D> qd(n);
       for (int i = 0; i < n; ++i) qd(i) = D(q(i), S(i == l ? 1.0 : 0.0));
       const Mat<D> md = sys.template metric<D>(qd);
-      Mat<S> d(n, n);
+      MatNN<S>& d = dmu[static_cast<std::size_t>(l)];
+      if constexpr (N == Eigen::Dynamic) d.resize(n, n);
       for (int r = 0; r < n; ++r)
         for (int c = 0; c < n; ++c) d(r, c) = md(r, c).d;
-      dmu[static_cast<std::size_t>(l)] = d;
     }
-    Vec<S> w(n);  // Σ_a [μ (DX_a) X_a + (Dμ[X_a]) X_a − ½ g_a]
+    auto w = stochastic::lane::sized<VecN<S>>(n, 1);  // Σ_a [μ (DX_a) X_a + (Dμ[X_a]) X_a − ½ g_a]
     for (int i = 0; i < n; ++i) w(i) = S(0.0);
     for (int a = 0; a < m; ++a) {
-      Vec<D> qd(n);
       for (int i = 0; i < n; ++i) qd(i) = D(q(i), X(i, a));
-      const Mat<D> Xd = frame<D>(qd);  // its dual part, column a: (DX_a) X_a
-      Vec<S> dxa(n), xa(n);
-      for (int i = 0; i < n; ++i) {
-        dxa(i) = Xd(i, a).d;
-        xa(i) = X(i, a);
-      }
+      const Eigen::Matrix<D, N, Mb> Xd = frame<D>(qd);  // its dual part, column a: (DX_a) X_a
       for (int i = 0; i < n; ++i) {
         S v = S(0.0);
         for (int j = 0; j < n; ++j) {
           S dmux = S(0.0);  // (Dμ[X_a])_{ij} = Σ_l ∂_l μ_ij X_a^l
-          for (int l = 0; l < n; ++l) dmux += dmu[static_cast<std::size_t>(l)](i, j) * xa(l);
-          v += mu(i, j) * dxa(j) + dmux * xa(j);
+          for (int l = 0; l < n; ++l) dmux += dmu[static_cast<std::size_t>(l)](i, j) * X(l, a);
+          v += mu(i, j) * Xd(j, a).d + dmux * X(j, a);
         }
         S g = S(0.0);  // X_aᵀ (∂_i μ) X_a
         for (int r = 0; r < n; ++r)
-          for (int c = 0; c < n; ++c) g += xa(r) * dmu[static_cast<std::size_t>(i)](r, c) * xa(c);
+          for (int c = 0; c < n; ++c) g += X(r, a) * dmu[static_cast<std::size_t>(i)](r, c) * X(c, a);
         w(i) += v - 0.5 * g;
       }
     }
     // X_0 = −½ H μ0⁻¹ Hᵀ w.
-    Mat<S> Htw(m, 1);
+    auto Htw = stochastic::lane::sized<Eigen::Matrix<S, Mb, 1>>(m, 1);
     for (int c = 0; c < m; ++c) {
       S v = S(0.0);
       for (int i = 0; i < n; ++i) v += H(i, c) * w(i);
-      Htw(c, 0) = v;
+      Htw(c) = v;
     }
-    const Mat<S> z = stochastic::lane::spd_solve(mu0, Htw);
-    Vec<S> out(n);
+    const Eigen::Matrix<S, Mb, 1> z = stochastic::lane::spd_solve(mu0, Htw);
+    auto out = stochastic::lane::sized<VecN<S>>(n, 1);
     for (int i = 0; i < n; ++i) {
       S v = S(0.0);
-      for (int c = 0; c < m; ++c) v += H(i, c) * z(c, 0);
+      for (int c = 0; c < m; ++c) v += H(i, c) * z(c);
       out(i) = -0.5 * v;
     }
     return out;

@@ -47,11 +47,21 @@ inline auto magnitude(const S& x) {
   return abs(value_of(x));
 }
 
+/// A matrix of type M with r rows and c columns (entries unset): resized
+/// where M is dynamic, default-constructed where it is fixed (Eigen's
+/// two-argument constructor would set the entries of a fixed 2-vector).
+template <class M>
+M sized(Eigen::Index r, Eigen::Index c) {
+  M m;
+  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic || M::ColsAtCompileTime == Eigen::Dynamic) m.resize(r, c);
+  return m;
+}
+
 /// C = A B by explicit loops.
 template <class MA, class MB>
 auto mul(const MA& A, const MB& B) {
   using S = typename MA::Scalar;
-  Eigen::Matrix<S, MA::RowsAtCompileTime, MB::ColsAtCompileTime> C(A.rows(), B.cols());
+  auto C = sized<Eigen::Matrix<S, MA::RowsAtCompileTime, MB::ColsAtCompileTime>>(A.rows(), B.cols());
   for (Eigen::Index r = 0; r < A.rows(); ++r)
     for (Eigen::Index c = 0; c < B.cols(); ++c) {
       S v = A(r, 0) * B(0, c);
@@ -64,7 +74,7 @@ auto mul(const MA& A, const MB& B) {
 template <class MA, class MB>
 auto tmul(const MA& A, const MB& B) {
   using S = typename MA::Scalar;
-  Eigen::Matrix<S, MA::ColsAtCompileTime, MB::ColsAtCompileTime> C(A.cols(), B.cols());
+  auto C = sized<Eigen::Matrix<S, MA::ColsAtCompileTime, MB::ColsAtCompileTime>>(A.cols(), B.cols());
   for (Eigen::Index r = 0; r < A.cols(); ++r)
     for (Eigen::Index c = 0; c < B.cols(); ++c) {
       S v = A(0, r) * B(0, c);
@@ -160,7 +170,7 @@ MG gram_schmidt(const MG& G) {
   using S = typename MG::Scalar;
   using std::sqrt;
   const Eigen::Index m = G.rows();
-  MG U(m, m);
+  MG U = sized<MG>(m, m);
   for (Eigen::Index r = 0; r < m; ++r)
     for (Eigen::Index c = 0; c < m; ++c) U(r, c) = S(r == c ? 1.0 : 0.0);
   for (Eigen::Index a = 0; a < m; ++a) {
