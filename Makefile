@@ -35,7 +35,7 @@ bench: build
 	$(BUILD)/bench/bench_engine --performance-md=papers/performance.md
 	$(BUILD)/bench/work_precision --out papers/work_precision.md --png papers/figures/work_precision.png
 	$(BUILD)/bench/nhdiff_bench
-	$(BUILD)/bench/bench_cbm
+	$(BUILD)/bench/bench_cbm --append-md=papers/performance.md
 
 orders: build
 	$(BUILD)/bench/orders --out papers/orders.md

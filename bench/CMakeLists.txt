@@ -24,6 +24,7 @@ if(benchmark_FOUND)
   # Constrained Brownian motion on the batch engine vs the type-erased engine (issue #21).
   add_executable(bench_cbm bench_cbm.cpp)
   target_link_libraries(bench_cbm PRIVATE nhdiff::mechanics nhdiff::stochastic benchmark::benchmark nhdiff_dev)
+  target_include_directories(bench_cbm PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   set_target_properties(bench_cbm PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   # Batch engine vs the type-erased engine, an Odeint-style loop and the
   # floor (issue #12); --performance-md=FILE writes papers/performance.md.

@@ -8,10 +8,12 @@
 // robot ≤ 600 ns per path-step.
 //
 //   bench_cbm [google benchmark flags]
+//   bench_cbm --append-md=FILE      times the rows and appends a section to FILE
 #include <benchmark/benchmark.h>
 
 #include <chrono>
 #include <cstdio>
+#include <cstring>
 #include <map>
 #include <string>
 
@@ -21,6 +23,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/batch_engine.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
+#include "cbm_closed_forms.hpp"
 
 using namespace nhdiff;
 using namespace nhdiff::mechanics;
@@ -63,6 +66,19 @@ double time_erased(const Sys& sys, std::int64_t paths) {
   return 1e9 * s / (static_cast<double>(paths) * kSteps);
 }
 
+double time_closed_form(std::int64_t paths) {
+  EnsembleOptions o;
+  o.paths = paths;
+  o.steps = kSteps;
+  o.seed = 1;
+  o.threads = 1;
+  const Eigen::Vector3d q0 = Eigen::Vector3d::Constant(0.1);
+  const auto t0 = std::chrono::steady_clock::now();
+  sink += run_batch_ensemble(nhdiff::bench::ParticleClosedForm{}, q0, o, BatchScheme::euler_heun).mean(0, 0);
+  const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return 1e9 * s / (static_cast<double>(paths) * kSteps);
+}
+
 NonholonomicParticleSystem particle() {
   NonholonomicParticleSystem p;
   p.a = 1.0;
@@ -89,9 +105,55 @@ void BM_Cbm(benchmark::State& state) {
 }
 BENCHMARK(BM_Cbm)->ArgsProduct({{0, 1}, {0, 1}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+void BM_ParticleClosedForm(benchmark::State& state) {
+  double best = 1e300;
+  for (auto _ : state) best = std::min(best, time_closed_form(65536));
+  state.counters["ns_per_path_step"] = best;
+  state.SetLabel("particle|closed-form");
+  g_ns["particle|closed-form"] = best;
+}
+BENCHMARK(BM_ParticleClosedForm)->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+/// The rows above timed again (best of 3 each) as a markdown section,
+/// appended to `file` (make bench: after bench_engine has written
+/// papers/performance.md).
+int append_md(const std::string& file) {
+  auto best = [](auto f) {
+    double b = 1e300;
+    for (int r = 0; r < 3; ++r) b = std::min(b, f());
+    return b;
+  };
+  const double pb = best([] { return time_batch<NonholonomicParticleSystem, 3, 2>(particle(), 4096); });
+  const double pe = best([] { return time_erased(particle(), 128); });
+  const double pc = best([] { return time_closed_form(65536); });
+  const double rb = best([] { return time_batch<RobotSystem, 5, 2>(RobotSystem{RobotParams{}}, 2048); });
+  const double re = best([] { return time_erased(RobotSystem{RobotParams{}}, 64); });
+  std::FILE* f = std::fopen(file.c_str(), "a");
+  if (!f) {
+    std::fprintf(stderr, "bench_cbm: cannot append to %s\n", file.c_str());
+    return 2;
+  }
+  std::fprintf(f,
+               "\n## Constrained Brownian motion of a Chaplygin system (issue #21, bench/bench_cbm)\n\n"
+               "Euler–Heun, 1 thread, %d lanes, %d steps, best of 3; the generic model is "
+               "mechanics/constrained_brownian_model.hpp with static dimensions, the type-erased route "
+               "constrained_brownian_sde → erase → run_ensemble, the closed form the particle's SDE written "
+               "out by hand (bench only, checked against the generic model by a test).\n\n"
+               "| system | generic model, batch engine (ns / path-step) | target | type-erased | × faster | "
+               "hand-written closed form | generic / closed form |\n|---|---:|---|---:|---:|---:|---:|\n"
+               "| particle (f = y + 0.3 sin y) | %.1f | ≤ 150 (%s) | %.1f | %.1f | %.1f | %.2f |\n"
+               "| robot (Section 5.1) | %.1f | ≤ 600 (%s) | %.1f | %.1f | — | — |\n",
+               simd::kWidth, kSteps, pb, pb <= 150 ? "met" : "not met", pe, pe / pb, pc, pb / pc, rb,
+               rb <= 600 ? "met" : "not met", re, re / rb);
+  const bool ok = std::fclose(f) == 0;
+  return ok ? 0 : 2;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  for (int i = 1; i < argc; ++i)
+    if (std::strncmp(argv[i], "--append-md=", 12) == 0) return append_md(argv[i] + 12);
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();

@@ -15,3 +15,4 @@ nhdiff_add_test(constrained_brownian_tests
   SOURCES test_constrained_brownian.cpp test_robot_simulation.cpp test_snakeboard.cpp test_ball_lie.cpp test_chaplygin_sde.cpp
           test_cbm_model.cpp
   LIBS nhdiff::mechanics)
+target_include_directories(constrained_brownian_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)

@@ -17,6 +17,7 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/batch_engine.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
+#include "cbm_closed_forms.hpp"
 
 using namespace nhdiff;
 using namespace nhdiff::mechanics;
@@ -209,5 +210,26 @@ TEST(ConstrainedBrownianModel, SimulateRunsTheChaplyginSystemsOnTheBatchEngine) 
     t1.threads = 1;
     t3.threads = 3;
     EXPECT_EQ(run_simulation(t1).result.mean, run_simulation(t3).result.mean) << name;
+  }
+}
+
+// bench_cbm's hand-written closed form of the particle's SDE (X_0 = 0,
+// X_1 = (1, 0, f)/√(1 + f²), X_2 = e_y) equals the generic model at random
+// points, drift and noise (1e-13: a few roundings), so the ratio that
+// bench reports compares two codes of one equation.
+TEST(ConstrainedBrownianModel, ParticleClosedFormOfTheBenchEqualsTheModel) {
+  NonholonomicParticleSystem sys;
+  sys.a = 1.0;
+  sys.eps = 0.3;
+  const ConstrainedBrownianModel<NonholonomicParticleSystem, 3, 2> m{sys};
+  const nhdiff::bench::ParticleClosedForm c;
+  std::mt19937_64 g(12);
+  std::uniform_real_distribution<double> U(-3.0, 3.0);
+  for (int k = 0; k < 40; ++k) {
+    const Eigen::Vector3d q(U(g), U(g), U(g));
+    const auto a = m.drift(0.0, q), ac = c.drift(0.0, q);
+    const auto B = m.noise(0.0, q), Bc = c.noise(0.0, q);
+    EXPECT_LT((a - ac).cwiseAbs().maxCoeff(), 1e-13) << "drift at " << q.transpose();
+    EXPECT_LT((B - Bc).cwiseAbs().maxCoeff(), 1e-13) << "noise at " << q.transpose();
   }
 }
