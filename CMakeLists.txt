@@ -5,6 +5,7 @@ project(nhdiff VERSION 0.1.0 LANGUAGES CXX
 option(NHDIFF_BUILD_TESTS "Build the unit tests and register the claims with ctest" ${PROJECT_IS_TOP_LEVEL})
 option(NHDIFF_BUILD_BENCH "Build the Google Benchmark suites" ${PROJECT_IS_TOP_LEVEL})
 option(NHDIFF_WERROR "Treat warnings as errors" OFF)
+option(NHDIFF_REQUIRE_SYMPY "The symbolic anchors fail, rather than skip, without SymPy (CI)" OFF)
 # Mutation testing (issue #8 item 2, `make mutants`): an instrumented build
 # whose NHDIFF_MUTANT("name") hooks (geometry/include/nhdiff/mutation.hpp)
 # read the environment variable NHDIFF_MUTANT.  Never installed.

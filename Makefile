@@ -2,9 +2,10 @@
 BUILD ?= build
 JOBS  ?= $(shell nproc 2>/dev/null || echo 2)
 CMAKE_ARGS ?=
-# CI (CI=true) builds with warnings as errors, as DESIGN.md asks.
+# CI (CI=true) builds with warnings as errors, as DESIGN.md asks, and fails
+# the symbolic anchors when SymPy is missing instead of skipping them.
 ifeq ($(CI),true)
-CMAKE_ARGS += -DNHDIFF_WERROR=ON
+CMAKE_ARGS += -DNHDIFF_WERROR=ON -DNHDIFF_REQUIRE_SYMPY=ON
 endif
 
 .PHONY: all deps configure build verify test report bench orders mutants clean
