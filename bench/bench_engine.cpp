@@ -545,8 +545,8 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
         "Odeint example's system pair\n\n"
      << ratio_table(r, true) << "\n";
   // The issue's targets, judged on this run's rows.
-  md << "## Targets (issue #12), judged on the rows above\n\n"
-        "| workload | batch × floor, 1 thread (CPU; target ≤ 1.25) | batch 2-thread speed-up (wall, 1 thread / 2 "
+  md << "## Targets (issue #12; the floor ratio of issue #20 item 8), judged on the rows above\n\n"
+        "| workload | batch × floor, 1 thread (CPU; target ≤ 1.5, issue #20 item 8) | batch 2-thread speed-up (wall, 1 thread / 2 "
         "threads; target ≥ 1.85) | batch × odeint-style, 1 thread (CPU) |\n|---|---:|---:|---:|\n";
   for (Workload w : {Workload::w1, Workload::w2}) {
     const Timing b1 = r[key(Impl::batch, w, 1)], b2 = r[key(Impl::batch, w, 2)];
@@ -554,7 +554,7 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
     const double xf = b1.cpu / f1.cpu, sp = b1.wall / b2.wall, xo = b1.cpu / o1.cpu;
     char buf[256];
     std::snprintf(buf, sizeof buf, "| %s | %.2f (%s) | %.2f (%s) | %.3f |\n", name_of(w), xf,
-                  xf <= 1.25 ? "met" : "not met", sp, sp >= 1.85 ? "met" : "not met", xo);
+                  xf <= 1.5 ? "met" : "not met", sp, sp >= 1.85 ? "met" : "not met", xo);
     md << buf;
   }
   md << "\n";
