@@ -7,6 +7,8 @@
 #include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
+#include "nhdiff/mechanics/system_info.hpp"
+#include "nhdiff/mechanics/systems/nh_particle.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
@@ -278,6 +280,24 @@ void add_mechanics_systems(SystemRegistry& reg) {
       if (!(sd >= 0.0) || sd != std::floor(sd))
         throw InputError("random_chaplygin: parameter seed must be a non-negative integer");
       return random_chaplygin_simulation(static_cast<std::uint64_t>(sd), p.at("eps"), coords, start);
+    };
+    reg.add(std::move(s));
+  }
+  {
+    // The non-holonomic particle (issue #21's benchmark system): its entry
+    // from the generic description (drift, measure by the general
+    // machinery), simulated on the batch engine.
+    ChaplyginDescription d;
+    d.name = "particle";
+    d.description = "non-holonomic particle on R^3, constraint dz = f(y) dx, f = a y + eps sin y: G = R (z), M = R^2";
+    d.params = {{"a", 1.0, "linear part of f"}, {"eps", 0.3, "amplitude of the periodic part of f"}};
+    d.coords = {"x", "y", "z"};
+    d.base.periods = {0.0, 0.0};
+    d.group = "R";
+    SystemInfo s = chaplygin_system_info(
+        d, [](const ParamMap& p) { return NonholonomicParticleSystem{p.at("a"), p.at("eps")}; });
+    s.simulate = [coords = d.coords](const ParamMap& p, const ParamMap& start) {
+      return particle_simulation(p.at("a"), p.at("eps"), coords, start);
     };
     reg.add(std::move(s));
   }

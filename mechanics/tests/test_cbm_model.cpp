@@ -180,7 +180,7 @@ TEST(ConstrainedBrownianModel, BatchEngineHasTheLawOfTheTypeErasedEngine) {
 // the type-erased Chaplygin systems refuse, runs there; results do not
 // depend on the thread count.
 TEST(ConstrainedBrownianModel, SimulateRunsTheChaplyginSystemsOnTheBatchEngine) {
-  for (const char* name : {"robot", "rolling_disk", "random_chaplygin"}) {
+  for (const char* name : {"robot", "rolling_disk", "random_chaplygin", "particle"}) {
     SimulateRequest q;
     q.system = name;
     q.params = resolve_params(system_registry().at(name), {});
@@ -232,4 +232,25 @@ TEST(ConstrainedBrownianModel, ParticleClosedFormOfTheBenchEqualsTheModel) {
     EXPECT_LT((a - ac).cwiseAbs().maxCoeff(), 1e-13) << "drift at " << q.transpose();
     EXPECT_LT((B - Bc).cwiseAbs().maxCoeff(), 1e-13) << "noise at " << q.transpose();
   }
+}
+
+// The particle's registry entry: b and the measure from the general
+// machinery equal the closed forms of nh_particle.hpp (b = μ0⁻¹β with
+// β = −f f′/(1 + f²) dy, μ0 = diag(1 + f², 1); log N = −½ log(1 + f²)) at
+// a point away from the axes, for non-default a and ε.
+TEST(ConstrainedBrownianModel, ParticleEntryHasTheClosedFormDriftAndDensity) {
+  const SystemInfo& info = system_registry().at("particle");
+  const ParamMap params = resolve_params(info, {"a=0.7", "eps=0.4"});
+  const ParamMap at = {{"x", 0.3}, {"y", -0.8}};
+  const DriftResult d = info.drift(params, at);
+  const double y = -0.8, f = 0.7 * y + 0.4 * std::sin(y), fp = 0.7 + 0.4 * std::cos(y);
+  ASSERT_EQ(d.b.size(), 2);
+  EXPECT_NEAR(d.b(0), 0.0, 1e-14);
+  EXPECT_NEAR(d.b(1), -f * fp / (1 + f * f), 1e-13);
+  EXPECT_NEAR(d.b_from_beta(1), -f * fp / (1 + f * f), 1e-13);
+  const MeasureResult m = info.measure(params, {at});
+  EXPECT_TRUE(m.preserved_measure);
+  ASSERT_TRUE(m.log_density.has_value());
+  ASSERT_EQ(m.log_density->size(), 1u);
+  EXPECT_NEAR((*m.log_density)[0], -0.5 * std::log(1 + f * f), 1e-12);
 }

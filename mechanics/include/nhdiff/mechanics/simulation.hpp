@@ -85,5 +85,9 @@ SimulationSpec chaplygin_ball_simulation(const ChaplyginBallParams& p, const Par
 SimulationSpec random_chaplygin_simulation(std::uint64_t seed, double eps,
                                            const std::vector<std::string>& coords,
                                            const ParamMap& start);
+/// The non-holonomic particle ż = f(y) ẋ, f = a y + ε sin y
+/// (systems/nh_particle.hpp; sim_particle.cpp).
+SimulationSpec particle_simulation(double a, double eps, const std::vector<std::string>& coords,
+                                   const ParamMap& start);
 
 }  // namespace nhdiff::mechanics
