@@ -73,7 +73,7 @@ int run_report(const ReportOptions& o) {
     const int th = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     try {
       const auto& st = snakeboard_studies(o.quick, figures::figure_seed(o.seed, "fig2_snakeboard"), th);
-      std::ofstream(fs::path(o.out) / "snakeboard.md") << render_snakeboard_study(st);
+      write_file_checked("report", (fs::path(o.out) / "snakeboard.md").string(), render_snakeboard_study(st));
       std::cout << "wrote " << (fs::path(o.out) / "snakeboard.md").string() << "\n";
     } catch (const std::exception& e) {
       ++failed;
@@ -111,13 +111,16 @@ int run_report(const ReportOptions& o) {
     failed += r.result.verdict == Verdict::failed;
     runs.push_back(std::move(r));
   }
-  std::ofstream(fs::path(o.out) / "ledger.md")
-      << render_ledger(runs, o.seed, o.quick, figs, "figures")
-      << "\n## Past the paper\n\n- [The stochastic snakeboard to T = 10](snakeboard.md): the mean from the direct "
-         "simulation and from the mean reconstruction, stopped at and crossing the singular set, with bias budgets; "
-         "the paper's naive scheme and the causes of its blow-up.\n"
-      << "- `nhdiff plan wheels`: open-loop controls whose mean follows the nominal path (figure 1, planned mean).\n";
-  std::ofstream(fs::path(o.out) / "errata.md") << render_errata(reg);
+  // The errata first and the ledger last, each by checked atomic rename: an
+  // interrupted or failing report leaves the previous ledger intact.
+  write_file_checked("report", (fs::path(o.out) / "errata.md").string(), render_errata(reg));
+  write_file_checked("report", (fs::path(o.out) / "ledger.md").string(),
+                     render_ledger(runs, o.seed, o.quick, figs, "figures") +
+                         "\n## Past the paper\n\n- [The stochastic snakeboard to T = 10](snakeboard.md): the mean "
+                         "from the direct simulation and from the mean reconstruction, stopped at and crossing the "
+                         "singular set, with bias budgets; the paper's naive scheme and the causes of its blow-up.\n"
+                         "- `nhdiff plan wheels`: open-loop controls whose mean follows the nominal path (figure 1, "
+                         "planned mean).\n");
   std::cout << "wrote " << (fs::path(o.out) / "ledger.md").string() << " and "
             << (fs::path(o.out) / "errata.md").string() << "\n";
   return failed ? 1 : 0;

@@ -39,6 +39,7 @@ struct SimArgs {
   int threads = 1;
   std::string times;
   std::string out;
+  bool out_given = false;  ///< --out was on the command line (an empty path is then an error)
   std::string resume;
   std::string engine = "auto";
   bool json = false;
@@ -79,6 +80,7 @@ mechanics::ParamMap parse_start(const std::vector<std::string>& kv) {
 }
 
 int run_simulate(const SimArgs& a) {
+  if (a.out_given && a.out.empty()) throw InputError("--out: the path is empty");
   const mechanics::SystemInfo& info = registry().at(a.system);
   mechanics::ParamMap params = mechanics::resolve_params(info, a.params);
   const mechanics::ParamMap start = parse_start(a.start);
@@ -113,7 +115,7 @@ int run_simulate(const SimArgs& a) {
       throw InputError("--resume: checkpoint '" + ck + "' does not belong to --out '" + a.out + "'");
     q.checkpoint = ck;
     q.resume = true;
-  } else if (!a.out.empty()) {
+  } else if (!a.out.empty() && !is_special_file(a.out)) {  // no checkpoint beside a device or pipe
     q.checkpoint = a.out + ".ckpt";
   }
   const mechanics::SimulateRun run = mechanics::run_simulation(info, q);
@@ -165,9 +167,8 @@ int run_simulate(const SimArgs& a) {
   j["survivors"] = r.survivors;
   j["angles"] = "means of angle coordinates are of unwrapped values";
 
-  if (!a.out.empty()) {
-    std::ofstream f(a.out);
-    if (!f) throw InputError("--out: cannot write '" + a.out + "'");
+  if (a.out_given) {
+    std::ostringstream f;
     const bool csv = a.out.size() > 4 && a.out.substr(a.out.size() - 4) == ".csv";
     if (csv) {
       f << "t";
@@ -187,6 +188,7 @@ int run_simulate(const SimArgs& a) {
     } else {
       f << j.dump(2) << "\n";
     }
+    write_file_checked("--out", a.out, f.str());
   }
   if (a.json) {
     std::cout << j.dump() << "\n";
@@ -232,7 +234,12 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
   sub->add_option("--threads", args->threads, "worker threads (results do not depend on it)")
       ->capture_default_str();
   sub->add_option("--times", args->times, "output times t1,t2,... (default: t-end)");
-  sub->add_option("--out", args->out,
+  sub->add_option_function<std::string>(
+      "--out",
+      [args](const std::string& v) {
+        args->out = v;
+        args->out_given = true;
+      },
                   "also write the result to FILE (JSON, or CSV for *.csv); statistics of finished "
                   "blocks are checkpointed to FILE.ckpt while the run goes");
   sub->add_option("--resume", args->resume,

@@ -6,6 +6,8 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -233,4 +235,48 @@ TEST(CliSimulate, CapabilitiesFollowWhatTheSystemProvides) {
   EXPECT_EQ(system_entry("wheels")["capabilities"], nlohmann::json::parse(R"(["simulate","plan"])"));
   EXPECT_EQ(system_entry("chaplygin_ball")["capabilities"],
             nlohmann::json::parse(R"(["drift","measure","simulate"])"));
+}
+
+// Nothing lost, nothing silent (issue #24 item 1): a result that cannot be
+// written is a one-line error with a non-zero exit, never a success.
+//   - --out on a full device: exit 2 naming the path, and no checkpoint
+//     files beside a device;
+//   - --out '': exit 2;
+//   - stdout on a full device (systems, simulate --json): exit 1;
+//   - a file-size limit (ulimit -f, EFBIG) while writing --out: exit ≠ 0
+//     and the previous file intact, no temp file left.
+TEST(CliSimulate, FailedWritesAreErrorsAndLeaveThePreviousFile) {
+  using nhdiff_cli_test::run;
+  auto full = run("simulate robot --paths 10 --steps 10 --out /dev/full", true);
+  EXPECT_EQ(full.status, 2) << full.out;
+  EXPECT_NE(full.out.find("writing '/dev/full' failed"), std::string::npos) << full.out;
+  EXPECT_FALSE(std::filesystem::exists("/dev/full.ckpt"));
+  auto empty = run("simulate robot --paths 10 --steps 10 --out ''", true);
+  EXPECT_EQ(empty.status, 2) << empty.out;
+  EXPECT_NE(empty.out.find("--out: the path is empty"), std::string::npos) << empty.out;
+  EXPECT_EQ(run("systems > /dev/full").status, 1);
+  EXPECT_EQ(run("simulate robot --paths 10 --steps 10 --json > /dev/full").status, 1);
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / "nhdiff_write_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string out = (dir / "r.json").string();
+  { std::ofstream(out) << "previous\n"; }
+  // ulimit -f 1: 512 bytes, less than the checkpoint and the result; SIGXFSZ
+  // ignored so that the write fails with EFBIG instead of killing the run.
+  const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 1; " + std::string(NHDIFF_BINARY) +
+                          " simulate wheels --paths 100 --steps 10 --times 1,2,3,4 --out " + out + "\" 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string msg;
+  std::array<char, 512> buf{};
+  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) msg.append(buf.data(), n);
+  const int st = pclose(p);
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) != 0) << msg;
+  EXPECT_NE(msg.find("failed"), std::string::npos) << msg;
+  std::string kept;
+  { std::getline(std::ifstream(out), kept); }
+  EXPECT_EQ(kept, "previous");
+  for (const auto& e : std::filesystem::directory_iterator(dir))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  std::filesystem::remove_all(dir);
 }

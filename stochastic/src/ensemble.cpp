@@ -258,7 +258,12 @@ void write_checkpoint(const std::string& file, const std::string& key, std::int6
     if (!out) throw InputError("checkpoint: cannot write " + tmp);
     serialize_nodes(out, key, nblocks, ntimes, dim, nodes);
     out.flush();
-    if (!out) throw InputError("checkpoint: writing " + tmp + " failed");
+    out.close();
+    if (!out) {
+      std::remove(tmp.c_str());  // nothing half-written is left behind; the previous checkpoint stays
+      throw InputError("checkpoint: writing " + tmp + " failed (the disk is full or a file-size limit was hit); " +
+                       file + " keeps the previous checkpoint");
+    }
   }
   if (std::rename(tmp.c_str(), file.c_str()) != 0) {
     std::remove(tmp.c_str());
