@@ -254,3 +254,19 @@ TEST(ConstrainedBrownianModel, ParticleEntryHasTheClosedFormDriftAndDensity) {
   ASSERT_EQ(m.log_density->size(), 1u);
   EXPECT_NEAR((*m.log_density)[0], -0.5 * std::log(1 + f * f), 1e-12);
 }
+
+// The model's coefficients (one frame for drift and noise) equal the
+// separate calls bitwise, on lanes and for double.
+TEST(ConstrainedBrownianModel, CoefficientsEqualTheSeparateCallsBitwise) {
+  const ConstrainedBrownianModel<RobotSystem, 5, 2> m{RobotSystem{RobotParams{}}};
+  static_assert(stochastic::HasCoefficients<ConstrainedBrownianModel<RobotSystem, 5, 2>>);
+  const Eigen::Matrix<double, 5, 1> q = (Eigen::Matrix<double, 5, 1>() << 0.3, -1.2, 0.5, 0.7, 2.1).finished();
+  const auto c = m.coefficients(0.0, q);
+  EXPECT_EQ(c.drift, m.drift(0.0, q));
+  EXPECT_EQ(c.noise, m.noise(0.0, q));
+  Eigen::Matrix<Batch, 5, 1> qb;
+  for (int i = 0; i < 5; ++i) qb(i) = Batch(q(i));
+  const auto cb = m.coefficients(0.0, qb);
+  const auto db = m.drift(0.0, qb);
+  for (int i = 0; i < 5; ++i) EXPECT_EQ(cb.drift(i).get(0), db(i).get(0));
+}

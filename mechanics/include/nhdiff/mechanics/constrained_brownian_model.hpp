@@ -92,14 +92,16 @@ struct ConstrainedBrownianModel {
     return stochastic::lane::mul(H, stochastic::lane::gram_schmidt(mu0));
   }
 
+  /// X_0(q); with `frame_out`, also the frame X it is built from.
   template <class S>
-  VecN<S> drift_dynamic(const Vec<S>& q) const {
+  VecN<S> drift_dynamic(const Vec<S>& q, MatNM<S>* frame_out = nullptr) const {
     using D = ad::Dual<S>;
     const int n = sys.dim_q(), m = sys.dim_base();
     const MatNM<S> H = horizontal_lift(q);
     const MatNN<S> mu = sys.template metric<S>(q);
     const MatMM<S> mu0 = stochastic::lane::tmul(H, stochastic::lane::mul(mu, H));
     const MatNM<S> X = stochastic::lane::mul(H, stochastic::lane::gram_schmidt(mu0));
+    if (frame_out) *frame_out = X;
     // ∂_l μ, l = 1..n (shared by every X_a).
     std::conditional_t<N == Eigen::Dynamic, std::vector<MatNN<S>>, std::array<MatNN<S>, (N > 0 ? N : 1)>> dmu;
     if constexpr (N == Eigen::Dynamic) dmu.resize(static_cast<std::size_t>(n));
@@ -156,6 +158,17 @@ struct ConstrainedBrownianModel {
   Eigen::Matrix<S, N, Mb> noise(const T&, const Eigen::Matrix<S, N, 1>& q) const {
     const Vec<S> qv = q;
     return frame<S>(qv);
+  }
+  /// Drift and noise together (what the schemes ask for at every stage): the
+  /// frame the drift is built from is the noise, so it is computed once.
+  template <class S, class T>
+  stochastic::Coefficients<ConstrainedBrownianModel, S> coefficients(const T&, const Eigen::Matrix<S, N, 1>& q) const {
+    const Vec<S> qv = q;
+    stochastic::Coefficients<ConstrainedBrownianModel, S> c;
+    MatNM<S> X;
+    c.drift = drift_dynamic<S>(qv, &X);
+    c.noise = X;
+    return c;
   }
 };
 

@@ -60,6 +60,7 @@
 
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/stochastic/group_model.hpp"
+#include "nhdiff/stochastic/lane_linalg.hpp"
 #include "nhdiff/stochastic/model.hpp"
 
 namespace nhdiff::ad {
@@ -579,9 +580,8 @@ inline constexpr bool implicit_euler_applies_v = M::calculus == Calculus::ito ||
 /// F(z) = z − y − h a(t⁺, z) = 0 is solved by the model's implicit_solve
 /// when it has one, otherwise by Newton from the explicit predictor
 /// z = y + h a(t, x): J = I − h Da(z) by d forward-dual passes of the drift,
-/// J δ = F by unpivoted Gaussian elimination (J is near I for the step sizes
-/// where the scheme is meant to run; a zero pivot makes the lane
-/// non-finite), kImplicitNewtonIterations iterations with a per-lane mask;
+/// J δ = F by lane::solve (partial pivoting chosen lane by lane; a singular
+/// J makes the lane non-finite), kImplicitNewtonIterations iterations with a per-lane mask;
 /// for a model with a domain, a predictor outside it is replaced by x and
 /// each Newton step is halved until the iterate stays inside.
 /// A lane whose residual stays above the rounding level (no root, a
@@ -632,18 +632,7 @@ inline void implicit_euler_step(const M& m, const StepTimes& st, StateOf<M, S>& 
           }
         }
         for (int i = 0; i < d; ++i) F(i) = z(i) - y(i) - h * a(i);
-        // J δ = F: forward elimination without pivoting, then back substitution.
-        for (int p = 0; p < d; ++p)
-          for (int r = p + 1; r < d; ++r) {
-            const S l = J(r, p) / J(p, p);
-            for (int c = p + 1; c < d; ++c) J(r, c) -= l * J(p, c);
-            F(r) -= l * F(p);
-          }
-        for (int r = d - 1; r >= 0; --r) {
-          S v = F(r);
-          for (int c = r + 1; c < d; ++c) v -= J(r, c) * F(c);
-          F(r) = v / J(r, r);  // δ_r
-        }
+        F = lane::solve(J, F);  // δ = J⁻¹ F, the pivot chosen lane by lane (lane_linalg.hpp)
         // With a declared domain the step is halved (up to
         // kImplicitDomainHalvings times, the same count on every lane) until
         // the iterate stays inside, so the iteration keeps to the branch

@@ -29,6 +29,7 @@
 // among them), so the loop count never depends on one lane's value.
 #include <cmath>
 
+#include "nhdiff/stochastic/lane_linalg.hpp"
 #include "nhdiff/stochastic/model.hpp"
 
 namespace nhdiff::stochastic {
@@ -66,18 +67,11 @@ GroupMatrix<S, N> unvec(const Eigen::Matrix<S, D, 1>& x) {
     for (int r = 0; r < N; ++r) g(r, c) = x(r + N * c);
   return g;
 }
-/// A B by explicit loops (Eigen's product kernels compare scalars for some
-/// shapes, which a SIMD batch cannot do).
+/// A B by explicit loops (lane_linalg.hpp: Eigen's product kernels compare
+/// scalars for some shapes, which a SIMD batch cannot do).
 template <class S, int N>
 GroupMatrix<S, N> mul(const GroupMatrix<S, N>& A, const GroupMatrix<S, N>& B) {
-  GroupMatrix<S, N> C;
-  for (int r = 0; r < N; ++r)
-    for (int c = 0; c < N; ++c) {
-      S v = A(r, 0) * B(0, c);
-      for (int k = 1; k < N; ++k) v += A(r, k) * B(k, c);
-      C(r, c) = v;
-    }
-  return C;
+  return lane::mul(A, B);
 }
 template <class S, int N>
 GroupMatrix<S, N> identity() {
