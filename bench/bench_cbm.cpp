@@ -17,13 +17,13 @@
 #include <map>
 #include <string>
 
+#include "cbm_closed_forms.hpp"
 #include "nhdiff/mechanics/constrained_brownian.hpp"
 #include "nhdiff/mechanics/constrained_brownian_model.hpp"
 #include "nhdiff/mechanics/systems/nh_particle.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/batch_engine.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
-#include "cbm_closed_forms.hpp"
 
 using namespace nhdiff;
 using namespace nhdiff::mechanics;
@@ -74,7 +74,8 @@ double time_closed_form(std::int64_t paths) {
   o.threads = 1;
   const Eigen::Vector3d q0 = Eigen::Vector3d::Constant(0.1);
   const auto t0 = std::chrono::steady_clock::now();
-  sink += run_batch_ensemble(nhdiff::bench::ParticleClosedForm{}, q0, o, BatchScheme::euler_heun).mean(0, 0);
+  sink += run_batch_ensemble(nhdiff::bench::ParticleClosedForm{}, q0, o, BatchScheme::euler_heun)
+              .mean(0, 0);
   const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return 1e9 * s / (static_cast<double>(paths) * kSteps);
 }
@@ -95,15 +96,21 @@ void BM_Cbm(benchmark::State& state) {
       ns = batch ? time_batch<RobotSystem, 5, 2>(RobotSystem{RobotParams{}}, 2048)
                  : time_erased(RobotSystem{RobotParams{}}, 64);
     else
-      ns = batch ? time_batch<NonholonomicParticleSystem, 3, 2>(particle(), 4096) : time_erased(particle(), 128);
+      ns = batch ? time_batch<NonholonomicParticleSystem, 3, 2>(particle(), 4096)
+                 : time_erased(particle(), 128);
     best = std::min(best, ns);
   }
   state.counters["ns_per_path_step"] = best;
-  const std::string key = std::string(robot ? "robot" : "particle") + "|" + (batch ? "batch" : "erased");
+  const std::string key =
+      std::string(robot ? "robot" : "particle") + "|" + (batch ? "batch" : "erased");
   state.SetLabel(key);
   g_ns[key] = best;
 }
-BENCHMARK(BM_Cbm)->ArgsProduct({{0, 1}, {0, 1}})->Iterations(3)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Cbm)
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->Iterations(3)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 void BM_ParticleClosedForm(benchmark::State& state) {
   double best = 1e300;
@@ -123,28 +130,31 @@ int append_md(const std::string& file) {
     for (int r = 0; r < 3; ++r) b = std::min(b, f());
     return b;
   };
-  const double pb = best([] { return time_batch<NonholonomicParticleSystem, 3, 2>(particle(), 4096); });
+  const double pb =
+      best([] { return time_batch<NonholonomicParticleSystem, 3, 2>(particle(), 4096); });
   const double pe = best([] { return time_erased(particle(), 128); });
   const double pc = best([] { return time_closed_form(65536); });
-  const double rb = best([] { return time_batch<RobotSystem, 5, 2>(RobotSystem{RobotParams{}}, 2048); });
+  const double rb =
+      best([] { return time_batch<RobotSystem, 5, 2>(RobotSystem{RobotParams{}}, 2048); });
   const double re = best([] { return time_erased(RobotSystem{RobotParams{}}, 64); });
   std::FILE* f = std::fopen(file.c_str(), "a");
   if (!f) {
     std::fprintf(stderr, "bench_cbm: cannot append to %s\n", file.c_str());
     return 2;
   }
-  std::fprintf(f,
-               "\n## Constrained Brownian motion of a Chaplygin system (issue #21, bench/bench_cbm)\n\n"
-               "Euler–Heun, 1 thread, %d lanes, %d steps, best of 3; the generic model is "
-               "mechanics/constrained_brownian_model.hpp with static dimensions, the type-erased route "
-               "constrained_brownian_sde → erase → run_ensemble, the closed form the particle's SDE written "
-               "out by hand (bench only, checked against the generic model by a test).\n\n"
-               "| system | generic model, batch engine (ns / path-step) | target | type-erased | × faster | "
-               "hand-written closed form | generic / closed form |\n|---|---:|---|---:|---:|---:|---:|\n"
-               "| particle (f = y + 0.3 sin y) | %.1f | ≤ 150 (%s) | %.1f | %.1f | %.1f | %.2f |\n"
-               "| robot (Section 5.1) | %.1f | ≤ 600 (%s) | %.1f | %.1f | — | — |\n",
-               simd::kWidth, kSteps, pb, pb <= 150 ? "met" : "not met", pe, pe / pb, pc, pb / pc, rb,
-               rb <= 600 ? "met" : "not met", re, re / rb);
+  std::fprintf(
+      f,
+      "\n## Constrained Brownian motion of a Chaplygin system (issue #21, bench/bench_cbm)\n\n"
+      "Euler–Heun, 1 thread, %d lanes, %d steps, best of 3; the generic model is "
+      "mechanics/constrained_brownian_model.hpp with static dimensions, the type-erased route "
+      "constrained_brownian_sde → erase → run_ensemble, the closed form the particle's SDE written "
+      "out by hand (bench only, checked against the generic model by a test).\n\n"
+      "| system | generic model, batch engine (ns / path-step) | target | type-erased | × faster | "
+      "hand-written closed form | generic / closed form |\n|---|---:|---|---:|---:|---:|---:|\n"
+      "| particle (f = y + 0.3 sin y) | %.1f | ≤ 150 (%s) | %.1f | %.1f | %.1f | %.2f |\n"
+      "| robot (Section 5.1) | %.1f | ≤ 600 (%s) | %.1f | %.1f | — | — |\n",
+      simd::kWidth, kSteps, pb, pb <= 150 ? "met" : "not met", pe, pe / pb, pc, pb / pc, rb,
+      rb <= 600 ? "met" : "not met", re, re / rb);
   const bool ok = std::fclose(f) == 0;
   return ok ? 0 : 2;
 }
@@ -157,12 +167,15 @@ int main(int argc, char** argv) {
   benchmark::Initialize(&argc, argv);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
-  std::printf("\nconstrained Brownian motion, euler-heun, 1 thread, %d lanes (ns per path-step, best of 3):\n",
-              simd::kWidth);
+  std::printf(
+      "\nconstrained Brownian motion, euler-heun, 1 thread, %d lanes (ns per path-step, best of "
+      "3):\n",
+      simd::kWidth);
   for (const char* s : {"particle", "robot"}) {
     const double b = g_ns[std::string(s) + "|batch"], e = g_ns[std::string(s) + "|erased"];
     if (b > 0 && e > 0)
-      std::printf("  %-8s batch %9.1f   type-erased %9.1f   erased / batch %6.1f\n", s, b, e, e / b);
+      std::printf("  %-8s batch %9.1f   type-erased %9.1f   erased / batch %6.1f\n", s, b, e,
+                  e / b);
   }
   return sink == 12345.678 ? 1 : 0;
 }

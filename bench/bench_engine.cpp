@@ -22,8 +22,8 @@
 #include <boost/numeric/odeint.hpp>
 #include <chrono>
 #include <cstdio>
-#include <ctime>
 #include <cstring>
+#include <ctime>
 #include <fstream>
 #include <map>
 #include <random>
@@ -108,16 +108,16 @@ template <class M>
 struct OdeintDet {
   M m;
   void operator()(const state5& x, state5& dxdt, double t) const {
-    Eigen::Map<Eigen::Matrix<double, 5, 1>>(dxdt.data()) =
-        m.drift(t, Eigen::Matrix<double, 5, 1>(Eigen::Map<const Eigen::Matrix<double, 5, 1>>(x.data())));
+    Eigen::Map<Eigen::Matrix<double, 5, 1>>(dxdt.data()) = m.drift(
+        t, Eigen::Matrix<double, 5, 1>(Eigen::Map<const Eigen::Matrix<double, 5, 1>>(x.data())));
   }
 };
 template <class M>
 struct OdeintStoch {
   M m;
   void operator()(const state5& x, boost::array<state5, 2>& B, double t) const {
-    const Eigen::Matrix<double, 5, 2> b =
-        m.noise(t, Eigen::Matrix<double, 5, 1>(Eigen::Map<const Eigen::Matrix<double, 5, 1>>(x.data())));
+    const Eigen::Matrix<double, 5, 2> b = m.noise(
+        t, Eigen::Matrix<double, 5, 1>(Eigen::Map<const Eigen::Matrix<double, 5, 1>>(x.data())));
     for (int j = 0; j < 2; ++j)
       for (int i = 0; i < 5; ++i) B[j][i] = b(i, j);
   }
@@ -142,7 +142,8 @@ class stochastic_euler {
     system.first(x, det, t);
     system.second(x, B, t);
     const double s = std::sqrt(dt), z0 = dist_(*rng_), z1 = dist_(*rng_);
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] += dt * det[i] + s * (B[0][i] * z0 + B[1][i] * z1);
+    for (std::size_t i = 0; i < x.size(); ++i)
+      x[i] += dt * det[i] + s * (B[0][i] * z0 + B[1][i] * z1);
   }
 
  private:
@@ -174,7 +175,8 @@ class stochastic_heun {
     system.first(y, a2, te);
     system.second(y, B2, te);
     for (std::size_t i = 0; i < 5; ++i)
-      x[i] += 0.5 * dt * (a[i] + a2[i]) + 0.5 * ((B[0][i] + B2[0][i]) * z0 + (B[1][i] + B2[1][i]) * z1);
+      x[i] +=
+          0.5 * dt * (a[i] + a2[i]) + 0.5 * ((B[0][i] + B2[0][i]) * z0 + (B[1][i] + B2[1][i]) * z1);
   }
 
  private:
@@ -193,7 +195,8 @@ double odeint_paths(const M& m, const std::vector<double>& grid, std::int64_t pa
     state5 x;
     const auto x0 = m.start();
     for (int i = 0; i < 5; ++i) x[i] = x0(i);
-    for (std::size_t s = 0; s + 1 < grid.size(); ++s) st.do_step(system, x, grid[s], grid[s + 1] - grid[s]);
+    for (std::size_t s = 0; s + 1 < grid.size(); ++s)
+      st.do_step(system, x, grid[s], grid[s + 1] - grid[s]);
     acc += x[2] + x[3];
   }
   return acc;
@@ -219,7 +222,8 @@ double run_odeint(Workload w, std::int64_t paths, int threads) {
 // ---- (iv) the floor -----------------------------------------------------------------
 /// Philox normals + the model's sincos calls per path-step, in blocks of 256
 /// lanes, the angles fed by the normals so nothing is optimised away.
-[[gnu::flatten]] double floor_block(Workload w, std::uint64_t p0, const std::vector<double>& grid, PathBlock<workloads::Snakeboard>& blk) {
+[[gnu::flatten]] double floor_block(Workload w, std::uint64_t p0, const std::vector<double>& grid,
+                                    PathBlock<workloads::Snakeboard>& blk) {
   constexpr int W = simd::kWidth;
   const int n = blk.size();
   const BatchNormals rng(1);
@@ -275,30 +279,46 @@ double run_floor(Workload w, std::int64_t paths, int threads) {
 enum class Impl { batch, erased, odeint, floor };
 const char* name_of(Impl i) {
   switch (i) {
-    case Impl::batch: return "batch engine";
-    case Impl::erased: return "erase -> run_ensemble";
-    case Impl::odeint: return "odeint-style loop";
-    case Impl::floor: return "floor (normals + sincos)";
+    case Impl::batch:
+      return "batch engine";
+    case Impl::erased:
+      return "erase -> run_ensemble";
+    case Impl::odeint:
+      return "odeint-style loop";
+    case Impl::floor:
+      return "floor (normals + sincos)";
   }
   return "?";
 }
 /// Paths per timed run, sized to ~0.1–0.5 s each on a laptop-class core.
 std::int64_t paths_for(Impl i) {
   switch (i) {
-    case Impl::batch: return 8192;
-    case Impl::erased: return 512;
-    case Impl::odeint: return 4096;
-    case Impl::floor: return 16384;
+    case Impl::batch:
+      return 8192;
+    case Impl::erased:
+      return 512;
+    case Impl::odeint:
+      return 4096;
+    case Impl::floor:
+      return 16384;
   }
   return 0;
 }
 double sink = 0;
 void run_impl(Impl i, Workload w, std::int64_t paths, int threads) {
   switch (i) {
-    case Impl::batch: sink += run_batch(w, paths, threads).mean(0, 0); break;
-    case Impl::erased: sink += run_erased(w, paths, threads).mean(0, 0); break;
-    case Impl::odeint: sink += run_odeint(w, paths, threads); break;
-    case Impl::floor: sink += run_floor(w, paths, threads); break;
+    case Impl::batch:
+      sink += run_batch(w, paths, threads).mean(0, 0);
+      break;
+    case Impl::erased:
+      sink += run_erased(w, paths, threads).mean(0, 0);
+      break;
+    case Impl::odeint:
+      sink += run_odeint(w, paths, threads);
+      break;
+    case Impl::floor:
+      sink += run_floor(w, paths, threads);
+      break;
   }
 }
 /// Wall-clock and CPU (all threads) ns per path-step of one run.
@@ -325,8 +345,8 @@ Timing time_impl(Impl i, Workload w, int threads) {
 // 1000 steps, one thread: the cost per path-step of each batch scheme, the
 // Itô schemes including their one-pass conversion of the drift.
 constexpr int kTrig5Steps = 1000;
-const BatchScheme kTrig5Schemes[] = {BatchScheme::euler_heun, BatchScheme::euler_maruyama, BatchScheme::srk15,
-                                     BatchScheme::weak2};
+const BatchScheme kTrig5Schemes[] = {BatchScheme::euler_heun, BatchScheme::euler_maruyama,
+                                     BatchScheme::srk15, BatchScheme::weak2};
 template <class M = workloads::Trig5>
 Timing time_trig5(BatchScheme s, std::int64_t paths = 4096, const M& model = {}) {
   BatchOptions o;
@@ -351,7 +371,11 @@ void BM_Trig5Scheme(benchmark::State& state) {
   state.counters["ns_per_path_step"] = best.wall;
   state.SetLabel("trig5 batch " + to_string(s));
 }
-BENCHMARK(BM_Trig5Scheme)->DenseRange(0, 3)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Trig5Scheme)
+    ->DenseRange(0, 3)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 std::string trig5_table() {
   std::map<BatchScheme, Timing> r;
@@ -362,9 +386,12 @@ std::string trig5_table() {
   md << "## Higher-order batch schemes on trig5 (issue #12, item 6)\n\n"
         "trig5: 5 coordinates, diagonal Stratonovich noise (bench/workloads.hpp), T = 1, "
      << kTrig5Steps
-     << " steps, 4096 paths, 1 thread, best of 3. The Itô schemes run on the drift converted by one "
-        "forward-dual pass of the noise per drift evaluation (batch_schemes.hpp). srk15 is Rößler's SRI "
-        "(3 drift + 4 noise evaluations per step, 2k normals), weak2 Platen's explicit weak-2 scheme "
+     << " steps, 4096 paths, 1 thread, best of 3. The Itô schemes run on the drift converted by "
+        "one "
+        "forward-dual pass of the noise per drift evaluation (batch_schemes.hpp). srk15 is "
+        "Rößler's SRI "
+        "(3 drift + 4 noise evaluations per step, 2k normals), weak2 Platen's explicit weak-2 "
+        "scheme "
         "(2 drift + 3 noise evaluations, k + k(k-1)/2 normals); their orders are measured in "
         "stochastic/tests/test_batch_schemes.cpp.\n\n"
         "| scheme | CPU ns / path-step | × euler-heun | target |\n|---|---:|---:|---|\n";
@@ -374,7 +401,8 @@ std::string trig5_table() {
     if (s == BatchScheme::srk15) target = x <= 3.0 ? "≤ 3 (met)" : "≤ 3 (not met)";
     if (s == BatchScheme::weak2) target = x <= 6.0 ? "≤ 6 (met)" : "≤ 6 (not met)";
     char buf[200];
-    std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %s |\n", to_string(s).c_str(), r[s].cpu, x, target.c_str());
+    std::snprintf(buf, sizeof buf, "| %s | %.1f | %.2f | %s |\n", to_string(s).c_str(), r[s].cpu, x,
+                  target.c_str());
     md << buf;
   }
   return md.str();
@@ -398,21 +426,25 @@ std::string model_dims_table() {
   }
   std::ostringstream md;
   md << "## Model dimensions and lanes (trig5, euler-heun, 1 thread)\n\n"
-        "One equation (bench/workloads.hpp, Trig5Of) declared with static dimensions on SIMD lanes, with "
-        "runtime dimensions (Eigen::Dynamic, model.hpp) on lanes, and with static dimensions one path at a "
+        "One equation (bench/workloads.hpp, Trig5Of) declared with static dimensions on SIMD "
+        "lanes, with "
+        "runtime dimensions (Eigen::Dynamic, model.hpp) on lanes, and with static dimensions one "
+        "path at a "
         "time (`simd_lanes = false`); paths 4096, 512 and 1024, "
      << kTrig5Steps
-     << " steps, best of 3. The runtime-dimension row pays for heap-sized states and noise matrices at "
+     << " steps, best of 3. The runtime-dimension row pays for heap-sized states and noise "
+        "matrices at "
         "every stage; the same numbers come out bitwise (stochastic/tests/test_model.cpp).\n\n"
         "| declaration | CPU ns / path-step | × static on lanes |\n|---|---:|---:|\n";
   char buf[200];
-  std::snprintf(buf, sizeof buf, "| static dimensions, %d lanes | %.1f | 1.00 |\n", simd::kWidth, st.cpu);
+  std::snprintf(buf, sizeof buf, "| static dimensions, %d lanes | %.1f | 1.00 |\n", simd::kWidth,
+                st.cpu);
   md << buf;
-  std::snprintf(buf, sizeof buf, "| runtime dimensions (runtime-dims), %d lanes | %.1f | %.2f |\n", simd::kWidth,
-                rt.cpu, rt.cpu / st.cpu);
+  std::snprintf(buf, sizeof buf, "| runtime dimensions (runtime-dims), %d lanes | %.1f | %.2f |\n",
+                simd::kWidth, rt.cpu, rt.cpu / st.cpu);
   md << buf;
-  std::snprintf(buf, sizeof buf, "| static dimensions, one path at a time | %.1f | %.2f |\n", sc.cpu,
-                sc.cpu / st.cpu);
+  std::snprintf(buf, sizeof buf, "| static dimensions, one path at a time | %.1f | %.2f |\n",
+                sc.cpu, sc.cpu / st.cpu);
   md << buf;
   return md.str();
 }
@@ -420,16 +452,28 @@ void BM_ModelDims(benchmark::State& state) {
   Timing best;
   for (auto _ : state) {
     switch (state.range(0)) {
-      case 0: best.keep_best(time_trig5(BatchScheme::euler_heun, 4096, workloads::Trig5Of<5, true>{})); break;
-      case 1: best.keep_best(time_trig5(BatchScheme::euler_heun, 512, workloads::Trig5Of<Eigen::Dynamic, true>{})); break;
-      default: best.keep_best(time_trig5(BatchScheme::euler_heun, 1024, workloads::Trig5Of<5, false>{})); break;
+      case 0:
+        best.keep_best(time_trig5(BatchScheme::euler_heun, 4096, workloads::Trig5Of<5, true>{}));
+        break;
+      case 1:
+        best.keep_best(
+            time_trig5(BatchScheme::euler_heun, 512, workloads::Trig5Of<Eigen::Dynamic, true>{}));
+        break;
+      default:
+        best.keep_best(time_trig5(BatchScheme::euler_heun, 1024, workloads::Trig5Of<5, false>{}));
+        break;
     }
   }
   state.counters["ns_per_path_step"] = best.wall;
-  const char* names[] = {"static dims, lanes", "runtime dims, lanes", "static dims, one path at a time"};
+  const char* names[] = {"static dims, lanes", "runtime dims, lanes",
+                         "static dims, one path at a time"};
   state.SetLabel(std::string("trig5 euler-heun ") + names[state.range(0)]);
 }
-BENCHMARK(BM_ModelDims)->DenseRange(0, 2)->Iterations(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_ModelDims)
+    ->DenseRange(0, 2)
+    ->Iterations(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 
 std::map<std::string, Timing> g_results;  // "impl|workload|threads" → ns
 std::string key(Impl i, Workload w, int th) {
@@ -479,9 +523,10 @@ std::string ratio_table(const std::map<std::string, Timing>& r, bool markdown) {
           std::snprintf(buf, sizeof buf, "| %s | %d | %s | %.1f | %.1f | %.3f | %.2f |\n",
                         name_of(w), th, name_of(i), v.wall, v.cpu, ro, rf);
         else
-          std::snprintf(buf, sizeof buf,
-                        "%-14s %d thr  %-26s wall %8.1f ns  cpu %8.1f ns  x odeint %6.3f  x floor %6.2f\n",
-                        name_of(w), th, name_of(i), v.wall, v.cpu, ro, rf);
+          std::snprintf(
+              buf, sizeof buf,
+              "%-14s %d thr  %-26s wall %8.1f ns  cpu %8.1f ns  x odeint %6.3f  x floor %6.2f\n",
+              name_of(w), th, name_of(i), v.wall, v.cpu, ro, rf);
         os << buf;
       }
     }
@@ -524,21 +569,24 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
      << file << " --mean-paths=" << mean_paths
      << "`; do not edit by hand.\n\n"
         "- machine: "
-     << read_first("/proc/cpuinfo", "model name") << ", "
-     << std::thread::hardware_concurrency() << " hardware threads\n"
+     << read_first("/proc/cpuinfo", "model name") << ", " << std::thread::hardware_concurrency()
+     << " hardware threads\n"
      << "- compiler: " << __VERSION__ << "\n- flags: `" << NHDIFF_BENCH_FLAGS << "`\n"
      << "- SIMD: xsimd " << xsimd::default_arch::name() << ", " << simd::kWidth
      << " doubles per batch\n"
-     << "- timing: best of 3 runs per row (wall clock and process CPU time, separately); path counts per run: batch "
+     << "- timing: best of 3 runs per row (wall clock and process CPU time, separately); path "
+        "counts per run: batch "
      << paths_for(Impl::batch) << ", erased " << paths_for(Impl::erased) << ", odeint-style "
-     << paths_for(Impl::odeint) << ", floor " << paths_for(Impl::floor)
-     << "; steps per path: W1 " << steps_of(Workload::w1) << " (1000 uniform + the breakpoint t1), W2 "
+     << paths_for(Impl::odeint) << ", floor " << paths_for(Impl::floor) << "; steps per path: W1 "
+     << steps_of(Workload::w1) << " (1000 uniform + the breakpoint t1), W2 "
      << steps_of(Workload::w2) << "\n"
-     << "- load average at the end of the timings (/proc/loadavg): " << load_average()
-     << " on " << std::thread::hardware_concurrency()
-     << " hardware threads (the 2-thread rows speed up only while the cores are not busy with other jobs)\n"
+     << "- load average at the end of the timings (/proc/loadavg): " << load_average() << " on "
+     << std::thread::hardware_concurrency()
+     << " hardware threads (the 2-thread rows speed up only while the cores are not busy with "
+        "other jobs)\n"
      << "- load average before the timings: " << load_before
-     << " (the bench itself adds up to 2 to the load after; a higher value before means other jobs shared "
+     << " (the bench itself adds up to 2 to the load after; a higher value before means other jobs "
+        "shared "
         "the machine, and then the CPU-time ratios are the steadier figures)\n"
      << "- batch engine: the model's optional `coefficients` member (drift and noise at one "
         "point, sincos shared); odeint-style: separate drift and noise functors, as in the "
@@ -546,7 +594,8 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
      << ratio_table(r, true) << "\n";
   // The issue's targets, judged on this run's rows.
   md << "## Targets (issue #12; the floor ratio of issue #20 item 8), judged on the rows above\n\n"
-        "| workload | batch × floor, 1 thread (CPU; target ≤ 1.5, issue #20 item 8) | batch 2-thread speed-up (wall, 1 thread / 2 "
+        "| workload | batch × floor, 1 thread (CPU; target ≤ 1.5, issue #20 item 8) | batch "
+        "2-thread speed-up (wall, 1 thread / 2 "
         "threads; target ≥ 1.85) | batch × odeint-style, 1 thread (CPU) |\n|---|---:|---:|---:|\n";
   for (Workload w : {Workload::w1, Workload::w2}) {
     const Timing b1 = r[key(Impl::batch, w, 1)], b2 = r[key(Impl::batch, w, 2)];
@@ -561,7 +610,8 @@ int write_performance_md(const std::string& file, std::int64_t mean_paths) {
   md << trig5_table() << "\n";
   md << model_dims_table() << "\n";
   md << "## Cross-check: means of (x_T, y_T) from the batch engine\n\n"
-        "| workload | paths | mean x_T | stderr | mean y_T | stderr |\n|---|---:|---:|---:|---:|---:|\n";
+        "| workload | paths | mean x_T | stderr | mean y_T | stderr "
+        "|\n|---|---:|---:|---:|---:|---:|\n";
   for (Workload w : {Workload::w1, Workload::w2}) {
     const EnsembleResult e = run_batch(w, mean_paths, 0, 2024);
     char buf[256];

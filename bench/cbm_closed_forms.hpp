@@ -45,5 +45,4 @@ struct ParticleClosedForm {
   }
 };
 
-
 }  // namespace nhdiff::bench

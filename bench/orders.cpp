@@ -248,8 +248,9 @@ struct So3Model : LeftInvariantModel<So3Model, 3, 3, GroupKind::so3> {
   template <class S, class T>
   GroupMatrix<S, 3> noise_algebra(const T&, const GroupMatrix<S, 3>&, int j) const {
     const S z(0.0), o(sigma);
-    return j == 0 ? GroupMatrix<S, 3>(hat(o, z, z)) : j == 1 ? GroupMatrix<S, 3>(hat(z, o, z))
-                                                             : GroupMatrix<S, 3>(hat(z, z, o));
+    return j == 0   ? GroupMatrix<S, 3>(hat(o, z, z))
+           : j == 1 ? GroupMatrix<S, 3>(hat(z, o, z))
+                    : GroupMatrix<S, 3>(hat(z, z, o));
   }
 };
 
@@ -266,8 +267,8 @@ struct StrongCase {
   std::string ref_scheme;
 };
 
-Row strong_row_of(const StrongCase& c, const Scheme& sch_ref, double declared, const std::string& rule, int M,
-                  int B, std::uint64_t seed, bool override) {
+Row strong_row_of(const StrongCase& c, const Scheme& sch_ref, double declared,
+                  const std::string& rule, int M, int B, std::uint64_t seed, bool override) {
   // The estimator is the library's (stochastic/convergence.hpp), so a user
   // measuring an order with strong_order() gets the numbers of this table.
   const Scheme* sch = &sch_ref;
@@ -281,9 +282,9 @@ Row strong_row_of(const StrongCase& c, const Scheme& sch_ref, double declared, c
   o.t_end = c.T;
   o.confidence = 0.999;
   o.scheme_options.override_noise_class = override;
-  OrderEstimate e = c.ref_extra > 0
-                        ? strong_order(c.sys, *sch, c.x0, *make_scheme(c.ref_scheme), c.ref_extra, o)
-                        : strong_order(c.sys, *sch, c.x0, c.exact, o);
+  OrderEstimate e =
+      c.ref_extra > 0 ? strong_order(c.sys, *sch, c.x0, *make_scheme(c.ref_scheme), c.ref_extra, o)
+                      : strong_order(c.sys, *sch, c.x0, c.exact, o);
   Row r;
   r.scheme = sch->name();
   r.noise = c.noise;
@@ -298,14 +299,14 @@ Row strong_row_of(const StrongCase& c, const Scheme& sch_ref, double declared, c
   judge(r);
   return r;
 }
-Row strong_row(const StrongCase& c, const std::string& scheme_name, double declared, const std::string& rule,
-               int M, int B, std::uint64_t seed, bool override) {
+Row strong_row(const StrongCase& c, const std::string& scheme_name, double declared,
+               const std::string& rule, int M, int B, std::uint64_t seed, bool override) {
   return strong_row_of(c, *make_scheme(scheme_name), declared, rule, M, B, seed, override);
 }
 /// The batch engine's kernel of scheme s on model m (kernel_scheme).
 template <class Model>
-Row strong_kernel_row(const StrongCase& c, const Model& m, BatchScheme s, double declared, int M, int B,
-                      std::uint64_t seed) {
+Row strong_kernel_row(const StrongCase& c, const Model& m, BatchScheme s, double declared, int M,
+                      int B, std::uint64_t seed) {
   return strong_row_of(c, *kernel_scheme(m, s), declared, "order", M, B, seed, false);
 }
 
@@ -535,8 +536,10 @@ int main(int argc, char** argv) {
     // still dominate on these grids, and the rule (declared ± 0.15) cannot
     // hold; its 1.5 is measured on GBM above and, with exact solutions, on
     // diagonal and scalar noise in stochastic/tests/test_batch_schemes.cpp.
-    rows.push_back(strong_kernel_row(c, SinModel{}, BatchScheme::euler_maruyama, 1.0, M, B, seed + 7));
-    rows.push_back(strong_kernel_row(c, SinModel{}, BatchScheme::euler_implicit, 1.0, M, B, seed + 110));
+    rows.push_back(
+        strong_kernel_row(c, SinModel{}, BatchScheme::euler_maruyama, 1.0, M, B, seed + 7));
+    rows.push_back(
+        strong_kernel_row(c, SinModel{}, BatchScheme::euler_implicit, 1.0, M, B, seed + 110));
   }
   {
     StrongCase c;
@@ -571,18 +574,19 @@ int main(int argc, char** argv) {
       rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, n, o,
                                      "order", false, 8));
     const LinModel<NoiseClass::scalar> m{A, {S}};
-    for (auto [k, o] : std::vector<std::pair<BatchScheme, double>>{{BatchScheme::euler_maruyama, 1.0},
-                                                                  {BatchScheme::euler_heun, 1.0},
-                                                                  {BatchScheme::milstein, 1.0},
-                                                                  {BatchScheme::weak2, 2.0},
-                                                                  {BatchScheme::euler_implicit, 1.0}})
-      rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "", o, "order", false, 8,
-                                     kernel_scheme(m, k)));
+    for (auto [k, o] :
+         std::vector<std::pair<BatchScheme, double>>{{BatchScheme::euler_maruyama, 1.0},
+                                                     {BatchScheme::euler_heun, 1.0},
+                                                     {BatchScheme::milstein, 1.0},
+                                                     {BatchScheme::weak2, 2.0},
+                                                     {BatchScheme::euler_implicit, 1.0}})
+      rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "", o,
+                                     "order", false, 8, kernel_scheme(m, k)));
     // The SRI kernel's weak order is 1.5 (its tableau misses the weak-2
     // conditions); over 8..128 steps its slope is still 1.76 (pre-asymptotic),
     // so it is measured on 64..1024 steps.
-    rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "", 1.5, "order", false, 64,
-                                   kernel_scheme(m, BatchScheme::srk15)));
+    rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "", 1.5,
+                                   "order", false, 64, kernel_scheme(m, BatchScheme::srk15)));
     // negative control: Euler–Heun on the Itô GBM with the drift unconverted
     rows.push_back(weak_linear_row(P, "scalar", A, {S}, NoiseClass::scalar, x0, 1.0, "euler-heun",
                                    0.0, "zero", true, 8));
@@ -600,12 +604,13 @@ int main(int argc, char** argv) {
       rows.push_back(weak_linear_row(P, "general", A, {B1, B2}, NoiseClass::general, x0, 1.0, n, o,
                                      "order", false, 8));
     const LinModel<NoiseClass::general> m{A, {B1, B2}};
-    for (auto [k, o] : std::vector<std::pair<BatchScheme, double>>{{BatchScheme::euler_maruyama, 1.0},
-                                                                  {BatchScheme::euler_heun, 1.0},
-                                                                  {BatchScheme::weak2, 2.0},
-                                                                  {BatchScheme::euler_implicit, 1.0}})
-      rows.push_back(weak_linear_row(P, "general", A, {B1, B2}, NoiseClass::general, x0, 1.0, "", o, "order",
-                                     false, 8, kernel_scheme(m, k)));
+    for (auto [k, o] :
+         std::vector<std::pair<BatchScheme, double>>{{BatchScheme::euler_maruyama, 1.0},
+                                                     {BatchScheme::euler_heun, 1.0},
+                                                     {BatchScheme::weak2, 2.0},
+                                                     {BatchScheme::euler_implicit, 1.0}})
+      rows.push_back(weak_linear_row(P, "general", A, {B1, B2}, NoiseClass::general, x0, 1.0, "", o,
+                                     "order", false, 8, kernel_scheme(m, k)));
   }
   for (const char* n : {"lie-euler", "rkmk", "euler-maruyama"})
     rows.push_back(weak_so3_row(n, 0.8, 1.0, 4));
@@ -620,10 +625,12 @@ int main(int argc, char** argv) {
         "error over 5 dyadic levels on the same Brownian paths.  Weak: exact expectations of the "
         "scheme (no sampling); the interval is the range of the last local slopes.  Pass: "
         "interval ± 0.15 (pre-asymptotic allowance) contains the declared order and its lower end "
-        "exceeds declared − 0.5; negative controls as marked; every interval must be at most 0.3 wide "
+        "exceeds declared − 0.5; negative controls as marked; every interval must be at most 0.3 "
+        "wide "
         "(a wider one cannot separate neighbouring orders).  Expected false-failure rate over "
         "all pairs ≤ 1.9 % (19 Monte Carlo pairs × 0.1 %; weak pairs deterministic).  Rows named "
-        "\"(batch kernel)\" run the batch engine's kernels at S = double (kernel_scheme): its srk15 is "
+        "\"(batch kernel)\" run the batch engine's kernels at S = double (kernel_scheme): its "
+        "srk15 is "
         "Rößler's SRI (weak 1.5), its weak2 Platen's explicit scheme; the other rows are the "
         "type-erased schemes.\n\n"
      << "| scheme | noise class | problem | kind | declared | measured | interval | pass | notes "

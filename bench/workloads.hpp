@@ -197,7 +197,9 @@ struct Trig5Of {
   static constexpr Calculus calculus = Calculus::stratonovich;
   int runtime_dim() const { return 5; }
   int runtime_noise_dim() const { return 5; }
-  static Eigen::Matrix<double, D, 1> start() { return Eigen::Matrix<double, D, 1>::Constant(5, 0.3); }
+  static Eigen::Matrix<double, D, 1> start() {
+    return Eigen::Matrix<double, D, 1>::Constant(5, 0.3);
+  }
   template <class S, class T>
   Eigen::Matrix<S, D, 1> drift(const T&, const Eigen::Matrix<S, D, 1>& x) const {
     using std::sin;

@@ -33,8 +33,9 @@ struct PlanArgs {
 int run_plan(const PlanArgs& a) {
   const mechanics::SystemInfo& entry = registry().at(a.system);
   if (!entry.plan)
-    throw InputError("plan: system '" + a.system +
-                     "' has no planning model (its capabilities do not list plan; see nhdiff systems)");
+    throw InputError(
+        "plan: system '" + a.system +
+        "' has no planning model (its capabilities do not list plan; see nhdiff systems)");
   // The planning knobs are parameters of `plan` only.
   mechanics::SystemInfo info = entry;
   info.params.insert(info.params.end(), entry.plan_params.begin(), entry.plan_params.end());
@@ -63,10 +64,14 @@ int run_plan(const PlanArgs& a) {
   j["nominal"] = r.nominal;
   j["rms_before"] = r.rms_before;
   j["rms_after"] = r.rms_after;
-  j["monte_carlo"] = {{"paths", r.monte_carlo.paths},     {"steps", r.monte_carlo.steps},
-                      {"seed", r.monte_carlo.seed},       {"batches", r.monte_carlo.batches},
-                      {"scheme", r.monte_carlo.scheme},   {"rms", r.monte_carlo.rms},
-                      {"stderr", r.monte_carlo.stderr},   {"noise_bias", r.monte_carlo.noise_bias},
+  j["monte_carlo"] = {{"paths", r.monte_carlo.paths},
+                      {"steps", r.monte_carlo.steps},
+                      {"seed", r.monte_carlo.seed},
+                      {"batches", r.monte_carlo.batches},
+                      {"scheme", r.monte_carlo.scheme},
+                      {"rms", r.monte_carlo.rms},
+                      {"stderr", r.monte_carlo.stderr},
+                      {"noise_bias", r.monte_carlo.noise_bias},
                       {"rms_debiased", r.monte_carlo.rms_debiased},
                       {"max_z", r.monte_carlo.max_z}};
   for (const auto& [name, v] : r.numbers) j[name] = v;
@@ -75,17 +80,20 @@ int run_plan(const PlanArgs& a) {
     std::cout << j.dump() << "\n";
     return 0;
   }
-  std::printf("%s: planned open-loop controls whose mean path follows the nominal one\n", a.system.c_str());
+  std::printf("%s: planned open-loop controls whose mean path follows the nominal one\n",
+              a.system.c_str());
   std::printf("  nominal: %s\n  controls: %s\n", r.nominal.c_str(), r.control_kind.c_str());
   for (const auto& [name, v] : r.control_numbers) std::printf("  %s = %.6g\n", name.c_str(), v);
   std::printf("  RMS over t of |E[position] - c(t)|: before %.6g, after %.6g (closed-form means)\n",
               r.rms_before, r.rms_after);
-  std::printf("  Monte Carlo of the planned control (%s, %lld paths in %d batches, %d steps, seed %llu): "
-              "RMS %.6g +- %.3g (jackknife; %.6g less the sampling-noise excess), "
-              "max |MC - planned mean|/se = %.3g\n",
-              r.monte_carlo.scheme.c_str(), static_cast<long long>(r.monte_carlo.paths), r.monte_carlo.batches,
-              r.monte_carlo.steps, static_cast<unsigned long long>(r.monte_carlo.seed), r.monte_carlo.rms,
-              r.monte_carlo.stderr, r.monte_carlo.rms_debiased, r.monte_carlo.max_z);
+  std::printf(
+      "  Monte Carlo of the planned control (%s, %lld paths in %d batches, %d steps, seed %llu): "
+      "RMS %.6g +- %.3g (jackknife; %.6g less the sampling-noise excess), "
+      "max |MC - planned mean|/se = %.3g\n",
+      r.monte_carlo.scheme.c_str(), static_cast<long long>(r.monte_carlo.paths),
+      r.monte_carlo.batches, r.monte_carlo.steps,
+      static_cast<unsigned long long>(r.monte_carlo.seed), r.monte_carlo.rms, r.monte_carlo.stderr,
+      r.monte_carlo.rms_debiased, r.monte_carlo.max_z);
   for (const auto& [name, v] : r.numbers) std::printf("  %s = %.6g\n", name.c_str(), v);
   std::printf("  solver: %s\n", r.solver.c_str());
   std::printf("  %-8s", "t");
@@ -105,11 +113,14 @@ void add_plan_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<PlanArgs>();
   CLI::App* sub = app.add_subcommand(
       "plan", "open-loop controls whose MEAN path follows the nominal one (planning under noise)");
-  sub->add_option("SYSTEM", args->system, "system name (every system whose `systems` capabilities list plan)")
+  sub->add_option("SYSTEM", args->system,
+                  "system name (every system whose `systems` capabilities list plan)")
       ->required();
-  sub->add_option("--param", args->params,
-                  "parameter k=v (repeatable; the system's parameters and its plan-only ones, e.g. max_speed)");
-  sub->add_option("--paths", args->paths, "Monte Carlo paths for the check of the plan")->capture_default_str();
+  sub->add_option(
+      "--param", args->params,
+      "parameter k=v (repeatable; the system's parameters and its plan-only ones, e.g. max_speed)");
+  sub->add_option("--paths", args->paths, "Monte Carlo paths for the check of the plan")
+      ->capture_default_str();
   sub->add_option("--steps", args->steps, "Monte Carlo steps of [0, T]")->capture_default_str();
   sub->add_option("--seed", args->seed, "seed of the Monte Carlo")->capture_default_str();
   sub->add_option("--threads", args->threads, "worker threads (results do not depend on it)")

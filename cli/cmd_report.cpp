@@ -52,8 +52,9 @@ int run_report(const ReportOptions& o) {
                    "writing the figures' data and scripts without images\n";
     figures::FigureContext ctx;
     ctx.quick = o.quick;
-    ctx.threads = o.threads > 0 ? o.threads
-                                : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    ctx.threads = o.threads > 0
+                      ? o.threads
+                      : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     const std::string dir = (fs::path(o.out) / "figures").string();
     for (const auto& e : figures::builtin_figures()) {
       std::cerr << "report: figure " << e.name << "\n";
@@ -70,10 +71,14 @@ int run_report(const ReportOptions& o) {
   }
   {
     // papers/snakeboard.md: the same runs as figure 2 (same seed, computed once).
-    const int th = o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+    const int th = o.threads > 0
+                       ? o.threads
+                       : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
     try {
-      const auto& st = snakeboard_studies(o.quick, figures::figure_seed(o.seed, "fig2_snakeboard"), th);
-      write_file_checked("report", (fs::path(o.out) / "snakeboard.md").string(), render_snakeboard_study(st));
+      const auto& st =
+          snakeboard_studies(o.quick, figures::figure_seed(o.seed, "fig2_snakeboard"), th);
+      write_file_checked("report", (fs::path(o.out) / "snakeboard.md").string(),
+                         render_snakeboard_study(st));
       std::cout << "wrote " << (fs::path(o.out) / "snakeboard.md").string() << "\n";
     } catch (const std::exception& e) {
       ++failed;
@@ -99,7 +104,8 @@ int run_report(const ReportOptions& o) {
         results[i] = std::move(r);
       }
     };
-    const int jobs = std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
+    const int jobs =
+        std::max(1, o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency()));
     std::vector<std::thread> pool;
     for (int w = 1; w < jobs; ++w) pool.emplace_back(work);
     work();
@@ -114,13 +120,17 @@ int run_report(const ReportOptions& o) {
   // The errata first and the ledger last, each by checked atomic rename: an
   // interrupted or failing report leaves the previous ledger intact.
   write_file_checked("report", (fs::path(o.out) / "errata.md").string(), render_errata(reg));
-  write_file_checked("report", (fs::path(o.out) / "ledger.md").string(),
-                     render_ledger(runs, o.seed, o.quick, figs, "figures") +
-                         "\n## Past the paper\n\n- [The stochastic snakeboard to T = 10](snakeboard.md): the mean "
-                         "from the direct simulation and from the mean reconstruction, stopped at and crossing the "
-                         "singular set, with bias budgets; the paper's naive scheme and the causes of its blow-up.\n"
-                         "- `nhdiff plan wheels`: open-loop controls whose mean follows the nominal path (figure 1, "
-                         "planned mean).\n");
+  write_file_checked(
+      "report", (fs::path(o.out) / "ledger.md").string(),
+      render_ledger(runs, o.seed, o.quick, figs, "figures") +
+          "\n## Past the paper\n\n- [The stochastic snakeboard to T = 10](snakeboard.md): the mean "
+          "from the direct simulation and from the mean reconstruction, stopped at and crossing "
+          "the "
+          "singular set, with bias budgets; the paper's naive scheme and the causes of its "
+          "blow-up.\n"
+          "- `nhdiff plan wheels`: open-loop controls whose mean follows the nominal path (figure "
+          "1, "
+          "planned mean).\n");
   std::cout << "wrote " << (fs::path(o.out) / "ledger.md").string() << " and "
             << (fs::path(o.out) / "errata.md").string() << "\n";
   return failed ? 1 : 0;
@@ -134,7 +144,9 @@ void add_report_command(CLI::App& app, int& exit_code) {
       "Regenerate the reproduction ledger, errata and figures (papers/) from the registry");
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--quick", o->quick, "Use the CI-sized counts (claims and figures)");
-  sub->add_option("--jobs", o->jobs, "Claims run at once (default: the hardware threads); numbers do not depend on it");
+  sub->add_option(
+      "--jobs", o->jobs,
+      "Claims run at once (default: the hardware threads); numbers do not depend on it");
   sub->add_flag("--figures-only", o->figures_only,
                 "Only compute and write the figures (OUT/figures/); leave the ledger alone");
   sub->add_flag("--no-figures", o->no_figures, "Skip the figures");

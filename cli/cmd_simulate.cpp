@@ -21,8 +21,8 @@
 #include "commands.hpp"
 #include "mpi.hpp"
 #include "nhdiff/geometry/types.hpp"
-#include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/simulate.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
 
 namespace nhdiff::cli {
 namespace {
@@ -112,7 +112,8 @@ int run_simulate(const SimArgs& a) {
     if (!(ck.size() > 5 && ck.substr(ck.size() - 5) == ".ckpt")) ck += ".ckpt";
     if (!std::ifstream(ck)) throw InputError("--resume: no checkpoint '" + ck + "'");
     if (!a.out.empty() && a.out + ".ckpt" != ck)
-      throw InputError("--resume: checkpoint '" + ck + "' does not belong to --out '" + a.out + "'");
+      throw InputError("--resume: checkpoint '" + ck + "' does not belong to --out '" + a.out +
+                       "'");
     q.checkpoint = ck;
     q.resume = true;
   } else if (!a.out.empty() && !is_special_file(a.out)) {  // no checkpoint beside a device or pipe
@@ -161,9 +162,10 @@ int run_simulate(const SimArgs& a) {
   j["exploded"] = std::vector<double>(r.p_stopped.data(), r.p_stopped.data() + r.p_stopped.size());
   j["exploded_stderr"] = std::vector<double>(r.p_stopped_stderr.data(),
                                              r.p_stopped_stderr.data() + r.p_stopped_stderr.size());
-  // Of "exploded", the fraction stopped because the state or observable turned non-finite (the rest left the
-  // system's domain).
-  j["exploded_nonfinite"] = std::vector<double>(r.p_nonfinite.data(), r.p_nonfinite.data() + r.p_nonfinite.size());
+  // Of "exploded", the fraction stopped because the state or observable turned non-finite (the rest
+  // left the system's domain).
+  j["exploded_nonfinite"] =
+      std::vector<double>(r.p_nonfinite.data(), r.p_nonfinite.data() + r.p_nonfinite.size());
   j["survivors"] = r.survivors;
   j["angles"] = "means of angle coordinates are of unwrapped values";
 
@@ -195,9 +197,8 @@ int run_simulate(const SimArgs& a) {
     return 0;
   }
   std::printf("%s: scheme %s (%s noise), %lld paths, %d steps (dt %.6g, grid %d), seed %llu\n",
-              a.system.c_str(), run.scheme.c_str(),
-              stochastic::to_string(spec.system.noise_class), a.paths, a.steps, t_end / a.steps,
-              static_cast<int>(r.grid.size()) - 1, a.seed);
+              a.system.c_str(), run.scheme.c_str(), stochastic::to_string(spec.system.noise_class),
+              a.paths, a.steps, t_end / a.steps, static_cast<int>(r.grid.size()) - 1, a.seed);
   std::printf("%-12s", "t");
   for (const auto& c : spec.coords) std::printf(" %27s", (c + " (mean ± stderr)").c_str());
   std::printf(" %10s\n", "exploded");
@@ -240,11 +241,12 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
         args->out = v;
         args->out_given = true;
       },
-                  "also write the result to FILE (JSON, or CSV for *.csv); statistics of finished "
-                  "blocks are checkpointed to FILE.ckpt while the run goes");
-  sub->add_option("--resume", args->resume,
-                  "continue the run whose --out was FILE from FILE.ckpt (same arguments; same final "
-                  "numbers as an uninterrupted run)");
+      "also write the result to FILE (JSON, or CSV for *.csv); statistics of finished "
+      "blocks are checkpointed to FILE.ckpt while the run goes");
+  sub->add_option(
+      "--resume", args->resume,
+      "continue the run whose --out was FILE from FILE.ckpt (same arguments; same final "
+      "numbers as an uninterrupted run)");
   sub->add_option("--engine", args->engine,
                   "auto (default: the compiled batch kernels where the system has them for the "
                   "scheme), batch (those or an error), ensemble (the type-erased engine)")

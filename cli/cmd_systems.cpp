@@ -59,10 +59,12 @@ int run_systems(bool json) {
     for (const auto& s : reg.all()) {
       nlohmann::json params = nlohmann::json::array();
       for (const auto& p : s.params)
-        params.push_back({{"name", p.name}, {"default", p.default_value}, {"description", p.description}});
+        params.push_back(
+            {{"name", p.name}, {"default", p.default_value}, {"description", p.description}});
       nlohmann::json plan_params = nlohmann::json::array();  // parameters of `plan` only
       for (const auto& p : s.plan_params)
-        plan_params.push_back({{"name", p.name}, {"default", p.default_value}, {"description", p.description}});
+        plan_params.push_back(
+            {{"name", p.name}, {"default", p.default_value}, {"description", p.description}});
       arr.push_back({{"name", s.name},
                      {"description", s.description},
                      {"params", params},
@@ -114,7 +116,8 @@ int run_drift(const SystemArgs& a) {
     j["at"] = point_json(info, at);
     j["coords"] = d.coords;
     j["b"] = std::vector<double>(d.b.data(), d.b.data() + d.b.size());
-    j["b_from_beta"] = std::vector<double>(d.b_from_beta.data(), d.b_from_beta.data() + d.b_from_beta.size());
+    j["b_from_beta"] =
+        std::vector<double>(d.b_from_beta.data(), d.b_from_beta.data() + d.b_from_beta.size());
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << "drift b of " << info.name << " (convention-free, e:AM) at";
@@ -129,7 +132,8 @@ int run_drift(const SystemArgs& a) {
 
 int run_measure(const SystemArgs& a) {
   const SystemInfo& info = registry().at(a.system);
-  if (!info.measure) throw InputError("measure: system '" + a.system + "' has no measure computation");
+  if (!info.measure)
+    throw InputError("measure: system '" + a.system + "' has no measure computation");
   ParamMap params = mechanics::resolve_params(info, a.params);
   auto pts = mechanics::parse_at_points(info, a.at);
   mechanics::MeasureResult r = info.measure(params, pts);
@@ -141,8 +145,10 @@ int run_measure(const SystemArgs& a) {
     j["beta_exact"] = r.beta_exact;
     j["periods"] = r.periods;
     j["preserved_measure"] = r.preserved_measure;
-    if (r.log_density && !pts.empty()) j["log_density"] = *r.log_density;
-    else j["log_density"] = nullptr;
+    if (r.log_density && !pts.empty())
+      j["log_density"] = *r.log_density;
+    else
+      j["log_density"] = nullptr;
     j["div_residual"] = r.div_residual ? num_or_null(*r.div_residual) : nlohmann::json(nullptr);
     j["closed_residual"] = r.closed_residual;
     j["density"] = r.density;
@@ -159,15 +165,16 @@ int run_measure(const SystemArgs& a) {
       for (double p : r.periods) std::cout << " " << p;
       std::cout << "\n";
     }
-    std::cout << "  preserved measure: " << (r.preserved_measure ? "yes" : "no") << "  (" << r.density
-              << ")\n";
+    std::cout << "  preserved measure: " << (r.preserved_measure ? "yes" : "no") << "  ("
+              << r.density << ")\n";
     if (r.log_density)
       for (size_t i = 0; i < pts.size(); ++i) {
         std::cout << "  log N at";
         for (const auto& c : info.at_coords) std::cout << " " << c << "=" << pts[i].at(c);
         std::cout << " : " << (*r.log_density)[i] << "\n";
       }
-    if (r.div_residual) std::cout << "  max |div(N X)| at sampled points: " << *r.div_residual << "\n";
+    if (r.div_residual)
+      std::cout << "  max |div(N X)| at sampled points: " << *r.div_residual << "\n";
   }
   return 0;
 }
@@ -182,13 +189,15 @@ void add_common(CLI::App* sub, SystemArgs& a) {
 }  // namespace
 
 void add_system_commands(CLI::App& app, int& exit_code) {
-  auto* sys = app.add_subcommand("systems", "list the built-in systems, their parameters and defaults");
+  auto* sys =
+      app.add_subcommand("systems", "list the built-in systems, their parameters and defaults");
   auto json = std::make_shared<bool>(false);
   sys->add_flag("--json", *json, "JSON on stdout");
   sys->callback([&exit_code, json] { exit_code = run_systems(*json); });
 
   auto da = std::make_shared<SystemArgs>();
-  auto* drift = app.add_subcommand("drift", "drift b of the reduced constrained Brownian motion (e:AM)");
+  auto* drift =
+      app.add_subcommand("drift", "drift b of the reduced constrained Brownian motion (e:AM)");
   add_common(drift, *da);
   drift->callback([&exit_code, da] { exit_code = run_drift(*da); });
 

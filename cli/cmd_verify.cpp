@@ -1,18 +1,18 @@
 // nhdiff verify — run the claim checks and print the verdict table.
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
-#include <mutex>
-#include <thread>
 #include <iomanip>
-#include <atomic>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <regex>
 #include <sstream>
-#include <unistd.h>
+#include <thread>
 
 #include "commands.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -86,9 +86,10 @@ int run_verify(const VerifyOptions& o) {
   int counts[4] = {0, 0, 0, 0};
   const bool tty = !o.json && isatty(STDOUT_FILENO);
   if (!o.json) {
-    std::cout << std::left << std::setw(28) << "id" << std::setw(30) << "reference"
-              << std::setw(12) << "kind" << std::setw(11) << "residual" << std::setw(11)
-              << "tolerance" << std::setw(11) << "stderr" << "verdict\n";
+    std::cout << std::left << std::setw(28) << "id" << std::setw(30) << "reference" << std::setw(12)
+              << "kind" << std::setw(11) << "residual" << std::setw(11) << "tolerance"
+              << std::setw(11) << "stderr"
+              << "verdict\n";
   }
   // Claims run on `jobs` worker threads, taken in catalogue order; rows are
   // printed in that order as soon as a claim and all before it are done.
@@ -111,7 +112,8 @@ int run_verify(const VerifyOptions& o) {
         for (std::size_t i; (i = next->fetch_add(1)) < n_sel;) {
           const auto t0 = std::chrono::steady_clock::now();
           Result r = reg.run(*selected[i], o.seed, o.quick);
-          const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          const double secs =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           std::lock_guard<std::mutex> lk(mu);
           results[i] = std::move(r);
           seconds[i] = secs;
@@ -150,17 +152,19 @@ int run_verify(const VerifyOptions& o) {
       j["tolerance"] = number_or_null(r.tolerance);
       j["stderr"] = number_or_null(r.stderr_);
       j["detail"] = r.detail;
-      j["carried_by"] = r.carried_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.carried_by);
+      j["carried_by"] =
+          r.carried_by.empty() ? nlohmann::json(nullptr) : nlohmann::json(r.carried_by);
       j["subchecks"] = nlohmann::json::array();
       for (const auto& s : r.subchecks)
-        j["subchecks"].push_back({{"name", s.name},
-                                  {"basis", to_string(s.basis)},
-                                  {"method", s.basis == Basis::evidence ? nlohmann::json(to_string(s.method))
-                                                                        : nlohmann::json(nullptr)},
-                                  {"residual", number_or_null(s.residual)},
-                                  {"tolerance", number_or_null(s.tolerance)},
-                                  {"stderr", number_or_null(s.stderr_)},
-                                  {"ok", s.ok}});
+        j["subchecks"].push_back(
+            {{"name", s.name},
+             {"basis", to_string(s.basis)},
+             {"method", s.basis == Basis::evidence ? nlohmann::json(to_string(s.method))
+                                                   : nlohmann::json(nullptr)},
+             {"residual", number_or_null(s.residual)},
+             {"tolerance", number_or_null(s.tolerance)},
+             {"stderr", number_or_null(s.stderr_)},
+             {"ok", s.ok}});
       j["seconds"] = secs;
       j["seed"] = c->check ? Registry::claim_seed(o.seed, c->id) : 0;
       ++counts[static_cast<int>(r.verdict)];
@@ -202,8 +206,8 @@ int run_verify(const VerifyOptions& o) {
   } else {
     std::cout << "\nsummary: " << counts[0] << " confirmed, " << counts[1] << " corrected, "
               << counts[2] << " failed, " << counts[3] << " pending"
-              << (o.list ? "" : (o.quick ? "  (quick mode)" : "  (full mode)"))
-              << "  seed " << o.seed << "\n";
+              << (o.list ? "" : (o.quick ? "  (quick mode)" : "  (full mode)")) << "  seed "
+              << o.seed << "\n";
   }
   return counts[static_cast<int>(Verdict::failed)] > 0 ? 1 : 0;
 }
@@ -222,7 +226,8 @@ void add_verify_command(CLI::App& app, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   sub->add_flag("--json", opts->json, "Machine-readable output on stdout");
   sub->add_option("--jobs", opts->jobs,
-                  "Claims run at once (default: the hardware threads); the verdicts and numbers do not depend on it");
+                  "Claims run at once (default: the hardware threads); the verdicts and numbers do "
+                  "not depend on it");
   sub->add_flag("--ctest", opts->ctest, "With --list: id<TAB>exact-regex per checked claim")
       ->group("");  // hidden: used by the ctest discovery script
   sub->callback([opts, &exit_code] { exit_code = run_verify(*opts); });

@@ -32,7 +32,8 @@ int usage_error(const std::string& msg);
 /// flush, close, rename; a full disk, a file-size limit — is an InputError
 /// naming `what` and the path, with the system's reason.  An empty path is
 /// an InputError too.
-void write_file_checked(const std::string& what, const std::string& path, const std::string& contents);
+void write_file_checked(const std::string& what, const std::string& path,
+                        const std::string& contents);
 
 /// Whether `path` names something other than a regular file that exists
 /// (a device, a pipe): no checkpoint is put beside such an --out.

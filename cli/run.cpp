@@ -35,14 +35,17 @@ bool is_special_file(const std::string& path) {
   return ::stat(path.c_str(), &st) == 0 && !S_ISREG(st.st_mode);
 }
 
-void write_file_checked(const std::string& what, const std::string& path, const std::string& contents) {
+void write_file_checked(const std::string& what, const std::string& path,
+                        const std::string& contents) {
   if (path.empty()) throw InputError(what + ": the path is empty");
   auto fail = [&](const std::string& target, int err) {
     throw InputError(what + ": writing '" + target + "' failed: " + std::strerror(err));
   };
   auto write_all = [&](const std::string& target, const char* mode) {
     std::FILE* f = std::fopen(target.c_str(), mode);
-    if (!f) throw InputError(what + ": cannot open '" + target + "' for writing: " + std::strerror(errno));
+    if (!f)
+      throw InputError(what + ": cannot open '" + target +
+                       "' for writing: " + std::strerror(errno));
     errno = 0;
     const bool wrote = std::fwrite(contents.data(), 1, contents.size(), f) == contents.size();
     int err = errno;
@@ -57,8 +60,8 @@ void write_file_checked(const std::string& what, const std::string& path, const 
     return;
   }
   static std::atomic<unsigned> serial{0};
-  const std::string tmp =
-      path + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." + std::to_string(serial.fetch_add(1));
+  const std::string tmp = path + ".tmp." + std::to_string(static_cast<long>(::getpid())) + "." +
+                          std::to_string(serial.fetch_add(1));
   if (const int err = write_all(tmp, "w")) {
     std::remove(tmp.c_str());
     fail(path, err);
@@ -80,12 +83,15 @@ int run(int argc, char** argv, std::vector<mechanics::SystemInfo> extra) {
   for (auto& info : extra) {
     if (info.name.empty()) return usage_error("a system given to nhdiff::cli::run has no name");
     if (reg.find(info.name))
-      return usage_error("system '" + info.name + "' given to nhdiff::cli::run is already registered");
+      return usage_error("system '" + info.name +
+                         "' given to nhdiff::cli::run is already registered");
     reg.add(std::move(info));
   }
   struct Activate {
     const mechanics::SystemRegistry* prev;
-    explicit Activate(const mechanics::SystemRegistry* r) : prev(active_registry) { active_registry = r; }
+    explicit Activate(const mechanics::SystemRegistry* r) : prev(active_registry) {
+      active_registry = r;
+    }
     ~Activate() { active_registry = prev; }
   } activate(&reg);
 
@@ -99,7 +105,8 @@ int run(int argc, char** argv, std::vector<mechanics::SystemInfo> extra) {
   if (mpi::world().rank > 0) {
     // Only rank 0 writes output; only simulate has work for the others.
     if (!(argc > 1 && std::string(argv[1]) == "simulate")) return 0;
-    if (!std::freopen("/dev/null", "w", stdout)) return usage_error("cannot silence stdout on rank > 0");
+    if (!std::freopen("/dev/null", "w", stdout))
+      return usage_error("cannot silence stdout on rank > 0");
   }
 
   CLI::App app{"nhdiff — geometry of non-holonomic diffusion, computable and checked"};
@@ -115,8 +122,7 @@ int run(int argc, char** argv, std::vector<mechanics::SystemInfo> extra) {
     for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; }))
       known = known || sub->check_name(argv[1]);
     if (!known)
-      return usage_error(std::string("unknown subcommand '") + argv[1] +
-                         "' (try: nhdiff --help)");
+      return usage_error(std::string("unknown subcommand '") + argv[1] + "' (try: nhdiff --help)");
   }
   try {
     app.parse(argc, argv);
@@ -141,7 +147,8 @@ int run(int argc, char** argv, std::vector<mechanics::SystemInfo> extra) {
   // full disk or a closed pipe must not pass for success.
   std::cout.flush();
   if (!std::cout || std::fflush(stdout) != 0 || std::ferror(stdout)) {
-    std::cerr << "nhdiff: writing to stdout failed" << (errno ? std::string(": ") + std::strerror(errno) : "") << "\n";
+    std::cerr << "nhdiff: writing to stdout failed"
+              << (errno ? std::string(": ") + std::strerror(errno) : "") << "\n";
     return exit_code ? exit_code : 1;
   }
   return exit_code;

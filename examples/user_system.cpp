@@ -20,7 +20,9 @@ struct SinhParticle {
   int dim_base() const { return 2; }
   int dim_group() const { return 1; }
   template <class S>
-  Mat<S> metric(const Vec<S>&) const { return Mat<S>::Identity(3, 3); }
+  Mat<S> metric(const Vec<S>&) const {
+    return Mat<S>::Identity(3, 3);
+  }
   // The connection A = dz − c sinh(y) dx; its kernel D is the constraint.
   template <class S>
   Mat<S> connection(const Vec<S>& q) const {

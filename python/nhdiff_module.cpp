@@ -223,8 +223,10 @@ class PySystem {
         params_(nhdiff::mechanics::resolve_param_values(*info_, to_param_map(kw, "--param"))) {
     // Validate the parameters now (the systems' own rules, one-line
     // InputErrors) through the first hook that takes parameters only.
-    if (info_->model) model_ = info_->model(params_);
-    else if (info_->simulate) (void)info_->simulate(params_, {});
+    if (info_->model)
+      model_ = info_->model(params_);
+    else if (info_->simulate)
+      (void)info_->simulate(params_, {});
   }
 
   const SystemInfo& info() const { return *info_; }
@@ -255,15 +257,17 @@ class PySystem {
     d["preserved_measure"] = r.preserved_measure;
     d["beta_closed"] = r.beta_closed;
     d["beta_exact"] = r.beta_exact;
-    d["periods"] = vec_array(Eigen::Map<const VecX>(r.periods.data(),
-                                                    static_cast<int>(r.periods.size())));
+    d["periods"] =
+        vec_array(Eigen::Map<const VecX>(r.periods.data(), static_cast<int>(r.periods.size())));
     d["closed_residual"] = r.closed_residual;
     d["div_residual"] = r.div_residual ? num_or_none(*r.div_residual) : py::none();
     d["density"] = r.density;
     if (r.log_density && !pts.empty()) {
       const auto& l = *r.log_density;
-      if (p.single) d["log_density"] = py::float_(l.at(0));
-      else d["log_density"] = vec_array(Eigen::Map<const VecX>(l.data(), static_cast<int>(l.size())));
+      if (p.single)
+        d["log_density"] = py::float_(l.at(0));
+      else
+        d["log_density"] = vec_array(Eigen::Map<const VecX>(l.data(), static_cast<int>(l.size())));
     } else {
       d["log_density"] = py::none();
     }
@@ -344,7 +348,8 @@ struct PyResult {
   double t_end = 0, dt = 0;
   unsigned long long seed = 0;
   int threads = 1;
-  py::array_t<double> times, grid, mean, stderr_, cov, exploded, exploded_stderr, exploded_nonfinite;
+  py::array_t<double> times, grid, mean, stderr_, cov, exploded, exploded_stderr,
+      exploded_nonfinite;
   py::array_t<long long> survivors;
   std::vector<std::string> coords;
   py::array_t<double> kept;  ///< (sample_paths, times, coords)
@@ -369,20 +374,22 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
                   const py::object& sample_paths, const py::object& engine, const py::dict& kw) {
   nhdiff::mechanics::SimulateRequest q;
   if (!engine.is_none()) {
-    if (!py::isinstance<py::str>(engine)) throw InputError("--engine: expected 'auto', 'batch' or 'ensemble'");
+    if (!py::isinstance<py::str>(engine))
+      throw InputError("--engine: expected 'auto', 'batch' or 'ensemble'");
     q.engine = engine.cast<std::string>();
   }
   if (py::isinstance<PySystem>(system)) {
     const PySystem& s = system.cast<const PySystem&>();
     if (!kw.empty())
-      throw InputError("simulate: parameters are given by the system object; pass a name to "
-                       "give them here");
+      throw InputError(
+          "simulate: parameters are given by the system object; pass a name to "
+          "give them here");
     q.system = s.info().name;
     q.params = s.params();
   } else if (py::isinstance<py::str>(system)) {
     q.system = system.cast<std::string>();
-    q.params = nhdiff::mechanics::resolve_param_values(nhdiff::mechanics::system_registry().at(q.system),
-                                                 to_param_map(kw, "--param"));
+    q.params = nhdiff::mechanics::resolve_param_values(
+        nhdiff::mechanics::system_registry().at(q.system), to_param_map(kw, "--param"));
   } else {
     throw InputError("simulate: system must be a name or an nhdiff.System");
   }
@@ -528,7 +535,8 @@ py::list verify(const py::object& filter, bool quick, unsigned long long seed) {
     d["tolerance"] = num_or_none(r.tolerance);
     d["stderr"] = num_or_none(r.stderr_);
     d["detail"] = r.detail;
-    d["carried_by"] = r.carried_by.empty() ? py::object(py::none()) : py::object(py::str(r.carried_by));
+    d["carried_by"] =
+        r.carried_by.empty() ? py::object(py::none()) : py::object(py::str(r.carried_by));
     py::list subs;
     for (const auto& s : r.subchecks) {
       py::dict sd;
@@ -597,16 +605,19 @@ PYBIND11_MODULE(nhdiff, m) {
       .def_property_readonly("coords", [](const PySystem& s) { return s.info().coords; })
       .def_property_readonly("base_coords", [](const PySystem& s) { return s.info().base_coords; })
       .def_property_readonly("at_coords", [](const PySystem& s) { return s.info().at_coords; })
-      .def_property_readonly("capabilities",
-                             [](const PySystem& s) { return nhdiff::mechanics::capabilities(s.info()); })
+      .def_property_readonly(
+          "capabilities",
+          [](const PySystem& s) { return nhdiff::mechanics::capabilities(s.info()); })
       .def_property_readonly("info", [](const PySystem& s) { return info_dict(s.info()); })
-      .def("drift", [](const PySystem& s, const py::object& x) { return s.drift(x, false); },
-           py::arg("x"),
-           "Drift b (e:AM) at base points x of shape (m,) or (n, m), m = len(at_coords), as "
-           "`nhdiff drift`, in the coordinates base_coords.")
-      .def("drift_from_beta",
-           [](const PySystem& s, const py::object& x) { return s.drift(x, true); }, py::arg("x"),
-           "b = μ0⁻¹β (lem:b), computed independently of drift().")
+      .def(
+          "drift", [](const PySystem& s, const py::object& x) { return s.drift(x, false); },
+          py::arg("x"),
+          "Drift b (e:AM) at base points x of shape (m,) or (n, m), m = len(at_coords), as "
+          "`nhdiff drift`, in the coordinates base_coords.")
+      .def(
+          "drift_from_beta",
+          [](const PySystem& s, const py::object& x) { return s.drift(x, true); }, py::arg("x"),
+          "b = μ0⁻¹β (lem:b), computed independently of drift().")
       .def("measure", &PySystem::measure, py::arg("x") = py::none(),
            "Preserved-measure verdict (prop:pm) as `nhdiff measure`: dict with verdict, "
            "beta_closed, beta_exact, periods, density, residuals and log_density at x (None, "
@@ -703,10 +714,9 @@ PYBIND11_MODULE(nhdiff, m) {
       .def(
           "ricci",
           [](const PyMetric& g, const py::object& q) {
-            return map_points(to_points(q, g.dim, "q"),
-                              [&](const VecX& x, std::vector<py::ssize_t>& s) {
-                                return flat_of(g.ricci(x), s);
-                              });
+            return map_points(
+                to_points(q, g.dim, "q"),
+                [&](const VecX& x, std::vector<py::ssize_t>& s) { return flat_of(g.ricci(x), s); });
           },
           py::arg("q"), "Ric_jl = R^i_lij")
       .def(
@@ -724,8 +734,7 @@ PYBIND11_MODULE(nhdiff, m) {
         "'hyperbolic' (upper half-plane, y > 0).");
 
   m.def(
-      "system",
-      [](const std::string& name, const py::kwargs& kw) { return PySystem(name, kw); },
+      "system", [](const std::string& name, const py::kwargs& kw) { return PySystem(name, kw); },
       py::arg("name"),
       "nhdiff.system(name, **params): a built-in system; unknown names or parameters and "
       "values breaking a system's rules raise ValueError with the command line's message.");
@@ -753,7 +762,8 @@ PYBIND11_MODULE(nhdiff, m) {
       .def_readonly("exploded", &PyResult::exploded, "fraction of paths stopped by each time")
       .def_readonly("exploded_stderr", &PyResult::exploded_stderr)
       .def_readonly("exploded_nonfinite", &PyResult::exploded_nonfinite,
-                    "of exploded, the fraction stopped because the state turned non-finite (the rest left the domain)")
+                    "of exploded, the fraction stopped because the state turned non-finite (the "
+                    "rest left the domain)")
       .def_readonly("survivors", &PyResult::survivors)
       .def(
           "paths_sample",

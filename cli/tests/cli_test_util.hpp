@@ -16,7 +16,8 @@ struct RunResult {
 
 /// Runs `nhdiff ARGS`; stderr is dropped unless merge_stderr.
 inline RunResult run(const std::string& args, bool merge_stderr = false) {
-  std::string cmd = std::string(NHDIFF_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  std::string cmd =
+      std::string(NHDIFF_BINARY) + " " + args + (merge_stderr ? " 2>&1" : " 2>/dev/null");
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};

@@ -3,11 +3,11 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <unistd.h>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <unistd.h>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -54,7 +54,8 @@ TEST(Cli, ListJsonHasTheDesignShape) {
   ASSERT_TRUE(j["claims"].is_array());
   ASSERT_GE(j["claims"].size(), 50u);
   for (const auto& c : j["claims"]) {
-    for (const char* f : {"id", "ref", "kind", "verdict", "residual", "tolerance", "stderr", "detail"})
+    for (const char* f :
+         {"id", "ref", "kind", "verdict", "residual", "tolerance", "stderr", "detail"})
       EXPECT_TRUE(c.contains(f)) << f;
     EXPECT_TRUE(c["residual"].is_null());
     EXPECT_TRUE(c["tolerance"].is_null());

@@ -24,7 +24,8 @@ TEST(CliPlan, WheelsJsonContractAndNumbers) {
   for (const char* k : {"paths", "rms", "stderr"}) ASSERT_TRUE(j["monte_carlo"].contains(k)) << k;
   EXPECT_EQ(j["system"], "wheels");
   // The system's parameters and the plan-only max_speed with its default.
-  for (const char* k : {"rho", "D1", "D2", "R", "c", "max_speed"}) EXPECT_TRUE(j["params"].contains(k)) << k;
+  for (const char* k : {"rho", "D1", "D2", "R", "c", "max_speed"})
+    EXPECT_TRUE(j["params"].contains(k)) << k;
   EXPECT_EQ(j["params"]["max_speed"], 20.0);
   EXPECT_EQ(j["monte_carlo"]["paths"], 2000);
   const auto& c = j["controls"];

@@ -56,7 +56,8 @@ TEST(CliSimulate, ChaplyginSystemsShapesAndFiniteValues) {
         ASSERT_TRUE(j["mean"][i][c].is_number()) << sys;  // NaN would dump as null
         EXPECT_TRUE(std::isfinite(j["mean"][i][c].get<double>())) << sys;
         EXPECT_TRUE(std::isfinite(j["stderr"][i][c].get<double>())) << sys;
-        EXPECT_GT(j["stderr"][i][c].get<double>(), 0.0) << sys << " " << c;  // every coordinate moves
+        EXPECT_GT(j["stderr"][i][c].get<double>(), 0.0)
+            << sys << " " << c;  // every coordinate moves
       }
     }
     // Default start: q0 = 0, echoed under every coordinate name.
@@ -92,8 +93,8 @@ TEST(CliSimulate, ResultsDoNotDependOnThreads) {
 }
 
 TEST(CliSimulate, StartSetsNamedCoordinatesAndEchoes) {
-  RunResult r =
-      run("simulate robot --start x=1.5 --start theta=0.3 --paths 200 --steps 5 --t-end 0.01 --json");
+  RunResult r = run(
+      "simulate robot --start x=1.5 --start theta=0.3 --paths 200 --steps 5 --t-end 0.01 --json");
   ASSERT_EQ(r.status, 0);
   auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["start"]["x"], 1.5);
@@ -138,7 +139,8 @@ TEST(CliSimulate, StartSetsNamedCoordinatesAndEchoes) {
   EXPECT_EQ(j["start"]["x"], 0.6);
   EXPECT_EQ(j["start"]["y"], 0.0);
   EXPECT_EQ(j["start"]["z"], 0.8);
-  RunResult rp = run("simulate sphere --param x0=0.6 --param z0=0.8 --paths 10 --steps 4 --t-end 0.1 --json");
+  RunResult rp =
+      run("simulate sphere --param x0=0.6 --param z0=0.8 --paths 10 --steps 4 --t-end 0.1 --json");
   ASSERT_EQ(rp.status, 0);
   EXPECT_EQ(nlohmann::json::parse(rp.out)["mean"], j["mean"]);
 }
@@ -148,15 +150,14 @@ TEST(CliSimulate, StartErrorsAreOneLineExit2) {
     const char* args;
     const char* must_name;
   };
-  for (const Case& c : {Case{"simulate robot --start foo=1", "foo"},
-                        Case{"simulate robot --start x=abc", "abc"},
-                        Case{"simulate robot --start x", "--start"},
-                        Case{"simulate robot --start x=1 x=2", "twice"},
-                        Case{"simulate robot --start x=nan", "finite"},
-                        Case{"simulate sphere --start w=1", "w"},
-                        Case{"simulate sphere --start x=1", "unit"},
-                        Case{"simulate snakeboard --start phi=1.5707963267948966", "phi"},
-                        Case{"simulate snakeboard --param delta=2", "delta"}}) {
+  for (const Case& c :
+       {Case{"simulate robot --start foo=1", "foo"}, Case{"simulate robot --start x=abc", "abc"},
+        Case{"simulate robot --start x", "--start"},
+        Case{"simulate robot --start x=1 x=2", "twice"},
+        Case{"simulate robot --start x=nan", "finite"}, Case{"simulate sphere --start w=1", "w"},
+        Case{"simulate sphere --start x=1", "unit"},
+        Case{"simulate snakeboard --start phi=1.5707963267948966", "phi"},
+        Case{"simulate snakeboard --param delta=2", "delta"}}) {
     RunResult r = run(std::string(c.args) + " --paths 2 --steps 1", true);
     EXPECT_EQ(r.status, 2) << c.args;
     EXPECT_EQ(lines(r.out), 1) << c.args << ": " << r.out;
@@ -188,11 +189,12 @@ TEST(CliSimulate, ChaplyginBallOnTheGroup) {
     const char* cmd;
     const char* needle;
   };
-  for (const Case& c : {Case{"simulate chaplygin_ball --scheme euler-heun --paths 2 --steps 1", "Lie group"},
-                        Case{"simulate chaplygin_ball --scheme milstein --paths 2 --steps 1", "Lie group"},
-                        Case{"simulate chaplygin_ball --start w=2 --paths 2 --steps 1", "unit"},
-                        Case{"simulate chaplygin_ball --start w=0 --paths 2 --steps 1", "unit"},
-                        Case{"simulate chaplygin_ball --start phi1=0 --paths 2 --steps 1", "phi1"}}) {
+  for (const Case& c :
+       {Case{"simulate chaplygin_ball --scheme euler-heun --paths 2 --steps 1", "Lie group"},
+        Case{"simulate chaplygin_ball --scheme milstein --paths 2 --steps 1", "Lie group"},
+        Case{"simulate chaplygin_ball --start w=2 --paths 2 --steps 1", "unit"},
+        Case{"simulate chaplygin_ball --start w=0 --paths 2 --steps 1", "unit"},
+        Case{"simulate chaplygin_ball --start phi1=0 --paths 2 --steps 1", "phi1"}}) {
     r = run(c.cmd, true);
     EXPECT_EQ(r.status, 2) << c.cmd;
     EXPECT_EQ(lines(r.out), 1) << r.out;
@@ -232,7 +234,8 @@ TEST(CliSimulate, CapabilitiesFollowWhatTheSystemProvides) {
   }
   EXPECT_EQ(system_entry("robot")["capabilities"],
             nlohmann::json::parse(R"(["drift","measure","simulate"])"));
-  EXPECT_EQ(system_entry("wheels")["capabilities"], nlohmann::json::parse(R"(["simulate","plan"])"));
+  EXPECT_EQ(system_entry("wheels")["capabilities"],
+            nlohmann::json::parse(R"(["simulate","plan"])"));
   EXPECT_EQ(system_entry("chaplygin_ball")["capabilities"],
             nlohmann::json::parse(R"(["drift","measure","simulate"])"));
 }
@@ -264,7 +267,8 @@ TEST(CliSimulate, FailedWritesAreErrorsAndLeaveThePreviousFile) {
   // ulimit -f 1: 512 bytes, less than the checkpoint and the result; SIGXFSZ
   // ignored so that the write fails with EFBIG instead of killing the run.
   const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 1; " + std::string(NHDIFF_BINARY) +
-                          " simulate wheels --paths 100 --steps 10 --times 1,2,3,4 --out " + out + "\" 2>&1";
+                          " simulate wheels --paths 100 --steps 10 --times 1,2,3,4 --out " + out +
+                          "\" 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   ASSERT_NE(p, nullptr);
   std::string msg;

@@ -19,7 +19,8 @@ struct Flat {
 struct Ou {
   static constexpr int dim = 1;
   static constexpr int noise_dim = 1;
-  static constexpr nhdiff::stochastic::NoiseClass noise_class = nhdiff::stochastic::NoiseClass::additive;
+  static constexpr nhdiff::stochastic::NoiseClass noise_class =
+      nhdiff::stochastic::NoiseClass::additive;
   static constexpr nhdiff::stochastic::Calculus calculus = nhdiff::stochastic::Calculus::ito;
   template <class S, class T>
   Eigen::Matrix<S, 1, 1> drift(const T&, const Eigen::Matrix<S, 1, 1>& x) const {
@@ -59,7 +60,8 @@ int main() {
     const auto m = wheels_controlled_mean(p, wheels_paper_control(p), {T});
     const WheelsMean w = wheels_mean(p, T);
     if (!(std::abs(m[0].x - w.x) + std::abs(m[0].y - w.y) < 4e-13)) {
-      std::cerr << "controlled mean " << m[0].x << " " << m[0].y << " vs " << w.x << " " << w.y << "\n";
+      std::cerr << "controlled mean " << m[0].x << " " << m[0].y << " vs " << w.x << " " << w.y
+                << "\n";
       return 1;
     }
   }

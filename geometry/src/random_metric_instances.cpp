@@ -4,9 +4,9 @@
 
 namespace nhdiff::geometry {
 #define NHDIFF_RM_OP(S) template Mat<S> RandomMetric::operator()<S>(const Vec<S>&) const;
-#define NHDIFF_RM_METRIC(S)                                                                \
-  template Mat<S> metric_matrix<S, RandomMetric>(const RandomMetric&, const Vec<S>&);      \
-  template Mat<S> metric_inverse<S, RandomMetric>(const RandomMetric&, const Vec<S>&);     \
+#define NHDIFF_RM_METRIC(S)                                                            \
+  template Mat<S> metric_matrix<S, RandomMetric>(const RandomMetric&, const Vec<S>&);  \
+  template Mat<S> metric_inverse<S, RandomMetric>(const RandomMetric&, const Vec<S>&); \
   template Tensor3<S> metric_derivatives<S, RandomMetric>(const RandomMetric&, const Vec<S>&);
 #define NHDIFF_RM_CHRISTOFFEL(S) \
   template Tensor3<S> christoffel<S, RandomMetric>(const RandomMetric&, const Vec<S>&);

@@ -18,6 +18,8 @@ namespace {
 struct TestMap {
   template <class S>
   Vec<S> operator()(const Vec<S>& x) const {
+    using std::acos;
+    using std::asin;
     using std::atan;
     using std::atan2;
     using std::cos;
@@ -26,12 +28,10 @@ struct TestMap {
     using std::log;
     using std::pow;
     using std::sin;
+    using std::sinh;
     using std::sqrt;
     using std::tan;
     using std::tanh;
-    using std::asin;
-    using std::acos;
-    using std::sinh;
     Vec<S> y(3);
     y(0) = sin(x(0)) * exp(0.3 * x(1)) + sqrt(2.0 + x(2) * x(2)) - log(3.0 + cos(x(1)));
     y(1) = tan(0.3 * x(0)) / (1.5 + tanh(x(2))) + atan(x(1)) * cosh(0.2 * x(0)) +

@@ -52,7 +52,11 @@ TEST(Chart, SphereAtlasFollowsAGreatCircleAcrossBothPoles) {
   // coordinates must stay within the threshold, map back to X(t), and
   // both charts must be used.
   auto atlas = sphere_atlas(1.5);
-  auto X = [](double t) { VecX x(3); x << std::sin(t), 0.0, std::cos(t); return x; };
+  auto X = [](double t) {
+    VecX x(3);
+    x << std::sin(t), 0.0, std::cos(t);
+    return x;
+  };
   AtlasPoint p{1, chart_metric(1).chart(VecX(X(0.0)))};  // N is the origin of chart 1
   int switches = 0;
   bool used[2] = {false, false};

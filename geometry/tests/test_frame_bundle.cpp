@@ -74,7 +74,9 @@ TEST(FrameBundle, ReorthonormalizeRestoresTheFrame) {
     // an orthonormal frame fixed.
     EXPECT_LT((frame_split(y).e - e).norm(), 10 * pert.norm());
     EXPECT_LT((reorthonormalize(g, frame_join<double>(q, e)) - frame_join<double>(q, e))
-                  .cwiseAbs().maxCoeff(), kAlg);
+                  .cwiseAbs()
+                  .maxCoeff(),
+              kAlg);
   }
 }
 
@@ -86,7 +88,8 @@ TEST(FrameBundle, CanonicalFieldDerivativesMatchFD) {
     VecX x = frame_join<double>(q, random_frame(g, q, rng));
     for (int i = 0; i < n; ++i) {
       MatX J = ad::jacobian([&](const auto& y) { return canonical_horizontal_field(g, y, i); }, x);
-      MatX Jfd = test::fd_jacobian([&](const VecX& y) { return canonical_horizontal_field(g, y, i); }, x);
+      MatX Jfd =
+          test::fd_jacobian([&](const VecX& y) { return canonical_horizontal_field(g, y, i); }, x);
       EXPECT_LT(test::rel_err(J, Jfd), test::kFdTol);
     }
   }

@@ -24,7 +24,8 @@ template J4 sectional_curvature<J4, RM>(const RM&, const Vec<J4>&, const Vec<J4>
 template J4 volume_density<J4, RM>(const RM&, const Vec<J4>&);
 template Vec<J4> covariant_derivative<J4, RM, RandomVectorField, RandomVectorField>(
     const RM&, const RandomVectorField&, const RandomVectorField&, const Vec<J4>&);
-template J4 divergence<J4, RM, RandomVectorField>(const RM&, const RandomVectorField&, const Vec<J4>&);
+template J4 divergence<J4, RM, RandomVectorField>(const RM&, const RandomVectorField&,
+                                                  const Vec<J4>&);
 template Vec<J4> horizontal_lift<J4, RM>(const RM&, const Vec<J4>&, const Vec<J4>&, const Vec<J4>&);
 template Vec<J4> connector<J4, RM>(const RM&, const Vec<J4>&, const Vec<J4>&, const Vec<J4>&);
 template HVSplit<J4> hv_dec<J4, RM>(const RM&, const Vec<J4>&, const Vec<J4>&, const Vec<J4>&);

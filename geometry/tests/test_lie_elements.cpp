@@ -86,19 +86,24 @@ TEST(SO3Element, JacobiansAgainstAD) {
     const V3 w = random_axis(rng) * ang;
     const SO3Element<D> E = SO3Element<D>::exp(lift(w));
     // J_r: exp(w)⁻¹ exp(w + δ) = exp(J_r δ + O(δ²)).
-    const Eigen::Matrix3d Jr = jac([&](const V3D& e) {
-      return (E.inverse() * SO3Element<D>::exp(V3D(lift(w) + e))).log();
-    });
-    const Eigen::Matrix3d Jl = jac([&](const V3D& e) {
-      return (SO3Element<D>::exp(V3D(lift(w) + e)) * E.inverse()).log();
-    });
+    const Eigen::Matrix3d Jr = jac(
+        [&](const V3D& e) { return (E.inverse() * SO3Element<D>::exp(V3D(lift(w) + e))).log(); });
+    const Eigen::Matrix3d Jl = jac(
+        [&](const V3D& e) { return (SO3Element<D>::exp(V3D(lift(w) + e)) * E.inverse()).log(); });
     EXPECT_LT((SO3d::right_jacobian(w) - Jr).norm(), 1e-13) << ang;
     EXPECT_LT((SO3d::left_jacobian(w) - Jl).norm(), 1e-13) << ang;
     EXPECT_LT((SO3d::right_jacobian(w) - SO3d::left_jacobian(w).transpose()).norm(), 1e-15);
-    EXPECT_LT((SO3d::left_jacobian_inverse(w) * SO3d::left_jacobian(w) - Eigen::Matrix3d::Identity()).norm(), 1e-13);
-    EXPECT_LT((SO3d::right_jacobian_inverse(w) * SO3d::right_jacobian(w) - Eigen::Matrix3d::Identity()).norm(), 1e-13);
+    EXPECT_LT(
+        (SO3d::left_jacobian_inverse(w) * SO3d::left_jacobian(w) - Eigen::Matrix3d::Identity())
+            .norm(),
+        1e-13);
+    EXPECT_LT(
+        (SO3d::right_jacobian_inverse(w) * SO3d::right_jacobian(w) - Eigen::Matrix3d::Identity())
+            .norm(),
+        1e-13);
     // d log at R = exp(w): log(R exp(δ)) = w + J_r⁻¹ δ.
-    const Eigen::Matrix3d dlog = jac([&](const V3D& e) { return (E * SO3Element<D>::exp(e)).log(); });
+    const Eigen::Matrix3d dlog =
+        jac([&](const V3D& e) { return (E * SO3Element<D>::exp(e)).log(); });
     EXPECT_LT((SO3d::right_jacobian_inverse(w) - dlog).norm(), 1e-12) << ang;
   }
 }
@@ -167,13 +172,21 @@ TEST(SO3Element, QuaternionsAndAdjoint) {
       const auto q = R.quaternion();
       EXPECT_GE(q[0], 0.0);
       EXPECT_NEAR(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3], 1.0, 1e-15);
-      EXPECT_LT((SO3d::from_quaternion(q[0], q[1], q[2], q[3]).matrix() - R.matrix()).norm(), 1e-14);
+      EXPECT_LT((SO3d::from_quaternion(q[0], q[1], q[2], q[3]).matrix() - R.matrix()).norm(),
+                1e-14);
       // Scaled quaternions give the same rotation.
-      EXPECT_LT((SO3d::from_quaternion(3 * q[0], 3 * q[1], 3 * q[2], 3 * q[3]).matrix() - R.matrix()).norm(), 1e-14);
+      EXPECT_LT(
+          (SO3d::from_quaternion(3 * q[0], 3 * q[1], 3 * q[2], 3 * q[3]).matrix() - R.matrix())
+              .norm(),
+          1e-14);
       // Ad_R ω = vee(R ω̂ Rᵀ), and R exp(ω) Rᵀ = exp(Ad_R ω).
       const V3 v = random_axis(rng);
-      EXPECT_LT((R.Adjoint() * v - SO3d::vee(R.matrix() * SO3d::hat(v) * R.matrix().transpose())).norm(), 1e-14);
-      EXPECT_LT(((R * SO3d::exp(v) * R.inverse()).matrix() - SO3d::exp(R.Adjoint() * v).matrix()).norm(), 1e-14);
+      EXPECT_LT(
+          (R.Adjoint() * v - SO3d::vee(R.matrix() * SO3d::hat(v) * R.matrix().transpose())).norm(),
+          1e-14);
+      EXPECT_LT(
+          ((R * SO3d::exp(v) * R.inverse()).matrix() - SO3d::exp(R.Adjoint() * v).matrix()).norm(),
+          1e-14);
     }
 }
 
@@ -188,15 +201,25 @@ TEST(SE2Element, ExpLogJacobians) {
     EXPECT_LT((g.log() - xi).norm(), 1e-13) << ang;
     EXPECT_LT((SE2d::exp(g.log()).matrix() - g.matrix()).norm(), 1e-13);
     const S2D E = S2D::exp(lift(xi));
-    const Eigen::Matrix3d Jr = jac([&](const V3D& e) { return (E.inverse() * S2D::exp(V3D(lift(xi) + e))).log(); });
-    const Eigen::Matrix3d Jl = jac([&](const V3D& e) { return (S2D::exp(V3D(lift(xi) + e)) * E.inverse()).log(); });
+    const Eigen::Matrix3d Jr =
+        jac([&](const V3D& e) { return (E.inverse() * S2D::exp(V3D(lift(xi) + e))).log(); });
+    const Eigen::Matrix3d Jl =
+        jac([&](const V3D& e) { return (S2D::exp(V3D(lift(xi) + e)) * E.inverse()).log(); });
     EXPECT_LT((SE2d::right_jacobian(xi) - Jr).norm(), 1e-13) << ang;
     EXPECT_LT((SE2d::left_jacobian(xi) - Jl).norm(), 1e-13) << ang;
-    EXPECT_LT((SE2d::left_jacobian_inverse(xi) * SE2d::left_jacobian(xi) - Eigen::Matrix3d::Identity()).norm(), 1e-13);
-    EXPECT_LT((SE2d::right_jacobian_inverse(xi) * SE2d::right_jacobian(xi) - Eigen::Matrix3d::Identity()).norm(), 1e-13);
+    EXPECT_LT(
+        (SE2d::left_jacobian_inverse(xi) * SE2d::left_jacobian(xi) - Eigen::Matrix3d::Identity())
+            .norm(),
+        1e-13);
+    EXPECT_LT(
+        (SE2d::right_jacobian_inverse(xi) * SE2d::right_jacobian(xi) - Eigen::Matrix3d::Identity())
+            .norm(),
+        1e-13);
     // Adjoint: g exp(η) g⁻¹ = exp(Ad_g η); homogeneous matrices agree.
     const V3 eta(N(rng), N(rng), N(rng));
-    EXPECT_LT(((g * SE2d::exp(eta) * g.inverse()).matrix() - SE2d::exp(g.Adjoint() * eta).matrix()).norm(), 1e-13);
+    EXPECT_LT(((g * SE2d::exp(eta) * g.inverse()).matrix() - SE2d::exp(g.Adjoint() * eta).matrix())
+                  .norm(),
+              1e-13);
     EXPECT_LT(((g * g.inverse()).matrix() - Eigen::Matrix3d::Identity()).norm(), 1e-14);
   }
   // Invariant |z| = 1 under 1e5 products (bound as for SO(3)).

@@ -27,7 +27,10 @@ VecX random_xi(const G& grp, std::mt19937_64& rng, double rot_angle) {
   int r0 = 0, rn = 1;
   if (std::is_same_v<G, SO3>) rn = 3;
   if (std::is_same_v<G, SE2>) r0 = 2;
-  if (std::is_same_v<G, SE3>) { r0 = 3; rn = 3; }
+  if (std::is_same_v<G, SE3>) {
+    r0 = 3;
+    rn = 3;
+  }
   VecX w = xi.segment(r0, rn);
   xi.segment(r0, rn) = w / w.norm() * rot_angle;
   return xi;
@@ -46,10 +49,13 @@ void round_trips(const G& grp, std::mt19937_64& rng) {
     // closed form vs general matrix exponential
     EXPECT_LT((matrix_exp<double>(grp.hat(xi)) - g).cwiseAbs().maxCoeff(), 1e-12 * (1 + g.norm()));
     EXPECT_LT((grp.vee(grp.hat(xi)) - xi).cwiseAbs().maxCoeff(), 1e-15 * (1 + xi.norm()));
-    EXPECT_LT((grp.inverse(g) * g - MatX::Identity(g.rows(), g.cols())).cwiseAbs().maxCoeff(), 1e-12);
+    EXPECT_LT((grp.inverse(g) * g - MatX::Identity(g.rows(), g.cols())).cwiseAbs().maxCoeff(),
+              1e-12);
     // Ad and ad closed forms
-    EXPECT_LT((grp.Ad(g) - Ad_by_conjugation(grp, g)).cwiseAbs().maxCoeff(), 1e-12 * (1 + g.norm()));
-    EXPECT_LT((grp.ad(xi) - ad_by_commutator(grp, xi)).cwiseAbs().maxCoeff(), 1e-14 * (1 + xi.norm()));
+    EXPECT_LT((grp.Ad(g) - Ad_by_conjugation(grp, g)).cwiseAbs().maxCoeff(),
+              1e-12 * (1 + g.norm()));
+    EXPECT_LT((grp.ad(xi) - ad_by_commutator(grp, xi)).cwiseAbs().maxCoeff(),
+              1e-14 * (1 + xi.norm()));
   }
   // Exactly at angle π: log is two-valued; the round trip exp(log g) = g holds.
   VecX xi = random_xi(grp, rng, kPi);
@@ -159,12 +165,16 @@ TEST(LieGroup, InvariantFieldsActionsGenerators) {
   EXPECT_LT((vr - Eigen::Map<VecX>(Xr.data(), 16)).cwiseAbs().maxCoeff(), 1e-14);
   // Ad relates them: ξ̂ g = g (Ad_{g⁻¹}ξ)^.
   VecX xi2 = G.Ad(G.inverse(g)) * xi;
-  EXPECT_LT((right_invariant_field(G, g, xi) - left_invariant_field(G, g, xi2)).cwiseAbs().maxCoeff(), 1e-12);
+  EXPECT_LT(
+      (right_invariant_field(G, g, xi) - left_invariant_field(G, g, xi2)).cwiseAbs().maxCoeff(),
+      1e-12);
   // Actions: left action is a homomorphism, right action an anti-homomorphism.
   MatX h = G.exp(xi);
   VecX p = VecX::Random(3);
-  EXPECT_LT((left_action(G, MatX(g * h), p) - left_action(G, g, left_action(G, h, p))).norm(), 1e-13);
-  EXPECT_LT((right_action(G, p, MatX(g * h)) - right_action(G, right_action(G, p, g), h)).norm(), 1e-13);
+  EXPECT_LT((left_action(G, MatX(g * h), p) - left_action(G, g, left_action(G, h, p))).norm(),
+            1e-13);
+  EXPECT_LT((right_action(G, p, MatX(g * h)) - right_action(G, right_action(G, p, g), h)).norm(),
+            1e-13);
   // Generator of the point action: ξ_Q(p) = ω × p + v.
   VecX gen = infinitesimal_generator(G, xi, p);
   Eigen::Vector3d w = xi.tail(3), v = xi.head(3), pp = p;

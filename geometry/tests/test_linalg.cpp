@@ -59,10 +59,9 @@ TYPED_TEST(LinalgAD, ReproducerKeepsDerivativeOfZeroEntry) {
   b << S(1.0), S(2.0), S(3.0), with_derivative<S>(0.0, 1.0);
   // Exact derivative: d(W^{-1} b)/dε = W^{-1} e_4, computed in double.
   const VecX expect = W.inverse() * VecX::Unit(4, 3);
-  const VecS<S> xs[] = {nhdiff::linalg::solve(Ws, b),
-                        nhdiff::linalg::lu_solve(nhdiff::linalg::lu_factor(Ws), b),
-                        nhdiff::linalg::upper_solve(Ws, b),
-                        VecS<S>(nhdiff::linalg::inverse(Ws) * b)};
+  const VecS<S> xs[] = {
+      nhdiff::linalg::solve(Ws, b), nhdiff::linalg::lu_solve(nhdiff::linalg::lu_factor(Ws), b),
+      nhdiff::linalg::upper_solve(Ws, b), VecS<S>(nhdiff::linalg::inverse(Ws) * b)};
   for (const auto& x : xs)
     for (int i = 0; i < 4; ++i) EXPECT_NEAR(deriv(x(i)), expect(i), 1e-15) << "row " << i;
   // The printed numbers of the issue, as a second anchor.
@@ -126,8 +125,8 @@ TYPED_TEST(LinalgAD, EveryRoutineDifferentiatesExactlyAtSparsePoints) {
       const MatX Ai = f.A0.inverse();
       // Closed-form derivatives of the operations, in double.
       const VecX x0 = Ai * f.b0;
-      const VecX dx = Ai * (f.b1 - f.A1 * x0);   // d(A^{-1}b)
-      const MatX dAi = -Ai * f.A1 * Ai;          // d(A^{-1})
+      const VecX dx = Ai * (f.b1 - f.A1 * x0);  // d(A^{-1}b)
+      const MatX dAi = -Ai * f.A1 * Ai;         // d(A^{-1})
       const double det0 = f.A0.determinant();
       const double ddet = det0 * (Ai * f.A1).trace();  // Jacobi's formula
       // Rounding of an n ≤ 7, condition ≲ 1e2 elimination: 1e-12 is ~5000 ulp.

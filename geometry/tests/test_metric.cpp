@@ -41,7 +41,11 @@ TEST(Metric, DerivativesChristoffelRiemannMatchFiniteDifferences) {
       // ∂_k μ_ij vs FD of μ.
       Tensor3<double> d = metric_derivatives(g, q);
       MatX Jmu = fd_jacobian(
-          [&](const VecX& p) { MatX m = g(p); return VecX(Eigen::Map<VecX>(m.data(), n * n)); }, q);
+          [&](const VecX& p) {
+            MatX m = g(p);
+            return VecX(Eigen::Map<VecX>(m.data(), n * n));
+          },
+          q);
       for (int k = 0; k < n; ++k)
         for (int i = 0; i < n; ++i)
           for (int j = 0; j < n; ++j) EXPECT_NEAR(d(k, i, j), Jmu(j * n + i, k), kFdTol);
@@ -53,8 +57,7 @@ TEST(Metric, DerivativesChristoffelRiemannMatchFiniteDifferences) {
           for (int k = 0; k < n; ++k) {
             double s = 0;
             for (int l = 0; l < n; ++l)
-              s += 0.5 * mi(i, l) *
-                   (Jmu(k * n + l, j) + Jmu(j * n + l, k) - Jmu(k * n + j, l));
+              s += 0.5 * mi(i, l) * (Jmu(k * n + l, j) + Jmu(j * n + l, k) - Jmu(k * n + j, l));
             EXPECT_NEAR(G(i, j, k), s, kFdTol);
           }
       // Riemann with ∂Γ by FD of the AD Christoffel symbols.
@@ -83,7 +86,11 @@ TEST(Metric, GradientDivergenceLaplacianCovariantDerivativeMatchFD) {
       for (int i = 0; i < q.size(); ++i) s += 0.3 * q(i) * q(i) * (i + 1);
       return s;
     };
-    auto fv = [&](const VecX& p) { VecX o(1); o(0) = f(p); return o; };
+    auto fv = [&](const VecX& p) {
+      VecX o(1);
+      o(0) = f(p);
+      return o;
+    };
     for (int t = 0; t < 3; ++t) {
       VecX q = random_point(n, rng);
       MatX mi = g(q).inverse();
@@ -98,7 +105,9 @@ TEST(Metric, GradientDivergenceLaplacianCovariantDerivativeMatchFD) {
       const double div_fd = JdX.trace() / std::sqrt(g(q).determinant());
       EXPECT_NEAR(divergence(g, X, q), div_fd, kFdTol * (1 + std::abs(div_fd)));
       // Δf = div grad f with the divergence by FD of √det μ · grad f.
-      auto sg = [&](const VecX& p) { return VecX(std::sqrt(g(p).determinant()) * gradient(g, f, p)); };
+      auto sg = [&](const VecX& p) {
+        return VecX(std::sqrt(g(p).determinant()) * gradient(g, f, p));
+      };
       const double lap_fd = fd_jacobian(sg, q).trace() / std::sqrt(g(q).determinant());
       EXPECT_NEAR(laplace_beltrami(g, f, q), lap_fd, kFdTol * (1 + std::abs(lap_fd)));
       // ∇_X Y = DY·X + Γ(X, Y) with DY by FD.
@@ -127,7 +136,8 @@ TEST(Metric, LeviCivitaIsMetricCompatibleAndTorsionFree) {
             EXPECT_EQ(G(k, i, j), G(k, j, i));  // torsion-free
           }
       // ∇ of vector fields is torsion-free: ∇_X Y − ∇_Y X = [X, Y].
-      RandomVectorField X = RandomVectorField::sample(n, rng), Y = RandomVectorField::sample(n, rng);
+      RandomVectorField X = RandomVectorField::sample(n, rng),
+                        Y = RandomVectorField::sample(n, rng);
       MatX DX = ad::jacobian(X, q), DY = ad::jacobian(Y, q);
       VecX bracket = DY * X(q) - DX * Y(q);
       VecX tors = covariant_derivative(g, X, Y, q) - covariant_derivative(g, Y, X, q) - bracket;
@@ -176,7 +186,8 @@ TEST(Metric, RiemannSymmetriesAndBianchi) {
               EXPECT_NEAR(R(i, j, k, l), -R(i, j, l, k), 1e-11);
               EXPECT_NEAR(low(i, j, k, l), -low(j, i, k, l), 1e-11);
               EXPECT_NEAR(low(i, j, k, l), low(k, l, i, j), 1e-11);
-              EXPECT_NEAR(R(i, j, k, l) + R(i, k, l, j) + R(i, l, j, k), 0.0, 1e-11);  // 1st Bianchi
+              EXPECT_NEAR(R(i, j, k, l) + R(i, k, l, j) + R(i, l, j, k), 0.0,
+                          1e-11);          // 1st Bianchi
               for (int m = 0; m < n; ++m)  // 2nd Bianchi
                 EXPECT_NEAR(nablaR(m, i, j, k, l) + nablaR(k, i, j, l, m) + nablaR(l, i, j, m, k),
                             0.0, 1e-10);
@@ -227,7 +238,10 @@ TEST(Metric, SphereLaplacianEigenfunctions) {
       }
     }
     // Degree 2: Δ(xy) = −6xy.
-    auto f2 = [&](const auto& u) { auto X = s.embed(u); return X(0) * X(1); };
+    auto f2 = [&](const auto& u) {
+      auto X = s.embed(u);
+      return X(0) * X(1);
+    };
     VecX u = random_point(2, rng, 1.0);
     EXPECT_NEAR(laplace_beltrami(s, f2, u), -6.0 * f2(u), 1e-12);
   }

@@ -5,7 +5,8 @@
 #include "nhdiff/mutation.hpp"
 
 #if defined(NHDIFF_MUTANTS)
-#error "the normal build defines NHDIFF_MUTANTS: mutation_config.hpp of the instrumented build leaked in"
+#error \
+    "the normal build defines NHDIFF_MUTANTS: mutation_config.hpp of the instrumented build leaked in"
 #endif
 
 namespace nhdiff::mutation {

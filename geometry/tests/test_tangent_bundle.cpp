@@ -25,9 +25,9 @@ TEST(TangentBundle, SasakiPropertiesAndBlocks) {
       VecX A = random_vector(n, rng), C = random_vector(n, rng), w = random_vector(n, rng);
       VecX hA = horizontal_lift(g, q, v, A), hC = horizontal_lift(g, q, v, C);
       VecX vw = vertical_lift(w), vA = vertical_lift(A);
-      EXPECT_NEAR(hA.dot(sig * hC), A.dot(mu * C), kAlg * 10);   // (i)
-      EXPECT_NEAR(hA.dot(sig * vw), 0.0, kAlg * 10);             // (ii)
-      EXPECT_NEAR(vw.dot(sig * vA), w.dot(mu * A), kAlg * 10);   // (iii)
+      EXPECT_NEAR(hA.dot(sig * hC), A.dot(mu * C), kAlg * 10);  // (i)
+      EXPECT_NEAR(hA.dot(sig * vw), 0.0, kAlg * 10);            // (ii)
+      EXPECT_NEAR(vw.dot(sig * vA), w.dot(mu * A), kAlg * 10);  // (iii)
       // Off-diagonal block μΓ̃ ≠ 0 on a non-constant metric.
       MatX Gt = contract_first(christoffel(g, q), v);
       EXPECT_LT((sig.bottomLeftCorner(n, n) - mu * Gt).cwiseAbs().maxCoeff(), kAlg);
@@ -52,7 +52,10 @@ TEST(TangentBundle, PfaffianSquaredIsDeterminantAndLiouvilleVolume) {
   }
   // Standard symplectic matrix in the ordering (q1, p1, ...): Pf = 1.
   MatX J = MatX::Zero(4, 4);
-  J(0, 1) = 1; J(1, 0) = -1; J(2, 3) = 1; J(3, 2) = -1;
+  J(0, 1) = 1;
+  J(1, 0) = -1;
+  J(2, 3) = 1;
+  J(3, 2) = -1;
   EXPECT_NEAR(pfaffian<double>(J), 1.0, 1e-15);
   for (int n = 2; n <= 6; ++n) {
     RandomMetric g = RandomMetric::sample(n, rng);
@@ -78,10 +81,15 @@ TEST(TangentBundle, OmegaIsMinusDThetaAndSasakiChristoffelMatchesFD) {
     Tensor3<double> d = metric_derivatives(S, x);
     const int N = 2 * n;
     MatX Js = test::fd_jacobian(
-        [&](const VecX& y) { MatX m = S(y); return VecX(Eigen::Map<VecX>(m.data(), N * N)); }, x);
+        [&](const VecX& y) {
+          MatX m = S(y);
+          return VecX(Eigen::Map<VecX>(m.data(), N * N));
+        },
+        x);
     for (int k = 0; k < N; ++k)
       for (int i = 0; i < N; ++i)
         for (int j = 0; j < N; ++j)
-          EXPECT_NEAR(d(k, i, j), Js(j * N + i, k), test::kFdTol * (1 + std::abs(Js(j * N + i, k))));
+          EXPECT_NEAR(d(k, i, j), Js(j * N + i, k),
+                      test::kFdTol * (1 + std::abs(Js(j * N + i, k))));
   }
 }

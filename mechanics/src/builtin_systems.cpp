@@ -5,15 +5,14 @@
 
 #include "nhdiff/mechanics/measure.hpp"
 #include "nhdiff/mechanics/simulation.hpp"
+#include "nhdiff/mechanics/system_info.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
-#include "nhdiff/mechanics/system_info.hpp"
 #include "nhdiff/mechanics/systems/nh_particle.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
-#include "nhdiff/mechanics/simulation.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -23,7 +22,8 @@ using ModelFactory = std::function<std::unique_ptr<ChaplyginModel>(const ParamMa
 
 VecX point_from(const SystemInfo& info, const ParamMap& at) {
   VecX x(static_cast<int>(info.at_coords.size()));
-  for (size_t i = 0; i < info.at_coords.size(); ++i) x(static_cast<int>(i)) = at.at(info.at_coords[i]);
+  for (size_t i = 0; i < info.at_coords.size(); ++i)
+    x(static_cast<int>(i)) = at.at(info.at_coords[i]);
   return x;
 }
 
@@ -100,8 +100,8 @@ Eigen::Quaterniond quaternion_from(const ParamMap& at) {
   if (!(n > 1e-12) || !std::isfinite(n))
     throw InputError("--at: the quaternion (w, x, y, z) must be non-zero");
   if (std::abs(n - 1.0) > 1e-6)
-    throw InputError("--at: the quaternion (w, x, y, z) must be a unit quaternion (|q| = " + std::to_string(n) +
-                     ")");
+    throw InputError("--at: the quaternion (w, x, y, z) must be a unit quaternion (|q| = " +
+                     std::to_string(n) + ")");
   return q.normalized();
 }
 
@@ -134,7 +134,8 @@ MeasureResult measure_on_so3(const ChaplyginBallParams& p, const std::vector<Par
     }
     r.div_residual = dres;
     r.density =
-        "N = exp(F), F = line integral of beta from the identity (density w.r.t. the Liouville volume of mu0); "
+        "N = exp(F), F = line integral of beta from the identity (density w.r.t. the Liouville "
+        "volume of mu0); "
         "ex:chaplygin-ball checks N against Chaplygin's density";
   } else {
     r.density = "none: beta is not closed";
@@ -198,8 +199,10 @@ void add_mechanics_systems(SystemRegistry& reg) {
     SystemInfo s;
     s.name = "chaplygin_ball";
     s.description =
-        "Chaplygin's ball (asymmetric inertia, centre of mass at the centre) rolling on a plane: G = R^2, "
-        "M = SO(3) (Gibbs-chart atlas; --at takes a unit quaternion w x y z, b in the left-invariant frame)";
+        "Chaplygin's ball (asymmetric inertia, centre of mass at the centre) rolling on a plane: G "
+        "= R^2, "
+        "M = SO(3) (Gibbs-chart atlas; --at takes a unit quaternion w x y z, b in the "
+        "left-invariant frame)";
     s.params = {{"m", d.m, "mass"},
                 {"r", d.r, "radius"},
                 {"I1", d.I1, "principal moment of inertia 1"},
@@ -234,7 +237,8 @@ void add_mechanics_systems(SystemRegistry& reg) {
     SystemInfo s;
     s.name = "snakeboard";
     s.description =
-        "snakeboard (paper Section 5.3; not G-Chaplygin; D drops rank on the singular set cos(phi) = 0)";
+        "snakeboard (paper Section 5.3; not G-Chaplygin; D drops rank on the singular set cos(phi) "
+        "= 0)";
     s.params = {{"m", d.m, "mass of the board"},
                 {"J0", d.J0, "moment of inertia of the board (not in the Bullo-Lewis metric)"},
                 {"Jphi", d.Jphi, "moment of inertia for the axle angle phi"},
@@ -246,7 +250,9 @@ void add_mechanics_systems(SystemRegistry& reg) {
                 {"w_phi", d.w_phi, "gait frequency of phi"},
                 {"a_psi", d.a_psi, "gait amplitude of psi"},
                 {"w_psi", d.w_psi, "gait frequency of psi"},
-                {"delta", d.delta, "paths stop where |cos(phi)| < delta (singular set of D); 0 = never: cross it on the smooth frame"}};
+                {"delta", d.delta,
+                 "paths stop where |cos(phi)| < delta (singular set of D); 0 = never: cross it on "
+                 "the smooth frame"}};
     s.coords = snakeboard_coord_names();
     s.base_coords = {"phi", "psi"};
     s.at_coords = {"phi", "psi"};
@@ -262,8 +268,9 @@ void add_mechanics_systems(SystemRegistry& reg) {
     s.name = "random_chaplygin";
     s.description =
         "seeded random abelian Chaplygin system on T^2 x R^2 (generic data; beta not closed)";
-    s.params = {{"seed", 1.0, "seed of the random data (integer)"},
-                {"eps", 0.4, "amplitude of the x-dependence of metric and connection, in [0, 0.8]"}};
+    s.params = {
+        {"seed", 1.0, "seed of the random data (integer)"},
+        {"eps", 0.4, "amplitude of the x-dependence of metric and connection, in [0, 0.8]"}};
     s.coords = {"x1", "x2", "f1", "f2"};
     s.base_coords = {"x1", "x2"};
     s.at_coords = {"x1", "x2"};
@@ -279,7 +286,8 @@ void add_mechanics_systems(SystemRegistry& reg) {
       double sd = p.at("seed");
       if (!(sd >= 0.0) || sd != std::floor(sd))
         throw InputError("random_chaplygin: parameter seed must be a non-negative integer");
-      return random_chaplygin_simulation(static_cast<std::uint64_t>(sd), p.at("eps"), coords, start);
+      return random_chaplygin_simulation(static_cast<std::uint64_t>(sd), p.at("eps"), coords,
+                                         start);
     };
     reg.add(std::move(s));
   }
@@ -289,13 +297,17 @@ void add_mechanics_systems(SystemRegistry& reg) {
     // machinery), simulated on the batch engine.
     ChaplyginDescription d;
     d.name = "particle";
-    d.description = "non-holonomic particle on R^3, constraint dz = f(y) dx, f = a y + eps sin y: G = R (z), M = R^2";
-    d.params = {{"a", 1.0, "linear part of f"}, {"eps", 0.3, "amplitude of the periodic part of f"}};
+    d.description =
+        "non-holonomic particle on R^3, constraint dz = f(y) dx, f = a y + eps sin y: G = R (z), M "
+        "= R^2";
+    d.params = {{"a", 1.0, "linear part of f"},
+                {"eps", 0.3, "amplitude of the periodic part of f"}};
     d.coords = {"x", "y", "z"};
     d.base.periods = {0.0, 0.0};
     d.group = "R";
-    SystemInfo s = chaplygin_system_info(
-        d, [](const ParamMap& p) { return NonholonomicParticleSystem{p.at("a"), p.at("eps")}; });
+    SystemInfo s = chaplygin_system_info(d, [](const ParamMap& p) {
+      return NonholonomicParticleSystem{p.at("a"), p.at("eps")};
+    });
     s.simulate = [coords = d.coords](const ParamMap& p, const ParamMap& start) {
       return particle_simulation(p.at("a"), p.at("eps"), coords, start);
     };

@@ -31,7 +31,8 @@ std::unique_ptr<ChaplyginModel> make_chaplygin_ball_model(const ChaplyginBallPar
 Eigen::Vector3d gibbs_coordinates(const Eigen::Quaterniond& c, const Eigen::Quaterniond& q) {
   Eigen::Quaterniond p = c.conjugate() * q.normalized();
   if (p.w() < 0) p.coeffs() *= -1.0;
-  if (p.w() < 1e-8) throw DomainError("gibbs_coordinates: rotation by pi relative to the chart centre");
+  if (p.w() < 1e-8)
+    throw DomainError("gibbs_coordinates: rotation by pi relative to the chart centre");
   return 2.0 * p.vec() / p.w();
 }
 

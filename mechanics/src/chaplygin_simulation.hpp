@@ -17,7 +17,10 @@
 namespace nhdiff::mechanics::detail {
 
 template <class Sys>
-concept LaneSafeSystem = requires { Sys::simd_lanes; } && Sys::simd_lanes;
+concept LaneSafeSystem = requires {
+  Sys::simd_lanes;
+}
+&&Sys::simd_lanes;
 
 /// N, Mb: the dimensions of Q and of the base, when the caller knows them
 /// (the model's intermediates are then fixed-size: half the cost per
@@ -26,7 +29,8 @@ template <int N = Eigen::Dynamic, int Mb = Eigen::Dynamic, class Sys>
 SimulationSpec chaplygin_simulation(const Sys& sys, const std::string& name,
                                     const std::vector<std::string>& coords, const ParamMap& start) {
   if ((N != Eigen::Dynamic && sys.dim_q() != N) || (Mb != Eigen::Dynamic && sys.dim_base() != Mb))
-    throw std::logic_error("chaplygin_simulation: the declared dimensions differ from the system's");
+    throw std::logic_error(
+        "chaplygin_simulation: the declared dimensions differ from the system's");
   SimulationSpec s = constrained_brownian_simulation(sys, name, coords, start);
   if constexpr (LaneSafeSystem<Sys>) {
     // General noise (the X_a do not commute where the curvature is non-zero):

@@ -87,9 +87,9 @@ MeasureResult measure_verdict(const ChaplyginModel& model, const BaseTopology& b
         const double gap = (model.beta(y) - b).cwiseAbs().maxCoeff();
         pdefect = worse(pdefect, gap);
         if (!(gap <= 1e-9 * (1.0 + b.cwiseAbs().maxCoeff())))
-          throw InputError("measure: base coordinate " + std::to_string(i) + " is declared periodic with period " +
-                           std::to_string(base.periods[i]) + ", but beta is not periodic there (at x = " +
-                           format_point(x) + ")");
+          throw InputError("measure: base coordinate " + std::to_string(i) +
+                           " is declared periodic with period " + std::to_string(base.periods[i]) +
+                           ", but beta is not periodic there (at x = " + format_point(x) + ")");
       }
   }
   const double jscale = worse(scale, 1.0);
@@ -132,7 +132,8 @@ MeasureResult measure_verdict(const ChaplyginModel& model, const BaseTopology& b
       dres = worse(dres, std::abs(dv));
     }
     r.div_residual = dres;
-    r.density = "N = exp(F), F = line integral of beta from x = 0 (density w.r.t. the Liouville volume)";
+    r.density =
+        "N = exp(F), F = line integral of beta from x = 0 (density w.r.t. the Liouville volume)";
   } else {
     r.density = r.beta_closed ? "none: beta is closed but has non-zero periods"
                               : "none: beta is not closed";

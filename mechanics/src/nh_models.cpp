@@ -19,18 +19,26 @@ class NHImpl : public NonholonomicModel {
   explicit NHImpl(Sys s) : sys_(std::move(s)) {}
   int dim_q() const override { return sys_.dim_q(); }
   int rank() const override { return sys_.rank(); }
-  MatX metric(const VecX& q) const override { return geometry::metric_matrix(NHMetric<Sys>{sys_}, q); }
+  MatX metric(const VecX& q) const override {
+    return geometry::metric_matrix(NHMetric<Sys>{sys_}, q);
+  }
   Tensor3<double> christoffel(const VecX& q) const override {
     return geometry::christoffel(NHMetric<Sys>{sys_}, q);
   }
-  MatX constraint_forms(const VecX& q) const override { return sys_.template constraint_forms<double>(q); }
+  MatX constraint_forms(const VecX& q) const override {
+    return sys_.template constraint_forms<double>(q);
+  }
   MatX projection(const VecX& q) const override { return nh_projection(sys_, q); }
   std::vector<MatX> projection_derivative(const VecX& q) const override {
     return nh_projection_derivative(sys_, q);
   }
   void check_rank(const VecX& q) const override { check_constraint_rank(sys_, q); }
-  MatX distribution_basis(const VecX& q) const override { return mechanics::distribution_basis(sys_, q); }
-  MatX c_basis(const VecX& q, const VecX& v) const override { return mechanics::c_basis(sys_, q, v); }
+  MatX distribution_basis(const VecX& q) const override {
+    return mechanics::distribution_basis(sys_, q);
+  }
+  MatX c_basis(const VecX& q, const VecX& v) const override {
+    return mechanics::c_basis(sys_, q, v);
+  }
   MatX c_omega_basis(const VecX& q, const VecX& v) const override {
     return mechanics::c_omega_basis(sys_, q, v);
   }
@@ -50,9 +58,11 @@ class NHImpl : public NonholonomicModel {
   VecX multiplier_acceleration(const VecX& q, const VecX& v) const override {
     return lagrange_multiplier_acceleration(sys_, q, v);
   }
-  double frobenius_defect(const VecX& q) const override { return mechanics::frobenius_defect(sys_, q); }
-  std::vector<VecX> integrate(const VecX& q0, const VecX& v0, const std::vector<double>& times, double tol,
-                              bool use_P) const override {
+  double frobenius_defect(const VecX& q) const override {
+    return mechanics::frobenius_defect(sys_, q);
+  }
+  std::vector<VecX> integrate(const VecX& q0, const VecX& v0, const std::vector<double>& times,
+                              double tol, bool use_P) const override {
     return integrate_lagrange_dalembert(sys_, q0, v0, times, tol, use_P);
   }
 
@@ -73,7 +83,8 @@ struct RandomNHSystem {
   Mat<S> constraint_forms(const Vec<S>& q) const {
     using std::sin;
     Mat<S> Phi(1, 4);
-    for (int j = 0; j < 4; ++j) Phi(0, j) = S(j == 0 ? 1.0 : 0.0) + 0.5 * a(j) * sin(q((j + 1) % 4) + ph(j));
+    for (int j = 0; j < 4; ++j)
+      Phi(0, j) = S(j == 0 ? 1.0 : 0.0) + 0.5 * a(j) * sin(q((j + 1) % 4) + ph(j));
     return Phi;
   }
 };
@@ -102,7 +113,8 @@ struct HolonomicSystem {
 
 std::unique_ptr<NonholonomicModel> make_robot_nh_model(const RobotParams& p) {
   validate(p);
-  return std::make_unique<NHImpl<ChaplyginAsNH<RobotSystem>>>(ChaplyginAsNH<RobotSystem>{RobotSystem{p}});
+  return std::make_unique<NHImpl<ChaplyginAsNH<RobotSystem>>>(
+      ChaplyginAsNH<RobotSystem>{RobotSystem{p}});
 }
 std::unique_ptr<NonholonomicModel> make_rolling_disk_nh_model(const RollingDiskParams& p) {
   validate(p);
@@ -113,7 +125,8 @@ std::unique_ptr<NonholonomicModel> make_random_chaplygin_nh_model(std::uint64_t 
   using RC = ChaplyginAsNH<RandomChaplyginSystem>;
   return std::make_unique<NHImpl<RC>>(RC{RandomChaplyginSystem::sample(seed, eps)});
 }
-std::unique_ptr<NonholonomicModel> make_snakeboard_nh_model(const SnakeboardParams& p, bool printed_sign) {
+std::unique_ptr<NonholonomicModel> make_snakeboard_nh_model(const SnakeboardParams& p,
+                                                            bool printed_sign) {
   validate(p);
   return std::make_unique<NHImpl<SnakeboardSystem>>(SnakeboardSystem{p, printed_sign});
 }
@@ -129,7 +142,8 @@ std::unique_ptr<NonholonomicModel> make_random_nh_model(std::uint64_t seed) {
 }
 std::unique_ptr<NonholonomicModel> make_holonomic_nh_model(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
-  return std::make_unique<NHImpl<HolonomicSystem>>(HolonomicSystem{geometry::RandomMetric::sample(4, rng)});
+  return std::make_unique<NHImpl<HolonomicSystem>>(
+      HolonomicSystem{geometry::RandomMetric::sample(4, rng)});
 }
 
 MatX snakeboard_frame_covariant(const SnakeboardParams& p, const VecX& q) {

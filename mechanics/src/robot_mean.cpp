@@ -21,7 +21,8 @@ C integral_exp(C c, double t) {
 }
 
 VecX law_at(const RobotMeanLaw& m, double t, double damping) {
-  if (!std::isfinite(t) || t < 0) throw InputError("robot mean law: time t must be finite and >= 0");
+  if (!std::isfinite(t) || t < 0)
+    throw InputError("robot mean law: time t must be finite and >= 0");
   VecX q = m.q0 + t * m.half_bh;  // ψ and θ: linear in both laws
   const C w(m.half_bh(2), m.half_bh(3));
   // exponent rate iω/2 − damping/2, with ω/2 = ½ b^h θ = half_bh(4)

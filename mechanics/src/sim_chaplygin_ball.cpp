@@ -12,8 +12,8 @@
 // (systems/chaplygin_ball.hpp), φ = 0 is the point itself and ∂φ_i = R ê_i
 // there, so the chart components (φ̇, ȧ, ḃ) at φ = 0 of X_0 and X_a ARE
 // (Ω, v).  The frame is μ0-Gram–Schmidt of the left-invariant basis at every
-// point, and the drift is computed for that frame field (lie_frame below).  The ball's data do not depend on (a, b) (G = R² symmetry), so
-// only R enters.
+// point, and the drift is computed for that frame field (lie_frame below).  The ball's data do not
+// depend on (a, b) (G = R² symmetry), so only R enters.
 #include <array>
 #include <cmath>
 #include <string>
@@ -108,7 +108,8 @@ const FieldCache& fields_at(const ChaplyginBallParams& p, const MatX& g) {
   thread_local FieldCache c;
   thread_local ChaplyginBallParams cp;
   const Eigen::Matrix3d R = g.topLeftCorner(3, 3);
-  if (!(R == c.R) || cp.m != p.m || cp.r != p.r || cp.I1 != p.I1 || cp.I2 != p.I2 || cp.I3 != p.I3) {
+  if (!(R == c.R) || cp.m != p.m || cp.r != p.r || cp.I1 != p.I1 || cp.I2 != p.I2 ||
+      cp.I3 != p.I3) {
     ball_left_trivialised_fields(p, R, c.x0, c.X);
     c.R = R;
     cp = p;
@@ -134,8 +135,8 @@ VecX ball_start_point(const ParamMap& start) {
   s = apply_start("chaplygin_ball", {"w", "x", "y", "z", "a", "b"}, s, start);
   const double n = s.head(4).norm();
   if (!(n > 0) || std::abs(n - 1.0) > 1e-6)
-    throw InputError("--start w x y z: the quaternion must be a unit quaternion (|q| = " + std::to_string(n) +
-                     "; tolerance 1e-6, then normalised)");
+    throw InputError("--start w x y z: the quaternion must be a unit quaternion (|q| = " +
+                     std::to_string(n) + "; tolerance 1e-6, then normalised)");
   s.head(4) /= n;
   return s;
 }
@@ -158,7 +159,9 @@ SimulationSpec chaplygin_ball_simulation(const ChaplyginBallParams& p, const Par
     for (int a = 0; a < 3; ++a) xi[a] = algebra_element(VecX(c.X.col(a)));
   };
   L.exp = block_exp;
-  L.defect = [](const MatX& g) { return SO3d::from_matrix_unchecked(Eigen::Matrix3d(g.topLeftCorner(3, 3))).defect(); };
+  L.defect = [](const MatX& g) {
+    return SO3d::from_matrix_unchecked(Eigen::Matrix3d(g.topLeftCorner(3, 3))).defect();
+  };
 
   stochastic::System& sys = spec.system;
   sys.name = "chaplygin_ball";

@@ -6,7 +6,8 @@ namespace nhdiff::mechanics {
 
 SimulationSpec particle_simulation(double a, double eps, const std::vector<std::string>& coords,
                                    const ParamMap& start) {
-  return detail::chaplygin_simulation<3, 2>(NonholonomicParticleSystem{a, eps}, "particle", coords, start);
+  return detail::chaplygin_simulation<3, 2>(NonholonomicParticleSystem{a, eps}, "particle", coords,
+                                            start);
 }
 
 }  // namespace nhdiff::mechanics

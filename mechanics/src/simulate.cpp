@@ -11,7 +11,9 @@
 
 namespace nhdiff::mechanics {
 
-SimulateRun run_simulation(const SimulateRequest& q) { return run_simulation(system_registry().at(q.system), q); }
+SimulateRun run_simulation(const SimulateRequest& q) {
+  return run_simulation(system_registry().at(q.system), q);
+}
 
 SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   SimulateRun out;
@@ -58,8 +60,9 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
       return std::string(buf);
     };
     std::ostringstream key;
-    key << "system=" << info.name << " scheme=" << out.scheme << " engine=" << out.engine << " paths=" << q.paths
-        << " steps=" << q.steps << " t_end=" << hexd(out.t_end) << " seed=" << q.seed;
+    key << "system=" << info.name << " scheme=" << out.scheme << " engine=" << out.engine
+        << " paths=" << q.paths << " steps=" << q.steps << " t_end=" << hexd(out.t_end)
+        << " seed=" << q.seed;
     for (const auto& [k, v] : q.params) key << " param:" << k << "=" << hexd(v);
     for (int i = 0; i < spec.x0.size(); ++i) key << " x0[" << i << "]=" << hexd(spec.x0(i));
     for (double t : q.times) key << " time=" << hexd(t);
@@ -74,28 +77,31 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   return out;
 }
 
-std::string choose_engine(const SimulationSpec& spec, const std::string& scheme, std::int64_t record_paths,
-                          const std::string& engine) {
+std::string choose_engine(const SimulationSpec& spec, const std::string& scheme,
+                          std::int64_t record_paths, const std::string& engine) {
   if (engine != "auto" && engine != "batch" && engine != "ensemble")
     throw InputError("--engine " + engine + ": use auto, batch or ensemble");
   std::string why_not;  // why the batch kernels cannot run this request
   if (!spec.batch)
     why_not = "system " + spec.system.name + " has no batch kernels";
-  else if (std::find(spec.batch_schemes.begin(), spec.batch_schemes.end(), scheme) == spec.batch_schemes.end()) {
+  else if (std::find(spec.batch_schemes.begin(), spec.batch_schemes.end(), scheme) ==
+           spec.batch_schemes.end()) {
     std::string list;
     for (const auto& b : spec.batch_schemes) list += (list.empty() ? "" : ", ") + b;
     why_not = "the batch kernels of " + spec.system.name + " run " + list + ", not " + scheme;
-  }
-  else if (record_paths > 0)
+  } else if (record_paths > 0)
     why_not = "the batch kernels keep no sample paths";
   if (engine == "batch" && !why_not.empty()) throw InputError("--engine batch: " + why_not);
   return why_not.empty() && engine != "ensemble" ? "batch" : "ensemble";
 }
 
-stochastic::EnsembleResult run_spec_ensemble(const SimulationSpec& spec, const stochastic::Scheme& scheme,
-                                             const std::string& engine, const stochastic::EnsembleOptions& o) {
+stochastic::EnsembleResult run_spec_ensemble(const SimulationSpec& spec,
+                                             const stochastic::Scheme& scheme,
+                                             const std::string& engine,
+                                             const stochastic::EnsembleOptions& o) {
   if (engine == "batch") {
-    if (!spec.batch) throw InputError("run_spec_ensemble: system " + spec.system.name + " has no batch kernels");
+    if (!spec.batch)
+      throw InputError("run_spec_ensemble: system " + spec.system.name + " has no batch kernels");
     return spec.batch(o, scheme.name());
   }
   return stochastic::run_ensemble(spec.system, scheme, spec.x0, o);

@@ -9,19 +9,22 @@ stochastic::EnsembleResult snakeboard_joint_batch_run(const SnakeboardParams& p,
                                                       const stochastic::EnsembleOptions& o) {
   validate(p);
   if (x0.size() != kSnakeboardJointDim)
-    throw InputError("snakeboard joint state: the start must have " + std::to_string(kSnakeboardJointDim) +
-                     " coordinates (snakeboard_joint_start)");
+    throw InputError("snakeboard joint state: the start must have " +
+                     std::to_string(kSnakeboardJointDim) + " coordinates (snakeboard_joint_start)");
   const stochastic::StateOf<SnakeboardJointSde, double> x = x0;
-  return stochastic::run_batch_ensemble(SnakeboardJointSde{p}, x, o, stochastic::BatchScheme::euler_heun);
+  return stochastic::run_batch_ensemble(SnakeboardJointSde{p}, x, o,
+                                        stochastic::BatchScheme::euler_heun);
 }
 
 stochastic::EnsembleResult snakeboard_gamma_batch_run(const SnakeboardParams& p, const VecX& q0,
                                                       const stochastic::EnsembleOptions& o,
                                                       const std::string& scheme) {
   validate(p);
-  if (q0.size() != 5) throw InputError("snakeboard: the start must have 5 coordinates (phi, psi, x, y, theta)");
+  if (q0.size() != 5)
+    throw InputError("snakeboard: the start must have 5 coordinates (phi, psi, x, y, theta)");
   const stochastic::StateOf<SnakeboardGammaSde, double> x = q0;
-  return stochastic::run_batch_ensemble(SnakeboardGammaSde{p}, x, o, stochastic::parse_batch_scheme(scheme));
+  return stochastic::run_batch_ensemble(SnakeboardGammaSde{p}, x, o,
+                                        stochastic::parse_batch_scheme(scheme));
 }
 
 }  // namespace nhdiff::mechanics

@@ -11,9 +11,8 @@ namespace {
 // The rank of D drops, and the frame is undefined, on cos φ = 0: stop there.
 std::function<bool(double, const VecX&)> away_from_singular_set(double delta) {
   if (delta == 0.0) return [](double, const VecX& x) { return x.allFinite(); };
-  return [delta](double, const VecX& x) {
-    return std::abs(std::cos(x(0))) >= delta && x.allFinite();
-  };
+  return
+      [delta](double, const VecX& x) { return std::abs(std::cos(x(0))) >= delta && x.allFinite(); };
 }
 }  // namespace
 
@@ -25,8 +24,9 @@ VecX snakeboard_default_start() {
 
 stochastic::System snakeboard_gamma_system(const SnakeboardParams& p) {
   validate(p);
-  auto sde = stochastic::make_sde(5, 3, stochastic::NoiseClass::general, stochastic::Calculus::stratonovich,
-                                  SnakeboardGammaDrift{p}, SnakeboardGammaNoise{p});
+  auto sde = stochastic::make_sde(5, 3, stochastic::NoiseClass::general,
+                                  stochastic::Calculus::stratonovich, SnakeboardGammaDrift{p},
+                                  SnakeboardGammaNoise{p});
   sde.in_domain = away_from_singular_set(p.delta);
   return stochastic::erase<false>(sde, "snakeboard");
 }
@@ -54,7 +54,8 @@ SimulationSpec snakeboard_simulation(const SnakeboardParams& p, const ParamMap& 
   s.x0 = apply_start("snakeboard", s.coords, snakeboard_default_start(), start);
   if (p.delta > 0.0 && std::abs(std::cos(s.x0(0))) < p.delta)
     throw InputError("simulate snakeboard: --start phi must satisfy |cos(phi)| >= delta (" +
-                     std::to_string(p.delta) + "); cos(phi) = 0 is the singular set where D drops rank");
+                     std::to_string(p.delta) +
+                     "); cos(phi) = 0 is the singular set where D drops rank");
   s.t_end = 1.0;
   s.start_coords = s.coords;
   s.start = s.x0;

@@ -20,8 +20,9 @@ void observe(double, const VecX& x, VecX& y) {
 
 // One path on the uniform grid with the ensemble's random numbers (path
 // index j of seed), recorded at every step until it leaves the domain.
-std::vector<SnakeboardPathPoint> record_path(const stochastic::System& sys, const stochastic::Scheme& scheme,
-                                             const VecX& x0, double t_end, int steps, std::uint64_t seed,
+std::vector<SnakeboardPathPoint> record_path(const stochastic::System& sys,
+                                             const stochastic::Scheme& scheme, const VecX& x0,
+                                             double t_end, int steps, std::uint64_t seed,
                                              std::uint64_t j) {
   const stochastic::Philox rng(seed);
   stochastic::Workspace ws;
@@ -31,7 +32,8 @@ std::vector<SnakeboardPathPoint> record_path(const stochastic::System& sys, cons
   std::vector<SnakeboardPathPoint> out{{0.0, x(2), x(3), x(4)}};
   for (int s = 0; s < steps; ++s) {
     const double t = s * h;
-    stochastic::draw_increment(rng, scheme.random_kind(), j, static_cast<std::uint64_t>(s), h, sys.noise_dim, inc);
+    stochastic::draw_increment(rng, scheme.random_kind(), j, static_cast<std::uint64_t>(s), h,
+                               sys.noise_dim, inc);
     scheme.step(sys, {}, t, h, inc, x, ws);
     if (!x.allFinite() || (sys.in_domain && !sys.in_domain(t + h, x))) break;
     out.push_back({t + h, x(2), x(3), x(4)});
@@ -41,14 +43,16 @@ std::vector<SnakeboardPathPoint> record_path(const stochastic::System& sys, cons
 
 }  // namespace
 
-SnakeboardMeanStudy snakeboard_mean_study(const SnakeboardParams& p, const VecX& q0, double t_end, int n_times,
-                                          std::int64_t paths, int steps, std::uint64_t seed, int n_samples,
-                                          int threads) {
-  if (!(t_end > 0.0) || !std::isfinite(t_end)) throw InputError("snakeboard study: t_end must be positive");
+SnakeboardMeanStudy snakeboard_mean_study(const SnakeboardParams& p, const VecX& q0, double t_end,
+                                          int n_times, std::int64_t paths, int steps,
+                                          std::uint64_t seed, int n_samples, int threads) {
+  if (!(t_end > 0.0) || !std::isfinite(t_end))
+    throw InputError("snakeboard study: t_end must be positive");
   if (n_times < 1) throw InputError("snakeboard study: n_times must be >= 1");
   if (paths < 2) throw InputError("snakeboard study: paths must be >= 2");
   if (steps < 2 || steps % 2) throw InputError("snakeboard study: steps must be even and >= 2");
-  if (q0.size() != 5) throw InputError("snakeboard study: q0 must have 5 coordinates (phi psi x y theta)");
+  if (q0.size() != 5)
+    throw InputError("snakeboard study: q0 must have 5 coordinates (phi psi x y theta)");
   SnakeboardMeanStudy st;
   st.params = p;
   st.q0 = q0;
@@ -73,7 +77,8 @@ SnakeboardMeanStudy snakeboard_mean_study(const SnakeboardParams& p, const VecX&
   o.seed = seed ^ 0x5851f42d4c957f2dULL;
   const auto coarse = stochastic::run_ensemble(sys, *scheme, x0, o);
   auto budget = [&](std::size_t i, int c) {
-    return std::abs(coarse.mean(i, c) - fine.mean(i, c)) + 2.0 * std::hypot(fine.stderr_(i, c), coarse.stderr_(i, c));
+    return std::abs(coarse.mean(i, c) - fine.mean(i, c)) +
+           2.0 * std::hypot(fine.stderr_(i, c), coarse.stderr_(i, c));
   };
   for (std::size_t i = 0; i < o.times.size(); ++i) {
     SnakeboardMeanRow r;
@@ -102,15 +107,17 @@ SnakeboardMeanStudy snakeboard_mean_study(const SnakeboardParams& p, const VecX&
     on.observe = [](double, const VecX& x, VecX& y) {
       y.resize(2);
       const double g = x(7);
-      y << std::cos(g) * x(2) - std::sin(g) * x(3) + x(5), std::sin(g) * x(2) + std::cos(g) * x(3) + x(6);
+      y << std::cos(g) * x(2) - std::sin(g) * x(3) + x(5),
+          std::sin(g) * x(2) + std::cos(g) * x(3) + x(6);
     };
     const auto r = stochastic::run_ensemble(nv, *em, n0, on);
     for (std::size_t i = 0; i < on.times.size(); ++i)
-      st.naive.push_back({on.times[i], r.mean(i, 0), r.stderr_(i, 0), r.mean(i, 1), r.stderr_(i, 1), r.p_stopped(i),
-                          r.p_stopped_stderr(i)});
+      st.naive.push_back({on.times[i], r.mean(i, 0), r.stderr_(i, 0), r.mean(i, 1), r.stderr_(i, 1),
+                          r.p_stopped(i), r.p_stopped_stderr(i)});
   }
   for (int j = 0; j < n_samples; ++j)
-    st.samples.push_back(record_path(sys, *scheme, x0, t_end, steps, seed, static_cast<std::uint64_t>(j)));
+    st.samples.push_back(
+        record_path(sys, *scheme, x0, t_end, steps, seed, static_cast<std::uint64_t>(j)));
   return st;
 }
 

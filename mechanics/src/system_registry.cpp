@@ -41,7 +41,8 @@ double parse_number(const std::string& text, const std::string& what) {
   const char* s = text.c_str();
   char* end = nullptr;
   double v = std::strtod(s, &end);
-  if (text.empty() || end == s || *end != '\0') throw InputError(what + ": '" + text + "' is not a number");
+  if (text.empty() || end == s || *end != '\0')
+    throw InputError(what + ": '" + text + "' is not a number");
   return v;
 }
 }  // namespace
@@ -108,8 +109,7 @@ ParamMap resolve_params(const SystemInfo& info, const std::vector<std::string>& 
   ParamMap out = default_params(info);
   for (const auto& item : kv) {
     auto eq = item.find('=');
-    if (eq == std::string::npos)
-      throw InputError("--param '" + item + "': expected k=v");
+    if (eq == std::string::npos) throw InputError("--param '" + item + "': expected k=v");
     std::string k = item.substr(0, eq);
     check_param_name(info, out, k);
     out[k] = parse_number(item.substr(eq + 1), "--param " + k);

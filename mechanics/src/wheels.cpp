@@ -2,8 +2,8 @@
 #include "nhdiff/mechanics/systems/wheels.hpp"
 #include "nhdiff/mechanics/systems/wheels_sde.hpp"
 
-#include <boost/math/quadrature/gauss.hpp>
 #include <algorithm>
+#include <boost/math/quadrature/gauss.hpp>
 #include <cmath>
 #include <complex>
 #include <sstream>
@@ -93,7 +93,9 @@ WheelsMean wheels_mean(const WheelsParams& p, double t) {
 
 // The one model of the noisy wheels (systems/wheels_sde.hpp), erased for the
 // Scheme-based tools; the batch engine runs the same type.
-stochastic::System wheels_system(const WheelsParams& p) { return stochastic::to_system(WheelsSde{p}, "wheels"); }
+stochastic::System wheels_system(const WheelsParams& p) {
+  return stochastic::to_system(WheelsSde{p}, "wheels");
+}
 
 SimulationSpec wheels_simulation(const ParamMap& params, const ParamMap& start) {
   WheelsParams p;
@@ -170,8 +172,9 @@ void add_wheels_systems(SystemRegistry& reg) {
   // The mean equations close for every open-loop wheel-speed control
   // (wheels_plan.hpp): plan.
   w.plan = [](const ParamMap& p, const PlanOptions& o) { return wheels_plan_result(p, o); };
-  w.plan_params = {{"max_speed", WheelsPlanOptions{}.max_speed,
-                    "bound on both wheel speeds |u_i(t)| (plan only; about twice the paper control's peak)"}};
+  w.plan_params = {
+      {"max_speed", WheelsPlanOptions{}.max_speed,
+       "bound on both wheel speeds |u_i(t)| (plan only; about twice the paper control's peak)"}};
   reg.add(std::move(w));
   SystemInfo s;
   s.name = "sphere";

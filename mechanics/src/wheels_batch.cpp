@@ -6,7 +6,8 @@
 namespace nhdiff::mechanics {
 
 stochastic::EnsembleResult wheels_batch_run(const WheelsParams& p, const VecX& x0,
-                                            const stochastic::EnsembleOptions& o, const std::string& scheme) {
+                                            const stochastic::EnsembleOptions& o,
+                                            const std::string& scheme) {
   if (x0.size() != WheelsSde::dim) throw InputError("wheels: the start must have 5 coordinates");
   const stochastic::StateOf<WheelsSde, double> x = x0;
   return stochastic::run_batch_ensemble(WheelsSde{p}, x, o, stochastic::parse_batch_scheme(scheme));

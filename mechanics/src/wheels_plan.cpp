@@ -6,8 +6,8 @@
 
 #include <ceres/ceres.h>
 
-#include <boost/math/quadrature/gauss.hpp>
 #include <algorithm>
+#include <boost/math/quadrature/gauss.hpp>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -30,7 +30,8 @@ void require_positive(double v, const char* k) {
 }
 
 void validate_params(const WheelsParams& p) {
-  if (!(p.rho >= 0) || !std::isfinite(p.rho)) throw InputError("--param rho must be finite and >= 0");
+  if (!(p.rho >= 0) || !std::isfinite(p.rho))
+    throw InputError("--param rho must be finite and >= 0");
   require_positive(p.D1, "D1");
   require_positive(p.D2, "D2");
   require_positive(p.R, "R");
@@ -88,7 +89,8 @@ struct ControlledNoise {
 template <class S>
 void mean_path(const WheelsParams& p, const std::vector<double>& knots, const std::vector<S>& u1L,
                const std::vector<S>& u1R, const std::vector<S>& u2L, const std::vector<S>& u2R,
-               const std::vector<double>& times, double hmax, std::vector<S>& X, std::vector<S>& Y) {
+               const std::vector<double>& times, double hmax, std::vector<S>& X,
+               std::vector<S>& Y) {
   using std::cos;
   using std::sin;
   using GL = boost::math::quadrature::gauss<double, 8>;
@@ -148,7 +150,8 @@ void mean_path(const WheelsParams& p, const std::vector<double>& knots, const st
 double omega_max(const WheelsParams& p, const WheelControl& u) {
   double w = 0.0;
   for (std::size_t k = 0; k < u.u1_left.size(); ++k)
-    w = std::max({w, std::abs(u.u1_left[k] - u.u2_left[k]), std::abs(u.u1_right[k] - u.u2_right[k])});
+    w = std::max(
+        {w, std::abs(u.u1_left[k] - u.u2_left[k]), std::abs(u.u1_right[k] - u.u2_right[k])});
   return 0.5 * p.R / p.c * w;
 }
 
@@ -245,7 +248,8 @@ WheelControl wheels_paper_control(const WheelsParams& p) {
   return u;
 }
 
-WheelControl wheels_continuous_control(const std::vector<double>& knots, const std::vector<double>& u1,
+WheelControl wheels_continuous_control(const std::vector<double>& knots,
+                                       const std::vector<double>& u1,
                                        const std::vector<double>& u2) {
   if (u1.size() != knots.size() || u2.size() != knots.size())
     throw InputError("wheel control: one value per knot and wheel");
@@ -293,12 +297,13 @@ std::vector<WheelsMean> wheels_controlled_mean(const WheelsParams& p, const Whee
       os << "wheels_controlled_mean: time t = " << t << " must be finite and >= 0";
       throw InputError(os.str());
     }
-  std::sort(order.begin(), order.end(), [&](std::size_t i, std::size_t j) { return times[i] < times[j]; });
+  std::sort(order.begin(), order.end(),
+            [&](std::size_t i, std::size_t j) { return times[i] < times[j]; });
   std::vector<double> sorted(times.size());
   for (std::size_t i = 0; i < order.size(); ++i) sorted[i] = times[order[i]];
   std::vector<double> X, Y;
-  mean_path(p, u.knots, u.u1_left, u.u1_right, u.u2_left, u.u2_right, sorted, panel_width(p, omega_max(p, u)),
-            X, Y);
+  mean_path(p, u.knots, u.u1_left, u.u1_right, u.u2_left, u.u2_right, sorted,
+            panel_width(p, omega_max(p, u)), X, Y);
   std::vector<WheelsMean> out(times.size());
   for (std::size_t i = 0; i < order.size(); ++i) out[order[i]] = {X[i], Y[i]};
   return out;
@@ -312,8 +317,9 @@ stochastic::System wheels_controlled_system(const WheelsParams& p, const WheelCo
   rp.R = p.R;
   rp.c = p.c;
   auto shared = std::make_shared<const WheelControl>(u);
-  auto sde = make_sde(5, 2, NoiseClass::general, Calculus::stratonovich, ControlledDrift{shared, rp},
-                      ControlledNoise{std::sqrt(p.D1), std::sqrt(p.D2), rp});
+  auto sde =
+      make_sde(5, 2, NoiseClass::general, Calculus::stratonovich, ControlledDrift{shared, rp},
+               ControlledNoise{std::sqrt(p.D1), std::sqrt(p.D2), rp});
   sde.breakpoints.assign(u.knots.begin() + 1, u.knots.end());
   return erase<false>(sde, "wheels-controlled");
 }
@@ -349,7 +355,8 @@ double wheels_exact_tracking_speed(const WheelsParams& p) {
 
 WheelsPlan wheels_plan(const WheelsParams& p, const WheelsPlanOptions& o) {
   validate_params(p);
-  if (!(p.rho > 0)) throw InputError("plan: --param rho must be positive (the nominal circle has radius rho)");
+  if (!(p.rho > 0))
+    throw InputError("plan: --param rho must be positive (the nominal circle has radius rho)");
   require_positive(o.max_speed, "max_speed");
   if (o.segments < 1 || o.segments > 200) throw InputError("plan: segments must be in [1, 200]");
   if (o.cost_intervals < 2 || o.cost_intervals % 2 || o.cost_intervals % o.segments)
@@ -376,8 +383,8 @@ WheelsPlan wheels_plan(const WheelsParams& p, const WheelsPlanOptions& o) {
     u1[k] = std::clamp(paper.u1(t), -o.max_speed, o.max_speed);
     u2[k] = std::clamp(paper.u2(t), -o.max_speed, o.max_speed);
   }
-  plan.rms_initial = wheels_plan_rms(plan, wheels_controlled_mean(p, wheels_continuous_control(plan.knots, u1, u2),
-                                                                  plan.times));
+  plan.rms_initial = wheels_plan_rms(
+      plan, wheels_controlled_mean(p, wheels_continuous_control(plan.knots, u1, u2), plan.times));
 
   auto* functor = new PlanResidual;
   functor->p = p;
@@ -413,8 +420,10 @@ WheelsPlan wheels_plan(const WheelsParams& p, const WheelsPlanOptions& o) {
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   plan.iterations = static_cast<int>(summary.iterations.size()) - 1;
-  plan.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " + summary.message;
-  if (!summary.IsSolutionUsable()) throw std::runtime_error("plan: Ceres failed: " + summary.message);
+  plan.termination = std::string(ceres::TerminationTypeToString(summary.termination_type)) + ": " +
+                     summary.message;
+  if (!summary.IsSolutionUsable())
+    throw std::runtime_error("plan: Ceres failed: " + summary.message);
 
   plan.u1 = u1;
   plan.u2 = u2;
@@ -432,11 +441,13 @@ WheelsPlan wheels_plan(const WheelsParams& p, const WheelsPlanOptions& o) {
 
 // ---------------------------------------------------------- Monte Carlo
 
-WheelsMonteCarlo wheels_plan_monte_carlo(const WheelsPlan& plan, const WheelControl& u, std::int64_t paths,
-                                         int steps, std::uint64_t seed, int threads, int batches) {
+WheelsMonteCarlo wheels_plan_monte_carlo(const WheelsPlan& plan, const WheelControl& u,
+                                         std::int64_t paths, int steps, std::uint64_t seed,
+                                         int threads, int batches) {
   using namespace stochastic;
   if (batches < 2) throw InputError("plan: the Monte Carlo needs at least 2 batches");
-  if (paths < 2 * batches) throw InputError("plan: --paths must be at least twice the number of batches");
+  if (paths < 2 * batches)
+    throw InputError("plan: --paths must be at least twice the number of batches");
   if (steps < 1) throw InputError("plan: --steps must be >= 1");
   if (threads < 0) throw InputError("plan: --threads must be >= 0");
   const WheelsParams& p = plan.params;
@@ -533,17 +544,22 @@ PlanResult wheels_plan_result(const ParamMap& params, const PlanOptions& opt) {
   WheelsPlanOptions loose = o;
   loose.max_speed = 2.0 * o.max_speed;
   const WheelsPlan plan2 = wheels_plan(p, loose);
-  const WheelsMonteCarlo mc = wheels_plan_monte_carlo(plan, plan.control, opt.paths, opt.steps, opt.seed, opt.threads);
+  const WheelsMonteCarlo mc =
+      wheels_plan_monte_carlo(plan, plan.control, opt.paths, opt.steps, opt.seed, opt.threads);
 
   PlanResult r;
-  r.nominal = "noise-free path of the paper's control (Section 5.2), c(t) = rho (sin theta(t), -cos theta(t)), "
-              "compared at the same t on [0, T]";
-  r.control_kind =
-      "wheel speeds u1, u2 continuous piecewise linear on " + std::to_string(o.segments) +
-      " uniform pieces of [0, T], |u_i| <= max_speed; lambda = v/rho and steering = omega - lambda with "
-      "v = R (u1 + u2)/2, omega = R (u1 - u2)/(2c)";
+  r.nominal =
+      "noise-free path of the paper's control (Section 5.2), c(t) = rho (sin theta(t), -cos "
+      "theta(t)), "
+      "compared at the same t on [0, T]";
+  r.control_kind = "wheel speeds u1, u2 continuous piecewise linear on " +
+                   std::to_string(o.segments) +
+                   " uniform pieces of [0, T], |u_i| <= max_speed; lambda = v/rho and steering = "
+                   "omega - lambda with "
+                   "v = R (u1 + u2)/2, omega = R (u1 - u2)/(2c)";
   r.control_times = plan.knots;
-  r.controls = {{"u1", plan.u1}, {"u2", plan.u2}, {"lambda", plan.lambda}, {"steering", plan.steering}};
+  r.controls = {
+      {"u1", plan.u1}, {"u2", plan.u2}, {"lambda", plan.lambda}, {"steering", plan.steering}};
   r.control_numbers = {{"max_speed", o.max_speed}, {"max_abs_speed", plan.max_abs_speed}};
   r.rms_before = plan.rms_before;
   r.rms_after = plan.rms_after;

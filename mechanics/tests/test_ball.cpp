@@ -37,7 +37,8 @@ TEST(ChaplyginBall, PotentialIsPathIndependent) {
   Eigen::Quaterniond q(0.75, 0.5, 0.3, -0.3);
   q.normalize();
   auto mi = make_chaplygin_ball_model(p, Eigen::Quaterniond::Identity());
-  const double direct = mi->potential(VecX(gibbs_coordinates(Eigen::Quaterniond::Identity(), q)), VecX::Zero(3));
+  const double direct =
+      mi->potential(VecX(gibbs_coordinates(Eigen::Quaterniond::Identity(), q)), VecX::Zero(3));
   const double atlas = ball_potential(p, q);
   EXPECT_NEAR(direct, atlas, 1e-9);
   EXPECT_GT(std::abs(direct), 1e-4);  // β is not zero

@@ -67,7 +67,8 @@ double lie_generator(const ChaplyginBallParams& p, const Fn& f, const Eigen::Mat
   for (int k = 0; k < 3; ++k) {
     const VecX c = X.col(k);
     auto h = [&](double t) {
-      const Eigen::Matrix3d Rt = R * SO3d::exp(Eigen::Vector3d(t * c(0), t * c(1), t * c(2))).matrix();
+      const Eigen::Matrix3d Rt =
+          R * SO3d::exp(Eigen::Vector3d(t * c(0), t * c(1), t * c(2))).matrix();
       VecX y0;
       MatX Y;
       ball_left_trivialised_fields(p, Rt, y0, Y);
@@ -156,7 +157,8 @@ TEST(BallOnGroup, OneStepMonteCarloMatchesGenerator) {
   std::mt19937_64 rng(77);
   const Eigen::Quaterniond q0 = random_quaternion(rng);
   const double a0 = 0.3, b0 = -0.4;
-  ParamMap start = {{"w", q0.w()}, {"x", q0.x()}, {"y", q0.y()}, {"z", q0.z()}, {"a", a0}, {"b", b0}};
+  ParamMap start = {{"w", q0.w()}, {"x", q0.x()}, {"y", q0.y()},
+                    {"z", q0.z()}, {"a", a0},     {"b", b0}};
   const SimulationSpec spec = chaplygin_ball_simulation(p, start);
   auto scheme = stochastic::make_scheme(spec.default_scheme);
   ASSERT_EQ(scheme->name(), "rkmk");
@@ -187,7 +189,8 @@ TEST(BallOnGroup, OneStepMonteCarloMatchesGenerator) {
       inc.dW = std::sqrt(h) * xi;
       VecX x = spec.x0;
       scheme->step(spec.system, {}, 0.0, h, inc, x, ws);
-      const double z = (fval(x) - f0 - (Xf[0] * inc.dW(0) + Xf[1] * inc.dW(1) + Xf[2] * inc.dW(2))) / h;
+      const double z =
+          (fval(x) - f0 - (Xf[0] * inc.dW(0) + Xf[1] * inc.dW(1) + Xf[2] * inc.dW(2))) / h;
       const double d = z - mean[j];
       mean[j] += d / (i + 1);
       m2[j] += d * (z - mean[j]);
@@ -202,8 +205,10 @@ TEST(BallOnGroup, OneStepMonteCarloMatchesGenerator) {
   ASSERT_TRUE(std::isfinite(mean[0]) && std::isfinite(se));
   EXPECT_NEAR(mean[0], L, tol) << "se " << se << " bias " << bias;
   EXPECT_GT(std::abs(mean[0] - L0), tol) << "the drift-free generator must be rejected";
-  std::printf("one-step MC: Zbar = %.5f +- %.5f (h = 0.01), bias est %.5f; L f = %.5f, without drift %.5f\n",
-              mean[0], se, bias, L, L0);
+  std::printf(
+      "one-step MC: Zbar = %.5f +- %.5f (h = 0.01), bias est %.5f; L f = %.5f, without drift "
+      "%.5f\n",
+      mean[0], se, bias, L, L0);
 }
 
 TEST(BallOnGroup, SpecObservablesAndStart) {
@@ -220,7 +225,7 @@ TEST(BallOnGroup, SpecObservablesAndStart) {
   EXPECT_EQ(y(4), 2.0);
   EXPECT_EQ(spec.start_coords.size(), 6u);
   EXPECT_NEAR(spec.start(0), q.w(), 1e-15);
-  EXPECT_THROW(chaplygin_ball_simulation(p, {{"w", 2.0}}), InputError);  // not unit
+  EXPECT_THROW(chaplygin_ball_simulation(p, {{"w", 2.0}}), InputError);     // not unit
   EXPECT_THROW(chaplygin_ball_simulation(p, {{"phi1", 0.1}}), InputError);  // unknown coordinate
   // Non-Lie schemes refused with one line; Lie schemes keep R in SO(3).
   SimulateRequest r;

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <random>
 
+#include "cbm_closed_forms.hpp"
 #include "nhdiff/mechanics/constrained_brownian.hpp"
 #include "nhdiff/mechanics/constrained_brownian_model.hpp"
 #include "nhdiff/mechanics/simulate.hpp"
@@ -17,7 +18,6 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/batch_engine.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
-#include "cbm_closed_forms.hpp"
 
 using namespace nhdiff;
 using namespace nhdiff::mechanics;
@@ -59,8 +59,10 @@ void expect_model_equals_scalar_route(const Sys& sys, double box, std::uint64_t 
     const MatX B_ref = sde.noise(0.0, q);
     const VecX a = m.drift(0.0, q);
     const MatX B = m.noise(0.0, q);
-    worst_a = std::max(worst_a, (a - a_ref).cwiseAbs().maxCoeff() / (1 + a_ref.cwiseAbs().maxCoeff()));
-    worst_b = std::max(worst_b, (B - B_ref).cwiseAbs().maxCoeff() / (1 + B_ref.cwiseAbs().maxCoeff()));
+    worst_a =
+        std::max(worst_a, (a - a_ref).cwiseAbs().maxCoeff() / (1 + a_ref.cwiseAbs().maxCoeff()));
+    worst_b =
+        std::max(worst_b, (B - B_ref).cwiseAbs().maxCoeff() / (1 + B_ref.cwiseAbs().maxCoeff()));
   }
   ASSERT_TRUE(std::isfinite(worst_a) && std::isfinite(worst_b));
   // Two routes through different elimination orders and the Koszul
@@ -165,7 +167,8 @@ TEST(ConstrainedBrownianModel, BatchEngineHasTheLawOfTheTypeErasedEngine) {
   const stochastic::System sys = stochastic::erase<false>(constrained_brownian_sde(robot), "robot");
   stochastic::EnsembleOptions oe = o;
   oe.paths = 1000;
-  const auto e = stochastic::run_ensemble(sys, *stochastic::make_scheme("euler-heun"), VecX(q0), oe);
+  const auto e =
+      stochastic::run_ensemble(sys, *stochastic::make_scheme("euler-heun"), VecX(q0), oe);
   for (int c = 0; c < 5; ++c) {
     const double se = std::hypot(b.stderr_(0, c), e.stderr_(0, c));
     ASSERT_TRUE(std::isfinite(se) && se > 0) << c;
@@ -199,7 +202,8 @@ TEST(ConstrainedBrownianModel, SimulateRunsTheChaplyginSystemsOnTheBatchEngine) 
     for (int c = 0; c < b.result.mean.cols(); ++c) {
       const double se = std::hypot(b.result.stderr_(0, c), e.result.stderr_(0, c));
       ASSERT_TRUE(std::isfinite(se)) << name << " " << c;
-      EXPECT_LT(std::abs(b.result.mean(0, c) - e.result.mean(0, c)), 5 * se) << name << " coordinate " << c;
+      EXPECT_LT(std::abs(b.result.mean(0, c) - e.result.mean(0, c)), 5 * se)
+          << name << " coordinate " << c;
     }
     SimulateRequest w = q;
     w.scheme = "weak2";
@@ -260,7 +264,8 @@ TEST(ConstrainedBrownianModel, ParticleEntryHasTheClosedFormDriftAndDensity) {
 TEST(ConstrainedBrownianModel, CoefficientsEqualTheSeparateCallsBitwise) {
   const ConstrainedBrownianModel<RobotSystem, 5, 2> m{RobotSystem{RobotParams{}}};
   static_assert(stochastic::HasCoefficients<ConstrainedBrownianModel<RobotSystem, 5, 2>>);
-  const Eigen::Matrix<double, 5, 1> q = (Eigen::Matrix<double, 5, 1>() << 0.3, -1.2, 0.5, 0.7, 2.1).finished();
+  const Eigen::Matrix<double, 5, 1> q =
+      (Eigen::Matrix<double, 5, 1>() << 0.3, -1.2, 0.5, 0.7, 2.1).finished();
   const auto c = m.coefficients(0.0, q);
   EXPECT_EQ(c.drift, m.drift(0.0, q));
   EXPECT_EQ(c.noise, m.noise(0.0, q));

@@ -82,7 +82,8 @@ TEST(ChaplyginSde, LiftOfTheChaplyginDiffusionIsConstrainedBrownianMotion) {
     EXPECT_LT((d_lift - d_cbm).norm(), 1e-11 * (1 + d_cbm.norm())) << r;
     EXPECT_LT((lifted.noise(0.0, q) - cbm.noise(0.0, q)).norm(), 1e-12);
     // −b: the lift of ½Δ − ½b
-    const VecX b = reduced_drift<double>(sys, VecX::Zero(3), VecX(q.head(2)), ReducedDrift::from_beta);
+    const VecX b =
+        reduced_drift<double>(sys, VecX::Zero(3), VecX(q.head(2)), ReducedDrift::from_beta);
     const VecX flipped = d_lift - horizontal_lift_matrix<double>(sys, q) * b;
     EXPECT_GT((flipped - d_cbm).norm(), 1e-3) << r;
   }

@@ -26,7 +26,7 @@ using D2 = ad::Dual<ad::Dual<double>>;
 
 template <class Sys>
 constexpr bool chaplygin_for_all_scalars =
-    ChaplyginSystem<Sys, double> && ChaplyginSystem<Sys, D1> && ChaplyginSystem<Sys, D2>;
+    ChaplyginSystem<Sys, double>&& ChaplyginSystem<Sys, D1>&& ChaplyginSystem<Sys, D2>;
 
 static_assert(chaplygin_for_all_scalars<NonholonomicParticleSystem>);
 static_assert(chaplygin_for_all_scalars<RobotSystem>);

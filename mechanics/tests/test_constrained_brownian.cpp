@@ -24,9 +24,9 @@ namespace {
 
 /// f(q) = Σ_r a_r sin(k_r·q + φ_r) + ½ qᵀ C q: random, generic in the scalar.
 struct TestFunction {
-  MatX k;   // r×n
+  MatX k;  // r×n
   VecX a, phi;
-  MatX C;   // n×n symmetric
+  MatX C;  // n×n symmetric
   template <class V>
   auto operator()(const V& q) const {
     using S = typename std::decay_t<V>::Scalar;

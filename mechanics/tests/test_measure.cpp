@@ -26,7 +26,8 @@ double log_n(double a, double eps, double y) {
 
 TEST(MeasureVerdict, ParticleOnThePlaneHasItsDensity) {
   auto m = make_nh_particle_model(1.0, 0.0);
-  const MeasureResult r = measure_verdict(*m, BaseTopology::plane(2), {v2(0.3, 0.5), v2(0.0, -2.0)});
+  const MeasureResult r =
+      measure_verdict(*m, BaseTopology::plane(2), {v2(0.3, 0.5), v2(0.0, -2.0)});
   EXPECT_TRUE(r.beta_closed);
   EXPECT_TRUE(r.beta_exact);
   EXPECT_TRUE(r.preserved_measure);
@@ -65,11 +66,12 @@ TEST(MeasureVerdict, AWrongPeriodIsRefusedNotBelieved) {
     measure_verdict(*m, BaseTopology::torus(2), {});
     FAIL() << "a wrong period was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("base coordinate 1 is declared periodic"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("base coordinate 1 is declared periodic"),
+              std::string::npos)
         << e.what();
   }
-  EXPECT_THROW(measure_verdict(*m, BaseTopology{{1.0}}, {}), InputError);           // wrong length
-  EXPECT_THROW(measure_verdict(*m, BaseTopology{{-1.0, 0.0}}, {}), InputError);     // negative period
+  EXPECT_THROW(measure_verdict(*m, BaseTopology{{1.0}}, {}), InputError);        // wrong length
+  EXPECT_THROW(measure_verdict(*m, BaseTopology{{-1.0, 0.0}}, {}), InputError);  // negative period
 }
 
 TEST(MeasureVerdict, TorusSystemsKeepTheirVerdicts) {

@@ -32,7 +32,8 @@ TEST(Potential, ParticleOnTorusMatchesSymbolicAnchor) {
       // composite 20-point Gauss–Legendre, pieces ≤ 1: error ≲ 1e-20 by the
       // Bernstein-ellipse bound (chaplygin.hpp); 1e-12 is rounding of the
       // ≤ 140 O(1) terms and of the anchor's 17 digits
-      EXPECT_NEAR(F, ps.at("log_density").at(i).get<double>(), 1e-12) << "at x = (" << x(0) << ", " << x(1) << ")";
+      EXPECT_NEAR(F, ps.at("log_density").at(i).get<double>(), 1e-12)
+          << "at x = (" << x(0) << ", " << x(1) << ")";
       ++checked;
     }
   }

@@ -115,7 +115,8 @@ TEST(RobotMeanLaw, MatchesModelDriftAndSdeDrift) {
   ASSERT_NEAR(law.half_bh(4), 0.0, 1e-12);  // b1 = b2 for the symmetric robot: θ has no drift
   for (double t : {0.0, 1e-6, 0.3, 2.0, 40.0}) {
     const VecX d = law.derived(t), pr = law.printed(t);
-    const double damp = t < 1e-3 ? t * (1 - s2 * t / 4) : (1 - std::exp(-0.5 * s2 * t)) / (0.5 * s2);
+    const double damp =
+        t < 1e-3 ? t * (1 - s2 * t / 4) : (1 - std::exp(-0.5 * s2 * t)) / (0.5 * s2);
     EXPECT_NEAR(d(2), q0(2) + damp * v0(2), 1e-13) << "t = " << t;
     EXPECT_NEAR(d(3), q0(3) + damp * v0(3), 1e-13) << "t = " << t;
     EXPECT_NEAR(pr(2), q0(2) + t * v0(2), 1e-13 * (1 + t)) << "t = " << t;

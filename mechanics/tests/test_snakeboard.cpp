@@ -7,8 +7,8 @@
 
 #include "nhdiff/mechanics/simulate.hpp"
 #include "nhdiff/mechanics/simulation.hpp"
-#include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/snakeboard_sde.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
 
@@ -108,8 +108,10 @@ TEST(SnakeboardSde, JointStaticSdeEqualsTheErasedJointSystem) {
     MatX B;
     sys.drift(t, VecX(x), a);
     sys.noise(t, VecX(x), B);
-    EXPECT_LT((VecX(m.drift(t, x)) - a).cwiseAbs().maxCoeff(), 1e-14 * (1 + a.cwiseAbs().maxCoeff()));
-    EXPECT_LT((MatX(m.noise(t, x)) - B).cwiseAbs().maxCoeff(), 1e-14 * (1 + B.cwiseAbs().maxCoeff()));
+    EXPECT_LT((VecX(m.drift(t, x)) - a).cwiseAbs().maxCoeff(),
+              1e-14 * (1 + a.cwiseAbs().maxCoeff()));
+    EXPECT_LT((MatX(m.noise(t, x)) - B).cwiseAbs().maxCoeff(),
+              1e-14 * (1 + B.cwiseAbs().maxCoeff()));
     EXPECT_EQ(static_cast<bool>(m.in_domain(x)), sys.in_domain(t, VecX(x)));
     stochastic::StateOf<SnakeboardJointSde, simd::Batch> xb;
     for (int i = 0; i < kSnakeboardJointDim; ++i) xb(i) = simd::Batch(x(i));
@@ -136,8 +138,10 @@ TEST(SnakeboardSde, SimulateRunsGammaOnTheBatchKernelsWithTheSameLaw) {
     MatX B;
     sys.drift(0.2 * trial, VecX(x), a);
     sys.noise(0.2 * trial, VecX(x), B);
-    EXPECT_LT((VecX(m.drift(0.2 * trial, x)) - a).cwiseAbs().maxCoeff(), 1e-14 * (1 + a.cwiseAbs().maxCoeff()));
-    EXPECT_LT((MatX(m.noise(0.2 * trial, x)) - B).cwiseAbs().maxCoeff(), 1e-14 * (1 + B.cwiseAbs().maxCoeff()));
+    EXPECT_LT((VecX(m.drift(0.2 * trial, x)) - a).cwiseAbs().maxCoeff(),
+              1e-14 * (1 + a.cwiseAbs().maxCoeff()));
+    EXPECT_LT((MatX(m.noise(0.2 * trial, x)) - B).cwiseAbs().maxCoeff(),
+              1e-14 * (1 + B.cwiseAbs().maxCoeff()));
   }
   SimulateRequest q;
   q.system = "snakeboard";
@@ -155,7 +159,8 @@ TEST(SnakeboardSde, SimulateRunsGammaOnTheBatchKernelsWithTheSameLaw) {
     const SimulateRun e = run_simulation(q);
     for (int c = 0; c < 5; ++c) {
       const double se = std::hypot(b.result.stderr_(0, c), e.result.stderr_(0, c));
-      EXPECT_LT(std::abs(b.result.mean(0, c) - e.result.mean(0, c)), 5 * se) << sch << " coord " << c;
+      EXPECT_LT(std::abs(b.result.mean(0, c) - e.result.mean(0, c)), 5 * se)
+          << sch << " coord " << c;
     }
   }
   q.scheme = "weak2";  // the erased snakeboard has no AD weak-2 terms; the kernels need none
@@ -177,9 +182,11 @@ TEST(SnakeboardSde, JointStateSharesTheBaseAndStopsAtTheSingularSet) {
   o.observe_dim = 3;
   o.observe = [](double, const VecX& x, VecX& y) {
     y.resize(3);
-    y << std::abs(x(0) - x(5)) + std::abs(x(1) - x(6)), std::abs(std::cos(x(0))), x.allFinite() ? 0.0 : 1.0;
+    y << std::abs(x(0) - x(5)) + std::abs(x(1) - x(6)), std::abs(std::cos(x(0))),
+        x.allFinite() ? 0.0 : 1.0;
   };
-  auto r = stochastic::run_ensemble(sys, *scheme, snakeboard_joint_start(snakeboard_default_start()), o);
+  auto r =
+      stochastic::run_ensemble(sys, *scheme, snakeboard_joint_start(snakeboard_default_start()), o);
   // Equal up to the rounding of the two KKT solves (φ-, ψ-rows of hl(U) are
   // 1 to ~1e-16 at different points), accumulated over 40 steps.
   EXPECT_LT(r.mean(0, 0), 1e-13);
@@ -221,9 +228,9 @@ TEST(SnakeboardSde, ThirdFrameFieldFlipsSignAcrossTheSingularSet) {
   qp(0) = M_PI / 2 + d;
   nhdiff::MatX Um = nhdiff::mechanics::snakeboard_frame_printed(p, qm);
   nhdiff::MatX Up = nhdiff::mechanics::snakeboard_frame_printed(p, qp);
-  EXPECT_GT((Um.col(2) - Up.col(2)).norm(), 1.0);    // jump of u3
-  EXPECT_LT((Um.col(2) + Up.col(2)).norm(), 1e-4);   // sign(cos φ) u3 continuous
-  EXPECT_LT((Um.col(1) - Up.col(1)).norm(), 1e-4);   // u2 continuous
+  EXPECT_GT((Um.col(2) - Up.col(2)).norm(), 1.0);   // jump of u3
+  EXPECT_LT((Um.col(2) + Up.col(2)).norm(), 1e-4);  // sign(cos φ) u3 continuous
+  EXPECT_LT((Um.col(1) - Up.col(1)).norm(), 1e-4);  // u2 continuous
 }
 }  // namespace
 
@@ -246,9 +253,14 @@ TEST(SnakeboardSmooth, SmoothFormsAgreeWithPrintedAndGenericOffTheSingularSet) {
     EXPECT_LT((Us.col(2) - sg * Up.col(2)).norm(), 1e-12);
     const double t = T(rng);
     VecX U = snakeboard_gait_velocity(pt.p, t);
-    EXPECT_LT((snakeboard_lift_smooth(pt.p, pt.q, U) - nh_horizontal_lift<double>(SnakeboardSystem{pt.p}, pt.q, U)).norm(),
+    EXPECT_LT((snakeboard_lift_smooth(pt.p, pt.q, U) -
+               nh_horizontal_lift<double>(SnakeboardSystem{pt.p}, pt.q, U))
+                  .norm(),
               1e-11);
-    EXPECT_LT((snakeboard_mean_generator_smooth(pt.p, pt.q) - snakeboard_mean_generator(pt.p, t, pt.q)).norm(), 1e-11);
+    EXPECT_LT(
+        (snakeboard_mean_generator_smooth(pt.p, pt.q) - snakeboard_mean_generator(pt.p, t, pt.q))
+            .norm(),
+        1e-11);
   }
 }
 
@@ -269,12 +281,14 @@ TEST(SnakeboardSmooth, CrossesTheSingularSetWhenDeltaIsZero) {
     y.resize(2);
     y << (std::cos(x(0)) < 0 ? 1.0 : 0.0), x.norm();
   };
-  auto r = stochastic::run_ensemble(snakeboard_gamma_system(p), *scheme, snakeboard_default_start(), o);
+  auto r =
+      stochastic::run_ensemble(snakeboard_gamma_system(p), *scheme, snakeboard_default_start(), o);
   EXPECT_EQ(r.p_stopped(0), 0.0);
   EXPECT_GT(r.mean(0, 0), 0.02);  // a fraction of paths is beyond the set at T
   EXPECT_TRUE(std::isfinite(r.mean(0, 1)));
   p.delta = 0.05;
-  auto s = stochastic::run_ensemble(snakeboard_gamma_system(p), *scheme, snakeboard_default_start(), o);
+  auto s =
+      stochastic::run_ensemble(snakeboard_gamma_system(p), *scheme, snakeboard_default_start(), o);
   EXPECT_GT(s.p_stopped(0), 0.0);
 }
 }  // namespace

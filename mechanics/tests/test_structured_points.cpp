@@ -149,8 +149,8 @@ TEST(StructuredPoints, ReducedMetricChristoffelAndCurvature) {
     const VecX p = v2(0.0, y);
     const double K = geometry::sectional_curvature(Mu0{}, p, v2(1.0, 0.0), v2(0.0, 1.0));
     EXPECT_NEAR(K, -1.0 / ((1 + y * y) * (1 + y * y)), kExact) << "y = " << y;
-    const double Km = geometry::sectional_curvature(Mu0{}, v2(1e-9, y + 1e-9), v2(1.0, 0.0),
-                                                    v2(0.0, 1.0));
+    const double Km =
+        geometry::sectional_curvature(Mu0{}, v2(1e-9, y + 1e-9), v2(1.0, 0.0), v2(0.0, 1.0));
     EXPECT_NEAR(K, Km, kMoved);
   }
 }
@@ -194,12 +194,14 @@ TEST(StructuredPoints, ChristoffelAndRiemannOnCoordinateAxes) {
       for (int j = 0; j < 3; ++j)
         for (int k = 0; k < 3; ++k) {
           double s = 0;
-          for (int l = 0; l < 3; ++l) s += 0.5 * mi(i, l) * (dmu(j, l, k) + dmu(k, l, j) - dmu(l, j, k));
+          for (int l = 0; l < 3; ++l)
+            s += 0.5 * mi(i, l) * (dmu(j, l, k) + dmu(k, l, j) - dmu(l, j, k));
           G(i, j, k) = s;
         }
     return G;
   };
-  for (const VecX& q : {v3(0, 0, 0), v3(0.4, 0, 0), v3(0, 0.5, 0), v3(0, 0, -0.7), v3(0.2, 0, 0.3)}) {
+  for (const VecX& q :
+       {v3(0, 0, 0), v3(0.4, 0, 0), v3(0, 0.5, 0), v3(0, 0, -0.7), v3(0.2, 0, 0.3)}) {
     const Tensor3<double> G = geometry::christoffel(g, q);
     const Tensor3<double> Gfd = fd_gamma(q);
     for (int i = 0; i < 3; ++i)
@@ -227,7 +229,8 @@ TEST(StructuredPoints, ChristoffelAndRiemannOnCoordinateAxes) {
         for (int k = 0; k < 3; ++k)
           for (int l = 0; l < 3; ++l) {
             double e = dG[k](i, l, j) - dG[l](i, k, j);
-            for (int mm = 0; mm < 3; ++mm) e += G(i, k, mm) * G(mm, l, j) - G(i, l, mm) * G(mm, k, j);
+            for (int mm = 0; mm < 3; ++mm)
+              e += G(i, k, mm) * G(mm, l, j) - G(i, l, mm) * G(mm, k, j);
             EXPECT_NEAR(R(i, j, k, l), e, 1e-7) << "R^" << i << "_" << j << k << l;
             EXPECT_NEAR(R(i, j, k, l), Rm(i, j, k, l), kMoved);
           }

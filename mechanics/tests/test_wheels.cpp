@@ -133,7 +133,8 @@ TEST(Wheels, MeanMatchesSymbolicAnchor) {
   EXPECT_THROW(wheels_mean(WheelsParams{}, std::nan("")), InputError);
   // after T (λ = 0 in the shipped model) only the κ-term moves the mean, and
   // it is damped by e^{−a s}: the mean settles.
-  WheelsMean a = wheels_mean(WheelsParams{}, wheels_T()), b = wheels_mean(WheelsParams{}, wheels_T() + 5);
+  WheelsMean a = wheels_mean(WheelsParams{}, wheels_T()),
+             b = wheels_mean(WheelsParams{}, wheels_T() + 5);
   EXPECT_LT(std::hypot(a.x - b.x, a.y - b.y), 1e-6);
 }
 

@@ -95,7 +95,8 @@ TEST(WheelsBatch, SimulateRunsOnTheBatchKernelsWithTheSameLaw) {
     const double se = std::hypot(b.result.stderr_(0, c), e.result.stderr_(0, c));
     EXPECT_LT(std::abs(b.result.mean(0, c) - e.result.mean(0, c)), 5 * se) << "coord " << c;
     const double want = c == 2 ? exact.x : exact.y;
-    EXPECT_LT(std::abs(b.result.mean(0, c) - want), 5 * b.result.stderr_(0, c) + 0.02) << "coord " << c;
+    EXPECT_LT(std::abs(b.result.mean(0, c) - want), 5 * b.result.stderr_(0, c) + 0.02)
+        << "coord " << c;
   }
   // Thread count does not change the batch numbers.
   SimulateRequest q1 = q;
@@ -126,7 +127,8 @@ TEST(WheelsBatch, EngineChoiceIsRefusedWithTheReason) {
     EXPECT_EQ(run.engine, "batch") << sch;
     for (int c : {2, 3}) {
       const double want = c == 2 ? exact.x : exact.y;
-      EXPECT_LT(std::abs(run.result.mean(0, c) - want), 5 * run.result.stderr_(0, c) + 0.02) << sch << " coord " << c;
+      EXPECT_LT(std::abs(run.result.mean(0, c) - want), 5 * run.result.stderr_(0, c) + 0.02)
+          << sch << " coord " << c;
     }
   }
   q.scheme = "";
@@ -136,7 +138,8 @@ TEST(WheelsBatch, EngineChoiceIsRefusedWithTheReason) {
     (void)run_simulation(q);
     ADD_FAILURE() << "sample paths on the batch kernels were accepted";
   } catch (const InputError& err) {
-    EXPECT_NE(std::string(err.what()).find("keep no sample paths"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("keep no sample paths"), std::string::npos)
+        << err.what();
   }
   q.engine = "auto";  // sample paths: the type-erased engine
   EXPECT_EQ(run_simulation(q).engine, "ensemble");

@@ -47,7 +47,8 @@ TEST(WheelsPlan, ControlledMeanEqualsWheelsMeanForThePaperControl) {
     gap.add(std::abs(m[i].x - w.x));
     gap.add(std::abs(m[i].y - w.y));
     // Θ exact for piecewise-linear ω: rounding of O(20) only.
-    gap_theta.add(std::abs(wheels_controlled_theta_mean(p, u, times[i]) - wheels_theta_mean(times[i])));
+    gap_theta.add(
+        std::abs(wheels_controlled_theta_mean(p, u, times[i]) - wheels_theta_mean(times[i])));
   }
   EXPECT_LE(gap.v, 4e-13);
   EXPECT_LE(gap_theta.v, 1e-13);
@@ -157,7 +158,8 @@ TEST(WheelsPlan, MonteCarloOfThePlannedControlAgreesWithItsMean) {
   Worst ratio;
   double max_bias = 0.0;
   for (std::size_t j = 1; j < plan.times.size(); ++j) {
-    const double e[2] = {fine.mean[j].x, fine.mean[j].y}, c[2] = {coarse.mean[j].x, coarse.mean[j].y};
+    const double e[2] = {fine.mean[j].x, fine.mean[j].y},
+                 c[2] = {coarse.mean[j].x, coarse.mean[j].y};
     const double se[2] = {fine.stderr_[j].x, fine.stderr_[j].y};
     const double sc[2] = {coarse.stderr_[j].x, coarse.stderr_[j].y};
     const double w[2] = {want[j].x, want[j].y};
@@ -177,7 +179,8 @@ TEST(WheelsPlan, MonteCarloOfThePlannedControlAgreesWithItsMean) {
   const std::vector<WheelsMean> alt = wheels_controlled_mean(half, plan.control, plan.times);
   double power = 0.0;
   for (std::size_t j = 1; j < plan.times.size(); ++j) {
-    const double e[2] = {fine.mean[j].x, fine.mean[j].y}, c[2] = {coarse.mean[j].x, coarse.mean[j].y};
+    const double e[2] = {fine.mean[j].x, fine.mean[j].y},
+                 c[2] = {coarse.mean[j].x, coarse.mean[j].y};
     const double se[2] = {fine.stderr_[j].x, fine.stderr_[j].y};
     const double sc[2] = {coarse.stderr_[j].x, coarse.stderr_[j].y};
     const double w[2] = {alt[j].x, alt[j].y};
@@ -190,10 +193,11 @@ TEST(WheelsPlan, MonteCarloOfThePlannedControlAgreesWithItsMean) {
   // The planned control beats the paper's in the Monte Carlo too, by far
   // more than its error: rms_before − rms_MC > 5 stderr + the bias budget
   // of the RMS (step halving as above; the two runs are independent).
-  const double rms_bias = std::abs(coarse.rms - fine.rms) + 2.0 * std::hypot(fine.stderr, coarse.stderr);
+  const double rms_bias =
+      std::abs(coarse.rms - fine.rms) + 2.0 * std::hypot(fine.stderr, coarse.stderr);
   EXPECT_GT(plan.rms_before - fine.rms, 5.0 * fine.stderr + rms_bias)
-      << "MC rms " << fine.rms << " +- " << fine.stderr << " (coarse " << coarse.rms << "), planned "
-      << plan.rms_after << ", before " << plan.rms_before;
+      << "MC rms " << fine.rms << " +- " << fine.stderr << " (coarse " << coarse.rms
+      << "), planned " << plan.rms_after << ", before " << plan.rms_before;
   // The RMS of the Monte Carlo mean, less its sampling-noise excess,
   // agrees with the planned RMS within 4.5 standard errors + the budget.
   EXPECT_NEAR(fine.rms_debiased, std::sqrt(fine.rms * fine.rms - fine.noise_bias), 1e-15);
@@ -238,11 +242,13 @@ TEST(WheelsPlan, BadParametersAreNamed) {
   o = small_options();
   o.cost_intervals = 75;
   EXPECT_THROW(wheels_plan(WheelsParams{}, o), InputError);
-  EXPECT_THROW(wheels_controlled_mean(WheelsParams{}, wheels_paper_control(WheelsParams{}), {-1.0}), InputError);
+  EXPECT_THROW(wheels_controlled_mean(WheelsParams{}, wheels_paper_control(WheelsParams{}), {-1.0}),
+               InputError);
   // The registry hook validates the same way.
   const SystemInfo& w = system_registry().at("wheels");
   ASSERT_TRUE(w.plan);
   EXPECT_EQ(capabilities(w), (std::vector<std::string>{"simulate", "plan"}));
-  ParamMap bad = {{"rho", 1.0}, {"D1", 1.2}, {"D2", 0.8}, {"R", 0.3}, {"c", 0.1}, {"max_speed", 0.0}};
+  ParamMap bad = {{"rho", 1.0}, {"D1", 1.2}, {"D2", 0.8},
+                  {"R", 0.3},   {"c", 0.1},  {"max_speed", 0.0}};
   EXPECT_THROW(w.plan(bad, PlanOptions{}), InputError);
 }

@@ -13,15 +13,17 @@ namespace nhdiff::stochastic {
 namespace {
 
 void validate(const System& sys, const VecX& x0, const StrongOrderOptions& o) {
-  if (o.paths < 2) throw InputError("strong_order: paths must be >= 2 (got " + std::to_string(o.paths) + ")");
+  if (o.paths < 2)
+    throw InputError("strong_order: paths must be >= 2 (got " + std::to_string(o.paths) + ")");
   if (o.levels < 3) throw InputError("strong_order: levels must be >= 3 for a slope with a spread");
   if (o.base_steps < 1) throw InputError("strong_order: base_steps must be >= 1");
   if (!(o.t_end > o.t0)) throw InputError("strong_order: t_end must exceed t0");
   if (o.bootstrap < 100) throw InputError("strong_order: bootstrap must be >= 100 resamples");
-  if (!(o.confidence > 0 && o.confidence < 1)) throw InputError("strong_order: confidence must lie in (0, 1)");
+  if (!(o.confidence > 0 && o.confidence < 1))
+    throw InputError("strong_order: confidence must lie in (0, 1)");
   if (x0.size() != sys.dim)
-    throw InputError("strong_order: x0 has " + std::to_string(x0.size()) + " coordinates, the system " +
-                     std::to_string(sys.dim));
+    throw InputError("strong_order: x0 has " + std::to_string(x0.size()) +
+                     " coordinates, the system " + std::to_string(sys.dim));
 }
 
 // e2[p][l]: squared error of path p at level l.  Then slope and bootstrap.
@@ -63,15 +65,16 @@ OrderEstimate estimate(const std::vector<std::vector<double>>& e2, int levels, i
   r.paths = M;
   r.confidence = o.confidence;
   std::ostringstream os;
-  os << M << " paths, levels " << base_steps << ".." << (base_steps << (levels - 1)) << " steps, " << ref
-     << ", bootstrap B=" << B;
+  os << M << " paths, levels " << base_steps << ".." << (base_steps << (levels - 1)) << " steps, "
+     << ref << ", bootstrap B=" << B;
   r.note = os.str();
   return r;
 }
 
 template <class Reference>
-OrderEstimate run(const System& sys, const Scheme& scheme, const VecX& x0, const StrongOrderOptions& o,
-                  int extra, Reference&& reference, const std::string& ref_text) {
+OrderEstimate run(const System& sys, const Scheme& scheme, const VecX& x0,
+                  const StrongOrderOptions& o, int extra, Reference&& reference,
+                  const std::string& ref_text) {
   validate(sys, x0, o);
   scheme.check(sys, o.scheme_options);
   Philox rng(o.seed);
@@ -108,29 +111,37 @@ double order_from_log2_errors(const std::vector<double>& log2e) {
 OrderEstimate strong_order(const System& sys, const Scheme& scheme, const VecX& x0,
                            const ExactOnPath& exact, const StrongOrderOptions& opt) {
   if (!exact) throw InputError("strong_order: the exact solution is empty");
-  return run(sys, scheme, x0, opt, 0, [&](const BrownianPath& p, int) { return exact(p); },
-             "exact solution");
+  return run(
+      sys, scheme, x0, opt, 0, [&](const BrownianPath& p, int) { return exact(p); },
+      "exact solution");
 }
 
 OrderEstimate strong_order(const System& sys, const Scheme& scheme, const VecX& x0,
-                           const Scheme& reference, int extra_levels, const StrongOrderOptions& opt) {
-  if (extra_levels < 1) throw InputError("strong_order: extra_levels of the reference must be >= 1");
+                           const Scheme& reference, int extra_levels,
+                           const StrongOrderOptions& opt) {
+  if (extra_levels < 1)
+    throw InputError("strong_order: extra_levels of the reference must be >= 1");
   reference.check(sys, {});
   return run(
       sys, scheme, x0, opt, extra_levels,
-      [&](const BrownianPath& p, int top) { return solve_on_path(sys, reference, {}, x0, p, top, opt.t0); },
+      [&](const BrownianPath& p, int top) {
+        return solve_on_path(sys, reference, {}, x0, p, top, opt.t0);
+      },
       "reference " + reference.name() + " at +" + std::to_string(extra_levels) + " levels");
 }
 
-bool order_consistent(const OrderEstimate& e, double declared, const OrderRule& rule, std::string* why) {
+bool order_consistent(const OrderEstimate& e, double declared, const OrderRule& rule,
+                      std::string* why) {
   std::ostringstream os;
   bool ok = true;
   if (!(e.hi - e.lo <= rule.max_width)) {
     ok = false;
-    os << "interval [" << e.lo << ", " << e.hi << "] wider than " << rule.max_width << ": shows nothing";
+    os << "interval [" << e.lo << ", " << e.hi << "] wider than " << rule.max_width
+       << ": shows nothing";
   } else if (!(e.lo - rule.allowance <= declared && declared <= e.hi + rule.allowance)) {
     ok = false;
-    os << "interval [" << e.lo << ", " << e.hi << "] +- " << rule.allowance << " excludes order " << declared;
+    os << "interval [" << e.lo << ", " << e.hi << "] +- " << rule.allowance << " excludes order "
+       << declared;
   } else if (!(e.lo > declared - 0.5)) {
     ok = false;
     os << "lower end " << e.lo << " not above " << declared - 0.5;
@@ -138,7 +149,6 @@ bool order_consistent(const OrderEstimate& e, double declared, const OrderRule& 
   if (why) *why = os.str();
   return ok;
 }
-
 
 void gauss_hermite(int n, std::vector<double>& x, std::vector<double>& w) {
   if (n < 1) throw InputError("gauss_hermite: the number of nodes must be ≥ 1");
@@ -154,8 +164,8 @@ void gauss_hermite(int n, std::vector<double>& x, std::vector<double>& w) {
   }
 }
 
-void linear_step_moments(const System& sys, const Scheme& sch, const SchemeOptions& opt, double h, int nodes,
-                         MatX& EM, MatX& EMM) {
+void linear_step_moments(const System& sys, const Scheme& sch, const SchemeOptions& opt, double h,
+                         int nodes, MatX& EM, MatX& EMM) {
   if (!(h > 0)) throw InputError("linear_step_moments: the step h must be positive");
   const int d = sys.dim, k = sys.noise_dim;
   EM = MatX::Zero(d, d);

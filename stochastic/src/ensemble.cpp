@@ -9,8 +9,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <condition_variable>
 #include <cmath>
+#include <condition_variable>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -43,7 +43,8 @@ void RunningStats::merge(const RunningStats& o) {
 
 RunningStats RunningStats::from_state(std::int64_t n, VecX mean, MatX m2) {
   if (n < 0 || m2.rows() != mean.size() || m2.cols() != mean.size())
-    throw InputError("RunningStats::from_state: count must be >= 0 and the co-moment matrix dim x dim");
+    throw InputError(
+        "RunningStats::from_state: count must be >= 0 and the co-moment matrix dim x dim");
   RunningStats r;
   r.n_ = n;
   r.mean_ = std::move(mean);
@@ -214,22 +215,26 @@ std::string crc32_hex(const std::string& bytes) {
   return buf;
 }
 
-void serialize_body(std::ostream& out, const std::string& key, std::int64_t nblocks, std::size_t ntimes, int dim,
+void serialize_body(std::ostream& out, const std::string& key, std::int64_t nblocks,
+                    std::size_t ntimes, int dim,
                     const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes);
 
 /// The nodes as a checkpoint text: the body, then "crc32 <8 hex digits>"
 /// over every byte before that line.
-void serialize_nodes(std::ostream& out, const std::string& key, std::int64_t nblocks, std::size_t ntimes,
-                     int dim, const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
+void serialize_nodes(std::ostream& out, const std::string& key, std::int64_t nblocks,
+                     std::size_t ntimes, int dim,
+                     const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
   std::ostringstream body;
   serialize_body(body, key, nblocks, ntimes, dim, nodes);
   const std::string b = body.str();
   out << b << "crc32 " << crc32_hex(b) << "\n";
 }
 
-void serialize_body(std::ostream& out, const std::string& key, std::int64_t nblocks, std::size_t ntimes, int dim,
+void serialize_body(std::ostream& out, const std::string& key, std::int64_t nblocks,
+                    std::size_t ntimes, int dim,
                     const std::vector<std::pair<MergeTree::Range, BlockStats>>& nodes) {
-  out << kCheckpointMagic << " 2\nkey " << key.size() << "\n" << key << "\n"
+  out << kCheckpointMagic << " 2\nkey " << key.size() << "\n"
+      << key << "\n"
       << "blocks " << nblocks << " times " << ntimes << " dim " << dim << "\n"
       << "nodes " << nodes.size() << "\n";
   for (const auto& [r, st] : nodes) {
@@ -260,9 +265,11 @@ void write_checkpoint(const std::string& file, const std::string& key, std::int6
     out.flush();
     out.close();
     if (!out) {
-      std::remove(tmp.c_str());  // nothing half-written is left behind; the previous checkpoint stays
-      throw InputError("checkpoint: writing " + tmp + " failed (the disk is full or a file-size limit was hit); " +
-                       file + " keeps the previous checkpoint");
+      std::remove(
+          tmp.c_str());  // nothing half-written is left behind; the previous checkpoint stays
+      throw InputError("checkpoint: writing " + tmp +
+                       " failed (the disk is full or a file-size limit was hit); " + file +
+                       " keeps the previous checkpoint");
     }
   }
   if (std::rename(tmp.c_str(), file.c_str()) != 0) {
@@ -271,13 +278,17 @@ void write_checkpoint(const std::string& file, const std::string& key, std::int6
   }
 }
 
-std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in, const std::string& file,
-                                                                const std::string& key, std::int64_t nblocks,
+std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in,
+                                                                const std::string& file,
+                                                                const std::string& key,
+                                                                std::int64_t nblocks,
                                                                 std::size_t ntimes, int dim);
 
 /// Verify the checksum line of a checkpoint text, then parse its body.
-std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& in, const std::string& file,
-                                                                 const std::string& key, std::int64_t nblocks,
+std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& in,
+                                                                 const std::string& file,
+                                                                 const std::string& key,
+                                                                 std::int64_t nblocks,
                                                                  std::size_t ntimes, int dim) {
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (text.rfind(kCheckpointMagic, 0) != 0)
@@ -289,28 +300,36 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_nodes(std::istream& i
     head >> magic >> version;
     if (version != 2)
       throw InputError("--resume: " + file + " is an nhdiff ensemble checkpoint of format " +
-                       std::to_string(version) + "; this nhdiff reads format 2 (rerun without --resume)");
+                       std::to_string(version) +
+                       "; this nhdiff reads format 2 (rerun without --resume)");
   }
   const std::size_t pos = text.rfind("\ncrc32 ");
   if (pos == std::string::npos || text.size() < pos + 8 + 8 || text.back() != '\n')
-    throw InputError("--resume: checkpoint " + file + " is truncated (no checksum line at its end)");
-  const std::string body = text.substr(0, pos + 1), want = text.substr(pos + 7, text.size() - pos - 8);
+    throw InputError("--resume: checkpoint " + file +
+                     " is truncated (no checksum line at its end)");
+  const std::string body = text.substr(0, pos + 1),
+                    want = text.substr(pos + 7, text.size() - pos - 8);
   if (crc32_hex(body) != want)
-    throw InputError("--resume: checkpoint " + file + " is corrupt: its checksum " + want + " does not match its " +
-                     "contents (" + crc32_hex(body) + "); it was changed or damaged after it was written");
+    throw InputError("--resume: checkpoint " + file + " is corrupt: its checksum " + want +
+                     " does not match its " + "contents (" + crc32_hex(body) +
+                     "); it was changed or damaged after it was written");
   std::istringstream bin(body);
   return parse_body(bin, file, key, nblocks, ntimes, dim);
 }
 
-std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in, const std::string& file,
-                                                                const std::string& key, std::int64_t nblocks,
+std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in,
+                                                                const std::string& file,
+                                                                const std::string& key,
+                                                                std::int64_t nblocks,
                                                                 std::size_t ntimes, int dim) {
   std::string magic, word;
   int version = 0;
   in >> magic >> version;
-  if (magic != kCheckpointMagic) throw InputError("--resume: " + file + " is not an nhdiff ensemble checkpoint");
+  if (magic != kCheckpointMagic)
+    throw InputError("--resume: " + file + " is not an nhdiff ensemble checkpoint");
   if (version != 2)
-    throw InputError("--resume: " + file + " is an nhdiff ensemble checkpoint of format " + std::to_string(version) +
+    throw InputError("--resume: " + file + " is an nhdiff ensemble checkpoint of format " +
+                     std::to_string(version) +
                      "; this nhdiff reads format 2 (rerun without --resume)");
   std::size_t klen = 0;
   in >> word >> klen;
@@ -330,8 +349,8 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in
         break;
       }
     }
-    throw InputError("--resume: checkpoint " + file + " was made with other arguments (it has " + ta +
-                     ", this run " + tb + ")");
+    throw InputError("--resume: checkpoint " + file + " was made with other arguments (it has " +
+                     ta + ", this run " + tb + ")");
   }
   std::int64_t nb = 0;
   std::size_t nt = 0;
@@ -341,8 +360,8 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in
   if (w1 != "blocks" || w2 != "times" || w3 != "dim")
     throw InputError("--resume: checkpoint " + file + " is malformed (shape)");
   if (nb != nblocks || nt != ntimes || d != dim)
-    throw InputError("--resume: checkpoint " + file + " holds " + std::to_string(nb) + " blocks x " +
-                     std::to_string(nt) + " times x " + std::to_string(d) +
+    throw InputError("--resume: checkpoint " + file + " holds " + std::to_string(nb) +
+                     " blocks x " + std::to_string(nt) + " times x " + std::to_string(d) +
                      " observables; this run has " + std::to_string(nblocks) + " x " +
                      std::to_string(ntimes) + " x " + std::to_string(dim));
   std::size_t K = 0;
@@ -361,7 +380,8 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in
     st.nonfinite.resize(ntimes);
     for (std::size_t i = 0; i < ntimes; ++i) {
       std::int64_t stopped = 0, nonfinite = 0, count = 0;
-      if (!(in >> stopped >> nonfinite >> count) || stopped < 0 || count < 0 || nonfinite < 0 || nonfinite > stopped)
+      if (!(in >> stopped >> nonfinite >> count) || stopped < 0 || count < 0 || nonfinite < 0 ||
+          nonfinite > stopped)
         throw InputError("--resume: checkpoint " + file + " has bad counts");
       st.nonfinite[i] = nonfinite;
       VecX mean(dim);
@@ -375,7 +395,8 @@ std::vector<std::pair<MergeTree::Range, BlockStats>> parse_body(std::istream& in
   }
   // Nodes must not overlap.
   auto sorted = nodes;
-  std::sort(sorted.begin(), sorted.end(), [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(sorted.begin(), sorted.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   for (std::size_t n = 1; n < sorted.size(); ++n)
     if (sorted[n].first.first < sorted[n - 1].first.second)
       throw InputError("--resume: checkpoint " + file + " has overlapping nodes");
@@ -441,8 +462,7 @@ namespace {
 /// inc ← inc followed by next (a step of length h_next): ΔW adds; ΔZ of the
 /// union is ΔZ₁ + ΔZ₂ + ΔW₁ h₂ (∫(W − W_t) ds over the second part carries
 /// the first part's displacement).
-void append_increment(Increment& inc, double& h, const Increment& next, double h_next,
-                      bool area) {
+void append_increment(Increment& inc, double& h, const Increment& next, double h_next, bool area) {
   if (area) inc.dZ += next.dZ + inc.dW * h_next;
   inc.dW += next.dW;
   h += h_next;
@@ -483,10 +503,11 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
     }
   }
   if (discrete && gaussian)
-    throw InputError("run_coupled_ensemble: members with discrete (three-point) and Gaussian "
-                     "increments cannot share a path");
-  const RandomKind kind =
-      discrete ? RandomKind::three_point : (area ? RandomKind::gaussian_area : RandomKind::gaussian);
+    throw InputError(
+        "run_coupled_ensemble: members with discrete (three-point) and Gaussian "
+        "increments cannot share a path");
+  const RandomKind kind = discrete ? RandomKind::three_point
+                                   : (area ? RandomKind::gaussian_area : RandomKind::gaussian);
   if (opt.paths < 1) throw InputError("--paths must be ≥ 1");
   if (observe && observe_dim < 0)
     throw InputError("run_coupled_ensemble: observe_dim must be set with observe");
@@ -541,8 +562,9 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
   const Philox rng(opt.seed);
   if (opt.record_paths < 0) throw InputError("record_paths must be ≥ 0");
   if (!opt.checkpoint.empty() && opt.record_paths > 0)
-    throw InputError("checkpoint: kept sample paths (record_paths > 0) are not checkpointed; "
-                     "run without one of them");
+    throw InputError(
+        "checkpoint: kept sample paths (record_paths > 0) are not checkpointed; "
+        "run without one of them");
   if (opt.parts > 1 && opt.record_paths > 0)
     throw InputError("ensemble: a run split over processes takes no record_paths");
   // Kept paths: each is written by the one block that runs it.
@@ -581,8 +603,9 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
       }
     }
     std::vector<char> alive(nb, 1);
-    std::vector<char> nonfinite(nb, 0);  // stopped because a state or the observable turned non-finite
-    bool last_nonfinite = false;         // the reason of advance's last `false`
+    std::vector<char> nonfinite(nb,
+                                0);  // stopped because a state or the observable turned non-finite
+    bool last_nonfinite = false;     // the reason of advance's last `false`
     std::vector<Workspace> ws(K);
     Increment inc;
     std::vector<VecX> xs(K), accs(K);
@@ -623,7 +646,8 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
           } else {
             append_increment(pi, ph, inc, h, area);
           }
-          if ((s + 1) % c == 0 && !advance(m, j, grid[s + 1 - c], ph, pi)) alive[j] = 0, nonfinite[j] = last_nonfinite;
+          if ((s + 1) % c == 0 && !advance(m, j, grid[s + 1 - c], ph, pi))
+            alive[j] = 0, nonfinite[j] = last_nonfinite;
         }
       }
       while (next_out < times.size() && out_index[next_out] == s + 1) {
@@ -683,15 +707,15 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
 
 namespace detail {
 
-EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
-                            const std::function<void(std::int64_t block, BlockStats& out)>& run_block) {
+EnsembleResult drive_blocks(
+    const BlockPlan& plan, const EnsembleOptions& opt,
+    const std::function<void(std::int64_t block, BlockStats& out)>& run_block) {
   const std::vector<double>& times = plan.times;
   const std::vector<double>& grid = plan.grid;
   const int odim = plan.odim;
   if (plan.block_size < 1 || plan.paths < 1) throw std::logic_error("drive_blocks: empty plan");
   const std::int64_t nblocks = (plan.paths + plan.block_size - 1) / plan.block_size;
-  if (opt.resume && opt.checkpoint.empty())
-    throw InputError("--resume needs the checkpoint file");
+  if (opt.resume && opt.checkpoint.empty()) throw InputError("--resume needs the checkpoint file");
   if (opt.parts < 1 || opt.part < 0 || opt.part >= opt.parts)
     throw InputError("ensemble: part must lie in [0, parts) and parts be >= 1 (got part " +
                      std::to_string(opt.part) + " of " + std::to_string(opt.parts) + ")");
@@ -710,7 +734,8 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
     std::ifstream probe(opt.checkpoint);
     if (probe) {
       probe.close();
-      for (auto& [r, st] : read_checkpoint(opt.checkpoint, opt.checkpoint_key, nblocks, times.size(), odim)) {
+      for (auto& [r, st] :
+           read_checkpoint(opt.checkpoint, opt.checkpoint_key, nblocks, times.size(), odim)) {
         resumed.push_back(r);
         tree.insert(r, std::move(st));
       }
@@ -737,9 +762,9 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
   // Checkpoints: after every `group` finished blocks, the nodes held (all
   // finished blocks) are written by atomic rename; a later snapshot never
   // loses to an earlier one.
-  const std::int64_t group =
-      opt.checkpoint_group > 0 ? opt.checkpoint_group
-                               : std::max<std::int64_t>(64, 4 * std::max(1, opt.threads));
+  const std::int64_t group = opt.checkpoint_group > 0
+                                 ? opt.checkpoint_group
+                                 : std::max<std::int64_t>(64, 4 * std::max(1, opt.threads));
   std::mutex ckpt_mu;
   std::int64_t ckpt_written = -1;
   auto checkpoint_now = [&](std::int64_t finished) {
@@ -758,7 +783,8 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
   int nthreads = opt.threads > 0
                      ? opt.threads
                      : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  nthreads = static_cast<int>(std::min<std::int64_t>(nthreads, std::max<std::int64_t>(1, part_hi - part_lo)));
+  nthreads = static_cast<int>(
+      std::min<std::int64_t>(nthreads, std::max<std::int64_t>(1, part_hi - part_lo)));
   std::atomic<std::int64_t> next{part_lo}, done{0};
   std::exception_ptr error;
   std::atomic<bool> failed{false}, stop{false};
@@ -805,7 +831,8 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
       if (opt.progress && now - last_print >= std::chrono::milliseconds(200)) {
         last_print = now;
         std::fprintf(stderr, "\rsimulate: %lld/%lld blocks, %.1f s",
-                     static_cast<long long>(done.load() + resumed_blocks), static_cast<long long>(nblocks),
+                     static_cast<long long>(done.load() + resumed_blocks),
+                     static_cast<long long>(nblocks),
                      std::chrono::duration<double>(now - start).count());
       }
     }
@@ -833,7 +860,8 @@ EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
     MergeTree full(nblocks);
     for (std::size_t i = 0; i < all_parts.size(); ++i) {
       std::istringstream in(all_parts[i]);
-      for (auto& [r, st] : parse_nodes(in, "part " + std::to_string(i), "parts", nblocks, times.size(), odim))
+      for (auto& [r, st] :
+           parse_nodes(in, "part " + std::to_string(i), "parts", nblocks, times.size(), odim))
         full.insert(r, std::move(st));
     }
     tree = std::move(full);

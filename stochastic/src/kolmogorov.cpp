@@ -74,7 +74,7 @@ TorusStationary::TorusStationary(const TorusDiffusion& d, int K, int grid)
           const int m0 = k0 - l0 + L, m1 = k1 - l1 + L;
           // (L*p)^_k = Σ_l [−½ k_i k_j â^ij_{k−l} − i k_i ĉ^i_{k−l}] p̂_l
           cd e = -half * (double(k0 * k0) * A00(m0, m1) + 2.0 * double(k0 * k1) * A01(m0, m1) +
-                         double(k1 * k1) * A11(m0, m1)) -
+                          double(k1 * k1) * A11(m0, m1)) -
                  I * (double(k0) * C0(m0, m1) + double(k1) * C1(m0, m1));
           Mt(row, col) = e;
         }
@@ -147,7 +147,8 @@ VecX TorusStationary::dlog_density(const VecX& q) const {
   double p;
   VecX g;
   evaluate(q, &p, &g);
-  if (NHDIFF_MUTANT("kolmogorov_volume_dropped")) return g / p;  // Lebesgue, not Riemannian, density
+  if (NHDIFF_MUTANT("kolmogorov_volume_dropped"))
+    return g / p;  // Lebesgue, not Riemannian, density
   return g / p - d_.dlog_volume(q);
 }
 
@@ -192,10 +193,9 @@ double TorusStationary::max_current(int n) const {
 }
 
 double TorusStationary::symmetry_defect(const std::function<double(const VecX&)>& f,
-                                       const std::function<double(const VecX&)>& Af,
-                                       const std::function<double(const VecX&)>& h,
-                                       const std::function<double(const VecX&)>& Ah,
-                                       int n) const {
+                                        const std::function<double(const VecX&)>& Af,
+                                        const std::function<double(const VecX&)>& h,
+                                        const std::function<double(const VecX&)>& Ah, int n) const {
   double lhs = 0, rhs = 0, nAf = 0, nh = 0, nf = 0, nAh = 0;
   VecX q(2);
   for (int i = 0; i < n; ++i)

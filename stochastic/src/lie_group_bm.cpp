@@ -22,7 +22,8 @@ geometry::lie::MatrixGroup affine_matrix_group() {
 
 MatX group_bm_step(const geometry::lie::MatrixGroup& grp, const MatX& C, const MatX& g,
                    const VecX& dW) {
-  if (dW.size() != C.cols()) throw InputError("group_bm_step: dW must have one entry per basis vector c_i");
+  if (dW.size() != C.cols())
+    throw InputError("group_bm_step: dW must have one entry per basis vector c_i");
   VecX xi = C * dW;
   if (NHDIFF_MUTANT("group_action_side")) return grp.exp<double>(xi) * g;
   return g * grp.exp<double>(xi);

@@ -12,9 +12,12 @@ namespace nhdiff::stochastic {
 
 Vec2 ReconstructionModel::Y(int a, const Vec2& x) const {
   switch (a) {
-    case 0: return Vec2(-0.3 * x(0) + 0.1, 0.2 * std::sin(x(0)));
-    case 1: return Vec2(1.0, 0.3 * std::sin(x(1)));
-    default: return Vec2(0.2 * std::cos(x(0)), 0.9);
+    case 0:
+      return Vec2(-0.3 * x(0) + 0.1, 0.2 * std::sin(x(0)));
+    case 1:
+      return Vec2(1.0, 0.3 * std::sin(x(1)));
+    default:
+      return Vec2(0.2 * std::cos(x(0)), 0.9);
   }
 }
 
@@ -27,9 +30,12 @@ Vec3 ReconstructionModel::alpha(const Vec2& x, const Vec2& v) const {
 
 Vec3 ReconstructionModel::xi(int al, const Vec2& x) const {
   switch (al) {
-    case 0: return Vec3(0.1, -0.2 * std::cos(x(1)), 0.15);
-    case 1: return Vec3(0.9 + 0.2 * std::sin(x(1)), 0.1, 0.0);
-    default: return Vec3(0.0, 0.6, 0.4 * std::cos(x(0)));
+    case 0:
+      return Vec3(0.1, -0.2 * std::cos(x(1)), 0.15);
+    case 1:
+      return Vec3(0.9 + 0.2 * std::sin(x(1)), 0.1, 0.0);
+    default:
+      return Vec3(0.0, 0.6, 0.4 * std::cos(x(0)));
   }
 }
 
@@ -67,7 +73,8 @@ void recon_full_step(const ReconstructionModel& mod, Vec2& x, Mat3& R, const Rec
   x = xn;
 }
 
-void recon_horizontal_step(const ReconstructionModel& mod, Vec2& x, Mat3& K, const ReconIncrements& d) {
+void recon_horizontal_step(const ReconstructionModel& mod, Vec2& x, Mat3& K,
+                           const ReconIncrements& d) {
   const Vec2 xp = x + x_increment(mod, x, d);
   const Vec3 w0 = horizontal_omega(mod, x, d);
   const Vec3 w1 = horizontal_omega(mod, xp, d);
@@ -77,9 +84,10 @@ void recon_horizontal_step(const ReconstructionModel& mod, Vec2& x, Mat3& K, con
 }
 
 std::array<Mat3, ReconstructionModel::k + 1> recon_coefficients(const ReconstructionModel& mod,
-                                                               const Vec2& x, const Mat3& K) {
+                                                                const Vec2& x, const Mat3& K) {
   std::array<Mat3, ReconstructionModel::k + 1> c;
-  for (int al = 0; al <= ReconstructionModel::k; ++al) c[al] = K * so3_hat(mod.xi(al, x)) * K.transpose();
+  for (int al = 0; al <= ReconstructionModel::k; ++al)
+    c[al] = K * so3_hat(mod.xi(al, x)) * K.transpose();
   return c;
 }
 
@@ -92,7 +100,8 @@ void recon_vertical_step(Mat3& g, const std::array<Mat3, ReconstructionModel::k 
 }
 
 void recon_mean_ode_step(Eigen::Matrix3d& c, const std::array<Mat3, ReconstructionModel::k + 1>& c0,
-                         const std::array<Mat3, ReconstructionModel::k + 1>& c1, double h, double s) {
+                         const std::array<Mat3, ReconstructionModel::k + 1>& c1, double h,
+                         double s) {
   Mat3 X = 0.5 * (c0[0] + c1[0]);
   for (int al = 0; al < ReconstructionModel::k; ++al) {
     const Mat3 a = 0.5 * (c0[al + 1] + c1[al + 1]);
@@ -151,10 +160,13 @@ System recon_horizontal_system(const ReconstructionModel& mod) {
   };
   LieStructure L;
   L.N = 6;
-  L.drift = [mod, xof](double, const MatX& G, MatX& xi0) { xi0 = horizontal_algebra(mod, xof(G), 0); };
+  L.drift = [mod, xof](double, const MatX& G, MatX& xi0) {
+    xi0 = horizontal_algebra(mod, xof(G), 0);
+  };
   L.noise = [mod, xof](double, const MatX& G, std::vector<MatX>& xi) {
     xi.resize(m);
-    for (int a = 0; a < m; ++a) xi[static_cast<std::size_t>(a)] = horizontal_algebra(mod, xof(G), a + 1);
+    for (int a = 0; a < m; ++a)
+      xi[static_cast<std::size_t>(a)] = horizontal_algebra(mod, xof(G), a + 1);
   };
   L.exp = [](const MatX& A) {
     MatX E = MatX::Zero(6, 6);
@@ -166,9 +178,10 @@ System recon_horizontal_system(const ReconstructionModel& mod) {
   return sys;
 }
 
-System recon_vertical_system(std::vector<std::array<Mat3, ReconstructionModel::k + 1>> coef, double t0,
-                             double h) {
-  if (coef.size() < 2 || !(h > 0)) throw InputError("recon_vertical_system: need ≥ 2 grid points and h > 0");
+System recon_vertical_system(std::vector<std::array<Mat3, ReconstructionModel::k + 1>> coef,
+                             double t0, double h) {
+  if (coef.size() < 2 || !(h > 0))
+    throw InputError("recon_vertical_system: need ≥ 2 grid points and h > 0");
   using Coef = std::array<Mat3, ReconstructionModel::k + 1>;
   auto at = [c = std::move(coef), t0, h](double t, int index) -> Mat3 {
     const double u = (t - t0) / h;
@@ -205,7 +218,8 @@ System recon_vertical_system(std::vector<std::array<Mat3, ReconstructionModel::k
   L.drift = [at](double t, const MatX&, MatX& xi0) { xi0 = at(t, 0); };
   L.noise = [at](double t, const MatX&, std::vector<MatX>& xi) {
     xi.resize(ReconstructionModel::k);
-    for (int al = 0; al < ReconstructionModel::k; ++al) xi[static_cast<std::size_t>(al)] = at(t, al + 1);
+    for (int al = 0; al < ReconstructionModel::k; ++al)
+      xi[static_cast<std::size_t>(al)] = at(t, al + 1);
   };
   L.exp = [](const MatX& A) { return MatX(so3_exp(geometry::lie::SO3d::vee(Mat3(A)))); };
   L.defect = [](const MatX& g) { return orthogonality_defect(g); };

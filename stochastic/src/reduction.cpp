@@ -51,7 +51,8 @@ void calogero_implicit_step(VecX& lam, const VecX& dB, double h, double coef) {
   for (int it = 0; it < 100; ++it) {
     const VecX g = gradient(l);
     const double gn = g.cwiseAbs().maxCoeff();
-    if (gn < 1e-14 * (1.0 + l.cwiseAbs().maxCoeff())) break;  // implicit equation solved to rounding
+    if (gn < 1e-14 * (1.0 + l.cwiseAbs().maxCoeff()))
+      break;  // implicit equation solved to rounding
     MatX H = MatX::Identity(n, n);
     for (int i = 0; i < n; ++i)
       for (int j = 0; j < n; ++j) {

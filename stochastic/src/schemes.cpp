@@ -63,7 +63,8 @@ class EulerHeun final : public Scheme {
     ws.y = x + h * ws.a + ws.B * inc.dW;
     drift(te, ws.y, ws.a2);
     sys.noise(te, ws.y, ws.B2);
-    if (NHDIFF_MUTANT("heun_ito_reading")) ws.B2 = ws.B;  // no corrector for the noise: the Itô reading
+    if (NHDIFF_MUTANT("heun_ito_reading"))
+      ws.B2 = ws.B;  // no corrector for the noise: the Itô reading
     x += 0.5 * h * (ws.a + ws.a2) + 0.5 * (ws.B + ws.B2) * inc.dW;
   }
 };

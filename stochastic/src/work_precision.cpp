@@ -8,13 +8,15 @@
 
 namespace nhdiff::stochastic {
 
-std::vector<WorkPrecisionRow> work_precision(const WorkPrecisionProblem& p, const WorkPrecisionOptions& opt) {
+std::vector<WorkPrecisionRow> work_precision(const WorkPrecisionProblem& p,
+                                             const WorkPrecisionOptions& opt) {
   if (!p.system) throw InputError("work_precision: problem.system is not set");
   const System& sys = *p.system;
   if (p.x0.size() != sys.dim) throw InputError("work_precision: x0 has the wrong dimension");
   if (!(p.t_end > 0)) throw InputError("work_precision: t_end must be positive");
   const int odim = p.observe ? p.observe_dim : sys.dim;
-  if (p.observe && p.observe_dim < 1) throw InputError("work_precision: observe_dim must be set with observe");
+  if (p.observe && p.observe_dim < 1)
+    throw InputError("work_precision: observe_dim must be set with observe");
   if (p.exact_mean.size() != odim)
     throw InputError("work_precision: exact_mean has " + std::to_string(p.exact_mean.size()) +
                      " components, the observable " + std::to_string(odim));
@@ -49,7 +51,8 @@ std::vector<WorkPrecisionRow> work_precision(const WorkPrecisionProblem& p, cons
       }
       const auto t0 = std::chrono::steady_clock::now();
       const EnsembleResult e = run_ensemble(sys, *sch, p.x0, o);
-      const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double secs =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       r.ns_per_path = 1e9 * secs / static_cast<double>(opt.paths);
       double worst = -1;
       for (int c = 0; c < odim; ++c) {
@@ -77,7 +80,8 @@ std::vector<WorkPrecisionRow> work_precision(const WorkPrecisionProblem& p, cons
   return rows;
 }
 
-std::optional<WorkPrecisionRow> cheapest(const std::vector<WorkPrecisionRow>& rows, double tolerance) {
+std::optional<WorkPrecisionRow> cheapest(const std::vector<WorkPrecisionRow>& rows,
+                                         double tolerance) {
   std::optional<WorkPrecisionRow> best;
   for (const auto& r : rows) {
     if (!r.refused.empty()) continue;
@@ -94,11 +98,12 @@ std::string work_precision_markdown(const std::vector<WorkPrecisionRow>& rows) {
         "|---|---|---:|---:|---:|---:|---:|\n";
   for (const auto& r : rows) {
     if (!r.refused.empty()) {
-      os << "| " << r.problem << " | " << r.scheme << " | – | – | refused: " << r.refused << " | | |\n";
+      os << "| " << r.problem << " | " << r.scheme << " | – | – | refused: " << r.refused
+         << " | | |\n";
       continue;
     }
-    os << "| " << r.problem << " | " << r.scheme << " | " << r.steps << " | " << r.ns_per_path << " | "
-       << r.weak_error << " | " << r.weak_se << " | ";
+    os << "| " << r.problem << " | " << r.scheme << " | " << r.steps << " | " << r.ns_per_path
+       << " | " << r.weak_error << " | " << r.weak_se << " | ";
     if (std::isnan(r.strong_error))
       os << "– |\n";
     else

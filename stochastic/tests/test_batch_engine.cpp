@@ -110,14 +110,15 @@ TEST(BatchRandom, PhiloxMatchesRandom123BitForBit) {
     for (int l = 0; l < L; ++l)
       for (int w = 0; w < 4; ++w) {
         // Mix random words with edge values (0, all ones).
-        const std::uint32_t v = (trial % 7 == 0) ? (l % 2 ? 0u : ~0u) : static_cast<std::uint32_t>(gen());
+        const std::uint32_t v =
+            (trial % 7 == 0) ? (l % 2 ? 0u : ~0u) : static_cast<std::uint32_t>(gen());
         c[w][l] = v;
         ref[l][w] = v;
       }
     philox4x32_10<L>(c, static_cast<std::uint32_t>(key), static_cast<std::uint32_t>(key >> 32));
     r123::Philox4x32 philox;
-    const r123::Philox4x32::key_type k = {{static_cast<std::uint32_t>(key),
-                                           static_cast<std::uint32_t>(key >> 32)}};
+    const r123::Philox4x32::key_type k = {
+        {static_cast<std::uint32_t>(key), static_cast<std::uint32_t>(key >> 32)}};
     for (int l = 0; l < L; ++l) {
       const auto r = philox(ref[l], k);
       for (int w = 0; w < 4; ++w) {
@@ -149,8 +150,8 @@ TEST(BatchRandom, LogPositiveIsWithinAnUlpOfTheCLibrary) {
     if (ref != 0) {
       const double e = std::abs(got - ref) / ulp;
       if (!(e <= worst)) worst = e;
-    }
-    else EXPECT_EQ(got, 0.0);
+    } else
+      EXPECT_EQ(got, 0.0);
   };
   for (int i = 0; i < 200000; ++i) {
     check(uniform_open52(static_cast<std::uint32_t>(g()), static_cast<std::uint32_t>(g())));
@@ -275,7 +276,8 @@ TEST(BatchEngine, BitwiseIdenticalForOneTwoAndThreeThreads) {
 TEST(BatchEngine, CheckpointResumeEndsBitwiseEqual) {
   const workloads::NoisyWheels m;
   EnsembleOptions o;
-  o.paths = 64 * 400 + 7;  // ~0.4 s on one thread: the cancel at the first poll (50 ms) comes midway
+  o.paths =
+      64 * 400 + 7;  // ~0.4 s on one thread: the cancel at the first poll (50 ms) comes midway
   o.steps = 200;
   o.t_end = 1.0;
   o.times = {0.5, 1.0};
@@ -368,7 +370,8 @@ TEST(BatchEngine, DynamicObservableEqualsCompiledObservable) {
   const EnsembleResult a = run_batch_ensemble(m, m.start(), o, BatchScheme::automatic);
   EnsembleOptions c = o;
   c.observe = nullptr;
-  const EnsembleResult b = run_batch_ensemble(m, m.start(), c, BatchScheme::automatic, ProductObs{});
+  const EnsembleResult b =
+      run_batch_ensemble(m, m.start(), c, BatchScheme::automatic, ProductObs{});
   EXPECT_TRUE(bitwise_equal(a.mean, b.mean));
   EnsembleOptions bad = o;
   bad.record_paths = 3;
@@ -439,7 +442,8 @@ TEST(BatchEngine, RefusesSrk15OnGeneralNoiseAndABadBlock) {
     (void)run_batch_ensemble(workloads::NoisyWheels{}, workloads::NoisyWheels::start(), o);
     ADD_FAILURE() << "srk15 ran W1's general noise";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("srk15 needs additive, scalar or diagonal noise"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("srk15 needs additive, scalar or diagonal noise"),
+              std::string::npos)
         << e.what();
   }
   o.scheme = BatchScheme::automatic;

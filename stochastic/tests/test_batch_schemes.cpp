@@ -12,12 +12,12 @@
 //   - batches against the scalar reference, and the ensemble runner.
 #include <gtest/gtest.h>
 
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <random>
 #include <unsupported/Eigen/KroneckerProduct>
 #include <unsupported/Eigen/MatrixFunctions>
-#include <array>
-#include <cstdio>
-#include <cmath>
-#include <random>
 #include <vector>
 
 #include "nhdiff/stochastic/batch_engine.hpp"
@@ -176,8 +176,8 @@ LinAdditiveStrat additive_linear() {
 /// Weak order of `scheme` on a linear system from T/8 to T/64: the errors
 /// of E x_T and E x_T ⊗ x_T against the exact moments (max norm).
 template <class L>
-double weak_order(const L& m, BatchScheme scheme, const VecX& x0, double T, std::vector<double>* errs = nullptr,
-                  int n_lo = 8, int n_hi = 64) {
+double weak_order(const L& m, BatchScheme scheme, const VecX& x0, double T,
+                  std::vector<double>* errs = nullptr, int n_lo = 8, int n_hi = 64) {
   const System sys = kernel_system(m, "linear");
   const auto sch = kernel_scheme(m, scheme);
   const int d = L::dim;
@@ -241,7 +241,8 @@ TEST(BatchSchemes, NoiseDriftEqualsTheAdCorrectionForEveryPassRule) {
       StateOf<M, Batch> xb;
       for (int i = 0; i < M::dim; ++i) xb(i) = Batch(x(i));
       const StateOf<M, Batch> gb = noise_drift<Batch>(m, 0.3, xb, m.noise(0.3, xb));
-      for (int i = 0; i < M::dim; ++i) EXPECT_NEAR(gb(i).get(0), got(i), 1e-14 * (1 + std::abs(got(i))));
+      for (int i = 0; i < M::dim; ++i)
+        EXPECT_NEAR(gb(i).get(0), got(i), 1e-14 * (1 + std::abs(got(i))));
     }
   };
   check(GdDiag<false>{});
@@ -261,25 +262,27 @@ TEST(BatchSchemes, NoiseDriftEqualsTheAdCorrectionForEveryPassRule) {
 void expect_strong_order_on_gd_and_rotation(BatchScheme s, double declared, std::uint64_t seed) {
   const GdDiag<false> strat;
   const GdDiag<true> ito;
-  auto exact = [&](const BrownianPath& p) {
-    return strat.exact(1.0, p.total(0));
-  };
+  auto exact = [&](const BrownianPath& p) { return strat.exact(1.0, p.total(0)); };
   std::string why;
   for (int calc = 0; calc < 2; ++calc) {
     const System sys = calc ? kernel_system(ito, "gd-ito") : kernel_system(strat, "gd");
     const auto sch = calc ? kernel_scheme(ito, s) : kernel_scheme(strat, s);
-    const OrderEstimate e = strong_order(sys, *sch, GdDiag<false>::start(), exact, strong_options(seed + calc));
-    EXPECT_TRUE(order_consistent(e, declared, {}, &why)) << to_string(s) << " on " << sys.name << ": " << why << " "
-                                                         << e.note;
-    std::printf("%s kernel on %s: strong order %.3f [%.3f, %.3f]\n", to_string(s).c_str(), sys.name.c_str(), e.order,
-                e.lo, e.hi);
+    const OrderEstimate e =
+        strong_order(sys, *sch, GdDiag<false>::start(), exact, strong_options(seed + calc));
+    EXPECT_TRUE(order_consistent(e, declared, {}, &why))
+        << to_string(s) << " on " << sys.name << ": " << why << " " << e.note;
+    std::printf("%s kernel on %s: strong order %.3f [%.3f, %.3f]\n", to_string(s).c_str(),
+                sys.name.c_str(), e.order, e.lo, e.hi);
   }
   const RotationScalar rot;
   const OrderEstimate e = strong_order(
       kernel_system(rot, "rotation"), *kernel_scheme(rot, s), RotationScalar::start(),
-      [&](const BrownianPath& p) { return rot.exact(1.0, p.total(0)(0)); }, strong_options(seed + 2));
-  EXPECT_TRUE(order_consistent(e, declared, {}, &why)) << to_string(s) << " on rotation: " << why << " " << e.note;
-  std::printf("%s kernel on rotation: strong order %.3f [%.3f, %.3f]\n", to_string(s).c_str(), e.order, e.lo, e.hi);
+      [&](const BrownianPath& p) { return rot.exact(1.0, p.total(0)(0)); },
+      strong_options(seed + 2));
+  EXPECT_TRUE(order_consistent(e, declared, {}, &why))
+      << to_string(s) << " on rotation: " << why << " " << e.note;
+  std::printf("%s kernel on rotation: strong order %.3f [%.3f, %.3f]\n", to_string(s).c_str(),
+              e.order, e.lo, e.hi);
 }
 
 TEST(BatchSchemes, Srk15HasStrongOrderOneAndAHalfInEitherCalculus) {
@@ -294,18 +297,18 @@ TEST(BatchSchemes, EulerKernelsKeepTheirStrongOrdersAcrossTheConversion) {
   // (converted to Itô) order 1/2.
   const GdDiag<false> strat;
   const GdDiag<true> ito;
-  auto exact = [&](const BrownianPath& p) {
-    return strat.exact(1.0, p.total(0));
-  };
+  auto exact = [&](const BrownianPath& p) { return strat.exact(1.0, p.total(0)); };
   std::string why;
-  const OrderEstimate eh = strong_order(kernel_system(ito, "gd-ito"), *kernel_scheme(ito, BatchScheme::euler_heun),
-                                        GdDiag<false>::start(), exact, strong_options(7));
+  const OrderEstimate eh =
+      strong_order(kernel_system(ito, "gd-ito"), *kernel_scheme(ito, BatchScheme::euler_heun),
+                   GdDiag<false>::start(), exact, strong_options(7));
   EXPECT_TRUE(order_consistent(eh, 1.0, {}, &why)) << why << " " << eh.note;
-  const OrderEstimate em = strong_order(kernel_system(strat, "gd"), *kernel_scheme(strat, BatchScheme::euler_maruyama),
-                                        GdDiag<false>::start(), exact, strong_options(8));
+  const OrderEstimate em =
+      strong_order(kernel_system(strat, "gd"), *kernel_scheme(strat, BatchScheme::euler_maruyama),
+                   GdDiag<false>::start(), exact, strong_options(8));
   EXPECT_TRUE(order_consistent(em, 0.5, {}, &why)) << why << " " << em.note;
-  std::printf("euler-heun kernel %.3f [%.3f, %.3f], euler-maruyama kernel %.3f [%.3f, %.3f]\n", eh.order, eh.lo,
-              eh.hi, em.order, em.lo, em.hi);
+  std::printf("euler-heun kernel %.3f [%.3f, %.3f], euler-maruyama kernel %.3f [%.3f, %.3f]\n",
+              eh.order, eh.lo, eh.hi, em.order, em.lo, em.hi);
 }
 
 TEST(BatchSchemes, MilsteinHasStrongOrderOneOnCommutativeNoiseInEitherCalculus) {
@@ -325,9 +328,11 @@ TEST(BatchSchemes, MilsteinHasStrongOrderOneOnCommutativeNoiseInEitherCalculus) 
     (void)run_batch_ensemble(general_linear<LinGeneralStrat>(), Eigen::Vector2d(1.0, -0.5), o);
     ADD_FAILURE() << "milstein ran general noise";
   } catch (const InputError& err) {
-    EXPECT_NE(std::string(err.what()).find("milstein needs commutative noise"), std::string::npos) << err.what();
+    EXPECT_NE(std::string(err.what()).find("milstein needs commutative noise"), std::string::npos)
+        << err.what();
   }
-  EXPECT_THROW((void)kernel_scheme(general_linear<LinGeneralStrat>(), BatchScheme::milstein), InputError);
+  EXPECT_THROW((void)kernel_scheme(general_linear<LinGeneralStrat>(), BatchScheme::milstein),
+               InputError);
 }
 
 // ---- weak orders -------------------------------------------------------------
@@ -359,15 +364,18 @@ TEST(BatchSchemes, Weak2HasWeakOrderTwoOnEveryNoiseClassInEitherCalculus) {
 
 TEST(BatchSchemes, EulerKernelsHaveWeakOrderOneAcrossTheConversion) {
   const VecX x2 = (VecX(2) << 1.0, -0.5).finished();
-  EXPECT_NEAR(weak_order(general_linear<LinGeneralStrat>(), BatchScheme::euler_maruyama, x2, 1.0), 1.0, 0.2);
-  EXPECT_NEAR(weak_order(general_linear<LinGeneralIto>(), BatchScheme::euler_heun, x2, 1.0), 1.0, 0.2);
+  EXPECT_NEAR(weak_order(general_linear<LinGeneralStrat>(), BatchScheme::euler_maruyama, x2, 1.0),
+              1.0, 0.2);
+  EXPECT_NEAR(weak_order(general_linear<LinGeneralIto>(), BatchScheme::euler_heun, x2, 1.0), 1.0,
+              0.2);
   EXPECT_NEAR(weak_order(diagonal_linear(), BatchScheme::milstein, x2, 1.0), 1.0, 0.2);
   // srk15's weak order is that of its strong order, 1.5: the error ratios
   // per halving at h = 1/64 … 1/512 are 3.05, 2.99, 2.95 (2^1.5 = 2.83;
   // weak order 2 would give 4).  The kernel scheme declares weak 1.5.
   const double p15 = weak_order(diagonal_linear(), BatchScheme::srk15, x2, 1.0, nullptr, 64, 512);
   EXPECT_NEAR(p15, 1.5, 0.2);
-  EXPECT_EQ(kernel_scheme(diagonal_linear(), BatchScheme::srk15)->orders(NoiseClass::diagonal).weak, 1.5);
+  EXPECT_EQ(kernel_scheme(diagonal_linear(), BatchScheme::srk15)->orders(NoiseClass::diagonal).weak,
+            1.5);
 }
 
 // ---- batches against the scalar reference, and the runner ---------------------
@@ -384,7 +392,8 @@ TEST(BatchSchemes, BatchKernelsEqualTheScalarReferenceToRounding) {
     advance_block<double>(m, sch, grid, 0, 100, rng, 5, b);
     double worst = 0;
     for (int l = 0; l < 32; ++l) {
-      ASSERT_TRUE(a.state(l).allFinite() && b.state(l).allFinite()) << to_string(sch) << " lane " << l;
+      ASSERT_TRUE(a.state(l).allFinite() && b.state(l).allFinite())
+          << to_string(sch) << " lane " << l;
       worst = std::max(worst, (a.state(l) - b.state(l)).cwiseAbs().maxCoeff() /
                                   (1 + b.state(l).cwiseAbs().maxCoeff()));
     }
@@ -452,25 +461,31 @@ TEST(BatchSchemes, WorkPrecisionRowsForTheKernels) {
   o.steps = {8, 16, 32};
   o.paths = 4096;
   o.strong_paths = 200;
-  const auto rows = batch_work_precision(m, p, {BatchScheme::euler_maruyama, BatchScheme::srk15, BatchScheme::weak2}, o);
+  const auto rows = batch_work_precision(
+      m, p, {BatchScheme::euler_maruyama, BatchScheme::srk15, BatchScheme::weak2}, o);
   ASSERT_EQ(rows.size(), 9u);
   for (const auto& r : rows) {
     EXPECT_TRUE(r.refused.empty()) << r.scheme;
-    EXPECT_TRUE(std::isfinite(r.weak_error) && std::isfinite(r.weak_se) && r.ns_per_path > 0) << r.scheme;
+    EXPECT_TRUE(std::isfinite(r.weak_error) && std::isfinite(r.weak_se) && r.ns_per_path > 0)
+        << r.scheme;
     // The row assembly (the orders are tested above): 4 se plus 0.05, a scale
     // above the schemes' biases here (Euler–Maruyama at h = 1/8: ≈ 0.01)
     // and far below a wrong mean or a wrong component (|E x| ≈ 0.5).
     EXPECT_LT(r.weak_error, 4 * r.weak_se + 0.05) << r.scheme << " " << r.steps;
   }
-  EXPECT_TRUE(std::isnan(rows[6].strong_error));  // weak2: no strong column
+  EXPECT_TRUE(std::isnan(rows[6].strong_error));                     // weak2: no strong column
   const double ratio = rows[3].strong_error / rows[5].strong_error;  // srk15 at 8 and 32 steps
   EXPECT_GT(ratio, 4.0) << "2^(1.5·2) = 8; 4 allows the pre-asymptotic spread of 200 paths";
-  const auto refused = batch_work_precision(workloads::NoisyWheels{}, [] {
-    WorkPrecisionProblem q;
-    q.x0 = workloads::NoisyWheels::start();
-    q.exact_mean = VecX::Zero(5);
-    return q;
-  }(), {BatchScheme::srk15}, o);
+  const auto refused = batch_work_precision(
+      workloads::NoisyWheels{},
+      [] {
+        WorkPrecisionProblem q;
+        q.x0 = workloads::NoisyWheels::start();
+        q.exact_mean = VecX::Zero(5);
+        return q;
+      }(),
+      {BatchScheme::srk15}, o);
   ASSERT_EQ(refused.size(), 1u);
-  EXPECT_NE(refused[0].refused.find("srk15 needs additive, scalar or diagonal noise"), std::string::npos);
+  EXPECT_NE(refused[0].refused.find("srk15 needs additive, scalar or diagonal noise"),
+            std::string::npos);
 }

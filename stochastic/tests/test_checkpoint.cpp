@@ -76,7 +76,8 @@ TEST(Checkpoint, CheckpointingDoesNotChangeTheNumbers) {
   expect_same(plain, ck);
   EXPECT_TRUE(std::filesystem::exists(f));
   for (const auto& e : std::filesystem::directory_iterator(std::filesystem::path(f).parent_path()))
-    EXPECT_NE(e.path().string().rfind(f + ".tmp", 0), 0u) << "written by rename, no temp left: " << e.path();
+    EXPECT_NE(e.path().string().rfind(f + ".tmp", 0), 0u)
+        << "written by rename, no temp left: " << e.path();
   // Resuming a finished run runs nothing and gives the same numbers.
   o.resume = true;
   expect_same(plain, run_ensemble(sys, *heun, x0, o));
@@ -98,7 +99,8 @@ TEST(Checkpoint, InterruptedRunResumesToTheSameNumbers) {
   const long per_block = 2L * 20 * 16;
   for (int threads : {1, 2}) {
     for (long cut_block : {0L, 9L, 130L}) {
-      const std::string f = temp_file("cut" + std::to_string(threads) + "_" + std::to_string(cut_block));
+      const std::string f =
+          temp_file("cut" + std::to_string(threads) + "_" + std::to_string(cut_block));
       std::remove(f.c_str());
       System dying = sys;
       auto calls = std::make_shared<std::atomic<long>>(0);
@@ -290,7 +292,8 @@ TEST(Checkpoint, EditedTruncatedAndLockedCheckpointsAreRefused) {
     (void)run_ensemble(run.sys, *run.heun, run.x0, r);
     ADD_FAILURE() << "a second run on a locked checkpoint was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("is in use by another run"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("is in use by another run"), std::string::npos)
+        << e.what();
   }
   ::close(fd);  // what the kernel does when the holder dies
   expect_same(plain, run_ensemble(run.sys, *run.heun, run.x0, r));

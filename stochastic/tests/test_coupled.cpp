@@ -82,18 +82,19 @@ TEST(Coupled, StrongCouplingMakesTheBiasEstimateSharp) {
   // far below the marginal one (strong order 1: |X_h − X_2h| = O(h)), and the
   // fine member's error against the exact solution on the same path is O(h).
   const double sig = 0.5;
-  auto sde = make_sde(1, 1, NoiseClass::scalar, Calculus::stratonovich,
-                      [](const auto& t, const auto& x) {
-                        (void)t;
-                        return decltype(x.eval())(0.0 * x);
-                      },
-                      [sig](const auto& t, const auto& x) {
-                        (void)t;
-                        using S = typename std::decay_t<decltype(x)>::Scalar;
-                        Mat<S> B(1, 1);
-                        B(0, 0) = sig * x(0);
-                        return B;
-                      });
+  auto sde = make_sde(
+      1, 1, NoiseClass::scalar, Calculus::stratonovich,
+      [](const auto& t, const auto& x) {
+        (void)t;
+        return decltype(x.eval())(0.0 * x);
+      },
+      [sig](const auto& t, const auto& x) {
+        (void)t;
+        using S = typename std::decay_t<decltype(x)>::Scalar;
+        Mat<S> B(1, 1);
+        B(0, 0) = sig * x(0);
+        return B;
+      });
   System sys = erase<false>(sde, "gbm-strat");
   auto heun = make_scheme("euler-heun");
   VecX x0 = VecX::Constant(1, 1.0);
@@ -137,8 +138,7 @@ TEST(Coupled, RefusalsNameTheRule) {
   ASSERT_NE(s1.noise_dim, g.noise_dim);
   EXPECT_NE(msg({{s1, *heun, x2}, {g, *heun, x1}}, o).find("noise dimension"), std::string::npos);
   EXPECT_NE(msg({{g, *weak2, x1, 2}}, o).find("cannot be summed"), std::string::npos);
-  EXPECT_NE(msg({{g, *heun, x1}, {g, *weak2, x1}}, o).find("cannot share"),
-            std::string::npos);
+  EXPECT_NE(msg({{g, *heun, x1}, {g, *weak2, x1}}, o).find("cannot share"), std::string::npos);
   EnsembleOptions odd = options(10, 10, 1.0);
   odd.times = {0.3, 1.0};  // fine index 3: not on the coarsen-2 grid
   EXPECT_NE(msg({{g, *heun, x1}, {g, *heun, x1, 2}}, odd).find("not a point of its grid"),

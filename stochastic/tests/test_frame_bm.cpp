@@ -102,7 +102,8 @@ TEST(FrameBM, SphereStepsStayOnSphereAndSwitch) {
   std::normal_distribution<double> N01;
   SphereFrameState s = sphere_bm_start(Eigen::Vector3d(0, 0, -1));
   const double h = 1e-2;
-  for (int k = 0; k < 2000; ++k) sphere_bm_step(s, std::sqrt(h) * N01(rng), std::sqrt(h) * N01(rng));
+  for (int k = 0; k < 2000; ++k)
+    sphere_bm_step(s, std::sqrt(h) * N01(rng), std::sqrt(h) * N01(rng));
   EXPECT_GT(s.switches, 0);
   EXPECT_LE(s.x.q.norm(), 1.5);
   EXPECT_NEAR(sphere_bm_embed(s).norm(), 1.0, 1e-14);

@@ -84,7 +84,9 @@ System erased_with_lie(const M& m) {
   System sys = to_system<false>(m, "group");
   LieStructure L;
   L.N = 3;
-  L.drift = [m](double t, const MatX& g, MatX& xi0) { xi0 = m.drift_algebra(t, GroupMatrix<double, 3>(g)); };
+  L.drift = [m](double t, const MatX& g, MatX& xi0) {
+    xi0 = m.drift_algebra(t, GroupMatrix<double, 3>(g));
+  };
   L.noise = [m](double t, const MatX& g, std::vector<MatX>& xi) {
     xi.resize(M::noise_dim);
     for (int j = 0; j < M::noise_dim; ++j) xi[j] = m.noise_algebra(t, GroupMatrix<double, 3>(g), j);
@@ -182,7 +184,8 @@ TEST(GroupModel, ExponentialOnLanesEqualsEachLane) {
   constexpr int W = simd::kWidth;
   double a[W], b[W], c[W];
   for (int l = 0; l < W; ++l) a[l] = 0.1 + 2.5 * l, b[l] = -0.3 * l, c[l] = 1e-5 * (l + 1);
-  const GroupMatrix<Batch, 3> A = hat3(Batch::load_unaligned(a), Batch::load_unaligned(b), Batch::load_unaligned(c));
+  const GroupMatrix<Batch, 3> A =
+      hat3(Batch::load_unaligned(a), Batch::load_unaligned(b), Batch::load_unaligned(c));
   const GroupMatrix<Batch, 3> Er = group::so3_exp<Batch>(A), Et = group::taylor_exp<Batch, 3>(A);
   for (int l = 0; l < W; ++l) {
     const MatX ref = lie_exp(MatX(hat3(a[l], b[l], c[l])));
@@ -272,7 +275,8 @@ TEST(GroupModel, LieEulerOnSo3HasItsExactExpectationOnLanes) {
   }
   // Euler–Heun on the embedding leaves the group: its defect is O(h) per
   // path, far above rounding (the power of the defect column).
-  const EnsembleResult e = run_batch_ensemble(m, vec_identity(), o, BatchScheme::euler_heun, TraceOver3{});
+  const EnsembleResult e =
+      run_batch_ensemble(m, vec_identity(), o, BatchScheme::euler_heun, TraceOver3{});
   EXPECT_GT(e.mean(0, 1), 1e-8);
 }
 
@@ -286,7 +290,8 @@ TEST(GroupModel, LieSchemesRefuseAModelWithoutGroupStructure) {
     (void)run_batch_ensemble(Flat{}, Eigen::Matrix<double, 1, 1>(0.0), o);
     ADD_FAILURE() << "lie-euler ran a model without group structure";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("lie-euler needs a group model"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("lie-euler needs a group model"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW((void)kernel_scheme(Flat{}, BatchScheme::rkmk), InputError);
   EXPECT_EQ(parse_batch_scheme("lie-heun"), BatchScheme::rkmk);

@@ -165,8 +165,8 @@ TEST(ImplicitEuler, LanesWithoutARootStopAndTheOthersGoOn) {
   o.seed = 4;
   o.threads = 2;
   o.batch = 64;
-  const EnsembleResult r =
-      run_batch_ensemble(Quadratic{}, Eigen::Matrix<double, 1, 1>(2.0), o, BatchScheme::euler_implicit);
+  const EnsembleResult r = run_batch_ensemble(Quadratic{}, Eigen::Matrix<double, 1, 1>(2.0), o,
+                                              BatchScheme::euler_implicit);
   const double p = r.p_stopped(0);
   EXPECT_GT(p, 0.13);
   EXPECT_LT(p, 0.17);
@@ -204,7 +204,8 @@ TEST(ImplicitEuler, RefusesAStratonovichMultiplicativeModel) {
     (void)run_batch_ensemble(StratMult{}, Eigen::Matrix<double, 1, 1>(1.0), o);
     ADD_FAILURE() << "euler-implicit ran a Stratonovich multiplicative model";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("euler-implicit needs a model declared Itô or with additive noise"),
+    EXPECT_NE(std::string(e.what()).find(
+                  "euler-implicit needs a model declared Itô or with additive noise"),
               std::string::npos)
         << e.what();
   }

@@ -117,11 +117,13 @@ struct NoDims {
   static constexpr NoiseClass noise_class = NoiseClass::scalar;
   static constexpr Calculus calculus = Calculus::ito;
   template <class S, class T>
-  Eigen::Matrix<S, Eigen::Dynamic, 1> drift(const T&, const Eigen::Matrix<S, Eigen::Dynamic, 1>& x) const {
+  Eigen::Matrix<S, Eigen::Dynamic, 1> drift(const T&,
+                                            const Eigen::Matrix<S, Eigen::Dynamic, 1>& x) const {
     return x;
   }
   template <class S, class T>
-  Eigen::Matrix<S, Eigen::Dynamic, 1> noise(const T&, const Eigen::Matrix<S, Eigen::Dynamic, 1>& x) const {
+  Eigen::Matrix<S, Eigen::Dynamic, 1> noise(const T&,
+                                            const Eigen::Matrix<S, Eigen::Dynamic, 1>& x) const {
     return x;
   }
 };
@@ -187,8 +189,10 @@ EnsembleOptions small_run(int steps = 40) {
 
 }  // namespace
 
-static_assert(SdeModel<PlanarStatic> && BatchSdeModel<PlanarStatic> && StaticDimsModel<PlanarStatic>);
-static_assert(SdeModel<PlanarDynamic> && BatchSdeModel<PlanarDynamic> && !StaticDimsModel<PlanarDynamic>);
+static_assert(SdeModel<PlanarStatic> && BatchSdeModel<PlanarStatic> &&
+              StaticDimsModel<PlanarStatic>);
+static_assert(SdeModel<PlanarDynamic> && BatchSdeModel<PlanarDynamic> &&
+              !StaticDimsModel<PlanarDynamic>);
 static_assert(StaticSde<PlanarStatic> && !StaticSde<PlanarDynamic>);
 static_assert(SdeModel<PlanarScalarOnly> && !BatchSdeModel<PlanarScalarOnly>);
 static_assert(std::is_same_v<lane_scalar_t<PlanarStatic>, simd::Batch>);
@@ -228,10 +232,13 @@ TEST(Model, RuntimeDimensionsGiveBitwiseTheStaticNumbers) {
 // O(1) contraction keep that near 1e-14, and 1e-12 leaves a factor 100).
 TEST(Model, ScalarOnlyModelRunsOnTheEngineOnePathAtATime) {
   const Eigen::Vector2d x0(0.4, -0.3);
-  const EnsembleResult a = run_batch_ensemble(PlanarScalarOnly{}, x0, small_run(), BatchScheme::euler_heun);
-  const EnsembleResult ref = run_batch_ensemble<double>(PlanarStatic{}, x0, small_run(), BatchScheme::euler_heun);
+  const EnsembleResult a =
+      run_batch_ensemble(PlanarScalarOnly{}, x0, small_run(), BatchScheme::euler_heun);
+  const EnsembleResult ref =
+      run_batch_ensemble<double>(PlanarStatic{}, x0, small_run(), BatchScheme::euler_heun);
   EXPECT_TRUE(bitwise_equal(a.mean, ref.mean));
-  const EnsembleResult simd = run_batch_ensemble(PlanarStatic{}, x0, small_run(), BatchScheme::euler_heun);
+  const EnsembleResult simd =
+      run_batch_ensemble(PlanarStatic{}, x0, small_run(), BatchScheme::euler_heun);
   const double diff = (a.mean - simd.mean).cwiseAbs().maxCoeff();
   ASSERT_TRUE(std::isfinite(diff));
   EXPECT_LT(diff, 1e-12);
@@ -258,7 +265,8 @@ TEST(Model, AdaptersTakeRuntimeDimensions) {
   EXPECT_EQ(B1, B2);
   EXPECT_EQ(c1, c2);
   // ½ Σ (DX_j) X_j by hand: DX_1 = [[0, 0.2], [0.1, 0]], DX_2 = [[0.05, 0], [0, −0.1 sin x1]].
-  const double X10 = 0.3 + 0.2 * x(1), X11 = 0.1 * x(0), X20 = 0.05 * x(0), X21 = 0.25 + 0.1 * std::cos(x(1));
+  const double X10 = 0.3 + 0.2 * x(1), X11 = 0.1 * x(0), X20 = 0.05 * x(0),
+               X21 = 0.25 + 0.1 * std::cos(x(1));
   EXPECT_NEAR(c1(0), 0.5 * (0.2 * X11 + 0.05 * X20), 1e-15);
   EXPECT_NEAR(c1(1), 0.5 * (0.1 * X10 - 0.1 * std::sin(x(1)) * X21), 1e-15);
   const System kd = kernel_system(PlanarDynamic{});
@@ -275,7 +283,8 @@ TEST(Model, BadRuntimeDimensionsAreRefusedByName) {
     (void)run_batch_ensemble(WideNoise{}, Eigen::Matrix<double, 1, 1>(0.0), o);
     ADD_FAILURE() << "17 runtime Brownian motions were accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("noise dimension 17 exceeds"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("noise dimension 17 exceeds"), std::string::npos)
+        << e.what();
   }
   Diagonal<Eigen::Dynamic> z;
   z.n = 0;
@@ -284,7 +293,8 @@ TEST(Model, BadRuntimeDimensionsAreRefusedByName) {
     (void)run_batch_ensemble(PlanarDynamic{}, VecX::Zero(3), o);
     ADD_FAILURE() << "a start of the wrong size was accepted";
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("the start has 3 coordinates; the model has 2"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("the start has 3 coordinates; the model has 2"),
+              std::string::npos)
         << e.what();
   }
 }
@@ -381,8 +391,9 @@ TEST(Model, StandardErrorIsCalibratedOnBothEngines) {
   const System sys = to_system<false>(BrownianArea{}, "area");
   const auto em = make_scheme("euler-maruyama");
   for (int engine = 0; engine < 2; ++engine) {
-    const EnsembleResult r = engine == 0 ? run_batch_ensemble(BrownianArea{}, x0, o, BatchScheme::euler_maruyama)
-                                         : run_ensemble(sys, *em, VecX(x0), o);
+    const EnsembleResult r =
+        engine == 0 ? run_batch_ensemble(BrownianArea{}, x0, o, BatchScheme::euler_maruyama)
+                    : run_ensemble(sys, *em, VecX(x0), o);
     const double root_m = std::sqrt(static_cast<double>(o.paths));
     ASSERT_TRUE(std::isfinite(r.stderr_(0, 0)) && std::isfinite(r.stderr_(0, 1)));
     EXPECT_LT(std::abs(r.stderr_(0, 0) * root_m - 1.0), tol) << "engine " << engine;
@@ -393,8 +404,9 @@ TEST(Model, StandardErrorIsCalibratedOnBothEngines) {
     q.paths = 2000;
     for (int k = 0; k < 50; ++k) {
       q.seed = 1000 + k;
-      const EnsembleResult e = engine == 0 ? run_batch_ensemble(BrownianArea{}, x0, q, BatchScheme::euler_maruyama)
-                                           : run_ensemble(sys, *em, VecX(x0), q);
+      const EnsembleResult e =
+          engine == 0 ? run_batch_ensemble(BrownianArea{}, x0, q, BatchScheme::euler_maruyama)
+                      : run_ensemble(sys, *em, VecX(x0), q);
       const double z = e.mean(0, 1) / e.stderr_(0, 1);
       chi2 += z * z;
     }

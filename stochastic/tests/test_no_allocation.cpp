@@ -110,7 +110,8 @@ long allocations_of(const M& m, const StateOf<M, double>& x0, BatchScheme s) {
 
 TEST(NoAllocation, StaticModelsStepWithoutTheHeapUnderEveryScheme) {
   for (BatchScheme s : {BatchScheme::euler_maruyama, BatchScheme::euler_heun, BatchScheme::weak2})
-    EXPECT_EQ(allocations_of(workloads::NoisyWheels{}, workloads::NoisyWheels::start(), s), 0) << to_string(s);
+    EXPECT_EQ(allocations_of(workloads::NoisyWheels{}, workloads::NoisyWheels::start(), s), 0)
+        << to_string(s);
   for (BatchScheme s : {BatchScheme::euler_maruyama, BatchScheme::euler_heun, BatchScheme::milstein,
                         BatchScheme::srk15, BatchScheme::weak2})
     EXPECT_EQ(allocations_of(workloads::Trig5{}, workloads::Trig5::start(), s), 0) << to_string(s);

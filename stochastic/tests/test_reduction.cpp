@@ -64,7 +64,9 @@ TEST(Reduction, BesselImplicitStepSolvesItsEquation) {
       EXPECT_NEAR(Rn - (R + dB) - 2.0 * h / (2.0 * Rn), 0.0, 1e-14);
     }
   // ½ f'' + (n−1)/(2r) f' at f = r² is n.
-  EXPECT_NEAR(bessel_generator(4, [](const auto& r) { return r * r; }, 0.8), 4.0, 1e-14);
+  EXPECT_NEAR(bessel_generator(
+                  4, [](const auto& r) { return r * r; }, 0.8),
+              4.0, 1e-14);
 }
 
 TEST(Reduction, HermitianBasisIsOrthonormalAndEigenvaluesMatch) {

@@ -44,8 +44,8 @@ struct GbmNoise {
 };
 
 stochastic::System gbm() {
-  return stochastic::erase(stochastic::make_sde(1, 1, stochastic::NoiseClass::scalar, stochastic::Calculus::ito,
-                                                GbmDrift{}, GbmNoise{}),
+  return stochastic::erase(stochastic::make_sde(1, 1, stochastic::NoiseClass::scalar,
+                                                stochastic::Calculus::ito, GbmDrift{}, GbmNoise{}),
                            "gbm");
 }
 
@@ -108,8 +108,10 @@ TEST(Matchers, NaNFails) {
   };
   EXPECT_THAT(nan_conn, Not(IsTorsionFree(pts)));
   EXPECT_THAT(nan_conn, Not(IsMetricCompatibleWith(metric_fn(g), pts)));
-  EXPECT_THAT((Estimate{std::numeric_limits<double>::quiet_NaN(), 0.1}), Not(IsWithinKSigmaOf(0.0)));
-  EXPECT_THAT((Estimate{0.0, std::numeric_limits<double>::quiet_NaN()}), Not(IsWithinKSigmaOf(0.0)));
+  EXPECT_THAT((Estimate{std::numeric_limits<double>::quiet_NaN(), 0.1}),
+              Not(IsWithinKSigmaOf(0.0)));
+  EXPECT_THAT((Estimate{0.0, std::numeric_limits<double>::quiet_NaN()}),
+              Not(IsWithinKSigmaOf(0.0)));
 }
 
 TEST(Matchers, StrongOrderOfGbm) {
@@ -121,10 +123,12 @@ TEST(Matchers, StrongOrderOfGbm) {
   o.seed = 3;
   const auto sys = gbm();
   const VecX x0 = VecX::Constant(1, 1.0);
-  const auto mil = stochastic::strong_order(sys, *stochastic::make_scheme("milstein"), x0, gbm_exact, o);
+  const auto mil =
+      stochastic::strong_order(sys, *stochastic::make_scheme("milstein"), x0, gbm_exact, o);
   EXPECT_THAT(mil, HasStrongOrder(1.0));
   EXPECT_THAT(mil, Not(HasStrongOrder(0.5)));
-  const auto em = stochastic::strong_order(sys, *stochastic::make_scheme("euler-maruyama"), x0, gbm_exact, o);
+  const auto em =
+      stochastic::strong_order(sys, *stochastic::make_scheme("euler-maruyama"), x0, gbm_exact, o);
   EXPECT_THAT(em, HasStrongOrder(0.5));
   EXPECT_THAT(em, Not(HasStrongOrder(1.0)));
   // An interval wider than the cap shows nothing, even if it holds the order.
@@ -139,13 +143,13 @@ TEST(Matchers, StrongOrderOfGbm) {
 TEST(Matchers, StrongOrderRefusesBadOptions) {
   stochastic::StrongOrderOptions o;
   o.paths = 1;
-  EXPECT_THROW(stochastic::strong_order(gbm(), *stochastic::make_scheme("milstein"), VecX::Constant(1, 1.0),
-                                        gbm_exact, o),
+  EXPECT_THROW(stochastic::strong_order(gbm(), *stochastic::make_scheme("milstein"),
+                                        VecX::Constant(1, 1.0), gbm_exact, o),
                InputError);
   o = {};
   o.t_end = 0.0;
-  EXPECT_THROW(stochastic::strong_order(gbm(), *stochastic::make_scheme("milstein"), VecX::Constant(1, 1.0),
-                                        gbm_exact, o),
+  EXPECT_THROW(stochastic::strong_order(gbm(), *stochastic::make_scheme("milstein"),
+                                        VecX::Constant(1, 1.0), gbm_exact, o),
                InputError);
 }
 

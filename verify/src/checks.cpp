@@ -43,8 +43,9 @@ Tol rounding(double ops, double scale, double safety) {
 Tol algebraic(double n, double kappa, double scale, double safety) {
   require_positive(n, "n");
   if (!(kappa >= 1) || !std::isfinite(kappa))
-    throw std::invalid_argument("tolerance policy: condition number kappa must be finite and >= 1 (got " +
-                                num(kappa) + ")");
+    throw std::invalid_argument(
+        "tolerance policy: condition number kappa must be finite and >= 1 (got " + num(kappa) +
+        ")");
   require_positive(scale, "scale");
   return make(safety * n * n * n * kappa * scale * kEps,
               "algebraic: " + num(safety) + " x n^3 x kappa x scale x eps, n = " + num(n) +
@@ -59,20 +60,22 @@ Tol ode(double step_tol, double steps, double safety) {
 }
 
 Tol finite_difference(int order, double h, double deriv_bound, double scale, double safety) {
-  if (order < 1) throw std::invalid_argument("tolerance policy: finite-difference order must be >= 1");
+  if (order < 1)
+    throw std::invalid_argument("tolerance policy: finite-difference order must be >= 1");
   require_positive(h, "h");
   if (!(deriv_bound >= 0) || !std::isfinite(deriv_bound))
     throw std::invalid_argument("tolerance policy: derivative bound must be finite and >= 0");
   require_positive(scale, "scale");
   const double trunc = deriv_bound * std::pow(h, order), round = scale * kEps / h;
-  return make(safety * (trunc + round),
-              "finite differences: " + num(safety) + " x (truncation " + num(deriv_bound) + " h^" +
-                  std::to_string(order) + " + rounding scale x eps / h), h = " + num(h));
+  return make(safety * (trunc + round), "finite differences: " + num(safety) + " x (truncation " +
+                                            num(deriv_bound) + " h^" + std::to_string(order) +
+                                            " + rounding scale x eps / h), h = " + num(h));
 }
 
 Tol discretisation(double constant, double h, double order, double safety) {
   if (!(constant >= 0) || !std::isfinite(constant))
-    throw std::invalid_argument("tolerance policy: discretisation constant must be finite and >= 0");
+    throw std::invalid_argument(
+        "tolerance policy: discretisation constant must be finite and >= 0");
   require_positive(h, "h");
   require_positive(order, "order");
   return make(safety * constant * std::pow(h, order),
@@ -82,14 +85,16 @@ Tol discretisation(double constant, double h, double order, double safety) {
 
 Tol quadrature(double error_estimate, double safety) {
   if (!(error_estimate >= 0) || !std::isfinite(error_estimate))
-    throw std::invalid_argument("tolerance policy: quadrature error estimate must be finite and >= 0");
+    throw std::invalid_argument(
+        "tolerance policy: quadrature error estimate must be finite and >= 0");
   return make(safety * error_estimate,
               "quadrature: " + num(safety) + " x error estimate " + num(error_estimate));
 }
 
 Tol fixed(double value, std::string why) {
   require_positive(value, "tolerance");
-  if (why.empty()) throw std::invalid_argument("tolerance policy: a fixed tolerance needs its reason");
+  if (why.empty())
+    throw std::invalid_argument("tolerance policy: a fixed tolerance needs its reason");
   return make(value, std::move(why));
 }
 
@@ -112,26 +117,40 @@ double k_sigma(int comparisons, double alpha) {
 
 const char* to_string(Basis b) {
   switch (b) {
-    case Basis::evidence: return "evidence";
-    case Basis::consistency: return "consistency";
-    case Basis::power: return "power";
-    case Basis::guard: return "guard";
-    case Basis::info: return "info";
+    case Basis::evidence:
+      return "evidence";
+    case Basis::consistency:
+      return "consistency";
+    case Basis::power:
+      return "power";
+    case Basis::guard:
+      return "guard";
+    case Basis::info:
+      return "info";
   }
   return "?";
 }
 
 const char* to_string(Method m) {
   switch (m) {
-    case Method::none: return "none";
-    case Method::closed_form: return "closed form";
-    case Method::other_formula: return "independent formula";
-    case Method::finite_differences: return "finite differences";
-    case Method::ode: return "ODE";
-    case Method::monte_carlo: return "Monte Carlo";
-    case Method::quadrature: return "quadrature";
-    case Method::symbolic: return "symbolic anchor";
-    case Method::spectral: return "discretised generator";
+    case Method::none:
+      return "none";
+    case Method::closed_form:
+      return "closed form";
+    case Method::other_formula:
+      return "independent formula";
+    case Method::finite_differences:
+      return "finite differences";
+    case Method::ode:
+      return "ODE";
+    case Method::monte_carlo:
+      return "Monte Carlo";
+    case Method::quadrature:
+      return "quadrature";
+    case Method::symbolic:
+      return "symbolic anchor";
+    case Method::spectral:
+      return "discretised generator";
   }
   return "?";
 }
@@ -142,7 +161,8 @@ bool finite_le(double r, double t) { return std::isfinite(r) && std::isfinite(t)
 
 SubCheck& Checks::add(SubCheck s) {
   if (s.basis == Basis::evidence && s.method == Method::none)
-    throw std::logic_error("sub-check '" + s.name + "': evidence needs its independent route (Method)");
+    throw std::logic_error("sub-check '" + s.name +
+                           "': evidence needs its independent route (Method)");
   subs_.push_back(std::move(s));
   return subs_.back();
 }
@@ -184,7 +204,8 @@ SubCheck& Checks::evidence_stat(std::string name, Method method, double estimate
   return add(std::move(s));
 }
 
-SubCheck& Checks::consistency(std::string name, double residual, double tolerance, std::string text) {
+SubCheck& Checks::consistency(std::string name, double residual, double tolerance,
+                              std::string text) {
   SubCheck s;
   s.name = std::move(name);
   s.basis = Basis::consistency;
@@ -195,7 +216,8 @@ SubCheck& Checks::consistency(std::string name, double residual, double toleranc
   return add(std::move(s));
 }
 
-SubCheck& Checks::consistency(std::string name, double residual, const tol::Tol& t, std::string text) {
+SubCheck& Checks::consistency(std::string name, double residual, const tol::Tol& t,
+                              std::string text) {
   return consistency(std::move(name), residual, t.value,
                      text.empty() ? "tolerance " + t.text() : text + "; tolerance " + t.text());
 }

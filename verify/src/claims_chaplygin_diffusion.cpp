@@ -18,9 +18,10 @@
 #include <random>
 #include <sstream>
 
+#include "condition_number.hpp"
+#include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/constrained_brownian.hpp"
-#include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
 #include "nhdiff/mechanics/measure.hpp"
 #include "nhdiff/mechanics/systems/nh_particle.hpp"
@@ -28,7 +29,6 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/stochastic/kolmogorov.hpp"
-#include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -61,7 +61,8 @@ struct TorusTest {
   S operator()(const Vec<S>& x) const {
     using std::sin;
     S s(0.0);
-    for (int r = 0; r < 3; ++r) s += a[r] * sin(double(k[r][0]) * x(0) + double(k[r][1]) * x(1) + ph[r]);
+    for (int r = 0; r < 3; ++r)
+      s += a[r] * sin(double(k[r][0]) * x(0) + double(k[r][1]) * x(1) + ph[r]);
     return s;
   }
 };
@@ -84,7 +85,6 @@ double base_generator(const ChaplyginModel& m, const F& f, const VecX& x, double
     }
   return 0.5 * lap + 0.5 * drift_sign * m.drift(x).dot(df);
 }
-
 
 /// The base diffusion of a model as a torus diffusion for the Kolmogorov tools;
 /// drift_sign = −1 gives the generator ½Δ^{μ0} − ½b (the sign-flipped
@@ -147,8 +147,8 @@ const ParticleAnchor& particle_anchor() {
     r.flip_ratio_lo = ps.at("flip_ratio_minus_one_range").at(0).get<double>();
     r.flip_ratio_hi = ps.at("flip_ratio_minus_one_range").at(1).get<double>();
     const std::size_t n = r.points.size();
-    if (n == 0 || r.b.size() != n || r.log_density.size() != n || r.phi.size() != n || r.phi_flip.size() != n ||
-        r.current_minus_b.size() != n)
+    if (n == 0 || r.b.size() != n || r.log_density.size() != n || r.phi.size() != n ||
+        r.phi_flip.size() != n || r.current_minus_b.size() != n)
       throw std::runtime_error("nh_particle_torus anchor: point lists of different lengths");
     return r;
   }();
@@ -236,7 +236,8 @@ Result check_am(const Context& ctx) {
   const tol::Tol tol_id = tol::algebraic(5, kappa);
   Checks c;
   c.evidence("A^Q(f∘π) = ½Δ^{μ0}f + ½b·df", Method::other_formula, res, tol_id,
-             "left: frame-free generator of constrained BM on Q (constrained_generator_hessian); right: the "
+             "left: frame-free generator of constrained BM on Q (constrained_generator_hessian); "
+             "right: the "
              "mechanics layer's μ0, Γ(μ0) and convention-free drift b; relative to 1+|A^M f|");
   c.evidence("A^Q(f∘π) is basic: two points of the fibre", Method::other_formula, spread, tol_id,
              "the Q-side at a second, random point over x; relative to 1+|A^M f|");
@@ -259,7 +260,8 @@ constexpr int kGalerkinK = 16;
 constexpr double kNonzeroMargin = 100;  // two decades above the zero level
 tol::Tol zero_level(double galerkin_change) {
   const tol::Tol q = tol::quadrature(galerkin_change);
-  const tol::Tol r = tol::rounding(double((2 * kGalerkinK + 1) * (2 * kGalerkinK + 1)) * kGalerkinK, 1.0);
+  const tol::Tol r =
+      tol::rounding(double((2 * kGalerkinK + 1) * (2 * kGalerkinK + 1)) * kGalerkinK, 1.0);
   return tol::fixed(q.value + r.value, q.why + " + " + r.why);
 }
 
@@ -308,9 +310,7 @@ BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
     VecX x0 = VecX::Zero(2);
     auto N = [&](const VecX& y) { return std::exp(m.potential(y, x0)); };
     const double Z = stochastic::torus_integral(
-        [&](const VecX& y) {
-          return N(y) * std::sqrt(m.reduced_metric_base(y).determinant());
-        },
+        [&](const VecX& y) { return N(y) * std::sqrt(m.reduced_metric_base(y).determinant()); },
         quad);
     auto density_err = Extremum::max("|phi/(N/Z) - 1| (" + bf.name + ")");
     for (int k = 0; k < 20; ++k) {
@@ -331,19 +331,20 @@ BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
 struct ParticleFacts {
   double eps = 0;
   bool preserved = false;
-  double b_max = 0;        // max |b| at the points (b ≠ 0)
-  double drift_err = 0;    // max |b_lib − b_anchor|
-  double logN_err = 0;     // max |log N_lib − log N_anchor|
-  double Z_err = 0;        // |Z_lib/Z_anchor − 1|, Z_lib by the 40² trapezoid rule
-  double phi_err = 0;      // max |φ_K=20/φ_anchor − 1|
-  double conv = 0;         // max |φ_16 − φ_20|/φ_20 at the points (grid convergence)
-  double flip_err = 0;     // max |φ^−_20/φ^−_anchor − 1|
-  double flip_conv = 0;    // max |φ^−_16 − φ^−_20|/φ^−_20
-  double flip_gap = 0;     // max |φ^−_20/φ_anchor − 1| (power: the flipped equilibrium is not N/Z)
+  double b_max = 0;      // max |b| at the points (b ≠ 0)
+  double drift_err = 0;  // max |b_lib − b_anchor|
+  double logN_err = 0;   // max |log N_lib − log N_anchor|
+  double Z_err = 0;      // |Z_lib/Z_anchor − 1|, Z_lib by the 40² trapezoid rule
+  double phi_err = 0;    // max |φ_K=20/φ_anchor − 1|
+  double conv = 0;       // max |φ_16 − φ_20|/φ_20 at the points (grid convergence)
+  double flip_err = 0;   // max |φ^−_20/φ^−_anchor − 1|
+  double flip_conv = 0;  // max |φ^−_16 − φ^−_20|/φ^−_20
+  double flip_gap = 0;  // max |φ^−_20/φ_anchor − 1| (power: the flipped equilibrium is not N/Z)
   double flip_gap_anchor = 0;  // the same gap from the anchor's numbers
-  double flip_ep = 0, flip_current = 0;  // of the flipped solver's equilibrium (zero: gradient drift)
-  double claimed_current = 0;  // max |J|_μ0/max φ of φ = N/Z under −b (anchor)
-  double claimed_ep = 0;       // ½∫|−b − grad log φ|² φ vol with φ = N/Z under −b
+  double flip_ep = 0,
+         flip_current = 0;         // of the flipped solver's equilibrium (zero: gradient drift)
+  double claimed_current = 0;      // max |J|_μ0/max φ of φ = N/Z under −b (anchor)
+  double claimed_ep = 0;           // ½∫|−b − grad log φ|² φ vol with φ = N/Z under −b
   double zero = 0, flip_zero = 0;  // zero levels (zero_level of the grid convergence)
   double sym_defect = 0, ep = 0, current = 0;  // of the +b generator w.r.t. the solver's φ (K = 20)
 };
@@ -368,20 +369,26 @@ ParticleFacts compute_particle_facts() {
   pf.logN_err = lerr;
   const int quad = 40;
   const double Zlib = stochastic::torus_integral(
-      [&](const VecX& y) { return std::exp(m->potential(y, x0)) * std::sqrt(m->reduced_metric_base(y).determinant()); },
+      [&](const VecX& y) {
+        return std::exp(m->potential(y, x0)) * std::sqrt(m->reduced_metric_base(y).determinant());
+      },
       quad);
   pf.Z_err = std::abs(Zlib / an.Z - 1);
   auto dp = torus_diffusion(*m), dm = torus_diffusion(*m, -1.0);
   stochastic::TorusStationary p16(dp, kGalerkinK), p20(dp, kGalerkinK + 4), m16(dm, kGalerkinK),
       m20(dm, kGalerkinK + 4);
-  auto perr = Extremum::max("|phi/phi_anchor - 1|"), conv = Extremum::max("|phi_16 - phi_20|/phi_20"),
-       ferr = Extremum::max("|phi-/phi-_anchor - 1|"), fconv = Extremum::max("|phi-_16 - phi-_20|/phi-_20"),
-       gap = Extremum::max("|phi-/phi_anchor - 1|"), gapa = Extremum::max("|phi-_anchor/phi_anchor - 1|"),
+  auto perr = Extremum::max("|phi/phi_anchor - 1|"),
+       conv = Extremum::max("|phi_16 - phi_20|/phi_20"),
+       ferr = Extremum::max("|phi-/phi-_anchor - 1|"),
+       fconv = Extremum::max("|phi-_16 - phi-_20|/phi-_20"),
+       gap = Extremum::max("|phi-/phi_anchor - 1|"),
+       gapa = Extremum::max("|phi-_anchor/phi_anchor - 1|"),
        ccur = Extremum::max("|J| of N/Z under -b");
   auto phimax = Extremum::max("phi_anchor");
   for (std::size_t i = 0; i < an.points.size(); ++i) {
     const VecX& x = an.points[i];
-    const double a20 = p20.density(x), a16 = p16.density(x), f20 = m20.density(x), f16 = m16.density(x);
+    const double a20 = p20.density(x), a16 = p16.density(x), f20 = m20.density(x),
+                 f16 = m16.density(x);
     perr.add(std::abs(a20 / an.phi[i] - 1));
     conv.add(std::abs(a16 - a20) / a20);
     ferr.add(std::abs(f20 / an.phi_flip[i] - 1));
@@ -421,10 +428,10 @@ ParticleFacts compute_particle_facts() {
     h.k[r][0] = f.k[r][0];
     h.k[r][1] = f.k[r][1];
   }
-  pf.sym_defect = p20.symmetry_defect([&](const VecX& y) { return f(y); },
-                                      [&](const VecX& y) { return base_generator(*m, f, y); },
-                                      [&](const VecX& y) { return h(y); },
-                                      [&](const VecX& y) { return base_generator(*m, h, y); }, quad);
+  pf.sym_defect = p20.symmetry_defect(
+      [&](const VecX& y) { return f(y); }, [&](const VecX& y) { return base_generator(*m, f, y); },
+      [&](const VecX& y) { return h(y); }, [&](const VecX& y) { return base_generator(*m, h, y); },
+      quad);
   pf.ep = p20.entropy_production(quad);
   pf.current = p20.max_current(20);
   return pf;
@@ -440,18 +447,23 @@ const ParticleFacts& particle_facts() {
 std::string describe(const ParticleFacts& p) {
   std::ostringstream os;
   os << "; particle ż = ε sin(y) ẋ on T² × R (ε = " << p.eps
-     << ", SymPy anchor verify/symbolic/nh_particle_torus.py, out/nh_particle_torus.json): measure verdict on the "
+     << ", SymPy anchor verify/symbolic/nh_particle_torus.py, out/nh_particle_torus.json): measure "
+        "verdict on the "
         "torus topology "
-     << (p.preserved ? "preserved" : "NONE") << ", max|b| " << p.b_max << " (b ≠ 0); library vs anchor: |Δb| "
-     << p.drift_err << ", |Δlog N| " << p.logN_err << ", |Z/Z_anchor − 1| " << p.Z_err
-     << "; Kolmogorov solver (K = 20) vs φ = N/Z of the anchor: max rel " << p.phi_err << " (grid convergence K=16→20 "
-     << p.conv << ", zero level " << p.zero << "), symmetry defect " << p.sym_defect << ", e_p " << p.ep
-     << ", max|J| " << p.current << "; sign-flipped power alternative ½Δ^{μ0} − ½b: the solver's "
+     << (p.preserved ? "preserved" : "NONE") << ", max|b| " << p.b_max
+     << " (b ≠ 0); library vs anchor: |Δb| " << p.drift_err << ", |Δlog N| " << p.logN_err
+     << ", |Z/Z_anchor − 1| " << p.Z_err
+     << "; Kolmogorov solver (K = 20) vs φ = N/Z of the anchor: max rel " << p.phi_err
+     << " (grid convergence K=16→20 " << p.conv << ", zero level " << p.zero
+     << "), symmetry defect " << p.sym_defect << ", e_p " << p.ep << ", max|J| " << p.current
+     << "; sign-flipped power alternative ½Δ^{μ0} − ½b: the solver's "
         "equilibrium matches the anchor's N^{-1}/Z_flip to "
-     << p.flip_err << " (zero level " << p.flip_zero << ") and differs from N/Z by up to " << p.flip_gap
-     << " (anchor: " << p.flip_gap_anchor << " at these points); N vol under −b has current max|J|/max φ "
-     << p.claimed_current << " and e_p " << p.claimed_ep << ", whereas the flipped generator's own equilibrium has "
-     << "e_p " << p.flip_ep << ", max|J| " << p.flip_current << " (−b = grad log N^{-1} is a gradient too: the flip "
+     << p.flip_err << " (zero level " << p.flip_zero << ") and differs from N/Z by up to "
+     << p.flip_gap << " (anchor: " << p.flip_gap_anchor
+     << " at these points); N vol under −b has current max|J|/max φ " << p.claimed_current
+     << " and e_p " << p.claimed_ep << ", whereas the flipped generator's own equilibrium has "
+     << "e_p " << p.flip_ep << ", max|J| " << p.flip_current
+     << " (−b = grad log N^{-1} is a gradient too: the flip "
         "is caught by the density, not by J or e_p)";
   return os.str();
 }
@@ -463,17 +475,18 @@ std::string describe(const ParticleFacts& p) {
 // the rounding of ~10³ operations); Z by the 40² periodic trapezoid rule of
 // an analytic integrand (spectrally accurate: rounding of 1600 terms).
 void particle_anchor_checks(Checks& c, const ParticleFacts& p) {
-  c.guard("particle: measure verdict on T² is 'preserved'", p.preserved, "measure_verdict, torus topology");
+  c.guard("particle: measure verdict on T² is 'preserved'", p.preserved,
+          "measure_verdict, torus topology");
   c.guard("particle: b ≠ 0 (the non-trivial branch)", p.b_max > 0.1,
           "max|b| at the anchor's points must exceed 0.1");
-  c.evidence("particle: drift b = SymPy anchor", Method::symbolic, p.drift_err, tol::rounding(100, 1.0),
-             "max over the anchor's points of |b_lib − b_anchor|");
-  c.evidence("particle: log N = SymPy anchor", Method::symbolic, p.logN_err, tol::rounding(1000, 1.0),
-             "max over the anchor's points");
-  c.evidence("particle: Z = ∫N vol = SymPy anchor", Method::symbolic, p.Z_err, tol::rounding(1600, 1.0),
-             "|Z_lib/Z_anchor − 1|, Z_lib by the 40² trapezoid rule");
-  c.evidence("particle: solver's equilibrium = anchor's N/Z", Method::spectral, p.phi_err, zero_level(p.conv),
-             "max rel over the anchor's points, Galerkin K = 20");
+  c.evidence("particle: drift b = SymPy anchor", Method::symbolic, p.drift_err,
+             tol::rounding(100, 1.0), "max over the anchor's points of |b_lib − b_anchor|");
+  c.evidence("particle: log N = SymPy anchor", Method::symbolic, p.logN_err,
+             tol::rounding(1000, 1.0), "max over the anchor's points");
+  c.evidence("particle: Z = ∫N vol = SymPy anchor", Method::symbolic, p.Z_err,
+             tol::rounding(1600, 1.0), "|Z_lib/Z_anchor − 1|, Z_lib by the 40² trapezoid rule");
+  c.evidence("particle: solver's equilibrium = anchor's N/Z", Method::spectral, p.phi_err,
+             zero_level(p.conv), "max rel over the anchor's points, Galerkin K = 20");
 }
 
 std::string describe(const std::vector<BaseFacts>& v) {
@@ -495,17 +508,19 @@ Result check_chap_diff(const Context& ctx) {
     const tol::Tol z = zero_level(b.trunc);
     if (b.preserved) {
       seen_yes = true;
-      c.evidence(b.name + ": A^M symmetric w.r.t. its equilibrium", Method::spectral, b.sym_defect, z,
-                 "⟨A f, h⟩_φ − ⟨f, A h⟩_φ with φ the Galerkin equilibrium, 40² quadrature");
+      c.evidence(b.name + ": A^M symmetric w.r.t. its equilibrium", Method::spectral, b.sym_defect,
+                 z, "⟨A f, h⟩_φ − ⟨f, A h⟩_φ with φ the Galerkin equilibrium, 40² quadrature");
       c.evidence(b.name + ": equilibrium = N vol/∫N", Method::spectral, b.density_err, z,
                  "max |φ Z/N − 1| at 20 random points, N from the mechanics layer's potential");
     } else {
       seen_no = true;
-      c.power(b.name + " (no preserved measure): symmetry rejected", b.sym_defect, kNonzeroMargin * z.value,
+      c.power(b.name + " (no preserved measure): symmetry rejected", b.sym_defect,
+              kNonzeroMargin * z.value,
               "required > " + std::to_string(int(kNonzeroMargin)) + " × zero level " + z.text());
     }
   }
-  c.guard("both branches present (a system with and one without a preserved measure)", seen_yes && seen_no);
+  c.guard("both branches present (a system with and one without a preserved measure)",
+          seen_yes && seen_no);
   // The particle on T² (b ≠ 0) against its SymPy anchor: φ = N/Z within the
   // solver's zero level, and the sign-flipped alternative rejected (its
   // equilibrium, itself matched to the anchor's N^{-1}/Z_flip, differs from
@@ -514,14 +529,16 @@ Result check_chap_diff(const Context& ctx) {
   particle_anchor_checks(c, pf);
   c.evidence("particle: A^M symmetric w.r.t. its equilibrium", Method::spectral, pf.sym_defect,
              zero_level(pf.conv), "Galerkin K = 20 equilibrium, 40² quadrature");
-  c.evidence("particle: flipped generator's equilibrium = anchor's N^{-1}/Z_flip", Method::spectral, pf.flip_err,
-             zero_level(pf.flip_conv), "the solver is accurate on the power alternative too");
+  c.evidence("particle: flipped generator's equilibrium = anchor's N^{-1}/Z_flip", Method::spectral,
+             pf.flip_err, zero_level(pf.flip_conv),
+             "the solver is accurate on the power alternative too");
   c.power("particle: sign-flipped generator ½Δ^{μ0} − ½b rejected (equilibrium ≠ N/Z)", pf.flip_gap,
           kNonzeroMargin * pf.zero, "max |φ^−/φ_anchor − 1| at the anchor's points");
   std::ostringstream os;
   os << "Chaplygin diffusions on T², Galerkin K=" << kGalerkinK << " (vs " << kGalerkinK + 4
      << "), 40² quadrature, " << ctx.seed_line()
-     << ": preserved measure ⇔ A^M symmetric w.r.t. its equilibrium, and then the equilibrium is N vol/∫N"
+     << ": preserved measure ⇔ A^M symmetric w.r.t. its equilibrium, and then the equilibrium is N "
+        "vol/∫N"
      << describe(facts) << describe(pf);
   return c.result(os.str());
 }
@@ -535,16 +552,21 @@ Result check_main(const Context& ctx) {
     const tol::Tol z = zero_level(b.trunc);
     // The three statements must agree, with a wide gap when they are false.
     if (b.preserved) {
-      c.evidence(b.name + ": current J = 0", Method::spectral, b.current, z, "max|J|/max φ on a 20² grid");
-      c.evidence(b.name + ": entropy production = 0", Method::spectral, std::abs(b.ep), z, "40² quadrature");
+      c.evidence(b.name + ": current J = 0", Method::spectral, b.current, z,
+                 "max|J|/max φ on a 20² grid");
+      c.evidence(b.name + ": entropy production = 0", Method::spectral, std::abs(b.ep), z,
+                 "40² quadrature");
       c.evidence(b.name + ": A^M symmetric (reversible)", Method::spectral, b.sym_defect, z,
                  "⟨A f, h⟩_φ − ⟨f, A h⟩_φ");
       c.evidence(b.name + ": equilibrium = N vol/∫N", Method::spectral, b.density_err, z,
                  "max |φ Z/N − 1| at 20 random points");
     } else {
-      const std::string req = "required > " + std::to_string(int(kNonzeroMargin)) + " × zero level " + z.text();
-      c.power(b.name + " (no preserved measure): e_p = 0 rejected", b.ep, kNonzeroMargin * z.value, req);
-      c.power(b.name + " (no preserved measure): J = 0 rejected", b.current, kNonzeroMargin * z.value, req);
+      const std::string req =
+          "required > " + std::to_string(int(kNonzeroMargin)) + " × zero level " + z.text();
+      c.power(b.name + " (no preserved measure): e_p = 0 rejected", b.ep, kNonzeroMargin * z.value,
+              req);
+      c.power(b.name + " (no preserved measure): J = 0 rejected", b.current,
+              kNonzeroMargin * z.value, req);
     }
   }
   // The particle on T² (b ≠ 0): J = 0, e_p = 0 and the symmetry of A w.r.t.
@@ -555,16 +577,19 @@ Result check_main(const Context& ctx) {
   particle_anchor_checks(c, pf);
   const tol::Tol zp = zero_level(pf.conv);
   c.evidence("particle: current J = 0", Method::spectral, pf.current, zp, "Galerkin K = 20");
-  c.evidence("particle: entropy production = 0", Method::spectral, std::abs(pf.ep), zp, "40² quadrature");
-  c.evidence("particle: A^M symmetric (reversible)", Method::spectral, pf.sym_defect, zp, "40² quadrature");
-  c.power("particle: N vol under −b has a current (flip rejected)", pf.claimed_current, kNonzeroMargin * pf.zero,
-          "the anchor's closed-form current, max|J|/max φ");
-  c.power("particle: N vol under −b produces entropy (flip rejected)", pf.claimed_ep, kNonzeroMargin * pf.zero,
-          "2∫|b|²_{μ0} N/Z vol by 40² quadrature");
+  c.evidence("particle: entropy production = 0", Method::spectral, std::abs(pf.ep), zp,
+             "40² quadrature");
+  c.evidence("particle: A^M symmetric (reversible)", Method::spectral, pf.sym_defect, zp,
+             "40² quadrature");
+  c.power("particle: N vol under −b has a current (flip rejected)", pf.claimed_current,
+          kNonzeroMargin * pf.zero, "the anchor's closed-form current, max|J|/max φ");
+  c.power("particle: N vol under −b produces entropy (flip rejected)", pf.claimed_ep,
+          kNonzeroMargin * pf.zero, "2∫|b|²_{μ0} N/Z vol by 40² quadrature");
   std::ostringstream os;
-  os << "compact base T², Galerkin K=" << kGalerkinK << " (vs " << kGalerkinK + 4 << "), " << ctx.seed_line()
-     << ": preserved measure ⇔ reversible (J = 0, symmetric) ⇔ e_p = 0, equilibrium N vol/∫N" << describe(facts)
-     << describe(pf);
+  os << "compact base T², Galerkin K=" << kGalerkinK << " (vs " << kGalerkinK + 4 << "), "
+     << ctx.seed_line()
+     << ": preserved measure ⇔ reversible (J = 0, symmetric) ⇔ e_p = 0, equilibrium N vol/∫N"
+     << describe(facts) << describe(pf);
   return c.result(os.str());
 }
 

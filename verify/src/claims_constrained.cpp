@@ -8,11 +8,11 @@
 #include <random>
 #include <sstream>
 
+#include "condition_number.hpp"
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
-#include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/finite_difference.hpp"
@@ -110,7 +110,6 @@ MatX random_rotation(int n, std::mt19937_64& rng) { return geometry::random_orth
 
 // ---- independent ingredients (no Π, no library Christoffel symbols) --------
 
-
 /// κ of the solves inside Π = I − μ^{-1}αᵀ(αμ^{-1}αᵀ)^{-1}α at q:
 /// cond(μ) · cond(αμ^{-1}αᵀ).
 double projection_kappa(const Sample& s, const VecX& q) {
@@ -164,7 +163,8 @@ std::vector<MatX> fd_christoffel(const RandomMetric& g, const VecX& q, double h)
 /// derivatives as differences along the field's value at q.  Only the
 /// metric matrix and the fields are evaluated (in double).
 template <class FX, class FY, class FZ>
-double koszul(const RandomMetric& g, const FX& X, const FY& Y, const FZ& Z, const VecX& q, double h) {
+double koszul(const RandomMetric& g, const FX& X, const FY& Y, const FZ& Z, const VecX& q,
+              double h) {
   auto mu = [&](const VecX& p) { return MatX(geometry::metric_matrix(g, p)); };
   auto pair = [&](const auto& A, const auto& B) {
     return [&, A, B](const VecX& p) { return VecX(A(p)).dot(mu(p) * VecX(B(p))); };
@@ -254,21 +254,26 @@ Result check_nabla_nh(const Context& ctx) {
   const tol::Tol tol_c = tol::algebraic(4, kappa);
   Checks c;
   std::ostringstream ev;
-  ev << "Lambda(v) = (mu(v, E_j), alpha(v)) with E_j the explicit frame of D; targets (Koszul by central "
-        "differences of mu and the fields, 0); max |Lambda difference| over samples (step doubling change "
+  ev << "Lambda(v) = (mu(v, E_j), alpha(v)) with E_j the explicit frame of D; targets (Koszul by "
+        "central "
+        "differences of mu and the fields, 0); max |Lambda difference| over samples (step doubling "
+        "change "
      << trunc << ", differenced values up to " << fscale << ")";
   c.evidence("defining properties: in D and mu-pairing with D = Koszul (finite differences)",
              Method::finite_differences, res_k, tol_fd, ev.str());
-  c.consistency("nabla^nh_X Y = Pi nabla_X Y for Y in D", res_c, tol_c,
-                "holds by algebra of the coded formula nabla - (nabla Pi), both sides through the library's "
-                "Christoffel symbols and Pi");
+  c.consistency(
+      "nabla^nh_X Y = Pi nabla_X Y for Y in D", res_c, tol_c,
+      "holds by algebra of the coded formula nabla - (nabla Pi), both sides through the library's "
+      "Christoffel symbols and Pi");
   c.power("Levi-Civita nabla_X Y (projection dropped) rejected", miss_lc, tol_fd,
           "leaves D: alpha(nabla_X Y) != 0");
   c.power("Euclidean projection of nabla_X Y rejected", miss_eu, tol_fd,
           "in D but the mu-pairing with D is wrong");
   c.power("sign of (nabla_X Pi) Y flipped rejected", miss_sg, tol_fd, "nabla_X Y + (nabla_X Pi) Y");
   std::ostringstream os;
-  os << N << " random (μ, D, X, Y = Σ_j z_j E_j on the explicit frame of D) in dims 3–4 with 1–2 constraints, "
+  os << N
+     << " random (μ, D, X, Y = Σ_j z_j E_j on the explicit frame of D) in dims 3–4 with 1–2 "
+        "constraints, "
      << ctx.seed_line() << "; central-difference step h = " << h;
   return c.result(os.str());
 }
@@ -300,7 +305,8 @@ GeneratorForms generator_forms(const Sample& s, const TestFunction& f, std::mt19
     Mat<S> mu = geometry::metric_matrix(s.g, p);
     Mat<S> U = P.leftCols(r);
     for (int i = 0; i < r; ++i) {
-      for (int j = 0; j < i; ++j) U.col(i) -= Vec<S>(U.col(j)).dot(mu * Vec<S>(U.col(i))) * U.col(j);
+      for (int j = 0; j < i; ++j)
+        U.col(i) -= Vec<S>(U.col(j)).dot(mu * Vec<S>(U.col(i))) * U.col(j);
       U.col(i) /= sqrt(Vec<S>(U.col(i)).dot(mu * Vec<S>(U.col(i))));
     }
     return Vec<S>(U.col(a));
@@ -355,12 +361,14 @@ Result check_cor_nh_diff(const Context& ctx) {
   Checks c;
   c.evidence("½Σ_a Hess^nh f(u_a,u_a) = frame-free generator", Method::other_formula, res, tol_id,
              "left: Gram–Schmidt frame u_a of D and ∇^nh (nonholonomic_connection); right: "
-             "½Σ[Hess f(Πu_i,Πu_i) + df((∇_{Πu_i}Π)u_i)] in an orthonormal basis of T_qQ; relative to 1+|A f|");
+             "½Σ[Hess f(Πu_i,Πu_i) + df((∇_{Πu_i}Π)u_i)] in an orthonormal basis of T_qQ; relative "
+             "to 1+|A f|");
   c.power("purely second-order form without −½ΣΠ∇_{Πu_i}u_i rejected", naive, tol_id,
           "½Σ(Πu_i)(Πu_i)f: the first-order correction dropped");
   std::ostringstream os;
   os << N << " random (μ, D, f) in dims 3–4, " << ctx.seed_line()
-     << ": generator of constrained BM vs ½Σ_a Hess^nh f(u_a,u_a) (u_a orthonormal frame field of D), purely "
+     << ": generator of constrained BM vs ½Σ_a Hess^nh f(u_a,u_a) (u_a orthonormal frame field of "
+        "D), purely "
         "second order w.r.t. ∇^nh";
   return c.result(os.str());
 }
@@ -372,10 +380,10 @@ Result check_cor_nh_diff(const Context& ctx) {
 // the same Brownian path.  E y(t) = A f + a t + b h + …: Richardson in t,
 // R = 2y(T/4) − y(T/2), removes a t; the fine path halves b h.
 struct McOut {
-  double estimate, se;        // R on the fine path
-  double t_bias, t_bias_se;   // mean of [2y(T/2) − y(T)] − R, fine path
-  double h_bias, h_bias_se;   // mean of R_coarse − R_fine
-  bool alive;                 // every path reached T
+  double estimate, se;       // R on the fine path
+  double t_bias, t_bias_se;  // mean of [2y(T/2) − y(T)] − R, fine path
+  double h_bias, h_bias_se;  // mean of R_coarse − R_fine
+  bool alive;                // every path reached T
 };
 
 McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const MatX& e0, double T,
@@ -536,34 +544,40 @@ Result check_gamma_nh(const Context& ctx) {
   // is below the change of R between levels (T/4,T/2) and (T/2,T); the Heun
   // bias at h/2 is about R_coarse − R_fine (weak order 1).  Each gets two of
   // its own paired standard errors added.
-  const double bias = std::abs(mc.t_bias) + 2 * mc.t_bias_se + std::abs(mc.h_bias) + 2 * mc.h_bias_se;
+  const double bias =
+      std::abs(mc.t_bias) + 2 * mc.t_bias_se + std::abs(mc.h_bias) + 2 * mc.h_bias_se;
   const double k = tol::kSigma;  // two-sided 4σ: false-failure probability 6e-5
   const double target = gf.hessian;
   const double wrong_gap = std::abs(mc.estimate - gf.naive);
   Checks c;
   c.evidence("paper's form in a second frame", Method::other_formula, r_frames, tol_id,
-             "two unrelated orthonormal frame fields (identity and a random rotation); relative to 1+|A f|");
+             "two unrelated orthonormal frame fields (identity and a random rotation); relative to "
+             "1+|A f|");
   c.evidence("paper's form = frame-free Hessian form", Method::other_formula, r_hess, tol_id,
              "relative to 1+|A f|");
-  c.evidence("frame-bundle generator ½Σ(Π_F L_i)² = Hessian form", Method::other_formula, r_fb, tol_id,
-             "second derivatives along the frame-bundle fields by AD; relative to 1+|A f|");
+  c.evidence("frame-bundle generator ½Σ(Π_F L_i)² = Hessian form", Method::other_formula, r_fb,
+             tol_id, "second derivatives along the frame-bundle fields by AD; relative to 1+|A f|");
   std::ostringstream mt;
   mt << "Stratonovich Heun on (q, e), T = " << T << ", " << steps << " and " << 2 * steps
      << " steps on the same Brownian paths, " << paths << " paths, seed " << (ctx.seed ^ 0x5a5a)
-     << ", mean-zero control variate from the Stratonovich–Taylor terms to second order incl. Lévy areas, "
+     << ", mean-zero control variate from the Stratonovich–Taylor terms to second order incl. Lévy "
+        "areas, "
         "Richardson in t; bias budget = t-remainder "
      << mc.t_bias << " ± " << mc.t_bias_se << " + h-bias " << mc.h_bias << " ± " << mc.h_bias_se
      << " (each with 2 of its paired standard errors)";
-  c.evidence_stat("frame-bundle Monte Carlo of A f", Method::monte_carlo, mc.estimate, target, mc.se, k, bias,
-                  mt.str());
+  c.evidence_stat("frame-bundle Monte Carlo of A f", Method::monte_carlo, mc.estimate, target,
+                  mc.se, k, bias, mt.str());
   // Power: the wrong alternative lies outside the acceptance band by ≥ 50 %.
   std::ostringstream pw;
-  pw << "the form without −½ΣΠ∇_{Πu_i}u_i gives " << gf.naive << "; required gap > 1.5 × (kσ + bias)";
+  pw << "the form without −½ΣΠ∇_{Πu_i}u_i gives " << gf.naive
+     << "; required gap > 1.5 × (kσ + bias)";
   c.guard("every path reached T", mc.alive, std::to_string(paths) + " paths started");
-  c.power("purely second-order form rejected by the simulation", wrong_gap, 1.5 * (k * mc.se + bias), pw.str());
+  c.power("purely second-order form rejected by the simulation", wrong_gap,
+          1.5 * (k * mc.se + bias), pw.str());
   std::ostringstream os;
   os << "identities at " << N << " random (μ, D, f, frame) in dims 3–4, " << ctx.seed_line()
-     << "; frame-bundle simulation at the candidate (of 12 seeded) with the largest first-order term";
+     << "; frame-bundle simulation at the candidate (of 12 seeded) with the largest first-order "
+        "term";
   return c.result(os.str());
 }
 
@@ -627,18 +641,20 @@ Result check_equ(const Context& ctx) {
   // and the contraction with v and e (the cond(μ)|v||e| scale).
   const tol::Tol tol_fd = tol::finite_difference(2, h, double(trunc) / (3 * h * h), fscale);
   Checks c;
-  c.evidence("S^DF(u k, w) = S^DF(u, k w)·k against an independent S^DF", Method::finite_differences, res,
-             tol_fd,
-             "right side: Π_E = E(EᵀμE)^{-1}Eᵀμ on the explicit frame E of D and Christoffel symbols by "
-             "central differences of μ");
-  c.consistency("equivariance of the library's S^DF with itself", res_c, tol::rounding(100, 1.0),
-                "S^DF is linear in the frame's columns in the code: both sides evaluate the same products, "
-                "O(10²) operations on O(1) numbers");
+  c.evidence(
+      "S^DF(u k, w) = S^DF(u, k w)·k against an independent S^DF", Method::finite_differences, res,
+      tol_fd,
+      "right side: Π_E = E(EᵀμE)^{-1}Eᵀμ on the explicit frame E of D and Christoffel symbols by "
+      "central differences of μ");
+  c.consistency(
+      "equivariance of the library's S^DF with itself", res_c, tol::rounding(100, 1.0),
+      "S^DF is linear in the frame's columns in the code: both sides evaluate the same products, "
+      "O(10²) operations on O(1) numbers");
   c.power("wrong side of the action (kᵀ w for k w) rejected", miss_side, tol_fd,
           "S^DF(u, kᵀ w)·k, the left-action reading");
   std::ostringstream os;
-  os << N << " random (μ, D, frame u, k ∈ O(d) incl. reflections, w) in dims 3–4, " << ctx.seed_line()
-     << "; central-difference step h = " << h;
+  os << N << " random (μ, D, frame u, k ∈ O(d) incl. reflections, w) in dims 3–4, "
+     << ctx.seed_line() << "; central-difference step h = " << h;
   return c.result(os.str());
 }
 
@@ -716,12 +732,14 @@ Result check_pi_pi(const Context& ctx) {
   const tol::Tol tol_id = tol::algebraic(9, kappa);
   Checks c;
   c.evidence("Π Tρ ξ = Tρ Π_F ξ", Method::other_formula, res, tol_id,
-             "left: the library's Π; right: Π_F as the ν-orthogonal projection onto hl(D) ⊕ Ver by linear algebra "
-             "(ν = μ∘Tρ + ½tr(ωᵀω) from ambient components, D on the explicit frame of ker α); relative to 1+|Tρξ|");
+             "left: the library's Π; right: Π_F as the ν-orthogonal projection onto hl(D) ⊕ Ver by "
+             "linear algebra "
+             "(ν = μ∘Tρ + ½tr(ωᵀω) from ambient components, D on the explicit frame of ker α); "
+             "relative to 1+|Tρξ|");
   c.power("Π replaced by the identity rejected (at every sample)", res_id, tol_id,
           "min over samples of |Tρξ − TρΠ_Fξ|/(1+|Tρξ|)");
-  c.power("ν coupling Hor and Ver (hypothesis violated) rejected (at every sample)", res_bad, tol_id,
-          "coupling 0.3 between the q-components and ω_01; min over samples");
+  c.power("ν coupling Hor and Ver (hypothesis violated) rejected (at every sample)", res_bad,
+          tol_id, "coupling 0.3 between the q-components and ω_01; min over samples");
   std::ostringstream os;
   os << N << " random (μ, D, frame u, ξ ∈ T_uF) in dims 3–4, " << ctx.seed_line()
      << "; ρ a Riemannian submersion for ν, Hor ⊥ Ver";

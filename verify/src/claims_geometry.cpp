@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "claims_geometry_common.hpp"
-#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/geometry/parallel_transport.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 
 namespace nhdiff::verify {
 
@@ -60,10 +60,10 @@ Result check_hv_dec(const Context& ctx) {
     upd(max_abs(Ph + Pv - I));
     upd(max_abs(Ph * X - hv.hor));
     upd(max_abs(Pv * X - hv.ver));
-    upd(max_abs(tangent_projection(hv.ver)));                 // Ver ⊂ ker Tτ
-    upd(max_abs(tangent_projection(hv.hor) - A));           // Tτ hor = Tτ X
+    upd(max_abs(tangent_projection(hv.ver)));                // Ver ⊂ ker Tτ
+    upd(max_abs(tangent_projection(hv.hor) - A));            // Tτ hor = Tτ X
     upd(max_abs(Pv * vertical_lift(w) - vertical_lift(w)));  // ker Tτ ⊂ Ver
-    upd(max_abs(connector(g, p.q, p.v, hv.hor)));             // K kills Hor
+    upd(max_abs(connector(g, p.q, p.v, hv.hor)));            // K kills Hor
     upd(max_abs(connector(g, p.q, p.v, vertical_lift(w)) - w));
 
     // Independent route: the Levi-Civita connector from the Koszul formula
@@ -223,8 +223,8 @@ Result check_omega(const Context& ctx) {
     MatX We(2 * n, 2 * n);
     for (int a = 0; a < 2 * n; ++a)
       for (int b = 0; b < 2 * n; ++b)
-        We(a, b) = omega_expression(g, p.q, p.v, VecX(VecX::Unit(2 * n, a)),
-                                    VecX(VecX::Unit(2 * n, b)));
+        We(a, b) =
+            omega_expression(g, p.q, p.v, VecX(VecX::Unit(2 * n, a)), VecX(VecX::Unit(2 * n, b)));
     r_basis.add(max_abs(We - W) / sc);
   }
   // Tolerances.  Omega_expression goes through the connector, i.e. the
@@ -235,9 +235,10 @@ Result check_omega(const Context& ctx) {
   const tol::Tol t_conn = tol::algebraic(geo::kMaxDim, kmax);
   const tol::Tol t_sum = tol::rounding(2.0 * geo::kMaxDim * geo::kMaxDim);
   Checks c;
-  c.evidence("Omega_expression(X,Y) vs riemannian_omega", Method::other_formula, r_expr, t_conn,
-             "mu(T tau X, KY) - mu(T tau Y, KX) through the connector (Christoffel symbols) against "
-             "the coordinate matrix built from d mu; relative to (1+max|Omega|)(1+|X|)(1+|Y|)");
+  c.evidence(
+      "Omega_expression(X,Y) vs riemannian_omega", Method::other_formula, r_expr, t_conn,
+      "mu(T tau X, KY) - mu(T tau Y, KX) through the connector (Christoffel symbols) against "
+      "the coordinate matrix built from d mu; relative to (1+max|Omega|)(1+|X|)(1+|Y|)");
   c.evidence("Omega_expression on basis vs riemannian_omega matrix", Method::other_formula, r_basis,
              t_conn, "the same two routes on all coordinate basis pairs; relative to 1+max|Omega|");
   c.evidence("riemannian_omega vs -d(theta) by AD", Method::other_formula, r_dtheta, t_sum,
@@ -246,9 +247,10 @@ Result check_omega(const Context& ctx) {
   c.consistency("formula (A,B,C,D) vs riemannian_omega", r_formula, t_sum,
                 "the check writes out the same coordinate formula that riemannian_omega codes");
   c.info("conditioning", fmt::format("max cond(mu) {:.3g}", kmax.value()));
-  return c.result(fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, random X, Y "
-                              "in T(TQ); Omega = -d theta, wedge and d without 1/2.",
-                              N, ctx.seed));
+  return c.result(
+      fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, random X, Y "
+                  "in T(TQ); Omega = -d theta, wedge and d without 1/2.",
+                  N, ctx.seed));
 }
 
 // ------------------------------------------------------------ sigma_volume
@@ -291,29 +293,31 @@ Result check_sigma_volume(const Context& ctx) {
   // operation (safety 10 for the constant of the bound).
   const tol::Tol t_det = tol::rounding(1.0);
   Checks c;
-  c.evidence("sqrt det sigma vs Pf(Omega) in symplectic ordering", Method::other_formula, r_sd_pf,
-             t_det,
-             "det of the Sasaki matrix (built from T tau and K) by LU against the Pfaffian of Omega "
-             "(built from d mu); relative error divided by 2n cond(sigma)");
-  c.evidence("Pf(Omega) vs det mu", Method::other_formula, r_pf_det, t_det,
-             "Pfaffian by skew elimination against the LU determinant of mu; relative error divided "
-             "by 2n cond(sigma)");
+  c.evidence(
+      "sqrt det sigma vs Pf(Omega) in symplectic ordering", Method::other_formula, r_sd_pf, t_det,
+      "det of the Sasaki matrix (built from T tau and K) by LU against the Pfaffian of Omega "
+      "(built from d mu); relative error divided by 2n cond(sigma)");
+  c.evidence(
+      "Pf(Omega) vs det mu", Method::other_formula, r_pf_det, t_det,
+      "Pfaffian by skew elimination against the LU determinant of mu; relative error divided "
+      "by 2n cond(sigma)");
   c.evidence("orientation: negative Pf/det mu", Method::other_formula, orient, t_det,
              "Pf/det mu must be +1: a sign error of the ordering shows as -1");
-  c.info("proof in coordinates",
-         fmt::format("off-diagonal block mu Gamma~ max |entry| {:.3g}, qq block minus mu max {:.3g}",
-                     max_offdiag.value(), max_qq_dev.value()));
-  return c.result(fmt::format(
-      "{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0, I); "
-      "sigma built from T tau and K (sasaki_metric), Omega^m/m! coefficient on "
-      "dq1^dv1^...^dqm^dvm = Pfaffian of Omega in that ordering. The statement "
-      "holds, but the paper's proof is wrong in coordinates: it uses "
-      "sigma(dq^i, dqdot^j) = 0 and sigma(dq^i, dq^j) = mu_ij, whereas the "
-      "off-diagonal block is mu Gamma~ (max |entry| {:.3g} here) and the qq block "
-      "is mu + Gamma~^T mu Gamma~ (max deviation from mu {:.3g}); "
-      "det sigma = det(mu)^2 still holds because sigma = T^T diag(mu, mu) T with "
-      "T = [[I, 0], [Gamma~, I]] unimodular.",
-      N, ctx.seed, max_offdiag.value(), max_qq_dev.value()));
+  c.info(
+      "proof in coordinates",
+      fmt::format("off-diagonal block mu Gamma~ max |entry| {:.3g}, qq block minus mu max {:.3g}",
+                  max_offdiag.value(), max_qq_dev.value()));
+  return c.result(
+      fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0, I); "
+                  "sigma built from T tau and K (sasaki_metric), Omega^m/m! coefficient on "
+                  "dq1^dv1^...^dqm^dvm = Pfaffian of Omega in that ordering. The statement "
+                  "holds, but the paper's proof is wrong in coordinates: it uses "
+                  "sigma(dq^i, dqdot^j) = 0 and sigma(dq^i, dq^j) = mu_ij, whereas the "
+                  "off-diagonal block is mu Gamma~ (max |entry| {:.3g} here) and the qq block "
+                  "is mu + Gamma~^T mu Gamma~ (max deviation from mu {:.3g}); "
+                  "det sigma = det(mu)^2 still holds because sigma = T^T diag(mu, mu) T with "
+                  "T = [[I, 0], [Gamma~, I]] unimodular.",
+                  N, ctx.seed, max_offdiag.value(), max_qq_dev.value()));
 }
 
 }  // namespace

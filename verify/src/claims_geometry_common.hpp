@@ -61,7 +61,8 @@ template <class M>
 VecX koszul_fd_contract(const M& g, const VecX& q, const VecX& v, const VecX& a, double h,
                         double& dmu_change) {
   const int n = static_cast<int>(q.size());
-  const MetricDerivatives D = metric_derivatives_fd([&](const VecX& p) { return MatX(g(p)); }, q, h);
+  const MetricDerivatives D =
+      metric_derivatives_fd([&](const VecX& p) { return MatX(g(p)); }, q, h);
   const std::vector<MatX>& d = D.at_h;
   dmu_change = D.truncation;
   MatX dv = MatX::Zero(n, n), da = MatX::Zero(n, n);

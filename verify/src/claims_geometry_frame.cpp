@@ -6,9 +6,9 @@
 #include <cmath>
 
 #include "claims_geometry_common.hpp"
-#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/parallel_transport.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -141,13 +141,14 @@ Result check_hor_om(const Context& ctx) {
           "smallest defect rate |d(e'mu e)(L_flipped)| over the points must exceed the tangency "
           "tolerance");
   c.info("conditioning", fmt::format("max cond(mu) {:.3g}; at most {:.3g} RKF78 steps per sample "
-                                     "(counted)", kmu.value(), steps.value()));
-  return c.result(
-      fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, random mu-orthonormal "
-                  "frames (both orientations), Haar-random G in O(d), T R_G by AD; parallel "
-                  "frames along quadratic curves over [0,1] by RKF78 (abs=rel=1e-12). Power: the lift "
-                  "with the sign of Gamma flipped has d(e'mu e)(L) >= {:.3g} at every point.",
-                  N, ctx.seed, power.value()));
+                                     "(counted)",
+                                     kmu.value(), steps.value()));
+  return c.result(fmt::format(
+      "{} seeded points (seed {}), RandomMetric in dims 2..6, random mu-orthonormal "
+      "frames (both orientations), Haar-random G in O(d), T R_G by AD; parallel "
+      "frames along quadratic curves over [0,1] by RKF78 (abs=rel=1e-12). Power: the lift "
+      "with the sign of Gamma flipped has d(e'mu e)(L) >= {:.3g} at every point.",
+      N, ctx.seed, power.value()));
 }
 
 }  // namespace

@@ -6,8 +6,8 @@
 #include <cmath>
 
 #include "claims_geometry_common.hpp"
-#include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
+#include "nhdiff/verify/aggregate.hpp"
 
 namespace nhdiff::verify {
 namespace {
@@ -65,8 +65,7 @@ Result check_sasaki(const Context& ctx) {
          z = random_vector(n, rng);
     VecX hA = horizontal_lift(g, q, v, A), hC = horizontal_lift(g, q, v, C);
     VecX vw = vertical_lift(w), vz = vertical_lift(z);
-    const double s3 = sc * (1 + max_abs(A) + max_abs(w)) *
-                      (1 + max_abs(C) + max_abs(z));
+    const double s3 = sc * (1 + max_abs(A) + max_abs(w)) * (1 + max_abs(C) + max_abs(z));
     r_i.add(std::abs(hA.dot(sig * hC) - A.dot(mu * C)) / s3);
     r_ii.add(std::abs(hA.dot(sig * vz)) / s3);
     r_ii.add(std::abs(vw.dot(sig * hC)) / s3);
@@ -86,7 +85,8 @@ Result check_sasaki(const Context& ctx) {
     fd_miss.add(max_abs(VecX(-Bsig + Gfd)) / amp);
 
     // Kowalski's formulas at u = (q, v), vector fields X, Y on Q.
-    RandomVectorField Xf = RandomVectorField::sample(n, rng), Yf = RandomVectorField::sample(n, rng);
+    RandomVectorField Xf = RandomVectorField::sample(n, rng),
+                      Yf = RandomVectorField::sample(n, rng);
     SasakiMetric<RandomMetric> S{g};
     auto hl = [&](const RandomVectorField& F) {
       return [&g, &F, n](const auto& x) {
@@ -112,17 +112,19 @@ Result check_sasaki(const Context& ctx) {
     VecX hv = covariant_derivative(S, Xh, Yv, u);
     VecX vh = covariant_derivative(S, Xv, Yh, u);
     VecX vv = covariant_derivative(S, Xv, Yv, u);
-    VecX e_hh = horizontal_lift(g, q, v, nablaXY) - 0.5 * vertical_lift(riemann_apply(R, Xq, Yq, v));
-    VecX e_hv = vertical_lift(nablaXY) + 0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Yq, Xq));
+    VecX e_hh =
+        horizontal_lift(g, q, v, nablaXY) - 0.5 * vertical_lift(riemann_apply(R, Xq, Yq, v));
+    VecX e_hv =
+        vertical_lift(nablaXY) + 0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Yq, Xq));
     VecX e_vh = 0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Xq, Yq));
-    const double s4 = 1 + max_abs(e_hh) + max_abs(e_hv) +
-                      max_abs(e_vh) + sc;
+    const double s4 = 1 + max_abs(e_hh) + max_abs(e_hv) + max_abs(e_vh) + sc;
     r_hh.add(max_abs(hh - e_hh) / s4);
     r_hv.add(max_abs(hv - e_hv) / s4);
     r_vh.add(max_abs(vh - e_vh) / s4);
     r_vv.add(max_abs(vv) / s4);
     // Power: the same comparison with the curvature terms' signs flipped.
-    VecX w_hh = horizontal_lift(g, q, v, nablaXY) + 0.5 * vertical_lift(riemann_apply(R, Xq, Yq, v));
+    VecX w_hh =
+        horizontal_lift(g, q, v, nablaXY) + 0.5 * vertical_lift(riemann_apply(R, Xq, Yq, v));
     VecX w_vh = -0.5 * horizontal_lift(g, q, v, riemann_apply(R, v, Xq, Yq));
     power.add(max_of({max_abs(hh - w_hh), max_abs(vh - w_vh)}) / s4);
     Eigen::SelfAdjointEigenSolver<MatX> es(sig, Eigen::EigenvaluesOnly);
@@ -139,18 +141,20 @@ Result check_sasaki(const Context& ctx) {
   // n³κ(μ)ε, far below.
   const tol::Tol t_alg = tol::algebraic(geo::kMaxDim, kmu);
   const tol::Tol t_kow = tol::algebraic(2 * geo::kMaxDim, kmax);
-  const tol::Tol t_fd = tol::finite_difference(2, kFdStep, double(fd_change) / (kFdStep * kFdStep),
-                                               mu_scale);
+  const tol::Tol t_fd =
+      tol::finite_difference(2, kFdStep, double(fd_change) / (kFdStep * kFdStep), mu_scale);
   Checks c;
   c.evidence("Hor perp_sigma Ver: sigma-complement of Ver vs Koszul lift by finite differences",
              Method::finite_differences, fd_res, t_fd,
              "B solving sigma_vq A + sigma_vv B = 0 against -Gamma~(v,A) from the Koszul formula "
              "with d mu by central differences (h = 1e-4); residual divided by 1.5 |mu^-1| n^2 |v| "
              "|A| (an error of d mu)");
-  c.evidence("nabla_{X^h}Y^h = (nabla_X Y)^h - 1/2 (R(X,Y)v)^v", Method::other_formula, r_hh, t_kow,
-             "Levi-Civita of sigma by christoffel() of SasakiMetric (AD of sigma) against Kowalski's "
-             "formula from the base connection and curvature");
-  c.evidence("nabla_{X^h}Y^v = (nabla_X Y)^v + 1/2 (R(v,Y)X)^h", Method::other_formula, r_hv, t_kow);
+  c.evidence(
+      "nabla_{X^h}Y^h = (nabla_X Y)^h - 1/2 (R(X,Y)v)^v", Method::other_formula, r_hh, t_kow,
+      "Levi-Civita of sigma by christoffel() of SasakiMetric (AD of sigma) against Kowalski's "
+      "formula from the base connection and curvature");
+  c.evidence("nabla_{X^h}Y^v = (nabla_X Y)^v + 1/2 (R(v,Y)X)^h", Method::other_formula, r_hv,
+             t_kow);
   c.evidence("nabla_{X^v}Y^h = 1/2 (R(v,X)Y)^h", Method::other_formula, r_vh, t_kow);
   c.evidence("nabla_{X^v}Y^v = 0", Method::other_formula, r_vv, t_kow);
   c.consistency("sasaki_metric vs explicit blocks [[mu+G~'muG~, G~'mu],[muG~, mu]]", r_block, t_alg,
@@ -160,24 +164,26 @@ Result check_sasaki(const Context& ctx) {
   c.consistency("(i) Ttau isometry on Hor", r_i, t_alg,
                 "K(hl A) = 0 and T tau hl A = A by construction of hl and K from the same Gamma~");
   c.consistency("(ii) Hor perp Ver", r_ii, t_alg, "K(hl A) = 0 by construction");
-  c.consistency("(iii) vl isometry", r_iii, t_alg, "K(vl w) = w and T tau vl w = 0 by construction");
+  c.consistency("(iii) vl isometry", r_iii, t_alg,
+                "K(vl w) = w and T tau vl w = 0 by construction");
   c.power("sign-flipped curvature terms rejected", power, t_kow,
           "smallest Kowalski residual over the points with the signs of the curvature terms of "
           "nabla_{X^h}Y^h and nabla_{X^v}Y^h flipped");
   c.power("sign-flipped off-diagonal block rejected", fd_miss, t_fd,
           "sigma with Gamma~ -> -Gamma~ in K: the complement of Ver would be (A, +Gamma~ A)");
-  c.info("conditioning", fmt::format("max cond(mu) {:.3g}, max cond(sigma) {:.3g}, smallest max-entry "
-                                     "of mu Gamma~ {:.3g}",
-                                     kmu.value(), kmax.value(), min_off.value()));
-  return c.result(
-      fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0,I), random "
-                  "non-constant vector fields X, Y; Levi-Civita of sigma = christoffel() "
-                  "applied to SasakiMetric<M>; R(X,Y) = [nabla_X, nabla_Y] - nabla_[X,Y]. "
-                  "Off-diagonal block mu Gamma~ is non-zero at every point (smallest max-entry "
-                  "{:.3g}): sigma is not block-diagonal in (q, qdot). max cond(sigma) {:.3g}. Power: "
-                  "with the signs of the curvature terms flipped the smallest Kowalski residual is "
-                  "{:.3g}.",
-                  N, ctx.seed, min_off.value(), kmax.value(), power.value()));
+  c.info("conditioning",
+         fmt::format("max cond(mu) {:.3g}, max cond(sigma) {:.3g}, smallest max-entry "
+                     "of mu Gamma~ {:.3g}",
+                     kmu.value(), kmax.value(), min_off.value()));
+  return c.result(fmt::format(
+      "{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0,I), random "
+      "non-constant vector fields X, Y; Levi-Civita of sigma = christoffel() "
+      "applied to SasakiMetric<M>; R(X,Y) = [nabla_X, nabla_Y] - nabla_[X,Y]. "
+      "Off-diagonal block mu Gamma~ is non-zero at every point (smallest max-entry "
+      "{:.3g}): sigma is not block-diagonal in (q, qdot). max cond(sigma) {:.3g}. Power: "
+      "with the signs of the curvature terms flipped the smallest Kowalski residual is "
+      "{:.3g}.",
+      N, ctx.seed, min_off.value(), kmax.value(), power.value()));
 }
 
 }  // namespace

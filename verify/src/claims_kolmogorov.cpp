@@ -101,10 +101,9 @@ struct TrigTest {
 /// φ-symmetry defect of A = ½Δ + ½b on test functions f, h (Kolmogorov tools).
 double symmetry_defect(const TorusMetric& g, const Drift& b, const TorusStationary& st,
                        const TrigTest& f, const TrigTest& h, int n) {
-  return st.symmetry_defect([&](const VecX& q) { return f(q); },
-                            [&](const VecX& q) { return generator(g, b, f, q); },
-                            [&](const VecX& q) { return h(q); },
-                            [&](const VecX& q) { return generator(g, b, h, q); }, n);
+  return st.symmetry_defect(
+      [&](const VecX& q) { return f(q); }, [&](const VecX& q) { return generator(g, b, f, q); },
+      [&](const VecX& q) { return h(q); }, [&](const VecX& q) { return generator(g, b, h, q); }, n);
 }
 
 Result check_kolmogorov(const Context& ctx) {
@@ -150,8 +149,7 @@ Result check_kolmogorov(const Context& ctx) {
     TorusStationary st(dg, K), stf(dg, Kfine);
     // Z = ∫ e^U vol.
     const double Z = stochastic::torus_integral(
-        [&](const VecX& q) { return std::exp(cs.U(q)) * geometry::volume_density(cs.g, q); },
-        quad);
+        [&](const VecX& q) { return std::exp(cs.U(q)) * geometry::volume_density(cs.g, q); }, quad);
     for (int k = 0; k < 50; ++k) {
       VecX q(2);
       q << ang(rng), ang(rng);
@@ -186,11 +184,14 @@ Result check_kolmogorov(const Context& ctx) {
   t_gal.why = t_q.why + " + " + t_r.why;
   Checks chk;
   chk.evidence("(2) A* e^U = 0 pointwise", Method::other_formula, r2, t_2,
-               std::to_string(npts) + " random points: ½Δ e^U (laplace_beltrami) against ½div(e^U b) "
-               "(divergence), both by AD; max relative difference");
+               std::to_string(npts) +
+                   " random points: ½Δ e^U (laplace_beltrami) against ½div(e^U b) "
+                   "(divergence), both by AD; max relative difference");
   chk.evidence("(4) Galerkin stationary density vs e^U/Z", Method::spectral, r4, t_gal,
-               "Galerkin K = " + std::to_string(K) + " solve of A*φ = 0 against the closed form e^U/Z, Z by the "
-               "trapezoid rule on " + std::to_string(quad) + "²; max relative error at 50 points per case");
+               "Galerkin K = " + std::to_string(K) +
+                   " solve of A*φ = 0 against the closed form e^U/Z, Z by the "
+                   "trapezoid rule on " +
+                   std::to_string(quad) + "²; max relative error at 50 points per case");
   chk.evidence("(1) φ-symmetry of A, gradient drift", Method::spectral, sym_grad, t_gal,
                "⟨Af, h⟩_φ − ⟨f, Ah⟩_φ by quadrature against 0 (reversibility)");
   chk.evidence("(3) zero stationary current, gradient drift", Method::spectral, cur_grad, t_gal,
@@ -198,9 +199,11 @@ Result check_kolmogorov(const Context& ctx) {
   // Power: the non-gradient drifts must violate symmetry and detailed
   // balance by at least 1000× the gradient-case tolerance.
   chk.power("non-gradient drift: symmetry defect", sym_other, 1000 * t_gal.value,
-            "smallest φ-symmetry defect over the harmonic and rotational drifts; threshold 1000 x tolerance");
-  chk.power("non-gradient drift: stationary current", cur_other, 1000 * t_gal.value,
-            "smallest max current over the harmonic and rotational drifts; threshold 1000 x tolerance");
+            "smallest φ-symmetry defect over the harmonic and rotational drifts; threshold 1000 x "
+            "tolerance");
+  chk.power(
+      "non-gradient drift: stationary current", cur_other, 1000 * t_gal.value,
+      "smallest max current over the harmonic and rotational drifts; threshold 1000 x tolerance");
   chk.guard("non-gradient stationary density positive", minp > 0,
             "min stationary density " + std::to_string(minp.value()));
   std::ostringstream os;
@@ -328,8 +331,8 @@ Result check_epr(const Context& ctx) {
      << mc.diff << " ± " << mc.diff_se << "), bias budget " << bias << "; rule |MC(h/2) − e_p| ≤ "
      << k << "σ + bias";
   Checks chk;
-  chk.evidence_stat("Monte Carlo e_p vs quadrature, non-gradient drift", Method::monte_carlo, mc.fine, ep_rot,
-                    mc.fine_se, k, bias,
+  chk.evidence_stat("Monte Carlo e_p vs quadrature, non-gradient drift", Method::monte_carlo,
+                    mc.fine, ep_rot, mc.fine_se, k, bias,
                     "(1/T) E ∫(β − d log φ)(∘dX) at h/2 against the Galerkin/quadrature e_p");
   // Identity parts: e_p = 0 for the reversible (gradient) case up to the
   // Galerkin truncation, and the non-gradient value stable under refinement
@@ -347,14 +350,16 @@ Result check_epr(const Context& ctx) {
   chk.evidence("e_p = 0 for the gradient drift", Method::spectral, std::abs(ep_grad), t_grad,
                "Galerkin K = 14 and quadrature on 48² against the closed form 0 (reversible)");
   const tol::Tol t_conv = tol::fixed(
-      1e-8, "Galerkin convergence: 1e-8 is 2e-8 of e_p ~ 0.5 and 1e-6 of the Monte Carlo se ~ 0.01 it is "
-            "compared with, so the quadrature value is exact for that comparison");
-  chk.guard("Galerkin converged for the non-gradient e_p", change < t_conv.value,
-            "|e_p(K=14, 48²) − e_p(K=18, 64²)| = " + std::to_string(change) + " < " + t_conv.text());
+      1e-8,
+      "Galerkin convergence: 1e-8 is 2e-8 of e_p ~ 0.5 and 1e-6 of the Monte Carlo se ~ 0.01 it is "
+      "compared with, so the quadrature value is exact for that comparison");
+  chk.guard(
+      "Galerkin converged for the non-gradient e_p", change < t_conv.value,
+      "|e_p(K=14, 48²) − e_p(K=18, 64²)| = " + std::to_string(change) + " < " + t_conv.text());
   // Power: the null hypothesis "e_p = 0" (reversible) is rejected for the
   // non-gradient drift by a wide margin (≥ 2k σ = 8σ).
-  chk.power("reversibility (e_p = 0) rejected for the non-gradient drift", mc.fine, 2 * k * mc.fine_se,
-            "the Monte Carlo estimate must exceed 2k = 8 standard errors");
+  chk.power("reversibility (e_p = 0) rejected for the non-gradient drift", mc.fine,
+            2 * k * mc.fine_se, "the Monte Carlo estimate must exceed 2k = 8 standard errors");
   return chk.result(os.str());
 }
 

@@ -6,23 +6,23 @@
 // forms are compared only at the end.
 #include <cmath>
 #include <memory>
-#include <random>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
+#include "claims_mechanics_common.hpp"
+#include "eigen_reduce.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/measure.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
-#include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/tolerance.hpp"
-#include "claims_mechanics_common.hpp"
 #include "structured_points.hpp"
 #include "symbolic_anchors.hpp"
 
@@ -70,7 +70,8 @@ std::string robot_str(const RobotParams& p) {
 double printed_b_rob(const RobotParams& p) {
   const double m = p.m(), R = p.R, c = p.c;
   return p.l * p.m0 * std::pow(R, 3) /
-         (p.Jw * (4 * c * c * p.Jw + m * 2 * c * c * R * R + 2 * p.J0 * R * R) + m * p.J0 * std::pow(R, 4));
+         (p.Jw * (4 * c * c * p.Jw + m * 2 * c * c * R * R + 2 * p.J0 * R * R) +
+          m * p.J0 * std::pow(R, 4));
 }
 
 /// A mixed population of Chaplygin systems for the Section-2 identities:
@@ -124,7 +125,8 @@ constexpr double kRankFloor = 1e-3;
 double chap_kappa(const ChaplyginModel& m, const VecX& x) {
   const VecX q = m.lift(x);
   const int k = m.dim_group();
-  return max_of({cond(m.connection(q).rightCols(k)), cond(m.metric(q)), cond(m.reduced_metric_base(x))});
+  return max_of(
+      {cond(m.connection(q).rightCols(k)), cond(m.metric(q)), cond(m.reduced_metric_base(x))});
 }
 
 /// The committed SymPy derivation of the robot (verify/symbolic/robot_chaplygin.py,
@@ -218,10 +220,11 @@ Result check_xi_i(const Context& ctx) {
              "A from the robot's constraint one-form, xi_i the printed fields of e:xi_i");
   c.evidence("hl^A(d_psi_i) = xi_i", Method::closed_form, res_H, tH,
              "horizontal lift built from A alone against the printed xi_i");
-  c.power("xi_1 with its d_theta coefficient's sign flipped is rejected", miss, kPowerMargin * tA.value,
-          "the orientation slip +R/(2c) d_theta must leave ker A");
+  c.power("xi_1 with its d_theta coefficient's sign flipped is rejected", miss,
+          kPowerMargin * tA.value, "the orientation slip +R/(2c) d_theta must leave ker A");
   std::ostringstream os;
-  os << npts << " random (parameter set, q) pairs, 1 in 5 with l = 0, |x|, |y| <= 4, " << ctx.seed_line();
+  os << npts << " random (parameter set, q) pairs, 1 in 5 with l = 0, |x|, |y| <= 4, "
+     << ctx.seed_line();
   return c.result(os.str());
 }
 
@@ -274,17 +277,21 @@ Result check_robot_JK(const Context& ctx) {
   Checks c;
   c.evidence("corrected pairing m0 l R^3/(4c^2)(v1 - v2)", Method::closed_form, res_corr, t,
              "AD pairing against the sign-corrected closed form; l = 0 sets give 0");
-  c.evidence("pairing vs the SymPy anchor", Method::symbolic, res_sym, t,
-             std::to_string(robot_anchor().size()) +
-                 " parameter sets of verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json), "
-                 "v = (1,0) and (0,1), at a random q");
-  c.power("printed pairing m0 l R^3/(4c^2)(v2 - v1) is rejected", res_printed, kPowerMargin * t.value,
+  c.evidence(
+      "pairing vs the SymPy anchor", Method::symbolic, res_sym, t,
+      std::to_string(robot_anchor().size()) +
+          " parameter sets of verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json), "
+          "v = (1,0) and (0,1), at a random q");
+  c.power("printed pairing m0 l R^3/(4c^2)(v2 - v1) is rejected", res_printed,
+          kPowerMargin * t.value,
           "printed values up to " + num(scale) +
-              "; the sign is decided on the convention-free drift b (e:b-rob), whose printed sign is also wrong");
+              "; the sign is decided on the convention-free drift b (e:b-rob), whose printed sign "
+              "is also wrong");
   const bool printed_wrong = c.subchecks().back().ok;
   std::ostringstream os;
   os << npts << " random (parameters, q, v), 1 in 5 with l = 0, " << ctx.seed_line()
-     << "; Curv by AD of the bracket of horizontal lifts (CLAIMS.md convention Curv = -A([hor X, hor Y]))";
+     << "; Curv by AD of the bracket of horizontal lifts (CLAIMS.md convention Curv = -A([hor X, "
+        "hor Y]))";
   return c.result(os.str(), /*corrected=*/printed_wrong);
 }
 
@@ -306,8 +313,9 @@ Result check_u_i(const Context& ctx) {
     const double d1 = Jw + M * R * R / 4 + J0 * R * R / (4 * c * c);
     VecX u1(2), u2(2);
     u1 << 1.0 / std::sqrt(d1), 0.0;
-    const double n2 =
-        (Jw * (Jw + M * R * R / 2 + J0 * R * R / (2 * c * c)) + M * J0 * std::pow(R, 4) / (4 * c * c)) / d1;
+    const double n2 = (Jw * (Jw + M * R * R / 2 + J0 * R * R / (2 * c * c)) +
+                       M * J0 * std::pow(R, 4) / (4 * c * c)) /
+                      d1;
     const double k = (M * R * R / 4 - J0 * R * R / (4 * c * c)) / d1;
     u2 << -k / std::sqrt(n2), 1.0 / std::sqrt(n2);
     res.add(max_abs(U.col(0) - u1) * std::sqrt(d1));
@@ -327,8 +335,8 @@ Result check_u_i(const Context& ctx) {
   Checks c;
   c.evidence("u_a (Gram-Schmidt of mu0) = printed u_a", Method::closed_form, res, t,
              "relative to |u_a|");
-  c.power("Gram-Schmidt of the base block of mu (lift forgotten) is rejected", miss, kPowerMargin * t.value,
-          "mu0 = mu on horizontal lifts, not mu on d_psi");
+  c.power("Gram-Schmidt of the base block of mu (lift forgotten) is rejected", miss,
+          kPowerMargin * t.value, "mu0 = mu on horizontal lifts, not mu on d_psi");
   std::ostringstream os;
   os << npts << " random (parameters, x, fibre point), " << ctx.seed_line();
   return c.result(os.str());
@@ -361,11 +369,12 @@ Result check_lem_b(const Context& ctx) {
   Checks c;
   c.evidence("b (e:AM, convention free) = mu0^-1 beta (e:beta2)", Method::other_formula, res, t,
              "relative to 1+|b|; |b| up to " + num(scale));
-  c.power("b = -mu0^-1 beta (curvature sign convention flipped) is rejected", miss, kPowerMargin * t.value,
-          "random systems have beta != 0");
+  c.power("b = -mu0^-1 beta (curvature sign convention flipped) is rejected", miss,
+          kPowerMargin * t.value, "random systems have beta != 0");
   std::ostringstream os;
   os << n << " points over " << pop.models.size()
-     << " systems (robots with random parameters incl. l = 0, rolling disk, random abelian Chaplygin"
+     << " systems (robots with random parameters incl. l = 0, rolling disk, random abelian "
+        "Chaplygin"
         " systems with non-closed beta), "
      << ctx.seed_line();
   return c.result(os.str());
@@ -428,19 +437,23 @@ Result check_b_rob(const Context& ctx) {
              "relative to 1+|b|, |b| up to " + num(scale));
   c.evidence("b vs the SymPy anchor", Method::symbolic, res_sym, t,
              std::to_string(robot_anchor().size()) +
-                 " parameter sets of verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json) at random "
+                 " parameter sets of verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json) "
+                 "at random "
                  "(x, fibre point)");
   c.evidence("b = 0 at l = 0", Method::closed_form, b_l0, t, "max |b| over the l = 0 sets");
-  c.evidence("measure verdict: beta closed, periods zero iff l = 0", Method::closed_form, verdict_errors,
-             tol::fixed(0.5, "a count of wrong verdicts: none allowed (any count >= 1 exceeds 0.5)"),
-             std::to_string(verdict_errors) + " wrong of " + std::to_string(n_measure) +
-                 " sets (b is proportional to l)");
-  c.power("printed sign of b is rejected", res_printed, kPowerMargin * t.value, "relative error of the print");
+  c.evidence(
+      "measure verdict: beta closed, periods zero iff l = 0", Method::closed_form, verdict_errors,
+      tol::fixed(0.5, "a count of wrong verdicts: none allowed (any count >= 1 exceeds 0.5)"),
+      std::to_string(verdict_errors) + " wrong of " + std::to_string(n_measure) +
+          " sets (b is proportional to l)");
+  c.power("printed sign of b is rejected", res_printed, kPowerMargin * t.value,
+          "relative error of the print");
   const bool printed_wrong = c.subchecks().back().ok;
   c.power("the anchor's printed b is rejected by the machinery", miss_sym, kPowerMargin * t.value,
           "b_printed of out/robot_chaplygin.json");
   std::ostringstream os;
-  os << nsets << " random parameter sets (1 in 5 with l = 0) at random (x, fibre point), " << ctx.seed_line();
+  os << nsets << " random parameter sets (1 in 5 with l = 0) at random (x, fibre point), "
+     << ctx.seed_line();
   return c.result(os.str(), /*corrected=*/printed_wrong);
 }
 
@@ -478,16 +491,17 @@ Result check_beta2(const Context& ctx) {
   // of hl, μ^{-1}, μ0^{-1}; relative to 1+|β|.
   const tol::Tol t = ad_tol(1e4, 5, kappa);
   Checks c;
-  c.evidence("e:beta1 (-div X^nh, Sasaki volume) = e:beta2 (frame formula)", Method::other_formula, res, t,
-             "random points, relative to 1+|beta|, |beta| up to " + num(scale));
+  c.evidence("e:beta1 (-div X^nh, Sasaki volume) = e:beta2 (frame formula)", Method::other_formula,
+             res, t, "random points, relative to 1+|beta|, |beta| up to " + num(scale));
   c.evidence("e:beta1 = e:beta2 at structured points", Method::other_formula, res_s, t,
-             std::to_string(n_s) + " points (origin, axes, zero fibre point) over " + std::to_string(nsys_s) +
-                 " systems including the non-holonomic particles");
+             std::to_string(n_s) + " points (origin, axes, zero fibre point) over " +
+                 std::to_string(nsys_s) + " systems including the non-holonomic particles");
   c.power("beta2 with its sign flipped is rejected", miss, kPowerMargin * t.value,
           "random systems have beta != 0");
   std::ostringstream os;
   os << n << " random points over " << pop.models.size() << " systems, " << ctx.seed_line()
-     << "; beta by e:beta1 (by AD through geometry::SasakiMetric) vs e:beta2 (orthonormal frame, J and Curv)";
+     << "; beta by e:beta1 (by AD through geometry::SasakiMetric) vs e:beta2 (orthonormal frame, J "
+        "and Curv)";
   return c.result(os.str());
 }
 
@@ -569,15 +583,17 @@ Result check_lem_div(const Context& ctx) {
   Checks c;
   c.evidence("div_sigma X is fibre linear", Method::closed_form, res_lin, t,
              "div(a u + c w) = a div(u) + c div(w) exactly, at random (x, u, w, a, c)");
-  c.evidence("div_sigma X = -sum_i Xi(u_i)(X(u), u_i^h)", Method::other_formula, res_formula, t,
-             "AD of the Sasaki metric (geometry layer) vs Xi from J and Curv; |div| up to " + num(scale));
+  c.evidence(
+      "div_sigma X = -sum_i Xi(u_i)(X(u), u_i^h)", Method::other_formula, res_formula, t,
+      "AD of the Sasaki metric (geometry layer) vs Xi from J and Curv; |div| up to " + num(scale));
   c.evidence("linearity and formula at structured points", Method::other_formula, res_s, t,
              std::to_string(n_s) + " (x, u) with exact zeros over " + std::to_string(nsys_s) +
                  " systems including the non-holonomic particles");
   c.power("the formula with the opposite sign is rejected", miss, kPowerMargin * t.value,
           "div = +sum Xi(u_i)(X, u_i^h)");
   std::ostringstream os;
-  os << n << " random points (x, u, w, a, c) over " << pop.models.size() << " systems, " << ctx.seed_line();
+  os << n << " random points (x, u, w, a, c) over " << pop.models.size() << " systems, "
+     << ctx.seed_line();
   return c.result(os.str());
 }
 
@@ -617,7 +633,8 @@ Result check_JK(const Context& ctx) {
             for (int a = 0; a < kg; ++a) {
               double c = 0.0;  // dA^a(H_i, H_j) = Σ (∂_l A^a_r − ∂_r A^a_l) H_i^l H_j^r
               for (int l = 0; l < nq; ++l)
-                for (int rr = 0; rr < nq; ++rr) c += (dA[l](a, rr) - dA[rr](a, l)) * H(l, i) * H(rr, j);
+                for (int rr = 0; rr < nq; ++rr)
+                  c += (dA[l](a, rr) - dA[rr](a, l)) * H(l, i) * H(rr, j);
               Xab(i, j) += J(a) * c;
             }
         res_ab.add(max_abs(Xab - X1.topLeftCorner(mb, mb)) / (1 + max_abs(X1)));
@@ -629,16 +646,19 @@ Result check_JK(const Context& ctx) {
   // AD first derivatives (~10^3 flops) through the 3×3 (or 2×2) solve of hl.
   const tol::Tol t = ad_tol(1e3, 5, kappa);
   Checks c;
-  c.evidence("Xi(u) independent of the point of the fibre", Method::other_formula, res_fib, t,
-             "Xi from J and Curv at two random points of pi^-1(x), robots (SE(2) non-abelian) included; "
-             "relative to 1+|Xi|, |Xi| up to " + num(scale));
+  c.evidence(
+      "Xi(u) independent of the point of the fibre", Method::other_formula, res_fib, t,
+      "Xi from J and Curv at two random points of pi^-1(x), robots (SE(2) non-abelian) included; "
+      "relative to 1+|Xi|, |Xi| up to " +
+          num(scale));
   c.evidence("abelian G: Xi = J . dA(hl, hl)", Method::other_formula, res_ab, t,
              "dA by AD of the connection matrix vs the bracket of horizontal lifts");
   c.power("abelian form with the opposite curvature sign is rejected", miss, kPowerMargin * t.value,
           "Xi = -J . dA(hl, hl)");
   std::ostringstream os;
   os << n << " (system, x, u, two fibre points) samples over " << pop.models.size()
-     << " systems (robots: SE(2) non-abelian; rolling disk and random systems: abelian R^2), " << ctx.seed_line();
+     << " systems (robots: SE(2) non-abelian; rolling disk and random systems: abelian R^2), "
+     << ctx.seed_line();
   return c.result(os.str());
 }
 
@@ -701,11 +721,14 @@ Result check_mu0_isometry(const Context& ctx) {
   c.evidence("mu(d, d) = mu0(T pi d, T pi d), d in ker A by SVD", Method::other_formula, res_iso, t,
              "d from the SVD null space of A, not from hl: tests hl = (T pi|D)^-1 and mu0");
   c.evidence("mu0 is the same at two points of the fibre", Method::other_formula, res_well, t,
-             "mu0 = H^T mu H evaluated at q and at a second random q2 over the same x (G-invariance of mu, A)");
-  c.evidence("robot: mu0 = closed form of the SymPy derivation", Method::closed_form, res_cf, t,
-             std::to_string(nrob) +
-                 " random robots at random q; closed_forms.mu0 of out/robot_chaplygin.json, typed in");
-  c.consistency("mu(hl u, hl u) = mu0(u, u)", res_hl, t, "mu0 is defined as H^T mu H: holds by construction");
+             "mu0 = H^T mu H evaluated at q and at a second random q2 over the same x "
+             "(G-invariance of mu, A)");
+  c.evidence(
+      "robot: mu0 = closed form of the SymPy derivation", Method::closed_form, res_cf, t,
+      std::to_string(nrob) +
+          " random robots at random q; closed_forms.mu0 of out/robot_chaplygin.json, typed in");
+  c.consistency("mu(hl u, hl u) = mu0(u, u)", res_hl, t,
+                "mu0 is defined as H^T mu H: holds by construction");
   c.power("mu0 = mu restricted to the base coordinates is rejected", miss, kPowerMargin * t.value,
           "the lift forgotten: mu(d_x, d_x) instead of mu(hl, hl)");
   std::ostringstream os;
@@ -737,7 +760,8 @@ double fd_div_NX(const ChaplyginModel& m, const VecX& z, const MatX& modes, doub
   };
   auto g = [&](const VecX& y) {
     const VecX x = y.head(2);
-    return VecX(rho(y) * std::exp(ChaplyginModel::trig_log_density(x, modes)) * m.nonholonomic_field(y));
+    return VecX(rho(y) * std::exp(ChaplyginModel::trig_log_density(x, modes)) *
+                m.nonholonomic_field(y));
   };
   double s = 0.0;
   for (int i = 0; i < 4; ++i) {
@@ -777,11 +801,12 @@ Result check_N1(const Context& ctx) {
     const double lhs = m.trig_density_divergence(z, modes);
     const double N = std::exp(ChaplyginModel::trig_log_density(x, modes));
     VecX X = m.nonholonomic_field(z);
-    const double rhs =
-        N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(2)) + m.sasaki_divergence(z));
+    const double rhs = N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(2)) +
+                            m.sasaki_divergence(z));
     leibniz.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
     double mag = 0.0;
-    const double fd = fd_div_NX(m, z, modes, h, false, &mag), fd2 = fd_div_NX(m, z, modes, 2 * h, false);
+    const double fd = fd_div_NX(m, z, modes, h, false, &mag),
+                 fd2 = fd_div_NX(m, z, modes, 2 * h, false);
     const double w = 1 + std::abs(rhs);
     res_fd.add(std::abs(fd - rhs) / w);
     // Richardson: the error C h² at h and 4 C h² at 2h differ by 3 C h².
@@ -813,23 +838,29 @@ Result check_N1(const Context& ctx) {
   const tol::Tol t_ad = ad_tol(1e4, 5, kappa);
   const tol::Tol t_fd = plus(tol::finite_difference(2, h, trunc, fd_scale), t_ad);
   Checks c;
-  c.evidence("div_sigma(N X) by finite differences = N(<d log N, X> + div_sigma X)", Method::finite_differences,
-             res_fd, t_fd,
-             "central differences (h = " + num(h) + ") of det(mu0) N X^i, divided by det(mu0) = sqrt det sigma, "
-             "at " + std::to_string(n) + " random and " + std::to_string(n_s) +
-                 " structured points; relative to 1+|rhs|; third-derivative constant measured by step doubling");
-  c.consistency("Leibniz rule of the AD divergence at random points", res, t_ad,
-                "div(N X) and div X both by geometry::divergence: agreement is that code's product rule");
+  c.evidence("div_sigma(N X) by finite differences = N(<d log N, X> + div_sigma X)",
+             Method::finite_differences, res_fd, t_fd,
+             "central differences (h = " + num(h) +
+                 ") of det(mu0) N X^i, divided by det(mu0) = sqrt det sigma, "
+                 "at " +
+                 std::to_string(n) + " random and " + std::to_string(n_s) +
+                 " structured points; relative to 1+|rhs|; third-derivative constant measured by "
+                 "step doubling");
+  c.consistency(
+      "Leibniz rule of the AD divergence at random points", res, t_ad,
+      "div(N X) and div X both by geometry::divergence: agreement is that code's product rule");
   c.consistency("Leibniz rule of the AD divergence at structured points", res_s, t_ad,
                 std::to_string(n_s) + " z with exact zeros over " + std::to_string(nsys_s) +
                     " systems including the non-holonomic particles");
   c.power("the flat divergence sum_i d_i(N X^i) (volume density dropped) is rejected", miss,
           kPowerMargin * t_fd.value, "same differences without det(mu0)");
-  c.info("consequence", "L_X(N vol_sigma) = div(N X) vol_sigma vanishes iff <d log N, X> + div X = 0; "
-                        "|div(N X)| up to " + num(scale));
+  c.info("consequence",
+         "L_X(N vol_sigma) = div(N X) vol_sigma vanishes iff <d log N, X> + div X = 0; "
+         "|div(N X)| up to " +
+             num(scale));
   std::ostringstream os;
-  os << n << " random (system, z, random N) samples over " << pop.models.size() << " systems and " << n_s
-     << " structured z, " << ctx.seed_line();
+  os << n << " random (system, z, random N) samples over " << pop.models.size() << " systems and "
+     << n_s << " structured z, " << ctx.seed_line();
   return c.result(os.str());
 }
 
@@ -915,25 +946,33 @@ Result check_prop_pm(const Context& ctx) {
   // error below rounding), ~10^4 flops on O(1) data.
   const tol::Tol t = tol::rounding(1e4, 1.0);
   Checks c;
-  c.evidence("measure verdicts", Method::closed_form, wrong,
-             tol::fixed(0.5, "a count of wrong verdicts: none allowed (any count >= 1 exceeds 0.5)"),
-             std::to_string(wrong) + " wrong over " + std::to_string(n_with) + " systems with beta exact and " +
-                 std::to_string(n_without) +
-                 " without (robot l != 0: beta closed with periods; random systems: d beta != 0); the expected "
-                 "verdicts follow from b proportional to l (e:b-rob) and the construction of the random systems");
+  c.evidence(
+      "measure verdicts", Method::closed_form, wrong,
+      tol::fixed(0.5, "a count of wrong verdicts: none allowed (any count >= 1 exceeds 0.5)"),
+      std::to_string(wrong) + " wrong over " + std::to_string(n_with) +
+          " systems with beta exact and " + std::to_string(n_without) +
+          " without (robot l != 0: beta closed with periods; random systems: d beta != 0); the "
+          "expected "
+          "verdicts follow from b proportional to l (e:b-rob) and the construction of the random "
+          "systems");
   c.evidence("div(N X) = 0 with N = e^F, beta exact", Method::other_formula, div_res, t,
-             "robot l = 0, rolling disk (beta = 0), Chaplygin ball (beta != 0, N non-constant, max |div(N X)| " +
-                 num(ball_div) + ") at sampled points of TM; N from the line integral of beta, div by AD");
+             "robot l = 0, rolling disk (beta = 0), Chaplygin ball (beta != 0, N non-constant, max "
+             "|div(N X)| " +
+                 num(ball_div) +
+                 ") at sampled points of TM; N from the line integral of beta, div by AD");
   c.evidence("div(N X) = 0 at structured points", Method::other_formula, div_s, t,
              std::to_string(n_s) +
-                 " points of TM with exact zeros on the non-holonomic particles f = y and f = 0.8 sin y (beta != 0,"
+                 " points of TM with exact zeros on the non-holonomic particles f = y and f = 0.8 "
+                 "sin y (beta != 0,"
                  " N = (1 + f^2)^(-1/2)), the robot with l = 0 and the rolling disk");
   c.power("N = 1 (the volume itself, beta ignored) is rejected", miss_flat, kPowerMargin * t.value,
-          "max |div_sigma X| at the structured points: non-zero on the non-holonomic particles (beta != 0)");
+          "max |div_sigma X| at the structured points: non-zero on the non-holonomic particles "
+          "(beta != 0)");
   c.info("margins of the no-measure verdicts",
-         "robot l != 0: smallest max period " + num(min_period) + "; random Chaplygin systems: smallest max |d beta| " +
-             num(min_dbeta) +
-             ". Without exactness no N exists: <d log N, X> + div X = (d log N - beta)(u) cannot vanish when beta"
+         "robot l != 0: smallest max period " + num(min_period) +
+             "; random Chaplygin systems: smallest max |d beta| " + num(min_dbeta) +
+             ". Without exactness no N exists: <d log N, X> + div X = (d log N - beta)(u) cannot "
+             "vanish when beta"
              " has a non-zero period or d beta != 0");
   return c.result(ctx.seed_line());
 }
@@ -980,10 +1019,12 @@ Result check_lm_nh_vf(const Context& ctx) {
   const tol::Tol t = ad_tol(1e3, 5, kappa);
   Checks c;
   c.evidence("T tau X = T tau X0 = u", Method::closed_form, res_t, t,
-             "X from i_X(Omega_M - Xi) = dH, X0 from i_X0 Omega_M = dH (Omega_M = geometry's riemannian_omega): "
+             "X from i_X(Omega_M - Xi) = dH, X0 from i_X0 Omega_M = dH (Omega_M = geometry's "
+             "riemannian_omega): "
              "both second-order fields");
-  c.evidence("K(X - X0) = -sum_i Xi(u)(X, u_i^h) u_i", Method::other_formula, res_v, t,
-             "difference of the two solves against the correction form on horizontal lifts; relative");
+  c.evidence(
+      "K(X - X0) = -sum_i Xi(u)(X, u_i^h) u_i", Method::other_formula, res_v, t,
+      "difference of the two solves against the correction form on horizontal lifts; relative");
   c.power("the vertical part with the opposite sign is rejected", miss, kPowerMargin * t.value,
           "K(X - X0) = +sum_i Xi(u)(X, u_i^h) u_i");
   std::ostringstream os;
@@ -996,30 +1037,39 @@ Result check_lm_nh_vf(const Context& ctx) {
 void register_mechanics_claims(Registry& r) {
   const char* F = __FILE__;
   r.add_check("e:xi_i", Kind::identity, check_xi_i, F);
-  r.add_check("sec5:robot-JK", Kind::identity, check_robot_JK, F,
-              Erratum{"<J(q, v^1 xi_1 + v^2 xi_2), Curv^A(d_psi1, d_psi2)> = m0 l R^3/(4c^2) (v^2 - v^1)",
-                      "<J(q, v^1 xi_1 + v^2 xi_2), Curv^A(d_psi1, d_psi2)> = m0 l R^3/(4c^2) (v^1 - v^2) "
-                      "with Curv^A(X,Y) = -A([hor X, hor Y]) (CLAIMS.md); the printed sign would need the "
-                      "opposite curvature convention, but then lem:b (b = mu0^{-1} beta) fails by a sign, and "
-                      "the convention-free drift b of e:AM has the sign opposite to e:b-rob as printed",
-                      "AD of the bracket of horizontal lifts built from A alone, at random parameter sets and "
-                      "points (residual in the claim detail); the convention-free b agrees with mu0^{-1}beta "
-                      "under this convention (lem:b) and with the SymPy derivation verify/symbolic/robot_chaplygin.py "
-                      "(out/robot_chaplygin.json: pairing = m0 l R^3 (v1 - v2)/(4c^2), ratio to the print -1)"});
+  r.add_check(
+      "sec5:robot-JK", Kind::identity, check_robot_JK, F,
+      Erratum{
+          "<J(q, v^1 xi_1 + v^2 xi_2), Curv^A(d_psi1, d_psi2)> = m0 l R^3/(4c^2) (v^2 - v^1)",
+          "<J(q, v^1 xi_1 + v^2 xi_2), Curv^A(d_psi1, d_psi2)> = m0 l R^3/(4c^2) (v^1 - v^2) "
+          "with Curv^A(X,Y) = -A([hor X, hor Y]) (CLAIMS.md); the printed sign would need the "
+          "opposite curvature convention, but then lem:b (b = mu0^{-1} beta) fails by a sign, and "
+          "the convention-free drift b of e:AM has the sign opposite to e:b-rob as printed",
+          "AD of the bracket of horizontal lifts built from A alone, at random parameter sets and "
+          "points (residual in the claim detail); the convention-free b agrees with mu0^{-1}beta "
+          "under this convention (lem:b) and with the SymPy derivation "
+          "verify/symbolic/robot_chaplygin.py "
+          "(out/robot_chaplygin.json: pairing = m0 l R^3 (v1 - v2)/(4c^2), ratio to the print "
+          "-1)"});
   r.add_check("e:u_i", Kind::identity, check_u_i, F);
   r.add_check("lem:b", Kind::identity, check_lem_b, F);
-  r.add_check("e:b-rob", Kind::identity, check_b_rob, F,
-              Erratum{"b = l m0 R^3 (Jw(4c^2 Jw + 2c^2 m R^2 + 2 J0 R^2) + m J0 R^4)^{-1} (d_psi1 + d_psi2)",
-                      "b = - l m0 R^3 (Jw(4c^2 Jw + 2c^2 m R^2 + 2 J0 R^2) + m J0 R^4)^{-1} (d_psi1 + d_psi2): "
-                      "the magnitude is right, the sign is wrong. With the paper's orientation (the robot moves "
-                      "along +(cos theta, sin theta) when the wheels turn backwards) and the centre of mass at "
-                      "(x, y) + l (cos theta, sin theta), the noisy cart drifts towards the side of its centre "
-                      "of mass. No preserved measure for l != 0 holds as stated",
-                      "b computed by the convention-free expression of e:AM (Levi-Civita of mu0 minus the "
-                      "non-holonomic connection Pi nabla^mu on horizontal lifts) at random parameter sets; "
-                      "equals mu0^{-1}beta (lem:b); the SymPy derivation from the same metric, A and SE(2) action "
-                      "(verify/symbolic/robot_chaplygin.py, out/robot_chaplygin.json, ratio to the print -1) "
-                      "gives the same b, and mechanics/tests/test_chaplygin.cpp checks the machinery against it"});
+  r.add_check(
+      "e:b-rob", Kind::identity, check_b_rob, F,
+      Erratum{
+          "b = l m0 R^3 (Jw(4c^2 Jw + 2c^2 m R^2 + 2 J0 R^2) + m J0 R^4)^{-1} (d_psi1 + d_psi2)",
+          "b = - l m0 R^3 (Jw(4c^2 Jw + 2c^2 m R^2 + 2 J0 R^2) + m J0 R^4)^{-1} (d_psi1 + d_psi2): "
+          "the magnitude is right, the sign is wrong. With the paper's orientation (the robot "
+          "moves "
+          "along +(cos theta, sin theta) when the wheels turn backwards) and the centre of mass at "
+          "(x, y) + l (cos theta, sin theta), the noisy cart drifts towards the side of its centre "
+          "of mass. No preserved measure for l != 0 holds as stated",
+          "b computed by the convention-free expression of e:AM (Levi-Civita of mu0 minus the "
+          "non-holonomic connection Pi nabla^mu on horizontal lifts) at random parameter sets; "
+          "equals mu0^{-1}beta (lem:b); the SymPy derivation from the same metric, A and SE(2) "
+          "action "
+          "(verify/symbolic/robot_chaplygin.py, out/robot_chaplygin.json, ratio to the print -1) "
+          "gives the same b, and mechanics/tests/test_chaplygin.cpp checks the machinery against "
+          "it"});
   r.add_check("e:beta2", Kind::identity, check_beta2, F);
   r.add_check("lem:div", Kind::identity, check_lem_div, F);
   r.add_check("e:JK", Kind::identity, check_JK, F);

@@ -2,19 +2,19 @@
 // snakeboard) and ex:chaplygin-ball (deterministic half: β exact, N).
 #include <Eigen/Geometry>
 #include <cmath>
-#include <random>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <sstream>
 #include <stdexcept>
 
+#include "claims_mechanics_common.hpp"
+#include "eigen_reduce.hpp"
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/nh_model.hpp"
 #include "nhdiff/mechanics/systems/chaplygin_ball.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
-#include "claims_mechanics_common.hpp"
-#include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -53,8 +53,10 @@ const std::vector<SnakeAnchorPoint>& snake_anchor() {
       p.omega1 = vec(e.at("omega1"));
       p.omega2 = vec(e.at("omega2"));
       p.omega2_printed = vec(e.at("omega2_printed"));
-      if (p.q.size() != 5 || p.omega1.size() != 5 || p.omega2.size() != 5 || p.omega2_printed.size() != 5)
-        throw std::runtime_error("snakeboard_constraints anchor: q and the forms must have 5 entries");
+      if (p.q.size() != 5 || p.omega1.size() != 5 || p.omega2.size() != 5 ||
+          p.omega2_printed.size() != 5)
+        throw std::runtime_error(
+            "snakeboard_constraints anchor: q and the forms must have 5 entries");
       out.push_back(p);
     }
     if (out.empty()) throw std::runtime_error("snakeboard_constraints anchor: no points");
@@ -97,7 +99,8 @@ Result check_sb_cbm(const Context& ctx) {
     res_span.add(max_abs(W * Up));
     MatX mu = m->metric(q);
     res_orth.add(max_abs(Up.transpose() * mu * Up - MatX::Identity(3, 3)));
-    MatX Nab = snakeboard_frame_covariant(p, q);  // columns ∇_{u_a}u_a (geometry's covariant_derivative)
+    MatX Nab =
+        snakeboard_frame_covariant(p, q);  // columns ∇_{u_a}u_a (geometry's covariant_derivative)
     MatX Pi = m->projection(q);
     res_nab1.add(max_abs(Nab.col(0)));
     res_perp.add(max_abs(Pi * Nab));
@@ -115,7 +118,8 @@ Result check_sb_cbm(const Context& ctx) {
     VecX n2 = p.Jpsi * p.Jpsi * c * c * c / (eta * eps * eps) * dth, n3 = c / eps * dth;
     res_closed.add(max_abs(Nab.col(1) - n2));
     res_closed.add(max_abs(Nab.col(2) - n3));
-    scale.add(max_of({max_abs(Up) * max_abs(Up) * max_abs(mu), max_abs(W) * max_abs(Up), max_abs(Nab)}));
+    scale.add(
+        max_of({max_abs(Up) * max_abs(Up) * max_abs(mu), max_abs(W) * max_abs(Up), max_abs(Nab)}));
     kappa.add(max_of({cond(mu), cond_gram(W, mu)}));
     ++n;
   }
@@ -126,7 +130,8 @@ Result check_sb_cbm(const Context& ctx) {
     SnakeboardParams p;
     p.r = a.r;
     const MatX W = snakeboard_forms(p, a.q), Wp = snakeboard_forms(p, a.q, /*printed_sign=*/true);
-    res_sym.add(max_of({max_abs(W.row(0).transpose() - a.omega1), max_abs(W.row(1).transpose() - a.omega2)}));
+    res_sym.add(max_of(
+        {max_abs(W.row(0).transpose() - a.omega1), max_abs(W.row(1).transpose() - a.omega2)}));
     res_sym_printed.add(max_abs(Wp.row(1).transpose() - a.omega2_printed));
   }
   // The singular set: the rank check reports it, and the printed forms give
@@ -144,7 +149,8 @@ Result check_sb_cbm(const Context& ctx) {
   }
   VecX q0(5);
   q0 << 0.4, 0.1, 0.2, -0.3, 0.9;
-  const double frob_printed = make_snakeboard_nh_model(SnakeboardParams{}, true)->frobenius_defect(q0);
+  const double frob_printed =
+      make_snakeboard_nh_model(SnakeboardParams{}, true)->frobenius_defect(q0);
   const double frob = make_snakeboard_nh_model(SnakeboardParams{})->frobenius_defect(q0);
   // Closed forms and AD first derivatives of O(1) trigonometric entries
   // (~10^3 flops on numbers of the measured size), through the solves of
@@ -159,24 +165,29 @@ Result check_sb_cbm(const Context& ctx) {
   const double kFrobFloor = 1e-3;
   Checks c;
   c.guard("singular set cos(phi) = 0 reported by the rank check", reported);
-  c.evidence("corrected omega_1, omega_2 annihilate the printed u_a", Method::closed_form, res_span, t,
-             "omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy + r cos(phi) d theta");
-  c.evidence("forms = SymPy anchor (contact geometry of the two axles)", Method::symbolic, res_sym, t_sym,
-             std::to_string(snake_anchor().size()) +
-                 " (q, r) of verify/symbolic/snakeboard_constraints.py (out/snakeboard_constraints.json): omega_1, "
-                 "omega_2 derived from the lateral velocity of the axle midpoints, without using s");
+  c.evidence("corrected omega_1, omega_2 annihilate the printed u_a", Method::closed_form, res_span,
+             t, "omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy + r cos(phi) d theta");
+  c.evidence(
+      "forms = SymPy anchor (contact geometry of the two axles)", Method::symbolic, res_sym, t_sym,
+      std::to_string(snake_anchor().size()) +
+          " (q, r) of verify/symbolic/snakeboard_constraints.py (out/snakeboard_constraints.json): "
+          "omega_1, "
+          "omega_2 derived from the lateral velocity of the axle midpoints, without using s");
   c.evidence("printed omega_2 as the anchor reads it", Method::symbolic, res_sym_printed, t_sym,
-             "snakeboard_forms(printed_sign) = omega2_printed of the anchor (the print is coded as printed)");
+             "snakeboard_forms(printed_sign) = omega2_printed of the anchor (the print is coded as "
+             "printed)");
   c.evidence("u_a orthonormal for mu", Method::closed_form, res_orth, t, "|u^T mu u - I|");
-  c.evidence("nabla_u1 u1 = 0", Method::closed_form, res_nab1, t, "geometry's covariant derivative");
+  c.evidence("nabla_u1 u1 = 0", Method::closed_form, res_nab1, t,
+             "geometry's covariant derivative");
   c.evidence("nabla_ua ua in D^perp", Method::closed_form, res_perp, t, "|Pi nabla_ua ua|");
   c.evidence("Pi u_a = u_a", Method::closed_form, res_pinab, t,
              "so Pi nabla_{Pi ua} ua = Pi nabla_ua ua = 0");
   c.evidence("printed closed forms of nabla_u2 u2, nabla_u3 u3", Method::closed_form, res_closed, t,
              "Jpsi^2 c^3/(eta eps^2)(d_theta a d_x + d_theta b d_y) and (c/eps)(...) vs AD");
-  c.power("the printed omega_2 (- r cos(phi) d theta) is rejected", res_span_printed, kPowerMargin * t.value,
-          "it does not annihilate s; with it D would even be integrable (Frobenius defect " + num(frob_printed) +
-              ")");
+  c.power("the printed omega_2 (- r cos(phi) d theta) is rejected", res_span_printed,
+          kPowerMargin * t.value,
+          "it does not annihilate s; with it D would even be integrable (Frobenius defect " +
+              num(frob_printed) + ")");
   const bool printed_wrong = c.subchecks().back().ok;
   c.power("an integrable D is rejected: the corrected D is non-holonomic", frob, kFrobFloor,
           "Frobenius defect at q0 = (0.4, 0.1, 0.2, -0.3, 0.9)");
@@ -205,8 +216,8 @@ Eigen::Quaterniond rand_quat(std::mt19937_64& rng) {
 //     Gauss–Legendre in cos θ (dHaar ∝ dα d(cos θ) dψ), at two resolutions;
 //     vol_{μ0} = (√det μ0 / |det E|) dHaar in a chart.
 struct BallQuadPoint {
-  double w;                    // Haar weight × √det μ0/|det E| × ρ
-  double w_flat;               // the same without ρ (the N = 1 alternative)
+  double w;                         // Haar weight × √det μ0/|det E| × ρ
+  double w_flat;                    // the same without ρ (the N = 1 alternative)
   std::vector<double> f, lap, bdf;  // per test function: f, Δ^{μ0} f, b·df
 };
 
@@ -228,8 +239,8 @@ struct BallTest {
 };
 
 BallQuadPoint ball_point(const ChaplyginBallParams& p, const Eigen::Quaterniond& q, double haar_w,
-                         const std::vector<BallTest>& tests, Extremum& drift_res, Extremum& drift_scale,
-                         Extremum& kappa) {
+                         const std::vector<BallTest>& tests, Extremum& drift_res,
+                         Extremum& drift_scale, Extremum& kappa) {
   const double D = p.m * p.r * p.r;
   const Eigen::Matrix3d Ainv = (p.inertia() + D * Eigen::Matrix3d::Identity()).inverse();
   const Eigen::Quaterniond c = atlas_centre(q);
@@ -318,7 +329,8 @@ BallSymmetry ball_symmetry(const ChaplyginBallParams& p, const std::vector<BallT
         double S1 = 0, S2 = 0, Af2 = 0, Ag2 = 0, f2 = 0, g2 = 0;
         for (const auto& q : pts) {
           const double w = var == 2 ? q.w_flat : q.w;
-          const double Af = 0.5 * (q.lap[a] + sgn * q.bdf[a]), Ag = 0.5 * (q.lap[c] + sgn * q.bdf[c]);
+          const double Af = 0.5 * (q.lap[a] + sgn * q.bdf[a]),
+                       Ag = 0.5 * (q.lap[c] + sgn * q.bdf[c]);
           S1 += w * Af * q.f[c];
           S2 += w * q.f[a] * Ag;
           Af2 += w * Af * Af;
@@ -401,7 +413,8 @@ Result check_chaplygin_ball(const Context& ctx) {
           auto m = make_chaplygin_ball_model(p, centre);
           auto b = [&](const VecX& w) { return VecX(m->beta(w)); };
           const VecX o = VecX::Zero(3);
-          return line_integral_potential<double>(b, o, x, 20) - line_integral_potential<double>(b, o, x, 30);
+          return line_integral_potential<double>(b, o, x, 20) -
+                 line_integral_potential<double>(b, o, x, 30);
         };
         double d = seg(c, phi);
         if (c.vec().norm() > 0) {
@@ -419,7 +432,8 @@ Result check_chaplygin_ball(const Context& ctx) {
       MatX E = ball_body_jacobian<double>(c, phi);
       Eigen::Vector3d gamma = Eigen::Matrix3d(R).transpose() * Eigen::Vector3d(0, 0, 1);
       const double rho =
-          1.0 / std::sqrt(1.0 - D * gamma.dot((I + D * Eigen::Matrix3d::Identity()).inverse() * gamma));
+          1.0 /
+          std::sqrt(1.0 - D * gamma.dot((I + D * Eigen::Matrix3d::Identity()).inverse() * gamma));
       MatX Ig = I + D * (Eigen::Matrix3d::Identity() - gamma * gamma.transpose());
       auto Mmap = [&](const auto& w) {
         using T = typename std::decay_t<decltype(w)>::Scalar;
@@ -504,12 +518,13 @@ Result check_chaplygin_ball(const Context& ctx) {
   // div(N X) differentiates e^F X (AD through the line integral): the rule
   // change of F does not bound that of ∇F, so this sub-check keeps the
   // earlier fixed bound (not derived; its residual sits at rounding level).
-  const tol::Tol t_div = tol::fixed(1e-8, "earlier bound for div(N X) through the 20-point line integral "
-                                          "(not derived: the rule change of grad F is not measured)");
+  const tol::Tol t_div = tol::fixed(1e-8,
+                                    "earlier bound for div(N X) through the 20-point line integral "
+                                    "(not derived: the rule change of grad F is not measured)");
   // dβ by AD of β (second derivatives through the Gibbs chart, ~10^4 flops)
   // and the μ0 solve, on numbers of size 1 + |β|.
-  const tol::Tol t_dbeta =
-      plus(tol::rounding(1e4, 1 + double(beta_max)), tol::algebraic(3, kappa_mu0, 1 + double(beta_max)));
+  const tol::Tol t_dbeta = plus(tol::rounding(1e4, 1 + double(beta_max)),
+                                tol::algebraic(3, kappa_mu0, 1 + double(beta_max)));
   // A wrong density differs from ρ by a non-constant O(0.1) function of γ:
   // a half-spread above 1e-3 (many decades above t_line) rejects it.
   constexpr double kSpreadPowerFloor = 1e-3;
@@ -518,40 +533,53 @@ Result check_chaplygin_ball(const Context& ctx) {
   Checks c;
   c.guard("beta != 0 (the measure-exists branch is not trivial)", beta_max > kNontrivialFloor,
           "max |beta| " + num(beta_max));
-  c.guard("b != 0 on the default ball", double(drift_scale) > kNontrivialFloor, "max |b| " + num(drift_scale));
-  c.evidence("N = e^F equals Chaplygin's density rho up to a constant", Method::closed_form, res, t_line,
-             "half-spread of log N - log N_ref over random rotations (N_ref = rho |det E| |det dM/dphidot| / L, "
+  c.guard("b != 0 on the default ball", double(drift_scale) > kNontrivialFloor,
+          "max |b| " + num(drift_scale));
+  c.evidence("N = e^F equals Chaplygin's density rho up to a constant", Method::closed_form, res,
+             t_line,
+             "half-spread of log N - log N_ref over random rotations (N_ref = rho |det E| |det "
+             "dM/dphidot| / L, "
              "rho = (1 - D<gamma,(I+D)^-1 gamma>)^(-1/2), Chaplygin 1903 / Borisov-Mamaev 2001)");
   c.evidence("d beta = 0", Method::closed_form, dbeta_max, t_dbeta,
              "H1(SO(3); R) = 0, so beta is exact");
   c.evidence("div(N X) = 0 at sampled points of TM", Method::other_formula, div_max, t_div,
              "N = e^F by line integration of beta, div by AD through the Sasaki metric");
-  c.evidence("b = grad_mu0 log rho (e:AM drift vs Chaplygin's density)", Method::closed_form, drift_res,
-             drift_tol,
-             "at the " + std::to_string(n_lo * n_lo * n_lo + n_mid * n_mid * n_mid + n_hi * n_hi * n_hi) +
+  c.evidence("b = grad_mu0 log rho (e:AM drift vs Chaplygin's density)", Method::closed_form,
+             drift_res, drift_tol,
+             "at the " +
+                 std::to_string(n_lo * n_lo * n_lo + n_mid * n_mid * n_mid + n_hi * n_hi * n_hi) +
                  " quadrature rotations; d log rho by AD through gamma = R^T e3");
-  c.evidence("<A f, g>_rho = <f, A g>_rho by Haar quadrature", Method::quadrature, hi.defect, sym_tol,
-             std::to_string(tests.size()) + " random test functions u.Rv + c (s.Rt)^2, all ordered pairs: "
-             "normalised defect at " + std::to_string(n_hi) + "^3 nodes (" + num(mid.defect) + " at " +
+  c.evidence("<A f, g>_rho = <f, A g>_rho by Haar quadrature", Method::quadrature, hi.defect,
+             sym_tol,
+             std::to_string(tests.size()) +
+                 " random test functions u.Rv + c (s.Rt)^2, all ordered pairs: "
+                 "normalised defect at " +
+                 std::to_string(n_hi) + "^3 nodes (" + num(mid.defect) + " at " +
                  std::to_string(n_mid) + "^3, " + num(lo.defect) + " at " + std::to_string(n_lo) +
-                 "^3); ZYZ Euler product rule (trapezoid in the azimuths, Gauss-Legendre in cos theta); change of "
-                 "the inner products " + std::to_string(n_mid) + "^3 -> " + std::to_string(n_hi) + "^3: " +
-                 num(qerr));
+                 "^3); ZYZ Euler product rule (trapezoid in the azimuths, Gauss-Legendre in cos "
+                 "theta); change of "
+                 "the inner products " +
+                 std::to_string(n_mid) + "^3 -> " + std::to_string(n_hi) + "^3: " + num(qerr));
   c.power("rho against d^3omega instead of d^3M is rejected", res_alt, kSpreadPowerFloor,
           "smallest half-spread over the parameter sets");
   c.power("beta with flipped sign is rejected", res_flip, kSpreadPowerFloor,
           "smallest half-spread over the parameter sets");
-  c.power("symmetry with -b is rejected", hi.defect_flip, kPowerMargin * sym_tol.value, "normalised defect");
-  c.power("symmetry with N = 1 is rejected", hi.defect_flat, kPowerMargin * sym_tol.value, "normalised defect");
+  c.power("symmetry with -b is rejected", hi.defect_flip, kPowerMargin * sym_tol.value,
+          "normalised defect");
+  c.power("symmetry with N = 1 is rejected", hi.defect_flat, kPowerMargin * sym_tol.value,
+          "normalised defect");
   c.info("Jacobian to the Liouville volume",
          "|det E||det dM/dphidot|/L deviates from 1 by at most " + num(jac_dev) +
-             " (L = det mu0 = det(E)^2 det I(gamma)), so N = rho relative to the Liouville volume of mu0");
+             " (L = det mu0 = det(E)^2 det I(gamma)), so N = rho relative to the Liouville volume "
+             "of mu0");
   c.info("entropy production",
-         "zero entropy production with the density set to rho holds by construction and is not counted as evidence");
+         "zero entropy production with the density set to rho holds by construction and is not "
+         "counted as evidence");
   std::ostringstream os;
-  os << nsets << " random ball parameter sets x " << per << " uniform random rotations (atlas of Gibbs charts), "
-     << ctx.seed_line() << "; diffusion half on the default ball (m " << pb.m << ", r " << pb.r << ", I = ("
-     << pb.I1 << ", " << pb.I2 << ", " << pb.I3 << "))";
+  os << nsets << " random ball parameter sets x " << per
+     << " uniform random rotations (atlas of Gibbs charts), " << ctx.seed_line()
+     << "; diffusion half on the default ball (m " << pb.m << ", r " << pb.r << ", I = (" << pb.I1
+     << ", " << pb.I2 << ", " << pb.I3 << "))";
   return c.result(os.str());
 }
 
@@ -559,19 +587,24 @@ Result check_chaplygin_ball(const Context& ctx) {
 
 void register_mechanics_examples_claims(Registry& r) {
   const char* F = __FILE__;
-  r.add_check("e:sb_cbm", Kind::identity, check_sb_cbm, F,
-              Erratum{"omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy - r cos(phi) d theta, with "
-                      "D = ker(omega_1, omega_2) = span{d_phi, d_psi, s}",
-                      "omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy + r cos(phi) d theta (the no-slip "
-                      "constraint of the axle at +r on the board's axis steered by -phi; omega_1 is the one at -r "
-                      "steered by +phi); with it D = span{d_phi, d_psi, s}, "
-                      "u1, u2, u3 are orthonormal, nabla_u1 u1 = 0 and nabla_u2 u2, nabla_u3 u3 are as printed "
-                      "and lie in D^perp",
-                      "with the printed omega_2, omega_2(s) = O(1) at random points and ker(omega_1, omega_2) is "
-                      "integrable (Frobenius defect 0, a snakeboard that could not move by gait); with the "
-                      "corrected sign every printed statement of e:sb_cbm holds to rounding (claim detail); the sign "
-                      "is derived from the lateral velocity of the two axle midpoints, without using s, in "
-                      "verify/symbolic/snakeboard_constraints.py (out/snakeboard_constraints.json)"});
+  r.add_check(
+      "e:sb_cbm", Kind::identity, check_sb_cbm, F,
+      Erratum{
+          "omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy - r cos(phi) d theta, with "
+          "D = ker(omega_1, omega_2) = span{d_phi, d_psi, s}",
+          "omega_2 = -sin(theta - phi) dx + cos(theta - phi) dy + r cos(phi) d theta (the no-slip "
+          "constraint of the axle at +r on the board's axis steered by -phi; omega_1 is the one at "
+          "-r "
+          "steered by +phi); with it D = span{d_phi, d_psi, s}, "
+          "u1, u2, u3 are orthonormal, nabla_u1 u1 = 0 and nabla_u2 u2, nabla_u3 u3 are as printed "
+          "and lie in D^perp",
+          "with the printed omega_2, omega_2(s) = O(1) at random points and ker(omega_1, omega_2) "
+          "is "
+          "integrable (Frobenius defect 0, a snakeboard that could not move by gait); with the "
+          "corrected sign every printed statement of e:sb_cbm holds to rounding (claim detail); "
+          "the sign "
+          "is derived from the lateral velocity of the two axle midpoints, without using s, in "
+          "verify/symbolic/snakeboard_constraints.py (out/snakeboard_constraints.json)"});
   r.add_check("ex:chaplygin-ball", Kind::identity, check_chaplygin_ball, F);
 }
 

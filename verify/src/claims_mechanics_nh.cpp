@@ -8,6 +8,8 @@
 #include <random>
 #include <sstream>
 
+#include "claims_mechanics_common.hpp"
+#include "eigen_reduce.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/nh_model.hpp"
@@ -15,8 +17,6 @@
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/mechanics/systems/rolling_disk.hpp"
 #include "nhdiff/mechanics/systems/snakeboard.hpp"
-#include "claims_mechanics_common.hpp"
-#include "eigen_reduce.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -81,8 +81,8 @@ NHPop nh_population(std::mt19937_64& rng, int reps) {
 
 /// A random point of Q (snakeboard: |cos φ| ≥ 0.2, away from the singular
 /// set) and a random v ∈ D_q.
-void sample_point(std::mt19937_64& rng, const NonholonomicModel& m, const std::string& name, VecX& q,
-                  VecX& v) {
+void sample_point(std::mt19937_64& rng, const NonholonomicModel& m, const std::string& name,
+                  VecX& q, VecX& v) {
   for (;;) {
     q = rvec(rng, m.dim_q(), 3.0);
     if (name != "snakeboard" || snakeboard_singular_distance(q) >= 0.2) break;
@@ -153,10 +153,12 @@ constexpr double kFdStep = 1e-4;
 /// (g(h) − g(−h))/(2h) for g(t) = Φ(q + t δq)(v + t δv): the derivative of
 /// the constraint along the curve with velocity X = (δq, δv); zero iff X is
 /// tangent to D = {Φ(q) v = 0} (v ∈ D_q).
-VecX fd_constraint(const NonholonomicModel& m, const VecX& q, const VecX& v, const VecX& X, double h) {
+VecX fd_constraint(const NonholonomicModel& m, const VecX& q, const VecX& v, const VecX& X,
+                   double h) {
   const int n = m.dim_q();
   const VecX dq = X.head(n), dv = X.tail(n);
-  return (m.constraint_forms(q + h * dq) * (v + h * dv) - m.constraint_forms(q - h * dq) * (v - h * dv)) /
+  return (m.constraint_forms(q + h * dq) * (v + h * dv) -
+          m.constraint_forms(q - h * dq) * (v - h * dv)) /
          (2 * h);
 }
 
@@ -221,8 +223,8 @@ Result check_C(const Context& ctx) {
       MatX Qc = orth(C);
       auto sv = Eigen::JacobiSVD<MatX>(Qc.transpose() * W * Qc).singularValues();
       min_nondeg.add(sv(sv.size() - 1) / (1 + W.norm()));
-      kappa.add(max_of({cond_rank(MatX((W * C).transpose()), 2 * r), cond(mu),
-                        cond_gram(Phi, mu)}));
+      kappa.add(
+          max_of({cond_rank(MatX((W * C).transpose()), 2 * r), cond(mu), cond_gram(Phi, mu)}));
       ++n;
     }
   }
@@ -238,24 +240,29 @@ Result check_C(const Context& ctx) {
               num(kTransversalityFloor) + ": C ∩ C^Omega = 0");
   c.guard("Omega|C non-degenerate", min_nondeg > kNondegeneracyFloor,
           "smallest relative singular value " + num(min_nondeg) + " > " + num(kNondegeneracyFloor));
-  c.evidence("Omega(C, C^Omega) = 0 with Omega by the connector formula", Method::other_formula, res_expr, t,
-             "Omega(X, Y) = mu(T tau X, K Y) - mu(T tau Y, K X) (Omega_expression, Christoffel symbols) against "
+  c.evidence("Omega(C, C^Omega) = 0 with Omega by the connector formula", Method::other_formula,
+             res_expr, t,
+             "Omega(X, Y) = mu(T tau X, K Y) - mu(T tau Y, K X) (Omega_expression, Christoffel "
+             "symbols) against "
              "C^Omega from riemannian_omega; relative to 1+|W|");
-  c.evidence("C is tangent to D (finite differences of the constraint forms)", Method::finite_differences,
-             res_fd, t_fd,
+  c.evidence("C is tangent to D (finite differences of the constraint forms)",
+             Method::finite_differences, res_fd, t_fd,
              "d/dt Phi(q + t dq)(v + t dv) at t = 0 by central differences, h = " + num(h) +
-                 ", for every column (dq, dv) of C (built from dPi by AD); third-derivative constant measured "
+                 ", for every column (dq, dv) of C (built from dPi by AD); third-derivative "
+                 "constant measured "
                  "by step doubling; relative to 1 + |Phi||X|");
   c.consistency("Omega(C, C^Omega) = 0 in riemannian_omega", res, t,
                 "C^Omega is the SVD null space of (W C)^T for this W: holds by construction");
-  c.consistency("T tau C in D", res_proj, t, "T tau C spanned by the SVD null space of Phi: by construction");
+  c.consistency("T tau C in D", res_proj, t,
+                "T tau C spanned by the SVD null space of Phi: by construction");
   c.power("C^Omega for Omega without its d mu term is rejected", miss_expr, kPowerMargin * t.value,
           "null space of (W0 C)^T, W0 = mu dq^i ^ dv^j only, tested with the connector formula");
   c.power("C without its dPi[b] v term is rejected", miss_fd, kPowerMargin * t_fd.value,
           "columns (b_i, 0): not tangent to D where Pi varies");
   std::ostringstream os;
   os << n << " points (q, v in D) over " << pop.models.size()
-     << " systems (robot, snakeboard away from cos(phi)=0, random non-Chaplygin on R^4, rolling disk), "
+     << " systems (robot, snakeboard away from cos(phi)=0, random non-Chaplygin on R^4, rolling "
+        "disk), "
      << ctx.seed_line();
   return c.result(os.str());
 }
@@ -290,7 +297,8 @@ Result check_second_c(const Context& ctx) {
       for (int j = 0; j < r; ++j) {
         MatX dP = MatX::Zero(nq, nq);
         for (int l = 0; l < nq; ++l) dP += B(l, j) * dPi[l];
-        VecX II = (MatX::Identity(nq, nq) - Pi) * (dP * v + geometry::contract(G, v, VecX(B.col(j))));
+        VecX II =
+            (MatX::Identity(nq, nq) - Pi) * (dP * v + geometry::contract(G, v, VecX(B.col(j))));
         IIm.row(j) = (mu * II).transpose();
       }
       MatX L(nq + r, 2 * nq);
@@ -317,10 +325,12 @@ Result check_second_c(const Context& ctx) {
           std::to_string(dim_errors) + " errors (LU rank threshold " + num(kLuThreshold) + ")");
   c.evidence("corrected description: T tau X in D^perp, mu(b, K X) = mu(T tau X, II(b, v))",
              Method::other_formula, res, t,
-             "C^Omega = Omega-orthogonal complement of C (riemannian_omega, C = {X in T D : T tau X in D}) "
-             "against the conditions derived from Omega_expression with II the second fundamental form of D");
-  c.power("printed description (K P_ver X in D^perp) is rejected", res_printed, kPowerMargin * t.value,
-          "max violation of mu(b_j, K X) = 0 on C^Omega");
+             "C^Omega = Omega-orthogonal complement of C (riemannian_omega, C = {X in T D : T tau "
+             "X in D}) "
+             "against the conditions derived from Omega_expression with II the second fundamental "
+             "form of D");
+  c.power("printed description (K P_ver X in D^perp) is rejected", res_printed,
+          kPowerMargin * t.value, "max violation of mu(b_j, K X) = 0 on C^Omega");
   const bool printed_wrong = c.subchecks().back().ok;
   std::ostringstream os;
   os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line();
@@ -359,7 +369,8 @@ Result check_Pi(const Context& ctx) {
   const tol::Tol t = ad_tol(1e3, 10, kappa);
   Checks c;
   c.evidence("T tau (P X) = Pi (T tau X)", Method::other_formula, res, t,
-             "P built from bases of C and C^Omega, Pi = mu-orthogonal projection from the constraint forms");
+             "P built from bases of C and C^Omega, Pi = mu-orthogonal projection from the "
+             "constraint forms");
   c.power("the Euclidean orthogonal projection onto D is rejected", miss, kPowerMargin * t.value,
           "B B^T with B a Euclidean-orthonormal basis of D_q in place of Pi");
   std::ostringstream os;
@@ -431,9 +442,11 @@ Result check_nh_dynamics(const Context& ctx) {
   c.evidence("P X_H = (v, qddot of the Lagrange multipliers)", Method::other_formula, res_field, t,
              "P from C and C^Omega vs the multiplier equations (independent of C, C^Omega and P)");
   c.evidence("trajectories of P X_H = multiplier trajectories", Method::ode, res_traj, t_ode2,
-             std::to_string(ntraj) + " trajectories on [0, 2] by Odeint runge_kutta_dopri5, abs/rel tolerance " +
+             std::to_string(ntraj) +
+                 " trajectories on [0, 2] by Odeint runge_kutta_dopri5, abs/rel tolerance " +
                  num(tol) + " (snakeboard excluded: it could reach cos(phi) = 0)");
-  c.evidence("energy preserved", Method::ode, res_energy, t_ode, "relative energy drift along P X_H");
+  c.evidence("energy preserved", Method::ode, res_energy, t_ode,
+             "relative energy drift along P X_H");
   c.evidence("constraints preserved", Method::ode, res_constr, t_ode, "|Phi v|/|v| along P X_H");
   c.power("the unconstrained field X_H is rejected", miss, kPowerMargin * t.value,
           "geodesic spray without P against the multiplier acceleration");
@@ -455,11 +468,12 @@ std::vector<ChapPair> chap_pairs(std::mt19937_64& rng, int reps) {
     RobotParams p = rand_robot(rng);
     out.push_back({make_robot_model(p), make_robot_nh_model(p), "robot"});
   }
-  out.push_back({make_rolling_disk_model(RollingDiskParams{}), make_rolling_disk_nh_model(RollingDiskParams{}),
-                 "rolling_disk"});
+  out.push_back({make_rolling_disk_model(RollingDiskParams{}),
+                 make_rolling_disk_nh_model(RollingDiskParams{}), "rolling_disk"});
   for (int i = 0; i < reps / 2; ++i) {
     const std::uint64_t sd = rng();
-    out.push_back({make_random_chaplygin_model(sd), make_random_chaplygin_nh_model(sd), "random_chaplygin"});
+    out.push_back(
+        {make_random_chaplygin_model(sd), make_random_chaplygin_nh_model(sd), "random_chaplygin"});
   }
   return out;
 }
@@ -486,7 +500,7 @@ Result check_C_G(const Context& ctx) {
       VecX v = pr.nh->distribution_basis(q) * rvec(rng, r, 1.0);
       MatX T = pr.nh->tangent_D_basis(q, v);  // 2n×(n+r)
       MatX A = pr.ch->connection(q);
-      MatX AT = A * T.topRows(nq);            // k×(n+r)
+      MatX AT = A * T.topRows(nq);  // k×(n+r)
       Eigen::JacobiSVD<MatX> svd(AT, Eigen::ComputeFullV);
       MatX ker = T * svd.matrixV().rightCols(T.cols() - kg);
       if (ker.cols() != 2 * r) ++dim_err;
@@ -503,14 +517,14 @@ Result check_C_G(const Context& ctx) {
         for (int l = 0; l < nq; ++l) {
           VecX e = VecX::Zero(nq);
           e(l) = h;
-          dz += (pr.ch->generators(q + e).col(a) - pr.ch->generators(q - e).col(a)) / (2 * h) * v(l);
+          dz +=
+              (pr.ch->generators(q + e).col(a) - pr.ch->generators(q - e).col(a)) / (2 * h) * v(l);
         }
         V.col(a) << Z.col(a), dz;
       }
       min_trans.add(transversality(C, V));
       const MatX mu = pr.nh->metric(q), Phi = pr.nh->constraint_forms(q);
-      kappa.add(max_of({cond_rank(AT, kg), cond(C), cond(T), cond(mu),
-                        cond_gram(Phi, mu)}));
+      kappa.add(max_of({cond_rank(AT, kg), cond(C), cond(T), cond(mu), cond_gram(Phi, mu)}));
       ++n;
     }
   }
@@ -518,16 +532,19 @@ Result check_C_G(const Context& ctx) {
   // 2n ≤ 10, measured condition) from AD entries (~10^3 flops).
   const tol::Tol t = ad_tol(1e3, 10, kappa);
   Checks c;
-  c.guard("ker((tau o iota)^*A) has dimension 2r", dim_err == 0, std::to_string(dim_err) + " errors");
+  c.guard("ker((tau o iota)^*A) has dimension 2r", dim_err == 0,
+          std::to_string(dim_err) + " errors");
   c.guard("C transverse to the lifted orbit directions", min_trans > kTransversalityFloor,
           "smallest singular value " + num(min_trans) + " > " + num(kTransversalityFloor));
-  c.evidence("C = ker((tau o iota)^*A) in T D", Method::other_formula, res, t,
-             "sine of the largest principal angle between the kernel of A o T tau on T D (SVD) and C "
-             "(from dPi by AD)");
+  c.evidence(
+      "C = ker((tau o iota)^*A) in T D", Method::other_formula, res, t,
+      "sine of the largest principal angle between the kernel of A o T tau on T D (SVD) and C "
+      "(from dPi by AD)");
   c.power("C without its dPi[b] v term is rejected", miss, kPowerMargin * t.value,
           "columns (b_i, 0), (0, b_j)");
   std::ostringstream os;
-  os << n << " points over " << pairs.size() << " Chaplygin systems (robots with random parameters, rolling"
+  os << n << " points over " << pairs.size()
+     << " Chaplygin systems (robots with random parameters, rolling"
      << " disk, random abelian systems), " << ctx.seed_line();
   return c.result(os.str());
 }
@@ -577,8 +594,9 @@ Result check_prop_comp(const Context& ctx) {
   // and solves of size ≤ 2n = 10 with measured condition; relative.
   const tol::Tol t = ad_tol(1e4, 10, kappa);
   Checks c;
-  c.evidence("Omega^C = pull-back of Omega_nh = Omega_M - Xi", Method::other_formula, res_form, t,
-             "Omega on C at (q, hl u) by riemannian_omega on TQ vs Omega_M - Xi on TM (Xi by e:JK)");
+  c.evidence(
+      "Omega^C = pull-back of Omega_nh = Omega_M - Xi", Method::other_formula, res_form, t,
+      "Omega on C at (q, hl u) by riemannian_omega on TQ vs Omega_M - Xi on TM (Xi by e:JK)");
   c.evidence("T(T pi) X^C_H = X^nh", Method::other_formula, res_field, t,
              "P X_H on TQ vs the reduced field from i_X Omega_nh = dh0");
   c.power("the pull-back of Omega_M alone (Xi dropped) is rejected", miss, kPowerMargin * t.value,
@@ -593,19 +611,25 @@ Result check_prop_comp(const Context& ctx) {
 void register_mechanics_section2_claims(Registry& r) {
   const char* F = __FILE__;
   r.add_check("e:C", Kind::identity, check_C, F);
-  r.add_check("second_c", Kind::identity, check_second_c, F,
-              Erratum{"C^Omega = {X : K(P_ver X) in D^perp, T tau(P_hor X) in D^perp} (and, before it, first_c: "
-                      "C = hl^mu(D) + vl(D))",
-                      "C^Omega = {X : T tau X in D^perp, mu(K X, b) = mu(T tau X, II(b, u)) for all b in D_q}, "
-                      "II(b, u) = (nabla_b U)^perp the second fundamental form of D (U a section of D with "
-                      "U(q) = u). The printed set is right only where II(., u) = 0. The slip is in first_c: "
-                      "hl^mu_u(b) is tangent to D only if II(b, u) = 0, so C is {(b, dPi[b]u + d) : b, d in D}, "
-                      "not hl^mu(D) + vl(D). C^Omega is still isomorphic to D^perp + vl(D^perp) (by X -> "
-                      "(T tau X, (K X)^perp)), and e:C and e:Pi hold",
-                      "C built as a subspace of T D, C^Omega as its Omega-orthogonal complement (Omega by "
-                      "geometry's riemannian_omega), at random points of the robot, snakeboard, rolling disk and "
-                      "random systems: the printed conditions fail by O(1), the corrected ones hold to rounding "
-                      "(claim detail)"});
+  r.add_check(
+      "second_c", Kind::identity, check_second_c, F,
+      Erratum{
+          "C^Omega = {X : K(P_ver X) in D^perp, T tau(P_hor X) in D^perp} (and, before it, "
+          "first_c: "
+          "C = hl^mu(D) + vl(D))",
+          "C^Omega = {X : T tau X in D^perp, mu(K X, b) = mu(T tau X, II(b, u)) for all b in D_q}, "
+          "II(b, u) = (nabla_b U)^perp the second fundamental form of D (U a section of D with "
+          "U(q) = u). The printed set is right only where II(., u) = 0. The slip is in first_c: "
+          "hl^mu_u(b) is tangent to D only if II(b, u) = 0, so C is {(b, dPi[b]u + d) : b, d in "
+          "D}, "
+          "not hl^mu(D) + vl(D). C^Omega is still isomorphic to D^perp + vl(D^perp) (by X -> "
+          "(T tau X, (K X)^perp)), and e:C and e:Pi hold",
+          "C built as a subspace of T D, C^Omega as its Omega-orthogonal complement (Omega by "
+          "geometry's riemannian_omega), at random points of the robot, snakeboard, rolling disk "
+          "and "
+          "random systems: the printed conditions fail by O(1), the corrected ones hold to "
+          "rounding "
+          "(claim detail)"});
   r.add_check("e:Pi", Kind::identity, check_Pi, F);
   r.add_check("sec2:nh-dynamics", Kind::identity, check_nh_dynamics, F);
   r.add_check("e:C-G", Kind::identity, check_C_G, F);

@@ -56,6 +56,7 @@
 #include <string>
 #include <vector>
 
+#include "condition_number.hpp"
 #include "eigen_reduce.hpp"
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/mechanics/chaplygin.hpp"
@@ -66,11 +67,10 @@
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
-#include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
-#include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify {
@@ -225,7 +225,6 @@ MatX momentum_fields(const Sys& sys, const FrameField<Sys>& F, const VecX& q, co
   return X;
 }
 
-
 struct IdentityStats {
   Extremum pi = Extremum::max("|Pi (horizontal lift) - Pi (general form)|");
   Extremum lift = Extremum::max("|T tau X_{h^i} - u_i| / |u|");
@@ -252,7 +251,8 @@ void identities_at(const Sys& sys, std::mt19937_64& rng, IdentityStats& st) {
   VecX q(n), w(n);
   for (int l = 0; l < n; ++l) q(l) = sampling::normal(rng), w(l) = sampling::normal(rng);
   const MatX Pi = proj(sys, q);
-  st.pi.add(max_abs(Pi - orthogonal_projection(SystemMetric<Sys>{sys}, ConnectionForms<Sys>{sys}, q)));
+  st.pi.add(
+      max_abs(Pi - orthogonal_projection(SystemMetric<Sys>{sys}, ConnectionForms<Sys>{sys}, q)));
   const VecX v = Pi * w;  // a point of D
   const RotationField rot = RotationField::sample(n, rng);
   FrameField<Sys> F{&sys, geometry::random_orthogonal(n, rng), nullptr, FrameMode::plain, q};
@@ -264,7 +264,8 @@ void identities_at(const Sys& sys, std::mt19937_64& rng, IdentityStats& st) {
   const MatX P = nonholonomic_projection(ChaplyginAsNH<Sys>{sys}, q, v);
   {
     const MatX mu = sys.template metric<double>(q), a = ConnectionForms<Sys>{sys}(q);
-    const double kq = condition_number(mu) * condition_number(MatX(a * mu.inverse() * a.transpose()));
+    const double kq =
+        condition_number(mu) * condition_number(MatX(a * mu.inverse() * a.transpose()));
     st.kappa_q.add(kq);
     st.kappa_tq.add(condition_number(omega_TQ(ChaplyginAsNH<Sys>{sys}, q, v)) + kq);
     if (n > st.dim_max) st.dim_max = n;
@@ -296,8 +297,9 @@ void identities_at(const Sys& sys, std::mt19937_64& rng, IdentityStats& st) {
   const MatX aF = naive_noise<double>(sys, F, q) * naive_noise<double>(sys, F, q).transpose();
   const MatX aFr = naive_noise<double>(sys, Fr, q) * naive_noise<double>(sys, Fr, q).transpose();
   st.diff_a.add(max_abs(aF - aFr) / aF.norm());
-  st.diff_qq.add(max_of({max_abs(A.topLeftCorner(n, n) - aF), max_abs(Ar.topLeftCorner(n, n) - aFr)}) /
-                 aF.norm());
+  st.diff_qq.add(
+      max_of({max_abs(A.topLeftCorner(n, n) - aF), max_abs(Ar.topLeftCorner(n, n) - aFr)}) /
+      aF.norm());
   st.vv_min.add(max_abs(A.bottomRows(n) - Ar.bottomRows(n)) / A.norm());
   // First-order parts.
   const VecX b = naive_ito_drift(sys, F, q), br = naive_ito_drift(sys, Fr, q);
@@ -428,17 +430,20 @@ Result check_mot_pg(const Context& ctx) {
   const tol::Tol tol_q = tol::algebraic(st.dim_max, st.kappa_q);
   const tol::Tol tol_tq = tol::algebraic(2 * st.dim_max, st.kappa_tq);
   c.evidence("Π by horizontal lift = general form", Method::other_formula, st.pi, tol_q,
-             "orthogonal_projection_D (chaplygin.hpp) vs orthogonal_projection (constrained_diffusion.hpp)");
-  c.evidence("Tτ X_{h^i} = u_i", Method::closed_form, st.lift, tol_tq, "X_h from i_X Ω = dh (LU with Ω); / |u|");
+             "orthogonal_projection_D (chaplygin.hpp) vs orthogonal_projection "
+             "(constrained_diffusion.hpp)");
+  c.evidence("Tτ X_{h^i} = u_i", Method::closed_form, st.lift, tol_tq,
+             "X_h from i_X Ω = dh (LU with Ω); / |u|");
   c.evidence("Tτ P X_{h^i} = Π u_i (e:Pi)", Method::other_formula, st.epi, tol_tq,
              "P = nonholonomic_projection along C^Ω vs Π on Q; / |u|");
-  c.evidence("Y'_i = Σ O_ji Y_j + Σ h^j P X_{O_ji} (identity (2))", Method::other_formula, st.mech, tol_tq,
+  c.evidence("Y'_i = Σ O_ji Y_j + Σ h^j P X_{O_ji} (identity (2))", Method::other_formula, st.mech,
+             tol_tq,
              "both sides with P and Ω from the library, left at the rotated frame; / (1 + |Y|)");
   c.evidence("a_F = a_F' (diffusion on Q frame free)", Method::closed_form, st.diff_a, tol_q,
              "Π F Fᵀ Πᵀ with F F ᵀ = μ^{-1}; / |a_F|");
   c.evidence("q-block of Σ Y_i Y_iᵀ = a_F", Method::other_formula, st.diff_qq, tol_tq, "/ |a_F|");
-  c.evidence("b_F' − b_F = ½Σ dO_ji[Πu'_i] Πu_j (formula (1))", Method::other_formula, st.formula1, tol_q,
-             "left: Itô corrections by the stochastic layer's AD; / (1 + |b_F| + |b_F'|)");
+  c.evidence("b_F' − b_F = ½Σ dO_ji[Πu'_i] Πu_j (formula (1))", Method::other_formula, st.formula1,
+             tol_q, "left: Itô corrections by the stochastic layer's AD; / (1 + |b_F| + |b_F'|)");
   c.evidence("constrained BM: Itô drift in F = in F'", Method::other_formula, st.cbm, tol_q,
              "b_F − ½ΣΠ∇_{Πu_i}u_i in both frames; / (1 + |b_F| + |b_F'|)");
   c.evidence("control: constant rotation leaves b unchanged", Method::closed_form, st.frozen, tol_q,
@@ -446,13 +451,16 @@ Result check_mot_pg(const Context& ctx) {
   // "Well above rounding": a generic point gives O(0.1–1); the smallest
   // relative drift difference must clear three decades above the identity
   // tolerance of the Q-side quantities.
-  c.power("naive generator frame independent: rejected at every point", st.rel_b_min, 1e3 * tol_q.value,
-          "min over points of |b_F − b_F'| / (|b_F| + |b_F'|) (largest " + std::to_string(st.rel_b_max.value()) +
+  c.power("naive generator frame independent: rejected at every point", st.rel_b_min,
+          1e3 * tol_q.value,
+          "min over points of |b_F − b_F'| / (|b_F| + |b_F'|) (largest " +
+              std::to_string(st.rel_b_max.value()) +
               "); the velocity rows of the diffusion on D differ too, relative " +
               std::to_string(st.vv_min.value()) + " at least");
-  os << "(i) " << st.points << " random (q, v in D_q, orthonormal frame F = GS(R), rotation field O(q)) on "
-     << "nh_particle (random a, eps), robot (default parameters), random_chaplygin (random seed), " << ctx.seed_line()
-     << "; F' = F O(q). ";
+  os << "(i) " << st.points
+     << " random (q, v in D_q, orthonormal frame F = GS(R), rotation field O(q)) on "
+     << "nh_particle (random a, eps), robot (default parameters), random_chaplygin (random seed), "
+     << ctx.seed_line() << "; F' = F O(q). ";
 
   if (!c.all_ok()) {  // no Monte Carlo on top of a failed (or non-finite) identity part
     c.info("Monte Carlo", "not run: part (i) failed");
@@ -501,26 +509,33 @@ Result check_mot_pg(const Context& ctx) {
   // Naive: the frames must differ in E f1 by more than the band.
   const double band_naive = k * pn.se[0] + pn.bias[0];
   std::ostringstream nv;
-  nv << "naive pair: E[w.(q_T - q'_T)] = " << pn.est[0] << " +- " << pn.se[0] << " (bias budget " << pn.bias[0]
-     << ", " << std::abs(pn.est[0]) / pn.se[0] << " se), E[|q_T-q0|^2 - |q'_T-q0|^2] = " << pn.est[1] << " +- "
-     << pn.se[1] << "; required |E| > " << k << " se + bias";
-  c.power("naive equation frame independent: rejected by the Monte Carlo", std::abs(pn.est[0]), band_naive, nv.str());
+  nv << "naive pair: E[w.(q_T - q'_T)] = " << pn.est[0] << " +- " << pn.se[0] << " (bias budget "
+     << pn.bias[0] << ", " << std::abs(pn.est[0]) / pn.se[0]
+     << " se), E[|q_T-q0|^2 - |q'_T-q0|^2] = " << pn.est[1] << " +- " << pn.se[1]
+     << "; required |E| > " << k << " se + bias";
+  c.power("naive equation frame independent: rejected by the Monte Carlo", std::abs(pn.est[0]),
+          band_naive, nv.str());
   // Constrained BM: both observables agree.
   const char* obs[2] = {"E[w.(q_T - q'_T)]", "E[|q_T-q0|^2 - |q'_T-q0|^2]"};
   for (int cc = 0; cc < 2; ++cc)
-    c.evidence_stat(std::string("constrained BM (prop:Gamma-nh) in two frames: ") + obs[cc] + " = 0",
-                    Method::monte_carlo, pc.est[cc], 0.0, pc.se[cc], k, pc.bias[cc],
-                    "paired (same W); bias budget |coarse - fine| + 2 se(diff)");
+    c.evidence_stat(
+        std::string("constrained BM (prop:Gamma-nh) in two frames: ") + obs[cc] + " = 0",
+        Method::monte_carlo, pc.est[cc], 0.0, pc.se[cc], k, pc.bias[cc],
+        "paired (same W); bias budget |coarse - fine| + 2 se(diff)");
   // Power: the constrained pair's acceptance band for f1 would reject the
   // naive pair's difference by a margin of 50 %.
   c.power("naive difference outside the constrained pair's band", std::abs(pn.est[0]),
-          1.5 * (k * pc.se[0] + pc.bias[0]), "required > 1.5 x (k se + bias) of the constrained pair");
+          1.5 * (k * pc.se[0] + pc.bias[0]),
+          "required > 1.5 x (k se + bias) of the constrained pair");
   c.guard("every path reached T", pn.alive && pc.alive, std::to_string(paths) + " paths per run");
-  os << "(ii) Monte Carlo, nh_particle a = " << part.a << ", eps = " << part.eps << ", q0 = (" << q0.transpose()
-     << "), |b_F - b_F'|(q0) = " << db.norm() << ": the two frames' equations as one "
-     << "Stratonovich SDE on Q x Q driven by the same W (the closed q-part of e:mot-PG, by the e:Pi step of "
+  os << "(ii) Monte Carlo, nh_particle a = " << part.a << ", eps = " << part.eps << ", q0 = ("
+     << q0.transpose() << "), |b_F - b_F'|(q0) = " << db.norm()
+     << ": the two frames' equations as one "
+     << "Stratonovich SDE on Q x Q driven by the same W (the closed q-part of e:mot-PG, by the "
+        "e:Pi step of "
      << "(i)), run_ensemble euler-heun, T = " << T << ", " << paths << " paths at " << 2 * steps
-     << " steps (fine) and " << steps << " steps (coarse, independent stream); rule " << k << " se + bias.";
+     << " steps (fine) and " << steps << " steps (coarse, independent stream); rule " << k
+     << " se + bias.";
   return c.result(os.str());
 }
 

@@ -169,8 +169,9 @@ Result check_backward_drift(const Context& ctx) {
   const bool finite_ok = mc.survivors.back() == paths;
   Checks c;
   std::ostringstream id1;
-  id1 << "max over " << N << " random points/parameter sets (l = 0 included) of |Σ_a u_a^h u_a^h q| / (1 + |H|²), "
-                           "AD of the lifted frame; the paper's value 0";
+  id1 << "max over " << N
+      << " random points/parameter sets (l = 0 included) of |Σ_a u_a^h u_a^h q| / (1 + |H|²), "
+         "AD of the lifted frame; the paper's value 0";
   c.evidence("Σ_a u_a^h u_a^h q^i = 0", Method::closed_form, res1, tol1, id1.str());
   // The drift b that the predictions use, at the defaults, against the
   // committed SymPy derivation (robot_chaplygin.json, case 0 = RobotParams{}).
@@ -185,9 +186,10 @@ Result check_backward_drift(const Context& ctx) {
     c.guard("anchor case 0 has the robot's default parameters", defaults, "robot_chaplygin.json");
     VecX ba(2);
     ba << c0.at("b").at(0).get<double>(), c0.at("b").at(1).get<double>();
-    c.evidence("b at the defaults = SymPy anchor", Method::symbolic, (b - ba).lpNorm<Eigen::Infinity>(),
-               tol::rounding(100, ba.lpNorm<Eigen::Infinity>()),
-               "verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json), AD of O(1) data in the library");
+    c.evidence("b at the defaults = SymPy anchor", Method::symbolic,
+               (b - ba).lpNorm<Eigen::Infinity>(), tol::rounding(100, ba.lpNorm<Eigen::Infinity>()),
+               "verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json), AD of O(1) data in "
+               "the library");
   }
   for (int cc = 0; cc < 5; ++cc) {
     est[cc] = fin.pass(mc.mean(0, cc));
@@ -196,10 +198,11 @@ Result check_backward_drift(const Context& ctx) {
     const tol::Tol rnd = tol::rounding(20.0 * steps, 1 + std::abs(est[cc]));
     band[cc] = k * se[cc] + bias[cc] + rnd.value;
     std::ostringstream t;
-    t << "E[" << names[cc] << "_T] vs the derived law; bias budget " << bias[cc] << " (|coarse − fine| + 2 se) + "
-      << rnd.text();
-    c.evidence_stat(std::string("Monte Carlo E[") + names[cc] + "_T] = derived law", Method::monte_carlo, est[cc],
-                    q_corr(cc), se[cc], k, bias[cc] + rnd.value, t.str());
+    t << "E[" << names[cc] << "_T] vs the derived law; bias budget " << bias[cc]
+      << " (|coarse − fine| + 2 se) + " << rnd.text();
+    c.evidence_stat(std::string("Monte Carlo E[") + names[cc] + "_T] = derived law",
+                    Method::monte_carlo, est[cc], q_corr(cc), se[cc], k, bias[cc] + rnd.value,
+                    t.str());
     paper_ratio = max_of({paper_ratio, std::abs(est[cc] - q_paper(cc)) / band[cc]});
     flip_ratio = max_of({flip_ratio, std::abs(est[cc] - q_flip(cc)) / band[cc]});
   }
@@ -210,21 +213,26 @@ Result check_backward_drift(const Context& ctx) {
      << "; max over coordinates of |MC − printed| / band, required > 3";
   c.power("printed law (lifted integral curve of ½b) rejected", paper_ratio, 3.0, pp.str());
   pf << "the derived law with −b: x " << q_flip(2) << ", y " << q_flip(3) << ", psi1 " << q_flip(0)
-     << "; required > 3 bands, set by the ψ rows, which have no noise left; in x alone " << flip_se_x << " se, "
-     << std::abs(est[2] - q_flip(2)) / band[2] << " bands";
+     << "; required > 3 bands, set by the ψ rows, which have no noise left; in x alone "
+     << flip_se_x << " se, " << std::abs(est[2] - q_flip(2)) / band[2] << " bands";
   c.power("sign of b: the law with −b rejected", flip_ratio, 3.0, pf.str());
   std::ostringstream os;
-  os << "constrained Brownian motion on Q from its definition (the System of `nhdiff simulate robot`, X_0 = "
-        "−½ΣΠ∇_{X_a}X_a; b not used), robot defaults, q0 = (0.3, −0.2, 0, 0, 0.4); run_coupled_ensemble, "
+  os << "constrained Brownian motion on Q from its definition (the System of `nhdiff simulate "
+        "robot`, X_0 = "
+        "−½ΣΠ∇_{X_a}X_a; b not used), robot defaults, q0 = (0.3, −0.2, 0, 0, 0.4); "
+        "run_coupled_ensemble, "
         "Stratonovich Heun, "
-     << steps << " steps to T = " << T << " and a coarsen-2 member on the same paths, " << paths << " paths, seed "
-     << o.seed
-     << ", mean-zero control variate Σ X ΔW + ½Σ DX_b X_a (ΔW^aΔW^b − δ_ab h) subtracted; predictions from the "
+     << steps << " steps to T = " << T << " and a coarsen-2 member on the same paths, " << paths
+     << " paths, seed " << o.seed
+     << ", mean-zero control variate Σ X ΔW + ½Σ DX_b X_a (ΔW^aΔW^b − δ_ab h) subtracted; "
+        "predictions from the "
         "Chaplygin diffusion with drift +½b, b = ("
      << b(0) << ", " << b(1) << "), σ_θ² = " << sig2 << ";";
   for (int cc = 0; cc < 5; ++cc)
-    os << " " << names[cc] << " " << est[cc] << " ± " << se[cc] << " vs " << q_corr(cc) << (cc < 4 ? ";" : ".");
-  os << " The ψ and θ components are linear and follow the printed law; the mean displacement of the cart keeps "
+    os << " " << names[cc] << " " << est[cc] << " ± " << se[cc] << " vs " << q_corr(cc)
+       << (cc < 4 ? ";" : ".");
+  os << " The ψ and θ components are linear and follow the printed law; the mean displacement of "
+        "the cart keeps "
         "the printed direction (towards its centre of mass) with the damped size; "
      << ctx.seed_line();
   return c.result(os.str(), /*corrected=*/true);

@@ -100,7 +100,9 @@ EnsembleOptions frame_options(std::uint64_t seed, long paths, int n_fine, double
 /// Bias budget of a weak-order-1 scheme measured on coupled runs at h and
 /// 2h: the bias at h is ≈ (estimate at 2h) − (estimate at h); budget =
 /// |Δ| + 3 se(Δ).
-double bias_budget(const EnsembleResult& r, int c) { return coupled_bias(r.mean(0, c), r.stderr_(0, c)); }
+double bias_budget(const EnsembleResult& r, int c) {
+  return coupled_bias(r.mean(0, c), r.stderr_(0, c));
+}
 
 /// Mean z_t and z_t² of one sphere System (the alternatives), by run_ensemble.
 EnsembleResult sphere_moments(const stochastic::System& sys, const std::string& scheme, bool raw,
@@ -146,7 +148,9 @@ Result check_SL(const Context& ctx) {
         MatX e = geometry::random_frame(g, q, rng);
         auto f = RandomFunction::sample(n, rng);
         VecX x = geometry::frame_join<double>(q, e);
-        auto F = [&](const auto& y) { return f(Vec<typename std::decay_t<decltype(y)>::Scalar>(y.head(n))); };
+        auto F = [&](const auto& y) {
+          return f(Vec<typename std::decay_t<decltype(y)>::Scalar>(y.head(n)));
+        };
         double lhs = 0, ito = 0;
         for (int i = 0; i < n; ++i) {
           auto Li = [&](const auto& y) { return geometry::canonical_horizontal_field(g, y, i); };
@@ -170,8 +174,10 @@ Result check_SL(const Context& ctx) {
     const tol::Tol t_gen = tol::algebraic(3, kappa);
     c.evidence("generator identity", Method::other_formula, worst, t_gen,
                std::to_string(count) +
-                   " random (metric, point, frame, test function) with n = 2, 3; ½ΣL_iL_i(f∘ρ) by nested AD "
-                   "through canonical_horizontal_field against ½Δf by laplace_beltrami; max |difference| / "
+                   " random (metric, point, frame, test function) with n = 2, 3; ½ΣL_iL_i(f∘ρ) by "
+                   "nested AD "
+                   "through canonical_horizontal_field against ½Δf by laplace_beltrami; max "
+                   "|difference| / "
                    "(1 + |½Δf| + ½max|Hess f|)");
     // The Itô reading must miss by two decades more than the tolerance.
     c.power("generator: Itô reading rejected", ito_gap_min, 100.0 * t_gen.value,
@@ -189,14 +195,17 @@ Result check_SL(const Context& ctx) {
   const auto heun = stochastic::make_scheme("euler-heun");
   {
     const stochastic::System sys = stochastic::sphere_frame_system();
-    const VecX x0 = stochastic::sphere_frame_state(Eigen::Vector3d(std::sqrt(1 - z0 * z0), 0.0, z0), 0.37);
+    const VecX x0 =
+        stochastic::sphere_frame_state(Eigen::Vector3d(std::sqrt(1 - z0 * z0), 0.0, z0), 0.37);
     const EnsembleOptions o = frame_options(ctx.seed ^ 0x5151, paths, n_fine, t);
     CoupledMember fine{sys, *heun, x0}, coarse{sys, *heun, x0, 2};
     fine.integral_dim = 1;  // chart switches of the fine path
-    fine.integral = [](double, double, const VecX& before, const stochastic::Increment&, const VecX& after,
+    fine.integral = [](double, double, const VecX& before, const stochastic::Increment&,
+                       const VecX& after,
                        VecX& acc) { acc(0) += before(6) != after(6) ? 1.0 : 0.0; };
     const auto obs = [](double, const std::vector<VecX>& x, const std::vector<VecX>& a, VecX& y) {
-      const double zf = stochastic::sphere_frame_embed(x[0])(2), zc = stochastic::sphere_frame_embed(x[1])(2);
+      const double zf = stochastic::sphere_frame_embed(x[0])(2),
+                   zc = stochastic::sphere_frame_embed(x[1])(2);
       y.resize(7);
       y << zf, zf * zf, zc - zf, zc * zc - zf * zf, zc, zc * zc, a[0](0);
     };
@@ -207,19 +216,21 @@ Result check_SL(const Context& ctx) {
     // The sphere System never stops a path (no domain, chart switching);
     // a non-finite state would: the count is reported and must be 0.
     const long lost = paths - static_cast<long>(run.survivors[0]);
-    std::string common = std::to_string(paths) + " paths, " + std::to_string(n_fine) +
-                         " Euler–Heun steps (h = " + fmt_num(t / n_fine) + ") to t = " + fmt_num(t) +
-                         ", z0 = " + fmt_num(z0) +
-                         "; the System is the simulate code path (stochastic::sphere_frame_system, run by "
-                         "`nhdiff simulate sphere`), driven by run_coupled_ensemble with a coarsen-2 member on the "
-                         "same Brownian path for the bias budget |Δ|+3se(Δ); " +
-                         fmt_num(run.mean(0, 6)) + " chart switches per path; " + std::to_string(lost) +
-                         " paths lost";
-    c.guard("S2 no path lost", lost == 0, std::to_string(lost) + " paths lost (the sphere System never stops one)");
+    std::string common =
+        std::to_string(paths) + " paths, " + std::to_string(n_fine) +
+        " Euler–Heun steps (h = " + fmt_num(t / n_fine) + ") to t = " + fmt_num(t) +
+        ", z0 = " + fmt_num(z0) +
+        "; the System is the simulate code path (stochastic::sphere_frame_system, run by "
+        "`nhdiff simulate sphere`), driven by run_coupled_ensemble with a coarsen-2 member on the "
+        "same Brownian path for the bias budget |Δ|+3se(Δ); " +
+        fmt_num(run.mean(0, 6)) + " chart switches per path; " + std::to_string(lost) +
+        " paths lost";
+    c.guard("S2 no path lost", lost == 0,
+            std::to_string(lost) + " paths lost (the sphere System never stops one)");
     c.evidence_stat("S2 E z_t", Method::monte_carlo, lost == 0 ? run.mean(0, 0) : std::nan(""), ez,
                     run.stderr_(0, 0), k, b1, common + "; at 2h: " + fmt_num(run.mean(0, 4), 6));
-    c.evidence_stat("S2 E z_t^2", Method::monte_carlo, run.mean(0, 1), ez2, run.stderr_(0, 1), k, b2,
-                    "same paths; at 2h: " + fmt_num(run.mean(0, 5), 6));
+    c.evidence_stat("S2 E z_t^2", Method::monte_carlo, run.mean(0, 1), ez2, run.stderr_(0, 1), k,
+                    b2, "same paths; at 2h: " + fmt_num(run.mean(0, 5), 6));
     const double tol1 = k * run.stderr_(0, 0) + b1;
     const double tol2 = k * run.stderr_(0, 1) + b2;
     // The alternatives: the same System's library variants, same seed (the
@@ -229,19 +240,21 @@ Result check_SL(const Context& ctx) {
     flipped.reorthonormalize = false;
     auto fl = sphere_moments(stochastic::sphere_frame_system(flipped), "euler-heun", false, x0, o);
     power_alt(c, "S2 sign-flipped connection E z_t^2", fl.mean(0, 1), ez2, tol2, kPowerFactor,
-                             "Heun with +Γ̃(e_i)e in place of −Γ̃(e_i)e (frames leave F), same noise");
+              "Heun with +Γ̃(e_i)e in place of −Γ̃(e_i)e (frames leave F), same noise");
     FrameSystemOptions plain;
     plain.reorthonormalize = false;
-    auto ito = sphere_moments(stochastic::sphere_frame_system(plain), "euler-maruyama", true, x0, o);
+    auto ito =
+        sphere_moments(stochastic::sphere_frame_system(plain), "euler-maruyama", true, x0, o);
     info_alt(c, "S2 Itô reading E z_t^2", ito.mean(0, 1), ez2, tol2,
              "Euler–Maruyama (Itô reading), no re-orthonormalisation, same noise");
     FrameSystemOptions nocon;
     nocon.connection = FrameConnection::none;
     auto nc = sphere_moments(stochastic::sphere_frame_system(nocon), "euler-heun", false, x0, o);
-    info_alt(c, "S2 no connection E z_t", nc.mean(0, 0), ez, tol1,
-                             "connection term dropped but frames re-orthonormalised, same noise. Expected NOT to be "
-                             "rejected: in 2-d conformal charts μ^{jk}Γ^i_jk = 0, so the base process of any "
-                             "re-orthonormalised frame process with frame-independent Itô drift has generator ½Δ");
+    info_alt(
+        c, "S2 no connection E z_t", nc.mean(0, 0), ez, tol1,
+        "connection term dropped but frames re-orthonormalised, same noise. Expected NOT to be "
+        "rejected: in 2-d conformal charts μ^{jk}Γ^i_jk = 0, so the base process of any "
+        "re-orthonormalised frame process with frame-independent Itô drift has generator ½Δ");
   }
 
   // ---------------------------------------------------------- (3) H²
@@ -252,8 +265,10 @@ Result check_SL(const Context& ctx) {
     const EnsembleOptions o = frame_options(ctx.seed ^ 0x4848, paths, n_fine, t);
     CoupledMember fine{sys, *heun, x0}, coarse{sys, *heun, x0, 2};
     const auto obs = [o_pt](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
-      const double cf = stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(x[0](0), x[0](1)), o_pt);
-      const double cc = stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(x[1](0), x[1](1)), o_pt);
+      const double cf =
+          stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(x[0](0), x[0](1)), o_pt);
+      const double cc =
+          stochastic::hyperbolic_cosh_distance(Eigen::Vector2d(x[1](0), x[1](1)), o_pt);
       y.resize(4);
       y << cf, cc - cf, cc, cf * cf;
     };
@@ -263,34 +278,42 @@ Result check_SL(const Context& ctx) {
     // never gets there) enter the budget: survivors' E f² + k se as the
     // upper value of E f² (f = cosh d; the stopped paths' f is not observed).
     const long stopped = paths - static_cast<long>(run.survivors[0]);
-    const SurvivalBias drop = survival_bias(stopped, paths, run.mean(0, 3) + k * run.stderr_(0, 3), k);
+    const SurvivalBias drop =
+        survival_bias(stopped, paths, run.mean(0, 3) + k * run.stderr_(0, 3), k);
     const double b = bias_budget(run, 1) + drop.bound;
     c.evidence_stat(
         "H2 E cosh d(o,X_t)", Method::monte_carlo, run.mean(0, 0), expect, run.stderr_(0, 0), k, b,
-        std::to_string(paths) + " paths, " + std::to_string(n_fine) + " Euler–Heun steps to t = " + fmt_num(t) +
-            " in the half-plane from (0.3, 1.5), o = (0, 1), stochastic::hyperbolic_frame_system on "
-            "run_coupled_ensemble (coarsen-2 member for the bias |Δ|+3se(Δ)); " + std::to_string(stopped) +
-            " paths stopped; " + drop.text() + " with E f² ≤ survivors' mean of cosh² d + 4 se; at 2h: " +
-            fmt_num(run.mean(0, 2), 6));
+        std::to_string(paths) + " paths, " + std::to_string(n_fine) +
+            " Euler–Heun steps to t = " + fmt_num(t) +
+            " in the half-plane from (0.3, 1.5), o = (0, 1), stochastic::hyperbolic_frame_system "
+            "on "
+            "run_coupled_ensemble (coarsen-2 member for the bias |Δ|+3se(Δ)); " +
+            std::to_string(stopped) + " paths stopped; " + drop.text() +
+            " with E f² ≤ survivors' mean of cosh² d + 4 se; at 2h: " + fmt_num(run.mean(0, 2), 6));
     const double tol = k * run.stderr_(0, 0) + b;
     FrameSystemOptions plain;
     plain.reorthonormalize = false;
-    auto ito = hyperbolic_mean(stochastic::hyperbolic_frame_system(plain), "euler-maruyama", true, x0, o_pt, o);
+    auto ito = hyperbolic_mean(stochastic::hyperbolic_frame_system(plain), "euler-maruyama", true,
+                               x0, o_pt, o);
     power_alt(c, "H2 Itô reading", ito.mean(0, 0), expect, tol, kPowerFactor,
               "Euler–Maruyama (Itô reading), no re-orthonormalisation, same noise");
     FrameSystemOptions flipped;
     flipped.connection = FrameConnection::flipped;
     flipped.reorthonormalize = false;
-    auto fl = hyperbolic_mean(stochastic::hyperbolic_frame_system(flipped), "euler-heun", false, x0, o_pt, o);
+    auto fl = hyperbolic_mean(stochastic::hyperbolic_frame_system(flipped), "euler-heun", false, x0,
+                              o_pt, o);
     power_alt(c, "H2 sign-flipped connection", fl.mean(0, 0), expect, tol, kPowerFactor,
               "Heun with +Γ̃(e_i)e, same noise");
   }
-  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " +
+                  std::to_string(ctx.seed) +
                   "; k-sigma rule k = 4 (tol::kSigma) plus measured bias budget");
 }
 
 }  // namespace
 
-void register_frame_claims(Registry& r) { r.add_check("e:SL", Kind::statistical, check_SL, __FILE__); }
+void register_frame_claims(Registry& r) {
+  r.add_check("e:SL", Kind::statistical, check_SL, __FILE__);
+}
 
 }  // namespace nhdiff::verify::sg

@@ -9,15 +9,15 @@
 // fails for a generic orthonormal basis of a non-bi-invariant metric even on
 // the unimodular SO(3): the paper's reason ("u_i auto-parallel") is
 // sufficient but not what holds; what holds is Σ_i ∇_{u_i} u_i = 0.
-#include <cmath>
 #include <array>
+#include <cmath>
 #include <random>
 
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/lie_group.hpp"
 #include "nhdiff/geometry/metric.hpp"
-#include "nhdiff/stochastic/frame_bm.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/stochastic/frame_bm.hpp"
 #include "nhdiff/stochastic/lie_group_bm.hpp"
 #include "nhdiff/verify/budget.hpp"
 #include "nhdiff/verify/sampling.hpp"
@@ -114,8 +114,10 @@ Result check_motG(const Context& ctx) {
   Checks c;
   std::mt19937_64 rng(ctx.seed);
   const int reps = 50;
-  auto so3 = group_identities(stochastic::so3_matrix_group(), stochastic::SO3ExpChart{}, reps, 1.2, rng);
-  auto aff = group_identities(stochastic::affine_matrix_group(), stochastic::AffineChart{}, reps, 1.0, rng);
+  auto so3 =
+      group_identities(stochastic::so3_matrix_group(), stochastic::SO3ExpChart{}, reps, 1.2, rng);
+  auto aff = group_identities(stochastic::affine_matrix_group(), stochastic::AffineChart{}, reps,
+                              1.0, rng);
   // Exact AD derivatives in double through a matrix exponential and the
   // metric inverse: rounding of a solve of size 3 with the measured
   // condition κ(μ) (largest over both groups): algebraic(3, κ_max).
@@ -124,14 +126,18 @@ Result check_motG(const Context& ctx) {
   // decades more than the rounding tolerance (it is O(0.1..1), not rounding).
   const double power_thr = 1e6 * tol.value;
   c.evidence("SO(3) generator", Method::other_formula, so3.gen, tol,
-             std::to_string(so3.count) + " random non-bi-invariant left-invariant metrics, orthonormal bases, points "
-             "(rotation-vector chart) and test functions: ½Σu_iu_i f by nested AD of the left fields against "
-             "½Δf (laplace_beltrami) + ½Vf (modular vector from tr ad), relative; |V| = " + fmt_num(so3.max_V) +
-             " (unimodular: Brownian motion)");
-  c.evidence("SO(3) Σ∇u_iu_i = V", Method::other_formula, so3.nabla, tol,
-             "Levi-Civita covariant derivative by AD of the metric vs the modular vector from tr ad");
+             std::to_string(so3.count) +
+                 " random non-bi-invariant left-invariant metrics, orthonormal bases, points "
+                 "(rotation-vector chart) and test functions: ½Σu_iu_i f by nested AD of the left "
+                 "fields against "
+                 "½Δf (laplace_beltrami) + ½Vf (modular vector from tr ad), relative; |V| = " +
+                 fmt_num(so3.max_V) + " (unimodular: Brownian motion)");
+  c.evidence(
+      "SO(3) Σ∇u_iu_i = V", Method::other_formula, so3.nabla, tol,
+      "Levi-Civita covariant derivative by AD of the metric vs the modular vector from tr ad");
   c.evidence("ax+b generator", Method::other_formula, aff.gen, tol,
-             std::to_string(aff.count) + " random left-invariant metrics on ax+b (chart a = e^s); |V| up to " +
+             std::to_string(aff.count) +
+                 " random left-invariant metrics on ax+b (chart a = e^s); |V| up to " +
                  fmt_num(aff.max_V) + " ≠ 0 (not unimodular: extra drift ½V)");
   c.evidence("ax+b Σ∇u_iu_i = V", Method::other_formula, aff.nabla, tol);
   c.power("ax+b drift ½Σ∇u_iu_i = 0 rejected", aff.max_V, power_thr,
@@ -139,11 +145,13 @@ Result check_motG(const Context& ctx) {
   // What the paper's wording gets right: individual u_i are NOT geodesic
   // for a generic orthonormal basis; only the sum vanishes.
   c.power("SO(3) 'u_i auto-parallel' rejected", so3.min_auto, power_thr,
-          "min over samples of max_i |∇_{u_i}u_i|_μ for a random orthonormal basis = " + fmt_num(so3.min_auto) +
-              " (max " + fmt_num(so3.max_auto) + "), while for the principal-axes basis it is " +
-              fmt_num(so3.principal_auto) + ": 'u_i auto-parallel' holds only for eigenbases of the inertia");
+          "min over samples of max_i |∇_{u_i}u_i|_μ for a random orthonormal basis = " +
+              fmt_num(so3.min_auto) + " (max " + fmt_num(so3.max_auto) +
+              "), while for the principal-axes basis it is " + fmt_num(so3.principal_auto) +
+              ": 'u_i auto-parallel' holds only for eigenbases of the inertia");
   c.evidence("SO(3) principal basis auto-parallel", Method::closed_form, so3.principal_auto, tol,
-             "max |∇_{u_i}u_i| for the principal-axes basis, which is 0 in closed form (⟨u_i,[u_i,Z]⟩ = 0)");
+             "max |∇_{u_i}u_i| for the principal-axes basis, which is 0 in closed form "
+             "(⟨u_i,[u_i,Z]⟩ = 0)");
 
   // ---------- simulation on ax+b: Hamiltonian (group) construction vs
   // Eells–Elworthy–Malliavin Brownian motion of the same metric.
@@ -180,9 +188,11 @@ Result check_motG(const Context& ctx) {
     // construction (Lie–Euler), frame-bundle Brownian motion (Euler–Heun +
     // re-orthonormalisation) at h and at 2h.  None of them can stop (both
     // charts are global).
-    const stochastic::System grp_sys = stochastic::group_bm_system(stochastic::affine_matrix_group(), C);
+    const stochastic::System grp_sys =
+        stochastic::group_bm_system(stochastic::affine_matrix_group(), C);
     const stochastic::System bm_sys = stochastic::frame_bundle_system<2>(G, {}, "ax+b frame BM");
-    const auto lie = stochastic::make_scheme("lie-euler"), heun = stochastic::make_scheme("euler-heun");
+    const auto lie = stochastic::make_scheme("lie-euler"),
+               heun = stochastic::make_scheme("euler-heun");
     const MatX g0 = stochastic::AffineChart{}(q0);
     const VecX g0v = Eigen::Map<const VecX>(g0.data(), g0.size());
     const VecX f0 = stochastic::frame_state<2>(xq);
@@ -197,7 +207,8 @@ Result check_motG(const Context& ctx) {
       // vec g (column major): g(0,0) = a first, g(0,1) = b third.  Members 3
       // and 4: the same group system read by a Euclidean scheme (Euler–Heun
       // on the flattened matrix, noise columns vec(g ĉ_i)) at h and 2h.
-      y << std::log(x[0](0)), x[1](0), x[2](0), x[2](0) - x[1](0), x[0](2), x[3](2), x[4](2) - x[3](2);
+      y << std::log(x[0](0)), x[1](0), x[2](0), x[2](0) - x[1](0), x[0](2), x[3](2),
+          x[4](2) - x[3](2);
     };
     const auto r = stochastic::run_coupled_ensemble({{grp_sys, *lie, g0v},
                                                      {bm_sys, *heun, f0},
@@ -213,16 +224,22 @@ Result check_motG(const Context& ctx) {
     const double exp_group = q0(0) + t * gen_group, exp_bm = q0(0) + t * gen_bm;
     std::string common = std::to_string(paths) + " paths to t = " + fmt_num(t) + ", seed " +
                          std::to_string(ctx.seed ^ 0xAFF) + "; ½Σu_iu_i s = " + fmt_num(gen_group) +
-                         ", ½Δs = " + fmt_num(gen_bm) + " (AD); group_bm_system (lie-euler) and "
+                         ", ½Δs = " + fmt_num(gen_bm) +
+                         " (AD); group_bm_system (lie-euler) and "
                          "frame_bundle_system (euler-heun) on one run_coupled_ensemble; " +
-                         std::to_string(lost) + " paths lost (none can stop; any would fail this check)";
+                         std::to_string(lost) +
+                         " paths lost (none can stop; any would fail this check)";
     // Lie–Euler moves s by exactly Σ c_i^1 ΔW^i: no discretisation bias.
-    c.guard("ax+b no path lost", lost == 0, std::to_string(lost) + " paths lost (both charts are global)");
-    c.evidence_stat("ax+b group construction E s_t", Method::monte_carlo, grp_mean, exp_group, grp_se, k, 0.0,
+    c.guard("ax+b no path lost", lost == 0,
+            std::to_string(lost) + " paths lost (both charts are global)");
+    c.evidence_stat("ax+b group construction E s_t", Method::monte_carlo, grp_mean, exp_group,
+                    grp_se, k, 0.0,
                     common + "; Lie–Euler on the group (exact for s: no bias budget)");
     const double tolg = k * grp_se;
-    c.evidence_stat("ax+b Brownian motion (frame bundle) E s_t", Method::monte_carlo, bm_mean, exp_bm, bm_se, k,
-                    bias, std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(r.mean(0, 2), 6));
+    c.evidence_stat(
+        "ax+b Brownian motion (frame bundle) E s_t", Method::monte_carlo, bm_mean, exp_bm, bm_se, k,
+        bias,
+        std::to_string(n_fine) + " Heun steps of δΓ = ΣL_iδW^i; at 2h " + fmt_num(r.mean(0, 2), 6));
     power_alt(c, "ax+b group ≠ Brownian motion", grp_mean, exp_bm, tolg, kPowerFactor,
               "the group construction's mean vs the Brownian-motion prediction (drift ½V)");
     // The side of the action, in closed form.  With S = C Cᵀ (the algebra
@@ -233,29 +250,36 @@ Result check_motG(const Context& ctx) {
     // E b_t = (b_0 + S12/S11) e^{S11 t/2} − S12/S11.
     {
       const MatX S = C * C.transpose();
-      const double a0 = std::exp(q0(0)), b0 = q0(1), rr = S(0, 1) / S(0, 0), E = std::exp(0.5 * S(0, 0) * t);
+      const double a0 = std::exp(q0(0)), b0 = q0(1), rr = S(0, 1) / S(0, 0),
+                   E = std::exp(0.5 * S(0, 0) * t);
       const double b_right = b0 + a0 * rr * (E - 1.0), b_left = (b0 + rr) * E - rr;
       const double b_mean = lost == 0 ? r.mean(0, 4) : std::nan(""), b_se = r.stderr_(0, 4);
-      c.evidence_stat("ax+b group construction E b_t (side of the action)", Method::monte_carlo, b_mean, b_right,
-                      b_se, k, 0.0,
-                      "closed form b_0 + a_0 (S12/S11)(e^{S11 t/2} − 1), S = C Cᵀ. No bias budget: a Lie–Euler step "
-                      "g exp(ξ), ξ = [[x, y], [0, 0]], gives b' = b + a y (e^x − 1)/x with (x, y) Gaussian of "
-                      "covariance hS, so E b' = E b + E a (S12/S11)(e^{S11 h/2} − 1) and E a_n = a_0 e^{S11 nh/2}: "
-                      "the sum telescopes to the closed form at every step size");
+      c.evidence_stat(
+          "ax+b group construction E b_t (side of the action)", Method::monte_carlo, b_mean,
+          b_right, b_se, k, 0.0,
+          "closed form b_0 + a_0 (S12/S11)(e^{S11 t/2} − 1), S = C Cᵀ. No bias budget: a Lie–Euler "
+          "step "
+          "g exp(ξ), ξ = [[x, y], [0, 0]], gives b' = b + a y (e^x − 1)/x with (x, y) Gaussian of "
+          "covariance hS, so E b' = E b + E a (S12/S11)(e^{S11 h/2} − 1) and E a_n = a_0 e^{S11 "
+          "nh/2}: "
+          "the sum telescopes to the closed form at every step size");
       power_alt(c, "ax+b left action rejected (E b_t)", b_mean, b_left, k * b_se, kPowerFactor,
-                "the left-multiplied group motion's mean (b_0 + S12/S11)e^{S11 t/2} − S12/S11 = " + fmt_num(b_left));
+                "the left-multiplied group motion's mean (b_0 + S12/S11)e^{S11 t/2} − S12/S11 = " +
+                    fmt_num(b_left));
       // The same law through the flattened system that Euclidean schemes
       // read (group_bm_system's noise columns vec(g ĉ_i)): Euler–Heun is weak
       // order 1, so its bias enters as the h-versus-2h difference (coupled
       // members, coupled_bias), and the side of the action is tested again.
       const double bh_mean = r.mean(0, 5), bh_se = r.stderr_(0, 5);
       const double bh_bias = coupled_bias(r.mean(0, 6), r.stderr_(0, 6));
-      c.evidence_stat("ax+b group system under euler-heun E b_t (side of the action)", Method::monte_carlo,
-                      bh_mean, b_right, bh_se, k, bh_bias,
-                      "group_bm_system's flattened noise integrated by Euler–Heun, " + std::to_string(n_fine) +
-                          " steps; bias budget |E b(h) − E b(2h)| + " + fmt_num(kBiasSe) + " se = " + fmt_num(bh_bias));
-      power_alt(c, "ax+b left action rejected (euler-heun, E b_t)", bh_mean, b_left, k * bh_se + bh_bias,
-                kPowerFactor, "the left-multiplied law's mean " + fmt_num(b_left));
+      c.evidence_stat("ax+b group system under euler-heun E b_t (side of the action)",
+                      Method::monte_carlo, bh_mean, b_right, bh_se, k, bh_bias,
+                      "group_bm_system's flattened noise integrated by Euler–Heun, " +
+                          std::to_string(n_fine) + " steps; bias budget |E b(h) − E b(2h)| + " +
+                          fmt_num(kBiasSe) + " se = " + fmt_num(bh_bias));
+      power_alt(c, "ax+b left action rejected (euler-heun, E b_t)", bh_mean, b_left,
+                k * bh_se + bh_bias, kPowerFactor,
+                "the left-multiplied law's mean " + fmt_num(b_left));
     }
   }
   // ---------- simulation on SO(3) with a non-bi-invariant metric: group
@@ -296,10 +320,12 @@ Result check_motG(const Context& ctx) {
     // Lie–Euler at h and 2h, and the Itô reading (Euler–Maruyama in the
     // embedding, raw drift 0) — none of them can stop.
     const stochastic::System grp_sys = stochastic::group_bm_system(grpM, C, true, "SO(3) group BM");
-    const auto lie = stochastic::make_scheme("lie-euler"), heun = stochastic::make_scheme("euler-heun");
+    const auto lie = stochastic::make_scheme("lie-euler"),
+               heun = stochastic::make_scheme("euler-heun");
     const auto em = stochastic::make_scheme("euler-maruyama");
     const VecX R0v = Eigen::Map<const VecX>(R0.data(), 9);
-    stochastic::CoupledMember gf{grp_sys, *lie, R0v}, gc{grp_sys, *lie, R0v, 2}, gi{grp_sys, *em, R0v};
+    stochastic::CoupledMember gf{grp_sys, *lie, R0v}, gc{grp_sys, *lie, R0v, 2},
+        gi{grp_sys, *em, R0v};
     gi.scheme_options.raw_drift = true;
     const auto gobs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
       y.resize(27);
@@ -319,7 +345,8 @@ Result check_motG(const Context& ctx) {
       y.resize(18);
       y << Eigen::Map<const VecX>(Rf.data(), 9), Eigen::Map<const VecX>(MatX(Rc - Rf).data(), 9);
     };
-    const auto rb_run = stochastic::run_coupled_ensemble({{bm_sys, *heun, f0}, {bm_sys, *heun, f0, 2}}, bobs, 18, o);
+    const auto rb_run = stochastic::run_coupled_ensemble(
+        {{bm_sys, *heun, f0}, {bm_sys, *heun, f0, 2}}, bobs, 18, o);
     const long stopped = paths - static_cast<long>(rb_run.survivors[0]);
     const double k = kK;
     const SurvivalBias drop = survival_bias(stopped, paths, 1.0, k);
@@ -338,7 +365,8 @@ Result check_motG(const Context& ctx) {
       const double ex = ER(i % 3, i / 3);
       // both schemes are weak order 1: bias budgets from their own runs at h vs 2h
       // the frame-bundle estimate also carries the dropped-path budget
-      const double bias = coupled_bias(rb_run.mean(0, 9 + i), rb_run.stderr_(0, 9 + i)) + drop.bound;
+      const double bias =
+          coupled_bias(rb_run.mean(0, 9 + i), rb_run.stderr_(0, 9 + i)) + drop.bound;
       const double biasg = coupled_bias(rg_run.mean(0, 9 + i), rg_run.stderr_(0, 9 + i));
       const double gmean = grp_lost == 0 ? rg_run.mean(0, i) : std::nan("");
       const Entry sg{gmean, ex, rg_run.stderr_(0, i), biasg};
@@ -350,45 +378,58 @@ Result check_motG(const Context& ctx) {
       tol_g.add(sg.tol());
       ito_miss.add(std::abs(rg_run.mean(0, 18 + i) - ex));
     }
-    const std::string d = std::to_string(paths) + " paths, " + std::to_string(n_fine) + " steps to t = " +
-                          fmt_num(t) + " from R(0.3,−0.2,0.1), non-diagonal inertia Gm, random orthonormal basis; " +
-                          "group construction (group_bm_system, lie-euler) in its own run_coupled_ensemble (members at h, "
-                          "2h and the Itô reading; none can stop, " + std::to_string(grp_lost) + " lost), not conditioned "
-                          "on the frame chart; frame-bundle BM (frame_bundle_system, euler-heun + re-orthonormalisation) "
-                          "at h and 2h on the same Brownian paths (same seed): " + std::to_string(stopped) +
-                          " paths reached |q| > 2.8 (edge of the rotation-vector chart) and were stopped, " + drop.text() +
-                          " with E f² ≤ 1 (|R_ij| ≤ 1) added to the frame-bundle budget; worst of 9 entries, "
-                          "bias budgets from the coupled members at h vs 2h";
+    const std::string d =
+        std::to_string(paths) + " paths, " + std::to_string(n_fine) +
+        " steps to t = " + fmt_num(t) +
+        " from R(0.3,−0.2,0.1), non-diagonal inertia Gm, random orthonormal basis; " +
+        "group construction (group_bm_system, lie-euler) in its own run_coupled_ensemble (members "
+        "at h, "
+        "2h and the Itô reading; none can stop, " +
+        std::to_string(grp_lost) +
+        " lost), not conditioned "
+        "on the frame chart; frame-bundle BM (frame_bundle_system, euler-heun + "
+        "re-orthonormalisation) "
+        "at h and 2h on the same Brownian paths (same seed): " +
+        std::to_string(stopped) +
+        " paths reached |q| > 2.8 (edge of the rotation-vector chart) and were stopped, " +
+        drop.text() +
+        " with E f² ≤ 1 (|R_ij| ≤ 1) added to the frame-bundle budget; worst of 9 entries, "
+        "bias budgets from the coupled members at h vs 2h";
     c.guard("SO(3) group construction: no path lost", grp_lost == 0,
             std::to_string(grp_lost) + " lost (the group construction cannot stop)");
-    c.evidence_stat("SO(3) group construction E R_t", Method::monte_carlo, worst_g.est, worst_g.expected, worst_g.se,
-                    k, worst_g.bias, d);
-    c.evidence_stat("SO(3) frame-bundle Brownian motion E R_t", Method::monte_carlo, worst_b.est, worst_b.expected,
-                    worst_b.se, k, worst_b.bias, "worst of 9 entries, same paths");
+    c.evidence_stat("SO(3) group construction E R_t", Method::monte_carlo, worst_g.est,
+                    worst_g.expected, worst_g.se, k, worst_g.bias, d);
+    c.evidence_stat("SO(3) frame-bundle Brownian motion E R_t", Method::monte_carlo, worst_b.est,
+                    worst_b.expected, worst_b.se, k, worst_b.bias,
+                    "worst of 9 entries, same paths");
     power_alt(c, "SO(3) Itô reading", ito_miss, 0.0, tol_g, kPowerFactor,
-              "Euler–Maruyama in the embedding, R ← R(I + Σĉ_iΔW^i): E R_t stays R_0; largest miss over the 9 "
+              "Euler–Maruyama in the embedding, R ← R(I + Σĉ_iΔW^i): E R_t stays R_0; largest miss "
+              "over the 9 "
               "entries against the largest tolerance of the group construction");
   }
-  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
-                     ". Verdict corrected: the Brownian-motion conclusion holds for unimodular G, but the "
-                     "printed reason 'u_i is auto-parallel' is false for a generic orthonormal basis; the "
-                     "correct reason is Σ_i∇_{u_i}u_i = V = 0 (tr ad = 0)",
-                  true);
+  return c.result(
+      std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
+          ". Verdict corrected: the Brownian-motion conclusion holds for unimodular G, but the "
+          "printed reason 'u_i is auto-parallel' is false for a generic orthonormal basis; the "
+          "correct reason is Σ_i∇_{u_i}u_i = V = 0 (tr ad = 0)",
+      true);
 }
 
 }  // namespace
 
 void register_group_claims(Registry& r) {
-  r.add_check("e:mot-G", Kind::identity, check_motG, __FILE__,
-              Erratum{"Section 1 after e:mot-G: since u_i is auto-parallel for the Levi-Civita connection, "
-                      "δΓ = Σ X_{h^i}(Γ) δW^i yields Brownian motion",
-                      "The base process has generator ½Σu_iu_i = ½Δ + ½Σ_i∇_{u_i}u_i with Σ_i∇_{u_i}u_i = V, "
-                      "⟨V, Z⟩ = tr(ad_Z). It is Brownian motion iff G is unimodular (true for SO(3)×R²), "
-                      "whatever the orthonormal basis; individual u_i need not be geodesic (only for a "
-                      "principal-axes basis). For non-unimodular G (ax+b) there is the extra drift ½V.",
-                      "claim e:mot-G check: AD identities on SO(3) and ax+b at random metrics/bases; "
-                      "max_i|∇_{u_i}u_i| ≠ 0 on SO(3) for random bases while the sum vanishes; ax+b "
-                      "simulation: group construction vs frame-bundle Brownian motion differ by ½Vt"});
+  r.add_check(
+      "e:mot-G", Kind::identity, check_motG, __FILE__,
+      Erratum{
+          "Section 1 after e:mot-G: since u_i is auto-parallel for the Levi-Civita connection, "
+          "δΓ = Σ X_{h^i}(Γ) δW^i yields Brownian motion",
+          "The base process has generator ½Σu_iu_i = ½Δ + ½Σ_i∇_{u_i}u_i with Σ_i∇_{u_i}u_i = V, "
+          "⟨V, Z⟩ = tr(ad_Z). It is Brownian motion iff G is unimodular (true for SO(3)×R²), "
+          "whatever the orthonormal basis; individual u_i need not be geodesic (only for a "
+          "principal-axes basis). For non-unimodular G (ax+b) there is the extra drift ½V.",
+          "claim e:mot-G check: AD identities on SO(3) and ax+b at random metrics/bases; "
+          "max_i|∇_{u_i}u_i| ≠ 0 on SO(3) for random bases while the sum vanishes; ax+b "
+          "simulation: group construction vs frame-bundle Brownian motion differ by ½Vt"});
 }
 
 }  // namespace nhdiff::verify::sg

@@ -23,7 +23,8 @@ using Coef = std::array<Mat3, ReconstructionModel::k + 1>;
 /// Increments of the finest grid (n steps of [0, t]) for one path: the
 /// engine's Brownian increments (stochastic::BrownianPath, Philox streams of
 /// (seed, path, step)), four components (W¹, W², B¹, B²).
-std::vector<ReconIncrements> fine_increments(std::uint64_t seed, std::uint64_t path, int n, double t) {
+std::vector<ReconIncrements> fine_increments(std::uint64_t seed, std::uint64_t path, int n,
+                                             double t) {
   const stochastic::Philox rng(seed);
   const stochastic::BrownianPath bp(rng, path, 4, 0.0, t, n);
   const MatX& dW = bp.dW(0);
@@ -120,13 +121,14 @@ Result check_re(const Context& ctx) {
   const double sd = slope(d), se_ = slope(e), sw = slope(w);
   std::string table;
   for (int l = 0; l < L; ++l)
-    table += " h=1/" + std::to_string(levels[l]) + ": RMS|R−gK| " + fmt_num(d[l], 3) + ", RMS|R−R_ref| " +
-             fmt_num(e[l], 3) + ", RMS|R−Kg| " + fmt_num(w[l], 3) + ";";
+    table += " h=1/" + std::to_string(levels[l]) + ": RMS|R−gK| " + fmt_num(d[l], 3) +
+             ", RMS|R−R_ref| " + fmt_num(e[l], 3) + ", RMS|R−Kg| " + fmt_num(w[l], 3) + ";";
   Checks c;
-  std::string head = std::to_string(paths) + " paths, t = 1, seed " + std::to_string(ctx.seed) +
-                     ", the same Brownian path (W, B) summed onto grids h = 1/16..1/256, reference h = 1/2048."
-                     " Both integrations are Heun/Lie–exp schemes of strong order ½ (non-commutative noise)." +
-                     table;
+  std::string head =
+      std::to_string(paths) + " paths, t = 1, seed " + std::to_string(ctx.seed) +
+      ", the same Brownian path (W, B) summed onto grids h = 1/16..1/256, reference h = 1/2048."
+      " Both integrations are Heun/Lie–exp schemes of strong order ½ (non-commutative noise)." +
+      table;
   // (1) at the finest level the two integrations agree to what their
   // discretisation predicts.  Each integration alone has strong order ½
   // (RMS|R − R_ref| ∝ h^½: the Lévy areas of the non-commuting fields are not
@@ -152,10 +154,12 @@ Result check_re(const Context& ctx) {
   // argued above.
   const tol::Tol t_re = tol::discretisation(cmax, h_L, 1.0, 2.0);
   c.evidence("agreement at h = 1/256", Method::other_formula, d[L - 1], t_re,
-             "RMS|R − g·K|: the full system on Q against the reconstruction g·x^h (horizontal path, then the "
-             "vertical equation), on the same increments; C_max = max d_l/h_l = " + fmt_num(double(cmax), 3) +
-                 " on h = 1/16..1/128 (first-order prediction " + fmt_num(predicted, 3) +
-                 "; the strong error of one integration is " + fmt_num(e[L - 1], 3) + ")");
+             "RMS|R − g·K|: the full system on Q against the reconstruction g·x^h (horizontal "
+             "path, then the "
+             "vertical equation), on the same increments; C_max = max d_l/h_l = " +
+                 fmt_num(double(cmax), 3) + " on h = 1/16..1/128 (first-order prediction " +
+                 fmt_num(predicted, 3) + "; the strong error of one integration is " +
+                 fmt_num(e[L - 1], 3) + ")");
   // (2) the difference converges at first order, the premise of (1): fitted
   // order ≥ 0.85 (1 with the pre-asymptotic allowance 0.15 of the orders study).
   constexpr double kMinOrder = 0.85;
@@ -164,11 +168,13 @@ Result check_re(const Context& ctx) {
               "); must be ≥ 0.85 (first order): the premise of the tolerance C_max h");
   // (3) power: the wrong order K·g does not converge.
   c.power("wrong order x^h·g rejected", w[L - 1], 10.0 * t_re.value,
-          "RMS|R − K·g| at h = 1/256 (slope " + fmt_num(sw) + ") stays O(1); threshold 10 x the agreement "
-          "tolerance");
-  return c.result(head +
-                           " e:g^w is read as δg = T_eR_g(A v_0 δt + Σ A v_α δB^α); the printed display omits "
-                           "the differentials δt, δB^α and writes x^w_t for w_t (typographical).");
+          "RMS|R − K·g| at h = 1/256 (slope " + fmt_num(sw) +
+              ") stays O(1); threshold 10 x the agreement "
+              "tolerance");
+  return c.result(
+      head +
+      " e:g^w is read as δg = T_eR_g(A v_0 δt + Σ A v_α δB^α); the printed display omits "
+      "the differentials δt, δB^α and writes x^w_t for w_t (typographical).");
 }
 
 /// Coefficients of the frozen horizontal path at the grid points: one path
@@ -192,7 +198,8 @@ std::vector<Coef> frozen_path(const ReconstructionModel& mod, std::uint64_t seed
     stochastic::recon_horizontal_point(state, x, K);
     const Coef c = stochastic::recon_coefficients(mod, x, K);
     y.resize(9 * static_cast<int>(c.size()));
-    for (std::size_t a = 0; a < c.size(); ++a) y.segment(9 * static_cast<int>(a), 9) = Eigen::Map<const VecX>(c[a].data(), 9);
+    for (std::size_t a = 0; a < c.size(); ++a)
+      y.segment(9 * static_cast<int>(a), 9) = Eigen::Map<const VecX>(c[a].data(), 9);
   };
   const auto r = stochastic::run_ensemble(sys, *stochastic::make_scheme("rkmk"),
                                           stochastic::recon_horizontal_state(x0, K0), o);
@@ -201,7 +208,8 @@ std::vector<Coef> frozen_path(const ReconstructionModel& mod, std::uint64_t seed
   for (int s = 0; s < n; ++s) {
     Coef cs;
     for (std::size_t a = 0; a < cs.size(); ++a)
-      cs[a] = Eigen::Map<const Mat3>(VecX(r.sample_paths[0].row(s).segment(9 * static_cast<int>(a), 9).transpose()).data());
+      cs[a] = Eigen::Map<const Mat3>(
+          VecX(r.sample_paths[0].row(s).segment(9 * static_cast<int>(a), 9).transpose()).data());
     c.push_back(cs);
   }
   return c;
@@ -225,7 +233,8 @@ std::vector<Coef> refine(const std::vector<Coef>& c, int sub) {
 
 Mat3 mean_ode(const std::vector<Coef>& c, double h, double s) {
   Mat3 m = Mat3::Identity();
-  for (size_t i = 0; i + 1 < c.size(); ++i) stochastic::recon_mean_ode_step(m, c[i], c[i + 1], h, s);
+  for (size_t i = 0; i + 1 < c.size(); ++i)
+    stochastic::recon_mean_ode_step(m, c[i], c[i + 1], h, s);
   return m;
 }
 
@@ -258,7 +267,8 @@ Result check_mean_re(const Context& ctx) {
     y.resize(18);
     y << Eigen::Map<const VecX>(g2.eval().data(), 9), Eigen::Map<const VecX>(d.data(), 9);
   };
-  const auto run = stochastic::run_coupled_ensemble({{vert, *rkmk, I9}, {vert, *rkmk, I9, 2}}, obs, 18, o);
+  const auto run =
+      stochastic::run_coupled_ensemble({{vert, *rkmk, I9}, {vert, *rkmk, I9, 2}}, obs, 18, o);
   const long lost = paths - static_cast<long>(run.survivors[0]);  // none can stop; a loss fails
   struct Entry {
     double mean, se_;
@@ -294,10 +304,12 @@ Result check_mean_re(const Context& ctx) {
                     coupled_bias(dif[i].mean, dif[i].se()),
                     "entry (" + std::to_string(i % 3) + "," + std::to_string(i / 3) + ")");
   };
-  c.guard("no path lost", lost == 0, std::to_string(lost) + " paths lost (the vertical system cannot stop)");
+  c.guard("no path lost", lost == 0,
+          std::to_string(lost) + " paths lost (the vertical system cannot stop)");
   entry(worst_i, "worst matrix entry of E[g_t given x^h] vs c(t)");
   for (int i : failing)
-    if (i != worst_i) entry(i, "entry (" + std::to_string(i % 3) + "," + std::to_string(i / 3) + ")");
+    if (i != worst_i)
+      entry(i, "entry (" + std::to_string(i % 3) + "," + std::to_string(i / 3) + ")");
   const double defect = (ode.transpose() * ode - Mat3::Identity()).norm();
   // Had c stayed in SO(3), ‖cᵀc − I‖ would be rounding of 50 products of
   // 3×3 matrix exponentials (27 operations each): rounding(50·27).
@@ -310,19 +322,22 @@ Result check_mean_re(const Context& ctx) {
     return r.value();
   };
   power_alt(c, "Itô reading c' = c b", maxdiff(ode_ito), 0.0, max_se, kPowerFactor,
-            "dropping ½Σa_α² (the mean of the Itô equation with the same coefficients); largest miss over the "
+            "dropping ½Σa_α² (the mean of the Itô equation with the same coefficients); largest "
+            "miss over the "
             "entries against the largest entry tolerance");
   power_alt(c, "sign-flipped c' = c(b − ½Σa²)", maxdiff(ode_flip), 0.0, max_se, kPowerFactor, "");
-  std::string head = std::string(ctx.quick ? "quick" : "full") + " mode: one horizontal path frozen (" +
-                     std::to_string(n) + " Heun steps, t = 1, seed " + std::to_string(ctx.seed ^ 0x4E) + "), " +
-                     std::to_string(paths) + " Monte Carlo paths over the vertical noise B only (seed " +
-                     std::to_string(ctx.seed ^ 0x8E) +
-                     "), stochastic::recon_vertical_system under rkmk on run_coupled_ensemble: Lie–exp steps on "
-                     "the grid and on its halving (coefficients interpolated linearly), one Brownian path; " +
-                     std::to_string(lost) + " paths lost; "
-                     "the ODE c' = c(b + ½Σa_α²) (derived from the Itô form of δg = g(b dt + a_α δB^α)) by "
-                     "matrix exponentials on the same grids; k = 4 and the bias budget per entry from h vs h/2. "
-                     "The printed ODE agrees (with ∇ the flat connection of R^{N²}, ∇_{L_*a}L_*a(e) = a²).";
+  std::string head =
+      std::string(ctx.quick ? "quick" : "full") + " mode: one horizontal path frozen (" +
+      std::to_string(n) + " Heun steps, t = 1, seed " + std::to_string(ctx.seed ^ 0x4E) + "), " +
+      std::to_string(paths) + " Monte Carlo paths over the vertical noise B only (seed " +
+      std::to_string(ctx.seed ^ 0x8E) +
+      "), stochastic::recon_vertical_system under rkmk on run_coupled_ensemble: Lie–exp steps on "
+      "the grid and on its halving (coefficients interpolated linearly), one Brownian path; " +
+      std::to_string(lost) +
+      " paths lost; "
+      "the ODE c' = c(b + ½Σa_α²) (derived from the Itô form of δg = g(b dt + a_α δB^α)) by "
+      "matrix exponentials on the same grids; k = 4 and the bias budget per entry from h vs h/2. "
+      "The printed ODE agrees (with ∇ the flat connection of R^{N²}, ∇_{L_*a}L_*a(e) = a²).";
   return c.result(head);
 }
 

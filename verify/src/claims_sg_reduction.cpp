@@ -69,21 +69,25 @@ Result check_S_equiv(const Context& ctx) {
     eq_frame.add(stochastic::equivariance_residual(fields, fact, G, G, fx));
     // the same with the trivial representation (an invariant, projectable
     // operator in the sense of LO08a) must fail: S is equivariant, not invariant
-    eq_frame_wrong.add(stochastic::equivariance_residual(fields, fact, G, MatX::Identity(d, d), fx));
+    eq_frame_wrong.add(
+        stochastic::equivariance_residual(fields, fact, G, MatX::Identity(d, d), fx));
   }
   // Matrix products of O(1) numbers, n ≤ 4: rounding(n² = 16); the frame
   // fields go through Christoffel symbols (a solve with the measured κ(μ),
   // d ≤ 3): algebraic(3, κ_max).
   const tol::Tol t_flat = tol::rounding(16.0);
   const tol::Tol t_frame = tol::algebraic(3, kappa);
-  c.consistency("e:S-equiv flat BM, O(n)", eq_flat, t_flat,
-                "100 random (g, x), n = 2..4: constant fields e_i and a linear action, so T g X = ρ(g) X "
-                "holds by construction");
-  c.consistency("e:S-equiv frame bundle, O(d)", eq_frame, t_frame,
-                "100 random metrics/frames/G, d = 2, 3: the canonical fields are linear in e, so right "
-                "translation commutes with them by construction (as in e:L)");
+  c.consistency(
+      "e:S-equiv flat BM, O(n)", eq_flat, t_flat,
+      "100 random (g, x), n = 2..4: constant fields e_i and a linear action, so T g X = ρ(g) X "
+      "holds by construction");
+  c.consistency(
+      "e:S-equiv frame bundle, O(d)", eq_frame, t_frame,
+      "100 random metrics/frames/G, d = 2, 3: the canonical fields are linear in e, so right "
+      "translation commutes with them by construction (as in e:L)");
   c.power("frame bundle with trivial ρ rejected", eq_frame_wrong, 1e6 * t_frame.value,
-          "min over samples of the e:S-equiv residual with ρ = id (the operator is equivariant, not invariant); "
+          "min over samples of the e:S-equiv residual with ρ = id (the operator is equivariant, "
+          "not invariant); "
           "threshold six decades above the rounding tolerance");
 
   // (2) e:A_0 for the radial projection π(x) = |x|: A(π*f)(x) = (A_0 f)(|x|)
@@ -95,7 +99,8 @@ Result check_S_equiv(const Context& ctx) {
   for (int r = 0; r < 120; ++r) {
     const int n = 2 + r % 4;
     VecX x = geometry::random_vector(n, rng);
-    const double a = sampling::normal(rng), b = sampling::normal(rng), c = 0.5 + std::abs(sampling::normal(rng));
+    const double a = sampling::normal(rng), b = sampling::normal(rng),
+                 c = 0.5 + std::abs(sampling::normal(rng));
     auto f = [=](const auto& s) {
       using std::cos;
       return a * s * s + b * cos(c * s) + 0.3 * s * s * s * s;
@@ -125,14 +130,17 @@ Result check_S_equiv(const Context& ctx) {
   // of f(√(x·x)), each a chain of ~20 operations; the closed form A_0 f a
   // few more: rounding(256) relative to 1 + |A_0 f|.
   const tol::Tol t_gen = tol::rounding(256.0);
-  c.evidence("e:A_0 Bessel generator", Method::other_formula, gen, t_gen,
-             std::to_string(count) + " random x ∈ R^n (n = 2..5) and radial test functions: A(π*f) by AD of the "
-             "flat generator (generator_apply) against the closed form A_0 f = ½f'' + (n−1)/(2r)f' "
-             "(bessel_generator), relative");
+  c.evidence(
+      "e:A_0 Bessel generator", Method::other_formula, gen, t_gen,
+      std::to_string(count) +
+          " random x ∈ R^n (n = 2..5) and radial test functions: A(π*f) by AD of the "
+          "flat generator (generator_apply) against the closed form A_0 f = ½f'' + (n−1)/(2r)f' "
+          "(bessel_generator), relative");
   c.evidence("A preserves invariant functions", Method::other_formula, inv, t_gen,
              "max |A(π*f)(gx) − A(π*f)(x)| relative, g random orthogonal");
   c.power("wrong A_0 drift (n−1)/r rejected", wrong, 1e6 * t_gen.value,
-          "min relative residual with the doubled drift; threshold six decades above the rounding tolerance");
+          "min relative residual with the doubled drift; threshold six decades above the rounding "
+          "tolerance");
 
   // (3) projected process |x₀ + W_t| (exact sampling) vs the A_0-diffusion
   // (drift-implicit Euler of dR = dB + (n−1)/(2R)dt).
@@ -191,31 +199,39 @@ Result check_S_equiv(const Context& ctx) {
     // The alternative is a third member (it can stop only at R = 0 exactly,
     // where its drift is infinite; any lost path fails the check below).
     const stochastic::System flip = stochastic::bessel_system(n, -1.0, true);
-    const auto rb = stochastic::run_coupled_ensemble({{bes, *imp, R0}, {bes, *imp, R0, 2}, {flip, *em, R0}}, bobs, 7, o);
+    const auto rb = stochastic::run_coupled_ensemble(
+        {{bes, *imp, R0}, {bes, *imp, R0, 2}, {flip, *em, R0}}, bobs, 7, o);
     const long lost = paths - static_cast<long>(rb.survivors[0]);
     const double k = kK;
     std::string common = std::to_string(paths) + " paths, n = 3, r0 = 1, t = 0.5, seed " +
                          std::to_string(ctx.seed ^ 0xBE55);
-    c.evidence_stat("projected |x0+W_t|: E R^2", Method::monte_carlo, ex.mean(0, 0), m2, ex.stderr_(0, 0), k, 0.0,
+    c.evidence_stat("projected |x0+W_t|: E R^2", Method::monte_carlo, ex.mean(0, 0), m2,
+                    ex.stderr_(0, 0), k, 0.0,
                     common + " (exact sampling: flat_brownian_system, one exact step, seed " +
                         std::to_string(ctx.seed ^ 0xBE56) + "; no bias)");
-    c.evidence_stat("projected |x0+W_t|: E R^4", Method::monte_carlo, ex.mean(0, 1), m4, ex.stderr_(0, 1), k, 0.0,
-                    "same samples");
-    const double bb2 = coupled_bias(rb.mean(0, 4), rb.stderr_(0, 4)), bb4 = coupled_bias(rb.mean(0, 5), rb.stderr_(0, 5));
+    c.evidence_stat("projected |x0+W_t|: E R^4", Method::monte_carlo, ex.mean(0, 1), m4,
+                    ex.stderr_(0, 1), k, 0.0, "same samples");
+    const double bb2 = coupled_bias(rb.mean(0, 4), rb.stderr_(0, 4)),
+                 bb4 = coupled_bias(rb.mean(0, 5), rb.stderr_(0, 5));
     const double b2 = lost == 0 ? rb.mean(0, 0) : std::nan("");
     c.guard("A_0-diffusion: no path lost", lost == 0, std::to_string(lost) + " paths lost");
-    c.evidence_stat("A_0-diffusion E R^2", Method::monte_carlo, b2, m2, rb.stderr_(0, 0), k, bb2,
-                            std::to_string(n_fine) + " drift-implicit Euler steps (h = " + fmt_num(h) +
-                                ") of stochastic::bessel_system on run_coupled_ensemble, bias budget from the "
-                                "coupled coarsen-2 member (" + fmt_num(rb.mean(0, 2), 6) + "); " +
-                                std::to_string(lost) + " paths lost (the implicit step stays > 0, the reflected alternative finite; any loss fails)");
-    c.evidence_stat("A_0-diffusion E R^4", Method::monte_carlo, rb.mean(0, 1), m4, rb.stderr_(0, 1), k, bb4,
-                    "at 2h " + fmt_num(rb.mean(0, 3), 6));
-    power_alt(c, "sign-flipped Bessel drift E R^2", rb.mean(0, 6), m2, k * rb.stderr_(0, 0) + bb2, kPowerFactor,
+    c.evidence_stat(
+        "A_0-diffusion E R^2", Method::monte_carlo, b2, m2, rb.stderr_(0, 0), k, bb2,
+        std::to_string(n_fine) + " drift-implicit Euler steps (h = " + fmt_num(h) +
+            ") of stochastic::bessel_system on run_coupled_ensemble, bias budget from the "
+            "coupled coarsen-2 member (" +
+            fmt_num(rb.mean(0, 2), 6) + "); " + std::to_string(lost) +
+            " paths lost (the implicit step stays > 0, the reflected alternative finite; any loss "
+            "fails)");
+    c.evidence_stat("A_0-diffusion E R^4", Method::monte_carlo, rb.mean(0, 1), m4, rb.stderr_(0, 1),
+                    k, bb4, "at 2h " + fmt_num(rb.mean(0, 3), 6));
+    power_alt(c, "sign-flipped Bessel drift E R^2", rb.mean(0, 6), m2, k * rb.stderr_(0, 0) + bb2,
+              kPowerFactor,
               "dR = dB − (n−1)/(2R)dt (explicit Euler–Maruyama, reflected at 0), same noise");
   }
-  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
-                           "; k = 4 standard errors plus the measured bias budget");
+  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " +
+                  std::to_string(ctx.seed) +
+                  "; k = 4 standard errors plus the measured bias budget");
 }
 
 // ----------------------------------------------------- Calogero–Moser
@@ -246,11 +262,13 @@ Result check_calogero(const Context& ctx) {
   }
   // ρ by AD of the conjugation (sums of products of O(1) unitary entries,
   // (n²)² ≤ 256 terms per entry of ρᵀρ): rounding(256).
-  c.evidence("Ad_U orthogonal for the trace form", Method::other_formula, ortho, tol::rounding(256.0),
-             "ρᵀρ = I with ρ the Jacobian (AD) of H ↦ UHU* in the orthonormal basis, U from a QR of a "
-             "random complex matrix");
+  c.evidence(
+      "Ad_U orthogonal for the trace form", Method::other_formula, ortho, tol::rounding(256.0),
+      "ρᵀρ = I with ρ the Jacobian (AD) of H ↦ UHU* in the orthonormal basis, U from a QR of a "
+      "random complex matrix");
   c.consistency("e:S-equiv for Ad(U(n))", eq, tol::rounding(16.0),
-                "30 random U, H, n = 2..4: constant fields and ρ = the action's own Jacobian, so the identity "
+                "30 random U, H, n = 2..4: constant fields and ρ = the action's own Jacobian, so "
+                "the identity "
                 "holds by construction");
 
   // (2) e:A_0 on symmetric functions: A tr(H^k) = A_0 p_k(λ(H)), k = 2, 3, 4.
@@ -299,9 +317,11 @@ Result check_calogero(const Context& ctx) {
   // scale, so the bound is algebraic(4, κ = 1).
   const tol::Tol t_ps = tol::algebraic(4, 1.0);
   c.evidence("e:A_0 on power sums", Method::other_formula, gen, t_ps,
-             std::to_string(count) + " random H (n = 2..4, gaps ≥ 0.05), k = 2, 3, 4: A tr(H^k) by AD on Herm(n) "
-             "against A_0 p_k(λ) (calogero_generator on the eigenvalues); residual / ((1+|A_0p_k|+max|λ|^k)/"
-             "min(1,gap))");
+             std::to_string(count) +
+                 " random H (n = 2..4, gaps ≥ 0.05), k = 2, 3, 4: A tr(H^k) by AD on Herm(n) "
+                 "against A_0 p_k(λ) (calogero_generator on the eigenvalues); residual / "
+                 "((1+|A_0p_k|+max|λ|^k)/"
+                 "min(1,gap))");
   c.power("interaction ½ (β = 1 form) rejected", wrong_half, 1e3 * t_ps.value,
           "A_0 with Σ_{j≠i} ½/(λ_i − λ_j); threshold three decades above the tolerance");
   c.power("sign-flipped interaction rejected", wrong_sign, 1e3 * t_ps.value,
@@ -337,7 +357,8 @@ Result check_calogero(const Context& ctx) {
       y << lm.squaredNorm(), lm.array().pow(4).sum();
     };
     const auto em = stochastic::make_scheme("euler-maruyama");
-    const auto mp = stochastic::run_ensemble(stochastic::flat_brownian_system(B.size()), *em, x0, oe);
+    const auto mp =
+        stochastic::run_ensemble(stochastic::flat_brownian_system(B.size()), *em, x0, oe);
     // The eigenvalue SDE: drift-implicit Euler at h and 2h on one path, and
     // the sign-flipped alternative (explicit Euler–Maruyama).
     const stochastic::System cm = stochastic::calogero_system(n);
@@ -356,39 +377,50 @@ Result check_calogero(const Context& ctx) {
     };
     // The alternative is a third member on the same path.
     const stochastic::System cmw = stochastic::calogero_system(n, -1.0);
-    const auto rc =
-        stochastic::run_coupled_ensemble({{cm, *imp, lam0}, {cm, *imp, lam0, 2}, {cmw, *em, lam0}}, cobs, 8, o);
+    const auto rc = stochastic::run_coupled_ensemble(
+        {{cm, *imp, lam0}, {cm, *imp, lam0, 2}, {cmw, *em, lam0}}, cobs, 8, o);
     // Stopped paths (a non-finite state in any member: the bound holds for
     // the conditioning on any event) enter the budget:
     // E f² ≤ survivors' mean of f² + 4 se (f = Σλ² and f = Σλ⁴; the
     // stopped paths' f is not observed, so this is a proxy).
     const long stopped = paths - static_cast<long>(rc.survivors[0]);
-    const SurvivalBias drop2 = survival_bias(stopped, paths, rc.mean(0, 7) + k * rc.stderr_(0, 7), k);
-    const SurvivalBias drop4 = survival_bias(stopped, paths, rc.mean(0, 5) + k * rc.stderr_(0, 5), k);
-    std::string common = std::to_string(paths) + " paths, n = 3, λ0 = (−1, 0.2, 1.3), t = 0.5, seed " +
-                         std::to_string(ctx.seed ^ 0xCA10) +
-                         "; normalisation: ⟨A, B⟩ = −tr(AB) on u(n) (= tr on Herm(n)), so E Σλ² grows by n²t "
-                         "(for ⟨A,B⟩ = −c tr(AB): dλ = c^{-1/2}dB + c^{-1}Σdt/(λ_i−λ_j), growth n²t/c; the paper "
-                         "fixes no normalisation)";
-    c.evidence_stat("matrix BM E Σλ²", Method::monte_carlo, mp.mean(0, 0), m2, mp.stderr_(0, 0), k, 0.0,
-                    common + " (exact sampling of H_t: flat_brownian_system on R⁹, one exact step, seed " +
-                        std::to_string(ctx.seed ^ 0xCA11) + "; no bias)");
+    const SurvivalBias drop2 =
+        survival_bias(stopped, paths, rc.mean(0, 7) + k * rc.stderr_(0, 7), k);
+    const SurvivalBias drop4 =
+        survival_bias(stopped, paths, rc.mean(0, 5) + k * rc.stderr_(0, 5), k);
+    std::string common =
+        std::to_string(paths) + " paths, n = 3, λ0 = (−1, 0.2, 1.3), t = 0.5, seed " +
+        std::to_string(ctx.seed ^ 0xCA10) +
+        "; normalisation: ⟨A, B⟩ = −tr(AB) on u(n) (= tr on Herm(n)), so E Σλ² grows by n²t "
+        "(for ⟨A,B⟩ = −c tr(AB): dλ = c^{-1/2}dB + c^{-1}Σdt/(λ_i−λ_j), growth n²t/c; the paper "
+        "fixes no normalisation)";
+    c.evidence_stat(
+        "matrix BM E Σλ²", Method::monte_carlo, mp.mean(0, 0), m2, mp.stderr_(0, 0), k, 0.0,
+        common + " (exact sampling of H_t: flat_brownian_system on R⁹, one exact step, seed " +
+            std::to_string(ctx.seed ^ 0xCA11) + "; no bias)");
     const double bb2 = coupled_bias(rc.mean(0, 3), rc.stderr_(0, 3)) + drop2.bound;
     const double bb4 = coupled_bias(rc.mean(0, 4), rc.stderr_(0, 4)) + drop4.bound;
-    c.evidence_stat("eigenvalue SDE E Σλ²", Method::monte_carlo, rc.mean(0, 0), m2, rc.stderr_(0, 0), k, bb2,
-                            std::to_string(n_fine) + " drift-implicit Euler steps (ordering kept) of "
-                            "stochastic::calogero_system on run_coupled_ensemble, bias budget from the coarsen-2 member (" +
-                                fmt_num(rc.mean(0, 2), 6) + "); " + std::to_string(stopped) + " paths stopped; " +
-                                drop2.text() + " with E(Σλ²)² ≤ survivors' mean + 4 se");
-    const double se4 = std::sqrt(rc.stderr_(0, 1) * rc.stderr_(0, 1) + mp.stderr_(0, 1) * mp.stderr_(0, 1));
-    c.evidence_stat("eigenvalue SDE E Σλ⁴ vs matrix BM", Method::monte_carlo, rc.mean(0, 1), mp.mean(0, 1), se4, k,
-                    bb4, "two-sample comparison (independent noise), se combined; " + drop4.text() +
+    c.evidence_stat(
+        "eigenvalue SDE E Σλ²", Method::monte_carlo, rc.mean(0, 0), m2, rc.stderr_(0, 0), k, bb2,
+        std::to_string(n_fine) +
+            " drift-implicit Euler steps (ordering kept) of "
+            "stochastic::calogero_system on run_coupled_ensemble, bias budget from the coarsen-2 "
+            "member (" +
+            fmt_num(rc.mean(0, 2), 6) + "); " + std::to_string(stopped) + " paths stopped; " +
+            drop2.text() + " with E(Σλ²)² ≤ survivors' mean + 4 se");
+    const double se4 =
+        std::sqrt(rc.stderr_(0, 1) * rc.stderr_(0, 1) + mp.stderr_(0, 1) * mp.stderr_(0, 1));
+    c.evidence_stat("eigenvalue SDE E Σλ⁴ vs matrix BM", Method::monte_carlo, rc.mean(0, 1),
+                    mp.mean(0, 1), se4, k, bb4,
+                    "two-sample comparison (independent noise), se combined; " + drop4.text() +
                         " with E(Σλ⁴)² ≤ survivors' mean + 4 se");
-    power_alt(c, "sign-flipped repulsion E Σλ²", rc.mean(0, 6), m2, k * rc.stderr_(0, 0) + bb2, kPowerFactor,
+    power_alt(c, "sign-flipped repulsion E Σλ²", rc.mean(0, 6), m2, k * rc.stderr_(0, 0) + bb2,
+              kPowerFactor,
               "dλ_i = dB_i − Σ dt/(λ_i − λ_j) (explicit Euler–Maruyama: attraction), same noise");
   }
-  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
-                           "; k = 4 standard errors plus the measured bias budget");
+  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " +
+                  std::to_string(ctx.seed) +
+                  "; k = 4 standard errors plus the measured bias budget");
 }
 
 }  // namespace

@@ -28,6 +28,7 @@
 #include <string>
 #include <vector>
 
+#include "condition_number.hpp"
 #include "eigen_reduce.hpp"
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/geometry/linalg.hpp"
@@ -36,11 +37,10 @@
 #include "nhdiff/mechanics/snakeboard_sde.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/stochastic/schemes.hpp"
-#include "nhdiff/verify/sampling.hpp"
-#include "condition_number.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
+#include "nhdiff/verify/sampling.hpp"
 #include "nhdiff/verify/tolerance.hpp"
 
 namespace nhdiff::verify {
@@ -58,7 +58,6 @@ constexpr double kDelta = 0.1;
 constexpr double kPrintGap = 1e-3;
 constexpr double kPrintGapEg = 1e-6;
 
-
 /// κ of the solves behind the snakeboard quantities at q: μ^{-1} nested in
 /// the KKT Gram C μ^{-1} Cᵀ of the horizontal lift (C = [Φ; Tπ]) and in the
 /// constraint Gram Φ μ^{-1} Φᵀ of Π (conditions multiply), plus the
@@ -70,8 +69,10 @@ double snakeboard_kappa(const SnakeboardParams& p, const VecX& q) {
   MatX C(Phi.rows() + Tpi.rows(), Phi.cols());
   C << Phi, Tpi;
   const MatX V = sys.action_generators<double>(q);
-  const double kkt = condition_number(MatX(C * mi * C.transpose())), pi = condition_number(MatX(Phi * mi * Phi.transpose()));
-  return condition_number(mu) * (kkt > pi ? kkt : pi) + condition_number(MatX(V.transpose() * mu * V));
+  const double kkt = condition_number(MatX(C * mi * C.transpose())),
+               pi = condition_number(MatX(Phi * mi * Phi.transpose()));
+  return condition_number(mu) * (kkt > pi ? kkt : pi) +
+         condition_number(MatX(V.transpose() * mu * V));
 }
 
 struct Sample {
@@ -122,7 +123,8 @@ struct BaseGenerator {
   VecX b;
   MatX a;
 };
-BaseGenerator projected_generator(const SnakeboardParams& p, const VecX& q, double t, const MatX& u) {
+BaseGenerator projected_generator(const SnakeboardParams& p, const VecX& q, double t,
+                                  const MatX& u) {
   SnakeboardSystem sys{p};
   SnakeboardMetric g{p};
   AnnihilatorOf<SnakeboardSystem> al{sys};
@@ -176,8 +178,10 @@ Result check_sb_X(const Context& ctx) {
     kappa.add(snakeboard_kappa(s.p, s.q));
     SnakeboardMetric g{s.p};
     MatX mu = g(s.q);
-    BaseGenerator G1 = projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, MatX::Identity(5, 5)));
-    BaseGenerator G2 = projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, random_rotation(rng, 5)));
+    BaseGenerator G1 =
+        projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, MatX::Identity(5, 5)));
+    BaseGenerator G2 =
+        projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, random_rotation(rng, 5)));
     frame.add(max_abs(G1.b - G2.b) + max_abs(G1.a - G2.a));
     // The same base point, another point of the fibre (x, y, θ moved): the
     // projected generator must not change (it is a diffusion on M).
@@ -186,7 +190,8 @@ Result check_sb_X(const Context& ctx) {
     q2(3) -= 0.7;
     q2(4) += 0.9;
     if (snakeboard_singular_distance(q2) >= kDelta) {
-      BaseGenerator G3 = projected_generator(s.p, q2, s.t, orthonormal_basis(g(q2), MatX::Identity(5, 5)));
+      BaseGenerator G3 =
+          projected_generator(s.p, q2, s.t, orthonormal_basis(g(q2), MatX::Identity(5, 5)));
       basic.add(max_abs(G1.b - G3.b) + max_abs(G1.a - G3.a));
     }
     SnakeboardSystem sys{s.p};
@@ -214,25 +219,29 @@ Result check_sb_X(const Context& ctx) {
   const tol::Tol tol_id = tol::algebraic(5, kappa);
   Checks c;
   c.evidence("derived generator of X = corrected e:sb_X", Method::closed_form, res, tol_id,
-             "σ²A_nh + hl(U) on φ, ψ and centred products vs drift U, diffusion diag(σ²/Jφ, σ²/η(φ)); relative to "
+             "σ²A_nh + hl(U) on φ, ψ and centred products vs drift U, diffusion diag(σ²/Jφ, "
+             "σ²/η(φ)); relative to "
              "|a| + |U|");
   c.evidence("same generator in two orthonormal bases", Method::other_formula, frame, tol_id,
              "L^{-T} of μ = LLᵀ, and rotated by a random O");
-  c.evidence("projected generator independent of the fibre point", Method::other_formula, basic, tol_id,
-             "(x, y, θ) moved by (1.3, −0.7, 0.9)");
+  c.evidence("projected generator independent of the fibre point", Method::other_formula, basic,
+             tol_id, "(x, y, θ) moved by (1.3, −0.7, 0.9)");
   c.consistency("Tπ hl(U) = U", lift, tol_id, "a constraint of the lift's KKT system");
   std::ostringstream pg;
-  pg << "min over points of the relative gap of the printed diffusion matrix (noise J_psi^{-1/2} dW^1 d_phi + "
+  pg << "min over points of the relative gap of the printed diffusion matrix (noise J_psi^{-1/2} "
+        "dW^1 d_phi + "
         "eta^{-1/2} dW^2 d_psi, no sigma); required > "
      << kPrintGap;
   c.power("printed e:sb_X rejected at every point", gap, kPrintGap, pg.str());
   std::ostringstream gs;
-  gs << "with sigma = 1 the print would still be wrong by |1/Jpsi - 1/Jphi| Jphi >= " << gap_sigma.value();
+  gs << "with sigma = 1 the print would still be wrong by |1/Jpsi - 1/Jphi| Jphi >= "
+     << gap_sigma.value();
   c.info("print at sigma = 1", gs.str());
   std::ostringstream os;
-  os << npts << " random (parameters, gait, sigma in [0.05, 1], t in [0, 10], q with |cos phi| >= " << kDelta
-     << "), " << ctx.seed_line()
-     << ". Derived from the frame-free generator of constrained Brownian motion (times sigma^2) plus hl(U) applied"
+  os << npts << " random (parameters, gait, sigma in [0.05, 1], t in [0, 10], q with |cos phi| >= "
+     << kDelta << "), " << ctx.seed_line()
+     << ". Derived from the frame-free generator of constrained Brownian motion (times sigma^2) "
+        "plus hl(U) applied"
         " to phi, psi and centred products";
   return c.result(os.str(), /*corrected=*/true);
 }
@@ -254,7 +263,8 @@ Result check_XIto(const Context& ctx) {
     SnakeboardSystem sys{s.p};
     SnakeboardMetric g{s.p};
     const MatX mu = g(s.q);
-    BaseGenerator G = projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, random_rotation(rng, 5)));
+    BaseGenerator G =
+        projected_generator(s.p, s.q, s.t, orthonormal_basis(mu, random_rotation(rng, 5)));
     MatX H = nh_horizontal_lift_matrix<double>(sys, s.q);  // 5×2
     // (DH_j)[H_i] by AD of q ↦ vec H(q).
     auto vecH = [&](const auto& y) {
@@ -306,20 +316,23 @@ Result check_XIto(const Context& ctx) {
   const tol::Tol tol_id = tol::algebraic(5, kappa);  // AD through the KKT and Π solves, κ measured
   Checks c;
   c.evidence("Itô drift of X^h = corrected e:XIto", Method::closed_form, res_drift, tol_id,
-             "b^i H_i + ½ a^ij (DH_j) H_i from the derived generator of X and the generic lift H_i = hl(∂_i) by AD; "
+             "b^i H_i + ½ a^ij (DH_j) H_i from the derived generator of X and the generic lift H_i "
+             "= hl(∂_i) by AD; "
              "relative to |drift| + |diffusion|");
-  c.evidence("diffusion of X^h = σ²(u1 u1ᵀ + u2 u2ᵀ) of the printed frame", Method::other_formula, res_diff,
-             tol_id, "relative");
-  c.evidence("shipped X^h equation's Itô drift = derived", Method::other_formula, res_engine, tol_id,
-             "snakeboard_joint_system rows 5..9, Stratonovich + AD correction; relative");
+  c.evidence("diffusion of X^h = σ²(u1 u1ᵀ + u2 u2ᵀ) of the printed frame", Method::other_formula,
+             res_diff, tol_id, "relative");
+  c.evidence("shipped X^h equation's Itô drift = derived", Method::other_formula, res_engine,
+             tol_id, "snakeboard_joint_system rows 5..9, Stratonovich + AD correction; relative");
   std::ostringstream pg;
   pg << "printed/derived coefficient in [" << relgap_term.value() << ", " << relgap_term_max.value()
-     << "] = 1/Jpsi^2 (the print lacks the factor Jpsi^2 of nabla_u2 u2); |min - 1| required > " << kPrintGap
-     << "; relative gap of the printed drift at least " << gap.value()
+     << "] = 1/Jpsi^2 (the print lacks the factor Jpsi^2 of nabla_u2 u2); |min - 1| required > "
+     << kPrintGap << "; relative gap of the printed drift at least " << gap.value()
      << " (zero only where d_theta a = d_theta b = 0)";
-  c.power("printed σ² term c³/(2ηε²) ∂_θ a rejected", std::abs(relgap_term.value() - 1.0), kPrintGap, pg.str());
+  c.power("printed σ² term c³/(2ηε²) ∂_θ a rejected", std::abs(relgap_term.value() - 1.0),
+          kPrintGap, pg.str());
   std::ostringstream os;
-  os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta << "), " << ctx.seed_line();
+  os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta << "), "
+     << ctx.seed_line();
   return c.result(os.str(), /*corrected=*/true);
 }
 
@@ -343,11 +356,13 @@ Result check_Eg(const Context& ctx) {
     MatX A = nh_connection_matrix<double>(sys, s.q);
     MatX Uf = snakeboard_frame_printed(s.p, s.q);
     MatX V = sys.action_generators<double>(s.q);
-    res_struct.add(max_abs(A * Uf.col(0)) + max_abs(A * Uf.col(1)) + max_abs(V * (A * Uf.col(2)) - Uf.col(2)) +
+    res_struct.add(max_abs(A * Uf.col(0)) + max_abs(A * Uf.col(1)) +
+                   max_abs(V * (A * Uf.col(2)) - Uf.col(2)) +
                    max_abs(A * V - MatX::Identity(3, 3)));
     MatX M = snakeboard_mean_generator(s.p, s.t, s.q);
     // The shipped smooth closed form (what snakeboard_joint_system runs).
-    shipped.add(max_abs(snakeboard_mean_generator_smooth(s.p, s.q) - M) / (max_abs(M) + s.p.sigma * s.p.sigma));
+    shipped.add(max_abs(snakeboard_mean_generator_smooth(s.p, s.q) - M) /
+                (max_abs(M) + s.p.sigma * s.p.sigma));
     VecX abg(3);
     abg << Ug(rng), Ug(rng), Ug(rng);
     MatX g0 = MatX::Identity(3, 3);
@@ -384,25 +399,32 @@ Result check_Eg(const Context& ctx) {
   }
   const tol::Tol tol_id = tol::algebraic(5, kappa);  // KKT and VᵀμV solves, κ measured
   Checks c;
-  c.evidence("prop:mean-re with the generic connection = corrected e:E[g]", Method::closed_form, res, tol_id,
-             "E[g](A(hl U) + ½Σ_a (σ A u_a)²) vs E[g] σ²/(2ε) [[−c², 0, −c(b − x c)], [0, −c², c(a + y c)], [0, 0, 0]]; "
+  c.evidence("prop:mean-re with the generic connection = corrected e:E[g]", Method::closed_form,
+             res, tol_id,
+             "E[g](A(hl U) + ½Σ_a (σ A u_a)²) vs E[g] σ²/(2ε) [[−c², 0, −c(b − x c)], [0, −c², c(a "
+             "+ y c)], [0, 0, 0]]; "
              "relative to |dg| + σ²");
-  c.evidence("printed frame: u1, u2 horizontal, u3 vertical for the generic connection", Method::other_formula,
-             res_struct, tol_id, "|A u1| + |A u2| + |(A u3)_Q − u3| + |A V − I|");
-  c.evidence("shipped smooth mean generator = generic derivation", Method::other_formula, shipped, tol_id,
+  c.evidence("printed frame: u1, u2 horizontal, u3 vertical for the generic connection",
+             Method::other_formula, res_struct, tol_id,
+             "|A u1| + |A u2| + |(A u3)_Q − u3| + |A V − I|");
+  c.evidence("shipped smooth mean generator = generic derivation", Method::other_formula, shipped,
+             tol_id,
              "snakeboard_mean_generator_smooth (what snakeboard_joint_system runs); relative");
   c.evidence("printed translation = √ε × derived", Method::closed_form, trans_ratio, tol_id,
              "the print's σ² c/(2√ε) for σ² c/(2ε); relative to the derived translation");
   std::ostringstream pg;
   pg << "min over points of the relative gap of the printed derivative, required > " << kPrintGapEg
-     << "; (ii) the print sets d gamma/dt = 0 and keeps E[g] in SE(2), but the linear part contracts at the rate "
+     << "; (ii) the print sets d gamma/dt = 0 and keeps E[g] in SE(2), but the linear part "
+        "contracts at the rate "
         "sigma^2 c^2/(2 eps) (up to "
-     << rot_rate.value() << " here); (iii) the literal b(phi, psi) vs b(phi, theta) changes the value by up to "
+     << rot_rate.value()
+     << " here); (iii) the literal b(phi, psi) vs b(phi, theta) changes the value by up to "
      << literal_gap.value();
   c.power("printed e:E[g] rejected at every point", gap, kPrintGapEg, pg.str());
   std::ostringstream os;
   os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta
-     << ", E[g] = (a, b, gamma) in SE(2)), " << ctx.seed_line() << ". The Monte Carlo of e:Z checks the derived ODE";
+     << ", E[g] = (a, b, gamma) in SE(2)), " << ctx.seed_line()
+     << ". The Monte Carlo of e:Z checks the derived ODE";
   return c.result(os.str(), /*corrected=*/true);
 }
 
@@ -414,7 +436,8 @@ void observe_joint(double, const VecX& x, VecX& y) {
   const double xh = x(7), yh = x(8);
   const double zx = x(10) * xh + x(11) * yh + x(12), zy = x(13) * xh + x(14) * yh + x(15);
   const double ga = x(18);
-  const double px = std::cos(ga) * xh - std::sin(ga) * yh + x(16), py = std::sin(ga) * xh + std::cos(ga) * yh + x(17);
+  const double px = std::cos(ga) * xh - std::sin(ga) * yh + x(16),
+               py = std::sin(ga) * xh + std::cos(ga) * yh + x(17);
   y << x(2) - zx, x(3) - zy, x(2) - px, x(3) - py, x(2) - xh, x(3) - yh, x(2), x(3), zx, zy;
 }
 
@@ -464,38 +487,48 @@ Result check_Z(const Context& ctx) {
       pw_printed.add(std::abs(fine.mean(i, 2 + c)) / fine.stderr_(i, 2 + c));
       pw_naive.add(std::abs(fine.mean(i, 4 + c)) / fine.stderr_(i, 4 + c));
     }
-    tab << " t=" << o.times[i] << ": E Gamma (" << fine.mean(i, 6) << ", " << fine.mean(i, 7) << "), E Z ("
-        << fine.mean(i, 8) << ", " << fine.mean(i, 9) << "), E[Gamma - Z] (" << fine.mean(i, 0) << " +- "
-        << fine.stderr_(i, 0) << ", " << fine.mean(i, 1) << " +- " << fine.stderr_(i, 1) << "), E[Gamma - "
-        << "Z_printed] (" << fine.mean(i, 2) << ", " << fine.mean(i, 3) << "), P(tau <= t) " << fine.p_stopped(i)
-        << " +- " << fine.p_stopped_stderr(i) << ";";
+    tab << " t=" << o.times[i] << ": E Gamma (" << fine.mean(i, 6) << ", " << fine.mean(i, 7)
+        << "), E Z (" << fine.mean(i, 8) << ", " << fine.mean(i, 9) << "), E[Gamma - Z] ("
+        << fine.mean(i, 0) << " +- " << fine.stderr_(i, 0) << ", " << fine.mean(i, 1) << " +- "
+        << fine.stderr_(i, 1) << "), E[Gamma - "
+        << "Z_printed] (" << fine.mean(i, 2) << ", " << fine.mean(i, 3) << "), P(tau <= t) "
+        << fine.p_stopped(i) << " +- " << fine.p_stopped_stderr(i) << ";";
   }
   std::ostringstream os;
-  os << "Direct Monte Carlo of Gamma^u (e:sb_gamma_u) and of (X^h, E[g|X]) (the mean reconstruction ODE of "
+  os << "Direct Monte Carlo of Gamma^u (e:sb_gamma_u) and of (X^h, E[g|X]) (the mean "
+        "reconstruction ODE of "
         "e:E[g] as derived, along each path of X^h) with common random numbers in one state "
-        "(SnakeboardJointSde; Gamma^u and X^h share W1, W2), Euler-Heun on the batch engine; built-in "
+        "(SnakeboardJointSde; Gamma^u and X^h share W1, W2), Euler-Heun on the batch engine; "
+        "built-in "
         "parameters with sigma = "
-     << p.sigma << ", start (phi, psi, x, y, theta) = (0, 0, 3, -2, 0.5) (the identity holds from any start; away "
-                   "from the origin the linear part of E[g] acts on a long vector, which gives the check power "
-                   "against the print), "
-     << o.paths << " paths at " << 2 * steps << " steps (fine, " << ctx.seed_line() << ") and " << steps
-     << " steps (coarse, independent stream) on [0, " << o.t_end
+     << p.sigma
+     << ", start (phi, psi, x, y, theta) = (0, 0, 3, -2, 0.5) (the identity holds from any start; "
+        "away "
+        "from the origin the linear part of E[g] acts on a long vector, which gives the check "
+        "power "
+        "against the print), "
+     << o.paths << " paths at " << 2 * steps << " steps (fine, " << ctx.seed_line() << ") and "
+     << steps << " steps (coarse, independent stream) on [0, " << o.t_end
      << "]; paths stop at |cos phi| < delta = " << p.delta
      << " and means are conditional on survival (survival depends on W1 only, so E[Gamma 1_surv] = "
-        "E[Z 1_surv]). Z = E[g|X] (x^h, y^h, 1)^T in homogeneous coordinates (E[g] is affine, not in SE(2)); "
+        "E[Z 1_surv]). Z = E[g|X] (x^h, y^h, 1)^T in homogeneous coordinates (E[g] is affine, not "
+        "in SE(2)); "
         "theta is not reconstructed this way."
      << tab.str();
   Checks c;
   std::ostringstream ev;
   ev << "worst of " << 2 * o.times.size() << " comparisons (x, y at " << o.times.size()
-     << " times) by |E[Gamma - Z]| / (k se + bias), bias = |coarse - fine| + 2 se(diff); worst ratio " << worst.value()
-     << ", max bias " << bias_max.value() << ", max se " << se_max.value();
-  c.guard("every comparison finite", std::isfinite(worst.value()), "a NaN ratio would hide behind a finite worst");
-  c.evidence_stat("E[Gamma_t] = E[E[g_t|X] X^h_t] (derived e:E[g])", Method::monte_carlo, w_est, 0.0, w_se, k, w_bias,
-                  ev.str());
+     << " times) by |E[Gamma - Z]| / (k se + bias), bias = |coarse - fine| + 2 se(diff); worst "
+        "ratio "
+     << worst.value() << ", max bias " << bias_max.value() << ", max se " << se_max.value();
+  c.guard("every comparison finite", std::isfinite(worst.value()),
+          "a NaN ratio would hide behind a finite worst");
+  c.evidence_stat("E[Gamma_t] = E[E[g_t|X] X^h_t] (derived e:E[g])", Method::monte_carlo, w_est,
+                  0.0, w_se, k, w_bias, ev.str());
   // Power is required against the print only; E[g] = e is reported (the
   // board's fibre motion is small at this sigma, so it is rejected weakly).
-  c.power("printed e:E[g] ODE rejected", pw_printed, k, "max over times and x, y of |E[Gamma - Z_printed]| / se");
+  c.power("printed e:E[g] ODE rejected", pw_printed, k,
+          "max over times and x, y of |E[Gamma - Z_printed]| / se");
   std::ostringstream nv;
   nv << "with E[g] = e (no reconstruction) |E[Gamma - X^h]| reaches " << pw_naive.value() << " se";
   c.info("no reconstruction", nv.str());
@@ -507,7 +540,8 @@ Result check_Z(const Context& ctx) {
   // that the check tests is zero on survivors too, at any P(tau <= t).
   std::ostringstream dp;
   dp << "P(tau <= t) up to " << fine.p_stopped(fine.p_stopped.size() - 1)
-     << "; no survival-bias budget: the stop is X-measurable, so the identity holds conditionally on it";
+     << "; no survival-bias budget: the stop is X-measurable, so the identity holds conditionally "
+        "on it";
   c.info("dropped paths", dp.str());
   return c.result(os.str());
 }
@@ -515,36 +549,57 @@ Result check_Z(const Context& ctx) {
 }  // namespace
 
 void register_snakeboard_claims(Registry& r) {
-  r.add_check("e:sb_X", Kind::identity, check_sb_X, __FILE__,
-              Erratum{"e:sb_X: dX = (U_phi + U_psi) dt + J_psi^{-1/2} dW^1 d_phi + eta(X)^{-1/2} dW^2 d_psi",
-                      "dX = (U_phi + U_psi) dt + sigma J_phi^{-1/2} dW^1 d_phi + sigma eta(phi)^{-1/2} dW^2 d_psi "
-                      "(the noise strength sigma of e:sb_cbm is dropped, and the phi-noise has J_phi, the metric "
-                      "coefficient of d phi, not J_psi); Stratonovich and Ito forms coincide",
-                      "Generator of constrained Brownian motion (frame-free form, two orthonormal bases) applied "
-                      "to functions of (phi, psi) at random parameters and points, plus the generic horizontal "
-                      "lift of the control; see the claim detail"});
-  r.add_check("e:XIto", Kind::identity, check_XIto, __FILE__,
-              Erratum{"e:XIto: the sigma^2 terms of the x- and y-rows are sigma^2 c^3/(2 eta eps^2) d_theta a and "
-                      "sigma^2 c^3/(2 eta eps^2) d_theta b",
-                      "sigma^2 J_psi^2 c^3/(2 eta eps^2) d_theta a and sigma^2 J_psi^2 c^3/(2 eta eps^2) d_theta b "
-                      "(the Ito correction 1/2 sigma^2 nabla_{u2} u2 = 1/2 sigma^2 (Du2)u2 carries the J_psi^2 of "
-                      "the printed nabla_{u2} u2); the other rows are right",
-                      "Ito drift of the horizontal lift of the derived e:sb_X by AD of the generic horizontal "
-                      "lift, and the Stratonovich-to-Ito correction of the shipped X^h equation by AD, at random "
-                      "parameters and points; see the claim detail"});
-  r.add_check("e:E[g]", Kind::identity, check_Eg, __FILE__,
-              Erratum{"e:E[g]: d/dt (a_t, b_t, gamma_t) = sigma^2 c/(2 sqrt(eps)) (-(a + y c) sin gamma - (b - x c) "
-                      "cos gamma, (a + y c) cos gamma - (b(phi_t, psi_t) - x c) sin gamma, 0) with E[g_t] = (a_t, "
-                      "b_t, gamma_t) in SE(2)",
-                      "E[g_t] is an affine 3x3 matrix that leaves SE(2): d/dt E[g] = E[g] sigma^2/(2 eps) [[-c^2, 0, "
-                      "-c(b - x c)], [0, -c^2, c(a + y c)], [0, 0, 0]] with a, b, c at (phi_t, theta_t) and (x, "
-                      "y) = (x_t, y_t) of X^h. At E[g] in SE(2) the translation rows are the printed ones divided "
-                      "by sqrt(eps) (sigma^2 c/(2 eps), not sigma^2 c/(2 sqrt eps)), the linear part contracts at "
-                      "the rate sigma^2 c^2/(2 eps) instead of staying a rotation, and b(phi_t, psi_t) is a "
-                      "misprint for b(phi_t, theta_t)",
-                      "prop:mean-re with the generic connection form of H = D cap (D cap V)^perp and the printed "
-                      "frame (verified horizontal/vertical), at random parameters and points; Monte Carlo of e:Z "
-                      "(E[Gamma_t] = E[E[g_t|X] X^h_t] with this ODE, and rejected with the printed one)"});
+  r.add_check(
+      "e:sb_X", Kind::identity, check_sb_X, __FILE__,
+      Erratum{
+          "e:sb_X: dX = (U_phi + U_psi) dt + J_psi^{-1/2} dW^1 d_phi + eta(X)^{-1/2} dW^2 d_psi",
+          "dX = (U_phi + U_psi) dt + sigma J_phi^{-1/2} dW^1 d_phi + sigma eta(phi)^{-1/2} dW^2 "
+          "d_psi "
+          "(the noise strength sigma of e:sb_cbm is dropped, and the phi-noise has J_phi, the "
+          "metric "
+          "coefficient of d phi, not J_psi); Stratonovich and Ito forms coincide",
+          "Generator of constrained Brownian motion (frame-free form, two orthonormal bases) "
+          "applied "
+          "to functions of (phi, psi) at random parameters and points, plus the generic horizontal "
+          "lift of the control; see the claim detail"});
+  r.add_check(
+      "e:XIto", Kind::identity, check_XIto, __FILE__,
+      Erratum{
+          "e:XIto: the sigma^2 terms of the x- and y-rows are sigma^2 c^3/(2 eta eps^2) d_theta a "
+          "and "
+          "sigma^2 c^3/(2 eta eps^2) d_theta b",
+          "sigma^2 J_psi^2 c^3/(2 eta eps^2) d_theta a and sigma^2 J_psi^2 c^3/(2 eta eps^2) "
+          "d_theta b "
+          "(the Ito correction 1/2 sigma^2 nabla_{u2} u2 = 1/2 sigma^2 (Du2)u2 carries the J_psi^2 "
+          "of "
+          "the printed nabla_{u2} u2); the other rows are right",
+          "Ito drift of the horizontal lift of the derived e:sb_X by AD of the generic horizontal "
+          "lift, and the Stratonovich-to-Ito correction of the shipped X^h equation by AD, at "
+          "random "
+          "parameters and points; see the claim detail"});
+  r.add_check(
+      "e:E[g]", Kind::identity, check_Eg, __FILE__,
+      Erratum{
+          "e:E[g]: d/dt (a_t, b_t, gamma_t) = sigma^2 c/(2 sqrt(eps)) (-(a + y c) sin gamma - (b - "
+          "x c) "
+          "cos gamma, (a + y c) cos gamma - (b(phi_t, psi_t) - x c) sin gamma, 0) with E[g_t] = "
+          "(a_t, "
+          "b_t, gamma_t) in SE(2)",
+          "E[g_t] is an affine 3x3 matrix that leaves SE(2): d/dt E[g] = E[g] sigma^2/(2 eps) "
+          "[[-c^2, 0, "
+          "-c(b - x c)], [0, -c^2, c(a + y c)], [0, 0, 0]] with a, b, c at (phi_t, theta_t) and "
+          "(x, "
+          "y) = (x_t, y_t) of X^h. At E[g] in SE(2) the translation rows are the printed ones "
+          "divided "
+          "by sqrt(eps) (sigma^2 c/(2 eps), not sigma^2 c/(2 sqrt eps)), the linear part contracts "
+          "at "
+          "the rate sigma^2 c^2/(2 eps) instead of staying a rotation, and b(phi_t, psi_t) is a "
+          "misprint for b(phi_t, theta_t)",
+          "prop:mean-re with the generic connection form of H = D cap (D cap V)^perp and the "
+          "printed "
+          "frame (verified horizontal/vertical), at random parameters and points; Monte Carlo of "
+          "e:Z "
+          "(E[Gamma_t] = E[E[g_t|X] X^h_t] with this ODE, and rejected with the printed one)"});
   r.add_check("e:Z", Kind::statistical, check_Z, __FILE__);
 }
 

@@ -106,9 +106,10 @@ Result check_generator(const Context& ctx) {
   }
   const tol::Tol id_tol = tol::rounding(50.0, 10.0);
   Checks chk;
-  chk.evidence("generator identity", Method::other_formula, id_res, id_tol,
-               "200 random systems/points/f: X0f+½ΣXi(Xif) by nested-AD Lie derivatives against "
-               "a_Ito·∇f+½ΣXiᵀ∇²fXi with a_Ito from the AD Stratonovich correction, relative to 1 + |Af|");
+  chk.evidence(
+      "generator identity", Method::other_formula, id_res, id_tol,
+      "200 random systems/points/f: X0f+½ΣXi(Xif) by nested-AD Lie derivatives against "
+      "a_Ito·∇f+½ΣXiᵀ∇²fXi with a_Ito from the AD Stratonovich correction, relative to 1 + |Af|");
 
   // (2) Monte Carlo: Q(h) = (E f(X_h) − f(x))/h → A f(x) as h → 0, with X
   //     simulated by Euler–Heun (a Stratonovich scheme that uses no
@@ -118,10 +119,10 @@ Result check_generator(const Context& ctx) {
   const int n = 8;  // steps per h at level 0; level 1 halves them
   auto heun = make_scheme("euler-heun");
   std::ostringstream det;
-  det << "Monte Carlo: " << M
-      << " paths per case, Euler–Heun with " << n << " steps on [0,h] (h=" << h
-      << ") and, on the same Brownian path, " << n
-      << " steps on [0,h/2] (run_coupled_ensemble: a fine member on the grid h/(2n), whose state at h/2 is "
+  det << "Monte Carlo: " << M << " paths per case, Euler–Heun with " << n
+      << " steps on [0,h] (h=" << h << ") and, on the same Brownian path, " << n
+      << " steps on [0,h/2] (run_coupled_ensemble: a fine member on the grid h/(2n), whose state "
+         "at h/2 is "
          "kept as a path integral, and a coarsen-2 member to h); control variate ∇f(x)·B(x)W "
       << "(mean exactly 0); seed " << ctx.seed << " ^ (case + 1)"
       << "; estimate R = 2Q(h/2) − Q(h) (Richardson), bias budget |Q(h) − Q(h/2)| (measured), "
@@ -154,8 +155,8 @@ Result check_generator(const Context& ctx) {
     CoupledMember fine{sys, *heun, x0}, coarse{sys, *heun, x0, 2};
     const double half = 0.5 * h;
     fine.integral_dim = 6;
-    fine.integral = [half](double t, double dt, const VecX&, const Increment& inc, const VecX& after,
-                           VecX& acc) {
+    fine.integral = [half](double t, double dt, const VecX&, const Increment& inc,
+                           const VecX& after, VecX& acc) {
       acc.head(2) += inc.dW;
       if (std::abs(t + dt - half) <= 1e-12 * half) {
         acc.segment(2, 2) = after;
@@ -188,11 +189,12 @@ Result check_generator(const Context& ctx) {
     const double k = tol::kSigma;
     const double tol = k * se + bias;
     const std::string cs = "case " + std::to_string(c);
-    chk.evidence_stat(cs + ": Richardson estimate of Af", Method::monte_carlo, est, Af, se, k, bias,
-                      "R=2Q(h/2)−Q(h), Q(h/2)=" + fmt(mean(0)) + ", Q(h)=" + fmt(mean(1)) +
-                          "; Af by nested AD");
+    chk.evidence_stat(
+        cs + ": Richardson estimate of Af", Method::monte_carlo, est, Af, se, k, bias,
+        "R=2Q(h/2)−Q(h), Q(h/2)=" + fmt(mean(0)) + ", Q(h)=" + fmt(mean(1)) + "; Af by nested AD");
     chk.power(cs + ": Itô reading rejected", std::abs(est - wrong), kPowerTolerances * tol,
-              "the Stratonovich drift read as an Itô drift gives " + fmt(wrong) + "; threshold 3 tolerances");
+              "the Stratonovich drift read as an Itô drift gives " + fmt(wrong) +
+                  "; threshold 3 tolerances");
   }
   return chk.result(det.str());
 }
@@ -207,8 +209,8 @@ Result check_strat_ito(const Context& ctx) {
   auto em = make_scheme("euler-maruyama");
   std::ostringstream det;
   det << M << " paths, T=" << T
-      << ", Euler–Heun and Euler–Maruyama on the same Brownian paths with " << N
-      << " and " << 2 * N << " steps (run_coupled_ensemble: five members on one path, the " << N
+      << ", Euler–Heun and Euler–Maruyama on the same Brownian paths with " << N << " and " << 2 * N
+      << " steps (run_coupled_ensemble: five members on one path, the " << N
       << "-step ones with coarsen 2); seed " << ctx.seed << " ^ (direction + 1)"
       << ". D(h) = E[φ(X^Heun_T) − φ(X^EM_T)], φ = each coordinate; estimate 2D(h/2) − D(h) "
          "(Richardson; "
@@ -270,15 +272,17 @@ Result check_strat_ito(const Context& ctx) {
       const double wr = mean(4 + c), wse = std::sqrt(C(4 + c, 4 + c) / M);
       const double power = std::abs(wr) / (tol + k * wse);
       dir_power.add(power);
-      const std::string name = std::string(dir == 0 ? "S→Itô" : "Itô→S") + " coord " + std::to_string(c);
+      const std::string name =
+          std::string(dir == 0 ? "S→Itô" : "Itô→S") + " coord " + std::to_string(c);
       chk.evidence_stat(name + ": 2D(h/2)−D(h) = 0", Method::monte_carlo, est, 0.0, se, k, bias,
-                        "D(h/2)=" + fmt(mean(2 + c)) + ", D(h)=" + fmt(mean(c)) + "; unconverted " + fmt(wr) +
-                            "±" + fmt(wse) + " (" + fmt(power) + " tolerances)");
+                        "D(h/2)=" + fmt(mean(2 + c)) + ", D(h)=" + fmt(mean(c)) + "; unconverted " +
+                            fmt(wr) + "±" + fmt(wse) + " (" + fmt(power) + " tolerances)");
     }
-    chk.power(std::string(dir == 0 ? "S→Itô" : "Itô→S") + ": unconverted drift rejected", dir_power,
-              kPowerTolerances,
-              "largest over the coordinates of |D_wrong(h/2)| / (tolerance + 4 se of the alternative); "
-              "threshold 3");
+    chk.power(
+        std::string(dir == 0 ? "S→Itô" : "Itô→S") + ": unconverted drift rejected", dir_power,
+        kPowerTolerances,
+        "largest over the coordinates of |D_wrong(h/2)| / (tolerance + 4 se of the alternative); "
+        "threshold 3");
   }
   return chk.result(det.str());
 }

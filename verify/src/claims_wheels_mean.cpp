@@ -24,8 +24,8 @@
 //      standard errors, a bias budget measured by step halving, a k-σ rule
 //      against the derived mean, and the power against every printed
 //      variant (by how many standard errors the ensemble rejects it).
-#include <boost/math/quadrature/gauss.hpp>
 #include <algorithm>
+#include <boost/math/quadrature/gauss.hpp>
 #include <cmath>
 #include <complex>
 #include <functional>
@@ -112,7 +112,8 @@ XY variant_factor_only(const WheelsParams& p, double t) {
   const double k = wheels_kappa(p), e = std::exp(k * t);
   auto c = [](double s) { return std::cos(wheels_theta_mean(s)); };
   auto sn = [](double s) { return std::sin(wheels_theta_mean(s)); };
-  return {p.rho + e * integrate([&](double s) { return p.rho * wheels_lambda(s) * c(s) + k * sn(s); }, t),
+  return {p.rho + e * integrate(
+                          [&](double s) { return p.rho * wheels_lambda(s) * c(s) + k * sn(s); }, t),
           e * integrate([&](double s) { return p.rho * wheels_lambda(s) * sn(s) - k * c(s); }, t)};
 }
 
@@ -165,9 +166,10 @@ Result check_wheels_mean(const Context& ctx) {
   // AD of trigonometric entries: ~20 operations per entry on numbers up to
   // 5 (λ ≤ 2.6, √D_k R/(2c) ≤ 1.7, κ = 0.045).
   const tol::Tol tol0 = tol::rounding(20, 5.0);
-  ch.evidence("shipped model: Itô correction, θ-row drift and noise = derived closed form", Method::closed_form,
-              res0, tol0,
-              "System::correction/drift/noise of `nhdiff simulate wheels` at 50 random (t, q) against (0, 0, κ sin θ, "
+  ch.evidence("shipped model: Itô correction, θ-row drift and noise = derived closed form",
+              Method::closed_form, res0, tol0,
+              "System::correction/drift/noise of `nhdiff simulate wheels` at 50 random (t, q) "
+              "against (0, 0, κ sin θ, "
               "−κ cos θ, 0), λ(t), ∓√D_k R/(2c) (the anchor's ito_drift)");
   // The library's derived mean against the committed SymPy derivation
   // (erf closed form at 30 digits, verify/symbolic/wheels_mean.py).
@@ -190,13 +192,16 @@ Result check_wheels_mean(const Context& ctx) {
         ++rows;
       }
     }
-    ch.evidence("derived mean (mechanics::wheels_mean) = SymPy anchor", Method::symbolic, res_sym, tol_quad,
-                std::to_string(rows) + " (t, parameter set) rows of out/wheels_mean.json, the paper's data and another set");
+    ch.evidence(
+        "derived mean (mechanics::wheels_mean) = SymPy anchor", Method::symbolic, res_sym, tol_quad,
+        std::to_string(rows) +
+            " (t, parameter set) rows of out/wheels_mean.json, the paper's data and another set");
   }
 
   // (i) the printed display against the derived mean.
   const std::vector<double> times = {0.5, 1.0, t1, 2.0, 3.0, T};
-  auto gap1 = Extremum::max("|derived - printed line 1|"), gap2 = Extremum::max("|derived - printed line 2|");
+  auto gap1 = Extremum::max("|derived - printed line 1|"),
+       gap2 = Extremum::max("|derived - printed line 2|");
   for (double t : times) {
     WheelsMean m = wheels_mean(p, t);
     XY l1 = printed_line1(p, t), l2 = printed_line2(p, t);
@@ -221,8 +226,8 @@ Result check_wheels_mean(const Context& ctx) {
       r.add(std::abs(l1.x + p.rho * std::cos(th)));
       r.add(std::abs(l1.y - p.rho * (std::sin(th) - 1)));
     }
-    ch.evidence("noise-free limit: derived and printed-line-1 quadratures give the circle", Method::quadrature, r,
-                tol_quad, "D1 = D2 = 1e-300 at t in {0.5, 1, t1, 2, 3, T}");
+    ch.evidence("noise-free limit: derived and printed-line-1 quadratures give the circle",
+                Method::quadrature, r, tol_quad, "D1 = D2 = 1e-300 at t in {0.5, 1, t1, 2, 3, T}");
     os << "kappa = " << kappa << " (= the paper's kappa), a = " << a << ". ";
   }
   WheelsMean mT = wheels_mean(p, T);
@@ -246,7 +251,9 @@ Result check_wheels_mean(const Context& ctx) {
   // batch kernels for Euler–Heun).
   auto scheme = make_scheme(spec.default_scheme);
   const std::string engine = choose_engine(spec, scheme->name(), 0);
-  auto simulate = [&](const EnsembleOptions& opt) { return run_spec_ensemble(spec, *scheme, engine, opt); };
+  auto simulate = [&](const EnsembleOptions& opt) {
+    return run_spec_ensemble(spec, *scheme, engine, opt);
+  };
   o.steps = 2 * steps_coarse;
   o.seed = ctx.seed;
   EnsembleResult fine = simulate(o);
@@ -273,7 +280,9 @@ Result check_wheels_mean(const Context& ctx) {
       {"missing x0 only", [&](double t) { return variant_x0_only(p, t); }},
       {"factor e^{kappa t} only", [&](double t) { return variant_factor_only(p, t); }},
   };
-  auto theta_minus_z = Extremum::max("|MC theta - printed Dynkin sign| / se");  // the printed Dynkin sign: E theta_t = pi/2 - int lambda
+  auto theta_minus_z =
+      Extremum::max("|MC theta - printed Dynkin sign| / se");  // the printed Dynkin sign: E theta_t
+                                                               // = pi/2 - int lambda
   bool alive = true;
   auto all_ratios = Extremum::max("|MC - derived| / band");
   std::ostringstream tab;
@@ -321,18 +330,21 @@ Result check_wheels_mean(const Context& ctx) {
       }
     }
     tab << " t=" << t << ": MC " << fmt_xy(fine.mean(i, 0), fine.mean(i, 1)) << " +- " << se_xy
-        << " (coarse " << fmt_xy(coarse.mean(i, 0), coarse.mean(i, 1)) << "), derived " << fmt_xy(m.x, m.y)
-        << ";";
+        << " (coarse " << fmt_xy(coarse.mean(i, 0), coarse.mean(i, 1)) << "), derived "
+        << fmt_xy(m.x, m.y) << ";";
   }
   std::ostringstream ev;
   ev << "worst of 18 comparisons (x, y, theta at 6 times) by |MC - derived| / band, band = " << k
-     << " se + bias; bias budget |coarse - fine| + 2 se(diff) (Euler-Heun weak order 1, independent runs), max over "
+     << " se + bias; bias budget |coarse - fine| + 2 se(diff) (Euler-Heun weak order 1, "
+        "independent runs), max over "
         "times "
-     << max_bias << " for x, y and " << max_bias_th << " for theta (max se " << max_se << " for x, y, " << max_se_th
-     << " for theta); worst ratio " << worst_ratio << ";" << tab.str();
-  ch.evidence_stat("Monte Carlo of `simulate wheels` = derived mean", Method::monte_carlo, w_est, w_exp, w_se, k, w_bias,
-                   ev.str());
-  ch.guard("every comparison finite", std::isfinite(all_ratios.value()), "a NaN ratio would hide behind a finite worst");
+     << max_bias << " for x, y and " << max_bias_th << " for theta (max se " << max_se
+     << " for x, y, " << max_se_th << " for theta); worst ratio " << worst_ratio << ";"
+     << tab.str();
+  ch.evidence_stat("Monte Carlo of `simulate wheels` = derived mean", Method::monte_carlo, w_est,
+                   w_exp, w_se, k, w_bias, ev.str());
+  ch.guard("every comparison finite", std::isfinite(all_ratios.value()),
+           "a NaN ratio would hide behind a finite worst");
   ch.guard("every path reached every time", alive, std::to_string(paths) + " paths in each run");
   ch.power("printed line 1 rejected by the derived mean", gap1, tol_quad,
            "max |derived - printed line 1| over t in {0.5, 1, t1, 2, 3, T}");
@@ -341,18 +353,21 @@ Result check_wheels_mean(const Context& ctx) {
   for (const auto& alt : alts) {
     std::ostringstream t;
     t.precision(3);
-    t << "max over times and x, y of |MC - alternative| / band (" << alt.max_z << " standard errors; at T "
-      << alt.z_at_T << " se); required > 3 bands";
-    ch.power(std::string(alt.name) + " rejected by the Monte Carlo", alt.max_gap_over_band, 3.0, t.str());
+    t << "max over times and x, y of |MC - alternative| / band (" << alt.max_z
+      << " standard errors; at T " << alt.z_at_T << " se); required > 3 bands";
+    ch.power(std::string(alt.name) + " rejected by the Monte Carlo", alt.max_gap_over_band, 3.0,
+             t.str());
   }
   ch.power("printed Dynkin sign (E theta_t = pi/2 - int lambda) rejected", theta_minus_z, 50.0,
            "max over times of |MC theta - alternative| / se, required > 50");
-  os << "(i) derived E(x_T, y_T) = " << fmt_xy(mT.x, mT.y) << "; printed line 1 (exact E cos, E sin) "
-     << fmt_xy(l1T.x, l1T.y) << ", printed line 2 (e^{kappa t} cos theta(s)) " << fmt_xy(l2T.x, l2T.y)
+  os << "(i) derived E(x_T, y_T) = " << fmt_xy(mT.x, mT.y)
+     << "; printed line 1 (exact E cos, E sin) " << fmt_xy(l1T.x, l1T.y)
+     << ", printed line 2 (e^{kappa t} cos theta(s)) " << fmt_xy(l2T.x, l2T.y)
      << ". (ii) Monte Carlo of `nhdiff simulate wheels` (run_ensemble, " << spec.default_scheme
-     << ", lambda at the stage times, grid through t1 and T): " << paths << " paths at " << 2 * steps_coarse
-     << " steps (fine, seed " << ctx.seed << ") and " << paths << " at " << steps_coarse
-     << " steps (coarse, independent stream); observables x, y, theta at 6 times; " << ctx.seed_line();
+     << ", lambda at the stage times, grid through t1 and T): " << paths << " paths at "
+     << 2 * steps_coarse << " steps (fine, seed " << ctx.seed << ") and " << paths << " at "
+     << steps_coarse << " steps (coarse, independent stream); observables x, y, theta at 6 times; "
+     << ctx.seed_line();
   return ch.result(os.str(), /*corrected=*/true);
 }
 
@@ -361,28 +376,46 @@ Result check_wheels_mean(const Context& ctx) {
 void register_wheels_mean_claims(Registry& r) {
   r.add_check(
       "e:A^u", Kind::statistical, check_wheels_mean, __FILE__,
-      Erratum{"Section 5.2, e:A^u and the display after it: E f(Gamma^u_t) = f(Gamma_0) - E int_0^t (A^Q + "
-              "hl(u)) f ds; E[x_t] = kappa int E cos theta_s + rho int lambda E sin theta_s = kappa int e^{kappa t} "
-              "cos theta(s) + rho int lambda e^{kappa t} sin theta(s); E[y_t] = -kappa int E sin theta_s + rho int "
-              "lambda E cos theta_s = -kappa int e^{kappa t} sin theta(s) + rho int lambda e^{kappa t} cos theta(s)",
-              "Dynkin's formula has a plus sign, E f(Gamma^u_t) = f(Gamma_0) + E int_0^t (A^Q + hl(u)) f ds, "
-              "and kappa = (D2 - D1) R^2/(8c) is right, but E[x_t] = rho + int_0^t (rho lambda(s) E cos theta_s + "
-              "kappa E sin theta_s) ds and E[y_t] = int_0^t (rho lambda(s) E sin theta_s - kappa E cos theta_s) ds: "
-              "the print exchanges cos and sin in all four integrands and drops x_0 = rho. theta_t is Gaussian "
-              "with mean theta(t) (as printed) and variance (D1 + D2) R^2 t/(4c^2), so E cos theta_s = "
-              "e^{-(D1+D2) R^2 s/(8c^2)} cos theta(s) and E sin theta_s = e^{-(D1+D2) R^2 s/(8c^2)} sin theta(s), "
-              "not e^{kappa t} cos theta(s), e^{kappa t} sin theta(s). Equivalently E[x_t] + i E[y_t] = rho + "
-              "int_0^t (rho lambda(s) - i kappa) e^{-(D1+D2) R^2 s/(8c^2) + i theta(s)} ds (an erf closed form "
-              "exists). With the paper's data E(x_T, y_T) = (0.82599, 0.22053); the printed lines give "
-              "(0.2295, -0.1403) and (-0.0295, 0.0637)",
-              "SymPy derivation from the SDE (verify/symbolic/wheels_mean.py, committed results "
-              "verify/symbolic/out/wheels_mean.json: Ito drift, Gaussian theta, erf closed form equal to mpmath "
-              "quadrature to 1e-30, the print equal to the derivation with cos and sin exchanged and x_0 dropped); "
-              "the shipped model's Ito correction by AD; Monte Carlo of `nhdiff simulate wheels` through the "
-              "ensemble engine at six times with a step-halving bias budget, which matches the derived mean and "
-              "rejects each printed line, and each of the three defects alone, by many standard errors (claim "
-              "detail); independent peers' 3.5e6-path Euler-Heun estimate at T, (0.8249 +- 0.0009, 0.2201 +- "
-              "0.0009), agrees with the derived value"});
+      Erratum{
+          "Section 5.2, e:A^u and the display after it: E f(Gamma^u_t) = f(Gamma_0) - E int_0^t "
+          "(A^Q + "
+          "hl(u)) f ds; E[x_t] = kappa int E cos theta_s + rho int lambda E sin theta_s = kappa "
+          "int e^{kappa t} "
+          "cos theta(s) + rho int lambda e^{kappa t} sin theta(s); E[y_t] = -kappa int E sin "
+          "theta_s + rho int "
+          "lambda E cos theta_s = -kappa int e^{kappa t} sin theta(s) + rho int lambda e^{kappa t} "
+          "cos theta(s)",
+          "Dynkin's formula has a plus sign, E f(Gamma^u_t) = f(Gamma_0) + E int_0^t (A^Q + hl(u)) "
+          "f ds, "
+          "and kappa = (D2 - D1) R^2/(8c) is right, but E[x_t] = rho + int_0^t (rho lambda(s) E "
+          "cos theta_s + "
+          "kappa E sin theta_s) ds and E[y_t] = int_0^t (rho lambda(s) E sin theta_s - kappa E cos "
+          "theta_s) ds: "
+          "the print exchanges cos and sin in all four integrands and drops x_0 = rho. theta_t is "
+          "Gaussian "
+          "with mean theta(t) (as printed) and variance (D1 + D2) R^2 t/(4c^2), so E cos theta_s = "
+          "e^{-(D1+D2) R^2 s/(8c^2)} cos theta(s) and E sin theta_s = e^{-(D1+D2) R^2 s/(8c^2)} "
+          "sin theta(s), "
+          "not e^{kappa t} cos theta(s), e^{kappa t} sin theta(s). Equivalently E[x_t] + i E[y_t] "
+          "= rho + "
+          "int_0^t (rho lambda(s) - i kappa) e^{-(D1+D2) R^2 s/(8c^2) + i theta(s)} ds (an erf "
+          "closed form "
+          "exists). With the paper's data E(x_T, y_T) = (0.82599, 0.22053); the printed lines give "
+          "(0.2295, -0.1403) and (-0.0295, 0.0637)",
+          "SymPy derivation from the SDE (verify/symbolic/wheels_mean.py, committed results "
+          "verify/symbolic/out/wheels_mean.json: Ito drift, Gaussian theta, erf closed form equal "
+          "to mpmath "
+          "quadrature to 1e-30, the print equal to the derivation with cos and sin exchanged and "
+          "x_0 dropped); "
+          "the shipped model's Ito correction by AD; Monte Carlo of `nhdiff simulate wheels` "
+          "through the "
+          "ensemble engine at six times with a step-halving bias budget, which matches the derived "
+          "mean and "
+          "rejects each printed line, and each of the three defects alone, by many standard errors "
+          "(claim "
+          "detail); independent peers' 3.5e6-path Euler-Heun estimate at T, (0.8249 +- 0.0009, "
+          "0.2201 +- "
+          "0.0009), agrees with the derived value"});
 }
 
 }  // namespace nhdiff::verify

@@ -25,7 +25,8 @@ Figure snakeboard_figure(const FigureContext& ctx) {
   {
     Series det{"noise-free centre of mass (sigma = 0)", {"t", "x", "y"}, {}, "", {}};
     for (const auto& pt : first.deterministic) det.add({pt.t, pt.x, pt.y});
-    det.note = "the joint SDE with sigma = 0, Euler-Heun, " + std::to_string(first.steps) + " steps";
+    det.note =
+        "the joint SDE with sigma = 0, Euler-Heun, " + std::to_string(first.steps) + " steps";
     det.draws = {{{2, 3}, Style::line, "noise-free", "blue"}};
     f.series.push_back(det);
   }
@@ -35,10 +36,14 @@ Figure snakeboard_figure(const FigureContext& ctx) {
     std::ostringstream tag;
     tag << "sigma = " << st.params.sigma << (st.params.delta == 0.0 ? ", crossing" : ", stopped");
     Series m{"mean, reconstructed, " + tag.str(),
-             {"t", "Ex", "Ey", "x_lo", "x_hi", "y_lo", "y_hi"}, {}, "", {}};
+             {"t", "Ex", "Ey", "x_lo", "x_hi", "y_lo", "y_hi"},
+             {},
+             "",
+             {}};
     m.add({0.0, st.q0(2), st.q0(3), st.q0(2), st.q0(2), st.q0(3), st.q0(3)});
     for (const auto& r : st.rows)
-      m.add({r.t, r.zx, r.zy, r.zx - 2 * r.zx_se, r.zx + 2 * r.zx_se, r.zy - 2 * r.zy_se, r.zy + 2 * r.zy_se});
+      m.add({r.t, r.zx, r.zy, r.zx - 2 * r.zx_se, r.zx + 2 * r.zx_se, r.zy - 2 * r.zy_se,
+             r.zy + 2 * r.zy_se});
     std::ostringstream note;
     note << "Z = E[g|X] X^h (homogeneous coordinates), " << st.paths << " paths, " << st.steps
          << " Euler-Heun steps, seed " << st.seed << ", stopped at |cos phi| < " << st.params.delta
@@ -65,7 +70,8 @@ Figure snakeboard_figure(const FigureContext& ctx) {
     const double w = x1.value() - x0.value(), h = y1.value() - y0.value();
     const double pad = 0.1 * (w > h ? w : h) + 1e-3;
     Inset in;
-    in.x0 = x0.value() - pad, in.x1 = x1.value() + pad, in.y0 = y0.value() - pad, in.y1 = y1.value() + pad;
+    in.x0 = x0.value() - pad, in.x1 = x1.value() + pad, in.y0 = y0.value() - pad,
+    in.y1 = y1.value() + pad;
     in.ox = 0.62, in.oy = 0.08, in.w = 0.36, in.h = 0.36;
     in.title = "means and noise-free path (zoom)";
     f.inset = in;
@@ -73,15 +79,22 @@ Figure snakeboard_figure(const FigureContext& ctx) {
   const auto& noisy = studies.back();
   int j = 0;
   for (const auto& path : noisy.samples) {
-    Series s{"sample path " + std::to_string(j + 1) + ", sigma = " + std::to_string(noisy.params.sigma),
-             {"t", "x", "y"}, {}, "", {}};
+    Series s{
+        "sample path " + std::to_string(j + 1) + ", sigma = " + std::to_string(noisy.params.sigma),
+        {"t", "x", "y"},
+        {},
+        "",
+        {}};
     for (const auto& pt : path) s.add({pt.t, pt.x, pt.y});
-    s.note = "path " + std::to_string(j) + " of the fine ensemble's stream (until it stops or t = 10)";
+    s.note =
+        "path " + std::to_string(j) + " of the fine ensemble's stream (until it stops or t = 10)";
     s.draws = {{{2, 3}, Style::line, j == 0 ? "sample paths (σ = 0.3, crossing)" : "", "gray"}};
     f.series.push_back(s);
     ++j;
   }
-  f.notes.push_back("Built-in parameters and gait (nhdiff systems), start (0, 0, 0, 0, 0.5); data as papers/snakeboard.md");
+  f.notes.push_back(
+      "Built-in parameters and gait (nhdiff systems), start (0, 0, 0, 0, 0.5); data as "
+      "papers/snakeboard.md");
   return f;
 }
 

@@ -50,8 +50,9 @@ std::optional<Series> wheels_planned_mean_series(const FigureContext& ctx) {
   Series s{"planned control: mean path (closed mean equations)", {"t", "Ex", "Ey"}, {}, "", {}};
   for (size_t k = 0; k < t.size(); ++k) s.add({t[k], m[k].x, m[k].y});
   std::ostringstream os;
-  os << "nhdiff plan wheels (max_speed " << plan.options.max_speed << "): RMS of |E position - c(t)| "
-     << plan.rms_before << " for the paper's control, " << plan.rms_after << " planned";
+  os << "nhdiff plan wheels (max_speed " << plan.options.max_speed
+     << "): RMS of |E position - c(t)| " << plan.rms_before << " for the paper's control, "
+     << plan.rms_after << " planned";
   s.note = os.str();
   s.draws = {{{2, 3}, Style::line, "planned control: E[(x_t, y_t)]", "black"}};
   return s;
@@ -147,7 +148,10 @@ Figure noisy_wheels_figure(const FigureContext& ctx) {
   o.threads = ctx.threads;
   const stochastic::EnsembleResult r = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
   Series mc{"Monte Carlo mean with +-2 standard errors",
-            {"t", "Ex", "Ey", "se_x", "se_y", "x_lo", "x_hi", "y_lo", "y_hi"}, {}, "", {}};
+            {"t", "Ex", "Ey", "se_x", "se_y", "x_lo", "x_hi", "y_lo", "y_hi"},
+            {},
+            "",
+            {}};
   auto z = Extremum::max("|Monte Carlo - closed form| / se");
   for (int i = 0; i < r.mean.rows(); ++i) {
     const double t = r.times[static_cast<size_t>(i)], ex = r.mean(i, 2), ey = r.mean(i, 3),
@@ -204,8 +208,8 @@ Figure robot_drift_figure(const FigureContext& ctx) {
   const RobotParams p;  // the robot's defaults (`nhdiff systems`)
   VecX q0(5);
   q0 << 0.3, -0.2, 0.0, 0.0, 0.4;  // the start of the claim's Monte Carlo
-  const ParamMap start = {{"psi1", q0(0)}, {"psi2", q0(1)}, {"x", q0(2)}, {"y", q0(3)},
-                          {"theta", q0(4)}};
+  const ParamMap start = {
+      {"psi1", q0(0)}, {"psi2", q0(1)}, {"x", q0(2)}, {"y", q0(3)}, {"theta", q0(4)}};
   const RobotMeanLaw law = robot_mean_law(p, q0);
   // θ relaxes on the time scale 2/σ_θ²: run for about five of them.
   const double T = 3.0;
@@ -220,8 +224,8 @@ Figure robot_drift_figure(const FigureContext& ctx) {
     os << "Robot defaults (m0 = " << p.m0 << ", mw = " << p.mw << ", Jw = " << p.Jw
        << ", J0 = " << p.J0 << ", l = " << p.l << ", R = " << p.R << ", c = " << p.c
        << "), start q0 = (0.3, -0.2, 0, 0, 0.4); 1/2 b^h(q0) = (" << num(law.half_bh(0)) << ", "
-       << num(law.half_bh(1)) << ", " << num(law.half_bh(2)) << ", " << num(law.half_bh(3))
-       << ", " << num(law.half_bh(4)) << "), sigma_theta^2 = " << num(law.sigma_theta2)
+       << num(law.half_bh(1)) << ", " << num(law.half_bh(2)) << ", " << num(law.half_bh(3)) << ", "
+       << num(law.half_bh(4)) << "), sigma_theta^2 = " << num(law.sigma_theta2)
        << " (mechanics::robot_mean_law, claim sec5:robot-backward-drift)";
     f.notes.push_back(os.str());
   }
@@ -238,8 +242,8 @@ Figure robot_drift_figure(const FigureContext& ctx) {
   derived.note =
       "RobotMeanLaw::derived: x0 + Re[w int_0^t exp((i omega/2 - sigma_theta^2/2) s) ds]";
   printed.draws = {{{1, 2}, Style::dashed, "printed: E[q_t] = lifted integral curve of ½b", "red"}};
-  derived.draws = {{{1, 2}, Style::line, "derived: x_0 + ½ (b^h x)(q_0) ∫_0^t e^{−σ_θ^2 s/2} ds",
-                    "blue"}};
+  derived.draws = {
+      {{1, 2}, Style::line, "derived: x_0 + ½ (b^h x)(q_0) ∫_0^t e^{−σ_θ^2 s/2} ds", "blue"}};
 
   // Monte Carlo of the robot's constrained Brownian motion (prop:Gamma-nh),
   // as `nhdiff simulate robot --start psi1=0.3 --start psi2=-0.2 --start theta=0.4`.
@@ -256,8 +260,8 @@ Figure robot_drift_figure(const FigureContext& ctx) {
   o.seed = ctx.seed;
   o.threads = ctx.threads;
   const stochastic::EnsembleResult r = stochastic::run_ensemble(spec.system, *scheme, spec.x0, o);
-  Series mc{"Monte Carlo E[x_t] with +-2 standard errors", {"t", "Ex", "se", "lo", "hi"}, {}, "",
-            {}};
+  Series mc{
+      "Monte Carlo E[x_t] with +-2 standard errors", {"t", "Ex", "se", "lo", "hi"}, {}, "", {}};
   mc.add({0.0, q0(2), 0.0, q0(2), q0(2)});
   auto zd = Extremum::max("|Monte Carlo - derived| / se");
   double z_printed_end = 0.0;

@@ -28,10 +28,14 @@ const char* to_string(Kind k) { return k == Kind::identity ? "identity" : "stati
 
 const char* to_string(Verdict v) {
   switch (v) {
-    case Verdict::confirmed: return "confirmed";
-    case Verdict::corrected: return "corrected";
-    case Verdict::failed: return "failed";
-    case Verdict::pending: return "pending";
+    case Verdict::confirmed:
+      return "confirmed";
+    case Verdict::corrected:
+      return "corrected";
+    case Verdict::failed:
+      return "failed";
+    case Verdict::pending:
+      return "pending";
   }
   return "?";
 }

@@ -31,7 +31,9 @@ inline constexpr double kK = tol::kSigma;
 /// errors (the change is itself an estimate; 3 se cover its noise with
 /// probability 0.9973 per comparison).
 inline constexpr double kBiasSe = 3.0;
-inline double coupled_bias(double delta, double delta_se) { return std::abs(delta) + kBiasSe * delta_se; }
+inline double coupled_bias(double delta, double delta_se) {
+  return std::abs(delta) + kBiasSe * delta_se;
+}
 
 /// A wrong alternative must miss the expected value by more than
 /// kPowerFactor times the tolerance of the correct estimate (three

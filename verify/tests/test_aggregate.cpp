@@ -197,12 +197,9 @@ TEST(RegistryFiniteness, StatisticalResultNamesTheNonFiniteArgument) {
   struct Case {
     double est, expected, se, k, bias;
     const char* name;
-  } cases[] = {{kNaN, 1.0, 0.1, 3, 0, "estimate"},
-               {1.0, kNaN, 0.1, 3, 0, "expected value"},
-               {1.0, 1.0, kNaN, 3, 0, "stderr"},
-               {1.0, 1.0, kInf, 3, 0, "stderr"},
-               {1.0, 1.0, 0.1, kNaN, 0, "k"},
-               {1.0, 1.0, 0.1, 3, kNaN, "bias budget"},
+  } cases[] = {{kNaN, 1.0, 0.1, 3, 0, "estimate"},     {1.0, kNaN, 0.1, 3, 0, "expected value"},
+               {1.0, 1.0, kNaN, 3, 0, "stderr"},       {1.0, 1.0, kInf, 3, 0, "stderr"},
+               {1.0, 1.0, 0.1, kNaN, 0, "k"},          {1.0, 1.0, 0.1, 3, kNaN, "bias budget"},
                {1.0, 1.0, 0.1, 3, kInf, "bias budget"}};
   for (const auto& c : cases) {
     Result r = statistical_result(c.est, c.expected, c.se, c.k, c.bias, "d");
@@ -254,21 +251,22 @@ TEST_F(NoInjection, RunFailsNonFiniteHeadlineNumbers) {
 TEST_F(NoInjection, RunFailsAClaimWhoseStreamSawNanEvenIfTheCheckIgnoresIt) {
   Registry reg;
   reg.add_catalogue_entry("x", "ref", "statement");
-  reg.add_check("x", Kind::identity,
-                [](const Context&) {
-                  auto e = Extremum::max("Christoffel residual");
-                  for (int i = 0; i < 400; ++i) e.add(i == 17 || i == 30 ? kNaN : 1e-14);
-                  // A check that reads only the finite part (or loses the
-                  // NaN later) is still failed by the run.
-                  Checks c;
-                  c.evidence("residual", Method::closed_form, e.finite_value(), 1e-12);
-                  return c.result("detail");
-                },
-                __FILE__);
+  reg.add_check(
+      "x", Kind::identity,
+      [](const Context&) {
+        auto e = Extremum::max("Christoffel residual");
+        for (int i = 0; i < 400; ++i) e.add(i == 17 || i == 30 ? kNaN : 1e-14);
+        // A check that reads only the finite part (or loses the
+        // NaN later) is still failed by the run.
+        Checks c;
+        c.evidence("residual", Method::closed_form, e.finite_value(), 1e-12);
+        return c.result("detail");
+      },
+      __FILE__);
   Result r = reg.run(*reg.find("x"), 0, true);
   EXPECT_EQ(r.verdict, Verdict::failed);
-  EXPECT_TRUE(contains(r.detail,
-                       "2 of 400 samples of 'Christoffel residual' non-finite (first at sample 17)"))
+  EXPECT_TRUE(contains(
+      r.detail, "2 of 400 samples of 'Christoffel residual' non-finite (first at sample 17)"))
       << r.detail;
 }
 

@@ -32,8 +32,9 @@ TEST(Budget, BoundHoldsForAKnownConditioning) {
   EXPECT_GT(b.bound, 0.28766);
   EXPECT_GT(b.p_upper, P);
   EXPECT_LT(b.p_upper, P + 5 * std::sqrt(P * (1 - P) / M));
-  EXPECT_NEAR(b.bound, std::sqrt(b.p_upper) * std::sqrt(2.0) *
-                           (1 + std::sqrt(b.p_upper / (1 - b.p_upper))), 1e-15);
+  EXPECT_NEAR(b.bound,
+              std::sqrt(b.p_upper) * std::sqrt(2.0) * (1 + std::sqrt(b.p_upper / (1 - b.p_upper))),
+              1e-15);
   // A mutant that dropped the survivors' renormalisation term would give
   // √P√2 = 0.563, still above 0.288 here; the bound's shape is checked above.
 }

@@ -28,9 +28,9 @@ TEST(Checks, ConsistencyAloneCannotConfirm) {
 
 TEST(Checks, EvidenceCarriesAndWorstRatioIsHeadline) {
   Checks c;
-  c.evidence("fd", Method::finite_differences, 1e-9, 1e-8);      // ratio 0.1
-  c.evidence("ode", Method::ode, 5e-8, 1e-7);                    // ratio 0.5: headline
-  c.consistency("construction", 1e-30, 1e-15);                   // never headline
+  c.evidence("fd", Method::finite_differences, 1e-9, 1e-8);  // ratio 0.1
+  c.evidence("ode", Method::ode, 5e-8, 1e-7);                // ratio 0.5: headline
+  c.consistency("construction", 1e-30, 1e-15);               // never headline
   c.power("wrong sign rejected", 1.0, 1e-3);
   Result r = c.result("head");
   EXPECT_EQ(r.verdict, Verdict::confirmed);

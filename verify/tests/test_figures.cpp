@@ -62,8 +62,8 @@ std::vector<Block> parse_dat(const fs::path& p) {
 }
 
 fs::path temp_dir(const std::string& tag) {
-  const fs::path d = fs::temp_directory_path() /
-                     ("nhdiff_figures_" + tag + "_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("nhdiff_figures_" + tag + "_" + std::to_string(::getpid()));
   fs::remove_all(d);
   return d;
 }
@@ -96,26 +96,26 @@ TEST(Figures, BuiltinQuickDataAndImages) {
   const auto out = make_figures(builtin_figures(), ctx, 20260101, dir.string(), gnuplot);
   ASSERT_EQ(out.size(), builtin_figures().size());
   // Expected blocks: name prefix → columns.
-  const std::map<std::string, std::vector<std::pair<std::string, std::vector<std::string>>>> want = {
-      {"fig1_noisy_wheels",
-       {{"Monte Carlo mean", {"t", "Ex", "Ey", "se_x", "se_y", "x_lo", "x_hi", "y_lo", "y_hi"}},
-        {"noise-free path, accelerating", {"t", "x", "y"}},
-        {"noise-free path, braking", {"t", "x", "y"}},
-        {"mean, closed form, accelerating", {"t", "Ex", "Ey"}},
-        {"mean, closed form, braking", {"t", "Ex", "Ey"}},
-        {"planned control: mean path", {"t", "Ex", "Ey"}}}},
-      {"fig2_snakeboard",
-       {{"noise-free centre of mass", {"t", "x", "y"}},
-        {"mean, reconstructed, sigma = 0.1", {"t", "Ex", "Ey", "x_lo", "x_hi", "y_lo", "y_hi"}},
-        {"mean, reconstructed, sigma = 0.3", {"t", "Ex", "Ey", "x_lo", "x_hi", "y_lo", "y_hi"}},
-        {"mean, reconstructed, sigma = 0.3", {"t", "Ex", "Ey", "x_lo", "x_hi", "y_lo", "y_hi"}},
-        {"sample path 1", {"t", "x", "y"}},
-        {"sample path 2", {"t", "x", "y"}},
-        {"sample path 3", {"t", "x", "y"}}}},
-      {"fig3_robot",
-       {{"Monte Carlo E[x_t]", {"t", "Ex", "se", "lo", "hi"}},
-        {"printed law", {"t", "x"}},
-        {"derived law", {"t", "x"}}}}};
+  const std::map<std::string, std::vector<std::pair<std::string, std::vector<std::string>>>> want =
+      {{"fig1_noisy_wheels",
+        {{"Monte Carlo mean", {"t", "Ex", "Ey", "se_x", "se_y", "x_lo", "x_hi", "y_lo", "y_hi"}},
+         {"noise-free path, accelerating", {"t", "x", "y"}},
+         {"noise-free path, braking", {"t", "x", "y"}},
+         {"mean, closed form, accelerating", {"t", "Ex", "Ey"}},
+         {"mean, closed form, braking", {"t", "Ex", "Ey"}},
+         {"planned control: mean path", {"t", "Ex", "Ey"}}}},
+       {"fig2_snakeboard",
+        {{"noise-free centre of mass", {"t", "x", "y"}},
+         {"mean, reconstructed, sigma = 0.1", {"t", "Ex", "Ey", "x_lo", "x_hi", "y_lo", "y_hi"}},
+         {"mean, reconstructed, sigma = 0.3", {"t", "Ex", "Ey", "x_lo", "x_hi", "y_lo", "y_hi"}},
+         {"mean, reconstructed, sigma = 0.3", {"t", "Ex", "Ey", "x_lo", "x_hi", "y_lo", "y_hi"}},
+         {"sample path 1", {"t", "x", "y"}},
+         {"sample path 2", {"t", "x", "y"}},
+         {"sample path 3", {"t", "x", "y"}}}},
+       {"fig3_robot",
+        {{"Monte Carlo E[x_t]", {"t", "Ex", "se", "lo", "hi"}},
+         {"printed law", {"t", "x"}},
+         {"derived law", {"t", "x"}}}}};
   for (const auto& o : out) {
     SCOPED_TRACE(o.name);
     ASSERT_TRUE(o.data_ok) << o.error;

@@ -26,7 +26,7 @@ TEST(KoszulFd, AgreesWithChristoffelAtSecondOrderAndItsTruncationBoundsTheError)
     const double e2 = max_abs(VecX(geo::koszul_fd_contract(p.g, p.q, p.v, A, 1e-4, ch2) - G));
     const double amp = geo::koszul_amplification(p.g(p.q), p.v, A);
     EXPECT_GT(e1, 30 * e2) << "not second order, n = " << n;  // ideal ratio 100
-    EXPECT_LE(e1 / amp, 10 * ch1) << n;                        // the claims' tolerance rule
+    EXPECT_LE(e1 / amp, 10 * ch1) << n;                       // the claims' tolerance rule
     EXPECT_LE(e2 / amp, 10 * (ch2 + max_abs(p.g(p.q)) * tol::kEps / 1e-4)) << n;
     // A sign-flipped connector is far outside that bound.
     EXPECT_GT(max_abs(VecX(-G - geo::koszul_fd_contract(p.g, p.q, p.v, A, 1e-4, ch2))) / amp,

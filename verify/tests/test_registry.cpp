@@ -40,9 +40,9 @@ TEST(Registry, SeedsDependOnIdAndGlobalSeedOnly) {
 TEST(Registry, CorrectedWithoutErratumFails) {
   Registry r;
   r.add_catalogue_entry("x", "ref", "statement");
-  r.add_check("x", Kind::identity,
-              [](const Context&) { return identity_result(0.0, 1.0, "", /*corrected=*/true); },
-              __FILE__);
+  r.add_check(
+      "x", Kind::identity,
+      [](const Context&) { return identity_result(0.0, 1.0, "", /*corrected=*/true); }, __FILE__);
   EXPECT_EQ(r.run(*r.find("x"), 0, true).verdict, Verdict::failed);
 }
 
@@ -53,23 +53,26 @@ TEST(Registry, VerdictNeedsIndependentEvidence) {
   r.add_catalogue_entry("legacy", "ref", "statement");
   r.add_catalogue_entry("consistency", "ref", "statement");
   r.add_catalogue_entry("evidence", "ref", "statement");
-  r.add_check("legacy", Kind::identity, [](const Context&) { return identity_result(0.0, 1.0, ""); },
-              __FILE__);
-  r.add_check("consistency", Kind::identity,
-              [](const Context&) {
-                Checks c;
-                c.consistency("P + (I - P) = I", 0.0, 1.0);
-                return c.result("");
-              },
-              __FILE__);
-  r.add_check("evidence", Kind::identity,
-              [](const Context&) {
-                Checks c;
-                c.consistency("P + (I - P) = I", 0.0, 1.0);
-                c.evidence("against finite differences", Method::finite_differences, 0.5, 1.0);
-                return c.result("");
-              },
-              __FILE__);
+  r.add_check(
+      "legacy", Kind::identity, [](const Context&) { return identity_result(0.0, 1.0, ""); },
+      __FILE__);
+  r.add_check(
+      "consistency", Kind::identity,
+      [](const Context&) {
+        Checks c;
+        c.consistency("P + (I - P) = I", 0.0, 1.0);
+        return c.result("");
+      },
+      __FILE__);
+  r.add_check(
+      "evidence", Kind::identity,
+      [](const Context&) {
+        Checks c;
+        c.consistency("P + (I - P) = I", 0.0, 1.0);
+        c.evidence("against finite differences", Method::finite_differences, 0.5, 1.0);
+        return c.result("");
+      },
+      __FILE__);
   const Result a = r.run(*r.find("legacy"), 0, true);
   EXPECT_EQ(a.verdict, Verdict::failed);
   EXPECT_NE(a.detail.find("no declared sub-checks"), std::string::npos) << a.detail;
@@ -91,8 +94,9 @@ TEST(Registry, UnknownIdAndDoubleRegistrationRejected) {
 TEST(Registry, ThrowingCheckIsFailedNotCrash) {
   Registry r;
   r.add_catalogue_entry("x", "ref", "statement");
-  r.add_check("x", Kind::identity,
-              [](const Context&) -> Result { throw std::runtime_error("boom"); }, __FILE__);
+  r.add_check(
+      "x", Kind::identity, [](const Context&) -> Result { throw std::runtime_error("boom"); },
+      __FILE__);
   Result res = r.run(*r.find("x"), 0, true);
   EXPECT_EQ(res.verdict, Verdict::failed);
   EXPECT_NE(res.detail.find("boom"), std::string::npos);

@@ -12,20 +12,27 @@
 #include "nhdiff/abi_config.hpp"
 
 #if (defined(__AVX512F__) ? 1 : 0) != NHDIFF_ABI_AVX512F
-#error "nhdiff ABI mismatch: AVX-512 (__AVX512F__) differs from the nhdiff build (see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
+#error \
+    "nhdiff ABI mismatch: AVX-512 (__AVX512F__) differs from the nhdiff build (see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
 #endif
 #if (defined(__AVX2__) ? 1 : 0) != NHDIFF_ABI_AVX2
-#error "nhdiff ABI mismatch: AVX2 (__AVX2__) differs from the nhdiff build (see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
+#error \
+    "nhdiff ABI mismatch: AVX2 (__AVX2__) differs from the nhdiff build (see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
 #endif
 #if (defined(__AVX__) ? 1 : 0) != NHDIFF_ABI_AVX
-#error "nhdiff ABI mismatch: AVX (__AVX__) differs from the nhdiff build (see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
+#error \
+    "nhdiff ABI mismatch: AVX (__AVX__) differs from the nhdiff build (see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
 #endif
 #if (defined(__FMA__) ? 1 : 0) != NHDIFF_ABI_FMA
-#error "nhdiff ABI mismatch: FMA (__FMA__) differs from the nhdiff build (xsimd's batch type differs; see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
+#error \
+    "nhdiff ABI mismatch: FMA (__FMA__) differs from the nhdiff build (xsimd's batch type differs; see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
 #endif
 #if (defined(__SSE4_2__) ? 1 : 0) != NHDIFF_ABI_SSE4_2
-#error "nhdiff ABI mismatch: SSE4.2 (__SSE4_2__) differs from the nhdiff build (xsimd's batch type differs; see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
+#error \
+    "nhdiff ABI mismatch: SSE4.2 (__SSE4_2__) differs from the nhdiff build (xsimd's batch type differs; see nhdiff/abi_config.hpp). Compile with the instruction-set flags nhdiff was built with (NHDIFF_ABI_ARCH_FLAGS; linking an nhdiff CMake target adds them)."
 #endif
-#if defined(EIGEN_MAX_STATIC_ALIGN_BYTES) && EIGEN_MAX_STATIC_ALIGN_BYTES != NHDIFF_ABI_EIGEN_MAX_STATIC_ALIGN_BYTES
-#error "nhdiff ABI mismatch: Eigen's EIGEN_MAX_STATIC_ALIGN_BYTES differs from the nhdiff build (see nhdiff/abi_config.hpp): fixed-size Eigen objects would have another layout. Use the instruction-set flags nhdiff was built with and no EIGEN_MAX_*ALIGN*/EIGEN_DONT_VECTORIZE override."
+#if defined(EIGEN_MAX_STATIC_ALIGN_BYTES) && \
+    EIGEN_MAX_STATIC_ALIGN_BYTES != NHDIFF_ABI_EIGEN_MAX_STATIC_ALIGN_BYTES
+#error \
+    "nhdiff ABI mismatch: Eigen's EIGEN_MAX_STATIC_ALIGN_BYTES differs from the nhdiff build (see nhdiff/abi_config.hpp): fixed-size Eigen objects would have another layout. Use the instruction-set flags nhdiff was built with and no EIGEN_MAX_*ALIGN*/EIGEN_DONT_VECTORIZE override."
 #endif

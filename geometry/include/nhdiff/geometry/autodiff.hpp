@@ -50,10 +50,9 @@ struct Dual {
   Dual(U x) : a(T(x)), d(T(0)) {}  // NOLINT(google-explicit-constructor)
   // Implicit from any non-arithmetic scalar that T can be built from (T
   // itself, or a lower level of a nest).
-  template <class U,
-            std::enable_if_t<!std::is_arithmetic_v<U> && !std::is_same_v<U, Dual<T>> &&
-                                 std::is_constructible_v<T, const U&>,
-                             int> = 0>
+  template <class U, std::enable_if_t<!std::is_arithmetic_v<U> && !std::is_same_v<U, Dual<T>> &&
+                                          std::is_constructible_v<T, const U&>,
+                                      int> = 0>
   Dual(const U& x) : a(T(x)), d(T(0)) {}  // NOLINT(google-explicit-constructor)
 
   Dual& operator+=(const Dual& o) {
@@ -101,18 +100,18 @@ inline Dual<T> operator/(const Dual<T>& x, const Dual<T>& y) {
 }
 
 template <class T, class U>
-using enable_mixed = std::enable_if_t<!std::is_same_v<U, Dual<T>> &&
-                                          std::is_constructible_v<Dual<T>, const U&>,
-                                      int>;
+using enable_mixed =
+    std::enable_if_t<!std::is_same_v<U, Dual<T>> && std::is_constructible_v<Dual<T>, const U&>,
+                     int>;
 
-#define NHDIFF_DUAL_MIXED_OP(OP)                                        \
-  template <class T, class U, enable_mixed<T, U> = 0>                   \
-  inline Dual<T> operator OP(const Dual<T>& x, const U& y) {            \
-    return x OP Dual<T>(y);                                             \
-  }                                                                     \
-  template <class T, class U, enable_mixed<T, U> = 0>                   \
-  inline Dual<T> operator OP(const U& x, const Dual<T>& y) {            \
-    return Dual<T>(x) OP y;                                             \
+#define NHDIFF_DUAL_MIXED_OP(OP)                             \
+  template <class T, class U, enable_mixed<T, U> = 0>        \
+  inline Dual<T> operator OP(const Dual<T>& x, const U& y) { \
+    return x OP Dual<T>(y);                                  \
+  }                                                          \
+  template <class T, class U, enable_mixed<T, U> = 0>        \
+  inline Dual<T> operator OP(const U& x, const Dual<T>& y) { \
+    return Dual<T>(x) OP y;                                  \
   }
 NHDIFF_DUAL_MIXED_OP(+)
 NHDIFF_DUAL_MIXED_OP(-)
@@ -133,18 +132,18 @@ inline double value(const Dual<T>& x) {
 }
 
 // ---- comparisons (on the value) -----------------------------------------
-#define NHDIFF_DUAL_CMP(OP)                                                     \
-  template <class T>                                                            \
-  inline bool operator OP(const Dual<T>& x, const Dual<T>& y) {                 \
-    return value(x) OP value(y);                                                \
-  }                                                                             \
-  template <class T, class U, enable_mixed<T, U> = 0>                           \
-  inline bool operator OP(const Dual<T>& x, const U& y) {                       \
-    return value(x) OP value(Dual<T>(y));                                       \
-  }                                                                             \
-  template <class T, class U, enable_mixed<T, U> = 0>                           \
-  inline bool operator OP(const U& x, const Dual<T>& y) {                       \
-    return value(Dual<T>(x)) OP value(y);                                       \
+#define NHDIFF_DUAL_CMP(OP)                                     \
+  template <class T>                                            \
+  inline bool operator OP(const Dual<T>& x, const Dual<T>& y) { \
+    return value(x) OP value(y);                                \
+  }                                                             \
+  template <class T, class U, enable_mixed<T, U> = 0>           \
+  inline bool operator OP(const Dual<T>& x, const U& y) {       \
+    return value(x) OP value(Dual<T>(y));                       \
+  }                                                             \
+  template <class T, class U, enable_mixed<T, U> = 0>           \
+  inline bool operator OP(const U& x, const Dual<T>& y) {       \
+    return value(Dual<T>(x)) OP value(y);                       \
   }
 NHDIFF_DUAL_CMP(<)
 NHDIFF_DUAL_CMP(>)

@@ -27,8 +27,8 @@ namespace nhdiff::geometry {
 struct Chart {
   std::string name;
   int dim = 0;
-  std::vector<std::string> coord_names;  ///< one per coordinate (may be empty)
-  std::vector<double> period;            ///< per coordinate: 0 = not periodic
+  std::vector<std::string> coord_names;     ///< one per coordinate (may be empty)
+  std::vector<double> period;               ///< per coordinate: 0 = not periodic
   std::function<bool(const VecX&)> domain;  ///< empty = all of R^n
 
   bool contains(const VecX& q) const {
@@ -91,9 +91,7 @@ struct Atlas {
   int size() const { return static_cast<int>(charts.size()); }
 
   /// Coordinates in chart j of the point (i, q).
-  VecX map(int i, int j, const VecX& q) const {
-    return i == j ? q : VecX(transition(i, j, q));
-  }
+  VecX map(int i, int j, const VecX& q) const { return i == j ? q : VecX(transition(i, j, q)); }
   /// Jacobian of the transition φ_ij at q (by AD).
   MatX jacobian(int i, int j, const VecX& q) const {
     if (i == j) return MatX::Identity(q.size(), q.size());

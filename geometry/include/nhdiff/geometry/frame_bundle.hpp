@@ -30,8 +30,7 @@ struct Frame {
 template <class S>
 Frame<S> frame_split(const Vec<S>& x) {
   const int n = static_cast<int>(std::lround(std::sqrt(double(x.size()) + 0.25) - 0.5));
-  if (n + n * n != x.size())
-    throw InputError("frame_split: state size must be n + n^2");
+  if (n + n * n != x.size()) throw InputError("frame_split: state size must be n + n^2");
   Frame<S> f;
   f.q = x.head(n);
   f.e = Eigen::Map<const Mat<S>>(x.data() + n, n, n);
@@ -63,7 +62,8 @@ Vec<S> frame_horizontal_lift(const M& g, const Vec<S>& q, const Mat<S>& e, const
 template <class S, class M>
 Vec<S> canonical_horizontal_field(const M& g, const Vec<S>& x, int i) {
   Frame<S> f = frame_split(x);
-  if (i < 0 || i >= f.e.cols()) throw InputError("canonical_horizontal_field: index i out of range");
+  if (i < 0 || i >= f.e.cols())
+    throw InputError("canonical_horizontal_field: index i out of range");
   return frame_horizontal_lift<S>(g, f.q, f.e, Vec<S>(f.e.col(i)));
 }
 

@@ -122,8 +122,7 @@ struct SO3 {
   template <class S>
   Vec<S> vee(const Mat<S>& W) const {
     Vec<S> w(3);
-    w << S(0.5) * (W(2, 1) - W(1, 2)), S(0.5) * (W(0, 2) - W(2, 0)),
-        S(0.5) * (W(1, 0) - W(0, 1));
+    w << S(0.5) * (W(2, 1) - W(1, 2)), S(0.5) * (W(0, 2) - W(2, 0)), S(0.5) * (W(1, 0) - W(0, 1));
     return w;
   }
   /// Rodrigues (SO3Element::exp, lie/so3.hpp).
@@ -186,7 +185,8 @@ struct SE2 {
   /// SE2Element::exp (lie/se2.hpp).
   template <class S>
   Mat<S> exp(const Vec<S>& xi) const {
-    return Mat<S>(SE2Element<S>::exp(typename SE2Element<S>::Vector3(xi(0), xi(1), xi(2))).matrix());
+    return Mat<S>(
+        SE2Element<S>::exp(typename SE2Element<S>::Vector3(xi(0), xi(1), xi(2))).matrix());
   }
   /// ω in (−π, π] (SE2Element::log).
   template <class S>
@@ -401,8 +401,7 @@ Vec<S> right_action(const G& grp, const Vec<S>& p, const Mat<S>& g) {
 /// Infinitesimal generator ξ_Q(q) = d/dt|₀ act(exp(tξ), q) of a left action
 /// act(g, q) (a generic callable over the scalar), by AD in t.
 template <class G, class S, class Act>
-Vec<S> infinitesimal_generator(const G& grp, const Act& act, const Vec<S>& xi,
-                               const Vec<S>& q) {
+Vec<S> infinitesimal_generator(const G& grp, const Act& act, const Vec<S>& xi, const Vec<S>& q) {
   using D = ad::Dual<S>;
   const int k = static_cast<int>(xi.size());
   Vec<D> txi(k);

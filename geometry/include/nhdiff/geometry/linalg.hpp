@@ -44,8 +44,7 @@ template <class DA>
 using plain_t = Eigen::Matrix<typename DA::Scalar, DA::RowsAtCompileTime, DA::ColsAtCompileTime>;
 /// The result type of solving A X = B: rows of A, columns of B, scalar of A.
 template <class DA, class DB>
-using solve_t =
-    Eigen::Matrix<typename DA::Scalar, DA::ColsAtCompileTime, DB::ColsAtCompileTime>;
+using solve_t = Eigen::Matrix<typename DA::Scalar, DA::ColsAtCompileTime, DB::ColsAtCompileTime>;
 }  // namespace detail
 
 /// P A = L U with unit-lower L and upper U packed in `lu`; row i of P A is
@@ -191,8 +190,7 @@ detail::solve_t<DU, DB> upper_solve(const Eigen::MatrixBase<DU>& U,
 
 /// Solve A X = B for symmetric positive definite A (Cholesky).
 template <class DA, class DB>
-detail::solve_t<DA, DB> spd_solve(const Eigen::MatrixBase<DA>& A,
-                                  const Eigen::MatrixBase<DB>& B) {
+detail::solve_t<DA, DB> spd_solve(const Eigen::MatrixBase<DA>& A, const Eigen::MatrixBase<DB>& B) {
   const auto L = cholesky(A);
   return upper_solve(L.transpose(), lower_solve(L, B));
 }

@@ -51,8 +51,7 @@ Mat<S> metric_matrix(const M& g, const Vec<S>& q) {
   const int n = g.dim();
   if (q.size() != n) {
     std::ostringstream os;
-    os << "metric: point has " << q.size() << " coordinates, the metric is " << n
-       << "-dimensional";
+    os << "metric: point has " << q.size() << " coordinates, the metric is " << n << "-dimensional";
     throw InputError(os.str());
   }
   Mat<S> mu = g(q);

@@ -37,8 +37,8 @@ VecX integrate_ode(const F& f, const VecX& x0, double t0, double t1, const OdeOp
     ds.assign(d.data(), d.data() + d.size());
   };
   if (t1 != t0) {
-    auto stepper = odeint::make_controlled(opt.abs_tol, opt.rel_tol,
-                                           odeint::runge_kutta_fehlberg78<State>());
+    auto stepper =
+        odeint::make_controlled(opt.abs_tol, opt.rel_tol, odeint::runge_kutta_fehlberg78<State>());
     const double dt = (t1 > t0 ? 1.0 : -1.0) * std::min(opt.initial_dt, std::abs(t1 - t0));
     odeint::integrate_adaptive(stepper, rhs, x, t0, t1, dt);
   }

@@ -18,8 +18,8 @@ namespace nhdiff::geometry {
 
 struct RandomMetric {
   int n = 0;
-  MatX a, b, phi;          // n×n
-  std::vector<VecX> k;     // k[i*n+j] ∈ R^n
+  MatX a, b, phi;       // n×n
+  std::vector<VecX> k;  // k[i*n+j] ∈ R^n
   double c = 0.5;
 
   int dim() const { return n; }

@@ -64,8 +64,7 @@ struct HyperbolicHalfPlane {
   int dim() const { return 2; }
   template <class S>
   Mat<S> operator()(const Vec<S>& q) const {
-    if (!(q(1) > 0.0))
-      throw InputError("HyperbolicHalfPlane: point must have y > 0");
+    if (!(q(1) > 0.0)) throw InputError("HyperbolicHalfPlane: point must have y > 0");
     Mat<S> mu = Mat<S>::Zero(2, 2);
     S f = S(1.0) / (q(1) * q(1));
     mu(0, 0) = f;

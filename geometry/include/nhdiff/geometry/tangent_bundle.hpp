@@ -151,7 +151,8 @@ Vec<S> liouville_form(const M& g, const Vec<S>& x) {
 template <class S, class M>
 Mat<S> omega_by_exterior_derivative(const M& g, const Vec<S>& q, const Vec<S>& v) {
   Vec<S> x = join<S>(q, v);
-  Mat<S> J = ad::jacobian([&](const auto& p) { return liouville_form(g, p); }, x);  // J(b,a)=∂_a θ_b
+  Mat<S> J =
+      ad::jacobian([&](const auto& p) { return liouville_form(g, p); }, x);  // J(b,a)=∂_a θ_b
   return Mat<S>(-(J.transpose() - J));
 }
 
@@ -178,8 +179,7 @@ Mat<S> riemannian_omega(const M& g, const Vec<S>& q, const Vec<S>& v) {
 /// Ω(X, Y) by the global formula `Omega_expression`:
 /// μ(TτX, KY) − μ(TτY, KX).
 template <class S, class M>
-S omega_expression(const M& g, const Vec<S>& q, const Vec<S>& v, const Vec<S>& X,
-                   const Vec<S>& Y) {
+S omega_expression(const M& g, const Vec<S>& q, const Vec<S>& v, const Vec<S>& X, const Vec<S>& Y) {
   const int n = g.dim();
   Mat<S> mu = metric_matrix(g, q);
   Vec<S> KX = connector(g, q, v, X), KY = connector(g, q, v, Y);

@@ -5,8 +5,8 @@
 #include <Eigen/Dense>
 #include <stdexcept>
 
-#include "nhdiff/abi.hpp"  // instruction-set agreement with the nhdiff build
 #include <string>
+#include "nhdiff/abi.hpp"  // instruction-set agreement with the nhdiff build
 
 namespace nhdiff {
 

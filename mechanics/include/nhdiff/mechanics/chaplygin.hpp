@@ -71,7 +71,8 @@ struct ConnectionFromDistribution : Base {
     if (lu.rank() < n) {
       VecX qv(q.size());
       for (int i = 0; i < q.size(); ++i) qv(i) = ad::value(q(i));
-      throw DomainError("connection: D is not a complement of the vertical space at q = " + format_point(qv));
+      throw DomainError("connection: D is not a complement of the vertical space at q = " +
+                        format_point(qv));
     }
     return Mat<S>(linalg::inverse(M).bottomRows(k));
   }
@@ -351,7 +352,8 @@ Vec<S> drift_convention_free(const Sys& sys, const VecX& f0, const Vec<S>& x) {
 /// dβ as the m×m matrix (dβ)_ij = ∂_i β_j − ∂_j β_i (no ½, CLAIMS.md).
 template <class Sys>
 MatX beta_exterior_derivative(const Sys& sys, const VecX& f0, const VecX& x) {
-  MatX Jb = ad::jacobian([&](const auto& y) { return beta_form(sys, f0, y); }, x);  // Jb(j,i)=∂_iβ_j
+  MatX Jb =
+      ad::jacobian([&](const auto& y) { return beta_form(sys, f0, y); }, x);  // Jb(j,i)=∂_iβ_j
   return Jb.transpose() - Jb;
 }
 

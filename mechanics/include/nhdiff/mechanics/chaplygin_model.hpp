@@ -30,9 +30,9 @@ class ChaplyginModel {
   virtual MatX metric(const VecX& q) const = 0;
   virtual MatX connection(const VecX& q) const = 0;
   virtual MatX generators(const VecX& q) const = 0;
-  virtual MatX horizontal_lift(const VecX& q) const = 0;   // n×m
-  virtual MatX projection(const VecX& q) const = 0;        // Π, n×n
-  virtual MatX reduced_metric(const VecX& q) const = 0;    // μ0 at π(q), from q
+  virtual MatX horizontal_lift(const VecX& q) const = 0;  // n×m
+  virtual MatX projection(const VecX& q) const = 0;       // Π, n×n
+  virtual MatX reduced_metric(const VecX& q) const = 0;   // μ0 at π(q), from q
   virtual std::vector<MatX> curvature(const VecX& q) const = 0;
   virtual VecX momentum(const VecX& q, const VecX& v) const = 0;
   virtual MatX correction(const VecX& q, const VecX& u) const = 0;  // Ξ, 2m×2m
@@ -44,11 +44,11 @@ class ChaplyginModel {
   // --- base-level objects (section f0) --------------------------------------
   virtual MatX reduced_metric_base(const VecX& x) const = 0;
   virtual Tensor3<double> christoffel_base(const VecX& x) const = 0;
-  virtual MatX frame(const VecX& x) const = 0;              // Gram–Schmidt u_a (columns)
-  virtual VecX nonholonomic_field(const VecX& z) const = 0;  // X on TM
-  virtual VecX hamiltonian_field(const VecX& z) const = 0;   // X0 on TM
-  virtual MatX omega_nh(const VecX& z) const = 0;            // Ω_M − Ξ, 2m×2m
-  virtual double sasaki_divergence(const VecX& z) const = 0; // div_σ X
+  virtual MatX frame(const VecX& x) const = 0;                // Gram–Schmidt u_a (columns)
+  virtual VecX nonholonomic_field(const VecX& z) const = 0;   // X on TM
+  virtual VecX hamiltonian_field(const VecX& z) const = 0;    // X0 on TM
+  virtual MatX omega_nh(const VecX& z) const = 0;             // Ω_M − Ξ, 2m×2m
+  virtual double sasaki_divergence(const VecX& z) const = 0;  // div_σ X
   virtual MatX sasaki_metric_base(const VecX& z) const = 0;
   /// Coefficient of the Liouville volume Ω_M^m/m! of μ0 on
   /// dx¹∧du¹∧…∧dx^m∧du^m at z (geometry's liouville_volume_density).
@@ -56,8 +56,8 @@ class ChaplyginModel {
   virtual VecX beta(const VecX& x) const = 0;                // e:beta2
   virtual VecX beta_by_divergence(const VecX& x) const = 0;  // e:beta1
   virtual MatX dbeta(const VecX& x) const = 0;
-  virtual VecX drift(const VecX& x) const = 0;               // e:AM, convention free
-  VecX drift_from_beta(const VecX& x) const {                // lem:b
+  virtual VecX drift(const VecX& x) const = 0;  // e:AM, convention free
+  VecX drift_from_beta(const VecX& x) const {   // lem:b
     return reduced_metric_base(x).ldlt().solve(beta(x));
   }
   /// F(x) by line integration of β from x0 (straight coordinate segment).
@@ -101,13 +101,17 @@ class ChaplyginModelImpl : public ChaplyginModel {
   int dim_base() const override { return sys_.dim_base(); }
   int dim_group() const override { return sys_.dim_group(); }
 
-  MatX metric(const VecX& q) const override { return geometry::metric_matrix(SystemMetric<Sys>{sys_}, q); }
+  MatX metric(const VecX& q) const override {
+    return geometry::metric_matrix(SystemMetric<Sys>{sys_}, q);
+  }
   MatX connection(const VecX& q) const override { return sys_.template connection<double>(q); }
   MatX generators(const VecX& q) const override { return sys_.template generators<double>(q); }
   MatX horizontal_lift(const VecX& q) const override { return horizontal_lift_matrix(sys_, q); }
   MatX projection(const VecX& q) const override { return orthogonal_projection_D(sys_, q); }
   MatX reduced_metric(const VecX& q) const override { return reduced_metric_at(sys_, q); }
-  std::vector<MatX> curvature(const VecX& q) const override { return curvature_coordinate(sys_, q); }
+  std::vector<MatX> curvature(const VecX& q) const override {
+    return curvature_coordinate(sys_, q);
+  }
   VecX momentum(const VecX& q, const VecX& v) const override { return momentum_map(sys_, q, v); }
   MatX correction(const VecX& q, const VecX& u) const override {
     return chaplygin_correction(sys_, q, u);
@@ -163,8 +167,7 @@ class ChaplyginModelImpl : public ChaplyginModel {
   MatX dbeta(const VecX& x) const override { return beta_exterior_derivative(sys_, f0_, x); }
   VecX drift(const VecX& x) const override { return drift_convention_free(sys_, f0_, x); }
   double potential(const VecX& x, const VecX& x0) const override {
-    return line_integral_potential(
-        [&](const auto& y) { return beta_form(sys_, f0_, y); }, x0, x);
+    return line_integral_potential([&](const auto& y) { return beta_form(sys_, f0_, y); }, x0, x);
   }
   double density_divergence(const VecX& z, const VecX& x0) const override {
     const int m = sys_.dim_base();

@@ -85,8 +85,9 @@ struct ChaplyginDiffusionDrift {
 template <class Sys>
 stochastic::Sde<ChaplyginDiffusionDrift<Sys>, ChaplyginDiffusionNoise<Sys>> chaplygin_diffusion_sde(
     const Sys& sys, ReducedDrift form = ReducedDrift::from_beta, VecX f0 = VecX()) {
-  static_assert(ChaplyginSystem<Sys>,
-                "chaplygin_diffusion_sde: Sys must model mechanics::ChaplyginSystem (concepts.hpp)");
+  static_assert(
+      ChaplyginSystem<Sys>,
+      "chaplygin_diffusion_sde: Sys must model mechanics::ChaplyginSystem (concepts.hpp)");
   if (f0.size() == 0) f0 = VecX::Zero(sys.dim_group());
   if (f0.size() != sys.dim_group())
     throw InputError("chaplygin_diffusion_sde: the fibre point f0 must have dim_group() entries");
@@ -151,7 +152,8 @@ struct ControlledBrownianDrift {
 /// t works); list the jump times of u in `breakpoints`.
 template <class Sys, class Control>
 stochastic::Sde<ControlledBrownianDrift<Sys, Control>, ConstrainedBrownianNoise<Sys>>
-controlled_constrained_brownian_sde(const Sys& sys, Control u, std::vector<double> breakpoints = {}) {
+controlled_constrained_brownian_sde(const Sys& sys, Control u,
+                                    std::vector<double> breakpoints = {}) {
   static_assert(ChaplyginSystem<Sys>,
                 "controlled_constrained_brownian_sde: Sys must model mechanics::ChaplyginSystem");
   auto s = stochastic::make_sde(sys.dim_q(), sys.dim_base(), stochastic::NoiseClass::general,

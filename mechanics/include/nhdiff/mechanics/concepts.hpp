@@ -70,16 +70,16 @@ template <class Sys, class S = double>
 concept ChaplyginSystem = detail::HasMetric<Sys, S> && detail::HasConnection<Sys, S>;
 
 template <class Sys, class S = double>
-concept NonholonomicSystem =
-    detail::HasMetric<Sys, S> && (detail::HasConstraintForms<Sys, S> || ChaplyginSystem<Sys, S>);
+concept NonholonomicSystem = detail::HasMetric<Sys, S> &&
+    (detail::HasConstraintForms<Sys, S> || ChaplyginSystem<Sys, S>);
 
 template <class Sys, class S = double>
-concept NonholonomicSymmetricSystem =
-    NonholonomicSystem<Sys, S> && requires(const Sys& sys, const Vec<S>& q) {
-      { sys.dim_group() } -> std::convertible_to<int>;
-      { sys.template action_generators<S>(q) } -> std::convertible_to<Mat<S>>;
-      { sys.base_indices() } -> std::convertible_to<std::vector<int>>;
-    };
+concept NonholonomicSymmetricSystem = NonholonomicSystem<Sys, S> &&
+    requires(const Sys& sys, const Vec<S>& q) {
+  { sys.dim_group() } -> std::convertible_to<int>;
+  { sys.template action_generators<S>(q) } -> std::convertible_to<Mat<S>>;
+  { sys.base_indices() } -> std::convertible_to<std::vector<int>>;
+};
 
 /// A Chaplygin description read as a plain non-holonomic system (the
 /// one-forms of D are the rows of the connection form A: D = ker A), so

@@ -30,8 +30,8 @@
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/mechanics/chaplygin.hpp"
 #include "nhdiff/mechanics/concepts.hpp"
-#include "nhdiff/stochastic/sde.hpp"
 #include "nhdiff/mutation.hpp"
+#include "nhdiff/stochastic/sde.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -66,8 +66,8 @@ Vec<S> constrained_brownian_drift(const Sys& sys, const Vec<S>& q) {
   const Tensor3<S> G = geometry::christoffel(SystemMetric<Sys>{sys}, q);
   Vec<S> nab = Vec<S>::Zero(n);
   for (int l = 0; l < n; ++l) {
-    const Mat<S> dX = ad::partial_matrix(
-        [&](const auto& p) { return constrained_brownian_noise(sys, p); }, q, l);
+    const Mat<S> dX =
+        ad::partial_matrix([&](const auto& p) { return constrained_brownian_noise(sys, p); }, q, l);
     for (int a = 0; a < m; ++a) nab += dX.col(a) * X(l, a);
   }
   for (int a = 0; a < m; ++a) {
@@ -104,11 +104,13 @@ struct ConstrainedBrownianNoise {
 template <class Sys>
 stochastic::Sde<ConstrainedBrownianDrift<Sys>, ConstrainedBrownianNoise<Sys>>
 constrained_brownian_sde(const Sys& sys) {
-  static_assert(ChaplyginSystem<Sys>,
-                "constrained_brownian_sde: Sys must model mechanics::ChaplyginSystem (concepts.hpp)");
+  static_assert(
+      ChaplyginSystem<Sys>,
+      "constrained_brownian_sde: Sys must model mechanics::ChaplyginSystem (concepts.hpp)");
   return stochastic::make_sde(sys.dim_q(), sys.dim_base(), stochastic::NoiseClass::general,
                               stochastic::Calculus::stratonovich,
-                              ConstrainedBrownianDrift<Sys>{sys}, ConstrainedBrownianNoise<Sys>{sys});
+                              ConstrainedBrownianDrift<Sys>{sys},
+                              ConstrainedBrownianNoise<Sys>{sys});
 }
 
 /// D = ker A as annihilating forms (the rows of the connection matrix), for

@@ -103,7 +103,9 @@ struct ConstrainedBrownianModel {
     const MatNM<S> X = stochastic::lane::mul(H, stochastic::lane::gram_schmidt(mu0));
     if (frame_out) *frame_out = X;
     // ∂_l μ, l = 1..n (shared by every X_a).
-    std::conditional_t<N == Eigen::Dynamic, std::vector<MatNN<S>>, std::array<MatNN<S>, (N > 0 ? N : 1)>> dmu;
+    std::conditional_t<N == Eigen::Dynamic, std::vector<MatNN<S>>,
+                       std::array<MatNN<S>, (N > 0 ? N : 1)>>
+        dmu;
     if constexpr (N == Eigen::Dynamic) dmu.resize(static_cast<std::size_t>(n));
     Vec<D> qd(n);
     for (int l = 0; l < n; ++l) {
@@ -128,7 +130,8 @@ struct ConstrainedBrownianModel {
         }
         S g = S(0.0);  // X_aᵀ (∂_i μ) X_a
         for (int r = 0; r < n; ++r)
-          for (int c = 0; c < n; ++c) g += X(r, a) * dmu[static_cast<std::size_t>(i)](r, c) * X(c, a);
+          for (int c = 0; c < n; ++c)
+            g += X(r, a) * dmu[static_cast<std::size_t>(i)](r, c) * X(c, a);
         w(i) += v - 0.5 * g;
       }
     }
@@ -162,7 +165,8 @@ struct ConstrainedBrownianModel {
   /// Drift and noise together (what the schemes ask for at every stage): the
   /// frame the drift is built from is the noise, so it is computed once.
   template <class S, class T>
-  stochastic::Coefficients<ConstrainedBrownianModel, S> coefficients(const T&, const Eigen::Matrix<S, N, 1>& q) const {
+  stochastic::Coefficients<ConstrainedBrownianModel, S> coefficients(
+      const T&, const Eigen::Matrix<S, N, 1>& q) const {
     const Vec<S> qv = q;
     stochastic::Coefficients<ConstrainedBrownianModel, S> c;
     MatNM<S> X;

@@ -63,8 +63,8 @@ Mat<S> projection_derivative(const M& g, const C& alpha, const Vec<S>& q, const 
   Tensor3<S> G = geometry::christoffel(g, q);
   Mat<S> out = Mat<S>::Zero(n, n);
   for (int k = 0; k < n; ++k) {
-    Mat<S> dP = ad::partial_matrix(
-        [&](const auto& p) { return orthogonal_projection(g, alpha, p); }, q, k);
+    Mat<S> dP =
+        ad::partial_matrix([&](const auto& p) { return orthogonal_projection(g, alpha, p); }, q, k);
     out += X(k) * dP;
   }
   Mat<S> GX = geometry::contract_first(G, X);  // GX(i,l) = Γ^i_kl X^k

@@ -17,8 +17,8 @@
 namespace nhdiff::mechanics {
 
 struct MeasureOptions {
-  int closed_samples = 24;   // points of M where dβ is evaluated
-  int div_samples = 8;       // points of TM where div(N X) is evaluated
+  int closed_samples = 24;  // points of M where dβ is evaluated
+  int div_samples = 8;      // points of TM where div(N X) is evaluated
   std::uint64_t seed = 12345;
 };
 

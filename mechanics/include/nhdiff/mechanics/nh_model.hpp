@@ -23,23 +23,24 @@ class NonholonomicModel {
   virtual MatX metric(const VecX& q) const = 0;
   virtual Tensor3<double> christoffel(const VecX& q) const = 0;
   virtual MatX constraint_forms(const VecX& q) const = 0;
-  virtual MatX projection(const VecX& q) const = 0;           // Π
+  virtual MatX projection(const VecX& q) const = 0;                          // Π
   virtual std::vector<MatX> projection_derivative(const VecX& q) const = 0;  // ∂_l Π, AD
-  virtual void check_rank(const VecX& q) const = 0;           // DomainError on a drop
-  virtual MatX distribution_basis(const VecX& q) const = 0;   // n×r
-  virtual MatX c_basis(const VecX& q, const VecX& v) const = 0;        // 2n×2r
-  virtual MatX c_omega_basis(const VecX& q, const VecX& v) const = 0;  // 2n×(2n−2r)
-  virtual MatX tangent_D_basis(const VecX& q, const VecX& v) const = 0;  // 2n×(n+r)
-  virtual MatX omega(const VecX& q, const VecX& v) const = 0;          // Ω matrix
-  virtual MatX projection_P(const VecX& q, const VecX& v) const = 0;   // P
+  virtual void check_rank(const VecX& q) const = 0;                        // DomainError on a drop
+  virtual MatX distribution_basis(const VecX& q) const = 0;                // n×r
+  virtual MatX c_basis(const VecX& q, const VecX& v) const = 0;            // 2n×2r
+  virtual MatX c_omega_basis(const VecX& q, const VecX& v) const = 0;      // 2n×(2n−2r)
+  virtual MatX tangent_D_basis(const VecX& q, const VecX& v) const = 0;    // 2n×(n+r)
+  virtual MatX omega(const VecX& q, const VecX& v) const = 0;              // Ω matrix
+  virtual MatX projection_P(const VecX& q, const VecX& v) const = 0;       // P
   virtual VecX hamiltonian_field(const VecX& q, const VecX& v) const = 0;  // X_H
   virtual VecX constrained_field(const VecX& q, const VecX& v) const = 0;  // P X_H
   virtual VecX multiplier_acceleration(const VecX& q, const VecX& v) const = 0;
   virtual double frobenius_defect(const VecX& q) const = 0;
   /// (q, v) at `times` by Dormand–Prince with abs/rel tolerance tol, using
   /// the multiplier equations (or P X_H if use_P).
-  virtual std::vector<VecX> integrate(const VecX& q0, const VecX& v0, const std::vector<double>& times,
-                                      double tol, bool use_P) const = 0;
+  virtual std::vector<VecX> integrate(const VecX& q0, const VecX& v0,
+                                      const std::vector<double>& times, double tol,
+                                      bool use_P) const = 0;
 };
 
 std::unique_ptr<NonholonomicModel> make_robot_nh_model(const RobotParams& p);
@@ -48,7 +49,8 @@ std::unique_ptr<NonholonomicModel> make_rolling_disk_nh_model(const RollingDiskP
 std::unique_ptr<NonholonomicModel> make_snakeboard_nh_model(const SnakeboardParams& p,
                                                             bool printed_sign = false);
 /// The random abelian Chaplygin system of random_chaplygin.hpp (same seed).
-std::unique_ptr<NonholonomicModel> make_random_chaplygin_nh_model(std::uint64_t seed, double eps = 0.4);
+std::unique_ptr<NonholonomicModel> make_random_chaplygin_nh_model(std::uint64_t seed,
+                                                                  double eps = 0.4);
 /// A random non-Chaplygin system on R^4: geometry's RandomMetric and one
 /// random trigonometric constraint form (rank D = 3, non-integrable).
 std::unique_ptr<NonholonomicModel> make_random_nh_model(std::uint64_t seed);

@@ -73,7 +73,8 @@ Mat<S> nh_connection_matrix(const Sys& sys, const Vec<S>& q) {
   const int n = sys.dim_q();
   Mat<S> mu = sys.template metric<S>(q);
   Mat<S> V = sys.template action_generators<S>(q);
-  Mat<S> vert = Mat<S>::Identity(n, n) - nh_horizontal_lift_matrix<S>(sys, q) * base_projection_matrix<S>(sys);
+  Mat<S> vert = Mat<S>::Identity(n, n) -
+                nh_horizontal_lift_matrix<S>(sys, q) * base_projection_matrix<S>(sys);
   Mat<S> VtMu = V.transpose() * mu;
   Mat<S> G = VtMu * V;
   return Mat<S>(linalg::spd_solve(G, Mat<S>(VtMu * vert)));

@@ -60,8 +60,8 @@ void check_constraint_rank(const Sys& sys, const VecX& q) {
     if (s(i) > 1e-8 * std::max(1.0, s(0))) ++rk;
   if (rk != need) {
     std::ostringstream os;
-    os << "constraint distribution drops rank at q = " << format_point(q) << ": rank D = "
-       << sys.dim_q() - rk << ", declared " << sys.rank();
+    os << "constraint distribution drops rank at q = " << format_point(q)
+       << ": rank D = " << sys.dim_q() - rk << ", declared " << sys.rank();
     throw DomainError(os.str());
   }
 }

@@ -40,7 +40,9 @@ struct SimulationSpec {
   /// sample paths (SimulateRequest::engine chooses otherwise).  The batch
   /// srk15 and weak2 are the derivative-free members of those orders
   /// (docs/sde.md), not the type-erased engine's schemes of the same name.
-  std::function<stochastic::EnsembleResult(const stochastic::EnsembleOptions&, const std::string& scheme)> batch;
+  std::function<stochastic::EnsembleResult(const stochastic::EnsembleOptions&,
+                                           const std::string& scheme)>
+      batch;
   std::vector<std::string> batch_schemes;
 };
 
@@ -55,8 +57,10 @@ std::string choose_engine(const SimulationSpec& spec, const std::string& scheme,
 
 /// The ensemble of `spec` from spec.x0 on `engine` (choose_engine's result):
 /// spec.batch(o), or run_ensemble(spec.system, scheme, spec.x0, o).
-stochastic::EnsembleResult run_spec_ensemble(const SimulationSpec& spec, const stochastic::Scheme& scheme,
-                                             const std::string& engine, const stochastic::EnsembleOptions& o);
+stochastic::EnsembleResult run_spec_ensemble(const SimulationSpec& spec,
+                                             const stochastic::Scheme& scheme,
+                                             const std::string& engine,
+                                             const stochastic::EnsembleOptions& o);
 
 /// x0 with the entries named in `start` replaced; `names[i]` names entry i.
 /// An unknown name is an InputError naming it and listing the known ones.

@@ -18,7 +18,8 @@ namespace nhdiff::mechanics {
 struct SnakeboardMeanRow {
   double t = 0.0;
   // direct simulation of Γ^u: mean, standard error, bias budget
-  double x = 0, x_se = 0, x_bias = 0, y = 0, y_se = 0, y_bias = 0, theta = 0, theta_se = 0, theta_bias = 0;
+  double x = 0, x_se = 0, x_bias = 0, y = 0, y_se = 0, y_bias = 0, theta = 0, theta_se = 0,
+         theta_bias = 0;
   // reconstruction Z = E[g|X]·X^h
   double zx = 0, zx_se = 0, zx_bias = 0, zy = 0, zy_se = 0, zy_bias = 0;
   // P(τ ≤ t) and its standard error (fine run)
@@ -56,8 +57,8 @@ struct SnakeboardMeanStudy {
 /// Ensembles of `paths` paths with `steps` (fine) and `steps/2` (coarse,
 /// independent stream) Euler–Heun steps on [0, t_end], output at n_times
 /// equally spaced times.  InputError for non-positive counts or t_end.
-SnakeboardMeanStudy snakeboard_mean_study(const SnakeboardParams& p, const VecX& q0, double t_end, int n_times,
-                                          std::int64_t paths, int steps, std::uint64_t seed, int n_samples,
-                                          int threads = 0);
+SnakeboardMeanStudy snakeboard_mean_study(const SnakeboardParams& p, const VecX& q0, double t_end,
+                                          int n_times, std::int64_t paths, int steps,
+                                          std::uint64_t seed, int n_samples, int threads = 0);
 
 }  // namespace nhdiff::mechanics

@@ -115,8 +115,8 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d, Make make) {
   const int m = sys0.dim_base();
   if (static_cast<int>(d.coords.size()) != sys0.dim_q() ||
       static_cast<int>(d.base.periods.size()) != m || m > sys0.dim_q())
-    throw std::invalid_argument("chaplygin_system_info(" + name + "): " +
-                                std::to_string(d.coords.size()) + " coords and " +
+    throw std::invalid_argument("chaplygin_system_info(" + name +
+                                "): " + std::to_string(d.coords.size()) + " coords and " +
                                 std::to_string(d.base.periods.size()) +
                                 " base periods for dim_q = " + std::to_string(sys0.dim_q()) +
                                 ", dim_base = " + std::to_string(m));
@@ -134,7 +134,8 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d, Make make) {
     for (size_t i = 0; i < names.size(); ++i) x(static_cast<int>(i)) = at.at(names[i]);
     return x;
   };
-  info.drift = [build, point, names = info.base_coords](const ParamMap& params, const ParamMap& at) {
+  info.drift = [build, point, names = info.base_coords](const ParamMap& params,
+                                                        const ParamMap& at) {
     auto model = make_chaplygin_model(build(params));
     const VecX x = point(at);
     DriftResult r;
@@ -143,7 +144,8 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d, Make make) {
     r.b_from_beta = model->drift_from_beta(x);
     return r;
   };
-  info.measure = [build, point, base = d.base](const ParamMap& params, const std::vector<ParamMap>& at) {
+  info.measure = [build, point, base = d.base](const ParamMap& params,
+                                               const std::vector<ParamMap>& at) {
     auto model = make_chaplygin_model(build(params));
     std::vector<VecX> pts;
     for (const auto& p : at) pts.push_back(point(p));

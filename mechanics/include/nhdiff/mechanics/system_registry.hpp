@@ -50,13 +50,13 @@ struct DriftResult {
 struct MeasureResult {
   bool beta_closed = false;
   bool beta_exact = false;
-  std::vector<double> periods;           // ∮β over a basis of H1(M) (empty: H1 = 0)
+  std::vector<double> periods;  // ∮β over a basis of H1(M) (empty: H1 = 0)
   bool preserved_measure = false;
   std::optional<std::vector<double>> log_density;  // log N at the --at points
-  std::optional<double> div_residual;    // max |div(N X)| over sampled points of TM
-  double closed_residual = 0.0;          // max |dβ| over sampled points
-  std::string density;                   // human-readable density (relative to Ω^m)
-  std::vector<ParamMap> points;          // the --at points used (in at-coordinates)
+  std::optional<double> div_residual;              // max |div(N X)| over sampled points of TM
+  double closed_residual = 0.0;                    // max |dβ| over sampled points
+  std::string density;                             // human-readable density (relative to Ω^m)
+  std::vector<ParamMap> points;                    // the --at points used (in at-coordinates)
 };
 
 /// Options of `nhdiff plan` for the independent Monte Carlo of the plan.
@@ -86,11 +86,11 @@ struct PlanResult {
     std::uint64_t seed = 0;
     int batches = 0;
     std::string scheme;
-    double rms = 0.0;     ///< RMS of |MC mean − c(t)| for the planned control
-    double stderr = 0.0;  ///< its standard error
-    double noise_bias = 0.0;  ///< expected excess of rms² from the sampling noise
+    double rms = 0.0;           ///< RMS of |MC mean − c(t)| for the planned control
+    double stderr = 0.0;        ///< its standard error
+    double noise_bias = 0.0;    ///< expected excess of rms² from the sampling noise
     double rms_debiased = 0.0;  ///< √(rms² − noise_bias)
-    double max_z = 0.0;   ///< max over t of |MC mean − planned mean| / se
+    double max_z = 0.0;         ///< max over t of |MC mean − planned mean| / se
   } monte_carlo;
   /// Further named results (the cost of the bound, solver data, ...).
   std::vector<std::pair<std::string, double>> numbers;

@@ -70,7 +70,8 @@ struct WheelControl {
 /// The paper's control (Section 5.2) as a WheelControl: knots 0, t1, T.
 WheelControl wheels_paper_control(const WheelsParams& p);
 /// Continuous piecewise-linear control with the given knot values.
-WheelControl wheels_continuous_control(const std::vector<double>& knots, const std::vector<double>& u1,
+WheelControl wheels_continuous_control(const std::vector<double>& knots,
+                                       const std::vector<double>& u1,
                                        const std::vector<double>& u2);
 
 /// The noise-free path of the paper's control, c(t) = (ρ sin θ(t), −ρ cos θ(t)).
@@ -106,16 +107,16 @@ struct WheelsPlanOptions {
 struct WheelsPlan {
   WheelsParams params;
   WheelsPlanOptions options;
-  WheelControl control;           ///< the planned wheel speeds
-  std::vector<double> knots;      ///< = control.knots
-  std::vector<double> u1, u2;     ///< planned wheel speeds at the knots
+  WheelControl control;                  ///< the planned wheel speeds
+  std::vector<double> knots;             ///< = control.knots
+  std::vector<double> u1, u2;            ///< planned wheel speeds at the knots
   std::vector<double> lambda, steering;  ///< λ = v/ρ and σ = ω − λ at the knots
-  std::vector<double> times;      ///< the Simpson nodes of [0, T]
-  std::vector<double> weights;    ///< their weights / T (sum 1)
+  std::vector<double> times;             ///< the Simpson nodes of [0, T]
+  std::vector<double> weights;           ///< their weights / T (sum 1)
   std::vector<WheelsMean> nominal, mean_before, mean_after;  ///< at `times`
-  double rms_before = 0.0;  ///< the paper's control
-  double rms_initial = 0.0; ///< the paper's control clamped to the bound, on the knots
-  double rms_after = 0.0;   ///< the planned control
+  double rms_before = 0.0;                                   ///< the paper's control
+  double rms_initial = 0.0;    ///< the paper's control clamped to the bound, on the knots
+  double rms_after = 0.0;      ///< the planned control
   double max_abs_speed = 0.0;  ///< max_t max |u_i(t)| of the planned control
   int iterations = 0;
   std::string termination;  ///< Ceres' termination type and message
@@ -146,8 +147,8 @@ struct WheelsMonteCarlo {
   std::uint64_t seed = 0;
   int batches = 0;
   std::vector<WheelsMean> mean, stderr_;  ///< at the plan's times
-  double rms = 0.0;     ///< RMS of |MC mean − c(t)|
-  double stderr = 0.0;  ///< its jackknife standard error
+  double rms = 0.0;                       ///< RMS of |MC mean − c(t)|
+  double stderr = 0.0;                    ///< its jackknife standard error
   /// Σ_j w_j (se_x² + se_y²): the expected excess of rms² caused by the
   /// sampling noise of the mean (rms is biased up by ≈ noise_bias/(2 rms)).
   double noise_bias = 0.0;
@@ -156,8 +157,9 @@ struct WheelsMonteCarlo {
   /// max_j over x, y of |MC mean − closed-form mean of `u`| / se.
   double max_z = 0.0;
 };
-WheelsMonteCarlo wheels_plan_monte_carlo(const WheelsPlan& plan, const WheelControl& u, std::int64_t paths,
-                                         int steps, std::uint64_t seed, int threads = 1, int batches = 10);
+WheelsMonteCarlo wheels_plan_monte_carlo(const WheelsPlan& plan, const WheelControl& u,
+                                         std::int64_t paths, int steps, std::uint64_t seed,
+                                         int threads = 1, int batches = 10);
 
 /// The `plan` hook of the wheels entry: params rho D1 D2 R c max_speed
 /// (InputError naming a bad one), the plan at max_speed and, for the cost of

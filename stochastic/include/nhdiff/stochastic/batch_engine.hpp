@@ -83,8 +83,8 @@ struct BatchOptions {
   double t_end = 1.0;
   std::vector<double> times;  ///< output times in (t0, t_end]; empty = {t_end}
   std::uint64_t seed = 0;
-  int threads = 1;   ///< ≤ 0: hardware concurrency
-  int block = 256;   ///< paths per block; a multiple of BatchNormals::kChunk
+  int threads = 1;  ///< ≤ 0: hardware concurrency
+  int block = 256;  ///< paths per block; a multiple of BatchNormals::kChunk
   BatchScheme scheme = BatchScheme::automatic;
   /// Polled between blocks; true → stop and throw Cancelled.
   const std::atomic<bool>* cancel = nullptr;
@@ -108,18 +108,22 @@ BatchScheme resolve_scheme(BatchScheme s) {
     return M::calculus == Calculus::ito ? BatchScheme::euler_maruyama : BatchScheme::euler_heun;
   if (s == BatchScheme::srk15 && M::noise_class != NoiseClass::additive &&
       M::noise_class != NoiseClass::scalar && M::noise_class != NoiseClass::diagonal)
-    throw InputError(std::string("batch engine: scheme srk15 needs additive, scalar or diagonal noise; "
-                                 "this system declares ") +
-                     to_string(M::noise_class) + " noise (use euler-heun, euler-maruyama or weak2)");
+    throw InputError(
+        std::string("batch engine: scheme srk15 needs additive, scalar or diagonal noise; "
+                    "this system declares ") +
+        to_string(M::noise_class) + " noise (use euler-heun, euler-maruyama or weak2)");
   if (s == BatchScheme::milstein && M::noise_class == NoiseClass::general)
     throw InputError(
-        "batch engine: scheme milstein needs commutative noise (additive, scalar, diagonal or commutative); "
+        "batch engine: scheme milstein needs commutative noise (additive, scalar, diagonal or "
+        "commutative); "
         "this system declares general noise (use euler-heun, euler-maruyama or weak2)");
   if (s == BatchScheme::euler_implicit && !implicit_euler_applies_v<M>)
-    throw InputError(std::string("batch engine: scheme euler-implicit needs a model declared Itô or with additive "
-                                 "noise (its Newton Jacobian differentiates the Itô drift once); this system is "
-                                 "Stratonovich with ") +
-                     to_string(M::noise_class) + " noise");
+    throw InputError(
+        std::string(
+            "batch engine: scheme euler-implicit needs a model declared Itô or with additive "
+            "noise (its Newton Jacobian differentiates the Itô drift once); this system is "
+            "Stratonovich with ") +
+        to_string(M::noise_class) + " noise");
   if (batch_scheme_on_group(s) && !GroupSdeModel<M>)
     throw InputError("batch engine: scheme " + to_string(s) +
                      " needs a group model (group_model.hpp: the state is a group element); "
@@ -140,9 +144,8 @@ template <SdeModel M>
 class PathBlock {
  public:
   /// A block for a model of static dimensions.
-  explicit PathBlock(int size)
-    requires StaticDimsModel<M>
-      : PathBlock(size, M::dim, M::noise_dim) {}
+  explicit PathBlock(int size) requires StaticDimsModel<M> : PathBlock(size, M::dim, M::noise_dim) {
+  }
   /// A block for model m (its runtime dimensions).
   PathBlock(const M& m, int size) : PathBlock(size, dim_of(m), noise_dim_of(m)) {}
   int size() const { return size_; }
@@ -188,7 +191,8 @@ class PathBlock {
 namespace detail {
 template <BatchScheme Sch, class S, SdeModel M>
 inline void advance_block_body(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
-                        const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
+                               const BatchNormals& rng, std::uint64_t first_path,
+                               PathBlock<M>& blk) {
   constexpr int W = simd::lanes<S>::value;
   // Normals per path-step; their array is sized at compile time (for
   // runtime-sized noise, by the engine's capacity, check_model_dims).
@@ -248,7 +252,10 @@ void advance_block_plain(const M& m, const std::vector<double>& grid, int s_begi
   advance_block_body<Sch, S>(m, grid, s_begin, s_end, rng, first_path, blk);
 }
 template <class M>
-concept OptsOutOfFlatten = requires { M::batch_flatten; } && !M::batch_flatten;
+concept OptsOutOfFlatten = requires {
+  M::batch_flatten;
+}
+&&!M::batch_flatten;
 template <BatchScheme Sch, class S, SdeModel M>
 void advance_block_with(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
                         const BatchNormals& rng, std::uint64_t first_path, PathBlock<M>& blk) {
@@ -266,44 +273,48 @@ template <class S = simd::Batch, SdeModel M>
 void advance_block(const M& m, BatchScheme scheme, const std::vector<double>& grid, int s_begin,
                    int s_end, const BatchNormals& rng, std::uint64_t first_path,
                    PathBlock<M>& blk) {
-  static_assert(std::is_same_v<S, double> || BatchSdeModel<M>,
-                "advance_block: this model's functors do not take simd::Batch; run it with S = double");
+  static_assert(
+      std::is_same_v<S, double> || BatchSdeModel<M>,
+      "advance_block: this model's functors do not take simd::Batch; run it with S = double");
   switch (scheme) {
     case BatchScheme::euler_maruyama:
-      return detail::advance_block_with<BatchScheme::euler_maruyama, S>(m, grid, s_begin, s_end, rng,
-                                                                        first_path, blk);
+      return detail::advance_block_with<BatchScheme::euler_maruyama, S>(m, grid, s_begin, s_end,
+                                                                        rng, first_path, blk);
     case BatchScheme::euler_heun:
       return detail::advance_block_with<BatchScheme::euler_heun, S>(m, grid, s_begin, s_end, rng,
                                                                     first_path, blk);
     case BatchScheme::milstein:
       if constexpr (M::noise_class != NoiseClass::general)
-        return detail::advance_block_with<BatchScheme::milstein, S>(m, grid, s_begin, s_end, rng, first_path,
-                                                                    blk);
+        return detail::advance_block_with<BatchScheme::milstein, S>(m, grid, s_begin, s_end, rng,
+                                                                    first_path, blk);
       break;
-    case BatchScheme::srk15:  // compiled only for the classes it runs (resolve_scheme refuses the others)
-      if constexpr (M::noise_class == NoiseClass::additive || M::noise_class == NoiseClass::scalar ||
-                    M::noise_class == NoiseClass::diagonal)
-        return detail::advance_block_with<BatchScheme::srk15, S>(m, grid, s_begin, s_end, rng, first_path,
-                                                                 blk);
+    case BatchScheme::srk15:  // compiled only for the classes it runs (resolve_scheme refuses the
+                              // others)
+      if constexpr (M::noise_class == NoiseClass::additive ||
+                    M::noise_class == NoiseClass::scalar || M::noise_class == NoiseClass::diagonal)
+        return detail::advance_block_with<BatchScheme::srk15, S>(m, grid, s_begin, s_end, rng,
+                                                                 first_path, blk);
       break;
     case BatchScheme::weak2:
-      return detail::advance_block_with<BatchScheme::weak2, S>(m, grid, s_begin, s_end, rng, first_path,
-                                                               blk);
+      return detail::advance_block_with<BatchScheme::weak2, S>(m, grid, s_begin, s_end, rng,
+                                                               first_path, blk);
     case BatchScheme::euler_implicit:
       if constexpr (implicit_euler_applies_v<M>)
-        return detail::advance_block_with<BatchScheme::euler_implicit, S>(m, grid, s_begin, s_end, rng,
-                                                                          first_path, blk);
+        return detail::advance_block_with<BatchScheme::euler_implicit, S>(m, grid, s_begin, s_end,
+                                                                          rng, first_path, blk);
       break;
     case BatchScheme::lie_euler:
     case BatchScheme::rkmk:
       if constexpr (GroupSdeModel<M>) {
         if (scheme == BatchScheme::lie_euler)
-          return detail::advance_block_with<BatchScheme::lie_euler, S>(m, grid, s_begin, s_end, rng, first_path,
-                                                                       blk);
-        return detail::advance_block_with<BatchScheme::rkmk, S>(m, grid, s_begin, s_end, rng, first_path, blk);
+          return detail::advance_block_with<BatchScheme::lie_euler, S>(m, grid, s_begin, s_end, rng,
+                                                                       first_path, blk);
+        return detail::advance_block_with<BatchScheme::rkmk, S>(m, grid, s_begin, s_end, rng,
+                                                                first_path, blk);
       }
       break;
-    case BatchScheme::automatic: break;
+    case BatchScheme::automatic:
+      break;
   }
   throw std::logic_error("advance_block: unresolved scheme");
 }
@@ -318,7 +329,9 @@ class Moments {
  public:
   Moments() = default;
   explicit Moments(int m)
-      : m_(m), mean_(static_cast<std::size_t>(m), 0.0), c_(static_cast<std::size_t>(m) * m, 0.0),
+      : m_(m),
+        mean_(static_cast<std::size_t>(m), 0.0),
+        c_(static_cast<std::size_t>(m) * m, 0.0),
         d_(static_cast<std::size_t>(m), 0.0) {}
   void add(const double* y) { welford::add(n_, mean_.data(), c_.data(), y, m_, d_.data()); }
   /// *this ← *this ∪ o (o holds the later paths).  Merging with an empty
@@ -358,8 +371,9 @@ class Moments {
 /// supported: record_paths and track_defect (InputError); scheme_options is
 /// not read (the batch schemes have no options).
 template <class SL = void, SdeModel M, class Obs = StateObservable>
-EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const EnsembleOptions& opt,
-                                  BatchScheme scheme_choice, const Obs& observe = {}) {
+EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0,
+                                  const EnsembleOptions& opt, BatchScheme scheme_choice,
+                                  const Obs& observe = {}) {
   // SL = void: the model's lane scalar (SIMD lanes when its functors take
   // them, one path at a time otherwise); double: the scalar reference.
   using S = std::conditional_t<std::is_void_v<SL>, lane_scalar_t<M>, SL>;
@@ -368,25 +382,29 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
   using ObsVec = decltype(observe(0.0, std::declval<const StateOf<M, S>&>()));
   constexpr bool default_obs = std::is_same_v<Obs, StateObservable>;
   constexpr int odim_static = ObsVec::RowsAtCompileTime;
-  static_assert(odim_static > 0 || default_obs, "the observable must return a fixed-size column vector");
+  static_assert(odim_static > 0 || default_obs,
+                "the observable must return a fixed-size column vector");
   constexpr int W = simd::lanes<S>::value;
   check_model_dims(m, true);
   const int d = dim_of(m);
   if (x0.size() != d)
-    throw InputError("batch engine: the start has " + std::to_string(x0.size()) + " coordinates; the model has " +
-                     std::to_string(d));
+    throw InputError("batch engine: the start has " + std::to_string(x0.size()) +
+                     " coordinates; the model has " + std::to_string(d));
   const BatchScheme scheme = resolve_scheme<M>(scheme_choice);
   if (opt.paths < 1) throw InputError("--paths must be ≥ 1");
   if (opt.steps < 1) throw InputError("--steps must be ≥ 1");
   if (opt.batch <= 0 || opt.batch % BatchNormals::kChunk != 0)
-    throw InputError("batch engine: block size (EnsembleOptions::batch) must be a positive multiple of " +
-                     std::to_string(BatchNormals::kChunk));
+    throw InputError(
+        "batch engine: block size (EnsembleOptions::batch) must be a positive multiple of " +
+        std::to_string(BatchNormals::kChunk));
   if (opt.record_paths != 0) throw InputError("batch engine: record_paths is not supported");
   if (opt.track_defect) throw InputError("batch engine: track_defect is not supported");
   const bool dyn_obs = static_cast<bool>(opt.observe);
   if (dyn_obs && !default_obs)
-    throw InputError("batch engine: give either a compiled observable or EnsembleOptions::observe, not both");
-  if (dyn_obs && opt.observe_dim < 1) throw InputError("EnsembleOptions: observe_dim must be set with observe");
+    throw InputError(
+        "batch engine: give either a compiled observable or EnsembleOptions::observe, not both");
+  if (dyn_obs && opt.observe_dim < 1)
+    throw InputError("EnsembleOptions: observe_dim must be set with observe");
   const int odim = dyn_obs ? opt.observe_dim : odim_static > 0 ? odim_static : d;
 
   std::vector<double> times = opt.times.empty() ? std::vector<double>{opt.t_end} : opt.times;
@@ -465,8 +483,8 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, cons
 /// The same with the batch engine's own options (BatchOptions::block is the
 /// block size; cancel is polled between blocks).
 template <class S = void, SdeModel M, class Obs = StateObservable>
-EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0, const BatchOptions& bopt,
-                                  const Obs& observe = {}) {
+EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0,
+                                  const BatchOptions& bopt, const Obs& observe = {}) {
   EnsembleOptions o;
   o.paths = bopt.paths;
   o.steps = bopt.steps;

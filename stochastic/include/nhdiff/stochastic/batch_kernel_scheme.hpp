@@ -29,9 +29,11 @@ class BatchKernelScheme final : public Scheme {
   BatchKernelScheme(M m, BatchScheme s) : m_(std::move(m)), s_(s) {
     check_model_dims(m_, true);
     if (s == BatchScheme::milstein && M::noise_class == NoiseClass::general)
-      throw InputError("kernel_scheme: milstein needs commutative noise; the model declares general noise");
+      throw InputError(
+          "kernel_scheme: milstein needs commutative noise; the model declares general noise");
     if (s == BatchScheme::euler_implicit && !implicit_euler_applies_v<M>)
-      throw InputError("kernel_scheme: euler-implicit needs a model declared Itô or with additive noise");
+      throw InputError(
+          "kernel_scheme: euler-implicit needs a model declared Itô or with additive noise");
     if (batch_scheme_on_group(s) && !GroupSdeModel<M>)
       throw InputError("kernel_scheme: " + to_string(s) + " needs a group model (group_model.hpp)");
     if (s == BatchScheme::automatic)
@@ -47,8 +49,10 @@ class BatchKernelScheme final : public Scheme {
   Orders orders(NoiseClass c) const override {
     const bool commutative = c != NoiseClass::general;
     switch (s_) {
-      case BatchScheme::euler_maruyama: return {true, c == NoiseClass::additive ? 1.0 : 0.5, 1.0};
-      case BatchScheme::euler_heun: return {true, commutative ? 1.0 : 0.5, 1.0};
+      case BatchScheme::euler_maruyama:
+        return {true, c == NoiseClass::additive ? 1.0 : 0.5, 1.0};
+      case BatchScheme::euler_heun:
+        return {true, commutative ? 1.0 : 0.5, 1.0};
       case BatchScheme::milstein:
         if (commutative) return {true, 1.0, 1.0};
         return {};
@@ -56,11 +60,15 @@ class BatchKernelScheme final : public Scheme {
         if (c == NoiseClass::additive || c == NoiseClass::scalar || c == NoiseClass::diagonal)
           return {true, 1.5, 1.5};  // weak 1.5 measured (test_batch_schemes.cpp)
         return {};
-      case BatchScheme::weak2: return {true, std::numeric_limits<double>::quiet_NaN(), 2.0};
-      case BatchScheme::euler_implicit: return {true, c == NoiseClass::additive ? 1.0 : 0.5, 1.0};
+      case BatchScheme::weak2:
+        return {true, std::numeric_limits<double>::quiet_NaN(), 2.0};
+      case BatchScheme::euler_implicit:
+        return {true, c == NoiseClass::additive ? 1.0 : 0.5, 1.0};
       case BatchScheme::lie_euler:
-      case BatchScheme::rkmk: return {true, commutative ? 1.0 : 0.5, 1.0};
-      case BatchScheme::automatic: break;
+      case BatchScheme::rkmk:
+        return {true, commutative ? 1.0 : 0.5, 1.0};
+      case BatchScheme::automatic:
+        break;
     }
     return {};
   }

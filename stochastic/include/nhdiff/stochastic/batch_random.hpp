@@ -73,7 +73,9 @@ struct PhiloxReg {
 #if defined(__AVX2__)
   using V = __m256i;
   static constexpr int lanes = 8;
-  static V load(const std::uint32_t* p) { return _mm256_loadu_si256(reinterpret_cast<const V*>(p)); }
+  static V load(const std::uint32_t* p) {
+    return _mm256_loadu_si256(reinterpret_cast<const V*>(p));
+  }
   static void store(V v, std::uint32_t* p) { _mm256_storeu_si256(reinterpret_cast<V*>(p), v); }
   static V set1(std::uint32_t x) { return _mm256_set1_epi32(static_cast<int>(x)); }
   static V set1_64(std::uint64_t x) { return _mm256_set1_epi64x(static_cast<long long>(x)); }
@@ -100,8 +102,8 @@ struct PhiloxReg {
   /// hi, lo of m·x in every 32-bit lane (m broadcast in the even lanes).
   static void mulhilo(V m, V x, V& hi, V& lo) {
     const V lo_mask = set1_64(0x00000000FFFFFFFFull), hi_mask = set1_64(0xFFFFFFFF00000000ull);
-    const V pe = mul(x, m);          // lanes 0, 2, …: 64-bit products
-    const V po = mul(srl64(x), m);   // lanes 1, 3, …
+    const V pe = mul(x, m);         // lanes 0, 2, …: 64-bit products
+    const V po = mul(srl64(x), m);  // lanes 1, 3, …
     hi = bor(srl64(pe), band(po, hi_mask));
     lo = bor(band(pe, lo_mask), sll64(po));
   }
@@ -177,9 +179,8 @@ inline double log_positive(double x) {
   const std::uint64_t big = (mant + 0x00095F619980C433ull) & 0x0010000000000000ull;
   const double m = std::bit_cast<double>(mant | (0x3FF0000000000000ull ^ big));
   // exponent as a double, exactly: (2^52 + field + carry) − (2^52 + 1023)
-  const double e =
-      std::bit_cast<double>(((bits >> 52) + (big >> 52)) | 0x4330000000000000ull) -
-      4503599627371519.0;
+  const double e = std::bit_cast<double>(((bits >> 52) + (big >> 52)) | 0x4330000000000000ull) -
+                   4503599627371519.0;
   const double f = m - 1.0;
   const double hfsq = 0.5 * f * f, s = f / (2.0 + f), z = s * s, w = z * z;
   const double t1 = w * (Lg2 + w * (Lg4 + w * Lg6));
@@ -203,8 +204,7 @@ class BatchNormals {
   /// out[j * stride + l] is normal j of path p0 + l.  n must be a multiple
   /// of kChunk; S (double or a batch) chooses the transcendental functions.
   template <class S>
-  void generate(std::uint64_t p0, int n, std::uint64_t step, int k, double* out,
-                int stride) const {
+  void generate(std::uint64_t p0, int n, std::uint64_t step, int k, double* out, int stride) const {
     for (int j2 = 0; 2 * j2 < k; ++j2) {
       const bool second = 2 * j2 + 1 < k;
       double* z0 = out + static_cast<std::ptrdiff_t>(2 * j2) * stride;

@@ -82,19 +82,38 @@ inline Dual<xsimd::batch<double, A>> cos(const Dual<xsimd::batch<double, A>>& x)
 
 namespace nhdiff::stochastic {
 
-enum class BatchScheme { automatic, euler_maruyama, euler_heun, milstein, srk15, weak2, euler_implicit, lie_euler, rkmk };
+enum class BatchScheme {
+  automatic,
+  euler_maruyama,
+  euler_heun,
+  milstein,
+  srk15,
+  weak2,
+  euler_implicit,
+  lie_euler,
+  rkmk
+};
 
 inline std::string to_string(BatchScheme s) {
   switch (s) {
-    case BatchScheme::automatic: return "automatic";
-    case BatchScheme::euler_maruyama: return "euler-maruyama";
-    case BatchScheme::euler_heun: return "euler-heun";
-    case BatchScheme::milstein: return "milstein";
-    case BatchScheme::srk15: return "srk15";
-    case BatchScheme::weak2: return "weak2";
-    case BatchScheme::euler_implicit: return "euler-implicit";
-    case BatchScheme::lie_euler: return "lie-euler";
-    case BatchScheme::rkmk: return "rkmk";
+    case BatchScheme::automatic:
+      return "automatic";
+    case BatchScheme::euler_maruyama:
+      return "euler-maruyama";
+    case BatchScheme::euler_heun:
+      return "euler-heun";
+    case BatchScheme::milstein:
+      return "milstein";
+    case BatchScheme::srk15:
+      return "srk15";
+    case BatchScheme::weak2:
+      return "weak2";
+    case BatchScheme::euler_implicit:
+      return "euler-implicit";
+    case BatchScheme::lie_euler:
+      return "lie-euler";
+    case BatchScheme::rkmk:
+      return "rkmk";
   }
   return "?";
 }
@@ -113,14 +132,15 @@ inline BatchScheme parse_batch_scheme(const std::string& n) {
   if (n == "rkmk" || n == "lie-heun") return BatchScheme::rkmk;
   if (n == "automatic" || n == "auto") return BatchScheme::automatic;
   throw InputError("--scheme " + n +
-                   ": the batch engine runs euler-maruyama, euler-heun, milstein, srk15, weak2, euler-implicit, lie-euler or "
+                   ": the batch engine runs euler-maruyama, euler-heun, milstein, srk15, weak2, "
+                   "euler-implicit, lie-euler or "
                    "rkmk");
 }
 
 /// The calculus a (resolved) scheme converges to.
 constexpr Calculus batch_scheme_calculus(BatchScheme s) {
-  return s == BatchScheme::euler_heun || s == BatchScheme::milstein || s == BatchScheme::lie_euler ||
-                 s == BatchScheme::rkmk
+  return s == BatchScheme::euler_heun || s == BatchScheme::milstein ||
+                 s == BatchScheme::lie_euler || s == BatchScheme::rkmk
              ? Calculus::stratonovich
              : Calculus::ito;
 }
@@ -153,8 +173,9 @@ namespace detail {
 template <class S, SdeModel M>
 inline void diagonal_noise_and_drift(const M& m, double t, const StateOf<M, S>& x, NoiseOf<M, S>& B,
                                      StateOf<M, S>& c) {
-  static_assert(M::noise_dim == M::dim || M::dim == Eigen::Dynamic || M::noise_dim == Eigen::Dynamic,
-                "a model declaring diagonal noise must have noise_dim == dim");  // runtime: check_model_dims
+  static_assert(
+      M::noise_dim == M::dim || M::dim == Eigen::Dynamic || M::noise_dim == Eigen::Dynamic,
+      "a model declaring diagonal noise must have noise_dim == dim");  // runtime: check_model_dims
   using D = ad::Dual<S>;
   const int d = dim_of(m), k = noise_dim_of(m);
   StateOf<M, D> xd = new_state<D>(m);
@@ -171,7 +192,8 @@ inline void diagonal_noise_and_drift(const M& m, double t, const StateOf<M, S>& 
 /// comment for the number of dual passes per noise class; diagonal noise
 /// uses the pass along 1 of detail::diagonal_noise_and_drift).
 template <class S, SdeModel M>
-inline StateOf<M, S> noise_drift(const M& m, double t, const StateOf<M, S>& x, const NoiseOf<M, S>& B) {
+inline StateOf<M, S> noise_drift(const M& m, double t, const StateOf<M, S>& x,
+                                 const NoiseOf<M, S>& B) {
   using D = ad::Dual<S>;
   const int d = dim_of(m), k = noise_dim_of(m);
   StateOf<M, S> c = new_state<S>(m);
@@ -239,7 +261,8 @@ inline StateOf<M, S> drift_in(const M& m, double t, const StateOf<M, S>& x) {
 /// and t⁺ = nextafter(t + h, t), the end-of-step stage time.
 struct StepTimes {
   double t, h, sh, te;
-  StepTimes(double t_, double h_) : t(t_), h(h_), sh(std::sqrt(h_)), te(std::nextafter(t_ + h_, t_)) {}
+  StepTimes(double t_, double h_)
+      : t(t_), h(h_), sh(std::sqrt(h_)), te(std::nextafter(t_ + h_, t_)) {}
 };
 
 /// x ← x + a(t, x) h + Σ_j X_j(t, x) ΔW^j, a the Itô drift.
@@ -343,9 +366,10 @@ inline StateOf<M, S> noise_sum(const M& m, const NoiseOf<M, S>& B) {
 /// I_j0 = ΔZ_j, I_jjj = (ΔW_j³ − 3hΔW_j)/6, a the Itô drift, B the noise
 /// and 1 = (1, …, 1):
 ///   stage 1: H⁰₁ = H¹₁ = x                                  f₁ = a(t, x),          g₁ = B(t, x)
-///   stage 2: H⁰₂ = x + h f₁,  H¹₂ = x + ¼h f₁ − ½√h g₁1          f₂ = a(t + h, H⁰₂),   g₂ = B(t + ¼h, H¹₂)
-///   stage 3: H⁰₃ = x + ¼h(f₁ + f₂) + (g₁ + ½g₂) I₀/h,
-///            H¹₃ = x + h f₁ + √h g₁1                        f₃ = a(t + ½h, H⁰₃),  g₃ = B(t + h, H¹₃)
+///   stage 2: H⁰₂ = x + h f₁,  H¹₂ = x + ¼h f₁ − ½√h g₁1          f₂ = a(t + h, H⁰₂),   g₂ = B(t +
+///   ¼h, H¹₂) stage 3: H⁰₃ = x + ¼h(f₁ + f₂) + (g₁ + ½g₂) I₀/h,
+///            H¹₃ = x + h f₁ + √h g₁1                        f₃ = a(t + ½h, H⁰₃),  g₃ = B(t + h,
+///            H¹₃)
 ///   stage 4: H¹₄ = x + ¼h f₃ + √h (2g₁ − g₂ + ½g₃)1          g₄ = B(t + ¼h, H¹₄)
 ///   x ← x + h(f₁/6 + f₂/6 + 2f₃/3) + Σ_s g_s w_s,
 ///   w_s = β¹_s I + β²_s I_jj/√h + β³_s I₀/h + β⁴_s I_jjj/h (componentwise in j),
@@ -354,7 +378,8 @@ inline StateOf<M, S> noise_sum(const M& m, const NoiseOf<M, S>& B) {
 /// For diagonal noise column j of g_s reads coordinate j of H¹_s only, so
 /// one vector H¹_s carries the stage of every Brownian motion.
 template <class S, SdeModel M>
-inline void srk15_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW, const S* dZ) {
+inline void srk15_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const S* dW,
+                       const S* dZ) {
   constexpr Calculus Ito = Calculus::ito;
   constexpr int K = noise_capacity_v<M>;
   const int k = noise_dim_of(m), d = dim_of(m);
@@ -395,10 +420,13 @@ inline void srk15_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
   for (int i = 0; i < d; ++i)
     H(i) = x(i) + (0.25 * h) * f3(i) + sh * (2.0 * g1s(i) - g2s(i) + 0.5 * g3s(i));
   const NoiseOf<M, S> g4 = m.noise(t + 0.25 * h, H);
-  const StateOf<M, S> n1 = detail::noise_times<S>(m, g1, w1), n2 = detail::noise_times<S>(m, g2, w2),
-                      n3 = detail::noise_times<S>(m, g3, w3), n4 = detail::noise_times<S>(m, g4, w4);
+  const StateOf<M, S> n1 = detail::noise_times<S>(m, g1, w1),
+                      n2 = detail::noise_times<S>(m, g2, w2),
+                      n3 = detail::noise_times<S>(m, g3, w3),
+                      n4 = detail::noise_times<S>(m, g4, w4);
   for (int i = 0; i < d; ++i)
-    x(i) = x(i) + h * ((1.0 / 6.0) * (f1(i) + f2(i)) + (2.0 / 3.0) * f3(i)) + n1(i) + n2(i) + n3(i) + n4(i);
+    x(i) = x(i) + h * ((1.0 / 6.0) * (f1(i) + f2(i)) + (2.0 / 3.0) * f3(i)) + n1(i) + n2(i) +
+           n3(i) + n4(i);
 }
 
 /// weak2: Platen's explicit order 2.0 weak scheme (Itô).  With a the Itô
@@ -407,7 +435,8 @@ inline void srk15_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
 /// for j1 > j2):
 ///   Ῡ = x + a h + Σ_j b^j ΔŴ_j,  R±_j = x + a h ± √h b^j,  U±_r = x ± √h b^r,
 ///   x ← x + ½h (a + a(t⁺, Ῡ))
-///       + ¼ Σ_j [b^j(t⁺, R+_j) + b^j(t⁺, R−_j) + 2b^j + Σ_{r≠j} (b^j(t, U+_r) + b^j(t, U−_r) − 2b^j)] ΔŴ_j
+///       + ¼ Σ_j [b^j(t⁺, R+_j) + b^j(t⁺, R−_j) + 2b^j + Σ_{r≠j} (b^j(t, U+_r) + b^j(t, U−_r) −
+///       2b^j)] ΔŴ_j
 ///       + 1/(4√h) Σ_j [(b^j(t⁺, R+_j) − b^j(t⁺, R−_j))(ΔŴ_j² − h)
 ///                      + Σ_{r≠j} (b^j(t, U+_r) − b^j(t, U−_r))(ΔŴ_j ΔŴ_r + V_{r j})].
 /// Taylor expansion of the supporting values reproduces the weak Itô–Taylor
@@ -437,7 +466,8 @@ inline void weak2_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
   StateOf<M, S> out = new_state<S>(m);
   for (int i = 0; i < d; ++i) out(i) = x(i) + (0.5 * h) * (a(i) + a2(i));
   const double q = 0.25 / sh;
-  constexpr bool combined = M::noise_class == NoiseClass::additive || M::noise_class == NoiseClass::scalar ||
+  constexpr bool combined = M::noise_class == NoiseClass::additive ||
+                            M::noise_class == NoiseClass::scalar ||
                             M::noise_class == NoiseClass::diagonal;
   if constexpr (combined) {
     const StateOf<M, S> bs = detail::noise_sum<S>(m, B);
@@ -453,7 +483,9 @@ inline void weak2_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
         out(i) += (Bp(i, j) + Bm(i, j) + 2.0 * B(i, j)) * w + (Bp(i, j) - Bm(i, j)) * w2;
     }
   } else {
-    auto Vrj = [&](int r, int j) -> S { return r > j ? V[r * (r - 1) / 2 + j] : -V[j * (j - 1) / 2 + r]; };
+    auto Vrj = [&](int r, int j) -> S {
+      return r > j ? V[r * (r - 1) / 2 + j] : -V[j * (j - 1) / 2 + r];
+    };
     for (int j = 0; j < k; ++j) {
       StateOf<M, S> Rp = new_state<S>(m), Rm = new_state<S>(m);
       for (int i = 0; i < d; ++i) {
@@ -486,7 +518,8 @@ inline void weak2_step(const M& m, const StepTimes& st, StateOf<M, S>& x, const 
 namespace detail {
 /// Ω = ξ_0(t, g) h + Σ_j ξ_j(t, g) ΔW^j.
 template <class S, GroupSdeModel M>
-inline GroupMatrix<S, M::group_n> algebra_increment(const M& m, double t, double h, const GroupMatrix<S, M::group_n>& g,
+inline GroupMatrix<S, M::group_n> algebra_increment(const M& m, double t, double h,
+                                                    const GroupMatrix<S, M::group_n>& g,
                                                     const S* dW) {
   constexpr int N = M::group_n;
   const int k = noise_dim_of(m);
@@ -573,7 +606,8 @@ concept HasImplicitSolve = requires(const M& m, double t, double h, const StateO
 /// Itô drift once, so the drift must be the declared one (declared Itô) or
 /// need no conversion (additive noise).
 template <class M>
-inline constexpr bool implicit_euler_applies_v = M::calculus == Calculus::ito || M::noise_class == NoiseClass::additive;
+inline constexpr bool implicit_euler_applies_v =
+    M::calculus == Calculus::ito || M::noise_class == NoiseClass::additive;
 
 /// Drift-implicit Euler (Itô): x' = x + h a(t⁺, x') + B(t, x) ΔW,
 /// t⁺ = nextafter(t + h, t).  With y = x + B ΔW the equation
@@ -680,7 +714,8 @@ inline void implicit_euler_step(const M& m, const StepTimes& st, StateOf<M, S>& 
 /// n of the chunk at z[n * stride]): inc[0..k) = ΔW (three-point ΔŴ for
 /// weak2), inc[k..) = ΔZ (srk15) or V (weak2).
 template <class S>
-inline void batch_increments(BatchScheme s, int k, const StepTimes& st, const double* z, int stride, S* inc) {
+inline void batch_increments(BatchScheme s, int k, const StepTimes& st, const double* z, int stride,
+                             S* inc) {
   const double h = st.h, sh = st.sh;
   if (s == BatchScheme::weak2) {
     const double a = std::sqrt(3.0 * h);
@@ -704,17 +739,35 @@ inline void batch_increments(BatchScheme s, int k, const StepTimes& st, const do
 /// One step of the resolved scheme s on one chunk, increments from
 /// batch_increments.
 template <class S, SdeModel M>
-inline void batch_step(const M& m, BatchScheme s, const StepTimes& st, StateOf<M, S>& x, const S* inc) {
+inline void batch_step(const M& m, BatchScheme s, const StepTimes& st, StateOf<M, S>& x,
+                       const S* inc) {
   switch (s) {
-    case BatchScheme::euler_maruyama: euler_maruyama_step<S>(m, st, x, inc); return;
-    case BatchScheme::euler_heun: euler_heun_step<S>(m, st, x, inc); return;
-    case BatchScheme::milstein: milstein_step<S>(m, st, x, inc); return;
-    case BatchScheme::srk15: srk15_step<S>(m, st, x, inc, inc + noise_dim_of(m)); return;
-    case BatchScheme::weak2: weak2_step<S>(m, st, x, inc, inc + noise_dim_of(m)); return;
-    case BatchScheme::euler_implicit: implicit_euler_step<S>(m, st, x, inc); return;
-    case BatchScheme::lie_euler: lie_euler_step<S>(m, st, x, inc); return;
-    case BatchScheme::rkmk: rkmk_step<S>(m, st, x, inc); return;
-    case BatchScheme::automatic: break;
+    case BatchScheme::euler_maruyama:
+      euler_maruyama_step<S>(m, st, x, inc);
+      return;
+    case BatchScheme::euler_heun:
+      euler_heun_step<S>(m, st, x, inc);
+      return;
+    case BatchScheme::milstein:
+      milstein_step<S>(m, st, x, inc);
+      return;
+    case BatchScheme::srk15:
+      srk15_step<S>(m, st, x, inc, inc + noise_dim_of(m));
+      return;
+    case BatchScheme::weak2:
+      weak2_step<S>(m, st, x, inc, inc + noise_dim_of(m));
+      return;
+    case BatchScheme::euler_implicit:
+      implicit_euler_step<S>(m, st, x, inc);
+      return;
+    case BatchScheme::lie_euler:
+      lie_euler_step<S>(m, st, x, inc);
+      return;
+    case BatchScheme::rkmk:
+      rkmk_step<S>(m, st, x, inc);
+      return;
+    case BatchScheme::automatic:
+      break;
   }
   throw std::logic_error("batch_step: unresolved scheme");
 }

@@ -35,10 +35,12 @@ std::vector<WorkPrecisionRow> batch_work_precision(const M& m, const WorkPrecisi
   if (opt.steps.empty()) throw InputError("batch_work_precision: no step counts");
   const int odim = problem.observe ? problem.observe_dim : dim_of(m);
   if (problem.exact_mean.size() != odim)
-    throw InputError("batch_work_precision: exact_mean has " + std::to_string(problem.exact_mean.size()) +
-                     " entries; the observable has " + std::to_string(odim));
+    throw InputError("batch_work_precision: exact_mean has " +
+                     std::to_string(problem.exact_mean.size()) + " entries; the observable has " +
+                     std::to_string(odim));
   bool dyadic = opt.steps.size() >= 3;
-  for (std::size_t i = 1; i < opt.steps.size(); ++i) dyadic = dyadic && opt.steps[i] == 2 * opt.steps[i - 1];
+  for (std::size_t i = 1; i < opt.steps.size(); ++i)
+    dyadic = dyadic && opt.steps[i] == 2 * opt.steps[i - 1];
   const StateOf<M, double> x0 = problem.x0;
   std::vector<WorkPrecisionRow> rows;
   for (BatchScheme s : schemes) {
@@ -62,7 +64,9 @@ std::vector<WorkPrecisionRow> batch_work_precision(const M& m, const WorkPrecisi
       so.t_end = problem.t_end;
       so.seed = opt.seed;
       so.bootstrap = 100;
-      strong = strong_order(kernel_system(m), *kernel_scheme(m, s), problem.x0, problem.exact_path, so).rms_error;
+      strong =
+          strong_order(kernel_system(m), *kernel_scheme(m, s), problem.x0, problem.exact_path, so)
+              .rms_error;
     }
     for (std::size_t i = 0; i < opt.steps.size(); ++i) {
       EnsembleOptions o;
@@ -77,7 +81,8 @@ std::vector<WorkPrecisionRow> batch_work_precision(const M& m, const WorkPrecisi
       }
       const auto t0 = std::chrono::steady_clock::now();
       const EnsembleResult e = run_batch_ensemble(m, x0, o, s);
-      const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double sec =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       WorkPrecisionRow r;
       r.problem = problem.name;
       r.scheme = name;

@@ -37,13 +37,13 @@ namespace nhdiff::stochastic {
 
 struct StrongOrderOptions {
   int paths = 1000;
-  int base_steps = 4;   ///< steps of the coarsest level
-  int levels = 5;       ///< dyadic levels (≥ 3)
+  int base_steps = 4;  ///< steps of the coarsest level
+  int levels = 5;      ///< dyadic levels (≥ 3)
   double t0 = 0.0;
   double t_end = 1.0;
   std::uint64_t seed = 1;
-  int bootstrap = 4000;        ///< bootstrap resamples (≥ 100)
-  double confidence = 0.999;   ///< two-sided, in (0, 1)
+  int bootstrap = 4000;          ///< bootstrap resamples (≥ 100)
+  double confidence = 0.999;     ///< two-sided, in (0, 1)
   SchemeOptions scheme_options;  ///< for the scheme under test
 };
 
@@ -79,8 +79,8 @@ void gauss_hermite(int n, std::vector<double>& x, std::vector<double>& w);
 /// nodes per Gaussian variable (ΔW, and the area variable of gaussian_area
 /// schemes).  With them E x_n = (E M)^n x0 and E x_n ⊗ x_n = (E M⊗M)^n x0⊗x0
 /// exactly: the weak-order studies need no Monte Carlo.
-void linear_step_moments(const System& sys, const Scheme& scheme, const SchemeOptions& opt, double h, int nodes,
-                         MatX& EM, MatX& EMM);
+void linear_step_moments(const System& sys, const Scheme& scheme, const SchemeOptions& opt,
+                         double h, int nodes, MatX& EM, MatX& EMM);
 
 /// Minus the least-squares slope of log2 errors against level 0, 1, ...:
 /// the measured order when each level halves the step.

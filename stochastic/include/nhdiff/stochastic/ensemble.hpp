@@ -148,7 +148,7 @@ struct EnsembleResult {
   /// implicit equation had no root); the rest, p_stopped − p_nonfinite,
   /// left the declared domain.
   VecX p_nonfinite;
-  double max_defect = 0.0;           ///< when track_defect
+  double max_defect = 0.0;  ///< when track_defect
   /// With record_paths: one times × observables matrix per kept path; the
   /// rows from the first output time at which the path was stopped are NaN.
   std::vector<MatX> sample_paths;
@@ -241,9 +241,10 @@ namespace detail {
 /// Statistics of one block (or of a node of the merge tree) at every
 /// output time.
 struct BlockStats {
-  std::vector<RunningStats> at;         ///< per output time
-  std::vector<std::int64_t> stopped;    ///< per output time, every reason
-  std::vector<std::int64_t> nonfinite;  ///< per output time, of those: state or observable non-finite
+  std::vector<RunningStats> at;       ///< per output time
+  std::vector<std::int64_t> stopped;  ///< per output time, every reason
+  std::vector<std::int64_t>
+      nonfinite;  ///< per output time, of those: state or observable non-finite
   double max_defect = 0.0;
 };
 
@@ -265,8 +266,9 @@ struct BlockPlan {
 /// it is called concurrently from the worker threads, once per block — the
 /// one type-erased call per block.  opt.paths, steps, times, seed and
 /// observe are not read here: the caller has used them to build the plan.
-EnsembleResult drive_blocks(const BlockPlan& plan, const EnsembleOptions& opt,
-                            const std::function<void(std::int64_t block, BlockStats& out)>& run_block);
+EnsembleResult drive_blocks(
+    const BlockPlan& plan, const EnsembleOptions& opt,
+    const std::function<void(std::int64_t block, BlockStats& out)>& run_block);
 }  // namespace detail
 
 }  // namespace nhdiff::stochastic

@@ -32,8 +32,8 @@
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/geometry/types.hpp"
-#include "nhdiff/stochastic/sde.hpp"
 #include "nhdiff/mutation.hpp"
+#include "nhdiff/stochastic/sde.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -119,9 +119,9 @@ double frame_reorthonormalize(const M& g, FramePoint<N>& x) {
 
 /// Which reading of δΓ = Σ L_i δW^i one step uses.
 enum class FrameScheme {
-  heun,           ///< Stratonovich Euler–Heun (the correct reading, weak order 1)
-  ito_euler,      ///< Euler–Maruyama, i.e. the Itô reading (negative control)
-  no_connection,  ///< Heun with the connection term −Γ̃(e_i)e dropped (negative control)
+  heun,               ///< Stratonovich Euler–Heun (the correct reading, weak order 1)
+  ito_euler,          ///< Euler–Maruyama, i.e. the Itô reading (negative control)
+  no_connection,      ///< Heun with the connection term −Γ̃(e_i)e dropped (negative control)
   flipped_connection  ///< Heun with the connection term's sign flipped (negative control)
 };
 
@@ -223,8 +223,7 @@ void frame_noise(const M& g, FrameConnection c, const VecX& s, MatX& B) {
 /// System::correction is not provided (schemes of the Itô calculus need
 /// raw_drift, i.e. run the Itô reading).
 template <int N, class M>
-System frame_bundle_system(M g, const FrameSystemOptions& opt = {},
-                           std::string name = "frame-bm",
+System frame_bundle_system(M g, const FrameSystemOptions& opt = {}, std::string name = "frame-bm",
                            std::function<bool(const VecX& q)> q_domain = {}) {
   System sys;
   sys.name = std::move(name);
@@ -253,7 +252,8 @@ System frame_bundle_system(M g, const FrameSystemOptions& opt = {},
       }
       x = frame_state<N>(p);
     };
-  if (q_domain) sys.in_domain = [q_domain](double, const VecX& x) { return q_domain(VecX(x.head(N))); };
+  if (q_domain)
+    sys.in_domain = [q_domain](double, const VecX& x) { return q_domain(VecX(x.head(N))); };
   return sys;
 }
 
@@ -265,8 +265,8 @@ System frame_bundle_system(M g, const FrameSystemOptions& opt = {},
 struct SphereFrameState {
   int pole = +1;
   FramePoint<2> x;
-  long switches = 0;       ///< chart switches so far
-  double max_defect = 0;   ///< largest frame defect seen before re-orthonormalisation
+  long switches = 0;      ///< chart switches so far
+  double max_defect = 0;  ///< largest frame defect seen before re-orthonormalisation
 };
 
 /// Options of the sphere integrator.

@@ -13,9 +13,9 @@
 //   static constexpr int group_n;                // N
 //   static constexpr GroupKind group_kind;       // which closed-form exponential
 //   template <class S, class T>
-//   Eigen::Matrix<S, N, N> drift_algebra(const T& t, const Eigen::Matrix<S, N, N>& g) const;   // ξ_0
-//   template <class S, class T>
-//   Eigen::Matrix<S, N, N> noise_algebra(const T& t, const Eigen::Matrix<S, N, N>& g, int j) const;  // ξ_j
+//   Eigen::Matrix<S, N, N> drift_algebra(const T& t, const Eigen::Matrix<S, N, N>& g) const;   //
+//   ξ_0 template <class S, class T> Eigen::Matrix<S, N, N> noise_algebra(const T& t, const
+//   Eigen::Matrix<S, N, N>& g, int j) const;  // ξ_j
 //
 // LeftInvariantModel<Derived, N, K> supplies the constants and the
 // embedding drift and noise from the two algebra fields, so a user writes
@@ -39,23 +39,22 @@ enum class GroupKind {
   general,  ///< Taylor series with scaling and squaring
   so3,      ///< 3×3 skew-symmetric algebra: Rodrigues' formula
   se2,      ///< 3×3 [[ω̂, v], [0, 0]] (ω̂ 2×2 skew): rotation and the V matrix in closed form
-  se3       ///< 4×4 [[ω̂, v], [0, 0]] (ω̂ 3×3 skew): Rodrigues and the V matrix in closed form
+  se3  ///< 4×4 [[ω̂, v], [0, 0]] (ω̂ 3×3 skew): Rodrigues and the V matrix in closed form
 };
 
 template <class S, int N>
 using GroupMatrix = Eigen::Matrix<S, N, N>;
 
 template <class M>
-concept GroupSdeModel =
-    SdeModel<M> &&
-    requires {
-      { M::group_n } -> std::convertible_to<int>;
-      { M::group_kind } -> std::convertible_to<GroupKind>;
-    } && (M::group_n > 0) && (M::dim == M::group_n * M::group_n) && (M::calculus == Calculus::stratonovich) &&
+concept GroupSdeModel = SdeModel<M> && requires {
+  { M::group_n } -> std::convertible_to<int>;
+  { M::group_kind } -> std::convertible_to<GroupKind>;
+} &&(M::group_n > 0) && (M::dim == M::group_n * M::group_n) &&
+    (M::calculus == Calculus::stratonovich) &&
     requires(const M& m, double t, const GroupMatrix<double, M::group_n>& g) {
-      { m.drift_algebra(t, g) } -> std::convertible_to<GroupMatrix<double, M::group_n>>;
-      { m.noise_algebra(t, g, 0) } -> std::convertible_to<GroupMatrix<double, M::group_n>>;
-    };
+  { m.drift_algebra(t, g) } -> std::convertible_to<GroupMatrix<double, M::group_n>>;
+  { m.noise_algebra(t, g, 0) } -> std::convertible_to<GroupMatrix<double, M::group_n>>;
+};
 
 namespace group {
 
@@ -163,7 +162,8 @@ GroupMatrix<S, 4> se3_exp(const GroupMatrix<S, 4>& A) {
   GroupMatrix<S, 3> W;
   for (int r = 0; r < 3; ++r)
     for (int q = 0; q < 3; ++q) W(r, q) = A(r, q);
-  const detail::RodriguesCoefficients<S> k(W(2, 1) * W(2, 1) + W(0, 2) * W(0, 2) + W(1, 0) * W(1, 0));
+  const detail::RodriguesCoefficients<S> k(W(2, 1) * W(2, 1) + W(0, 2) * W(0, 2) +
+                                           W(1, 0) * W(1, 0));
   const GroupMatrix<S, 3> W2 = mul<S, 3>(W, W);
   GroupMatrix<S, 4> E;
   for (int r = 0; r < 3; ++r) {

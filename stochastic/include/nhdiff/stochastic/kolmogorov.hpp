@@ -27,10 +27,10 @@ namespace nhdiff::stochastic {
 /// Double-valued description of a torus diffusion (built from templated
 /// functors by make_torus_diffusion).
 struct TorusDiffusion {
-  std::function<MatX(const VecX&)> metric;         ///< μ(q)
-  std::function<VecX(const VecX&)> drift;          ///< b(q) (vector field)
-  std::function<VecX(const VecX&)> ito_drift;      ///< c(q) = ½b − ½ μ^jk Γ^i_jk
-  std::function<VecX(const VecX&)> dlog_volume;    ///< d log sqrt(det μ)
+  std::function<MatX(const VecX&)> metric;       ///< μ(q)
+  std::function<VecX(const VecX&)> drift;        ///< b(q) (vector field)
+  std::function<VecX(const VecX&)> ito_drift;    ///< c(q) = ½b − ½ μ^jk Γ^i_jk
+  std::function<VecX(const VecX&)> dlog_volume;  ///< d log sqrt(det μ)
 };
 
 /// Build the double description from a metric object (metric.hpp concept)

@@ -25,7 +25,10 @@ namespace nhdiff::stochastic::lane {
 /// (recursively) for duals.
 template <class S>
 inline auto value_of(const S& x) {
-  if constexpr (requires { x.a; x.d; })
+  if constexpr (requires {
+                  x.a;
+                  x.d;
+                })
     return value_of(x.a);
   else
     return x;
@@ -35,7 +38,10 @@ inline auto value_of(const S& x) {
 /// its value and derivative parts alike).
 template <class Mask, class S>
 inline S choose(const Mask& m, const S& a, const S& b) {
-  if constexpr (requires { a.a; a.d; })
+  if constexpr (requires {
+                  a.a;
+                  a.d;
+                })
     return S(choose(m, a.a, b.a), choose(m, a.d, b.d));
   else
     return simd::select(m, a, b);
@@ -53,7 +59,8 @@ inline auto magnitude(const S& x) {
 template <class M>
 M sized(Eigen::Index r, Eigen::Index c) {
   M m;
-  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic || M::ColsAtCompileTime == Eigen::Dynamic) m.resize(r, c);
+  if constexpr (M::RowsAtCompileTime == Eigen::Dynamic || M::ColsAtCompileTime == Eigen::Dynamic)
+    m.resize(r, c);
   return m;
 }
 
@@ -61,7 +68,8 @@ M sized(Eigen::Index r, Eigen::Index c) {
 template <class MA, class MB>
 auto mul(const MA& A, const MB& B) {
   using S = typename MA::Scalar;
-  auto C = sized<Eigen::Matrix<S, MA::RowsAtCompileTime, MB::ColsAtCompileTime>>(A.rows(), B.cols());
+  auto C =
+      sized<Eigen::Matrix<S, MA::RowsAtCompileTime, MB::ColsAtCompileTime>>(A.rows(), B.cols());
   for (Eigen::Index r = 0; r < A.rows(); ++r)
     for (Eigen::Index c = 0; c < B.cols(); ++c) {
       S v = A(r, 0) * B(0, c);
@@ -74,7 +82,8 @@ auto mul(const MA& A, const MB& B) {
 template <class MA, class MB>
 auto tmul(const MA& A, const MB& B) {
   using S = typename MA::Scalar;
-  auto C = sized<Eigen::Matrix<S, MA::ColsAtCompileTime, MB::ColsAtCompileTime>>(A.cols(), B.cols());
+  auto C =
+      sized<Eigen::Matrix<S, MA::ColsAtCompileTime, MB::ColsAtCompileTime>>(A.cols(), B.cols());
   for (Eigen::Index r = 0; r < A.cols(); ++r)
     for (Eigen::Index c = 0; c < B.cols(); ++c) {
       S v = A(0, r) * B(0, c);
@@ -175,7 +184,8 @@ MG gram_schmidt(const MG& G) {
     for (Eigen::Index c = 0; c < m; ++c) U(r, c) = S(r == c ? 1.0 : 0.0);
   for (Eigen::Index a = 0; a < m; ++a) {
     for (Eigen::Index b = 0; b < a; ++b) {
-      S dot = S(0.0);  // e_aᵀ G u_b (as the scalar route: v·(G u_b) with v = e_a minus earlier terms)
+      S dot =
+          S(0.0);  // e_aᵀ G u_b (as the scalar route: v·(G u_b) with v = e_a minus earlier terms)
       for (Eigen::Index i = 0; i < m; ++i) {
         S gu = S(0.0);
         for (Eigen::Index k = 0; k < m; ++k) gu += G(i, k) * U(k, b);

@@ -15,11 +15,11 @@
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"
-#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/lie_group.hpp"
+#include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
-#include "nhdiff/stochastic/sde.hpp"
 #include "nhdiff/mutation.hpp"
+#include "nhdiff/stochastic/sde.hpp"
 
 namespace nhdiff::stochastic {
 
@@ -127,7 +127,7 @@ MatX group_bm_step(const geometry::lie::MatrixGroup& grp, const MatX& C, const M
 /// SchemeOptions::raw_drift runs the Itô reading in the embedding,
 /// g ← g (I + Σ ĉ_i ΔW^i).  No System::correction (Itô schemes need
 /// raw_drift).
-System group_bm_system(const geometry::lie::MatrixGroup& grp, const MatX& C, bool orthogonal = false,
-                       std::string name = "group-bm");
+System group_bm_system(const geometry::lie::MatrixGroup& grp, const MatX& C,
+                       bool orthogonal = false, std::string name = "group-bm");
 
 }  // namespace nhdiff::stochastic

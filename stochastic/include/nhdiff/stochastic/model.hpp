@@ -71,16 +71,17 @@ constexpr bool valid_model_dim(int d) { return d > 0 || d == Eigen::Dynamic; }
 /// The constants of a model, and the runtime dimensions where a dimension
 /// is Eigen::Dynamic.
 template <class M>
-concept ModelConstants =
-    requires {
-      { M::dim } -> std::convertible_to<int>;
-      { M::noise_dim } -> std::convertible_to<int>;
-      { M::noise_class } -> std::convertible_to<NoiseClass>;
-      { M::calculus } -> std::convertible_to<Calculus>;
-    } && detail::valid_model_dim(M::dim) && detail::valid_model_dim(M::noise_dim) &&
-    (M::dim != Eigen::Dynamic || requires(const M& m) {
-      { m.runtime_dim() } -> std::convertible_to<int>;
-    }) &&
+concept ModelConstants = requires {
+  { M::dim } -> std::convertible_to<int>;
+  { M::noise_dim } -> std::convertible_to<int>;
+  { M::noise_class } -> std::convertible_to<NoiseClass>;
+  { M::calculus } -> std::convertible_to<Calculus>;
+}
+&&detail::valid_model_dim(M::dim) && detail::valid_model_dim(M::noise_dim) &&
+    (M::dim != Eigen::Dynamic ||
+     requires(const M& m) {
+       { m.runtime_dim() } -> std::convertible_to<int>;
+     }) &&
     (M::noise_dim != Eigen::Dynamic || requires(const M& m) {
       { m.runtime_noise_dim() } -> std::convertible_to<int>;
     });
@@ -101,7 +102,10 @@ concept SdeModel = ModelConstants<M> && ModelCallableWith<M, double>;
 /// a state value), which no requires-expression can see — Eigen's converting
 /// constructors make a call with batch arguments look well-formed.
 template <class M>
-concept OptsOutOfLanes = requires { M::simd_lanes; } && !M::simd_lanes;
+concept OptsOutOfLanes = requires {
+  M::simd_lanes;
+}
+&&!M::simd_lanes;
 
 /// A model whose functors also run on SIMD lanes.
 template <class M>
@@ -109,7 +113,7 @@ concept BatchSdeModel = SdeModel<M> && !OptsOutOfLanes<M> && ModelCallableWith<M
 
 /// A model with static dimensions.
 template <class M>
-concept StaticDimsModel = SdeModel<M> && (M::dim > 0) && (M::noise_dim > 0);
+concept StaticDimsModel = SdeModel<M> &&(M::dim > 0) && (M::noise_dim > 0);
 
 /// The name the batch engine's models had before SdeModel: static
 /// dimensions and SIMD lanes.  Kept so that users' static_asserts compile.
@@ -172,11 +176,12 @@ void check_model_dims(const M& m, bool batch_engine = false) {
   if (d < 1) throw InputError("model: state dimension " + std::to_string(d) + " must be ≥ 1");
   if (k < 1) throw InputError("model: noise dimension " + std::to_string(k) + " must be ≥ 1");
   if (batch_engine && k > noise_capacity_v<M>)
-    throw InputError("model: noise dimension " + std::to_string(k) + " exceeds the batch engine's " +
-                     std::to_string(noise_capacity_v<M>) + " for runtime-sized noise");
+    throw InputError("model: noise dimension " + std::to_string(k) +
+                     " exceeds the batch engine's " + std::to_string(noise_capacity_v<M>) +
+                     " for runtime-sized noise");
   if (M::noise_class == NoiseClass::diagonal && k != d)
-    throw InputError("model: diagonal noise needs noise_dim == dim (here " + std::to_string(k) + " and " +
-                     std::to_string(d) + ")");
+    throw InputError("model: diagonal noise needs noise_dim == dim (here " + std::to_string(k) +
+                     " and " + std::to_string(d) + ")");
 }
 
 /// Drift and noise at one point, as returned by the optional member

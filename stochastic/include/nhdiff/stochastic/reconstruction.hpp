@@ -40,11 +40,11 @@ using Mat3 = Eigen::Matrix3d;
 /// The model's data (smooth, non-constant, chosen so that every term is
 /// present): base fields Y_a, connection α, vertical generators ξ_α.
 struct ReconstructionModel {
-  static constexpr int m = 2;  ///< base noises W
-  static constexpr int k = 2;  ///< vertical noises B
-  Vec2 Y(int a, const Vec2& x) const;      ///< a = 0 drift, 1..m noise
+  static constexpr int m = 2;                      ///< base noises W
+  static constexpr int k = 2;                      ///< vertical noises B
+  Vec2 Y(int a, const Vec2& x) const;              ///< a = 0 drift, 1..m noise
   Vec3 alpha(const Vec2& x, const Vec2& v) const;  ///< α(x) v ∈ so(3) ≅ R³
-  Vec3 xi(int al, const Vec2& x) const;    ///< α = 0 drift, 1..k noise
+  Vec3 xi(int al, const Vec2& x) const;            ///< α = 0 drift, 1..k noise
 };
 
 Mat3 so3_hat(const Vec3& w);
@@ -60,11 +60,12 @@ struct ReconIncrements {
 void recon_full_step(const ReconstructionModel& mod, Vec2& x, Mat3& R, const ReconIncrements& d);
 /// One step of the horizontal process x^h = (x, K) (same x-update as the
 /// full step, so x agrees exactly).
-void recon_horizontal_step(const ReconstructionModel& mod, Vec2& x, Mat3& K, const ReconIncrements& d);
+void recon_horizontal_step(const ReconstructionModel& mod, Vec2& x, Mat3& K,
+                           const ReconIncrements& d);
 /// a_α (α = 1..k) and b (index 0) at the horizontal point (x, K), as so(3)
 /// matrices K ξ_α(x)^ Kᵀ.
 std::array<Mat3, ReconstructionModel::k + 1> recon_coefficients(const ReconstructionModel& mod,
-                                                               const Vec2& x, const Mat3& K);
+                                                                const Vec2& x, const Mat3& K);
 /// One step of δg = g (b dt + Σ a_α δB^α) with the coefficients averaged over
 /// the step's two grid points: g ← g exp(½(b₀+b₁)h + Σ ½(a_α0+a_α1)ΔB^α).
 void recon_vertical_step(Mat3& g, const std::array<Mat3, ReconstructionModel::k + 1>& c0,
@@ -74,7 +75,8 @@ void recon_vertical_step(Mat3& g, const std::array<Mat3, ReconstructionModel::k 
 /// (coefficients averaged over the step, matrix exponential):
 /// s = +1 is prop:mean-re; s = 0 (Itô reading) and s = −1 are negative controls.
 void recon_mean_ode_step(Eigen::Matrix3d& c, const std::array<Mat3, ReconstructionModel::k + 1>& c0,
-                         const std::array<Mat3, ReconstructionModel::k + 1>& c1, double h, double s = 1.0);
+                         const std::array<Mat3, ReconstructionModel::k + 1>& c1, double h,
+                         double s = 1.0);
 
 /// The horizontal process x^h = (x, K) as an engine Lie System: the state
 /// is vec of the 6×6 matrix diag([[I₂, x], [0, 1]], K) (translations × SO(3)),
@@ -92,7 +94,7 @@ void recon_horizontal_point(const VecX& state, Vec2& x, Mat3& K);
 /// so the scheme rkmk on this System's grid, or on any refinement of it, is
 /// recon_vertical_step with the coefficients averaged over the step (an
 /// exact match on the grid h, and the linear interpolation on h/2).
-System recon_vertical_system(std::vector<std::array<Mat3, ReconstructionModel::k + 1>> coef, double t0,
-                             double h);
+System recon_vertical_system(std::vector<std::array<Mat3, ReconstructionModel::k + 1>> coef,
+                             double t0, double h);
 
 }  // namespace nhdiff::stochastic

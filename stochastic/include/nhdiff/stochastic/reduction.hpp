@@ -43,10 +43,15 @@ S apply_vector_field(const FX& X, const FF& F, const Vec<S>& x) {
 /// columns 1..k the noise fields.  Nested AD (two levels of Dual).
 template <class S, class Fields, class FF>
 S generator_apply(const Fields& fields, int k, const FF& f, const Vec<S>& x) {
-  S out = apply_vector_field([&](const auto& y) { return Vec<typename std::decay_t<decltype(y)>::Scalar>(fields(y).col(0)); },
-                             f, x);
+  S out = apply_vector_field(
+      [&](const auto& y) {
+        return Vec<typename std::decay_t<decltype(y)>::Scalar>(fields(y).col(0));
+      },
+      f, x);
   for (int i = 1; i <= k; ++i) {
-    auto Xi = [&](const auto& y) { return Vec<typename std::decay_t<decltype(y)>::Scalar>(fields(y).col(i)); };
+    auto Xi = [&](const auto& y) {
+      return Vec<typename std::decay_t<decltype(y)>::Scalar>(fields(y).col(i));
+    };
     auto Xif = [&](const auto& y) { return apply_vector_field(Xi, f, y); };
     out += 0.5 * apply_vector_field(Xi, Xif, x);
   }
@@ -132,8 +137,8 @@ struct HermitianBasis {
       B += x(a) * im[a].cast<S>();
     }
     Mat<S> Rr = Ur.cast<S>(), Ri = Ui.cast<S>();
-    Mat<S> Pr = Rr * A - Ri * B, Pi = Rr * B + Ri * A;          // U H
-    Mat<S> Qr = Pr * Rr.transpose() + Pi * Ri.transpose();       // (U H) U*
+    Mat<S> Pr = Rr * A - Ri * B, Pi = Rr * B + Ri * A;      // U H
+    Mat<S> Qr = Pr * Rr.transpose() + Pi * Ri.transpose();  // (U H) U*
     Mat<S> Qi = Pi * Rr.transpose() - Pr * Ri.transpose();
     Vec<S> y(size());
     for (int a = 0; a < size(); ++a) {

@@ -42,7 +42,8 @@ inline constexpr bool is_batch_v = is_batch<std::decay_t<T>>::value;
 template <class S>
 struct lanes : std::integral_constant<int, 1> {};
 template <class T, class A>
-struct lanes<xsimd::batch<T, A>> : std::integral_constant<int, static_cast<int>(xsimd::batch<T, A>::size)> {};
+struct lanes<xsimd::batch<T, A>>
+    : std::integral_constant<int, static_cast<int>(xsimd::batch<T, A>::size)> {};
 
 // ---- select ----------------------------------------------------------------
 /// mask ? a : b for a plain boolean mask (double, Jet, Dual, ...).
@@ -78,7 +79,8 @@ template <class S>
 #if defined(__GNUC__)
 [[gnu::always_inline, gnu::flatten]]
 #endif
-inline std::pair<S, S> sincos(const S& x) {
+inline std::pair<S, S>
+sincos(const S& x) {
   if constexpr (is_batch_v<S>) {
     return xsimd::sincos(x);
   } else {
@@ -105,7 +107,8 @@ inline xsimd::batch_bool<T, A> mask_and(const xsimd::batch_bool<T, A>& a,
 /// Lane-wise or, and not.
 inline bool mask_or(bool a, bool b) { return a || b; }
 template <class T, class A>
-inline xsimd::batch_bool<T, A> mask_or(const xsimd::batch_bool<T, A>& a, const xsimd::batch_bool<T, A>& b) {
+inline xsimd::batch_bool<T, A> mask_or(const xsimd::batch_bool<T, A>& a,
+                                       const xsimd::batch_bool<T, A>& b) {
   return a || b;
 }
 inline bool mask_not(bool a) { return !a; }

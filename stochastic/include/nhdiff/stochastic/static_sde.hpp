@@ -47,8 +47,8 @@ struct StaticNoise {
 template <SdeModel M>
 Sde<detail::StaticDrift<M>, detail::StaticNoise<M>> to_sde(const M& m) {
   check_model_dims(m);
-  auto s = make_sde(dim_of(m), noise_dim_of(m), M::noise_class, M::calculus, detail::StaticDrift<M>{m},
-                    detail::StaticNoise<M>{m});
+  auto s = make_sde(dim_of(m), noise_dim_of(m), M::noise_class, M::calculus,
+                    detail::StaticDrift<M>{m}, detail::StaticNoise<M>{m});
   s.breakpoints = breakpoints_of(m);
   if constexpr (HasDomain<M>)
     s.in_domain = [m](double, const VecX& x) {

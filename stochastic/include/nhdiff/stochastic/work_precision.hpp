@@ -44,19 +44,19 @@ struct WorkPrecisionProblem {
 struct WorkPrecisionOptions {
   std::vector<std::string> schemes{"euler-maruyama", "euler-heun", "milstein", "srk15", "weak2"};
   std::vector<int> steps{4, 8, 16, 32, 64};
-  std::int64_t paths = 20000;   ///< weak error
-  int strong_paths = 500;       ///< strong error (when exact_path is given)
+  std::int64_t paths = 20000;  ///< weak error
+  int strong_paths = 500;      ///< strong error (when exact_path is given)
   std::uint64_t seed = 1;
 };
 
 struct WorkPrecisionRow {
   std::string problem, scheme;
   int steps = 0;
-  double ns_per_path = 0;     ///< wall clock per path, one thread
-  double weak_error = 0;      ///< max over components of |mean − exact|
-  double weak_se = 0;         ///< its standard error
+  double ns_per_path = 0;  ///< wall clock per path, one thread
+  double weak_error = 0;   ///< max over components of |mean − exact|
+  double weak_se = 0;      ///< its standard error
   double strong_error = std::numeric_limits<double>::quiet_NaN();  ///< RMS; NaN without exact_path
-  std::string refused;        ///< non-empty: the scheme refused the system (why)
+  std::string refused;  ///< non-empty: the scheme refused the system (why)
 };
 
 std::vector<WorkPrecisionRow> work_precision(const WorkPrecisionProblem& problem,
@@ -64,7 +64,8 @@ std::vector<WorkPrecisionRow> work_precision(const WorkPrecisionProblem& problem
 
 /// The cheapest row whose weak error + 2·se is at most `tolerance` (so the
 /// error is below it with ~97.7 % confidence); none if no row reaches it.
-std::optional<WorkPrecisionRow> cheapest(const std::vector<WorkPrecisionRow>& rows, double tolerance);
+std::optional<WorkPrecisionRow> cheapest(const std::vector<WorkPrecisionRow>& rows,
+                                         double tolerance);
 
 /// Markdown table of the rows.
 std::string work_precision_markdown(const std::vector<WorkPrecisionRow>& rows);

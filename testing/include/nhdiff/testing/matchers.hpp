@@ -121,7 +121,9 @@ class TorsionFreeMatcher {
     }
     return !pts_.empty();
   }
-  void DescribeTo(std::ostream* os) const { *os << "is torsion-free at " << pts_.size() << " points"; }
+  void DescribeTo(std::ostream* os) const {
+    *os << "is torsion-free at " << pts_.size() << " points";
+  }
   void DescribeNegationTo(std::ostream* os) const { *os << "has torsion at some point"; }
 
  private:
@@ -158,16 +160,18 @@ class MetricCompatibleMatcher {
         const MatX dg = (4 * d1 - d2) / 3.0;
         const double trunc = (d1 - d2).cwiseAbs().maxCoeff();
         const double scale = 1.0 + g.cwiseAbs().maxCoeff();
-        const double conn_round = verify::tol::rounding(2 * n, scale * (1.0 + detail::max_abs(G))).value;
-        const double tolv = verify::tol::kSafety * (trunc + scale * verify::tol::kEps / h_) + conn_round;
+        const double conn_round =
+            verify::tol::rounding(2 * n, scale * (1.0 + detail::max_abs(G))).value;
+        const double tolv =
+            verify::tol::kSafety * (trunc + scale * verify::tol::kEps / h_) + conn_round;
         for (int i = 0; i < n; ++i)
           for (int j = 0; j < n; ++j) {
             double rhs = 0;
             for (int l = 0; l < n; ++l) rhs += G(l, k, i) * g(l, j) + G(l, k, j) * g(i, l);
             const double r = std::fabs(dg(i, j) - rhs);
             if (!(r <= tolv)) {
-              *os << "(nabla_" << k << " g)_" << i << j << " = " << dg(i, j) - rhs << " at q = "
-                  << detail::point(q) << " (tolerance " << tolv
+              *os << "(nabla_" << k << " g)_" << i << j << " = " << dg(i, j) - rhs
+                  << " at q = " << detail::point(q) << " (tolerance " << tolv
                   << ": 10 x (measured finite-difference truncation " << trunc
                   << " + rounding |g| eps / h) + rounding of the contraction)";
               return false;
@@ -192,17 +196,18 @@ class StrongOrderMatcher {
  public:
   using is_gtest_matcher = void;
   StrongOrderMatcher(double p, stochastic::OrderRule rule) : p_(p), rule_(rule) {}
-  bool MatchAndExplain(const stochastic::OrderEstimate& e, ::testing::MatchResultListener* os) const {
+  bool MatchAndExplain(const stochastic::OrderEstimate& e,
+                       ::testing::MatchResultListener* os) const {
     std::string why;
     const bool ok = stochastic::order_consistent(e, p_, rule_, &why);
-    *os << "measured order " << e.order << ", " << e.confidence * 100 << "% interval [" << e.lo << ", "
-        << e.hi << "] (" << e.note << ")";
+    *os << "measured order " << e.order << ", " << e.confidence * 100 << "% interval [" << e.lo
+        << ", " << e.hi << "] (" << e.note << ")";
     if (!ok) *os << ": " << why;
     return ok;
   }
   void DescribeTo(std::ostream* os) const {
-    *os << "has strong order " << p_ << " (interval +- " << rule_.allowance << " contains it, width <= "
-        << rule_.max_width << ")";
+    *os << "has strong order " << p_ << " (interval +- " << rule_.allowance
+        << " contains it, width <= " << rule_.max_width << ")";
   }
   void DescribeNegationTo(std::ostream* os) const { *os << "does not have strong order " << p_; }
 
@@ -217,14 +222,17 @@ class KSigmaMatcher {
   KSigmaMatcher(double expected, double k, double bias) : x_(expected), k_(k), bias_(bias) {}
   bool MatchAndExplain(const Estimate& e, ::testing::MatchResultListener* os) const {
     const double miss = std::fabs(e.mean - x_), tolv = k_ * e.se + bias_;
-    *os << "estimate " << e.mean << " +- " << e.se << ", misses " << x_ << " by " << miss << " vs " << k_
-        << " se + bias " << bias_ << " = " << tolv;
-    return std::isfinite(e.se) && e.se > 0 && std::isfinite(miss) && std::isfinite(tolv) && miss <= tolv;
+    *os << "estimate " << e.mean << " +- " << e.se << ", misses " << x_ << " by " << miss << " vs "
+        << k_ << " se + bias " << bias_ << " = " << tolv;
+    return std::isfinite(e.se) && e.se > 0 && std::isfinite(miss) && std::isfinite(tolv) &&
+           miss <= tolv;
   }
   void DescribeTo(std::ostream* os) const {
     *os << "is within " << k_ << " standard errors (+ bias " << bias_ << ") of " << x_;
   }
-  void DescribeNegationTo(std::ostream* os) const { *os << "is not within " << k_ << " se of " << x_; }
+  void DescribeNegationTo(std::ostream* os) const {
+    *os << "is not within " << k_ << " se of " << x_;
+  }
 
  private:
   double x_, k_, bias_;

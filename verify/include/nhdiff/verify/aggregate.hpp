@@ -122,16 +122,13 @@ class Extremum : public detail::SampleStream {
     return Extremum(std::move(label), true, init);
   }
   /// Smallest sample; `init` is the value before any sample.
-  static Extremum min(std::string label,
-                      double init = std::numeric_limits<double>::infinity()) {
+  static Extremum min(std::string label, double init = std::numeric_limits<double>::infinity()) {
     return Extremum(std::move(label), false, init);
   }
   /// Add one sample; strict improvement only, so the first of equal
   /// extremes is kept.
   void add(double x, long index = -1);
-  double value() const {
-    return all_finite() ? best_ : std::numeric_limits<double>::quiet_NaN();
-  }
+  double value() const { return all_finite() ? best_ : std::numeric_limits<double>::quiet_NaN(); }
   operator double() const { return value(); }
   /// The extremum over the finite samples only (init if none).
   double finite_value() const { return best_; }

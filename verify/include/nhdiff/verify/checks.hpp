@@ -40,8 +40,7 @@ class Checks {
                           double se, double k, double bias, std::string text = "");
   /// Holds by construction of the code: ok iff residual ≤ tolerance; never
   /// carries the verdict.  `text` should say why it holds by construction.
-  SubCheck& consistency(std::string name, double residual, double tolerance,
-                        std::string text = "");
+  SubCheck& consistency(std::string name, double residual, double tolerance, std::string text = "");
   SubCheck& consistency(std::string name, double residual, const tol::Tol& tolerance,
                         std::string text = "");
   /// A wrong alternative that must be rejected: ok iff miss > threshold.

@@ -39,15 +39,15 @@ enum class Basis { evidence, consistency, power, guard, info };
 
 /// The independent route of an `evidence` sub-check.
 enum class Method {
-  none,               ///< (not evidence)
-  closed_form,        ///< an exact value derived by hand (documented next to the check)
-  other_formula,      ///< the same quantity by a second, independent formula or code path
-  finite_differences, ///< derivatives by differences of the code's functions
-  ode,                ///< an ODE integration (Odeint) against a formula
-  monte_carlo,        ///< simulated paths against an expectation
-  quadrature,         ///< numerical integration against a formula
-  symbolic,           ///< a committed SymPy derivation (verify/symbolic)
-  spectral,           ///< a discretised PDE / generator (Kolmogorov tools)
+  none,                ///< (not evidence)
+  closed_form,         ///< an exact value derived by hand (documented next to the check)
+  other_formula,       ///< the same quantity by a second, independent formula or code path
+  finite_differences,  ///< derivatives by differences of the code's functions
+  ode,                 ///< an ODE integration (Odeint) against a formula
+  monte_carlo,         ///< simulated paths against an expectation
+  quadrature,          ///< numerical integration against a formula
+  symbolic,            ///< a committed SymPy derivation (verify/symbolic)
+  spectral,            ///< a discretised PDE / generator (Kolmogorov tools)
 };
 
 const char* to_string(Kind k);
@@ -114,9 +114,9 @@ struct Claim {
   std::string ref;        // section / equation of the paper
   std::string statement;  // one line, our words
   Kind kind = Kind::identity;
-  CheckFn check;          // empty → pending
+  CheckFn check;  // empty → pending
   std::optional<Erratum> erratum;
-  std::string where;      // source file of the check
+  std::string where;  // source file of the check
 };
 
 class Registry {

@@ -15,8 +15,9 @@ std::vector<mechanics::SnakeboardMeanStudy> run_snakeboard_studies(bool quick, s
                                                                    int threads = 0);
 /// The same, computed once per (quick, seed) and kept for the process (the
 /// figure and papers/snakeboard.md show the same runs).
-const std::vector<mechanics::SnakeboardMeanStudy>& snakeboard_studies(bool quick, std::uint64_t seed,
-                                                                     int threads = 0);
+const std::vector<mechanics::SnakeboardMeanStudy>& snakeboard_studies(bool quick,
+                                                                      std::uint64_t seed,
+                                                                      int threads = 0);
 
 /// Markdown for papers/snakeboard.md.
 std::string render_snakeboard_study(const std::vector<mechanics::SnakeboardMeanStudy>& studies);

@@ -57,7 +57,9 @@ class SE2Element {
     X(1, 2) = xi(1);
     return X;
   }
-  static Vector3 vee(const Matrix3& X) { return Vector3(X(0, 2), X(1, 2), S(0.5) * (X(1, 0) - X(0, 1))); }
+  static Vector3 vee(const Matrix3& X) {
+    return Vector3(X(0, 2), X(1, 2), S(0.5) * (X(1, 0) - X(0, 1)));
+  }
 
   static SE2Element exp(const Vector3& xi) {
     using std::cos;
@@ -99,15 +101,20 @@ class SE2Element {
     return J;
   }
   static Matrix3 left_jacobian(const Vector3& xi) { return right_jacobian(Vector3(-xi)); }
-  static Matrix3 right_jacobian_inverse(const Vector3& xi) { return block_inverse(right_jacobian(xi), xi); }
-  static Matrix3 left_jacobian_inverse(const Vector3& xi) { return block_inverse(left_jacobian(xi), xi); }
+  static Matrix3 right_jacobian_inverse(const Vector3& xi) {
+    return block_inverse(right_jacobian(xi), xi);
+  }
+  static Matrix3 left_jacobian_inverse(const Vector3& xi) {
+    return block_inverse(left_jacobian(xi), xi);
+  }
 
   SE2Element inverse() const {
     const Matrix2 Rt = rotation().transpose();
     return SE2Element(c_, -s_, Vector2(-(Rt * t_)));
   }
   SE2Element operator*(const SE2Element& o) const {
-    return SE2Element(c_ * o.c_ - s_ * o.s_, s_ * o.c_ + c_ * o.s_, Vector2(rotation() * o.t_ + t_));
+    return SE2Element(c_ * o.c_ - s_ * o.s_, s_ * o.c_ + c_ * o.s_,
+                      Vector2(rotation() * o.t_ + t_));
   }
   Vector2 operator*(const Vector2& p) const { return Vector2(rotation() * p + t_); }
 
@@ -129,9 +136,7 @@ class SE2Element {
     return g;
   }
   /// | |z| − 1 | of the value.
-  double defect() const {
-    return std::abs(std::hypot(ad::value(c_), ad::value(s_)) - 1.0);
-  }
+  double defect() const { return std::abs(std::hypot(ad::value(c_), ad::value(s_)) - 1.0); }
   SE2Element normalized() const {
     using std::sqrt;
     const S n = sqrt(c_ * c_ + s_ * s_);

@@ -61,8 +61,8 @@ class SO3Element {
     SO3Element g(R);
     const double d = g.defect();
     if (!(d <= tol) || !(ad::value(R.determinant()) > 0.0))
-      throw InputError("SO3Element::from_matrix: not a rotation (|R^T R - I| = " + std::to_string(d) +
-                       ", need <= " + std::to_string(tol) + " and det R = +1)");
+      throw InputError("SO3Element::from_matrix: not a rotation (|R^T R - I| = " +
+                       std::to_string(d) + ", need <= " + std::to_string(tol) + " and det R = +1)");
     return g;
   }
 
@@ -128,9 +128,12 @@ class SO3Element {
   static SO3Element exp(const Vector3& w) {
     const S x = w.dot(w);
     const Matrix3 W = hat(w);
-    if (NHDIFF_MUTANT("so3_exp_rodrigues_sign"))  // the second-order Rodrigues term with the wrong sign
-      return SO3Element(Matrix3(Matrix3::Identity() + detail::sinc_x(x) * W - detail::cosc_x(x) * (W * W)));
-    return SO3Element(Matrix3(Matrix3::Identity() + detail::sinc_x(x) * W + detail::cosc_x(x) * (W * W)));
+    if (NHDIFF_MUTANT(
+            "so3_exp_rodrigues_sign"))  // the second-order Rodrigues term with the wrong sign
+      return SO3Element(
+          Matrix3(Matrix3::Identity() + detail::sinc_x(x) * W - detail::cosc_x(x) * (W * W)));
+    return SO3Element(
+        Matrix3(Matrix3::Identity() + detail::sinc_x(x) * W + detail::cosc_x(x) * (W * W)));
   }
 
   /// Rotation vector with angle in [0, π].

@@ -25,8 +25,8 @@
 #include <cmath>
 #include <map>
 #include <memory>
-#include <string>
 #include <sstream>
+#include <string>
 #include <vector>
 
 #include "nhdiff/geometry/autodiff.hpp"

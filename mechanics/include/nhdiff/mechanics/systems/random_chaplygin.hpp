@@ -26,9 +26,9 @@ struct RandomChaplyginSystem {
   static constexpr bool simd_lanes = true;
   double eps = 0.4;
   double c = 0.5;
-  MatX b, phi, a0, phi2;           // 4×4, 4×4, 2×2, 2×2
-  std::vector<Eigen::Vector2d> k;  // 16 frequency vectors for B
-  std::vector<Eigen::Vector2d> k2; // 4 frequency vectors for a
+  MatX b, phi, a0, phi2;            // 4×4, 4×4, 2×2, 2×2
+  std::vector<Eigen::Vector2d> k;   // 16 frequency vectors for B
+  std::vector<Eigen::Vector2d> k2;  // 4 frequency vectors for a
 
   static RandomChaplyginSystem sample(std::uint64_t seed, double eps = 0.4) {
     std::mt19937_64 rng(seed);
@@ -69,7 +69,8 @@ struct RandomChaplyginSystem {
     for (int i = 0; i < 4; ++i)
       for (int j = 0; j < 4; ++j) {
         const auto& kk = k[i * 4 + j];
-        B(i, j) = S(i == j ? 1.0 : 0.0) + eps * b(i, j) * sin(kk(0) * q(0) + kk(1) * q(1) + phi(i, j));
+        B(i, j) =
+            S(i == j ? 1.0 : 0.0) + eps * b(i, j) * sin(kk(0) * q(0) + kk(1) * q(1) + phi(i, j));
       }
     Mat<S> mu = B.transpose() * B;
     for (int i = 0; i < 4; ++i) mu(i, i) += S(c);

@@ -49,9 +49,12 @@ struct SnakeboardParams {
 };
 
 inline std::vector<std::string> snakeboard_param_names() {
-  return {"m", "J0", "Jphi", "Jpsi", "Jtheta", "r", "sigma", "a_phi", "w_phi", "a_psi", "w_psi", "delta"};
+  return {"m",     "J0",    "Jphi",  "Jpsi",  "Jtheta", "r",
+          "sigma", "a_phi", "w_phi", "a_psi", "w_psi",  "delta"};
 }
-inline std::vector<std::string> snakeboard_coord_names() { return {"phi", "psi", "x", "y", "theta"}; }
+inline std::vector<std::string> snakeboard_coord_names() {
+  return {"phi", "psi", "x", "y", "theta"};
+}
 
 inline void validate(const SnakeboardParams& p) {
   auto pos = [](double v, const char* name) {
@@ -71,9 +74,11 @@ inline void validate(const SnakeboardParams& p) {
   if (!(p.sigma >= 0.0) || !std::isfinite(p.sigma))
     throw InputError("snakeboard: parameter sigma must be finite and non-negative");
   if (!(p.delta >= 0.0 && p.delta < 1.0))
-    throw InputError("snakeboard: parameter delta (stop where |cos phi| < delta; 0 = never) must lie in [0, 1)");
+    throw InputError(
+        "snakeboard: parameter delta (stop where |cos phi| < delta; 0 = never) must lie in [0, 1)");
   for (double v : {p.a_phi, p.w_phi, p.a_psi, p.w_psi})
-    if (!std::isfinite(v)) throw InputError("snakeboard: gait parameters a_phi w_phi a_psi w_psi must be finite");
+    if (!std::isfinite(v))
+      throw InputError("snakeboard: gait parameters a_phi w_phi a_psi w_psi must be finite");
 }
 
 /// Distance-like measure of the singular set: |cos φ|.

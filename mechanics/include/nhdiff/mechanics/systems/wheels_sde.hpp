@@ -53,7 +53,8 @@ struct WheelsSde {
   }
   /// Both at once, sin θ and cos θ computed once (batch kernels).
   template <class S, class T>
-  stochastic::Coefficients<WheelsSde, S> coefficients(const T& t, const Eigen::Matrix<S, 5, 1>& q) const {
+  stochastic::Coefficients<WheelsSde, S> coefficients(const T& t,
+                                                      const Eigen::Matrix<S, 5, 1>& q) const {
     const auto [s, c] = simd::sincos(q(4));
     return coefficients_at<S>(t, s, c);
   }
