@@ -14,8 +14,10 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "nhdiff/geometry/numbers.hpp"
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 
 namespace nhdiff::cli {
 namespace {
@@ -25,7 +27,7 @@ struct PlanArgs {
   std::vector<std::string> params;
   long long paths = 10000;
   int steps = 480;
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   int threads = 1;
   bool json = false;
 };
@@ -119,12 +121,13 @@ void add_plan_command(CLI::App& app, int& exit_code) {
   sub->add_option(
       "--param", args->params,
       "parameter k=v (repeatable; the system's parameters and its plan-only ones, e.g. max_speed)");
-  sub->add_option("--paths", args->paths, "Monte Carlo paths for the check of the plan")
-      ->capture_default_str();
-  sub->add_option("--steps", args->steps, "Monte Carlo steps of [0, T]")->capture_default_str();
-  sub->add_option("--seed", args->seed, "seed of the Monte Carlo")->capture_default_str();
-  sub->add_option("--threads", args->threads, "worker threads (results do not depend on it)")
-      ->capture_default_str();
+  add_integer_option(sub, "--paths", args->paths, 1, stochastic::kMaxPaths,
+                     "Monte Carlo paths for the check of the plan");
+  add_integer_option(sub, "--steps", args->steps, 1, stochastic::kMaxSteps,
+                     "Monte Carlo steps of [0, T]");
+  add_seed_option(sub, "--seed", args->seed, "seed of the Monte Carlo");
+  add_integer_option(sub, "--threads", args->threads, 1, kMaxThreads,
+                     "worker threads (results do not depend on it)");
   sub->add_flag("--json", args->json, "print JSON only");
   sub->callback([args, &exit_code] { exit_code = run_plan(*args); });
 }

@@ -16,6 +16,8 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "nhdiff/geometry/numbers.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/figures.hpp"
 #include "nhdiff/verify/registry.hpp"
 #include "nhdiff/verify/report.hpp"
@@ -119,7 +121,8 @@ int run_report(const ReportOptions& o) {
   }
   // The errata first and the ledger last, each by checked atomic rename: an
   // interrupted or failing report leaves the previous ledger intact.
-  write_file_checked("report", (fs::path(o.out) / "errata.md").string(), render_errata(reg));
+  write_file_checked("report", (fs::path(o.out) / "errata.md").string(),
+                     render_errata(runs, o.seed, o.quick));
   write_file_checked(
       "report", (fs::path(o.out) / "ledger.md").string(),
       render_ledger(runs, o.seed, o.quick, figs, "figures") +
@@ -144,17 +147,15 @@ void add_report_command(CLI::App& app, int& exit_code) {
       "Regenerate the reproduction ledger, errata and figures (papers/) from the registry");
   sub->add_option("--out", o->out, "Output directory")->capture_default_str();
   sub->add_flag("--quick", o->quick, "Use the CI-sized counts (claims and figures)");
-  sub->add_option(
-      "--jobs", o->jobs,
-      "Claims run at once (default: the hardware threads); numbers do not depend on it");
+  add_integer_option(sub, "--jobs", o->jobs, 1, kMaxThreads,
+                     "Claims run at once; numbers do not depend on it", "the hardware threads");
   sub->add_flag("--figures-only", o->figures_only,
                 "Only compute and write the figures (OUT/figures/); leave the ledger alone");
   sub->add_flag("--no-figures", o->no_figures, "Skip the figures");
-  sub->add_option("--threads", o->threads,
-                  "Worker threads of the figures' ensembles (0: all cores; results do not "
-                  "depend on it)")
-      ->capture_default_str();
-  sub->add_option("--seed", o->seed, "Global seed")->capture_default_str();
+  add_integer_option(sub, "--threads", o->threads, 1, kMaxThreads,
+                     "Worker threads of the figures' ensembles (results do not depend on it)",
+                     "all cores");
+  add_seed_option(sub, "--seed", o->seed, "Global seed");
   sub->callback([o, &exit_code] { exit_code = run_report(*o); });
 }
 }  // namespace nhdiff::cli

@@ -20,6 +20,7 @@
 
 #include "commands.hpp"
 #include "mpi.hpp"
+#include "nhdiff/geometry/numbers.hpp"
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/mechanics/simulate.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
@@ -35,7 +36,7 @@ struct SimArgs {
   int steps = 1000;
   double t_end = std::numeric_limits<double>::quiet_NaN();
   std::string scheme;
-  unsigned long long seed = 1;
+  std::uint64_t seed = 1;
   int threads = 1;
   std::string times;
   std::string out;
@@ -43,19 +44,14 @@ struct SimArgs {
   std::string resume;
   std::string engine = "auto";
   bool json = false;
+  bool allow_nonfinite = false;
 };
 
 std::vector<double> parse_times(const std::string& s) {
   std::vector<double> out;
   std::stringstream ss(s);
   std::string item;
-  while (std::getline(ss, item, ',')) {
-    char* end = nullptr;
-    const double v = std::strtod(item.c_str(), &end);
-    if (item.empty() || end == item.c_str() || *end != '\0' || !std::isfinite(v))
-      throw InputError("--times: '" + item + "' is not a number");
-    out.push_back(v);
-  }
+  while (std::getline(ss, item, ',')) out.push_back(parse_real(item, "--times"));
   if (out.empty()) throw InputError("--times: empty list");
   return out;
 }
@@ -69,10 +65,7 @@ mechanics::ParamMap parse_start(const std::vector<std::string>& kv) {
     if (eq == std::string::npos || eq == 0)
       throw InputError("--start '" + item + "': expected coord=v");
     const std::string k = item.substr(0, eq), v = item.substr(eq + 1);
-    char* end = nullptr;
-    const double x = std::strtod(v.c_str(), &end);
-    if (v.empty() || end == v.c_str() || *end != '\0' || !std::isfinite(x))
-      throw InputError("--start " + k + ": '" + v + "' is not a finite number");
+    const double x = parse_real(v, "--start " + k);
     if (out.count(k)) throw InputError("--start: coordinate '" + k + "' given twice");
     out[k] = x;
   }
@@ -119,7 +112,16 @@ int run_simulate(const SimArgs& a) {
   } else if (!a.out.empty() && !is_special_file(a.out)) {  // no checkpoint beside a device or pipe
     q.checkpoint = a.out + ".ckpt";
   }
-  const mechanics::SimulateRun run = mechanics::run_simulation(info, q);
+  std::string inputs = given_params(a.params);
+  for (const auto& s : a.start) inputs += (inputs.empty() ? "--start " : ", --start ") + s;
+  if (!std::isnan(a.t_end)) {
+    std::ostringstream os;
+    os.precision(17);
+    os << a.t_end;
+    inputs += (inputs.empty() ? "--t-end " : ", --t-end ") + os.str();
+  }
+  const mechanics::SimulateRun run = with_inputs(
+      inputs, param_names(a.params), [&] { return mechanics::run_simulation(info, q); });
   const mechanics::SimulationSpec& spec = run.spec;
   const stochastic::EnsembleResult& r = run.result;
   const double t_end = run.t_end;
@@ -143,7 +145,9 @@ int run_simulate(const SimArgs& a) {
   j["dt"] = t_end / a.steps;
   j["t_end"] = t_end;
   j["seed"] = a.seed;
-  j["threads"] = a.threads;
+  // What ran: --threads capped by the blocks of this process.
+  j["threads"] = r.threads > 0 ? r.threads : a.threads;
+  j["threads_requested"] = a.threads;
   j["ranks"] = world.size;
   j["times"] = r.times;
   j["coords"] = spec.coords;
@@ -192,13 +196,37 @@ int run_simulate(const SimArgs& a) {
     }
     write_file_checked("--out", a.out, f.str());
   }
+  // Paths that turned non-finite, or statistics that overflowed a double,
+  // make the run fail (exit 1, after the results) unless --allow-nonfinite
+  // (issue 24 item 4).  Stops at a domain edge are not failures.
+  const int last = static_cast<int>(r.p_nonfinite.size()) - 1;
+  const double p_nf = last >= 0 ? r.p_nonfinite(last) : 0.0;
+  const bool stats_finite = r.mean.allFinite() && r.stderr_.allFinite();
+  std::string nonfinite_msg;
+  if (!(p_nf == 0.0)) {
+    std::ostringstream os;
+    os.precision(6);
+    os << "simulate: " << p_nf * static_cast<double>(a.paths) << " of " << a.paths
+       << " paths turned non-finite (exploded_nonfinite " << p_nf << ")";
+    nonfinite_msg = os.str();
+  } else if (!stats_finite) {
+    nonfinite_msg =
+        "simulate: the statistics are not finite (a mean or standard error overflowed a double)";
+  }
+  if (!nonfinite_msg.empty()) {
+    nonfinite_msg += inputs.empty() ? "" : " (" + inputs + ")";
+    nonfinite_msg += "; --allow-nonfinite accepts such a run";
+  }
+  const int status = (!nonfinite_msg.empty() && !a.allow_nonfinite) ? 1 : 0;
   if (a.json) {
     std::cout << j.dump() << "\n";
-    return 0;
+    if (!nonfinite_msg.empty()) std::cerr << "nhdiff: " << nonfinite_msg << "\n";
+    return status;
   }
   std::printf("%s: scheme %s (%s noise), %lld paths, %d steps (dt %.6g, grid %d), seed %llu\n",
               a.system.c_str(), run.scheme.c_str(), stochastic::to_string(spec.system.noise_class),
-              a.paths, a.steps, t_end / a.steps, static_cast<int>(r.grid.size()) - 1, a.seed);
+              a.paths, a.steps, t_end / a.steps, static_cast<int>(r.grid.size()) - 1,
+              static_cast<unsigned long long>(a.seed));
   std::printf("%-12s", "t");
   for (const auto& c : spec.coords) std::printf(" %27s", (c + " (mean ± stderr)").c_str());
   std::printf(" %10s\n", "exploded");
@@ -208,32 +236,36 @@ int run_simulate(const SimArgs& a) {
       std::printf(" %15.9g ± %9.3g", r.mean(i, c), r.stderr_(i, c));
     std::printf(" %10.4g\n", r.p_stopped(i));
   }
-  return 0;
+  if (!nonfinite_msg.empty()) {
+    std::fflush(stdout);
+    std::cerr << "nhdiff: " << nonfinite_msg << "\n";
+  }
+  return status;
 }
 
 }  // namespace
 
 void add_simulate_command(CLI::App& app, int& exit_code) {
   auto args = std::make_shared<SimArgs>();
-  CLI::App* sub =
-      app.add_subcommand("simulate", "Monte Carlo ensemble of a built-in stochastic system");
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Monte Carlo ensemble of a stochastic system (the list below; `nhdiff systems`)");
   sub->add_option("SYSTEM", args->system,
                   "system name (every system whose `systems` capabilities list simulate)")
       ->required();
   sub->add_option("--param", args->params, "parameter k=v (repeatable)");
   sub->add_option("--start", args->start,
                   "start coordinate coord=v (repeatable; others keep the default start)");
-  sub->add_option("--paths", args->paths, "number of paths")->capture_default_str();
-  sub->add_option("--steps", args->steps,
-                  "uniform steps of [0, t-end] (grid adds --times and control jumps)")
-      ->capture_default_str();
-  sub->add_option("--t-end", args->t_end,
-                  "final time (default: the system's, wheels: 3π/2 + √(π/2))");
+  add_integer_option(sub, "--paths", args->paths, 1, stochastic::kMaxPaths, "number of paths");
+  add_integer_option(sub, "--steps", args->steps, 1, stochastic::kMaxSteps,
+                     "uniform steps of [0, t-end] (grid adds --times and control jumps)");
+  add_real_option(sub, "--t-end", args->t_end, true,
+                  "final time, > 0 (default: the system's, wheels: 3π/2 + √(π/2))");
   sub->add_option("--scheme", args->scheme,
                   "euler-heun (default), euler-maruyama, milstein, srk15, weak2, lie-euler, rkmk");
-  sub->add_option("--seed", args->seed, "seed of the Philox streams")->capture_default_str();
-  sub->add_option("--threads", args->threads, "worker threads (results do not depend on it)")
-      ->capture_default_str();
+  add_seed_option(sub, "--seed", args->seed, "seed of the Philox streams");
+  add_integer_option(sub, "--threads", args->threads, 1, kMaxThreads,
+                     "worker threads (results do not depend on it; the JSON's threads says how "
+                     "many ran)");
   sub->add_option("--times", args->times, "output times t1,t2,... (default: t-end)");
   sub->add_option_function<std::string>(
       "--out",
@@ -251,6 +283,9 @@ void add_simulate_command(CLI::App& app, int& exit_code) {
                   "auto (default: the compiled batch kernels where the system has them for the "
                   "scheme), batch (those or an error), ensemble (the type-erased engine)")
       ->capture_default_str();
+  sub->add_flag("--allow-nonfinite", args->allow_nonfinite,
+                "exit 0 even when paths turned non-finite or the statistics overflowed (they are "
+                "counted in exploded_nonfinite; the run fails without this flag)");
   sub->add_flag("--json", args->json, "print JSON only");
   sub->callback([args, &exit_code] { exit_code = run_simulate(*args); });
 }

@@ -8,6 +8,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 
 #include "commands.hpp"
 #include "nhdiff/geometry/types.hpp"
@@ -101,31 +102,84 @@ int run_systems(bool json) {
   return 0;
 }
 
+nlohmann::json vec_json(const VecX& v) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < v.size(); ++i) j.push_back(num_or_null(v(i)));
+  return j;
+}
+nlohmann::json mat_json(const MatX& m) {
+  nlohmann::json j = nlohmann::json::array();
+  for (int i = 0; i < m.rows(); ++i) j.push_back(vec_json(m.row(i).transpose()));
+  return j;
+}
+
+/// "psi1=0.5 psi2=1" for messages and text output (full precision).
+std::string point_text(const SystemInfo& info, const ParamMap& p) {
+  std::ostringstream os;
+  for (const auto& c : info.at_coords)
+    os << (&c == &info.at_coords.front() ? "" : " ") << c << "=" << Full{p.at(c)};
+  return os.str();
+}
+
 int run_drift(const SystemArgs& a) {
   const SystemInfo& info = registry().at(a.system);
   if (!info.drift) throw InputError("drift: system '" + a.system + "' has no drift computation");
   ParamMap params = mechanics::resolve_params(info, a.params);
   auto pts = mechanics::parse_at_points(info, a.at);
-  if (pts.size() > 1) throw InputError("drift: --at takes exactly one point");
-  ParamMap at = pts.empty() ? default_point(info) : pts.front();
-  mechanics::DriftResult d = info.drift(params, at);
-  if (a.json) {
+  if (pts.empty()) pts.push_back(default_point(info));
+  // Several points: repeat the full coordinate list (a repeated coordinate
+  // starts a new point).  The JSON keeps the first point's fields at the
+  // top level and adds "points" with one entry per point.
+  std::vector<mechanics::DriftResult> ds;
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    std::string inputs = "at point " + std::to_string(k + 1) + ": " + point_text(info, pts[k]);
+    if (!a.params.empty()) inputs += "; " + given_params(a.params);
+    ds.push_back(
+        with_inputs(inputs, param_names(a.params), [&] { return info.drift(params, pts[k]); }));
+  }
+  auto point_entry = [&](std::size_t k) {
+    const mechanics::DriftResult& d = ds[k];
     nlohmann::json j;
+    j["at"] = point_json(info, pts[k]);
+    j["b"] = vec_json(d.b);
+    j["b_from_beta"] = vec_json(d.b_from_beta);
+    j["mu0"] = d.mu0.size() ? mat_json(d.mu0) : nlohmann::json(nullptr);
+    j["beta"] = d.beta.size() ? vec_json(d.beta) : nlohmann::json(nullptr);
+    j["beta_from_divergence"] =
+        d.beta_by_divergence.size() ? vec_json(d.beta_by_divergence) : nlohmann::json(nullptr);
+    return j;
+  };
+  if (a.json) {
+    nlohmann::json j = point_entry(0);
     j["system"] = info.name;
     j["params"] = params_json(info, params);
-    j["at"] = point_json(info, at);
-    j["coords"] = d.coords;
-    j["b"] = std::vector<double>(d.b.data(), d.b.data() + d.b.size());
-    j["b_from_beta"] =
-        std::vector<double>(d.b_from_beta.data(), d.b_from_beta.data() + d.b_from_beta.size());
+    j["coords"] = ds[0].coords;
+    nlohmann::json all = nlohmann::json::array();
+    for (std::size_t k = 0; k < pts.size(); ++k) all.push_back(point_entry(k));
+    j["points"] = all;
     std::cout << j.dump(2) << "\n";
-  } else {
-    std::cout << "drift b of " << info.name << " (convention-free, e:AM) at";
-    for (const auto& c : info.at_coords) std::cout << " " << c << "=" << at.at(c);
-    std::cout << "\n" << std::setprecision(12);
+    return 0;
+  }
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const mechanics::DriftResult& d = ds[k];
+    std::cout << (k ? "\n" : "") << "drift b of " << info.name << " (convention-free, e:AM) at "
+              << point_text(info, pts[k]) << "\n";
     for (size_t i = 0; i < d.coords.size(); ++i)
-      std::cout << "  b[" << d.coords[i] << "] = " << d.b(static_cast<int>(i))
-                << "   (mu0^-1 beta: " << d.b_from_beta(static_cast<int>(i)) << ")\n";
+      std::cout << "  b[" << d.coords[i] << "] = " << Full{d.b(static_cast<int>(i))}
+                << "   (mu0^-1 beta: " << Full{d.b_from_beta(static_cast<int>(i))} << ")\n";
+    if (d.beta.size())
+      for (size_t i = 0; i < d.coords.size(); ++i)
+        std::cout << "  beta[" << d.coords[i] << "] = " << Full{d.beta(static_cast<int>(i))}
+                  << "   (e:beta2; by divergence, e:beta1: "
+                  << Full{d.beta_by_divergence.size() ? d.beta_by_divergence(static_cast<int>(i))
+                                                      : std::nan("")}
+                  << ")\n";
+    if (d.mu0.size())
+      for (int i = 0; i < d.mu0.rows(); ++i) {
+        std::cout << (i ? "        " : "  mu0 = ") << "[";
+        for (int c = 0; c < d.mu0.cols(); ++c) std::cout << (c ? ", " : "") << Full{d.mu0(i, c)};
+        std::cout << "]\n";
+      }
   }
   return 0;
 }
@@ -136,7 +190,15 @@ int run_measure(const SystemArgs& a) {
     throw InputError("measure: system '" + a.system + "' has no measure computation");
   ParamMap params = mechanics::resolve_params(info, a.params);
   auto pts = mechanics::parse_at_points(info, a.at);
-  mechanics::MeasureResult r = info.measure(params, pts);
+  std::string inputs;
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    inputs +=
+        (k ? "; " : "") + ("point " + std::to_string(k + 1) + ": ") + point_text(info, pts[k]);
+  if (!a.params.empty()) inputs += (inputs.empty() ? "" : "; ") + given_params(a.params);
+  mechanics::MeasureResult r =
+      inputs.empty()
+          ? info.measure(params, pts)
+          : with_inputs(inputs, param_names(a.params), [&] { return info.measure(params, pts); });
   if (a.json) {
     nlohmann::json j;
     j["system"] = info.name;
@@ -158,29 +220,28 @@ int run_measure(const SystemArgs& a) {
     std::cout << j.dump(2) << "\n";
   } else {
     std::cout << info.name << ": beta " << (r.beta_closed ? "closed" : "NOT closed")
-              << " (max |d beta| = " << r.closed_residual << "), "
+              << " (max |d beta| = " << Full{r.closed_residual} << "), "
               << (r.beta_exact ? "exact" : "NOT exact") << "\n";
     if (!r.periods.empty()) {
       std::cout << "  periods:";
-      for (double p : r.periods) std::cout << " " << p;
+      for (double p : r.periods) std::cout << " " << Full{p};
       std::cout << "\n";
     }
     std::cout << "  preserved measure: " << (r.preserved_measure ? "yes" : "no") << "  ("
               << r.density << ")\n";
     if (r.log_density)
       for (size_t i = 0; i < pts.size(); ++i) {
-        std::cout << "  log N at";
-        for (const auto& c : info.at_coords) std::cout << " " << c << "=" << pts[i].at(c);
-        std::cout << " : " << (*r.log_density)[i] << "\n";
+        std::cout << "  log N at " << point_text(info, pts[i]) << " : " << Full{(*r.log_density)[i]}
+                  << "\n";
       }
     if (r.div_residual)
-      std::cout << "  max |div(N X)| at sampled points: " << *r.div_residual << "\n";
+      std::cout << "  max |div(N X)| at sampled points: " << Full{*r.div_residual} << "\n";
   }
   return 0;
 }
 
 void add_common(CLI::App* sub, SystemArgs& a) {
-  sub->add_option("SYSTEM", a.system, "built-in system (see `nhdiff systems`)")->required();
+  sub->add_option("SYSTEM", a.system, "system name (the list below; `nhdiff systems`)")->required();
   sub->add_option("--param", a.params, "parameter k=v (repeatable)");
   sub->add_option("--at", a.at, "point of the base: coord=v ... (on SO(3): w x y z)");
   sub->add_flag("--json", a.json, "JSON on stdout");
@@ -189,8 +250,8 @@ void add_common(CLI::App* sub, SystemArgs& a) {
 }  // namespace
 
 void add_system_commands(CLI::App& app, int& exit_code) {
-  auto* sys =
-      app.add_subcommand("systems", "list the built-in systems, their parameters and defaults");
+  auto* sys = app.add_subcommand("systems",
+                                 "list the systems of this program, their parameters and defaults");
   auto json = std::make_shared<bool>(false);
   sys->add_flag("--json", *json, "JSON on stdout");
   sys->callback([&exit_code, json] { exit_code = run_systems(*json); });

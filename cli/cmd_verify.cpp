@@ -1,11 +1,14 @@
 // nhdiff verify — run the claim checks and print the verdict table.
 #include <nlohmann/json.hpp>
 
+#include <pthread.h>
 #include <unistd.h>
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
+#include <csignal>
 #include <iomanip>
 #include <iostream>
 #include <memory>
@@ -15,6 +18,8 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "nhdiff/geometry/numbers.hpp"
+#include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 namespace nhdiff::cli {
@@ -90,6 +95,7 @@ int run_verify(const VerifyOptions& o) {
               << "kind" << std::setw(11) << "residual" << std::setw(11) << "tolerance"
               << std::setw(11) << "stderr"
               << "verdict\n";
+    std::cout.flush();
   }
   // Claims run on `jobs` worker threads, taken in catalogue order; rows are
   // printed in that order as soon as a claim and all before it are done.
@@ -99,41 +105,16 @@ int run_verify(const VerifyOptions& o) {
   const std::size_t n_sel = selected.size();
   std::vector<Result> results(n_sel);
   std::vector<double> seconds(n_sel, 0.0);
-  std::vector<char> done(n_sel, 0);
-  std::mutex mu;
+  std::vector<char> done(n_sel, 0), emitted(n_sel, 0);
+  std::mutex mu;      // results, seconds, done
+  std::mutex out_mu;  // out, counts, emitted, stdout
   std::condition_variable cv;
   std::vector<std::thread> pool;
-  if (!o.list) {
-    int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
-    jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(n_sel, 1))));
-    auto next = std::make_shared<std::atomic<std::size_t>>(0);
-    for (int w = 0; w < jobs; ++w)
-      pool.emplace_back([&, next] {
-        for (std::size_t i; (i = next->fetch_add(1)) < n_sel;) {
-          const auto t0 = std::chrono::steady_clock::now();
-          Result r = reg.run(*selected[i], o.seed, o.quick);
-          const double secs =
-              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-          std::lock_guard<std::mutex> lk(mu);
-          results[i] = std::move(r);
-          seconds[i] = secs;
-          done[i] = 1;
-          cv.notify_all();
-        }
-      });
-  }
-  for (std::size_t idx = 0; idx < n_sel; ++idx) {
+
+  // One row: into the JSON document and, in text mode, onto stdout.
+  auto emit = [&](std::size_t idx, const Result& r, double secs) {
     const Claim* c = selected[idx];
-    Result r;
-    double secs = 0;
-    if (o.list) {
-      r.verdict = c->check ? Verdict::confirmed : Verdict::pending;  // placeholder
-    } else {
-      std::unique_lock<std::mutex> lk(mu);
-      cv.wait(lk, [&] { return done[idx] != 0; });
-      r = std::move(results[idx]);
-      secs = seconds[idx];
-    }
+    emitted[idx] = 1;
     nlohmann::json j;
     j["id"] = c->id;
     j["ref"] = c->ref;
@@ -164,7 +145,15 @@ int run_verify(const VerifyOptions& o) {
              {"residual", number_or_null(s.residual)},
              {"tolerance", number_or_null(s.tolerance)},
              {"stderr", number_or_null(s.stderr_)},
-             {"ok", s.ok}});
+             {"ok", s.ok},
+             // printed sub-checks (the paper's form as printed): the
+             // rejection threshold and what the run decided of it.
+             {"reject",
+              s.basis == Basis::printed ? number_or_null(s.reject) : nlohmann::json(nullptr)},
+             {"outcome", s.basis == Basis::printed ? nlohmann::json(s.rejected ? "rejected"
+                                                                    : s.ok     ? "accepted"
+                                                                               : "inconclusive")
+                                                   : nlohmann::json(nullptr)}});
       j["seconds"] = secs;
       j["seed"] = c->check ? Registry::claim_seed(o.seed, c->id) : 0;
       ++counts[static_cast<int>(r.verdict)];
@@ -193,21 +182,111 @@ int run_verify(const VerifyOptions& o) {
         std::cout << "    " << r.detail << "\n";
       std::cout.flush();
     }
+  };
+  // The summary; `signal_name` non-empty: the run was interrupted.
+  auto summary = [&](const std::string& signal_name) {
+    std::size_t finished = 0;
+    for (char e : emitted) finished += e ? 1 : 0;
+    out["summary"] = {{"confirmed", counts[0]},
+                      {"corrected", counts[1]},
+                      {"failed", counts[2]},
+                      {"pending", counts[3]}};
+    out["seed"] = o.seed;
+    out["mode"] = o.quick ? "quick" : "full";
+    out["interrupted"] = !signal_name.empty();
+    if (!signal_name.empty()) {
+      out["signal"] = signal_name;
+      out["claims_selected"] = n_sel;
+      out["claims_finished"] = finished;
+    }
+    if (o.json) {
+      std::cout << out.dump(2) << "\n";
+    } else {
+      std::cout << "\nsummary";
+      if (!signal_name.empty())
+        std::cout << " (interrupted by " << signal_name << " after " << finished << " of " << n_sel
+                  << " claims)";
+      std::cout << ": " << counts[0] << " confirmed, " << counts[1] << " corrected, " << counts[2]
+                << " failed, " << counts[3] << " pending"
+                << (o.list ? "" : (o.quick ? "  (quick mode)" : "  (full mode)")) << "  seed "
+                << o.seed << "\n";
+    }
+    std::cout.flush();
+  };
+
+  // SIGINT / SIGTERM (issue 24 item 5): a watcher thread takes them with
+  // sigwait (they are blocked in every other thread of the run), prints the
+  // rows that finished, in catalogue order first, and the summary so far —
+  // with --json a complete document with "interrupted": true — and exits
+  // with 128 + the signal (130, 143).  A normal end wakes it with SIGUSR2.
+  sigset_t wait_set, old_set;
+  sigemptyset(&wait_set);
+  sigaddset(&wait_set, SIGINT);
+  sigaddset(&wait_set, SIGTERM);
+  sigaddset(&wait_set, SIGUSR2);
+  std::thread watcher;
+  if (!o.list) {
+    pthread_sigmask(SIG_BLOCK, &wait_set, &old_set);
+    watcher = std::thread([&] {
+      int sig = 0;
+      while (sigwait(&wait_set, &sig) == 0 && sig != SIGINT && sig != SIGTERM) {
+        if (sig == SIGUSR2) return;
+      }
+      std::lock_guard<std::mutex> g(out_mu);
+      std::lock_guard<std::mutex> lk(mu);
+      for (std::size_t i = 0; i < n_sel; ++i)
+        if (done[i] && !emitted[i]) emit(i, results[i], seconds[i]);
+      summary(sig == SIGINT ? "SIGINT" : "SIGTERM");
+      std::fflush(stdout);
+      ::_exit(128 + sig);
+    });
+    int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
+    jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<std::size_t>(n_sel, 1))));
+    auto next = std::make_shared<std::atomic<std::size_t>>(0);
+    for (int w = 0; w < jobs; ++w)
+      pool.emplace_back([&, next] {
+        for (std::size_t i; (i = next->fetch_add(1)) < n_sel;) {
+          const auto t0 = std::chrono::steady_clock::now();
+          Result r = reg.run(*selected[i], o.seed, o.quick);
+          const double secs =
+              std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+          std::lock_guard<std::mutex> lk(mu);
+          results[i] = std::move(r);
+          seconds[i] = secs;
+          done[i] = 1;
+          cv.notify_all();
+        }
+      });
+  }
+  for (std::size_t idx = 0; idx < n_sel; ++idx) {
+    if (o.list) {
+      Result r;
+      r.verdict = selected[idx]->check ? Verdict::confirmed : Verdict::pending;  // placeholder
+      emit(idx, r, 0.0);
+      continue;
+    }
+    {
+      std::unique_lock<std::mutex> lk(mu);
+      cv.wait(lk, [&] { return done[idx] != 0; });
+    }
+    // The row is taken and printed under out_mu, so an interrupt sees it
+    // either printed or still in `results`.
+    std::lock_guard<std::mutex> g(out_mu);
+    std::unique_lock<std::mutex> lk(mu);
+    const Result r = std::move(results[idx]);
+    const double secs = seconds[idx];
+    lk.unlock();
+    emit(idx, r, secs);
   }
   for (auto& t : pool) t.join();
-  out["summary"] = {{"confirmed", counts[0]},
-                    {"corrected", counts[1]},
-                    {"failed", counts[2]},
-                    {"pending", counts[3]}};
-  out["seed"] = o.seed;
-  out["mode"] = o.quick ? "quick" : "full";
-  if (o.json) {
-    std::cout << out.dump(2) << "\n";
-  } else {
-    std::cout << "\nsummary: " << counts[0] << " confirmed, " << counts[1] << " corrected, "
-              << counts[2] << " failed, " << counts[3] << " pending"
-              << (o.list ? "" : (o.quick ? "  (quick mode)" : "  (full mode)")) << "  seed "
-              << o.seed << "\n";
+  if (watcher.joinable()) {
+    pthread_kill(watcher.native_handle(), SIGUSR2);
+    watcher.join();
+    pthread_sigmask(SIG_SETMASK, &old_set, nullptr);
+  }
+  {
+    std::lock_guard<std::mutex> g(out_mu);
+    summary("");
   }
   return counts[static_cast<int>(Verdict::failed)] > 0 ? 1 : 0;
 }
@@ -221,13 +300,12 @@ void add_verify_command(CLI::App& app, int& exit_code) {
   sub->add_option("--filter", opts->filter, "Only claims whose id matches this regular expression");
   sub->add_flag("--list", opts->list, "List the claim ids (pending ones too) without running them");
   sub->add_flag("--quick", opts->quick, "Path and sample counts sized for CI (what ctest runs)");
-  sub->add_option("--seed", opts->seed,
-                  "Global seed; each claim's seed derives from it and the claim id")
-      ->check(CLI::NonNegativeNumber);
+  add_seed_option(sub, "--seed", opts->seed,
+                  "Global seed; each claim's seed derives from it and the claim id");
   sub->add_flag("--json", opts->json, "Machine-readable output on stdout");
-  sub->add_option("--jobs", opts->jobs,
-                  "Claims run at once (default: the hardware threads); the verdicts and numbers do "
-                  "not depend on it");
+  add_integer_option(sub, "--jobs", opts->jobs, 1, kMaxThreads,
+                     "Claims run at once; the verdicts and numbers do not depend on it",
+                     "the hardware threads");
   sub->add_flag("--ctest", opts->ctest, "With --list: id<TAB>exact-regex per checked claim")
       ->group("");  // hidden: used by the ctest discovery script
   sub->callback([opts, &exit_code] { exit_code = run_verify(*opts); });

@@ -84,7 +84,7 @@ def main():
         print("c=%r: verdict, log N at %d points and b agree with SymPy" % (ps["params"]["c"], len(ps["points"])))
 
     # Bad input: one line on stderr naming the parameter or coordinate, exit status 2.
-    for args, word in ((["measure", "sinh_particle", "--param", "c=nan"], "parameter c"),
+    for args, word in ((["measure", "sinh_particle", "--param", "c=nan"], "--param c"),
                        (["drift", "sinh_particle", "--param", "d=1"], "'d'"),
                        (["simulate", "sinh_particle", "--start", "w=1", "--paths", "10"], "'w'")):
         p = subprocess.run([binary, *args], capture_output=True, text=True)

@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "nhdiff/geometry/metric.hpp"
+#include "nhdiff/geometry/numbers.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
@@ -211,7 +212,7 @@ ParamMap to_param_map(const py::dict& kw, const std::string& what) {
       throw InputError(what + " " + k + ": '" + std::string(py::str(item.second)) +
                        "' is not a number");
     }
-    out[k] = v;
+    out[k] = nhdiff::check_real(what + " " + k, v);  // the command line's rule: finite
   }
   return out;
 }
@@ -291,7 +292,8 @@ class PySystem {
   ParamMap at(const VecX& q) const {
     ParamMap m;
     for (std::size_t i = 0; i < info_->at_coords.size(); ++i)
-      m[info_->at_coords[i]] = q(static_cast<int>(i));
+      m[info_->at_coords[i]] =
+          nhdiff::check_real("--at " + info_->at_coords[i], q(static_cast<int>(i)));
     return m;
   }
 
@@ -333,6 +335,11 @@ PyMetric make_metric(const std::string& name, int n) {
     if (n < 1) throw InputError("metric euclidean: n must be ≥ 1");
     return erase_metric(name, nhdiff::geometry::EuclideanMetric{n});
   }
+  // The sphere and hyperbolic charts are 2-dimensional: another n is an
+  // error, never silently ignored.
+  if ((name == "sphere" || name == "hyperbolic") && n != 2)
+    throw InputError("metric " + name + ": n = " + std::to_string(n) +
+                     ", but this chart is 2-dimensional (n must be 2)");
   if (name == "sphere") return erase_metric(name, nhdiff::geometry::SphereStereographic{});
   if (name == "hyperbolic") return erase_metric(name, nhdiff::geometry::HyperbolicHalfPlane{});
   throw InputError("unknown metric '" + name + "' (known: euclidean sphere hyperbolic)");
@@ -413,7 +420,7 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
     } catch (const py::cast_error&) {
       throw InputError("--t-end: expected a number");
     }
-    if (std::isnan(q.t_end)) throw InputError("--t-end must be positive");
+    nhdiff::check_positive_real("--t-end", q.t_end);  // NaN would read as "the default"
   }
   if (!scheme.is_none()) q.scheme = scheme.cast<std::string>();
   if (!times.is_none()) {
@@ -471,7 +478,7 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
   out.t_end = run.t_end;
   out.dt = run.t_end / q.steps;
   out.seed = q.seed;
-  out.threads = q.threads;
+  out.threads = r.threads > 0 ? r.threads : q.threads;  // what ran (capped by the blocks)
   out.times = vec_array(Eigen::Map<const VecX>(r.times.data(), static_cast<int>(r.times.size())));
   out.grid = vec_array(Eigen::Map<const VecX>(r.grid.data(), static_cast<int>(r.grid.size())));
   out.mean = mat_array(r.mean);
@@ -548,6 +555,12 @@ py::list verify(const py::object& filter, bool quick, unsigned long long seed) {
       sd["tolerance"] = num_or_none(s.tolerance);
       sd["stderr"] = num_or_none(s.stderr_);
       sd["ok"] = s.ok;
+      const bool pr = s.basis == Basis::printed;
+      sd["reject"] = pr ? num_or_none(s.reject) : py::object(py::none());
+      sd["outcome"] = pr ? py::object(py::str(s.rejected ? "rejected"
+                                              : s.ok     ? "accepted"
+                                                         : "inconclusive"))
+                         : py::object(py::none());
       subs.append(sd);
     }
     d["subchecks"] = subs;

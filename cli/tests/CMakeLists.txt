@@ -1,15 +1,18 @@
-nhdiff_add_test(cli_tests SOURCES test_cli.cpp test_cli_simulate.cpp test_cli_plan.cpp test_cli_run.cpp
+nhdiff_add_test(cli_tests SOURCES test_cli.cpp test_cli_simulate.cpp test_cli_plan.cpp test_cli_run.cpp test_cli_numbers.cpp
                  LIBS nhdiff::cli nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_tests PRIVATE NHDIFF_BINARY="$<TARGET_FILE:nhdiff>")
 add_dependencies(cli_tests nhdiff)
 
-# The installed CMake package works for a downstream project.
+# The installed CMake package works for a downstream project (not in a
+# sanitizer build, whose flags the installed package does not carry).
+if(NOT NHDIFF_SANITIZE)
 add_test(NAME package_consumer
   COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR}
           -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/cmake/consumer
           -DARCH_FLAGS=${NHDIFF_ARCH_FLAGS} -DCXX=${CMAKE_CXX_COMPILER} -DEIGEN_INC=${EIGEN3_INCLUDE_DIR}
           -P ${PROJECT_SOURCE_DIR}/cmake/test_consumer.cmake)
 set_tests_properties(package_consumer PROPERTIES TIMEOUT 600)
+endif()
 # Every third-party include of a public header is a declared dependency.
 add_test(NAME package_public_dependencies
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
@@ -19,6 +22,11 @@ add_test(NAME package_public_dependencies
 add_test(NAME simulate_resume_after_kill
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/resume_after_kill.sh $<TARGET_FILE:nhdiff>)
 set_tests_properties(simulate_resume_after_kill PROPERTIES TIMEOUT 120)
+# SIGINT / SIGTERM during verify keep the finished rows and the summary.
+add_test(NAME verify_interrupt
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_interrupt.sh $<TARGET_FILE:nhdiff>
+                 ${NHDIFF_SYMPY_PYTHON})
+set_tests_properties(verify_interrupt PROPERTIES TIMEOUT 180)
 # Memory is O(batch × threads), independent of --paths.
 add_test(NAME simulate_bounded_memory
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bounded_memory.sh $<TARGET_FILE:nhdiff>)

@@ -91,3 +91,22 @@ TEST(CliRun, TakenNameIsAUsageError) {
   EXPECT_NE(c.err.find("'robot'"), std::string::npos) << c.err;
   EXPECT_EQ(call({"systems"}, {toy("toy"), toy("toy")}).status, 2);
 }
+
+// Issue 23 item 3: --help in a cli::run program lists that program's systems
+// with their parameters, defaults and default t_end, marks its own ones as
+// such and never calls them built-in.
+TEST(CliRun, HelpListsThisProgramsSystems) {
+  for (const char* cmd : {"simulate", "drift", "systems"}) {
+    Captured c = call({cmd, "--help"}, {toy("toy")});
+    ASSERT_EQ(c.status, 0) << c.err;
+    EXPECT_NE(c.out.find("toy (this program's own): test entry"), std::string::npos) << c.out;
+    EXPECT_EQ(c.out.find("built-in"), std::string::npos) << c.out;
+    EXPECT_NE(c.out.find("wheels: "), std::string::npos) << c.out;
+    EXPECT_NE(c.out.find("simulate t_end default"), std::string::npos) << c.out;
+  }
+  Captured top = call({"--help"}, {toy("toy")});
+  EXPECT_NE(top.out.find("toy (this program's own)"), std::string::npos) << top.out;
+  // The plain program marks nothing as its own.
+  Captured plain = call({"simulate", "--help"}, {});
+  EXPECT_EQ(plain.out.find("this program's own"), std::string::npos);
+}

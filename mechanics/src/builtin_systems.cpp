@@ -40,6 +40,9 @@ void attach_torus_hooks(SystemInfo& info, ModelFactory make) {
     d.coords = info.base_coords;
     d.b = model->drift(x);
     d.b_from_beta = model->drift_from_beta(x);
+    d.mu0 = model->reduced_metric_base(x);
+    d.beta = model->beta(x);
+    d.beta_by_divergence = model->beta_by_divergence(x);
     return d;
   };
   info.measure = [info, make](const ParamMap& params, const std::vector<ParamMap>& at) {
@@ -220,6 +223,9 @@ void add_mechanics_systems(SystemRegistry& reg) {
       d.coords = {"e1", "e2", "e3"};
       d.b = m->drift(VecX::Zero(3));
       d.b_from_beta = m->drift_from_beta(VecX::Zero(3));
+      d.mu0 = m->reduced_metric_base(VecX::Zero(3));
+      d.beta = m->beta(VecX::Zero(3));
+      d.beta_by_divergence = m->beta_by_divergence(VecX::Zero(3));
       return d;
     };
     s.measure = [](const ParamMap& params, const std::vector<ParamMap>& at) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "nhdiff/geometry/numbers.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 
 namespace nhdiff::mechanics {
@@ -20,11 +21,12 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   out.info = &info;
   out.spec = simulation_for(info, q.params, q.start);
   const SimulationSpec& spec = out.spec;
-  if (q.paths < 1) throw InputError("--paths must be ≥ 1");
-  if (q.steps < 1) throw InputError("--steps must be ≥ 1");
-  if (q.threads < 1) throw InputError("--threads must be ≥ 1");
-  out.t_end = std::isnan(q.t_end) ? spec.t_end : q.t_end;
-  if (!(out.t_end > 0) || !std::isfinite(out.t_end)) throw InputError("--t-end must be positive");
+  // The command line's rules (numbers.hpp, ensemble.hpp limits), checked
+  // here too so that Python and library callers meet the same ones.
+  check_integer("--paths", q.paths, 1, stochastic::kMaxPaths);
+  check_integer("--steps", q.steps, 1, stochastic::kMaxSteps);
+  check_integer("--threads", q.threads, 1, kMaxThreads);
+  out.t_end = std::isnan(q.t_end) ? spec.t_end : check_positive_real("--t-end", q.t_end);
   auto scheme = stochastic::make_scheme(q.scheme.empty() ? spec.default_scheme : q.scheme);
   if (spec.lie_group_only && !scheme->lie_group())
     throw InputError("--scheme " + scheme->name() + ": system " + info.name +
@@ -43,7 +45,7 @@ SimulateRun run_simulation(const SystemInfo& info, const SimulateRequest& q) {
   o.t_end = out.t_end;
   o.times = q.times;
   for (double t : o.times)
-    if (!(t > 0) || t > out.t_end)
+    if (!(t > 0) || !(t <= out.t_end))
       throw InputError("--times: " + std::to_string(t) + " is outside (0, t-end]");
   o.seed = q.seed;
   o.threads = q.threads;

@@ -1,6 +1,8 @@
 // The built-in system list (system_registry.hpp).
 #include "nhdiff/mechanics/system_registry.hpp"
 
+#include "nhdiff/geometry/numbers.hpp"
+
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
@@ -38,12 +40,7 @@ SystemRegistry build_registry() {
 }
 
 double parse_number(const std::string& text, const std::string& what) {
-  const char* s = text.c_str();
-  char* end = nullptr;
-  double v = std::strtod(s, &end);
-  if (text.empty() || end == s || *end != '\0')
-    throw InputError(what + ": '" + text + "' is not a number");
-  return v;
+  return nhdiff::parse_real(text, what);  // strict: whole text, finite (numbers.hpp)
 }
 }  // namespace
 
@@ -121,7 +118,7 @@ ParamMap resolve_param_values(const SystemInfo& info, const ParamMap& values) {
   ParamMap out = default_params(info);
   for (const auto& [k, v] : values) {
     check_param_name(info, out, k);
-    out[k] = v;
+    out[k] = nhdiff::check_real("--param " + k, v);
   }
   return out;
 }
@@ -135,10 +132,17 @@ std::vector<ParamMap> parse_at_points(const SystemInfo& info, const std::vector<
       if (c == k) return true;
     return false;
   };
+  // A point is complete when it has every coordinate; a coordinate given
+  // again starts the next point, so the message says which point lacks what.
   auto finish = [&](ParamMap& p) {
     for (const auto& c : info.at_coords)
-      if (!p.count(c))
-        throw InputError("--at: coordinate '" + c + "' missing for system " + info.name);
+      if (!p.count(c)) {
+        std::string msg = "--at: point " + std::to_string(points.size() + 1) + " of system " +
+                          info.name + " lacks " + c;
+        msg += " (a repeated coordinate starts a new point; each point needs";
+        for (const auto& k : info.at_coords) msg += " " + k;
+        throw InputError(msg + ")");
+      }
     points.push_back(p);
     p.clear();
   };
@@ -165,7 +169,10 @@ std::vector<ParamMap> parse_at_points(const SystemInfo& info, const std::vector<
     if (cur.count(k)) finish(cur);
     cur[k] = parse_number(item.substr(eq + 1), "--at " + k);
   }
-  if (!bare.empty()) throw InputError("--at: incomplete list of bare coordinates");
+  if (!bare.empty())
+    throw InputError("--at: point " + std::to_string(points.size() + 1) + " of system " +
+                     info.name + " has " + std::to_string(bare.size()) + " bare coordinate(s), " +
+                     "it needs " + std::to_string(info.at_coords.size()));
   if (!cur.empty()) finish(cur);
   return points;
 }

@@ -160,7 +160,7 @@ def test_bad_shape_and_missing_capability_messages():
 
 
 def test_simulate_argument_messages():
-    with pytest.raises(ValueError, match="--paths must be"):
+    with pytest.raises(ValueError, match=r"--paths: 0 is out of range \[1, "):
         nhdiff.simulate("wheels", paths=0)
     with pytest.raises(ValueError, match="--steps: expected an integer"):
         nhdiff.simulate("wheels", steps=1.5)
@@ -283,6 +283,30 @@ def test_builtin_metrics_curvature():
         h.matrix([0.0, -1.0])
     with pytest.raises(ValueError, match="unknown metric 'torus'"):
         nhdiff.metric("torus")
+    # The 2-dimensional charts refuse another n (it used to be ignored).
+    for name in ("sphere", "hyperbolic"):
+        with pytest.raises(ValueError, match=f"metric {name}: n = -1, but this chart is 2-dimensional"):
+            nhdiff.metric(name, n=-1)
+    with pytest.raises(ValueError, match="n must be"):
+        nhdiff.metric("euclidean", n=0)
+
+
+def test_numbers_follow_the_command_lines_rule():
+    # One rule (numbers.hpp): non-finite parameters, points and times are
+    # refused with the option named; counts outside their range too.
+    with pytest.raises(ValueError, match="--param R: nan is not a finite number"):
+        nhdiff.system("robot", R=float("nan"))
+    s = nhdiff.system("robot")
+    with pytest.raises(ValueError, match="x: point 0 has a non-finite coordinate"):
+        s.drift([float("inf"), 0.0])
+    with pytest.raises(ValueError, match=r"--threads: 0 is out of range \[1, 1024\]"):
+        nhdiff.simulate("wheels", paths=8, steps=2, threads=0)
+    with pytest.raises(ValueError, match=r"--steps: 2147483647 is out of range \[1, 100000000\]"):
+        nhdiff.simulate("wheels", paths=8, steps=2147483647)
+    with pytest.raises(ValueError, match="--t-end"):
+        nhdiff.simulate("wheels", paths=8, steps=2, t_end=float("nan"))
+    r = nhdiff.simulate("wheels", paths=100, steps=2, threads=16)
+    assert 1 <= r.threads <= 2  # what ran: 100 paths are 2 blocks
 
 
 def test_paths_sample():

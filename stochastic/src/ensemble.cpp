@@ -1,6 +1,8 @@
 // Ensemble runner (ensemble.hpp).
 #include "nhdiff/stochastic/ensemble.hpp"
 
+#include "nhdiff/geometry/numbers.hpp"
+
 #include <fcntl.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -65,7 +67,10 @@ VecX RunningStats::stderr_of_mean() const {
 std::vector<double> make_grid(double t0, double t_end, int steps,
                               const std::vector<double>& must_contain) {
   if (!(t_end > t0)) throw InputError("--t-end must be greater than the start time");
-  if (steps < 1) throw InputError("--steps must be ≥ 1");
+  check_integer("--steps", steps, 1, kMaxSteps);
+  if (!std::isfinite(t0) || !std::isfinite(t_end))
+    throw InputError("--t-end: the time interval [" + std::to_string(t0) + ", " +
+                     std::to_string(t_end) + "] is not finite");
   const double span = t_end - t0, eps = 1e-12 * span;
   std::vector<double> g(steps + 1);
   for (int i = 0; i <= steps; ++i) g[i] = t0 + span * (static_cast<double>(i) / steps);
@@ -714,6 +719,8 @@ EnsembleResult drive_blocks(
   const std::vector<double>& grid = plan.grid;
   const int odim = plan.odim;
   if (plan.block_size < 1 || plan.paths < 1) throw std::logic_error("drive_blocks: empty plan");
+  check_integer("--paths", plan.paths, 1, kMaxPaths);
+  check_integer("--threads", opt.threads, 0, kMaxThreads);
   const std::int64_t nblocks = (plan.paths + plan.block_size - 1) / plan.block_size;
   if (opt.resume && opt.checkpoint.empty()) throw InputError("--resume needs the checkpoint file");
   if (opt.parts < 1 || opt.part < 0 || opt.part >= opt.parts)
@@ -893,6 +900,7 @@ EnsembleResult drive_blocks(
     r.p_nonfinite(i) = static_cast<double>(all.nonfinite[i]) / static_cast<double>(plan.paths);
   }
   r.max_defect = all.max_defect;
+  r.threads = nthreads;
   return r;
 }
 

@@ -142,6 +142,9 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d, Make make) {
     r.coords = names;
     r.b = model->drift(x);
     r.b_from_beta = model->drift_from_beta(x);
+    r.mu0 = model->reduced_metric_base(x);
+    r.beta = model->beta(x);
+    r.beta_by_divergence = model->beta_by_divergence(x);
     return r;
   };
   info.measure = [build, point, base = d.base](const ParamMap& params,

@@ -44,6 +44,12 @@ struct DriftResult {
   VecX b;
   /// b = μ0^{-1}β computed independently (lem:b), for cross-checking.
   VecX b_from_beta;
+  /// The reduced metric μ0 at the point (m×m; empty where the hook does not
+  /// give it) and β by its two routes: e:beta2 (from the curvature and the
+  /// momentum map) and e:beta1 (from the divergence of the non-holonomic
+  /// field); empty where not given.
+  MatX mu0;
+  VecX beta, beta_by_divergence;
 };
 
 /// Result of `nhdiff measure` (prop:pm).

@@ -134,6 +134,15 @@ struct EnsembleOptions {
   std::function<std::vector<std::string>(const std::string&)> gather;
 };
 
+/// Limits checked before any work (issue 24 item 4), shared by the command
+/// line, Python and the engines.  Paths: block arithmetic and the merged
+/// counts stay exact in int64 and double far below 2^50 (and 2^50 paths of
+/// one step at 10 ns each would take 130 days).  Steps: the time grid and
+/// its per-step bookkeeping are held in memory, about 24 B per step, so
+/// 10^8 steps need about 2.4 GB.
+inline constexpr std::int64_t kMaxPaths = std::int64_t{1} << 50;
+inline constexpr int kMaxSteps = 100'000'000;
+
 struct EnsembleResult {
   std::vector<double> times;
   std::vector<double> grid;  ///< the step grid actually used
@@ -152,6 +161,9 @@ struct EnsembleResult {
   /// With record_paths: one times × observables matrix per kept path; the
   /// rows from the first output time at which the path was stopped are NaN.
   std::vector<MatX> sample_paths;
+  /// Worker threads that ran (opt.threads capped by the number of blocks
+  /// of this process; 0 on a rank that does not report).
+  int threads = 0;
 };
 
 /// Uniform grid of [t0, t_end] with `steps` steps, with every point of
