@@ -127,6 +127,8 @@ const char* to_string(Basis b) {
       return "guard";
     case Basis::info:
       return "info";
+    case Basis::printed:
+      return "printed";
   }
   return "?";
 }
@@ -251,13 +253,92 @@ SubCheck& Checks::info(std::string name, std::string text) {
   return add(std::move(s));
 }
 
+SubCheck& Checks::printed(std::string name, double residual, double accept, double reject,
+                          std::string text) {
+  SubCheck s;
+  s.name = std::move(name);
+  s.basis = Basis::printed;
+  s.residual = residual;
+  s.tolerance = accept;
+  s.reject = reject;
+  const bool finite = std::isfinite(residual) && std::isfinite(accept) && std::isfinite(reject);
+  if (finite && reject < accept)
+    throw std::logic_error("printed sub-check '" + s.name +
+                           "': the rejection threshold is below the acceptance band");
+  s.ok = finite && residual <= accept;
+  s.rejected = finite && residual > reject;
+  s.text = std::move(text);
+  return add(std::move(s));
+}
+
+SubCheck& Checks::printed_stat(std::string name, double estimate, double printed_value, double se,
+                               double k, double bias, std::string text, double reject_bands) {
+  const double band = k * se + bias;
+  std::ostringstream os;
+  os.precision(6);
+  os << text << (text.empty() ? "" : " ") << "[estimate " << estimate << ", printed "
+     << printed_value << ", se " << se << ", band k se + bias = " << k << " x " << se << " + "
+     << bias << ", rejected beyond " << reject_bands << " bands]";
+  SubCheck& s = printed(std::move(name), std::abs(estimate - printed_value), band,
+                        reject_bands * band, os.str());
+  s.stderr_ = se;
+  return s;
+}
+
+SubCheck& Checks::printed_as(const std::string& evidence_name, std::string text,
+                             double reject_bands) {
+  const SubCheck* ev = nullptr;
+  for (const auto& s : subs_)
+    if (s.basis == Basis::evidence && s.name == evidence_name) ev = &s;
+  if (!ev)
+    throw std::logic_error("printed_as: no evidence sub-check named '" + evidence_name + "'");
+  const double residual = ev->residual, band = ev->tolerance, se = ev->stderr_;
+  std::string t = "the paper's formula is what the evidence '" + evidence_name +
+                  "' compares with an independent route; rejected beyond " +
+                  std::to_string(static_cast<int>(reject_bands)) + " bands";
+  if (!text.empty()) t = text + "; " + t;
+  SubCheck& s =
+      printed("printed form: " + evidence_name, residual, band, reject_bands * band, std::move(t));
+  s.stderr_ = se;
+  return s;
+}
+
 bool Checks::all_ok() const {
   for (const auto& s : subs_)
-    if (s.basis != Basis::info && !s.ok) return false;
+    if (s.basis != Basis::info && s.basis != Basis::printed && !s.ok) return false;
   return true;
 }
 
-Result Checks::result(const std::string& head, bool corrected) const {
+Verdict decide_verdict(const std::vector<SubCheck>& subs, std::string* why) {
+  auto fail = [&](const std::string& reason) {
+    if (why) *why = reason;
+    return Verdict::failed;
+  };
+  int n_evidence = 0, n_printed = 0, n_rejected = 0;
+  std::string failed_names, inconclusive;
+  for (const auto& s : subs) {
+    if (s.basis == Basis::info) continue;
+    if (s.basis == Basis::printed) {
+      ++n_printed;
+      if (s.rejected)
+        ++n_rejected;
+      else if (!s.ok)
+        inconclusive += (inconclusive.empty() ? "" : ", ") + s.name;
+      continue;
+    }
+    if (s.basis == Basis::evidence) ++n_evidence;
+    if (!s.ok) failed_names += (failed_names.empty() ? "" : ", ") + s.name;
+  }
+  if (!failed_names.empty()) return fail("failed sub-checks: " + failed_names);
+  if (n_evidence == 0) return fail("no independent evidence");
+  if (n_printed == 0) return fail("no printed sub-check: the paper's statement was not evaluated");
+  if (!inconclusive.empty())
+    return fail("printed form neither accepted nor rejected: " + inconclusive);
+  if (why) why->clear();
+  return n_rejected > 0 ? Verdict::corrected : Verdict::confirmed;
+}
+
+Result Checks::result(const std::string& head) const {
   Result r;
   std::ostringstream os;
   os.precision(4);
@@ -267,7 +348,14 @@ Result Checks::result(const std::string& head, bool corrected) const {
     os << " | [" << to_string(s.basis);
     if (s.basis == Basis::evidence) os << ": " << to_string(s.method);
     os << "] " << s.name;
-    if (s.basis != Basis::info) os << (s.ok ? " ok" : " FAILED");
+    if (s.basis == Basis::printed)
+      os << (s.ok         ? " accepted"
+             : s.rejected ? " REJECTED"
+                          : " INCONCLUSIVE")
+         << " (residual " << s.residual << "; accepted <= " << s.tolerance << ", rejected > "
+         << s.reject << ")";
+    else if (s.basis != Basis::info)
+      os << (s.ok ? " ok" : " FAILED");
     if (s.basis == Basis::evidence || s.basis == Basis::consistency)
       os << " (residual " << s.residual << " vs " << s.tolerance << ")";
     else if (s.basis == Basis::power)
@@ -286,10 +374,11 @@ Result Checks::result(const std::string& head, bool corrected) const {
       r.carried_by = s.name;
     }
   }
+  std::string why;
+  r.verdict = decide_verdict(subs_, &why);
+  if (!why.empty()) os << " | verdict failed: " << why;
   r.detail = os.str();
   r.subchecks = subs_;
-  r.verdict = all_ok() ? (corrected ? Verdict::corrected : Verdict::confirmed) : Verdict::failed;
-  require_evidence(r);
   return r;
 }
 

@@ -246,6 +246,7 @@ Result check_am(const Context& ctx) {
   std::ostringstream os;
   os << npts << " random (x, two fibre points, f) per system (robot l=0, robot l=" << r1.l
      << ", rolling disk, random Chaplygin seed " << rs << "), " << ctx.seed_line();
+  c.printed_as("A^Q(f∘π) = ½Δ^{μ0}f + ½b·df");
   return c.result(os.str());
 }
 
@@ -498,6 +499,22 @@ std::string describe(const std::vector<BaseFacts>& v) {
   return os.str();
 }
 
+/// Issue 22 item 6: how much of a theorem's evidence comes from systems with
+/// b ≠ 0 (the particle, whose drift is not zero) and how much from b = 0
+/// (robot at l = 0, rolling disk), where the generator is a Laplacian and
+/// symmetry is the easy case.  Reported as an info sub-check.
+void report_evidence_by_drift(Checks& c) {
+  int nonzero = 0, zero = 0;
+  for (const auto& sc : c.subchecks())
+    if (sc.basis == Basis::evidence) (sc.name.rfind("particle:", 0) == 0 ? nonzero : zero) += 1;
+  c.info("evidence by drift", std::to_string(nonzero) +
+                                  " evidence sub-checks on a system with b != 0 "
+                                  "(particle), " +
+                                  std::to_string(zero) +
+                                  " on systems with b = 0 (robot l = 0, rolling disk); "
+                                  "the printed sub-checks read the b != 0 ones");
+}
+
 Result check_chap_diff(const Context& ctx) {
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
@@ -540,6 +557,8 @@ Result check_chap_diff(const Context& ctx) {
      << ": preserved measure ⇔ A^M symmetric w.r.t. its equilibrium, and then the equilibrium is N "
         "vol/∫N"
      << describe(facts) << describe(pf);
+  report_evidence_by_drift(c);
+  c.printed_as("particle: A^M symmetric w.r.t. its equilibrium");
   return c.result(os.str());
 }
 
@@ -590,6 +609,9 @@ Result check_main(const Context& ctx) {
      << ctx.seed_line()
      << ": preserved measure ⇔ reversible (J = 0, symmetric) ⇔ e_p = 0, equilibrium N vol/∫N"
      << describe(facts) << describe(pf);
+  report_evidence_by_drift(c);
+  c.printed_as("particle: A^M symmetric (reversible)");
+  c.printed_as("particle: current J = 0");
   return c.result(os.str());
 }
 

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "condition_number.hpp"
+#include "eigen_reduce.hpp"
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
@@ -234,17 +235,17 @@ Result check_nabla_nh(const Context& ctx) {
       target(j) = koszul(s.g, Xd, Yd, Ej, s.q, h);
       target2(j) = koszul(s.g, Xd, Yd, Ej, s.q, 2 * h);
     }
-    res_k.add((Lambda(lib) - target).lpNorm<Eigen::Infinity>());
-    trunc.add((target2 - target).lpNorm<Eigen::Infinity>());
+    res_k.add(max_abs(Lambda(lib) - target));
+    trunc.add(max_abs(target2 - target));
     // Differenced values: products μ(A, B) of two fields and the fields
     // themselves paired with μ: bounded by |μ| (|X||Y| + |X||E| + |Y||E|).
     const double ex = VecX(X(s.q)).norm(), ey = VecX(Y(s.q)).norm(), ee = E.norm();
     fscale.add(mu.norm() * (ex * ey + ex * ee + ey * ee));
     // Plausible mistakes, judged by the same Λ against the same target.
     const MatX Pe = MatX::Identity(n, n) - al.transpose() * (al * al.transpose()).inverse() * al;
-    miss_lc.add((Lambda(lc) - target).lpNorm<Eigen::Infinity>());
-    miss_eu.add((Lambda(VecX(Pe * lc)) - target).lpNorm<Eigen::Infinity>());
-    miss_sg.add((Lambda(VecX(2 * lc - lib)) - target).lpNorm<Eigen::Infinity>());
+    miss_lc.add(max_abs(Lambda(lc) - target));
+    miss_eu.add(max_abs(Lambda(VecX(Pe * lc)) - target));
+    miss_sg.add(max_abs(Lambda(VecX(2 * lc - lib)) - target));
   }
   // Central differences are O(h²) accurate; the truncation constant is
   // measured by step doubling, |K(2h) − K(h)| ≈ 3 C h², so D = that / (3h²).
@@ -275,6 +276,7 @@ Result check_nabla_nh(const Context& ctx) {
      << " random (μ, D, X, Y = Σ_j z_j E_j on the explicit frame of D) in dims 3–4 with 1–2 "
         "constraints, "
      << ctx.seed_line() << "; central-difference step h = " << h;
+  c.printed_as("defining properties: in D and mu-pairing with D = Koszul (finite differences)");
   return c.result(os.str());
 }
 
@@ -370,6 +372,7 @@ Result check_cor_nh_diff(const Context& ctx) {
      << ": generator of constrained BM vs ½Σ_a Hess^nh f(u_a,u_a) (u_a orthonormal frame field of "
         "D), purely "
         "second order w.r.t. ∇^nh";
+  c.printed_as("½Σ_a Hess^nh f(u_a,u_a) = frame-free generator");
   return c.result(os.str());
 }
 
@@ -578,6 +581,8 @@ Result check_gamma_nh(const Context& ctx) {
   os << "identities at " << N << " random (μ, D, f, frame) in dims 3–4, " << ctx.seed_line()
      << "; frame-bundle simulation at the candidate (of 12 seeded) with the largest first-order "
         "term";
+  c.printed_as("paper's form = frame-free Hessian form");
+  c.printed_as("frame-bundle Monte Carlo of A f");
   return c.result(os.str());
 }
 
@@ -655,6 +660,7 @@ Result check_equ(const Context& ctx) {
   std::ostringstream os;
   os << N << " random (μ, D, frame u, k ∈ O(d) incl. reflections, w) in dims 3–4, "
      << ctx.seed_line() << "; central-difference step h = " << h;
+  c.printed_as("S^DF(u k, w) = S^DF(u, k w)·k against an independent S^DF");
   return c.result(os.str());
 }
 
@@ -743,6 +749,7 @@ Result check_pi_pi(const Context& ctx) {
   std::ostringstream os;
   os << N << " random (μ, D, frame u, ξ ∈ T_uF) in dims 3–4, " << ctx.seed_line()
      << "; ρ a Riemannian submersion for ν, Hor ⊥ Ver";
+  c.printed_as("Π Tρ ξ = Tρ Π_F ξ");
   return c.result(os.str());
 }
 

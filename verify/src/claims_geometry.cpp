@@ -161,8 +161,9 @@ Result check_hv_dec(const Context& ctx) {
              "the library's horiz_cond ODE (parallel_transport) against integrate_ode of the "
              "horizontal part of hv_dec(c', junk): the slot and sign of Gamma in hv_dec; both use "
              "christoffel(), whose values the finite-difference sub-check tests");
-  c.evidence("base curve of that flow", Method::closed_form, ode_flow_q, t_ode,
-             "the base curve of the flow against c(1) in closed form");
+  c.consistency("base curve of that flow", ode_flow_q, t_ode,
+                "the base curve of the flow against c(1) in closed form: it holds for any "
+                "connection (the horizontal lift projects to the curve by construction)");
   c.evidence("mu(v,w) conserved by ODE transport", Method::ode, metric_pres, t_ode,
              "metric compatibility of the connection whose transport the library integrates");
   c.consistency("projector/kernel identities", alg, t_alg,
@@ -177,6 +178,7 @@ Result check_hv_dec(const Context& ctx) {
   c.info("conditioning", fmt::format("max cond(mu) {:.3g}; max measured truncation of d mu {:.3g}; "
                                      "at most {:.3g} RKF78 steps per sample (counted)",
                                      kmax.value(), fd_change.value(), steps.value()));
+  c.printed_as("hv_dec and K vs the Koszul formula by finite differences of mu");
   return c.result(fmt::format(
       "{} seeded points (seed {}), RandomMetric in dims 2..6; v, w transported along a quadratic "
       "curve over [0,1] by horiz_cond (RKF78, abs = rel = 1e-12) vs the flow of the hv_dec "
@@ -247,6 +249,7 @@ Result check_omega(const Context& ctx) {
   c.consistency("formula (A,B,C,D) vs riemannian_omega", r_formula, t_sum,
                 "the check writes out the same coordinate formula that riemannian_omega codes");
   c.info("conditioning", fmt::format("max cond(mu) {:.3g}", kmax.value()));
+  c.printed_as("Omega_expression(X,Y) vs riemannian_omega");
   return c.result(
       fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, random X, Y "
                   "in T(TQ); Omega = -d theta, wedge and d without 1/2.",
@@ -262,6 +265,7 @@ Result check_sigma_volume(const Context& ctx) {
   auto min_pf = Extremum::min("Pf/det mu", 1e300);
   auto max_offdiag = Extremum::max("off-diagonal block of sigma");
   auto max_qq_dev = Extremum::max("qq block of sigma minus mu");
+  auto miss_cometric = Extremum::max("sqrt det sigma' vs Pf, vertical block mu^-1");
   for (int i = 0; i < N; ++i) {
     const int n = geo::sample_dim(i);
     geo::TQPoint p = geo::sample_tq(n, rng);
@@ -281,6 +285,19 @@ Result check_sigma_volume(const Context& ctx) {
     min_pf.add(pf / dm);
     // The paper's proof asserts σ(∂q^i, ∂q̇^j) = 0 and σ(∂q^i, ∂q^j) = μ_ij
     // in coordinates: record how far from true that is.
+    // Power (issue 22 item 5): the same construction with the cometric μ⁻¹
+    // in the vertical block, σ' = Tᵀ diag(μ, μ⁻¹) T with T = [[I, 0], [Γ̃, I]]
+    // read off σ (its lower-left block is μΓ̃): √det σ' = 1 ≠ det μ.
+    {
+      const MatX Gt = mu.ldlt().solve(MatX(sig.bottomLeftCorner(n, n)));
+      MatX T = MatX::Identity(2 * n, 2 * n);
+      T.bottomLeftCorner(n, n) = Gt;
+      MatX D = MatX::Zero(2 * n, 2 * n);
+      D.topLeftCorner(n, n) = mu;
+      D.bottomRightCorner(n, n) = mu.inverse();
+      const MatX sig_wrong = T.transpose() * D * T;
+      miss_cometric.add(std::abs(std::sqrt(sig_wrong.determinant()) - pf) / std::abs(dm) / norm);
+    }
     max_offdiag.add(max_abs(sig.bottomLeftCorner(n, n)));
     max_qq_dev.add(max_abs(sig.topLeftCorner(n, n) - mu));
   }
@@ -303,10 +320,21 @@ Result check_sigma_volume(const Context& ctx) {
       "by 2n cond(sigma)");
   c.evidence("orientation: negative Pf/det mu", Method::other_formula, orient, t_det,
              "Pf/det mu must be +1: a sign error of the ordering shows as -1");
+  c.power("vertical block mu^-1 (the cometric) instead of mu rejected", miss_cometric,
+          1e3 * t_det.value,
+          "largest relative miss over the points, required > 10^3 x the tolerance: with the "
+          "cometric, det sigma' = 1 for every metric");
+  c.info(
+      "structural",
+      "det sigma = det(mu)^2 holds for any connection term Gamma~ (T is unimodular) and Pf(Omega) "
+      "= det mu for any d mu term, so this claim cannot detect a mistake in K or in Omega's d mu "
+      "part (hv_dec, sasaki_metric and prop_Omega_formula do); it detects a wrong vertical "
+      "block, a wrong ordering or orientation");
   c.info(
       "proof in coordinates",
       fmt::format("off-diagonal block mu Gamma~ max |entry| {:.3g}, qq block minus mu max {:.3g}",
                   max_offdiag.value(), max_qq_dev.value()));
+  c.printed_as("sqrt det sigma vs Pf(Omega) in symplectic ordering");
   return c.result(
       fmt::format("{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0, I); "
                   "sigma built from T tau and K (sasaki_metric), Omega^m/m! coefficient on "

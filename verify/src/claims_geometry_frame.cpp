@@ -143,6 +143,7 @@ Result check_hor_om(const Context& ctx) {
   c.info("conditioning", fmt::format("max cond(mu) {:.3g}; at most {:.3g} RKF78 steps per sample "
                                      "(counted)",
                                      kmu.value(), steps.value()));
+  c.printed_as("flow of e:hor-om-coord lift vs ODE parallel frame");
   return c.result(fmt::format(
       "{} seeded points (seed {}), RandomMetric in dims 2..6, random mu-orthonormal "
       "frames (both orientations), Haar-random G in O(d), T R_G by AD; parallel "

@@ -175,6 +175,11 @@ Result check_sasaki(const Context& ctx) {
          fmt::format("max cond(mu) {:.3g}, max cond(sigma) {:.3g}, smallest max-entry "
                      "of mu Gamma~ {:.3g}",
                      kmu.value(), kmax.value(), min_off.value()));
+  c.printed_as("Hor perp_sigma Ver: sigma-complement of Ver vs Koszul lift by finite differences");
+  c.printed_as("nabla_{X^h}Y^h = (nabla_X Y)^h - 1/2 (R(X,Y)v)^v");
+  c.printed_as("nabla_{X^h}Y^v = (nabla_X Y)^v + 1/2 (R(v,Y)X)^h");
+  c.printed_as("nabla_{X^v}Y^h = 1/2 (R(v,X)Y)^h");
+  c.printed_as("nabla_{X^v}Y^v = 0");
   return c.result(fmt::format(
       "{} seeded points (seed {}), RandomMetric in dims 2..6, v ~ N(0,I), random "
       "non-constant vector fields X, Y; Levi-Civita of sigma = christoffel() "

@@ -209,6 +209,9 @@ Result check_kolmogorov(const Context& ctx) {
   std::ostringstream os;
   os << ncases << " random torus metrics/potentials (seed " << ctx.seed << "), Galerkin K=" << K
      << " vs " << Kfine << " (truncation change " << trunc << ")";
+  chk.printed_as("(1) φ-symmetry of A, gradient drift");
+  chk.printed_as("(2) A* e^U = 0 pointwise");
+  chk.printed_as("(3) zero stationary current, gradient drift");
   return chk.result(os.str());
 }
 
@@ -360,6 +363,8 @@ Result check_epr(const Context& ctx) {
   // non-gradient drift by a wide margin (≥ 2k σ = 8σ).
   chk.power("reversibility (e_p = 0) rejected for the non-gradient drift", mc.fine,
             2 * k * mc.fine_se, "the Monte Carlo estimate must exceed 2k = 8 standard errors");
+  chk.printed_as("Monte Carlo e_p vs quadrature, non-gradient drift");
+  chk.printed_as("e_p = 0 for the gradient drift");
   return chk.result(os.str());
 }
 

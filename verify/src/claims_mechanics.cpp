@@ -225,6 +225,8 @@ Result check_xi_i(const Context& ctx) {
   std::ostringstream os;
   os << npts << " random (parameter set, q) pairs, 1 in 5 with l = 0, |x|, |y| <= 4, "
      << ctx.seed_line();
+  c.printed_as("A xi_i = 0 with the printed xi_i");
+  c.printed_as("hl^A(d_psi_i) = xi_i");
   return c.result(os.str());
 }
 
@@ -282,17 +284,16 @@ Result check_robot_JK(const Context& ctx) {
       std::to_string(robot_anchor().size()) +
           " parameter sets of verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json), "
           "v = (1,0) and (0,1), at a random q");
-  c.power("printed pairing m0 l R^3/(4c^2)(v2 - v1) is rejected", res_printed,
-          kPowerMargin * t.value,
-          "printed values up to " + num(scale) +
-              "; the sign is decided on the convention-free drift b (e:b-rob), whose printed sign "
-              "is also wrong");
-  const bool printed_wrong = c.subchecks().back().ok;
+  c.printed(
+      "printed pairing m0 l R^3/(4c^2)(v2 - v1)", res_printed, t.value, kPowerMargin * t.value,
+      "printed values up to " + num(scale) +
+          "; the sign is decided on the convention-free drift b (e:b-rob), whose printed sign "
+          "is also wrong");
   std::ostringstream os;
   os << npts << " random (parameters, q, v), 1 in 5 with l = 0, " << ctx.seed_line()
      << "; Curv by AD of the bracket of horizontal lifts (CLAIMS.md convention Curv = -A([hor X, "
         "hor Y]))";
-  return c.result(os.str(), /*corrected=*/printed_wrong);
+  return c.result(os.str());
 }
 
 Result check_u_i(const Context& ctx) {
@@ -339,6 +340,7 @@ Result check_u_i(const Context& ctx) {
           kPowerMargin * t.value, "mu0 = mu on horizontal lifts, not mu on d_psi");
   std::ostringstream os;
   os << npts << " random (parameters, x, fibre point), " << ctx.seed_line();
+  c.printed_as("u_a (Gram-Schmidt of mu0) = printed u_a");
   return c.result(os.str());
 }
 
@@ -377,6 +379,7 @@ Result check_lem_b(const Context& ctx) {
         "Chaplygin"
         " systems with non-closed beta), "
      << ctx.seed_line();
+  c.printed_as("b (e:AM, convention free) = mu0^-1 beta (e:beta2)");
   return c.result(os.str());
 }
 
@@ -446,15 +449,14 @@ Result check_b_rob(const Context& ctx) {
       tol::fixed(0.5, "a count of wrong verdicts: none allowed (any count >= 1 exceeds 0.5)"),
       std::to_string(verdict_errors) + " wrong of " + std::to_string(n_measure) +
           " sets (b is proportional to l)");
-  c.power("printed sign of b is rejected", res_printed, kPowerMargin * t.value,
-          "relative error of the print");
-  const bool printed_wrong = c.subchecks().back().ok;
+  c.printed("printed e:b-rob (its sign)", res_printed, t.value, kPowerMargin * t.value,
+            "relative error of the print");
   c.power("the anchor's printed b is rejected by the machinery", miss_sym, kPowerMargin * t.value,
           "b_printed of out/robot_chaplygin.json");
   std::ostringstream os;
   os << nsets << " random parameter sets (1 in 5 with l = 0) at random (x, fibre point), "
      << ctx.seed_line();
-  return c.result(os.str(), /*corrected=*/printed_wrong);
+  return c.result(os.str());
 }
 
 Result check_beta2(const Context& ctx) {
@@ -502,6 +504,7 @@ Result check_beta2(const Context& ctx) {
   os << n << " random points over " << pop.models.size() << " systems, " << ctx.seed_line()
      << "; beta by e:beta1 (by AD through geometry::SasakiMetric) vs e:beta2 (orthonormal frame, J "
         "and Curv)";
+  c.printed_as("e:beta1 (-div X^nh, Sasaki volume) = e:beta2 (frame formula)");
   return c.result(os.str());
 }
 
@@ -594,6 +597,7 @@ Result check_lem_div(const Context& ctx) {
   std::ostringstream os;
   os << n << " random points (x, u, w, a, c) over " << pop.models.size() << " systems, "
      << ctx.seed_line();
+  c.printed_as("div_sigma X = -sum_i Xi(u_i)(X(u), u_i^h)");
   return c.result(os.str());
 }
 
@@ -659,6 +663,7 @@ Result check_JK(const Context& ctx) {
   os << n << " (system, x, u, two fibre points) samples over " << pop.models.size()
      << " systems (robots: SE(2) non-abelian; rolling disk and random systems: abelian R^2), "
      << ctx.seed_line();
+  c.printed_as("abelian G: Xi = J . dA(hl, hl)");
   return c.result(os.str());
 }
 
@@ -733,6 +738,7 @@ Result check_mu0_isometry(const Context& ctx) {
           "the lift forgotten: mu(d_x, d_x) instead of mu(hl, hl)");
   std::ostringstream os;
   os << n << " samples over " << pop.models.size() << " systems, " << ctx.seed_line();
+  c.printed_as("mu(d, d) = mu0(T pi d, T pi d), d in ker A by SVD");
   return c.result(os.str());
 }
 
@@ -861,6 +867,7 @@ Result check_N1(const Context& ctx) {
   std::ostringstream os;
   os << n << " random (system, z, random N) samples over " << pop.models.size() << " systems and "
      << n_s << " structured z, " << ctx.seed_line();
+  c.printed_as("div_sigma(N X) by finite differences = N(<d log N, X> + div_sigma X)");
   return c.result(os.str());
 }
 
@@ -974,6 +981,7 @@ Result check_prop_pm(const Context& ctx) {
              ". Without exactness no N exists: <d log N, X> + div X = (d log N - beta)(u) cannot "
              "vanish when beta"
              " has a non-zero period or d beta != 0");
+  c.printed_as("div(N X) = 0 with N = e^F, beta exact");
   return c.result(ctx.seed_line());
 }
 
@@ -1029,6 +1037,8 @@ Result check_lm_nh_vf(const Context& ctx) {
           "K(X - X0) = +sum_i Xi(u)(X, u_i^h) u_i");
   std::ostringstream os;
   os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line();
+  c.printed_as("T tau X = T tau X0 = u");
+  c.printed_as("K(X - X0) = -sum_i Xi(u)(X, u_i^h) u_i");
   return c.result(os.str());
 }
 

@@ -173,9 +173,9 @@ Result check_sb_cbm(const Context& ctx) {
           " (q, r) of verify/symbolic/snakeboard_constraints.py (out/snakeboard_constraints.json): "
           "omega_1, "
           "omega_2 derived from the lateral velocity of the axle midpoints, without using s");
-  c.evidence("printed omega_2 as the anchor reads it", Method::symbolic, res_sym_printed, t_sym,
-             "snakeboard_forms(printed_sign) = omega2_printed of the anchor (the print is coded as "
-             "printed)");
+  c.consistency("printed omega_2 as the anchor reads it", res_sym_printed, t_sym,
+                "snakeboard_forms(printed_sign) = omega2_printed of the anchor: it shows the print "
+                "is coded as printed, not that anything is right (issue 22 item 5)");
   c.evidence("u_a orthonormal for mu", Method::closed_form, res_orth, t, "|u^T mu u - I|");
   c.evidence("nabla_u1 u1 = 0", Method::closed_form, res_nab1, t,
              "geometry's covariant derivative");
@@ -184,16 +184,17 @@ Result check_sb_cbm(const Context& ctx) {
              "so Pi nabla_{Pi ua} ua = Pi nabla_ua ua = 0");
   c.evidence("printed closed forms of nabla_u2 u2, nabla_u3 u3", Method::closed_form, res_closed, t,
              "Jpsi^2 c^3/(eta eps^2)(d_theta a d_x + d_theta b d_y) and (c/eps)(...) vs AD");
-  c.power("the printed omega_2 (- r cos(phi) d theta) is rejected", res_span_printed,
-          kPowerMargin * t.value,
-          "it does not annihilate s; with it D would even be integrable (Frobenius defect " +
-              num(frob_printed) + ")");
-  const bool printed_wrong = c.subchecks().back().ok;
+  c.printed("printed omega_2 (- r cos(phi) d theta) annihilates the printed u_a", res_span_printed,
+            t.value, kPowerMargin * t.value,
+            "it does not annihilate s; with it D would even be integrable (Frobenius defect " +
+                num(frob_printed) + ")");
   c.power("an integrable D is rejected: the corrected D is non-holonomic", frob, kFrobFloor,
           "Frobenius defect at q0 = (0.4, 0.1, 0.2, -0.3, 0.9)");
   std::ostringstream os;
   os << npts << " random (parameters, q) with |cos phi| >= " << delta << ", " << ctx.seed_line();
-  return c.result(os.str(), /*corrected=*/printed_wrong);
+  c.printed_as("printed closed forms of nabla_u2 u2, nabla_u3 u3");
+  c.printed_as("nabla_u1 u1 = 0");
+  return c.result(os.str());
 }
 
 /// Uniform random unit quaternion (normalised standard-normal 4-vector).
@@ -560,8 +561,13 @@ Result check_chaplygin_ball(const Context& ctx) {
                  "theta); change of "
                  "the inner products " +
                  std::to_string(n_mid) + "^3 -> " + std::to_string(n_hi) + "^3: " + num(qerr));
-  c.power("rho against d^3omega instead of d^3M is rejected", res_alt, kSpreadPowerFloor,
-          "smallest half-spread over the parameter sets");
+  // Issue 22 item 5: ρ against d³ω is the same alternative as β flipped
+  // (log det I_g = −2F + const for the ball, so both shift log N by the
+  // same non-constant function: identical misses); it is reported, not
+  // counted as a second power test.
+  c.info(
+      "rho against d^3omega instead of d^3M (the same alternative as beta flipped)",
+      "half-spread " + num(res_alt.value()) + " vs " + num(res_flip.value()) + " for beta flipped");
   c.power("beta with flipped sign is rejected", res_flip, kSpreadPowerFloor,
           "smallest half-spread over the parameter sets");
   c.power("symmetry with -b is rejected", hi.defect_flip, kPowerMargin * sym_tol.value,
@@ -580,6 +586,8 @@ Result check_chaplygin_ball(const Context& ctx) {
      << " uniform random rotations (atlas of Gibbs charts), " << ctx.seed_line()
      << "; diffusion half on the default ball (m " << pb.m << ", r " << pb.r << ", I = (" << pb.I1
      << ", " << pb.I2 << ", " << pb.I3 << "))";
+  c.printed_as("N = e^F equals Chaplygin's density rho up to a constant");
+  c.printed_as("b = grad_mu0 log rho (e:AM drift vs Chaplygin's density)");
   return c.result(os.str());
 }
 

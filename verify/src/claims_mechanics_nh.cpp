@@ -264,6 +264,7 @@ Result check_C(const Context& ctx) {
      << " systems (robot, snakeboard away from cos(phi)=0, random non-Chaplygin on R^4, rolling "
         "disk), "
      << ctx.seed_line();
+  c.printed_as("Omega(C, C^Omega) = 0 with Omega by the connector formula");
   return c.result(os.str());
 }
 
@@ -329,12 +330,11 @@ Result check_second_c(const Context& ctx) {
              "X in D}) "
              "against the conditions derived from Omega_expression with II the second fundamental "
              "form of D");
-  c.power("printed description (K P_ver X in D^perp) is rejected", res_printed,
-          kPowerMargin * t.value, "max violation of mu(b_j, K X) = 0 on C^Omega");
-  const bool printed_wrong = c.subchecks().back().ok;
+  c.printed("printed description (K P_ver X in D^perp)", res_printed, t.value,
+            kPowerMargin * t.value, "max violation of mu(b_j, K X) = 0 on C^Omega");
   std::ostringstream os;
   os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line();
-  return c.result(os.str(), /*corrected=*/printed_wrong);
+  return c.result(os.str());
 }
 
 Result check_Pi(const Context& ctx) {
@@ -375,6 +375,7 @@ Result check_Pi(const Context& ctx) {
           "B B^T with B a Euclidean-orthonormal basis of D_q in place of Pi");
   std::ostringstream os;
   os << n << " (q, v, X) samples over " << pop.models.size() << " systems, " << ctx.seed_line();
+  c.printed_as("T tau (P X) = Pi (T tau X)");
   return c.result(os.str());
 }
 
@@ -452,6 +453,7 @@ Result check_nh_dynamics(const Context& ctx) {
           "geodesic spray without P against the multiplier acceleration");
   std::ostringstream os;
   os << n << " points over " << pop.models.size() << " systems, " << ctx.seed_line();
+  c.printed_as("P X_H = (v, qddot of the Lagrange multipliers)");
   return c.result(os.str());
 }
 
@@ -546,6 +548,7 @@ Result check_C_G(const Context& ctx) {
   os << n << " points over " << pairs.size()
      << " Chaplygin systems (robots with random parameters, rolling"
      << " disk, random abelian systems), " << ctx.seed_line();
+  c.printed_as("C = ker((tau o iota)^*A) in T D");
   return c.result(os.str());
 }
 
@@ -603,6 +606,8 @@ Result check_prop_comp(const Context& ctx) {
           "robots and random systems have Xi != 0");
   std::ostringstream os;
   os << n << " points over " << pairs.size() << " Chaplygin systems, " << ctx.seed_line();
+  c.printed_as("Omega^C = pull-back of Omega_nh = Omega_M - Xi");
+  c.printed_as("T(T pi) X^C_H = X^nh");
   return c.result(os.str());
 }
 

@@ -436,18 +436,23 @@ Result check_mot_pg(const Context& ctx) {
              "X_h from i_X Ω = dh (LU with Ω); / |u|");
   c.evidence("Tτ P X_{h^i} = Π u_i (e:Pi)", Method::other_formula, st.epi, tol_tq,
              "P = nonholonomic_projection along C^Ω vs Π on Q; / |u|");
-  c.evidence("Y'_i = Σ O_ji Y_j + Σ h^j P X_{O_ji} (identity (2))", Method::other_formula, st.mech,
-             tol_tq,
-             "both sides with P and Ω from the library, left at the rotated frame; / (1 + |Y|)");
-  c.evidence("a_F = a_F' (diffusion on Q frame free)", Method::closed_form, st.diff_a, tol_q,
-             "Π F Fᵀ Πᵀ with F F ᵀ = μ^{-1}; / |a_F|");
+  // Issue 22 item 5: these two hold by construction — identity (2) for any
+  // linear P (P is applied to both sides of a linear combination), and
+  // a_F = a_F' for any orthogonal O (O Oᵀ = I) — so they catch broken code,
+  // not a wrong formula, and are consistency, never evidence.
+  c.consistency("Y'_i = Σ O_ji Y_j + Σ h^j P X_{O_ji} (identity (2))", st.mech, tol_tq,
+                "holds for any linear P: both sides with P and Ω from the library, left at the "
+                "rotated frame; / (1 + |Y|)");
+  c.consistency("a_F = a_F' (diffusion on Q frame free)", st.diff_a, tol_q,
+                "holds for any orthogonal O: Π F Fᵀ Πᵀ with F F ᵀ = μ^{-1}; / |a_F|");
   c.evidence("q-block of Σ Y_i Y_iᵀ = a_F", Method::other_formula, st.diff_qq, tol_tq, "/ |a_F|");
   c.evidence("b_F' − b_F = ½Σ dO_ji[Πu'_i] Πu_j (formula (1))", Method::other_formula, st.formula1,
              tol_q, "left: Itô corrections by the stochastic layer's AD; / (1 + |b_F| + |b_F'|)");
   c.evidence("constrained BM: Itô drift in F = in F'", Method::other_formula, st.cbm, tol_q,
              "b_F − ½ΣΠ∇_{Πu_i}u_i in both frames; / (1 + |b_F| + |b_F'|)");
-  c.evidence("control: constant rotation leaves b unchanged", Method::closed_form, st.frozen, tol_q,
-             "O frozen at its value at q; / (1 + |b_F| + |b_F'|)");
+  c.consistency("control: constant rotation leaves b unchanged", st.frozen, tol_q,
+                "holds for any constant O (dO = 0 in formula (1)): O frozen at its value at q; / "
+                "(1 + |b_F| + |b_F'|)");
   // "Well above rounding": a generic point gives O(0.1–1); the smallest
   // relative drift difference must clear three decades above the identity
   // tolerance of the Q-side quantities.
@@ -536,6 +541,8 @@ Result check_mot_pg(const Context& ctx) {
      << "(i)), run_ensemble euler-heun, T = " << T << ", " << paths << " paths at " << 2 * steps
      << " steps (fine) and " << steps << " steps (coarse, independent stream); rule " << k
      << " se + bias.";
+  c.printed_as("b_F' − b_F = ½Σ dO_ji[Πu'_i] Πu_j (formula (1))");
+  c.printed_as("constrained BM: Itô drift in F = in F'");
   return c.result(os.str());
 }
 

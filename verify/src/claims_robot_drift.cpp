@@ -18,6 +18,7 @@
 #include <random>
 #include <sstream>
 
+#include "eigen_reduce.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
@@ -186,8 +187,8 @@ Result check_backward_drift(const Context& ctx) {
     c.guard("anchor case 0 has the robot's default parameters", defaults, "robot_chaplygin.json");
     VecX ba(2);
     ba << c0.at("b").at(0).get<double>(), c0.at("b").at(1).get<double>();
-    c.evidence("b at the defaults = SymPy anchor", Method::symbolic,
-               (b - ba).lpNorm<Eigen::Infinity>(), tol::rounding(100, ba.lpNorm<Eigen::Infinity>()),
+    c.evidence("b at the defaults = SymPy anchor", Method::symbolic, max_abs(b - ba),
+               tol::rounding(100, max_abs(ba)),
                "verify/symbolic/robot_chaplygin.py (out/robot_chaplygin.json), AD of O(1) data in "
                "the library");
   }
@@ -211,7 +212,8 @@ Result check_backward_drift(const Context& ctx) {
   std::ostringstream pp, pf;
   pp << "lifted integral curve of ½b: x " << q_paper(2) << ", y " << q_paper(3)
      << "; max over coordinates of |MC − printed| / band, required > 3";
-  c.power("printed law (lifted integral curve of ½b) rejected", paper_ratio, 3.0, pp.str());
+  c.printed("printed law (E[q_t] the lifted integral curve of ½b)", paper_ratio, 1.0, 3.0,
+            pp.str() + "; accepted within 1 band");
   pf << "the derived law with −b: x " << q_flip(2) << ", y " << q_flip(3) << ", psi1 " << q_flip(0)
      << "; required > 3 bands, set by the ψ rows, which have no noise left; in x alone "
      << flip_se_x << " se, " << std::abs(est[2] - q_flip(2)) / band[2] << " bands";
@@ -235,7 +237,8 @@ Result check_backward_drift(const Context& ctx) {
         "the cart keeps "
         "the printed direction (towards its centre of mass) with the damped size; "
      << ctx.seed_line();
-  return c.result(os.str(), /*corrected=*/true);
+  c.printed_as("Σ_a u_a^h u_a^h q^i = 0");
+  return c.result(os.str());
 }
 
 }  // namespace

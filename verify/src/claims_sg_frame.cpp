@@ -305,6 +305,9 @@ Result check_SL(const Context& ctx) {
     power_alt(c, "H2 sign-flipped connection", fl.mean(0, 0), expect, tol, kPowerFactor,
               "Heun with +Γ̃(e_i)e, same noise");
   }
+  c.printed_as("generator identity");
+  c.printed_as("S2 E z_t");
+  c.printed_as("H2 E cosh d(o,X_t)");
   return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " +
                   std::to_string(ctx.seed) +
                   "; k-sigma rule k = 4 (tol::kSigma) plus measured bias budget");

@@ -144,11 +144,11 @@ Result check_motG(const Context& ctx) {
           "the non-unimodular group's drift ½Σ∇u_iu_i is far from 0: |V| = " + fmt_num(aff.max_V));
   // What the paper's wording gets right: individual u_i are NOT geodesic
   // for a generic orthonormal basis; only the sum vanishes.
-  c.power("SO(3) 'u_i auto-parallel' rejected", so3.min_auto, power_thr,
-          "min over samples of max_i |∇_{u_i}u_i|_μ for a random orthonormal basis = " +
-              fmt_num(so3.min_auto) + " (max " + fmt_num(so3.max_auto) +
-              "), while for the principal-axes basis it is " + fmt_num(so3.principal_auto) +
-              ": 'u_i auto-parallel' holds only for eigenbases of the inertia");
+  c.printed("SO(3) printed reason: each u_i auto-parallel", so3.min_auto, tol.value, power_thr,
+            "min over samples of max_i |∇_{u_i}u_i|_μ for a random orthonormal basis = " +
+                fmt_num(so3.min_auto) + " (max " + fmt_num(so3.max_auto) +
+                "), while for the principal-axes basis it is " + fmt_num(so3.principal_auto) +
+                ": 'u_i auto-parallel' holds only for eigenbases of the inertia");
   c.evidence("SO(3) principal basis auto-parallel", Method::closed_form, so3.principal_auto, tol,
              "max |∇_{u_i}u_i| for the principal-axes basis, which is 0 in closed form "
              "(⟨u_i,[u_i,Z]⟩ = 0)");
@@ -407,12 +407,18 @@ Result check_motG(const Context& ctx) {
               "over the 9 "
               "entries against the largest tolerance of the group construction");
   }
-  return c.result(
-      std::string(ctx.quick ? "quick" : "full") + " mode, seed " + std::to_string(ctx.seed) +
-          ". Verdict corrected: the Brownian-motion conclusion holds for unimodular G, but the "
-          "printed reason 'u_i is auto-parallel' is false for a generic orthonormal basis; the "
-          "correct reason is Σ_i∇_{u_i}u_i = V = 0 (tr ad = 0)",
-      true);
+  // The printed identity ½Σu_iu_i = ½Δ + ½Σ∇_{u_i}u_i (SO(3) and ax+b) and
+  // its Brownian-motion conclusion are what the generator evidence
+  // evaluates; the printed reason (each u_i auto-parallel) is its own
+  // printed sub-check above.
+  c.printed_as("SO(3) generator");
+  c.printed_as("ax+b generator");
+  return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " +
+                  std::to_string(ctx.seed) +
+                  ". The printed identity and the Brownian-motion conclusion for unimodular G are "
+                  "evaluated by the generator evidence; the printed reason 'u_i is auto-parallel' "
+                  "by its own printed sub-check (the reason that holds: Σ_i∇_{u_i}u_i = V = 0, "
+                  "tr ad = 0)");
 }
 
 }  // namespace

@@ -171,6 +171,7 @@ Result check_re(const Context& ctx) {
           "RMS|R − K·g| at h = 1/256 (slope " + fmt_num(sw) +
               ") stays O(1); threshold 10 x the agreement "
               "tolerance");
+  c.printed_as("agreement at h = 1/256");
   return c.result(
       head +
       " e:g^w is read as δg = T_eR_g(A v_0 δt + Σ A v_α δB^α); the printed display omits "
@@ -338,6 +339,7 @@ Result check_mean_re(const Context& ctx) {
       "the ODE c' = c(b + ½Σa_α²) (derived from the Itô form of δg = g(b dt + a_α δB^α)) by "
       "matrix exponentials on the same grids; k = 4 and the bias budget per entry from h vs h/2. "
       "The printed ODE agrees (with ∇ the flat connection of R^{N²}, ∇_{L_*a}L_*a(e) = a²).";
+  c.printed_as("worst matrix entry of E[g_t given x^h] vs c(t)");
   return c.result(head);
 }
 

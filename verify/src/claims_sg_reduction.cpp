@@ -229,6 +229,8 @@ Result check_S_equiv(const Context& ctx) {
               kPowerFactor,
               "dR = dB − (n−1)/(2R)dt (explicit Euler–Maruyama, reflected at 0), same noise");
   }
+  c.printed_as("e:A_0 Bessel generator");
+  c.printed_as("A_0-diffusion E R^2");
   return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " +
                   std::to_string(ctx.seed) +
                   "; k = 4 standard errors plus the measured bias budget");
@@ -418,6 +420,8 @@ Result check_calogero(const Context& ctx) {
               kPowerFactor,
               "dλ_i = dB_i − Σ dt/(λ_i − λ_j) (explicit Euler–Maruyama: attraction), same noise");
   }
+  c.printed_as("e:A_0 on power sums");
+  c.printed_as("eigenvalue SDE E Σλ²");
   return c.result(std::string(ctx.quick ? "quick" : "full") + " mode, seed " +
                   std::to_string(ctx.seed) +
                   "; k = 4 standard errors plus the measured bias budget");

@@ -232,7 +232,8 @@ Result check_sb_X(const Context& ctx) {
         "dW^1 d_phi + "
         "eta^{-1/2} dW^2 d_psi, no sigma); required > "
      << kPrintGap;
-  c.power("printed e:sb_X rejected at every point", gap, kPrintGap, pg.str());
+  c.printed("printed e:sb_X (rejected only if it fails at every point)", gap, tol_id.value,
+            kPrintGap, pg.str());
   std::ostringstream gs;
   gs << "with sigma = 1 the print would still be wrong by |1/Jpsi - 1/Jphi| Jphi >= "
      << gap_sigma.value();
@@ -243,7 +244,7 @@ Result check_sb_X(const Context& ctx) {
      << ". Derived from the frame-free generator of constrained Brownian motion (times sigma^2) "
         "plus hl(U) applied"
         " to phi, psi and centred products";
-  return c.result(os.str(), /*corrected=*/true);
+  return c.result(os.str());
 }
 
 // ------------------------------------------------------------------ e:XIto
@@ -328,12 +329,12 @@ Result check_XIto(const Context& ctx) {
      << "] = 1/Jpsi^2 (the print lacks the factor Jpsi^2 of nabla_u2 u2); |min - 1| required > "
      << kPrintGap << "; relative gap of the printed drift at least " << gap.value()
      << " (zero only where d_theta a = d_theta b = 0)";
-  c.power("printed σ² term c³/(2ηε²) ∂_θ a rejected", std::abs(relgap_term.value() - 1.0),
-          kPrintGap, pg.str());
+  c.printed("printed σ² term c³/(2ηε²) ∂_θ a of e:XIto", std::abs(relgap_term.value() - 1.0),
+            tol_id.value, kPrintGap, pg.str());
   std::ostringstream os;
   os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta << "), "
      << ctx.seed_line();
-  return c.result(os.str(), /*corrected=*/true);
+  return c.result(os.str());
 }
 
 // ------------------------------------------------------------------ e:E[g]
@@ -420,12 +421,13 @@ Result check_Eg(const Context& ctx) {
      << rot_rate.value()
      << " here); (iii) the literal b(phi, psi) vs b(phi, theta) changes the value by up to "
      << literal_gap.value();
-  c.power("printed e:E[g] rejected at every point", gap, kPrintGapEg, pg.str());
+  c.printed("printed e:E[g] (rejected only if it fails at every point)", gap, tol_id.value,
+            kPrintGapEg, pg.str());
   std::ostringstream os;
   os << npts << " random (parameters, gait, sigma, t, q with |cos phi| >= " << kDelta
      << ", E[g] = (a, b, gamma) in SE(2)), " << ctx.seed_line()
      << ". The Monte Carlo of e:Z checks the derived ODE";
-  return c.result(os.str(), /*corrected=*/true);
+  return c.result(os.str());
 }
 
 // ------------------------------------------------------------------ e:Z
@@ -543,6 +545,7 @@ Result check_Z(const Context& ctx) {
      << "; no survival-bias budget: the stop is X-measurable, so the identity holds conditionally "
         "on it";
   c.info("dropped paths", dp.str());
+  c.printed_as("E[Gamma_t] = E[E[g_t|X] X^h_t] (derived e:E[g])");
   return c.result(os.str());
 }
 

@@ -196,6 +196,8 @@ Result check_generator(const Context& ctx) {
               "the Stratonovich drift read as an Itô drift gives " + fmt(wrong) +
                   "; threshold 3 tolerances");
   }
+  chk.printed_as("generator identity");
+  chk.printed_as("case 0: Richardson estimate of Af");
   return chk.result(det.str());
 }
 
@@ -284,6 +286,8 @@ Result check_strat_ito(const Context& ctx) {
         "largest over the coordinates of |D_wrong(h/2)| / (tolerance + 4 se of the alternative); "
         "threshold 3");
   }
+  chk.printed_as("S→Itô coord 0: 2D(h/2)−D(h) = 0");
+  chk.printed_as("Itô→S coord 0: 2D(h/2)−D(h) = 0");
   return chk.result(det.str());
 }
 

@@ -346,10 +346,16 @@ Result check_wheels_mean(const Context& ctx) {
   ch.guard("every comparison finite", std::isfinite(all_ratios.value()),
            "a NaN ratio would hide behind a finite worst");
   ch.guard("every path reached every time", alive, std::to_string(paths) + " paths in each run");
-  ch.power("printed line 1 rejected by the derived mean", gap1, tol_quad,
-           "max |derived - printed line 1| over t in {0.5, 1, t1, 2, 3, T}");
-  ch.power("printed line 2 rejected by the derived mean", gap2, tol_quad,
-           "max |derived - printed line 2| over the same times");
+  // The printed means against the derived one (both by the same quadrature):
+  // accepted within the quadrature tolerance, rejected beyond 3 of it.
+  ch.printed("printed line 1 of E[x_t], E[y_t] (E cos, E sin exact) = derived mean", gap1,
+             tol_quad.value, 3 * tol_quad.value,
+             "max |derived - printed line 1| over t in {0.5, 1, t1, 2, 3, T}; at T derived " +
+                 fmt_xy(mT.x, mT.y) + ", printed " + fmt_xy(l1T.x, l1T.y));
+  ch.printed(
+      "printed line 2 of E[x_t], E[y_t] (e^{kappa t} cos theta(s)) = derived mean", gap2,
+      tol_quad.value, 3 * tol_quad.value,
+      "max |derived - printed line 2| over the same times; at T printed " + fmt_xy(l2T.x, l2T.y));
   for (const auto& alt : alts) {
     std::ostringstream t;
     t.precision(3);
@@ -358,8 +364,9 @@ Result check_wheels_mean(const Context& ctx) {
     ch.power(std::string(alt.name) + " rejected by the Monte Carlo", alt.max_gap_over_band, 3.0,
              t.str());
   }
-  ch.power("printed Dynkin sign (E theta_t = pi/2 - int lambda) rejected", theta_minus_z, 50.0,
-           "max over times of |MC theta - alternative| / se, required > 50");
+  ch.printed("printed Dynkin sign (E theta_t = pi/2 - int lambda)", theta_minus_z, k, 50.0,
+             "max over times of |MC theta - printed| / se: accepted within k se, rejected beyond "
+             "50 se");
   os << "(i) derived E(x_T, y_T) = " << fmt_xy(mT.x, mT.y)
      << "; printed line 1 (exact E cos, E sin) " << fmt_xy(l1T.x, l1T.y)
      << ", printed line 2 (e^{kappa t} cos theta(s)) " << fmt_xy(l2T.x, l2T.y)
@@ -368,7 +375,7 @@ Result check_wheels_mean(const Context& ctx) {
      << 2 * steps_coarse << " steps (fine, seed " << ctx.seed << ") and " << paths << " at "
      << steps_coarse << " steps (coarse, independent stream); observables x, y, theta at 6 times; "
      << ctx.seed_line();
-  return ch.result(os.str(), /*corrected=*/true);
+  return ch.result(os.str());
 }
 
 }  // namespace
@@ -400,8 +407,7 @@ void register_wheels_mean_claims(Registry& r) {
           "= rho + "
           "int_0^t (rho lambda(s) - i kappa) e^{-(D1+D2) R^2 s/(8c^2) + i theta(s)} ds (an erf "
           "closed form "
-          "exists). With the paper's data E(x_T, y_T) = (0.82599, 0.22053); the printed lines give "
-          "(0.2295, -0.1403) and (-0.0295, 0.0637)",
+          "exists).",
           "SymPy derivation from the SDE (verify/symbolic/wheels_mean.py, committed results "
           "verify/symbolic/out/wheels_mean.json: Ito drift, Gaussian theta, erf closed form equal "
           "to mpmath "
@@ -412,10 +418,7 @@ void register_wheels_mean_claims(Registry& r) {
           "ensemble engine at six times with a step-halving bias budget, which matches the derived "
           "mean and "
           "rejects each printed line, and each of the three defects alone, by many standard errors "
-          "(claim "
-          "detail); independent peers' 3.5e6-path Euler-Heun estimate at T, (0.8249 +- 0.0009, "
-          "0.2201 +- "
-          "0.0009), agrees with the derived value"});
+          "(the run's numbers: claim detail and the printed sub-checks)"});
 }
 
 }  // namespace nhdiff::verify

@@ -125,6 +125,13 @@ Result Registry::run(const Claim& c, std::uint64_t global_seed, bool quick) cons
     r.verdict = Verdict::failed;
     r.detail = std::string("check threw: ") + e.what();
   }
+  // The verdict is the rule's over the sub-checks the run produced (issue 22
+  // item 1), whatever verdict the check's Result carries.
+  if (r.verdict != Verdict::failed) {
+    std::string why;
+    r.verdict = decide_verdict(r.subchecks, &why);
+    if (!why.empty()) r.detail += " [" + why + "]";
+  }
   if (const std::string nf = scope.nonfinite_note(); !nf.empty()) {
     r.verdict = Verdict::failed;
     r.detail += " [non-finite samples: " + nf + "]";

@@ -226,6 +226,14 @@ TEST_F(NoInjection, RunFailsNonFiniteHeadlineNumbers) {
       ev.method = Method::closed_form;
       ev.ok = true;
       r.subchecks.push_back(ev);
+      SubCheck pr;  // and a printed form the run accepted
+      pr.name = "printed";
+      pr.basis = Basis::printed;
+      pr.residual = 0;
+      pr.tolerance = 1;
+      pr.reject = 3;
+      pr.ok = true;
+      r.subchecks.push_back(pr);
       return r;
     };
   };
@@ -282,6 +290,7 @@ Result one_stream_check(const Context&) {
   }
   Checks c;
   c.evidence("residual", Method::closed_form, e, 1e-12);
+  c.printed_as("residual");
   return c.result("");
 }
 }  // namespace

@@ -32,13 +32,71 @@ TEST(Checks, EvidenceCarriesAndWorstRatioIsHeadline) {
   c.evidence("ode", Method::ode, 5e-8, 1e-7);                // ratio 0.5: headline
   c.consistency("construction", 1e-30, 1e-15);               // never headline
   c.power("wrong sign rejected", 1.0, 1e-3);
+  c.printed_as("fd");  // never the headline either
   Result r = c.result("head");
   EXPECT_EQ(r.verdict, Verdict::confirmed);
   EXPECT_EQ(r.carried_by, "ode");
   EXPECT_DOUBLE_EQ(r.residual, 5e-8);
   EXPECT_DOUBLE_EQ(r.tolerance, 1e-7);
-  EXPECT_EQ(r.subchecks.size(), 4u);
-  EXPECT_EQ(c.result("h", true).verdict, Verdict::corrected);
+  EXPECT_EQ(r.subchecks.size(), 5u);
+}
+
+// Issue 22 item 1: the verdict is the rule's over the run's sub-checks.
+TEST(Checks, VerdictRuleReadsThePrintedSubChecks) {
+  auto with = [](double printed_residual) {
+    Checks c;
+    c.evidence("derived form vs closed form", Method::closed_form, 1e-16, 1e-12);
+    c.printed("printed form", printed_residual, 1e-12, 1e-10);
+    return c.result("h");
+  };
+  EXPECT_EQ(with(1e-16).verdict, Verdict::confirmed);  // accepted
+  EXPECT_EQ(with(0.3).verdict, Verdict::corrected);    // rejected
+  const Result mid = with(1e-11);                      // between the band and the threshold
+  EXPECT_EQ(mid.verdict, Verdict::failed);
+  EXPECT_NE(mid.detail.find("neither accepted nor rejected"), std::string::npos) << mid.detail;
+  EXPECT_EQ(with(kNaN).verdict, Verdict::failed);  // a NaN printed form decides nothing
+  EXPECT_NE(with(0.3).detail.find("REJECTED"), std::string::npos);
+  {  // rejected, but the evidence for the derived form fails: failed, not corrected
+    Checks c;
+    c.evidence("derived form", Method::closed_form, 2.0, 1.0);
+    c.printed("printed form", 0.3, 1e-12, 1e-10);
+    EXPECT_EQ(c.result("h").verdict, Verdict::failed);
+  }
+  {  // no printed sub-check: the paper's statement was not evaluated
+    Checks c;
+    c.evidence("e", Method::closed_form, 0.0, 1.0);
+    const Result r = c.result("h");
+    EXPECT_EQ(r.verdict, Verdict::failed);
+    EXPECT_NE(r.detail.find("no printed sub-check"), std::string::npos) << r.detail;
+  }
+  {  // one printed part accepted, one rejected: corrected
+    Checks c;
+    c.evidence("e", Method::closed_form, 0.0, 1.0);
+    c.printed_as("e");
+    c.printed("printed sign", 5.0, 1.0, 3.0);
+    EXPECT_EQ(c.result("h").verdict, Verdict::corrected);
+  }
+}
+
+TEST(Checks, PrintedFormsAndTheirBands) {
+  Checks c;
+  EXPECT_THROW(c.printed_as("no such evidence"), std::logic_error);
+  EXPECT_THROW(c.printed("threshold below band", 0.0, 1.0, 0.5), std::logic_error);
+  c.evidence_stat("mc", Method::monte_carlo, 1.1, 1.0, 0.02, 4.0, 0.025);  // band 0.105
+  const SubCheck& p = c.printed_as("mc");
+  EXPECT_EQ(p.basis, Basis::printed);
+  EXPECT_NEAR(p.tolerance, 0.105, 1e-15);
+  EXPECT_NEAR(p.reject, 0.315, 1e-15);
+  EXPECT_DOUBLE_EQ(p.stderr_, 0.02);
+  EXPECT_TRUE(p.ok);
+  // A statistical printed value: band k se + bias, rejected beyond 3 bands.
+  const SubCheck& s = c.printed_stat("printed value", 1.0, 1.5, 0.02, 4.0, 0.02);
+  EXPECT_NEAR(s.tolerance, 0.1, 1e-15);
+  EXPECT_TRUE(s.rejected);
+  const SubCheck& a = c.printed_stat("printed value 2", 1.0, 1.05, 0.02, 4.0, 0.02);
+  EXPECT_TRUE(a.ok);
+  EXPECT_FALSE(a.rejected);
+  EXPECT_EQ(decide_verdict(c.subchecks()), Verdict::corrected);
 }
 
 TEST(Checks, AnyFailingSubCheckFails) {
@@ -88,12 +146,14 @@ TEST(Checks, EvidenceNeedsAMethod) {
 TEST(Checks, StatisticalEvidenceIsKSigmaPlusBias) {
   Checks c;
   c.evidence_stat("mc", Method::monte_carlo, 1.1, 1.0, 0.02, 4.0, 0.025);
+  c.printed_as("mc");
   Result r = c.result("h");
   EXPECT_EQ(r.verdict, Verdict::confirmed);
   EXPECT_NEAR(r.tolerance, 0.105, 1e-15);
   EXPECT_DOUBLE_EQ(r.stderr_, 0.02);
   Checks d;
   d.evidence_stat("mc", Method::monte_carlo, 1.2, 1.0, 0.02, 4.0, 0.025);
+  d.printed_as("mc");
   EXPECT_EQ(d.result("h").verdict, Verdict::failed);
 }
 

@@ -70,12 +70,28 @@ TEST(Registry, VerdictNeedsIndependentEvidence) {
         Checks c;
         c.consistency("P + (I - P) = I", 0.0, 1.0);
         c.evidence("against finite differences", Method::finite_differences, 0.5, 1.0);
+        c.printed_as("against finite differences");
         return c.result("");
       },
       __FILE__);
+  // A check that types its own verdict: the registry decides from the
+  // sub-checks instead (issue 22 item 1).
+  r.add_catalogue_entry("typed", "ref", "statement");
+  r.add_check(
+      "typed", Kind::identity,
+      [](const Context&) {
+        Checks c;
+        c.evidence("derived form", Method::closed_form, 0.0, 1.0);
+        c.printed("printed form", 10.0, 1.0, 3.0);
+        Result res = c.result("");
+        res.verdict = Verdict::confirmed;  // what the run rejected
+        return res;
+      },
+      __FILE__, Erratum{"printed", "correct", "evidence"});
+  EXPECT_EQ(r.run(*r.find("typed"), 0, true).verdict, Verdict::corrected);
   const Result a = r.run(*r.find("legacy"), 0, true);
   EXPECT_EQ(a.verdict, Verdict::failed);
-  EXPECT_NE(a.detail.find("no declared sub-checks"), std::string::npos) << a.detail;
+  EXPECT_NE(a.detail.find("no independent evidence"), std::string::npos) << a.detail;
   EXPECT_EQ(r.run(*r.find("consistency"), 0, true).verdict, Verdict::failed);
   const Result c = r.run(*r.find("evidence"), 0, true);
   EXPECT_EQ(c.verdict, Verdict::confirmed);
@@ -113,13 +129,40 @@ TEST(Registry, ErrataAreCompleteAndNameARegisteredClaim) {
   // Every erratum lives on a catalogue claim (so it names one) and has all
   // three parts; the rendered errata list exactly those claims.
   const Registry& reg = Registry::instance();
-  const std::string errata = render_errata(reg);
   for (const auto& c : reg.claims()) {
     if (!c.erratum) continue;
     EXPECT_TRUE(c.check) << c.id << " has an erratum but no check";
     EXPECT_FALSE(c.erratum->printed.empty()) << c.id;
     EXPECT_FALSE(c.erratum->correct.empty()) << c.id;
     EXPECT_FALSE(c.erratum->evidence.empty()) << c.id;
-    EXPECT_NE(errata.find("`" + c.id + "`"), std::string::npos) << c.id;
   }
+}
+
+// Issue 22 item 1: the errata come from the run — a corrected verdict with
+// its printed sub-checks' numbers; an erratum text whose run accepted the
+// printed form is not an erratum.
+TEST(Registry, ErrataAreRenderedFromTheRun) {
+  Claim rejected{"x:rej",        "Sec. 1", "s",
+                 Kind::identity, nullptr,  Erratum{"printed text", "correct text", "derivation"},
+                 "here.cpp"};
+  Claim accepted{"x:acc",    "Sec. 2", "s", Kind::identity, nullptr, Erratum{"p", "c", "e"},
+                 "there.cpp"};
+  Checks a;
+  a.evidence("derived", Method::closed_form, 1e-16, 1e-12);
+  a.printed("printed sign", 0.75, 1e-12, 1e-10);
+  Checks b;
+  b.evidence("derived", Method::closed_form, 1e-16, 1e-12);
+  b.printed_as("derived");
+  const std::vector<RunRecord> runs{{&rejected, a.result("")}, {&accepted, b.result("")}};
+  ASSERT_EQ(runs[0].result.verdict, Verdict::corrected);
+  ASSERT_EQ(runs[1].result.verdict, Verdict::confirmed);
+  const std::string e = render_errata(runs, 7, true);
+  EXPECT_NE(e.find("## `x:rej`"), std::string::npos) << e;
+  EXPECT_NE(e.find("REJECTED: printed sign — residual 0.75 (accepted <= 1e-12, rejected > 1e-10)"),
+            std::string::npos)
+      << e;
+  EXPECT_NE(e.find("printed text"), std::string::npos);
+  EXPECT_EQ(e.find("## `x:acc`"), std::string::npos) << e;
+  EXPECT_NE(e.find("`x:acc (confirmed)`"), std::string::npos) << e;
+  EXPECT_NE(e.find("seed 7"), std::string::npos);
 }

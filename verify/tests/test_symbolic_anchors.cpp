@@ -9,15 +9,21 @@
 
 #include "symbolic_anchors.hpp"
 
-TEST(SymbolicAnchors, EmbeddedCopyIsTheCommittedFile) {
-  std::ifstream in(std::string(NHDIFF_SYMBOLIC_DIR) + "/nh_particle_torus.json");
-  ASSERT_TRUE(in.good());
-  std::stringstream ss;
-  ss << in.rdbuf();
-  const std::string& embedded = nhdiff::verify::symbolic_anchor_json("nh_particle_torus");
-  EXPECT_EQ(embedded, ss.str());
-  const auto j = nlohmann::json::parse(embedded);
-  EXPECT_EQ(j.at("anchor").get<std::string>(), "nh_particle_torus");
+// Every embedded anchor (issue 22 item 7: the list is the one CMake embeds,
+// NHDIFF_EMBEDDED_ANCHORS in verify/CMakeLists.txt).
+TEST(SymbolicAnchors, EveryEmbeddedCopyIsTheCommittedFile) {
+  const char* names[] = {NHDIFF_EMBEDDED_ANCHOR_NAMES};
+  ASSERT_GE(sizeof(names) / sizeof(names[0]), 4u);
+  for (const char* name : names) {
+    std::ifstream in(std::string(NHDIFF_SYMBOLIC_DIR) + "/" + name + ".json", std::ios::binary);
+    ASSERT_TRUE(in.good()) << name;
+    std::stringstream ss;
+    ss << in.rdbuf();
+    const std::string& embedded = nhdiff::verify::symbolic_anchor_json(name);
+    EXPECT_EQ(embedded, ss.str()) << name << ": the embedded copy differs from the committed file";
+    const auto j = nlohmann::json::parse(embedded);
+    EXPECT_EQ(j.at("anchor").get<std::string>(), name);
+  }
 }
 
 TEST(SymbolicAnchors, UnknownAnchorIsAnError) {

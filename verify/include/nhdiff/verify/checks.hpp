@@ -9,9 +9,18 @@
 //   c.guard("metric well conditioned", kappa_max < 1e8, "cond(g) ≤ " + ...);
 //   return c.result("400 random points, " + ctx.seed_line());
 //
-// The verdict: failed if any sub-check other than `info` fails, and failed
-// ("no independent evidence") if no `evidence` sub-check exists, however
-// small the consistency residuals are.  The headline residual, tolerance and
+// The verdict is what the run decided (decide_verdict, issue 22 item 1),
+// never a flag of the claim:
+//   confirmed  every `printed` sub-check accepted the paper's printed form,
+//              and every evidence, consistency, power and guard sub-check
+//              passed;
+//   corrected  at least one printed sub-check rejected the printed form, none
+//              was inconclusive, and every other sub-check passed (the
+//              evidence then supports the derived form);
+//   failed     otherwise: a failed sub-check, no `evidence` sub-check ("no
+//              independent evidence"), no `printed` sub-check (the paper's
+//              statement was not evaluated), or a printed form neither
+//              accepted nor rejected.  The headline residual, tolerance and
 // stderr are those of the evidence sub-check with the largest
 // residual/tolerance ratio (a non-finite one wins); its name becomes
 // Result::carried_by and the ledger shows it with its route (Method).
@@ -49,6 +58,22 @@ class Checks {
   SubCheck& guard(std::string name, bool ok, std::string text = "");
   /// Reported only.
   SubCheck& info(std::string name, std::string text);
+  /// The paper's printed form, evaluated: accepted iff residual ≤ accept,
+  /// rejected iff residual > reject (reject ≥ accept), inconclusive between.
+  SubCheck& printed(std::string name, double residual, double accept, double reject,
+                    std::string text = "");
+  /// A statistical printed form: the estimate against the printed value;
+  /// accepted within the band k·se + bias, rejected beyond reject_bands
+  /// bands (default 3, the rule of the power tests).
+  SubCheck& printed_stat(std::string name, double estimate, double printed_value, double se,
+                         double k, double bias, std::string text = "", double reject_bands = 3.0);
+  /// The printed form is the quantity of the evidence sub-check named
+  /// `evidence_name` (declared before): the check evaluates the paper's
+  /// formula against an independent route.  Its residual and band are that
+  /// sub-check's; rejected beyond reject_bands bands.  Throws
+  /// std::logic_error when no such evidence sub-check exists.
+  SubCheck& printed_as(const std::string& evidence_name, std::string text = "",
+                       double reject_bands = 3.0);
   /// Add a prepared sub-check.
   SubCheck& add(SubCheck s);
 
@@ -56,13 +81,17 @@ class Checks {
   /// True while every sub-check that counts passes.
   bool all_ok() const;
 
-  /// Fold into a Result: `head` first, then one line per sub-check.
-  /// `corrected` = the paper's printed form is wrong and an erratum exists.
-  Result result(const std::string& head, bool corrected = false) const;
+  /// Fold into a Result: `head` first, then one line per sub-check; the
+  /// verdict is decide_verdict's.
+  Result result(const std::string& head) const;
 
  private:
   std::vector<SubCheck> subs_;
 };
+
+/// The verdict rule (see the top of this header) over a claim's sub-checks;
+/// `why` (if given) receives the reason of a `failed`.
+Verdict decide_verdict(const std::vector<SubCheck>& subs, std::string* why = nullptr);
 
 /// Verdict rule applied to a finished Result (Registry::run calls it on
 /// every check's Result): a confirmed/corrected verdict without an

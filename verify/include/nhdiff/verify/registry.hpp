@@ -32,10 +32,18 @@ enum class Verdict { confirmed, corrected, failed, pending };
 ///                (ok when it misses): it shows the check can fail;
 ///   guard        a precondition of the comparison (ranks, conditioning,
 ///                enough surviving paths);
-///   info         reported, no influence on the verdict.
+///   info         reported, no influence on the verdict;
+///   printed      the paper's statement as printed, evaluated: ACCEPTED when
+///                its residual is within the acceptance band (`tolerance`),
+///                REJECTED when it exceeds the rejection threshold
+///                (`reject`), inconclusive in between or when non-finite.
+///                The verdict rule (checks.hpp, decide_verdict) reads only
+///                these outcomes: confirmed = every printed sub-check
+///                accepted, corrected = one rejected (and the evidence for
+///                the derived form passes), failed otherwise.
 /// A claim is confirmed (or corrected) only if every sub-check other than
 /// info passes and at least one `evidence` sub-check exists.
-enum class Basis { evidence, consistency, power, guard, info };
+enum class Basis { evidence, consistency, power, guard, info, printed };
 
 /// The independent route of an `evidence` sub-check.
 enum class Method {
@@ -66,6 +74,10 @@ struct SubCheck {
   double stderr_ = std::numeric_limits<double>::quiet_NaN();
   bool ok = false;
   std::string text;  ///< how it was computed, how the tolerance is justified
+  /// printed only: the rejection threshold (residual > reject: rejected;
+  /// ok means accepted) and whether the printed form was rejected.
+  double reject = std::numeric_limits<double>::quiet_NaN();
+  bool rejected = false;
 };
 
 /// What a check is given: its own seed (derived from the global --seed and

@@ -22,7 +22,13 @@ std::string render_ledger(const std::vector<RunRecord>& runs, std::uint64_t seed
 /// directory: `figures_dir`/<file>), its notes, or why it is missing.
 std::string render_figures_section(const std::vector<figures::FigureOutcome>& figures,
                                    const std::string& figures_dir);
-/// Markdown errata: printed / correct / evidence, per corrected claim.
-std::string render_errata(const Registry& reg);
+/// Markdown errata, rendered from the run (issue 22 item 1): one entry per
+/// claim whose verdict in `runs` is `corrected`, with the recorded text
+/// (what is printed, what is right, how it was derived) and the run's own
+/// numbers: every printed sub-check with its outcome, residual, band and
+/// rejection threshold, and the evidence sub-checks the derived form rests
+/// on.  A claim with an erratum text whose run did not reject the printed
+/// form is listed as such, never as an erratum.
+std::string render_errata(const std::vector<RunRecord>& runs, std::uint64_t seed, bool quick);
 
 }  // namespace nhdiff::verify
