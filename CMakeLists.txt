@@ -95,6 +95,19 @@ include(cmake/nhdiffAbi.cmake)
 # never in global flags.
 add_library(nhdiff_dev INTERFACE)
 target_compile_options(nhdiff_dev INTERFACE -Wall -Wextra $<$<BOOL:${NHDIFF_WERROR}>:-Werror>)
+# `make sanitize` (scripts/sanitize.sh): AddressSanitizer and
+# UndefinedBehaviorSanitizer on nhdiff's own targets only.  The flags live on
+# nhdiff_dev, which every nhdiff library, test and program links privately,
+# so dependencies and global flags stay untouched; -O1 -g after the build
+# type's -O2 keeps the stacks readable.  A report aborts the process
+# (-fno-sanitize-recover), so a ctest with a finding fails.  Never installed.
+option(NHDIFF_SANITIZE "ASan + UBSan on nhdiff's targets (make sanitize; never installed)" OFF)
+if(NHDIFF_SANITIZE)
+  target_compile_options(nhdiff_dev INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+                         -fno-omit-frame-pointer -O1 -g)
+  target_link_options(nhdiff_dev INTERFACE -fsanitize=address,undefined)
+  install(CODE "message(FATAL_ERROR \"nhdiff: a sanitizer build (NHDIFF_SANITIZE=ON) is not installed\")")
+endif()
 # GCC 12 reports -Warray-bounds false positives inside Eigen's AVX and
 # AVX-512 code (Vector3d cross products, unaligned loads of fixed-size
 # vectors) once AVX is on (by NHDIFF_NATIVE or by CMAKE_CXX_FLAGS); they are
@@ -135,8 +148,25 @@ endif()
 if(NHDIFF_PYTHON)
   add_subdirectory(python)
 endif()
-if(NHDIFF_BUILD_TESTS)
+# The examples and the package-consumer build link the installed package's
+# flags, which a sanitizer build does not have: they stay in the normal build.
+if(NHDIFF_BUILD_TESTS AND NOT NHDIFF_SANITIZE)
   add_subdirectory(examples)
+endif()
+# Formatting (issue 24 item 6): every tracked C++ file agrees with
+# .clang-format under the pinned clang-format (scripts/check-format.sh).
+if(NHDIFF_BUILD_TESTS)
+  add_test(NAME format:clang-format
+           COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/check-format.sh ${PROJECT_SOURCE_DIR})
+  # The user docs (issue 23 item 5): links resolve inside the repository, no
+  # pointer to files outside it, and docs/json.md documents exactly the
+  # fields the program prints (scripts/check_docs.py runs it).
+  if(NHDIFF_SYMPY_PYTHON)
+    add_test(NAME docs:check
+             COMMAND ${NHDIFF_SYMPY_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_docs.py
+                     ${PROJECT_SOURCE_DIR} $<TARGET_FILE:nhdiff>)
+    set_tests_properties(docs:check PROPERTIES TIMEOUT 120)
+  endif()
 endif()
 
 # ---- install and export the CMake package --------------------------------

@@ -8,7 +8,7 @@ ifeq ($(CI),true)
 CMAKE_ARGS += -DNHDIFF_WERROR=ON -DNHDIFF_REQUIRE_SYMPY=ON
 endif
 
-.PHONY: all deps configure build verify test report bench orders mutants clean
+.PHONY: all deps configure build verify test report bench orders mutants sanitize clean
 
 all: build
 
@@ -52,6 +52,12 @@ MUTANT_JOBS ?= 2
 MUTANT_ARGS ?= --two-stage
 mutants: deps
 	/usr/bin/env python3 scripts/mutants.py --jobs $(MUTANT_JOBS) --build-jobs $(JOBS) $(MUTANT_ARGS)
+
+# AddressSanitizer + UndefinedBehaviorSanitizer on the unit tests and quick
+# claims, in build-sanitize/ (target-scoped flags, -O1 -g); writes
+# papers/sanitize.md and fails on any report.  Not part of CI.
+sanitize: deps
+	JOBS=$(JOBS) bash scripts/sanitize.sh
 
 clean:
 	rm -rf $(BUILD)
