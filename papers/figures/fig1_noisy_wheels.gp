@@ -11,7 +11,7 @@ set key at graph 0.45, 0.25 center box opaque
 set grid
 set size ratio -1
 set multiplot
-set object 1 rect from 0.76753446218142785,-0.037020584754223811 to 1.0370205847542238,0.2838244831157159 fs empty border lc rgb 'gray40' dt 3 front
+set object 1 rect from 0.76753446218142773,-0.037020584754223818 to 1.0370205847542238,0.28382448311571595 fs empty border lc rgb 'gray40' dt 3 front
 plot \
   'fig1_noisy_wheels.dat' index 0 using 2:3:6:7:8:9 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'dark-orange' title 'Monte Carlo ±2 s.e.', \
   'fig1_noisy_wheels.dat' index 0 using 2:3 with points pt 7 ps 0.6 lc rgb 'black' title 'Monte Carlo mean', \
@@ -24,8 +24,8 @@ unset object 1
 set origin 0.26000000000000001,0.35999999999999999
 set size 0.41999999999999998,0.44
 set size ratio -1
-set xrange [0.76753446218142785:1.0370205847542238]
-set yrange [-0.037020584754223811:0.2838244831157159]
+set xrange [0.76753446218142773:1.0370205847542238]
+set yrange [-0.037020584754223818:0.28382448311571595]
 unset key
 unset xlabel
 unset ylabel
@@ -57,7 +57,7 @@ set key at graph 0.45, 0.25 center box opaque
 set grid
 set size ratio -1
 set multiplot
-set object 1 rect from 0.76753446218142785,-0.037020584754223811 to 1.0370205847542238,0.2838244831157159 fs empty border lc rgb 'gray40' dt 3 front
+set object 1 rect from 0.76753446218142773,-0.037020584754223818 to 1.0370205847542238,0.28382448311571595 fs empty border lc rgb 'gray40' dt 3 front
 plot \
   'fig1_noisy_wheels.dat' index 0 using 2:3:6:7:8:9 with boxxyerror fs transparent solid 0.3 noborder lc rgb 'dark-orange' title 'Monte Carlo ±2 s.e.', \
   'fig1_noisy_wheels.dat' index 0 using 2:3 with points pt 7 ps 0.6 lc rgb 'black' title 'Monte Carlo mean', \
@@ -70,8 +70,8 @@ unset object 1
 set origin 0.26000000000000001,0.35999999999999999
 set size 0.41999999999999998,0.44
 set size ratio -1
-set xrange [0.76753446218142785:1.0370205847542238]
-set yrange [-0.037020584754223811:0.2838244831157159]
+set xrange [0.76753446218142773:1.0370205847542238]
+set yrange [-0.037020584754223818:0.28382448311571595]
 unset key
 unset xlabel
 unset ylabel
