@@ -98,13 +98,14 @@ target_compile_options(nhdiff_dev INTERFACE -Wall -Wextra $<$<BOOL:${NHDIFF_WERR
 # `make sanitize` (scripts/sanitize.sh): AddressSanitizer and
 # UndefinedBehaviorSanitizer on nhdiff's own targets only.  The flags live on
 # nhdiff_dev, which every nhdiff library, test and program links privately,
-# so dependencies and global flags stay untouched; -O1 -g after the build
-# type's -O2 keeps the stacks readable.  A report aborts the process
-# (-fno-sanitize-recover), so a ctest with a finding fails.  Never installed.
+# so dependencies and global flags stay untouched; -O1 after the build
+# type's -O3 keeps the stacks readable.  A report aborts the process
+# (-fno-sanitize-recover), so a ctest with a finding fails; -g1 (line tables: file:line in reports)
+# keeps the two-core build within its hour.  Never installed.
 option(NHDIFF_SANITIZE "ASan + UBSan on nhdiff's targets (make sanitize; never installed)" OFF)
 if(NHDIFF_SANITIZE)
   target_compile_options(nhdiff_dev INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
-                         -fno-omit-frame-pointer -O1 -g)
+                         -fno-omit-frame-pointer -O1 -g1)
   target_link_options(nhdiff_dev INTERFACE -fsanitize=address,undefined)
   install(CODE "message(FATAL_ERROR \"nhdiff: a sanitizer build (NHDIFF_SANITIZE=ON) is not installed\")")
 endif()

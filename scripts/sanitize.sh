@@ -2,7 +2,7 @@
 # `make sanitize` (issue 24 item 6): the unit tests and the quick claims under
 # AddressSanitizer (with LeakSanitizer) and UndefinedBehaviorSanitizer, in
 # their own build tree build-sanitize/ (NHDIFF_SANITIZE=ON: flags on nhdiff's
-# targets only, -O1 -g; no benchmarks, Python module or package-consumer
+# targets only, -O1 -g1; no benchmarks, Python module or package-consumer
 # build).  Every sanitizer report goes to a log file under
 # build-sanitize/sanitizer-logs/, so a report from a child process (the CLI
 # tests run the program) counts even where the test accepts its exit status.
@@ -14,7 +14,7 @@ BUILD="${SANITIZE_BUILD:-build-sanitize}"
 JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 logs="$PWD/$BUILD/sanitizer-logs"
 start=$(date +%s)
-cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DNHDIFF_SANITIZE=ON \
+cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DNHDIFF_SANITIZE=ON \
       -DNHDIFF_BUILD_BENCH=OFF -DNHDIFF_PYTHON=OFF || exit 1
 cmake --build "$BUILD" -j "$JOBS" || { echo "sanitize: the build failed" >&2; exit 1; }
 built=$(date +%s)
@@ -42,7 +42,7 @@ if [ $ctest_rc -ne 0 ] || [ "$nreports" -ne 0 ]; then verdict=FAILED; fi
   echo "| commit | \`$commit\`$dirty |"
   echo "| date | $(date -u +%Y-%m-%d) |"
   echo "| machine | $(nproc) cores, $(uname -m), $(g++ --version | head -1) |"
-  echo "| sanitizers | AddressSanitizer + LeakSanitizer, UndefinedBehaviorSanitizer (-fno-sanitize-recover=all), -O1 -g |"
+  echo "| sanitizers | AddressSanitizer + LeakSanitizer, UndefinedBehaviorSanitizer (-fno-sanitize-recover=all), -O1 -g1 |"
   echo "| build | $(( (built - start) / 60 )) min |"
   echo "| tests | $(( (done_t - built) / 60 )) min: $summary |"
   echo "| sanitizer reports | $nreports |"
