@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "nhdiff/geometry/files.hpp"
 #include "nhdiff/geometry/types.hpp"
 
 #include "nhdiff/mechanics/system_registry.hpp"
@@ -87,18 +88,9 @@ const mechanics::SystemRegistry& registry();
 /// Print "nhdiff: <msg>" on stderr and return 2.
 int usage_error(const std::string& msg);
 
-/// Write `contents` to `path`, checked: a regular file (or a new one) is
-/// written to a temp file of this process in the same directory and renamed
-/// over it, so a failure leaves the previous file intact; anything else (a
-/// device, a pipe) is written in place.  Every failure — open, write,
-/// flush, close, rename; a full disk, a file-size limit — is an InputError
-/// naming `what` and the path, with the system's reason.  An empty path is
-/// an InputError too.
-void write_file_checked(const std::string& what, const std::string& path,
-                        const std::string& contents);
-
-/// Whether `path` names something other than a regular file that exists
-/// (a device, a pipe): no checkpoint is put beside such an --out.
-bool is_special_file(const std::string& path);
+/// Checked writes and special files (nhdiff/geometry/files.hpp): no
+/// checkpoint is put beside an --out that is a device or pipe.
+using nhdiff::is_special_file;
+using nhdiff::write_file_checked;
 
 }  // namespace nhdiff::cli

@@ -1,5 +1,5 @@
 nhdiff_add_layer(geometry
-  SOURCES src/format.cpp src/numbers.cpp src/random_metric_instances.cpp
+  SOURCES src/files.cpp src/format.cpp src/numbers.cpp src/random_metric_instances.cpp
   DEPENDS Eigen3::Eigen Boost::boost nhdiff::ceres_jet $<BUILD_INTERFACE:nhdiff::random123>)
 # nhdiff/mutation_config.hpp (top-level CMakeLists.txt): the same include
 # directory in both builds; the installed copy is the normal build's.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -96,4 +97,36 @@ TEST(Cli, ReportFiguresOnlyQuick) {
   EXPECT_EQ(run("report --figures-only --no-figures --out " + dir, true).status, 2);
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(dir2);
+}
+
+// Issue 24 item 1: the report's figure data are written by checked atomic
+// rename.  Under a file-size limit (ulimit -f 1: 512 bytes; SIGXFSZ ignored,
+// so the write fails with EFBIG) the report fails with a one-line error
+// naming the file, the previous .dat stays intact and no temp file is left.
+TEST(Cli, ReportFigureWriteFailureKeepsThePreviousData) {
+  namespace fs = std::filesystem;
+  const fs::path dir =
+      fs::temp_directory_path() / ("nhdiff_report_full_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir / "figures");
+  const fs::path dat = dir / "figures" / "fig1_noisy_wheels.dat";
+  { std::ofstream(dat) << "previous\n"; }
+  const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 1; NHDIFF_GNUPLOT=/nonexistent " +
+                          std::string(NHDIFF_BINARY) +
+                          " report --quick --figures-only --threads 1 --out " + dir.string() +
+                          "\" 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string msg;
+  std::array<char, 512> buf{};
+  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) msg.append(buf.data(), n);
+  const int st = pclose(p);
+  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) != 0) << msg;
+  EXPECT_NE(msg.find("fig1_noisy_wheels.dat' failed"), std::string::npos) << msg;
+  std::string kept;
+  { std::getline(std::ifstream(dat), kept); }
+  EXPECT_EQ(kept, "previous");
+  for (const auto& e : fs::directory_iterator(dir / "figures"))
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << "left behind: " << e.path();
+  fs::remove_all(dir);
 }

@@ -103,7 +103,11 @@ TEST(CliNumbers, NonFinitePathsFailTheRunUnlessAllowed) {
   EXPECT_TRUE(has(e.out, "--allow-nonfinite")) << e.out;
   EXPECT_TRUE(has(e.out, "--param c=1e-170")) << e.out;
   const auto j = nlohmann::json::parse(r.out);  // the results are still written in full
-  EXPECT_TRUE(j.contains("exploded_nonfinite"));
+  // The states (~1e167) are finite, but their squares would overflow the
+  // statistics: such paths count as exploded, reason non-finite.
+  ASSERT_TRUE(j.contains("exploded_nonfinite"));
+  EXPECT_GT(j["exploded_nonfinite"].back().get<double>(), 0.0);
+  EXPECT_EQ(j["exploded_nonfinite"].back(), j["exploded"].back());
   EXPECT_EQ(run(args + " --allow-nonfinite").status, 0);
   // A finite run is unaffected.
   EXPECT_EQ(run("simulate wheels --paths 64 --steps 4 --json").status, 0);

@@ -2,6 +2,7 @@
 #include "nhdiff/stochastic/ensemble.hpp"
 
 #include "nhdiff/geometry/numbers.hpp"
+#include "nhdiff/mutation.hpp"
 
 #include <fcntl.h>
 #include <sys/file.h>
@@ -61,7 +62,9 @@ MatX RunningStats::covariance() const {
 
 VecX RunningStats::stderr_of_mean() const {
   if (n_ < 2) return VecX::Zero(dim());
-  return (m2_.diagonal() / (static_cast<double>(n_ - 1) * static_cast<double>(n_))).cwiseSqrt();
+  // mutant: the standard error off by a factor √2 (variance of a difference read for one)
+  const double f = NHDIFF_MUTANT("stderr_off_by_sqrt2") ? std::sqrt(2.0) : 1.0;
+  return f * (m2_.diagonal() / (static_cast<double>(n_ - 1) * static_cast<double>(n_))).cwiseSqrt();
 }
 
 std::vector<double> make_grid(double t0, double t_end, int steps,
@@ -90,6 +93,7 @@ using detail::BlockStats;
 
 /// left ← left ∘ right (the merge of a node's two children, left first).
 void merge_into(BlockStats& L, const BlockStats& R) {
+  if (NHDIFF_MUTANT("merge_drops_block")) return;  // mutant: the right child's block is lost
   for (std::size_t i = 0; i < L.at.size(); ++i) {
     L.at[i].merge(R.at[i]);
     L.stopped[i] += R.stopped[i];
@@ -668,7 +672,7 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
               accs[m] = A[m].col(j);
             }
             observe(grid[s + 1], xs, accs, y);
-            if (!y.allFinite()) {
+            if (!observable_ok(y)) {
               alive[j] = 0;
               nonfinite[j] = 1;
               ++bs.stopped[next_out];
@@ -684,6 +688,13 @@ EnsembleResult run_coupled_ensemble(const std::vector<CoupledMember>& members,
               y.segment(off, X[m].rows()) = X[m].col(j);
               off += static_cast<int>(X[m].rows());
             }
+          }
+          if (!observable_ok(y)) {  // finite but too large: its statistics would overflow
+            alive[j] = 0;
+            nonfinite[j] = 1;
+            ++bs.stopped[next_out];
+            ++bs.nonfinite[next_out];
+            continue;
           }
           bs.at[next_out].add(y);
           if (p0 + j < nkept)

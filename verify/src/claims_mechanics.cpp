@@ -1052,7 +1052,8 @@ void register_mechanics_claims(Registry& r) {
       Erratum{
           "<J(q, v^1 xi_1 + v^2 xi_2), Curv^A(d_psi1, d_psi2)> = m0 l R^3/(4c^2) (v^2 - v^1)",
           "<J(q, v^1 xi_1 + v^2 xi_2), Curv^A(d_psi1, d_psi2)> = m0 l R^3/(4c^2) (v^1 - v^2) "
-          "with Curv^A(X,Y) = -A([hor X, hor Y]) (docs/conventions.md); the printed sign would need the "
+          "with Curv^A(X,Y) = -A([hor X, hor Y]) (docs/conventions.md); the printed sign would "
+          "need the "
           "opposite curvature convention, but then lem:b (b = mu0^{-1} beta) fails by a sign, and "
           "the convention-free drift b of e:AM has the sign opposite to e:b-rob as printed",
           "AD of the bracket of horizontal lifts built from A alone, at random parameter sets and "

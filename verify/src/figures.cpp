@@ -16,6 +16,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "nhdiff/geometry/files.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 #ifndef NHDIFF_GNUPLOT_EXECUTABLE
@@ -339,11 +340,14 @@ FigureOutcome write_figure(const Figure& f, const std::string& dir, const std::s
   if (ec) throw FigureError("figures: directory '" + dir + "' cannot be created: " + ec.message());
   const fs::path d(dir);
   for (const char* ext : {".png", ".svg"}) fs::remove(d / (f.name + ext), ec);  // no stale images
+  // Checked and atomic (issue 24 item 1): a full disk or a file-size limit
+  // is an error naming the file, and the previous data stays intact.
   auto write = [&](const std::string& file, const std::string& text) {
-    std::ofstream out(d / file);
-    out << text;
-    out.close();
-    if (!out) throw FigureError("figures: cannot write '" + (d / file).string() + "'");
+    try {
+      write_file_checked("figures", (d / file).string(), text);
+    } catch (const InputError& e) {
+      throw FigureError(e.what());
+    }
   };
   o.dat = f.name + ".dat";
   o.gp = f.name + ".gp";

@@ -460,10 +460,10 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0,
             if (yv.size() != odim)
               throw InputError("EnsembleOptions::observe returned " + std::to_string(yv.size()) +
                                " values; observe_dim is " + std::to_string(odim));
-            ok = yv.allFinite();
+            ok = observable_ok(yv);
           } else {
             for (int c = 0; c < odim; ++c) yv(c) = y[c * B + l];
-            ok = yv.allFinite();
+            ok = observable_ok(yv);
           }
         }
         if (!ok) {

@@ -36,6 +36,7 @@
 //
 // Layout: a block's states are held as a dim × batch matrix and stepped
 // time-outer, path-inner (structure of arrays over paths).
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <stdexcept>
@@ -142,6 +143,18 @@ struct EnsembleOptions {
 /// 10^8 steps need about 2.4 GB.
 inline constexpr std::int64_t kMaxPaths = std::int64_t{1} << 50;
 inline constexpr int kMaxSteps = 100'000'000;
+/// Largest |observable| the statistics take (issue 24 item 4): the running
+/// co-moments sum products y_i y_j over up to kMaxPaths paths, and
+/// (1e140)² × 2^50 ≈ 1e295 stays below DBL_MAX ≈ 1.8e308.  A path whose
+/// observable is larger, or not finite, is stopped and counted as
+/// non-finite (p_nonfinite): its statistics would overflow.
+inline constexpr double kMaxObservable = 1e140;
+/// Whether every entry of y is finite and at most kMaxObservable in size.
+inline bool observable_ok(const VecX& y) {
+  for (int i = 0; i < y.size(); ++i)
+    if (!(std::abs(y(i)) <= kMaxObservable)) return false;
+  return true;
+}
 
 struct EnsembleResult {
   std::vector<double> times;
