@@ -7,6 +7,15 @@ nhdiff_add_layer(cli
   DEPENDS nhdiff::verify nhdiff::mechanics nhdiff::stochastic nhdiff::geometry
           nlohmann_json::nlohmann_json fmt::fmt)
 target_link_libraries(nhdiff_cli PRIVATE $<BUILD_INTERFACE:CLI11::CLI11>)
+# The hash of the sources this program is built from (cmake/source_hash.cmake),
+# for `report`'s "mutation table stale" line; rewritten only when it changes.
+set(_source_hash ${CMAKE_BINARY_DIR}/generated/nhdiff/source_hash.hpp)
+add_custom_target(nhdiff_source_hash
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} -DOUT=${_source_hash}
+          -P ${PROJECT_SOURCE_DIR}/cmake/source_hash.cmake
+  BYPRODUCTS ${_source_hash}
+  COMMENT "nhdiff source hash" VERBATIM)
+add_dependencies(nhdiff_cli nhdiff_source_hash)
 if(NHDIFF_HAVE_MPI)
   target_link_libraries(nhdiff_cli PRIVATE MPI::MPI_CXX)
   target_compile_definitions(nhdiff_cli PRIVATE NHDIFF_HAVE_MPI)

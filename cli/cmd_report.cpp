@@ -13,10 +13,13 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <regex>
+#include <sstream>
 #include <thread>
 
 #include "commands.hpp"
 #include "nhdiff/geometry/numbers.hpp"
+#include "nhdiff/source_hash.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/figures.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -35,12 +38,37 @@ struct ReportOptions {
   std::uint64_t seed = 20260101;
 };
 
+/// "mutation table current: …" or "mutation table stale: ran at X, tree at Y":
+/// the commit and source hash recorded in `path` (scripts/mutants.py) against
+/// the hash of the sources this program was built from (NHDIFF_SOURCE_HASH,
+/// cmake/source_hash.cmake).
+std::string mutation_table_status(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return "no mutation table at " + path + " (make mutants writes it)";
+  std::stringstream ss;
+  ss << in.rdbuf();
+  const std::string text = ss.str();
+  std::smatch m;
+  static const std::regex run_line(
+      R"(at commit ([0-9a-f]+)( with local changes)?(, sources ([0-9a-f]{16}))?)");
+  const std::string tree = NHDIFF_SOURCE_HASH;
+  if (!std::regex_search(text, m, run_line))
+    return "mutation table stale: it records no commit, tree at sources " + tree;
+  const std::string at = m[1].str() + (m[2].matched ? " with local changes" : "");
+  if (!m[4].matched)
+    return "mutation table stale: ran at " + at + " (no source hash recorded), tree at sources " +
+           tree;
+  if (m[4].str() != tree)
+    return "mutation table stale: ran at " + at + " (sources " + m[4].str() +
+           "), tree at sources " + tree;
+  return "mutation table current: ran at " + at + " on these sources (" + tree + ")";
+}
+
 int run_report(const ReportOptions& o) {
   using namespace nhdiff::verify;
   namespace fs = std::filesystem;
   if (o.figures_only && o.no_figures)
     return usage_error("report: --figures-only and --no-figures exclude each other");
-  if (o.threads < 0) return usage_error("report: --threads must be >= 0 (0: all cores)");
   std::error_code ec;
   fs::create_directories(o.out, ec);
   if (ec) return usage_error("report: --out '" + o.out + "' cannot be created: " + ec.message());
@@ -119,6 +147,10 @@ int run_report(const ReportOptions& o) {
     failed += r.result.verdict == Verdict::failed;
     runs.push_back(std::move(r));
   }
+  // Whether papers/mutants.md ran on these sources (issue 22 item 2).
+  const std::string mutation_status =
+      mutation_table_status((fs::path(o.out) / "mutants.md").string());
+  std::cerr << "report: " << mutation_status << "\n";
   // The errata first and the ledger last, each by checked atomic rename: an
   // interrupted or failing report leaves the previous ledger intact.
   write_file_checked("report", (fs::path(o.out) / "errata.md").string(),
@@ -133,7 +165,9 @@ int run_report(const ReportOptions& o) {
           "blow-up.\n"
           "- `nhdiff plan wheels`: open-loop controls whose mean follows the nominal path (figure "
           "1, "
-          "planned mean).\n");
+          "planned mean).\n"
+          "\n## Mutation testing\n\n[The kill table](mutants.md) (`make mutants`): " +
+          mutation_status + ".\n");
   std::cout << "wrote " << (fs::path(o.out) / "ledger.md").string() << " and "
             << (fs::path(o.out) / "errata.md").string() << "\n";
   return failed ? 1 : 0;

@@ -10,8 +10,16 @@
 3. Runs `nhdiff verify --quick --json` once with no mutant (every claim must
    pass) and once under each mutant (NHDIFF_MUTANT=name), --jobs at a time.
 4. Writes the kill table (papers/mutants.md): for each mutant the claims
-   whose verdict is `failed`, and whether its hook was reached at all (a
-   hook never reached is a harness bug, not a survivor).
+   that reject it, each with the sub-check that did (issue 22 item 2: a kill
+   counts only when an evidence or power sub-check fails, or a printed
+   sub-check's outcome changes from the unmutated run; a claim that fails
+   only by a thrown check or a guard is listed apart and kills nothing),
+   and whether its hook was reached at all (a hook never reached is a
+   harness bug, not a survivor).  The table records the commit and the
+   source hash (source_hash(): what `nhdiff report` compares with the hash
+   compiled into the program, to say when the table is stale).
+
+`--check-list` only checks the list against the hooks (ctest mutants:list).
 
 Exit status: 0 when the unmutated run passes and every mutant is killed;
 1 when a mutant survives, the unmutated run fails, or a hook is not reached;
@@ -32,8 +40,33 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 LIST = os.path.join("verify", "mutants", "mutants.tsv")
 LIB_DIRS = ("geometry", "stochastic", "mechanics")
 FORBIDDEN_DIRS = ("verify", "cli")
-HOOK = re.compile(r'NHDIFF_MUTANT\("([A-Za-z0-9_]+)"\)')
+# Whitespace (a line break put by clang-format) may sit inside the call.
+HOOK = re.compile(r'NHDIFF_MUTANT\(\s*"([A-Za-z0-9_]+)"\s*\)')
 REACHED = re.compile(r"mutant '([^']*)' hook reached (\d+) times")
+# The sources the hash covers (cmake/source_hash.cmake computes the same).
+HASH_DIRS = ("geometry", "stochastic", "mechanics", "verify", "cli")
+HASH_EXT = (".hpp", ".cpp", ".h", ".in", ".tsv")
+
+
+def source_hash():
+    """sha256 over the library and claim sources (not tests), in the form of
+    cmake/source_hash.cmake: for each file, sorted by path relative to the
+    root, "<path>\n<sha256 of its bytes>\n"; the first 16 hex digits."""
+    import hashlib
+    files = []
+    for d in HASH_DIRS:
+        for base, _, names in os.walk(os.path.join(ROOT, d)):
+            rel_base = os.path.relpath(base, ROOT).replace(os.sep, "/")
+            if "/tests" in "/" + rel_base + "/" or rel_base.endswith("/tests"):
+                continue
+            for fn in names:
+                if fn.endswith(HASH_EXT):
+                    files.append(rel_base + "/" + fn)
+    h = hashlib.sha256()
+    for rel in sorted(files):
+        with open(os.path.join(ROOT, rel), "rb") as f:
+            h.update((rel + "\n" + hashlib.sha256(f.read()).hexdigest() + "\n").encode())
+    return h.hexdigest()[:16]
 
 
 def source_revision():
@@ -83,9 +116,10 @@ def scan_hooks(dirs):
                 path = os.path.join(base, fn)
                 rel = os.path.relpath(path, ROOT)
                 with open(path, encoding="utf-8") as f:
-                    for ln, text in enumerate(f, 1):
-                        for m in HOOK.finditer(text):
-                            hooks.setdefault(m.group(1), []).append(f"{rel}:{ln}")
+                    text = f.read()
+                for m in HOOK.finditer(text):
+                    ln = text.count("\n", 0, m.start()) + 1
+                    hooks.setdefault(m.group(1), []).append(f"{rel}:{ln}")
     hooks.pop("name", None)  # the macro's own documentation
     return hooks
 
@@ -145,6 +179,14 @@ def run_verify(exe, mutant, args, claim_filter=None):
     try:
         doc = json.loads(out)
         res["verdicts"] = {c["id"]: c["verdict"] for c in doc["claims"]}
+        # What rejected: failed evidence/power sub-checks, and every printed
+        # sub-check's outcome (compared with the unmutated run's later).
+        res["rejecting"] = {c["id"]: [s["name"] for s in c.get("subchecks", [])
+                                      if s.get("basis") in ("evidence", "power") and not s.get("ok")]
+                            for c in doc["claims"]}
+        res["printed"] = {c["id"]: {s["name"]: s.get("outcome") for s in c.get("subchecks", [])
+                                    if s.get("basis") == "printed"}
+                          for c in doc["claims"]}
         res["residuals"] = {c["id"]: c.get("residual") for c in doc["claims"]}
         res["seconds_by_claim"] = {c["id"]: c.get("seconds") or 0.0 for c in doc["claims"]}
     except (ValueError, KeyError, TypeError):
@@ -179,10 +221,19 @@ def main():
     ap.add_argument("--heavy-seconds", type=float, default=5.0)
     ap.add_argument("--out", default=os.path.join(ROOT, "papers", "mutants.md"))
     ap.add_argument("--json-out", default="", help="also write the raw results as JSON here")
+    ap.add_argument("--check-list", action="store_true",
+                    help="only check verify/mutants/mutants.tsv against the hooks (ctest mutants:list)")
+    ap.add_argument("--source-hash", action="store_true", help="print the source hash and exit")
     args = ap.parse_args()
 
+    if args.source_hash:
+        print(source_hash())
+        return 0
     mutants = read_list()
     check_list(mutants)
+    if args.check_list:
+        print(f"mutants: the {len(mutants)} mutants of {LIST} and the hooks in the library agree")
+        return 0
     if args.only:
         want = set(args.only.split(","))
         unknown = want - {m["name"] for m in mutants}
@@ -292,8 +343,20 @@ def main():
             kills, status = [], f"program failed without a verdict table (rc {r['rc']})"
             crashed.append(m["name"])
         else:
-            kills = sorted(k for k, v in r["verdicts"].items()
-                           if v == "failed" and base["verdicts"].get(k) != "failed")
+            failed = sorted(k for k, v in r["verdicts"].items()
+                            if v == "failed" and base["verdicts"].get(k) != "failed")
+            kills, loose = [], []
+            for k in failed:
+                why = list((r.get("rejecting") or {}).get(k, []))
+                base_pr = (base.get("printed") or {}).get(k, {})
+                for name, outcome in ((r.get("printed") or {}).get(k, {})).items():
+                    if outcome != base_pr.get(name):
+                        why.append(f"{name}: {base_pr.get(name)} -> {outcome}")
+                if why or "rejecting" not in r:  # results of an old run carry no sub-checks
+                    kills.append((k, why))
+                else:
+                    loose.append(k)
+            r["loose"] = loose
             status = "killed" if kills else "SURVIVED"
         if not r["hits"]:
             status = "HOOK NOT REACHED (harness bug)"
@@ -330,10 +393,14 @@ def main():
             "thing (`geometry/include/nhdiff/mutation.hpp`; in the normal build the hook is the",
             "constant `false`). `nhdiff verify --quick --json` runs once with no mutant (every claim",
             "must pass) and once under each mutant (`NHDIFF_MUTANT=name`). A mutant is killed by",
-            "the claims whose verdict is `failed` under it; its hook must be reached at least once.",
+            "a claim whose verdict is `failed` under it because a sub-check rejected it: an evidence",
+            "or power sub-check failed, or a printed sub-check's outcome changed (named after the",
+            "claim); a claim that failed only by a thrown check or a guard kills nothing and is",
+            "listed apart. Its hook must be reached at least once. `sources` is the hash that",
+            "`nhdiff report` compares with the program's own to say when this table is stale.",
             "",
             f"Run: {datetime.datetime.now(datetime.timezone.utc).strftime('%Y-%m-%d %H:%M UTC')}"
-            f"{source_revision()}, "
+            f"{source_revision()}, sources {source_hash()}, "
             f"quick mode, default seed; unmutated run: "
             + (f"{len(base['verdicts'])} claims, none failed" if not base_failed else
                "FAILED: " + ", ".join(base_failed))
@@ -348,7 +415,10 @@ def main():
         for m, r, kills, status, changed in rows:
             site = "<br>".join(f"`{s.rsplit(':', 1)[0]}`" for s in sorted(set(m["sites"])))
             site += f": `{m['function']}`"
-            kl = ", ".join(f"`{k}`" for k in kills) if kills else f"**{status}**"
+            kl = ", ".join(f"`{k}`" + (f" ({'; '.join(w[:3])})" if w else "") for k, w in kills) \
+                if kills else f"**{status}**"
+            if r.get("loose"):
+                kl += " (failed without a rejecting sub-check: " + ", ".join(f"`{k}`" for k in r["loose"]) + ")"
             if changed:
                 kl += " (verdict changed, not failed: " + ", ".join(f"`{k}`" for k in changed) + ")"
             if r.get("not_run"):

@@ -86,6 +86,25 @@ std::string fmt(double x) {
 /// estimate (far outside what noise and the bias budget allow).
 constexpr double kPowerTolerances = 3.0;
 
+// (W, ∫W): dX = dW, dY = X dt (the engine-statistics evidence of e:A-thm).
+struct WDrift {
+  template <class S>
+  Vec<S> operator()(const S&, const Vec<S>& x) const {
+    Vec<S> v(2);
+    v(0) = S(0.0);
+    v(1) = x(0);
+    return v;
+  }
+};
+struct WNoise {
+  template <class S>
+  Mat<S> operator()(const S&, const Vec<S>&) const {
+    Mat<S> B = Mat<S>::Zero(2, 1);
+    B(0, 0) = S(1.0);
+    return B;
+  }
+};
+
 // ---- e:A-thm ---------------------------------------------------------------
 Result check_generator(const Context& ctx) {
   std::mt19937_64 g = ctx.rng();
@@ -195,6 +214,45 @@ Result check_generator(const Context& ctx) {
     chk.power(cs + ": Itô reading rejected", std::abs(est - wrong), kPowerTolerances * tol,
               "the Stratonovich drift read as an Itô drift gives " + fmt(wrong) +
                   "; threshold 3 tolerances");
+  }
+  // (3) The engine's own statistics (issue 22 item 2): every Monte Carlo
+  //     verdict here and in the other claims is |estimate − expected| ≤ k se +
+  //     bias, so the ensemble's standard error and its merge of the blocks
+  //     are evidence too.  X = (W, Y) with dY = W dt, Euler–Maruyama, N steps
+  //     to 1: Y_N = h Σ_{n<N} W_{t_n} is exactly Gaussian with variance
+  //     v = h³ Σ_{i,j<N} min(i, j), so the reported se of E[Y_N] must be
+  //     √(v/M) within the sampling error of a sample standard deviation of
+  //     Gaussian data, √(v/M)/√(2(M − 1)); no scheme bias (the scheme is exact
+  //     for this left sum).  The path count is odd, so the last block is short.
+  {
+    const int Ms = ctx.quick ? 40001 : 400001, Ns = 16;
+    const Sde<WDrift, WNoise> wsde{2,  1, NoiseClass::additive, Calculus::ito, WDrift{}, WNoise{},
+                                   {}, {}};
+    const System wsys = erase<false>(wsde, "W and its integral");
+    EnsembleOptions o;
+    o.paths = Ms;
+    o.steps = Ns;
+    o.t_end = 1.0;
+    o.seed = ctx.seed ^ 0x5E5E5EULL;
+    o.threads = 0;
+    const EnsembleResult er = run_ensemble(wsys, *make_scheme("euler-maruyama"), VecX::Zero(2), o);
+    double v = 0.0;
+    for (int i = 0; i < Ns; ++i)
+      for (int j = 0; j < Ns; ++j) v += (i < j ? i : j);
+    const double hs = 1.0 / Ns;
+    v *= hs * hs * hs;
+    const double se_exact = std::sqrt(v / Ms);
+    const double se_of_se = se_exact / std::sqrt(2.0 * (Ms - 1));
+    chk.evidence_stat("ensemble standard error = sqrt(Var/M) (Y = h sum W, exact variance)",
+                      Method::monte_carlo, er.stderr_(0, 1), se_exact, se_of_se, tol::kSigma, 0.0,
+                      std::to_string(Ms) + " paths, " + std::to_string(Ns) +
+                          " Euler–Maruyama steps of (W, ∫W); sampling error of a standard "
+                          "deviation √(v/M)/√(2(M−1))");
+    const double merged = static_cast<double>(er.survivors.back());
+    chk.evidence("merged path count = paths", Method::closed_form, std::abs(merged - Ms),
+                 tol::fixed(0.5, "a count: any lost or doubled path exceeds 0.5"),
+                 std::to_string(er.survivors.back()) + " of " + std::to_string(Ms) +
+                     " paths in the merged statistics (none can stop)");
   }
   chk.printed_as("generator identity");
   chk.printed_as("case 0: Richardson estimate of Af");

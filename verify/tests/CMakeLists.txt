@@ -20,3 +20,9 @@ add_test(NAME claims_use_engine
 add_test(NAME nan_reductions
          COMMAND ${CMAKE_COMMAND} -DSRC_DIR=${PROJECT_SOURCE_DIR}/verify/src
                  -P ${CMAKE_CURRENT_SOURCE_DIR}/nan_reductions.cmake)
+# mutants.tsv and the NHDIFF_MUTANT hooks agree (issue 22 item 2): every row
+# has a hook in the library and every hook a row; `make mutants` stays outside CI.
+if(NHDIFF_SYMPY_PYTHON)
+  add_test(NAME mutants:list
+           COMMAND ${NHDIFF_SYMPY_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/mutants.py --check-list)
+endif()

@@ -19,6 +19,7 @@
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/tensor.hpp"
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/mutation.hpp"
 
 namespace nhdiff::geometry {
 
@@ -104,10 +105,12 @@ Tensor3<S> christoffel(const M& g, const Vec<S>& q) {
   Mat<S> mi = metric_inverse(g, q);
   Tensor3<S> d = metric_derivatives(g, q);
   Tensor3<S> G(n);
+  // mutant: the ½ of the Christoffel symbols dropped
+  const double half = NHDIFF_MUTANT("christoffel_half_dropped") ? 1.0 : 0.5;
   for (int l = 0; l < n; ++l)
     for (int j = 0; j < n; ++j)
       for (int k = j; k < n; ++k) {
-        S lower = S(0.5) * (d(j, l, k) + d(k, l, j) - d(l, j, k));
+        S lower = S(half) * (d(j, l, k) + d(k, l, j) - d(l, j, k));
         for (int i = 0; i < n; ++i) {
           G(i, j, k) += mi(i, l) * lower;
         }
@@ -115,6 +118,14 @@ Tensor3<S> christoffel(const M& g, const Vec<S>& q) {
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < j; ++k) G(i, j, k) = G(i, k, j);
+  // mutant: Γ^k_ij read as Γ^i_kj (the upper index exchanged with the first lower one)
+  if (NHDIFF_MUTANT("christoffel_index_swap")) {
+    Tensor3<S> T(n);
+    for (int i = 0; i < n; ++i)
+      for (int j = 0; j < n; ++j)
+        for (int k = 0; k < n; ++k) T(i, j, k) = G(j, i, k);
+    return T;
+  }
   return G;
 }
 
@@ -157,12 +168,14 @@ Tensor4<S> riemann(const M& g, const Vec<S>& q) {
     dG.push_back(std::move(t));
   }
   Tensor4<S> R(n);
+  // mutant: the quadratic ΓΓ terms of the Riemann tensor with the wrong sign
+  const double qs = NHDIFF_MUTANT("riemann_quadratic_sign") ? -1.0 : 1.0;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j)
       for (int k = 0; k < n; ++k)
         for (int l = 0; l < n; ++l) {
           S r = dG[k](i, l, j) - dG[l](i, k, j);
-          for (int m = 0; m < n; ++m) r += G(i, k, m) * G(m, l, j) - G(i, l, m) * G(m, k, j);
+          for (int m = 0; m < n; ++m) r += qs * (G(i, k, m) * G(m, l, j) - G(i, l, m) * G(m, k, j));
           R(i, j, k, l) = r;
         }
   return R;
@@ -248,6 +261,7 @@ S divergence(const M& g, const FX& X, const Vec<S>& q) {
   Vec<S> x = X(q);
   Tensor3<S> G = christoffel(g, q);
   S d = DX.trace();
+  if (NHDIFF_MUTANT("divergence_gamma_dropped")) return d;  // mutant: the flat divergence
   for (int i = 0; i < x.size(); ++i)
     for (int j = 0; j < x.size(); ++j) d += G(j, j, i) * x(i);
   return d;
@@ -263,10 +277,12 @@ S laplace_beltrami(const M& g, const F& f, const Vec<S>& q) {
   Tensor3<S> G = christoffel(g, q);
   S out(0);
   const int n = static_cast<int>(q.size());
+  // mutant: the connection term of the Laplace–Beltrami operator with the wrong sign
+  const double sg = NHDIFF_MUTANT("laplace_gamma_sign") ? -1.0 : 1.0;
   for (int i = 0; i < n; ++i)
     for (int j = 0; j < n; ++j) {
       S h = H(i, j);
-      for (int k = 0; k < n; ++k) h -= G(k, i, j) * df(k);
+      for (int k = 0; k < n; ++k) h -= sg * G(k, i, j) * df(k);
       out += mi(i, j) * h;
     }
   return out;

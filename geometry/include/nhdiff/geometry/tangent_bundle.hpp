@@ -115,7 +115,9 @@ Mat<S> sasaki_metric(const M& g, const Vec<S>& q, const Vec<S>& v) {
   Mat<S> T = Mat<S>::Zero(n, 2 * n);
   T.leftCols(n).setIdentity();
   Mat<S> K = connector_matrix(g, q, v);
-  Mat<S> sigma = T.transpose() * mu * T + K.transpose() * mu * K;
+  // mutant: the cometric μ⁻¹ in the vertical part (μ(KX, KY) read with μ⁻¹)
+  const Mat<S> mu_v = NHDIFF_MUTANT("sasaki_vertical_cometric") ? metric_inverse(g, q) : mu;
+  Mat<S> sigma = T.transpose() * mu * T + K.transpose() * mu_v * K;
   if (NHDIFF_MUTANT("sasaki_offdiag_dropped")) {  // σ read as block-diagonal
     sigma.topRightCorner(n, n).setZero();
     sigma.bottomLeftCorner(n, n).setZero();

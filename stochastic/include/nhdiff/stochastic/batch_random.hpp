@@ -27,6 +27,7 @@
 #include <immintrin.h>
 #endif
 
+#include "nhdiff/mutation.hpp"
 #include "nhdiff/stochastic/simd.hpp"
 
 namespace nhdiff::stochastic {
@@ -205,6 +206,7 @@ class BatchNormals {
   /// of kChunk; S (double or a batch) chooses the transcendental functions.
   template <class S>
   void generate(std::uint64_t p0, int n, std::uint64_t step, int k, double* out, int stride) const {
+    if (NHDIFF_MUTANT("batch_philox_counter_reuse")) step = 0;  // mutant: step counter not advanced
     for (int j2 = 0; 2 * j2 < k; ++j2) {
       const bool second = 2 * j2 + 1 < k;
       double* z0 = out + static_cast<std::ptrdiff_t>(2 * j2) * stride;

@@ -59,6 +59,7 @@
 #include <string>
 
 #include "nhdiff/geometry/autodiff.hpp"
+#include "nhdiff/mutation.hpp"
 #include "nhdiff/stochastic/group_model.hpp"
 #include "nhdiff/stochastic/lane_linalg.hpp"
 #include "nhdiff/stochastic/model.hpp"
@@ -294,9 +295,12 @@ inline void euler_heun_step(const M& m, const StepTimes& st, StateOf<M, S>& x, c
     y(i) = yi;
   }
   const Coefficients<M, S> c2 = coefficients_in<St, S>(m, st.te, y);
+  // mutant: Itô read as Stratonovich on lanes — no noise corrector (B(x) ΔW only)
+  const double w2 = NHDIFF_MUTANT("batch_heun_ito_reading") ? 0.0 : 0.5;
+  const double w1 = 1.0 - w2;
   for (int i = 0; i < d; ++i) {
     S xi = x(i) + (0.5 * h) * (c1.drift(i) + c2.drift(i));
-    for (int j = 0; j < k; ++j) xi += 0.5 * (c1.noise(i, j) + c2.noise(i, j)) * dW[j];
+    for (int j = 0; j < k; ++j) xi += (w1 * c1.noise(i, j) + w2 * c2.noise(i, j)) * dW[j];
     x(i) = xi;
   }
 }
@@ -313,6 +317,8 @@ inline void milstein_step(const M& m, const StepTimes& st, StateOf<M, S>& x, con
   const double h = st.h;
   const int d = dim_of(m), k = noise_dim_of(m);
   const Coefficients<M, S> c = coefficients_in<Calculus::stratonovich, S>(m, st.t, x);
+  // mutant: the ½ of Milstein's double sum dropped
+  const double half = NHDIFF_MUTANT("batch_milstein_half_dropped") ? 1.0 : 0.5;
   StateOf<M, S> v = new_state<S>(m);
   for (int i = 0; i < d; ++i) {
     S vi = c.noise(i, 0) * dW[0];
@@ -329,7 +335,7 @@ inline void milstein_step(const M& m, const StepTimes& st, StateOf<M, S>& x, con
     for (int i = 0; i < d; ++i) {
       S q = Bd(i, 0).d * dW[0];
       for (int j = 1; j < k; ++j) q += Bd(i, j).d * dW[j];
-      x(i) = x(i) + h * c.drift(i) + v(i) + 0.5 * q;
+      x(i) = x(i) + h * c.drift(i) + v(i) + half * q;
     }
   }
 }

@@ -29,6 +29,7 @@
 // among them), so the loop count never depends on one lane's value.
 #include <cmath>
 
+#include "nhdiff/mutation.hpp"
 #include "nhdiff/stochastic/lane_linalg.hpp"
 #include "nhdiff/stochastic/model.hpp"
 
@@ -127,9 +128,11 @@ GroupMatrix<S, 3> so3_exp(const GroupMatrix<S, 3>& A) {
   const S wx = A(2, 1), wy = A(0, 2), wz = A(1, 0);
   const detail::RodriguesCoefficients<S> k(wx * wx + wy * wy + wz * wz);
   const GroupMatrix<S, 3> A2 = mul<S, 3>(A, A);
+  // mutant: the second-order term of Rodrigues' formula on lanes with the wrong sign
+  const S b = NHDIFF_MUTANT("batch_so3_exp_sign") ? S(-1.0) * k.b : k.b;
   GroupMatrix<S, 3> E;
   for (int r = 0; r < 3; ++r)
-    for (int q = 0; q < 3; ++q) E(r, q) = S(r == q ? 1.0 : 0.0) + k.a * A(r, q) + k.b * A2(r, q);
+    for (int q = 0; q < 3; ++q) E(r, q) = S(r == q ? 1.0 : 0.0) + k.a * A(r, q) + b * A2(r, q);
   return E;
 }
 

@@ -128,8 +128,8 @@ class SO3Element {
   static SO3Element exp(const Vector3& w) {
     const S x = w.dot(w);
     const Matrix3 W = hat(w);
-    if (NHDIFF_MUTANT(
-            "so3_exp_rodrigues_sign"))  // the second-order Rodrigues term with the wrong sign
+    // mutant: the second-order Rodrigues term with the wrong sign
+    if (NHDIFF_MUTANT("so3_exp_rodrigues_sign"))
       return SO3Element(
           Matrix3(Matrix3::Identity() + detail::sinc_x(x) * W - detail::cosc_x(x) * (W * W)));
     return SO3Element(
