@@ -8,7 +8,7 @@ ifeq ($(CI),true)
 CMAKE_ARGS += -DNHDIFF_WERROR=ON -DNHDIFF_REQUIRE_SYMPY=ON
 endif
 
-.PHONY: all deps configure build verify test report bench orders mutants sanitize clean
+.PHONY: all deps configure build verify test report bench orders mutants sanitize compile-time clean
 
 all: build
 
@@ -58,6 +58,11 @@ mutants: deps
 # papers/sanitize.md and fails on any report.  Not part of CI.
 sanitize: deps
 	JOBS=$(JOBS) bash scripts/sanitize.sh
+
+# Compile time and peak memory of a user's program (examples/user_system.cpp)
+# against the installed package (issue 21 item 5); a measurement, not a test.
+compile-time: build
+	bash scripts/compile-time.sh $(BUILD)
 
 clean:
 	rm -rf $(BUILD)

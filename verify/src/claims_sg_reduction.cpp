@@ -9,6 +9,7 @@
 #include "nhdiff/geometry/random_metric.hpp"
 #include "nhdiff/geometry/standard_metrics.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/stochastic/frame_bm.hpp"
 #include "nhdiff/stochastic/reduction.hpp"
 #include "nhdiff/verify/budget.hpp"
 #include "nhdiff/verify/sampling.hpp"
@@ -228,6 +229,132 @@ Result check_S_equiv(const Context& ctx) {
     power_alt(c, "sign-flipped Bessel drift E R^2", rb.mean(0, 6), m2, k * rb.stderr_(0, 0) + bb2,
               kPowerFactor,
               "dR = dB − (n−1)/(2R)dt (explicit Euler–Maruyama, reflected at 0), same noise");
+  }
+  // (4) A curved G-manifold (issue 22 item 6): the round S² with SO(2), the
+  // rotations about the axis, in the stereographic chart u from the south
+  // pole (z = (|u|² − 1)/(|u|² + 1); a rotation about the axis rotates u).
+  // The invariant z reduces Brownian motion to the latitude process, whose
+  // generator is ½Δ on functions of z: A_0 f = ½(1 − z²) f'' − z f' (the
+  // orbit circles have length 2π√(1 − z²)).  Evidence: A(π*f) on the frame
+  // bundle, by nested AD of the canonical horizontal fields of the chart's
+  // metric (generator_apply: the frame-bundle construction, nothing of the
+  // sphere written by hand), against A_0 f at random frames over random
+  // points, and its invariance under the rotations; power: A_0 without the
+  // orbit term, ½(1 − z²) f''.  Then the projected frame-bundle Brownian
+  // motion (stochastic::sphere_frame_system) against the moment E z³ that
+  // A_0 gives: A_0 z = −z, A_0 z³ = 3z − 6z³, so
+  //   E z_t³ = z0³ e^{−6t} + (3/5) z0 (e^{−t} − e^{−6t}).
+  {
+    const geometry::SphereStereographic sph;
+    auto gen_s = Extremum::max("latitude generator residual, S^2");
+    auto inv_s = Extremum::max("latitude invariance residual, S^2");
+    auto wrong_s = Extremum::min("miss of A_0 without the orbit term", 1e300);
+    auto esz = Extremum::max("frame entry size, S^2 chart", 1.0);
+    int ns = 0;
+    for (int r = 0; r < 60; ++r) {
+      const VecX u = 0.8 * geometry::random_vector(2, rng);
+      const MatX e = geometry::random_frame(sph, u, rng);
+      const double a = sampling::normal(rng), b = sampling::normal(rng);
+      auto f = [=](const auto& z) { return a * z + b * z * z + 0.3 * z * z * z; };
+      auto pif = [&](const auto& y) {
+        const auto r2 = y(0) * y(0) + y(1) * y(1);
+        return f((r2 - 1.0) / (r2 + 1.0));
+      };
+      auto fields = [&](const auto& y) {
+        using T = typename std::decay_t<decltype(y)>::Scalar;
+        const Mat<T> L = geometry::canonical_horizontal_fields(sph, Vec<T>(y));
+        Mat<T> F = Mat<T>::Zero(y.size(), L.cols() + 1);
+        F.rightCols(L.cols()) = L;
+        return F;
+      };
+      const VecX fx = geometry::frame_join<double>(u, e);
+      const double lhs = stochastic::generator_apply(fields, 2, pif, fx);
+      const double r2 = u.squaredNorm(), z = (r2 - 1.0) / (r2 + 1.0);
+      using D = ad::Dual<double>;
+      using DD = ad::Dual<D>;
+      const DD fz = f(DD(D(z, 1.0), D(1.0, 0.0)));
+      const double f1 = fz.a.d, f2 = fz.d.d;
+      const double rhs = 0.5 * (1.0 - z * z) * f2 - z * f1;
+      const double phi = 6.283185307179586 * std::uniform_real_distribution<double>(0.0, 1.0)(rng);
+      Eigen::Matrix2d R;
+      R << std::cos(phi), -std::sin(phi), std::sin(phi), std::cos(phi);
+      const double lhs_g = stochastic::generator_apply(
+          fields, 2, pif, VecX(geometry::frame_join<double>(VecX(R * u), MatX(R * e))));
+      const double scale = 1.0 + std::abs(rhs);
+      esz.add(max_abs(e));
+      gen_s.add(std::abs(lhs - rhs) / scale);
+      inv_s.add(std::abs(lhs_g - lhs) / scale);
+      const double wrong_rhs = 0.5 * (1.0 - z * z) * f2;
+      wrong_s.add(std::abs(lhs - wrong_rhs) / scale + (std::abs(z * f1) < 1e-3 ? 1e300 : 0.0));
+      ++ns;
+    }
+    // Nested AD (second derivatives) through the Christoffel symbols of the
+    // conformal 2×2 metric (its inverse in closed form, κ = 1), about 10³
+    // operations on the frame entries, of the measured size E: rounding of
+    // 10³ operations on E² (the operator is quadratic in the frame),
+    // relative to 1 + |A_0 f|.
+    const tol::Tol t_s = tol::rounding(1e3, esz.value() * esz.value());
+    c.evidence("latitude generator on S^2 (frame bundle)", Method::closed_form, gen_s, t_s,
+               std::to_string(ns) +
+                   " random (u, frame, f) in the stereographic chart of S^2: A(pi*f) by nested "
+                   "AD of the canonical horizontal fields (generator_apply) against A_0 f = "
+                   "1/2(1 - z^2) f'' - z f', relative");
+    c.evidence("latitude generator invariant under the rotations about the axis",
+               Method::other_formula, inv_s, t_s,
+               "A(pi*f) at (R u, R e) against (u, e), R a random rotation");
+    c.power("latitude A_0 without the orbit term rejected", wrong_s, 1e6 * t_s.value,
+            "min relative residual with 1/2(1 - z^2) f'' (the drift -z f' of the orbit length "
+            "dropped); threshold six decades above the rounding tolerance");
+    // The moment of z³ from A_0 by AD: A_0 z = −z and A_0 z³ = 3z − 6z³ at z = 0.7.
+    {
+      using D = ad::Dual<double>;
+      using DD = ad::Dual<D>;
+      auto a0 = [](auto fn, double z) {
+        const auto y = fn(DD(D(z, 1.0), D(1.0, 0.0)));
+        return 0.5 * (1.0 - z * z) * y.d.d - z * y.a.d;
+      };
+      const double rec_s =
+          std::abs(a0([](const auto& s) { return s; }, 0.7) + 0.7) +
+          std::abs(a0([](const auto& s) { return s * s * s; }, 0.7) - (3 * 0.7 - 6 * 0.343));
+      c.evidence("latitude moment recursion", Method::closed_form, rec_s, tol::rounding(16.0, 10.0),
+                 "A_0 z = -z and A_0 z^3 = 3z - 6z^3 at z = 0.7 by AD against the closed forms");
+    }
+    const long paths_s = ctx.quick ? 20000 : 200000;
+    const int n_fine = 40;
+    const double ts = 0.5, z0 = 0.5;
+    const stochastic::System sys = stochastic::sphere_frame_system();
+    const VecX x0 =
+        stochastic::sphere_frame_state(Eigen::Vector3d(std::sqrt(1 - z0 * z0), 0.0, z0), 0.91);
+    stochastic::EnsembleOptions os;
+    os.paths = paths_s;
+    os.steps = n_fine;
+    os.t_end = ts;
+    os.seed = ctx.seed ^ 0x52EC;
+    os.threads = 0;
+    const auto heun = stochastic::make_scheme("euler-heun");
+    const auto sobs = [](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
+      const double zf = stochastic::sphere_frame_embed(x[0])(2),
+                   zc = stochastic::sphere_frame_embed(x[1])(2);
+      y.resize(2);
+      y << zf * zf * zf, zc * zc * zc - zf * zf * zf;
+    };
+    const auto rs =
+        stochastic::run_coupled_ensemble({{sys, *heun, x0}, {sys, *heun, x0, 2}}, sobs, 2, os);
+    const long lost_s = paths_s - static_cast<long>(rs.survivors[0]);
+    const double m3 =
+        std::pow(z0, 3) * std::exp(-6 * ts) + 0.6 * z0 * (std::exp(-ts) - std::exp(-6 * ts));
+    const double k = kK;
+    const double bs = coupled_bias(rs.mean(0, 1), rs.stderr_(0, 1));
+    c.guard("S^2 projected process: no path lost", lost_s == 0,
+            std::to_string(lost_s) + " paths lost (the sphere System never stops one)");
+    c.evidence_stat(
+        "projected frame-bundle BM on S^2: E z_t^3 = A_0 moment", Method::monte_carlo,
+        lost_s == 0 ? rs.mean(0, 0) : std::nan(""), m3, rs.stderr_(0, 0), k, bs,
+        std::to_string(paths_s) + " paths, " + std::to_string(n_fine) +
+            " Euler-Heun steps to t = 0.5 from z0 = 0.5 (sphere_frame_system on "
+            "run_coupled_ensemble, coarsen-2 member for the bias |D| + 3 se(D)), seed " +
+            std::to_string(ctx.seed ^ 0x52EC));
+    c.printed_as("latitude generator on S^2 (frame bundle)");
   }
   c.printed_as("e:A_0 Bessel generator");
   c.printed_as("A_0-diffusion E R^2");
