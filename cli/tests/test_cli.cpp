@@ -111,17 +111,11 @@ TEST(Cli, ReportFigureWriteFailureKeepsThePreviousData) {
   fs::create_directories(dir / "figures");
   const fs::path dat = dir / "figures" / "fig1_noisy_wheels.dat";
   { std::ofstream(dat) << "previous\n"; }
-  const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 1; NHDIFF_GNUPLOT=/nonexistent " +
-                          std::string(NHDIFF_BINARY) +
-                          " report --quick --figures-only --threads 1 --out " + dir.string() +
-                          "\" 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string msg;
-  std::array<char, 512> buf{};
-  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) msg.append(buf.data(), n);
-  const int st = pclose(p);
-  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) != 0) << msg;
+  const RunResult r = nhdiff_cli_test::run_file_size_limited(
+      "report --quick --figures-only --threads 1 --out " + dir.string(),
+      "NHDIFF_GNUPLOT=/nonexistent");
+  const std::string& msg = r.out;
+  EXPECT_GT(r.status, 0) << msg;
   EXPECT_NE(msg.find("fig1_noisy_wheels.dat' failed"), std::string::npos) << msg;
   std::string kept;
   { std::getline(std::ifstream(dat), kept); }

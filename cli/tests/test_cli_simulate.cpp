@@ -264,18 +264,11 @@ TEST(CliSimulate, FailedWritesAreErrorsAndLeaveThePreviousFile) {
   std::filesystem::create_directories(dir);
   const std::string out = (dir / "r.json").string();
   { std::ofstream(out) << "previous\n"; }
-  // ulimit -f 1: 512 bytes, less than the checkpoint and the result; SIGXFSZ
-  // ignored so that the write fails with EFBIG instead of killing the run.
-  const std::string cmd = "sh -c \"trap '' XFSZ; ulimit -f 1; " + std::string(NHDIFF_BINARY) +
-                          " simulate wheels --paths 100 --steps 10 --times 1,2,3,4 --out " + out +
-                          "\" 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string msg;
-  std::array<char, 512> buf{};
-  for (size_t n; (n = fread(buf.data(), 1, buf.size(), p)) > 0;) msg.append(buf.data(), n);
-  const int st = pclose(p);
-  EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) != 0) << msg;
+  // 512 bytes: less than the checkpoint and the result.
+  const auto r = nhdiff_cli_test::run_file_size_limited(
+      "simulate wheels --paths 100 --steps 10 --times 1,2,3,4 --out " + out);
+  const std::string& msg = r.out;
+  EXPECT_GT(r.status, 0) << msg;
   EXPECT_NE(msg.find("failed"), std::string::npos) << msg;
   std::string kept;
   { std::getline(std::ifstream(out), kept); }

@@ -19,28 +19,9 @@ set(forbidden
   "frame_step"                # frame-bundle stepping: a System on the engine
   "group_bm_step")
 file(GLOB files "${SRC_DIR}/*.cpp" "${SRC_DIR}/*.hpp")
+include(${CMAKE_CURRENT_LIST_DIR}/lint_forbidden.cmake)
 set(bad "")
-foreach(f IN LISTS files)
-  # One list element per line, blank lines kept (file(STRINGS) would drop
-  # them and shift the line numbers); ; [ ] are escaped for CMake's lists.
-  file(READ "${f}" content)
-  string(REPLACE ";" "<sc>" content "${content}")
-  string(REPLACE "[" "<lb>" content "${content}")
-  string(REPLACE "]" "<rb>" content "${content}")
-  string(REPLACE "\n" ";" lines "${content}")
-  set(n 0)
-  foreach(line IN LISTS lines)
-    math(EXPR n "${n} + 1")
-    # comments do not count
-    string(REGEX REPLACE "//.*$" "" code "${line}")
-    foreach(pat IN LISTS forbidden)
-      if(code MATCHES "${pat}")
-        get_filename_component(name "${f}" NAME)
-        string(APPEND bad "\n  ${name}:${n}: '${pat}' in: ${line}")
-      endif()
-    endforeach()
-  endforeach()
-endforeach()
+lint_forbidden(bad FILES ${files} PATTERNS ${forbidden})
 if(bad)
   message(FATAL_ERROR "claim files must run paths on the stochastic engine and draw random "
                       "test data through nhdiff/verify/sampling.hpp:${bad}")
