@@ -229,9 +229,9 @@ int run_verify(const VerifyOptions& o) {
     pthread_sigmask(SIG_BLOCK, &wait_set, &old_set);
     watcher = std::thread([&] {
       int sig = 0;
-      while (sigwait(&wait_set, &sig) == 0 && sig != SIGINT && sig != SIGTERM) {
-        if (sig == SIGUSR2) return;
-      }
+      do {
+        if (sigwait(&wait_set, &sig) != 0 || sig == SIGUSR2) return;  // error or normal end
+      } while (sig != SIGINT && sig != SIGTERM);
       std::lock_guard<std::mutex> g(out_mu);
       std::lock_guard<std::mutex> lk(mu);
       for (std::size_t i = 0; i < n_sel; ++i)

@@ -14,6 +14,10 @@ BUILD="${SANITIZE_BUILD:-build-sanitize}"
 JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
 logs="$PWD/$BUILD/sanitizer-logs"
 start=$(date +%s)
+# The tree that is built: taken now, before the build (an edit during the hour-long
+# run must not be attributed to the recorded commit).
+commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
+dirty=$(git status --porcelain --untracked-files=no 2>/dev/null | grep -q . && echo " (with uncommitted changes)" || true)
 cmake -S . -B "$BUILD" -G Ninja -DCMAKE_BUILD_TYPE=Release -DNHDIFF_SANITIZE=ON \
       -DNHDIFF_BUILD_BENCH=OFF -DNHDIFF_PYTHON=OFF || exit 1
 cmake --build "$BUILD" -j "$JOBS" || { echo "sanitize: the build failed" >&2; exit 1; }
@@ -28,8 +32,6 @@ done_t=$(date +%s)
 summary=$(grep -E "tests passed|tests failed" "$BUILD/sanitize-ctest.log" | tail -1)
 failed=$(sed -n '/The following tests FAILED/,$p' "$BUILD/sanitize-ctest.log" | grep -E '^\s+[0-9]+ - ' || true)
 nreports=$(find "$logs" -type f | wc -l)
-commit=$(git rev-parse --short HEAD 2>/dev/null || echo unknown)
-dirty=$(git status --porcelain --untracked-files=no 2>/dev/null | grep -q . && echo " (with uncommitted changes)" || true)
 verdict=clean
 if [ $ctest_rc -ne 0 ] || [ "$nreports" -ne 0 ]; then verdict=FAILED; fi
 {

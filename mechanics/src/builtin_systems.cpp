@@ -36,14 +36,7 @@ void attach_torus_hooks(SystemInfo& info, ModelFactory make) {
   info.drift = [info, make](const ParamMap& params, const ParamMap& at) {
     auto model = make(params);
     VecX x = point_from(info, at);
-    DriftResult d;
-    d.coords = info.base_coords;
-    d.b = model->drift(x);
-    d.b_from_beta = model->drift_from_beta(x);
-    d.mu0 = model->reduced_metric_base(x);
-    d.beta = model->beta(x);
-    d.beta_by_divergence = model->beta_by_divergence(x);
-    return d;
+    return drift_result(*model, x, info.base_coords);
   };
   info.measure = [info, make](const ParamMap& params, const std::vector<ParamMap>& at) {
     auto model = make(params);
@@ -219,14 +212,7 @@ void add_mechanics_systems(SystemRegistry& reg) {
     s.drift = [](const ParamMap& params, const ParamMap& at) {
       ChaplyginBallParams p = ball_params(params);
       auto m = make_chaplygin_ball_model(p, quaternion_from(at));
-      DriftResult d;
-      d.coords = {"e1", "e2", "e3"};
-      d.b = m->drift(VecX::Zero(3));
-      d.b_from_beta = m->drift_from_beta(VecX::Zero(3));
-      d.mu0 = m->reduced_metric_base(VecX::Zero(3));
-      d.beta = m->beta(VecX::Zero(3));
-      d.beta_by_divergence = m->beta_by_divergence(VecX::Zero(3));
-      return d;
+      return drift_result(*m, VecX::Zero(3), {"e1", "e2", "e3"});
     };
     s.measure = [](const ParamMap& params, const std::vector<ParamMap>& at) {
       return measure_on_so3(ball_params(params), at);

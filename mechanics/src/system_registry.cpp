@@ -2,6 +2,7 @@
 #include "nhdiff/mechanics/system_registry.hpp"
 
 #include "nhdiff/geometry/numbers.hpp"
+#include "nhdiff/mechanics/chaplygin_model.hpp"
 
 #include <cmath>
 #include <cstdlib>
@@ -101,6 +102,17 @@ void check_param_name(const SystemInfo& info, const ParamMap& defaults, const st
   throw InputError(os.str());
 }
 }  // namespace
+
+DriftResult drift_result(const ChaplyginModel& m, const VecX& x, std::vector<std::string> coords) {
+  DriftResult r;
+  r.coords = std::move(coords);
+  r.b = m.drift(x);
+  r.b_from_beta = m.drift_from_beta(x);
+  r.mu0 = m.reduced_metric_base(x);
+  r.beta = m.beta(x);
+  r.beta_by_divergence = m.beta_by_divergence(x);
+  return r;
+}
 
 ParamMap resolve_params(const SystemInfo& info, const std::vector<std::string>& kv) {
   ParamMap out = default_params(info);

@@ -95,8 +95,11 @@ std::string render_ledger(const std::vector<RunRecord>& runs, std::uint64_t seed
        << num(r.result.stderr_) << " | **" << to_string(r.result.verdict) << "**"
        << (r.result.verdict == Verdict::corrected ? " (see errata)" : "") << " | ";
     int n_acc = 0, n_rej = 0;
-    for (const auto& sc : r.result.subchecks)
-      if (sc.basis == Basis::printed) (sc.rejected ? n_rej : n_acc) += sc.ok || sc.rejected;
+    for (const auto& sc : r.result.subchecks) {
+      if (sc.basis != Basis::printed) continue;
+      n_acc += sc.ok ? 1 : 0;
+      n_rej += sc.rejected ? 1 : 0;
+    }
     os << n_acc << " / " << n_rej << " | ";
     const SubCheck* carrier = nullptr;
     int n_ev = 0, n_co = 0, n_pw = 0;

@@ -138,14 +138,7 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d, Make make) {
                                                         const ParamMap& at) {
     auto model = make_chaplygin_model(build(params));
     const VecX x = point(at);
-    DriftResult r;
-    r.coords = names;
-    r.b = model->drift(x);
-    r.b_from_beta = model->drift_from_beta(x);
-    r.mu0 = model->reduced_metric_base(x);
-    r.beta = model->beta(x);
-    r.beta_by_divergence = model->beta_by_divergence(x);
-    return r;
+    return drift_result(*model, x, names);
   };
   info.measure = [build, point, base = d.base](const ParamMap& params,
                                                const std::vector<ParamMap>& at) {

@@ -52,6 +52,10 @@ struct DriftResult {
   VecX beta, beta_by_divergence;
 };
 
+/// Every DriftResult field of a Chaplygin model at the base point x (the
+/// one fill that the drift hooks share), components named by `coords`.
+DriftResult drift_result(const ChaplyginModel& m, const VecX& x, std::vector<std::string> coords);
+
 /// Result of `nhdiff measure` (prop:pm).
 struct MeasureResult {
   bool beta_closed = false;
