@@ -52,7 +52,8 @@ if [ $ctest_rc -ne 0 ] || [ "$nreports" -ne 0 ]; then verdict=FAILED; fi
   echo
   echo "What runs: every ctest test of the sanitizer build (unit tests, the claims in"
   echo "quick mode, the command-line scripts, the symbolic anchors, the formatting"
-  echo "check); not the benchmarks, the Python module or the package-consumer build."
+  echo "check); not the benchmarks, the Python module, the package-consumer build or the"
+  echo "allocation-count test (it interposes malloc, which AddressSanitizer owns)."
   echo "Leak suppressions (third-party only): \`scripts/lsan.supp\`."
   if [ -n "$failed" ]; then echo; echo "Failed tests:"; echo; echo '```'; echo "$failed"; echo '```'; fi
   if [ "$nreports" -ne 0 ]; then
