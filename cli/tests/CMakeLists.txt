@@ -26,17 +26,33 @@ set_tests_properties(simulate_resume_after_kill PROPERTIES TIMEOUT 120)
 add_test(NAME verify_interrupt
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/verify_interrupt.sh $<TARGET_FILE:nhdiff>
                  ${NHDIFF_SYMPY_PYTHON})
-set_tests_properties(verify_interrupt PROPERTIES TIMEOUT 180)
+set_tests_properties(verify_interrupt PROPERTIES TIMEOUT 900)
 # Memory is O(batch × threads), independent of --paths.
 add_test(NAME simulate_bounded_memory
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/bounded_memory.sh $<TARGET_FILE:nhdiff>)
 set_tests_properties(simulate_bounded_memory PROPERTIES TIMEOUT 120)
+if(NHDIFF_SANITIZE)
+  # AddressSanitizer's quarantine (256 MB by default) holds freed blocks
+  # back, so the peak RSS would grow with the number of allocations, not
+  # with what the program keeps; without it the bound is the program's own.
+  set_tests_properties(simulate_bounded_memory PROPERTIES
+    ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::quarantine_size_mb=0")
+endif()
 # MPI: K = 1, 2 ranks give the numbers of one process; without MPI, a run
 # started by a launcher is refused.
 if(NHDIFF_HAVE_MPI AND MPIEXEC_EXECUTABLE)
   add_test(NAME simulate_mpi
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_ranks.sh $<TARGET_FILE:nhdiff> ${MPIEXEC_EXECUTABLE})
   set_tests_properties(simulate_mpi PROPERTIES TIMEOUT 120)
+  if(NHDIFF_SANITIZE)
+    # Open MPI's components allocate for the process lifetime and are
+    # unloaded (dlclose) at MPI_Finalize, so LeakSanitizer can neither
+    # symbolise nor suppress their blocks (scripts/lsan.supp names the
+    # libraries); leak checking is off for this test alone, memory errors
+    # and undefined behaviour are still reported.
+    set_tests_properties(simulate_mpi PROPERTIES
+      ENVIRONMENT_MODIFICATION "ASAN_OPTIONS=string_append::detect_leaks=0")
+  endif()
 else()
   add_test(NAME simulate_mpi_refused
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_refused.sh $<TARGET_FILE:nhdiff>)

@@ -52,7 +52,10 @@ TEST(CliPlan, WheelsJsonContractAndNumbers) {
 TEST(CliPlan, SystemsListsThePlanOnlyParameter) {
   RunResult r = run("systems --json");
   ASSERT_EQ(r.status, 0);
-  for (const auto& s : nlohmann::json::parse(r.out)["systems"]) {
+  // The document outlives the loop (a range over a member of the temporary
+  // parse() result would read freed memory: AddressSanitizer found it).
+  const nlohmann::json doc = nlohmann::json::parse(r.out);
+  for (const auto& s : doc["systems"]) {
     ASSERT_TRUE(s.contains("plan_params")) << s["name"];
     if (s["name"] == "wheels") {
       ASSERT_EQ(s["plan_params"].size(), 1u);

@@ -12,7 +12,7 @@ d=$(mktemp -d)
 trap 'rm -rf "$d"' EXIT
 
 wait_for_rows() {  # $1 file, $2 number of lines
-  for _ in $(seq 1 1500); do
+  for _ in $(seq 1 15000); do  # up to 300 s: a sanitizer build takes a minute to its first row
     [ "$(wc -l < "$1")" -ge "$2" ] && return 0
     sleep 0.02
   done
@@ -22,7 +22,7 @@ wait_for_rows() {  # $1 file, $2 number of lines
 # Text mode, SIGINT: the header plus at least one row reached the file.
 "$NHDIFF" verify --quick --jobs 1 | cat > "$d/text.out" &
 pid=$!
-wait_for_rows "$d/text.out" 2 || { echo "FAIL: no row within 30 s"; exit 1; }
+wait_for_rows "$d/text.out" 2 || { echo "FAIL: no row within 300 s"; exit 1; }
 pkill -INT -f "$NHDIFF verify --quick --jobs 1" || true
 set +e; wait "$pid"; rc_pipe=$?; set -e
 rows_before=$(grep -c -E ' (confirmed|corrected|failed)' "$d/text.out" || true)
@@ -34,7 +34,7 @@ echo "text: $rows_before rows kept; $(tail -1 "$d/text.out")"
 for sig in INT TERM; do
   "$NHDIFF" verify --quick --jobs 1 > "$d/st.out" &
   pid=$!
-  wait_for_rows "$d/st.out" 2 || { echo "FAIL: no row within 30 s ($sig)"; exit 1; }
+  wait_for_rows "$d/st.out" 2 || { echo "FAIL: no row within 300 s ($sig)"; exit 1; }
   kill -"$sig" "$pid"
   set +e; wait "$pid"; rc=$?; set -e
   want=$([ "$sig" = INT ] && echo 130 || echo 143)
