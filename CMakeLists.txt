@@ -131,6 +131,7 @@ if(NHDIFF_BUILD_TESTS)
 endif()
 
 include(cmake/nhdiffHelpers.cmake)
+include(cmake/nhdiffSystemModule.cmake)
 add_subdirectory(geometry)
 add_subdirectory(stochastic)
 add_subdirectory(mechanics)
@@ -146,13 +147,14 @@ endif()
 if(NHDIFF_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
-if(NHDIFF_PYTHON)
-  add_subdirectory(python)
-endif()
 # The examples and the package-consumer build link the installed package's
 # flags, which a sanitizer build does not have: they stay in the normal build.
 if(NHDIFF_BUILD_TESTS AND NOT NHDIFF_SANITIZE)
   add_subdirectory(examples)
+endif()
+# After examples/: the Python tests load the module examples/ builds.
+if(NHDIFF_PYTHON)
+  add_subdirectory(python)
 endif()
 # Formatting (issue 24 item 6): every tracked C++ file agrees with
 # .clang-format under the pinned clang-format (scripts/check-format.sh).
@@ -182,4 +184,5 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfig.cmake
               ${CMAKE_CURRENT_BINARY_DIR}/nhdiffConfigVersion.cmake
               ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindnhdiffCeresJet.cmake
               ${CMAKE_CURRENT_SOURCE_DIR}/cmake/FindnhdiffXsimd.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/nhdiffSystemModule.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/nhdiff)

@@ -6,8 +6,16 @@ add_test(NAME readme_example COMMAND readme_example)
 # The README's "Your own system": a user-defined Chaplygin system through
 # nhdiff::cli::run, compared by `user_system` with the SymPy derivation
 # verify/symbolic/out/user_system.json (check_user_system.py).
-add_executable(user_system user_system.cpp)
+# One compilation (the file is one heavy translation unit) for two
+# products: the program and the module that Python loads
+# (nhdiff.load_systems("<build>/examples/sinh_particle.so"); python/tests).
+add_library(user_system_objects OBJECT user_system.cpp)
+target_link_libraries(user_system_objects PRIVATE nhdiff::cli nhdiff::mechanics nhdiff_dev)
+set_target_properties(user_system_objects PROPERTIES
+  POSITION_INDEPENDENT_CODE ON CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_executable(user_system $<TARGET_OBJECTS:user_system_objects>)
 target_link_libraries(user_system PRIVATE nhdiff::cli nhdiff::mechanics nhdiff_dev)
+nhdiff_add_system_module(sinh_particle $<TARGET_OBJECTS:user_system_objects>)
 if(NHDIFF_SYMPY_PYTHON)
   add_test(NAME user_system
            COMMAND ${NHDIFF_SYMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_user_system.py

@@ -1,5 +1,7 @@
 // Your own non-holonomic system, from one description to the whole command
-// line: `user_system systems | drift | measure | simulate sinh_particle ...`.
+// line, `user_system systems | drift | measure | simulate sinh_particle ...`,
+// and to Python: built with nhdiff_add_system_module, the same file is a
+// module that nhdiff.load_systems("sinh_particle.so") loads.
 //
 // A particle in Q = R³ ∋ (x, y, z) with the Euclidean metric and the
 // constraint ż = c·sinh(y)·ẋ (not one of nhdiff's systems).  G = R acts by
@@ -11,6 +13,7 @@
 // constrained Brownian motion y is a standard Brownian motion: E[y_t] = y_0.
 #include <nhdiff/cli/run.hpp>
 #include <nhdiff/mechanics/system_info.hpp>
+#include <nhdiff/mechanics/system_module.hpp>
 
 using namespace nhdiff;
 
@@ -40,8 +43,8 @@ struct SinhParticle {
   }
 };
 
-int main(int argc, char** argv) {
-  auto info = mechanics::chaplygin_system_info(
+static mechanics::SystemInfo sinh_particle() {
+  return mechanics::chaplygin_system_info(
       {.name = "sinh_particle",
        .description = "particle in R^3 with z' = c sinh(y) x' (examples/user_system.cpp)",
        .params = {{"c", 1.0, "strength of the constraint"}},
@@ -49,5 +52,8 @@ int main(int argc, char** argv) {
        .base = mechanics::BaseTopology::plane(2),
        .group = "R"},
       [](const mechanics::ParamMap& p) { return SinhParticle{p.at("c")}; });
-  return cli::run(argc, argv, {info});
 }
+
+NHDIFF_SYSTEM_MODULE(sinh_particle());  // what Python loads
+
+int main(int argc, char** argv) { return cli::run(argc, argv, {sinh_particle()}); }

@@ -10,6 +10,8 @@
 //   metric(name)       ← geometry/standard_metrics.hpp + geometry/metric.hpp
 //   simulate(...)      ← mechanics::run_simulation        (as `nhdiff simulate`)
 //   verify(...)        ← verify::Registry                 (as `nhdiff verify`)
+//   load_systems(path) ← mechanics::load_system_module    (a user's compiled systems)
+//   chaplygin_system   ← nhdiff_sympy.py: SymPy → C++ → a system module, loaded
 // Errors: InputError → ValueError (the library's one-line message),
 // DomainError → ArithmeticError, Ctrl-C during simulate → KeyboardInterrupt.
 #include <pybind11/numpy.h>
@@ -19,7 +21,10 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <deque>
+#include <filesystem>
 #include <functional>
+#include <map>
 #include <memory>
 #include <regex>
 #include <sstream>
@@ -32,6 +37,7 @@
 #include "nhdiff/geometry/types.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/simulate.hpp"
+#include "nhdiff/mechanics/system_module.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -179,6 +185,78 @@ py::list param_list(const std::vector<nhdiff::mechanics::SystemParam>& ps) {
   return out;
 }
 
+// ---- systems: the built-in registry and the modules loaded ---------------------
+
+/// Entries of system modules loaded by load_systems (system_module.hpp), in
+/// load order; a deque, so the pointers PySystem holds stay valid.
+struct LoadedSystems {
+  std::deque<SystemInfo> entries;
+  std::deque<std::string> origin;                           // module path of entries[i]
+  std::map<std::string, std::vector<std::string>> by_path;  // canonical path → names
+};
+
+LoadedSystems& loaded_systems() {
+  static LoadedSystems l;
+  return l;
+}
+
+const std::string* loaded_origin(const SystemInfo& s) {
+  const LoadedSystems& l = loaded_systems();
+  for (std::size_t i = 0; i < l.entries.size(); ++i)
+    if (&l.entries[i] == &s) return &l.origin[i];
+  return nullptr;
+}
+
+/// A system by name: a loaded module's entry, else a built-in one; an
+/// unknown name is the registry's InputError with the loaded names added.
+const SystemInfo& find_system(const std::string& name) {
+  const LoadedSystems& l = loaded_systems();
+  for (const auto& s : l.entries)
+    if (s.name == name) return s;
+  try {
+    return nhdiff::mechanics::system_registry().at(name);
+  } catch (const InputError& e) {
+    if (l.entries.empty()) throw;
+    std::string msg = e.what();
+    msg += " (loaded:";
+    for (const auto& s : l.entries) msg += " " + s.name;
+    msg += ")";
+    throw InputError(msg);
+  }
+}
+
+/// nhdiff.load_systems(path): the module's entries join the systems by name.
+/// Loading the same file again returns its names; a name taken by a built-in
+/// or an already loaded system is an InputError naming both.
+std::vector<std::string> load_systems(const std::string& path) {
+  LoadedSystems& l = loaded_systems();
+  std::error_code ec;
+  const std::string key = std::filesystem::weakly_canonical(path, ec).string();
+  if (const auto it = l.by_path.find(key); !ec && it != l.by_path.end()) return it->second;
+  std::vector<SystemInfo> entries = nhdiff::mechanics::load_system_module(path);
+  std::vector<std::string> names;
+  for (const auto& s : entries) {
+    if (nhdiff::mechanics::system_registry().find(s.name))
+      throw InputError("system module '" + path + "': system '" + s.name +
+                       "' has the name of a built-in system; rename it");
+    for (std::size_t i = 0; i < l.entries.size(); ++i)
+      if (l.entries[i].name == s.name)
+        throw InputError("system module '" + path + "': system '" + s.name +
+                         "' is already loaded from '" + l.origin[i] +
+                         "' (give this one another name, or restart Python to replace it)");
+    for (const auto& n : names)
+      if (n == s.name)
+        throw InputError("system module '" + path + "': two entries are named '" + n + "'");
+    names.push_back(s.name);
+  }
+  for (auto& s : entries) {
+    l.entries.push_back(std::move(s));
+    l.origin.push_back(path);
+  }
+  l.by_path[ec ? path : key] = names;
+  return names;
+}
+
 /// The entry as `nhdiff systems --json` prints it, plus "model" (whether
 /// metric / reduced_metric / beta / christoffel are available).
 py::dict info_dict(const SystemInfo& s) {
@@ -196,6 +274,8 @@ py::dict info_dict(const SystemInfo& s) {
   d["capabilities"] = nhdiff::mechanics::capabilities(s);
   d["plan_params"] = param_list(s.plan_params);
   d["model"] = static_cast<bool>(s.model);
+  const std::string* from = loaded_origin(s);
+  d["module"] = from ? py::object(py::str(*from)) : py::object(py::none());
   return d;
 }
 
@@ -220,7 +300,7 @@ ParamMap to_param_map(const py::dict& kw, const std::string& what) {
 class PySystem {
  public:
   PySystem(const std::string& name, const py::dict& kw)
-      : info_(&nhdiff::mechanics::system_registry().at(name)),
+      : info_(&find_system(name)),
         params_(nhdiff::mechanics::resolve_param_values(*info_, to_param_map(kw, "--param"))) {
     // Validate the parameters now (the systems' own rules, one-line
     // InputErrors) through the first hook that takes parameters only.
@@ -395,12 +475,12 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
     q.params = s.params();
   } else if (py::isinstance<py::str>(system)) {
     q.system = system.cast<std::string>();
-    q.params = nhdiff::mechanics::resolve_param_values(
-        nhdiff::mechanics::system_registry().at(q.system), to_param_map(kw, "--param"));
+    q.params =
+        nhdiff::mechanics::resolve_param_values(find_system(q.system), to_param_map(kw, "--param"));
   } else {
     throw InputError("simulate: system must be a name or an nhdiff.System");
   }
-  const SystemInfo& info = nhdiff::mechanics::system_registry().at(q.system);
+  const SystemInfo& info = find_system(q.system);
   if (!start.is_none()) {
     if (!py::isinstance<py::dict>(start))
       throw InputError("--start: expected a dict coordinate → value");
@@ -455,7 +535,7 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
   {
     py::gil_scoped_release nogil;
     try {
-      run = nhdiff::mechanics::run_simulation(q);
+      run = nhdiff::mechanics::run_simulation(info, q);
     } catch (const nhdiff::stochastic::Cancelled&) {
       if (!interrupted) throw;
     }
@@ -605,6 +685,7 @@ PYBIND11_MODULE(nhdiff, m) {
       [] {
         py::list out;
         for (const auto& s : nhdiff::mechanics::system_registry().all()) out.append(info_dict(s));
+        for (const auto& s : loaded_systems().entries) out.append(info_dict(s));
         return out;
       },
       "The built-in systems: name, description, params (name, default, description), coords, "
@@ -820,6 +901,35 @@ PYBIND11_MODULE(nhdiff, m) {
       "released during the run; Ctrl-C stops it (KeyboardInterrupt).  sample_paths=N keeps "
       "paths 0..N-1 for result.paths_sample(k) (on the type-erased engine).  engine= 'auto', "
       "'batch' or 'ensemble' as --engine; result.engine says which ran.");
+
+  m.def("load_systems", &load_systems, py::arg("path"),
+        "Load a system module (a shared object built with nhdiff_add_system_module from a "
+        "source that defines NHDIFF_SYSTEM_MODULE(...), nhdiff/mechanics/system_module.hpp): "
+        "its systems join the built-in ones for system(), systems() and simulate().  Returns "
+        "their names; loading the same file again returns them again.  ValueError for a "
+        "missing file, a file that is not a module, a module built for another ABI (both "
+        "tags in the message) or a name already taken.");
+  m.def(
+      "build_info",
+      [] {
+        py::dict d;
+        d["abi"] = nhdiff::mechanics::system_module_abi();
+        d["version"] = NHDIFF_PY_VERSION;
+        d["cxx_compiler"] = NHDIFF_PY_CXX_COMPILER;
+        d["build_dir"] = NHDIFF_PY_BUILD_DIR;
+        return d;
+      },
+      "What a system module must match: the ABI tag, the package version, the C++ compiler "
+      "the library was built with, and the build directory it came from.");
+  m.def(
+      "chaplygin_system",
+      [](py::args args, py::kwargs kw) {
+        return py::module_::import("nhdiff_sympy").attr("chaplygin_system")(*args, **kw);
+      },
+      "chaplygin_system(coords, metric, connection, generators, params={}, base='plane', "
+      "name=None): a G-Chaplygin system from its SymPy description, generated as C++, "
+      "compiled against the installed nhdiff package into a system module (cached) and "
+      "loaded; returns its System (every method of a built-in one).  See nhdiff_sympy.py.");
 
   m.def("verify", &verify, py::arg("filter") = py::none(), py::arg("quick") = true,
         py::arg("seed") = 20260101ULL,

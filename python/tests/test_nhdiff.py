@@ -50,6 +50,7 @@ def test_systems_are_those_of_the_command_line():
     for a, b in zip(ours, theirs):
         a = dict(a)
         assert isinstance(a.pop("model"), bool)
+        assert a.pop("module") is None  # built in, not loaded from a module
         assert a == b
 
 

@@ -13,7 +13,9 @@
 //   measure  the verdict of prop:pm on the declared base topology
 //            (measure_verdict, measure.hpp);
 //   simulate constrained Brownian motion on Q (constrained_brownian.hpp),
-//            started at q = 0 overridden by --start.
+//            started at q = 0 overridden by --start;
+//   model    the ChaplyginModel itself (the Python module's metric,
+//            reduced_metric, beta and christoffel).
 // The capabilities `systems --json` lists follow from these hooks
 // (capabilities(info)), never from the name.
 //
@@ -21,6 +23,7 @@
 // of the SDE erasure for Sys, so a file using this header is one heavy TU
 // (about a minute); keep one system per file.
 #include <cmath>
+#include <memory>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -133,6 +136,11 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d, Make make) {
     VecX x(static_cast<int>(names.size()));
     for (size_t i = 0; i < names.size(); ++i) x(static_cast<int>(i)) = at.at(names[i]);
     return x;
+  };
+  // The model itself (μ, μ0, β, Christoffel symbols: what the Python
+  // module's System offers beside drift and measure).
+  info.model = [build](const ParamMap& params) {
+    return std::shared_ptr<const ChaplyginModel>(make_chaplygin_model(build(params)));
   };
   info.drift = [build, point, names = info.base_coords](const ParamMap& params,
                                                         const ParamMap& at) {
