@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 
 namespace nhdiff::cli {
@@ -121,6 +122,28 @@ std::string point_text(const SystemInfo& info, const ParamMap& p) {
   return os.str();
 }
 
+/// The curvature pairing P_ijk = ⟨J(hl ∂_i), Curv(∂_j, ∂_k)⟩ at the base
+/// point x (fibre 0; the pairing is G-invariant), with Curv(X, Y) =
+/// −A([hor X, hor Y]) (CLAIMS.md) and J the momentum map: the tensor behind
+/// Ξ (e:JK) and β (e:beta2: β_j = Σ_ik (μ0⁻¹)^ik P_ijk).  Empty where the
+/// entry has no model in global base coordinates.
+std::vector<MatX> curvature_pairing(const mechanics::ChaplyginModel* model, const SystemInfo& info,
+                                    const ParamMap& at) {
+  if (!model || info.at_coords != info.base_coords) return {};
+  const int m = model->dim_base();
+  VecX q = VecX::Zero(model->dim_q());
+  for (int i = 0; i < m; ++i) q(i) = at.at(info.base_coords[static_cast<std::size_t>(i)]);
+  const MatX H = model->horizontal_lift(q);            // n×m: hl ∂_i
+  const std::vector<MatX> curv = model->curvature(q);  // [a](j, k)
+  std::vector<MatX> P(static_cast<std::size_t>(m), MatX::Zero(m, m));
+  for (int i = 0; i < m; ++i) {
+    const VecX J = model->momentum(q, H.col(i));
+    for (std::size_t a = 0; a < curv.size(); ++a)
+      P[static_cast<std::size_t>(i)] += J(static_cast<int>(a)) * curv[a];
+  }
+  return P;
+}
+
 int run_drift(const SystemArgs& a) {
   const SystemInfo& info = registry().at(a.system);
   if (!info.drift) throw InputError("drift: system '" + a.system + "' has no drift computation");
@@ -137,6 +160,11 @@ int run_drift(const SystemArgs& a) {
     ds.push_back(
         with_inputs(inputs, param_names(a.params), [&] { return info.drift(params, pts[k]); }));
   }
+  std::shared_ptr<const mechanics::ChaplyginModel> model;
+  if (info.model) model = info.model(params);
+  std::vector<std::vector<MatX>> pairing;
+  for (std::size_t k = 0; k < pts.size(); ++k)
+    pairing.push_back(curvature_pairing(model.get(), info, pts[k]));
   auto point_entry = [&](std::size_t k) {
     const mechanics::DriftResult& d = ds[k];
     nlohmann::json j;
@@ -147,6 +175,13 @@ int run_drift(const SystemArgs& a) {
     j["beta"] = d.beta.size() ? vec_json(d.beta) : nlohmann::json(nullptr);
     j["beta_from_divergence"] =
         d.beta_by_divergence.size() ? vec_json(d.beta_by_divergence) : nlohmann::json(nullptr);
+    if (pairing[k].empty()) {
+      j["curvature_pairing"] = nullptr;
+    } else {
+      nlohmann::json p = nlohmann::json::array();
+      for (const MatX& Pi : pairing[k]) p.push_back(mat_json(Pi));
+      j["curvature_pairing"] = p;
+    }
     return j;
   };
   if (a.json) {
@@ -180,6 +215,14 @@ int run_drift(const SystemArgs& a) {
         for (int c = 0; c < d.mu0.cols(); ++c) std::cout << (c ? ", " : "") << Full{d.mu0(i, c)};
         std::cout << "]\n";
       }
+    // The pairing is antisymmetric in its last two slots: j < l only.
+    const std::vector<MatX>& P = pairing[k];
+    for (std::size_t i = 0; i < P.size(); ++i)
+      for (int j = 0; j < P[i].rows(); ++j)
+        for (int l = j + 1; l < P[i].cols(); ++l)
+          std::cout << "  <J(hl d" << d.coords[i] << "), Curv(d"
+                    << d.coords[static_cast<std::size_t>(j)] << ", d"
+                    << d.coords[static_cast<std::size_t>(l)] << ")> = " << Full{P[i](j, l)} << "\n";
   }
   return 0;
 }

@@ -349,3 +349,35 @@ def test_the_gil_is_released_during_a_run():
     # released, it ticks every few ms (allow a 5x slack for a loaded machine).
     assert len(ticks) >= min(10, elapsed / 0.01)
     assert max(np.diff(ticks), default=0.0) < max(0.5, elapsed / 2)
+
+
+# ---- the curvature pairing of `drift` (issue 23 item 3) -------------------------
+
+@pytest.mark.parametrize("system,at", [
+    ("robot", ["psi1=0.3", "psi2=-1.2"]),
+    ("random_chaplygin", ["x1=0.4", "x2=2.1"]),
+    ("particle", ["x=0.2", "y=0.7"]),
+])
+def test_drift_curvature_pairing_gives_beta(system, at):
+    """beta_j = sum_ik (mu0^-1)^ik P_ijk (e:beta2 in a frame-free form): the
+    pairing printed by `drift` against the beta printed beside it, computed
+    by the library from the frame.  1e-12: a few roundings of an m x m
+    inverse and sum at condition numbers below 1e2.  Kills a pairing with its
+    slots exchanged (P_jik) or its curvature of the wrong sign."""
+    j = cli("drift", system, "--at", *at, "--json")
+    P = np.asarray(j["curvature_pairing"], dtype=float)
+    mu0 = np.asarray(j["mu0"], dtype=float)
+    beta = np.asarray(j["beta"], dtype=float)
+    m = mu0.shape[0]
+    assert P.shape == (m, m, m) and np.all(np.isfinite(P))
+    assert np.max(np.abs(P + np.transpose(P, (0, 2, 1)))) <= 1e-14 * max(1.0, np.max(np.abs(P)))
+    from_pairing = np.einsum("ik,ijk->j", np.linalg.inv(mu0), P)
+    scale = max(1.0, float(np.max(np.abs(beta))))
+    assert np.max(np.abs(from_pairing - beta)) <= 1e-12 * scale, (from_pairing, beta)
+    assert np.max(np.abs(P)) > 1e-3  # not the trivial zero pairing
+    assert j["points"][0]["curvature_pairing"] == j["curvature_pairing"]
+
+
+def test_drift_curvature_pairing_is_null_without_a_global_model():
+    j = cli("drift", "chaplygin_ball", "--at", "w=1", "x=0", "y=0", "z=0", "--json")
+    assert j["curvature_pairing"] is None
