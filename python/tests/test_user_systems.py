@@ -15,6 +15,7 @@ import math
 import os
 import shutil
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -24,6 +25,7 @@ import nhdiff
 MODULE = os.environ.get("NHDIFF_SINH_MODULE")
 PROGRAM = os.environ.get("NHDIFF_SINH_PROGRAM")
 BAD = os.environ.get("NHDIFF_BAD_ABI_MODULE")
+HERE = os.path.dirname(os.path.abspath(__file__))
 
 pytestmark = pytest.mark.skipif(not (MODULE and PROGRAM and BAD),
                                 reason="run by ctest python:user-systems (module paths in env)")
@@ -180,25 +182,19 @@ def test_sympy_system_simulates_with_error_bars():
 
 
 def robot_description():
-    """The two-wheeled robot of paper Section 5.1 as a user would write it
-    (verify/symbolic/robot_chaplygin.py states the same data)."""
-    m0, mw, Jw, J0, l, R, c = sp.symbols("m0 mw Jw J0 l R c")
-    psi1, psi2, x, y, th = sp.symbols("psi1 psi2 x y theta")
-    m = m0 + 2 * mw
-    mu = sp.zeros(5, 5)
-    mu[0, 0] = mu[1, 1] = Jw
-    mu[2, 2] = mu[3, 3] = m
-    mu[4, 4] = J0
-    mu[3, 4] = mu[4, 3] = m0 * l * sp.cos(th)
-    mu[2, 4] = mu[4, 2] = -m0 * l * sp.sin(th)
-    h, k = R / 2, R / (2 * c)
-    A = sp.Matrix([[h * sp.cos(th) + k * y, h * sp.cos(th) - k * y, 1, 0, y],
-                   [h * sp.sin(th) - k * x, h * sp.sin(th) + k * x, 0, 1, -x],
-                   [k, -k, 0, 0, 1]])
-    # Generators of the left SE(2) action: translations and the rotation about 0.
+    """The two-wheeled robot of paper Section 5.1 as a user would write it:
+    the metric and the constraint form of the symbolic anchor
+    verify/symbolic/robot_chaplygin.py (its input data), the generators of
+    the left SE(2) action (translations, the rotation about 0) and the
+    library's default parameters."""
+    sys.path.insert(0, os.path.join(HERE, "..", "..", "verify", "symbolic"))
+    import robot_chaplygin
+
+    _, q, mu, A = robot_chaplygin.input_data()
+    x, y = q[2], q[3]
     Z = sp.Matrix([[0, 0, 0], [0, 0, 0], [1, 0, -y], [0, 1, x], [0, 0, 1]])
     params = {"m0": 1.0, "mw": 0.1, "Jw": 0.02, "J0": 0.3, "l": 0.1, "R": 0.3, "c": 0.2}
-    return [psi1, psi2, x, y, th], mu, A, Z, params
+    return q, mu, A, Z, params
 
 
 def test_sympy_robot_has_no_preserved_measure_as_the_built_in():

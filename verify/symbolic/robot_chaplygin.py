@@ -41,18 +41,18 @@ PARAM_SETS = [
 POINTS = [[0.3, -0.2, 0.5, -1.1, 0.7], [2.0, 1.0, -0.4, 0.9, -2.3]]
 
 
-def compute():
+def input_data():
+    """The input data: the parameter symbols (by name), the chart q, the
+    metric mu and the rows of the constraint form A.  Also the description
+    python/tests/test_user_systems.py gives nhdiff.chaplygin_system."""
     import sympy as sp
 
     m0, mw, Jw, J0, R, c = sp.symbols("m0 mw Jw J0 R c", positive=True)
     l = sp.Symbol("l", real=True)
-    v1, v2 = sp.symbols("v1 v2", real=True)
     psi1, psi2, x, y, th = sp.symbols("psi1 psi2 x y theta", real=True)
     q = [psi1, psi2, x, y, th]
     m = m0 + 2 * mw
     n = 5
-
-    # --- input data -------------------------------------------------------
     mu = sp.zeros(n, n)
     mu[0, 0] = mu[1, 1] = Jw
     mu[2, 2] = mu[3, 3] = m
@@ -65,6 +65,19 @@ def compute():
         [h * sp.sin(th) - k * x, h * sp.sin(th) + k * x, 0, 1, -x],
         [k, -k, 0, 0, 1],
     ])
+    return {"m0": m0, "mw": mw, "Jw": Jw, "J0": J0, "l": l, "R": R, "c": c}, q, mu, A
+
+
+def compute():
+    import sympy as sp
+
+    p, q, mu, A = input_data()
+    m0, mw, Jw, J0, l, R, c = (p[k] for k in ("m0", "mw", "Jw", "J0", "l", "R", "c"))
+    v1, v2 = sp.symbols("v1 v2", real=True)
+    psi1, psi2, x, y, th = q
+    m = m0 + 2 * mw
+    n = 5
+    h = R / 2
     tt = sp.Symbol("t", real=True)
 
     def left_action(g, qq):
