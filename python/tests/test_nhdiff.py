@@ -370,6 +370,8 @@ def test_drift_curvature_pairing_gives_beta(system, at):
     beta = np.asarray(j["beta"], dtype=float)
     m = mu0.shape[0]
     assert P.shape == (m, m, m) and np.all(np.isfinite(P))
+    # Antisymmetry: Curv(d_j, d_k) and Curv(d_k, d_j) come from one bracket
+    # computed in two orders, equal up to a few roundings (1e-14 relative).
     assert np.max(np.abs(P + np.transpose(P, (0, 2, 1)))) <= 1e-14 * max(1.0, np.max(np.abs(P)))
     from_pairing = np.einsum("ik,ijk->j", np.linalg.inv(mu0), P)
     scale = max(1.0, float(np.max(np.abs(beta))))

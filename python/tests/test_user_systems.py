@@ -87,6 +87,10 @@ def test_module_numbers_are_the_programs_bitwise(c):
     assert m["preserved_measure"] is True and j["preserved_measure"] is True
     same_bits(m["log_density"], j["log_density"])
     # The closed form of examples/user_system.cpp: log N = -1/2 log(1 + c^2 sinh^2 y).
+    # log N is the line integral of beta by 20-point Gauss-Legendre
+    # (line_integral_potential), exact to far below rounding for this analytic
+    # integrand on segments of length < 2; 1e-12 covers the rounding of the
+    # 20 AD evaluations of beta and their sum (|log N| < 1.2 here).
     close(m["log_density"], [-0.5 * math.log1p((c * math.sinh(x[1])) ** 2) for x in POINTS],
           1e-12)
 
@@ -179,6 +183,11 @@ def test_sympy_system_simulates_with_error_bars():
     assert abs(se_y - math.sqrt(0.5 / 1e5)) <= 0.02 * se_y  # se of an se: 1/sqrt(2M) = 0.2 %
     diff = np.abs(np.asarray(g.mean) - np.asarray(h.mean))
     assert np.all(diff <= 4 * np.hypot(g.stderr, h.stderr))
+    # Same seed, same normals: the two compilations give the same paths up to
+    # rounding (about 1e-16 per evaluation, 8 steps of a Lipschitz-O(1) map
+    # on |q| < 10), so the means of 1e5 such paths agree to far below 1e-10:
+    # the law check above is the weak statement, this the pathwise one.
+    assert float(np.max(diff)) <= 1e-10, diff
 
 
 def robot_description():
@@ -205,6 +214,10 @@ def test_sympy_robot_has_no_preserved_measure_as_the_built_in():
     mg, mr = g.measure(), r.measure()
     assert mg["preserved_measure"] is False and mg["beta_closed"] is True
     assert mg["beta_exact"] is False
+    # Both sides run the same quadrature and AD on the same formulas, compiled
+    # twice (the generated expression trees differ from robot.hpp's): they
+    # differ by rounding of the mu0 solve (condition < 1e2) and the 20-node
+    # sums, below 1e-13; 1e-12 is that with tenfold room.
     close(mg["periods"], mr["periods"], 1e-12)
     assert min(abs(p) for p in mg["periods"]) > 1e-3  # the verdict's reason, not rounding
     X = np.array([[0.1, 0.2], [1.3, -2.0]])
