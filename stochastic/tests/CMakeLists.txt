@@ -6,7 +6,7 @@ nhdiff_add_test(stochastic_core_tests
   SOURCES test_sde_core.cpp test_ensemble.cpp test_coupled.cpp test_checkpoint.cpp test_work_precision.cpp
   LIBS nhdiff::stochastic)
 nhdiff_add_test(stochastic_engine_tests
-  SOURCES test_batch_engine.cpp test_batch_schemes.cpp test_model.cpp test_group_model.cpp test_implicit.cpp
+  SOURCES test_batch_engine.cpp test_batch_coupled.cpp test_batch_schemes.cpp test_model.cpp test_group_model.cpp test_implicit.cpp
   LIBS nhdiff::stochastic)
 target_include_directories(stochastic_engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)
 # Its own program: it interposes the C allocator (malloc and friends) to
