@@ -20,10 +20,11 @@
 
 #include "eigen_reduce.hpp"
 #include "nhdiff/mechanics/chaplygin_model.hpp"
+#include "nhdiff/mechanics/constrained_brownian_model.hpp"
 #include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
-#include "nhdiff/stochastic/ensemble.hpp"
+#include "nhdiff/stochastic/batch_coupled.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
 #include "nhdiff/verify/registry.hpp"
@@ -42,6 +43,29 @@ Mat<S> lifted_frame(const RobotSystem& sys, const VecX& f0, const Vec<S>& q) {
   Mat<S> U = gram_schmidt_frame(g0, Vec<S>(q.head(2)));
   return Mat<S>(horizontal_lift_matrix(sys, q) * U);
 }
+
+/// The control variate's step on lanes (derivation at its use in
+/// check_backward_drift): acc += v + ½ (DB[v]) ΔW − h · noise_drift, v = B ΔW.
+struct Control {
+  static constexpr int dim = 5;
+  template <class S, class M>
+  void operator()(const M& m, const stochastic::StepTimes& st, const stochastic::StateOf<M, S>& q,
+                  const S* dW, const stochastic::StateOf<M, S>&,
+                  Eigen::Matrix<S, 5, 1>& acc) const {
+    using D = ad::Dual<S>;
+    const stochastic::NoiseOf<M, S> B = m.noise(st.t, q);
+    stochastic::StateOf<M, D> qd;
+    Eigen::Matrix<S, 5, 1> v;
+    for (int i = 0; i < 5; ++i) {
+      v(i) = B(i, 0) * dW[0] + B(i, 1) * dW[1];
+      qd(i) = D(q(i), v(i));
+    }
+    const stochastic::NoiseOf<M, D> Bd = m.noise(st.t, qd);
+    const stochastic::StateOf<M, S> c = stochastic::noise_drift<S>(m, st.t, q, B);
+    for (int i = 0; i < 5; ++i)
+      acc(i) += v(i) + 0.5 * (Bd(i, 0).d * dW[0] + Bd(i, 1).d * dW[1]) - st.h * c(i);
+  }
+};
 
 RobotParams random_params(std::mt19937_64& rng, int t) {
   std::uniform_real_distribution<double> u(0.5, 1.5);
@@ -85,16 +109,19 @@ Result check_backward_drift(const Context& ctx) {
   const tol::Tol tol1 = tol::rounding(100, 1.0);
 
   // (2) Monte Carlo of constrained Brownian motion on Q, from its definition:
-  // the System `nhdiff simulate robot` runs (registry hook → mechanics::
-  // constrained_brownian_sde: δq = X_0 δt + Σ_a X_a ∘ δW^a, X_a the
-  // horizontal lifts of a μ0-orthonormal frame, X_0 = −½ Σ_a Π ∇_{X_a} X_a).
-  // Nothing in it contains b: b enters only the predictions compared with.
+  // the model `nhdiff simulate robot` runs on the batch engine (registry
+  // hook → mechanics::ConstrainedBrownianModel<RobotSystem, 5, 2>: δq = X_0 δt
+  // + Σ_a X_a ∘ δW^a, X_a the horizontal lifts of a μ0-orthonormal frame,
+  // X_0 = −½ Σ_a Π ∇_{X_a} X_a).  Nothing in it contains b: b enters only the
+  // predictions compared with.  A guard below checks that the model run here
+  // gives bitwise the numbers of the registry's batch hook.
   const SystemInfo& info = system_registry().at("robot");
   const ParamMap start{{"psi1", 0.3}, {"psi2", -0.2}, {"x", 0.0}, {"y", 0.0}, {"theta", 0.4}};
   const SimulationSpec spec = simulation_for(info, resolve_params(info, {}), start);
-  const stochastic::System& cbm = spec.system;
-  const VecX& q0 = spec.x0;
   RobotParams p;  // the registry's defaults (its parameter table is RobotParams{})
+  using Cbm = ConstrainedBrownianModel<RobotSystem, 5, 2>;
+  const Cbm cbm{RobotSystem{p}};
+  const stochastic::StateOf<Cbm, double> q0 = spec.x0;
   auto model = make_robot_model(p);
   const VecX b = model->drift(q0.head(2));
   // Predictions from b by the library (mechanics::robot_mean_law, derivation
@@ -107,38 +134,30 @@ Result check_backward_drift(const Context& ctx) {
   flipped.half_bh = -law.half_bh;
   const double sig2 = law.sigma_theta2;
   const double T = ctx.quick ? 0.8 : 1.2;
-  // h = T/steps = 0.05 in both modes.  The SDE costs ~30 µs per path-step
-  // (nested AD in X_0), so the grid is coarse; the second-order control
-  // variate below keeps the standard error close to that of the former
-  // 160-step run of the ½b^h equation (quick: 7.1e-4 vs 6.4e-4 in x), and
-  // the coarse − fine budget measures the Heun bias at this h.
-  const int steps = ctx.quick ? 16 : 24;
-  const std::int64_t paths = ctx.quick ? 4000 : 20000;
+  // h = T/steps = 0.0125 in both modes: on the batch engine the model costs
+  // about 0.4 µs per Heun step and the control variate below about 1.5 µs,
+  // so the grid is four times finer than on the former type-erased route
+  // (24 steps of ~30 µs): the Heun bias, which the coarse − fine budget
+  // measures, is four times smaller.
+  const int steps = ctx.quick ? 64 : 96;
+  const std::int64_t paths = ctx.quick ? 8000 : 40000;
   // Estimator of E[q_T] per coordinate: q_T − Z_T with the control variate
   //   Z_T = Σ_n [ X(q_n) ΔW_n + ½ Σ_ab (DX_b X_a)(q_n) (ΔW^a_n ΔW^b_n − δ_ab h) ],
   // a path integral of the engine whose every term has conditional mean
   // zero given q_n (left point, adapted), so E Z_T = 0 exactly on the
   // discrete chain.  The first sum removes the martingale part of q; the
   // second the second-order Stratonovich–Taylor fluctuation of each step,
-  // whose variance is O(h) per unit time.  Fine (h) and coarse (2h, the
-  // summed increments of the same path) members, each with its own sum.
-  auto control = [&cbm](double t, double h, const VecX& before, const stochastic::Increment& inc,
-                        const VecX&, VecX& acc) {
-    MatX B;
-    std::vector<MatX> J;  // J[b] = DX_b
-    cbm.noise(t, before, B);
-    cbm.noise_jacobians(t, before, J);
-    acc += B * inc.dW;
-    for (int a = 0; a < B.cols(); ++a)
-      for (int bb = 0; bb < B.cols(); ++bb)
-        acc += 0.5 * (J[bb] * B.col(a)) * (inc.dW(a) * inc.dW(bb) - (a == bb ? h : 0.0));
-  };
-  auto heun = stochastic::make_scheme("euler-heun");
-  stochastic::CoupledMember fine{cbm, *heun, q0}, coarse{cbm, *heun, q0, 2};
-  for (auto* m : {&fine, &coarse}) {
-    m->integral_dim = 5;
-    m->integral = control;
-  }
+  // whose variance is O(h) per unit time.  On lanes: with v = B ΔW,
+  //   ½ Σ_ab (DX_b X_a) ΔW^a ΔW^b = ½ (DB[v]) ΔW   (one dual pass of the noise),
+  //   ½ Σ_a DX_a X_a = noise_drift (the engine's Itô–Stratonovich term),
+  // so each step adds v + ½ (DB[v]) ΔW − h · noise_drift.  Fine (h) and
+  // coarse (2h, the summed increments of the same path) members, each with
+  // its own sum.
+  using stochastic::BatchScheme;
+  const auto fine =
+      stochastic::batch_member(cbm, BatchScheme::euler_heun, q0).with_integral(Control{});
+  const auto coarse =
+      stochastic::batch_member(cbm, BatchScheme::euler_heun, q0, 2).with_integral(Control{});
   stochastic::EnsembleOptions o;
   o.paths = paths;
   o.steps = steps;
@@ -146,13 +165,32 @@ Result check_backward_drift(const Context& ctx) {
   o.seed = ctx.seed ^ 0x77;
   o.threads = 1;
   // y = (fine estimator of E q_T (5), coarse − fine (5)).
-  const auto observe = [](double, const std::vector<VecX>& x, const std::vector<VecX>& a, VecX& y) {
-    y.resize(10);
-    y.head(5) = x[0] - a[0];
-    y.tail(5) = (x[1] - a[1]) - (x[0] - a[0]);
+  const auto observe = [](double, const auto& x, const auto& a) {
+    using S = typename std::decay_t<decltype(std::get<0>(x))>::Scalar;
+    Eigen::Matrix<S, 10, 1> y;
+    for (int i = 0; i < 5; ++i) {
+      const S f = std::get<0>(x)(i) - std::get<0>(a)(i);
+      y(i) = f;
+      y(5 + i) = (std::get<1>(x)(i) - std::get<1>(a)(i)) - f;
+    }
+    return y;
   };
-  const stochastic::EnsembleResult mc =
-      stochastic::run_coupled_ensemble({fine, coarse}, observe, 10, o);
+  const stochastic::EnsembleResult mc = stochastic::run_batch_coupled(o, observe, fine, coarse);
+  // The model above is the one `nhdiff simulate robot` runs: the registry's
+  // batch hook and this model, alone on the coupled runner, give bitwise the
+  // same numbers (256 paths of the same grid).
+  bool same_model = false;
+  {
+    stochastic::EnsembleOptions g = o;
+    g.paths = 256;
+    const auto id = [](double, const auto& x, const auto&) { return std::get<0>(x); };
+    const stochastic::EnsembleResult mine = stochastic::run_batch_coupled(
+        g, id, stochastic::batch_member(cbm, BatchScheme::euler_heun, q0));
+    const stochastic::EnsembleResult hook = spec.batch(g, "euler-heun");
+    same_model = mine.mean.rows() == hook.mean.rows() && mine.mean.cols() == hook.mean.cols() &&
+                 (mine.mean.array() == hook.mean.array()).all() &&
+                 (mine.stderr_.array() == hook.stderr_.array()).all();
+  }
   FiniteCheck fin("Monte Carlo means and standard errors of E[q_T]");
   const VecX q_corr = law.derived(T), q_paper = law.printed(T), q_flip = flipped.derived(T);
   const double k = tol::kSigma;  // two-sided 4σ per coordinate: false failure ≤ 5 × 6e-5
@@ -209,6 +247,10 @@ Result check_backward_drift(const Context& ctx) {
   }
   flip_se_x = std::abs(est[2] - q_flip(2)) / se[2];
   c.guard("every path reached T", finite_ok, std::to_string(paths) + " paths started");
+  c.guard(
+      "the model run is the one `nhdiff simulate robot` runs", same_model,
+      "ConstrainedBrownianModel<RobotSystem, 5, 2> alone on run_batch_coupled vs the registry's "
+      "batch hook (euler-heun, 256 paths): bitwise equal means and standard errors");
   std::ostringstream pp, pf;
   pp << "lifted integral curve of ½b: x " << q_paper(2) << ", y " << q_paper(3)
      << "; max over coordinates of |MC − printed| / band, required > 3";
@@ -219,10 +261,11 @@ Result check_backward_drift(const Context& ctx) {
      << flip_se_x << " se, " << std::abs(est[2] - q_flip(2)) / band[2] << " bands";
   c.power("sign of b: the law with −b rejected", flip_ratio, 3.0, pf.str());
   std::ostringstream os;
-  os << "constrained Brownian motion on Q from its definition (the System of `nhdiff simulate "
-        "robot`, X_0 = "
+  os << "constrained Brownian motion on Q from its definition (the batch model of `nhdiff "
+        "simulate robot`, X_0 = "
         "−½ΣΠ∇_{X_a}X_a; b not used), robot defaults, q0 = (0.3, −0.2, 0, 0, 0.4); "
-        "run_coupled_ensemble, "
+        "run_batch_coupled on SIMD lanes (moved from the type-erased run_coupled_ensemble at "
+        "24 steps), "
         "Stratonovich Heun, "
      << steps << " steps to T = " << T << " and a coarsen-2 member on the same paths, " << paths
      << " paths, seed " << o.seed
