@@ -12,7 +12,7 @@
 
 #include "nhdiff/mechanics/constrained_brownian_model.hpp"
 #include "nhdiff/mechanics/system_info.hpp"
-#include "nhdiff/stochastic/batch_engine.hpp"
+#include "nhdiff/stochastic/batch_coupled.hpp"
 
 namespace nhdiff::mechanics::detail {
 
@@ -40,6 +40,14 @@ SimulationSpec chaplygin_simulation(const Sys& sys, const std::string& name,
       const ConstrainedBrownianModel<Sys, N, Mb> m{sys};
       const stochastic::StateOf<ConstrainedBrownianModel<Sys, N, Mb>, double> q0 = x0;
       return stochastic::run_batch_ensemble(m, q0, o, stochastic::parse_batch_scheme(scheme));
+    };
+    s.batch_pair = [sys, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme,
+                                    int coarsen, const stochastic::CoupledObserve& observe,
+                                    int observe_dim) {
+      const ConstrainedBrownianModel<Sys, N, Mb> m{sys};
+      const stochastic::StateOf<ConstrainedBrownianModel<Sys, N, Mb>, double> q0 = x0;
+      return stochastic::run_batch_step_pair(m, q0, o, stochastic::parse_batch_scheme(scheme),
+                                             coarsen, observe, observe_dim);
     };
   }
   return s;

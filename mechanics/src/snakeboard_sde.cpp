@@ -64,6 +64,11 @@ SimulationSpec snakeboard_simulation(const SnakeboardParams& p, const ParamMap& 
   s.batch = [p, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme) {
     return snakeboard_gamma_batch_run(p, x0, o, scheme);
   };
+  s.batch_pair = [p, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme,
+                                int coarsen, const stochastic::CoupledObserve& observe,
+                                int observe_dim) {
+    return snakeboard_gamma_batch_pair(p, x0, o, scheme, coarsen, observe, observe_dim);
+  };
   return s;
 }
 

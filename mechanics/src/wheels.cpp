@@ -122,6 +122,11 @@ SimulationSpec wheels_simulation(const ParamMap& params, const ParamMap& start) 
   s.batch = [p, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme) {
     return wheels_batch_run(p, x0, o, scheme);
   };
+  s.batch_pair = [p, x0 = s.x0](const stochastic::EnsembleOptions& o, const std::string& scheme,
+                                int coarsen, const stochastic::CoupledObserve& observe,
+                                int observe_dim) {
+    return wheels_batch_pair(p, x0, o, scheme, coarsen, observe, observe_dim);
+  };
   return s;
 }
 

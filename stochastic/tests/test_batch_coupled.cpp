@@ -6,6 +6,7 @@
 // per-path starts, thread invariance and the refusals.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <tuple>
@@ -96,8 +97,9 @@ EnsembleOptions options(std::int64_t paths, int steps, double T, std::uint64_t s
 TEST(BatchCoupled, OneMemberIsRunBatchEnsembleBitwise) {
   const workloads::Gbm gbm;  // Stratonovich, scalar noise, a domain
   const V1<double> x0(1.0);
-  for (BatchScheme s : {BatchScheme::euler_heun, BatchScheme::euler_maruyama, BatchScheme::srk15,
-                        BatchScheme::weak2, BatchScheme::milstein}) {
+  for (BatchScheme s :
+       {BatchScheme::automatic, BatchScheme::euler_heun, BatchScheme::euler_maruyama,
+        BatchScheme::srk15, BatchScheme::weak2, BatchScheme::milstein}) {
     SCOPED_TRACE(to_string(s));
     const EnsembleOptions o = options(1000, 40, 1.0, 5);
     const EnsembleResult a = run_batch_ensemble(gbm, x0, o, s);
@@ -177,9 +179,9 @@ TEST(BatchCoupled, FineMinusCoarseHasItsExactMeanAndASmallError) {
   const ItoGbm m;
   const V1<double> x0(1.0);
   const int n = 20;
-  const double T = 1.0, h = T / n;
+  const double T = 1.0;
   EnsembleOptions o = options(40000, n, T, 3);
-  o.times = {T};
+  o.times = {0.37, T};  // off the uniform grid: the coarse grid takes it, the fine one halves it
   o.threads = 2;
   const EnsembleResult r = run_batch_coupled(
       o,
@@ -189,15 +191,24 @@ TEST(BatchCoupled, FineMinusCoarseHasItsExactMeanAndASmallError) {
       },
       batch_member(m, BatchScheme::euler_maruyama, x0),
       batch_member(m, BatchScheme::euler_maruyama, x0, 2));
-  const double fine = std::pow(1 + m.mu * h, n), coarse = std::pow(1 + 2 * m.mu * h, n / 2);
+  // The grid: n / 2 coarse steps with 0.37 inserted, each halved.
+  const std::vector<double>& g = r.grid;
+  ASSERT_EQ(static_cast<int>(g.size()), n + 3);
+  double fine = 1.0, coarse = 1.0;
+  for (std::size_t i = 0; i + 1 < g.size(); ++i) fine *= 1 + m.mu * (g[i + 1] - g[i]);
+  for (std::size_t i = 0; i + 2 < g.size(); i += 2) {
+    EXPECT_NEAR(g[i + 1] - g[i], g[i + 2] - g[i + 1], 1e-15);
+    coarse *= 1 + m.mu * (g[i + 2] - g[i]);
+  }
+  EXPECT_NE(std::find(g.begin(), g.end(), 0.37), g.end());
   // 4 se: a false failure has probability 6e-5 per comparison.
-  EXPECT_NEAR(r.mean(0, 0), fine, 4 * r.stderr_(0, 0));
-  EXPECT_NEAR(r.mean(0, 1), fine - coarse, 4 * r.stderr_(0, 1));
+  EXPECT_NEAR(r.mean(1, 0), fine, 4 * r.stderr_(1, 0));
+  EXPECT_NEAR(r.mean(1, 1), fine - coarse, 4 * r.stderr_(1, 1));
   // The bias (≈ 0.014) is resolved: far more than 4 se from zero.
-  EXPECT_GT(std::abs(r.mean(0, 1)), 20 * r.stderr_(0, 1));
+  EXPECT_GT(std::abs(r.mean(1, 1)), 20 * r.stderr_(1, 1));
   // Coupling: se of the difference well below the marginal se (measured
   // ratio ≈ 0.1 here; independent paths would give √2).
-  EXPECT_LT(r.stderr_(0, 1), 0.25 * r.stderr_(0, 0));
+  EXPECT_LT(r.stderr_(1, 1), 0.25 * r.stderr_(1, 0));
   // Thread invariance, bitwise.
   o.threads = 1;
   const EnsembleResult r1 = run_batch_coupled(
@@ -208,8 +219,8 @@ TEST(BatchCoupled, FineMinusCoarseHasItsExactMeanAndASmallError) {
       },
       batch_member(m, BatchScheme::euler_maruyama, x0),
       batch_member(m, BatchScheme::euler_maruyama, x0, 2));
-  EXPECT_EQ(r.mean(0, 1), r1.mean(0, 1));
-  EXPECT_EQ(r.stderr_(0, 0), r1.stderr_(0, 0));
+  EXPECT_EQ(r.mean(1, 1), r1.mean(1, 1));
+  EXPECT_EQ(r.stderr_(1, 0), r1.stderr_(1, 0));
 }
 
 namespace {
@@ -357,11 +368,12 @@ TEST(BatchCoupled, RefusalsNameTheRule) {
                                              Eigen::Matrix<double, 2, 1>::Zero()));
             }).find("noise dimension 2 differs"),
             std::string::npos);
-  o.steps = 9;  // output time 0.5 at fine index 4.5 → grid refined; T at 10: 10 % 4 ≠ 0
+  o.steps = 18;  // coarsening factors 4 and 3: steps must be a multiple of 12
   EXPECT_NE(msg([&] {
               run_batch_coupled(o, First{}, batch_member(m, BatchScheme::euler_maruyama, x0),
-                                batch_member(m, BatchScheme::euler_maruyama, x0, 4));
-            }).find("is not a point of its grid"),
+                                batch_member(m, BatchScheme::euler_maruyama, x0, 4),
+                                batch_member(m, BatchScheme::euler_maruyama, x0, 3));
+            }).find("must be a multiple of 12"),
             std::string::npos);
   EXPECT_NE(msg([&] {
               run_batch_coupled(o, First{}, batch_member(m, BatchScheme::srk15, x0, 0));
@@ -374,4 +386,35 @@ TEST(BatchCoupled, RefusalsNameTheRule) {
                   batch_member(m, BatchScheme::lie_euler, x0));
             }).find("needs a group model"),
             std::string::npos);
+}
+
+TEST(BatchCoupled, PerPathObservableEqualsTheCompiledOne) {
+  // The CoupledObserve overload (per path, on doubles) gives bitwise the
+  // numbers of the same observable compiled for lanes.
+  const ItoGbm m;
+  const V1<double> x0(1.0);
+  EnsembleOptions o = options(500, 20, 1.0, 4);
+  const auto fine = batch_member(m, BatchScheme::euler_maruyama, x0).with_integral(ItoSum{});
+  const auto coarse = batch_member(m, BatchScheme::euler_maruyama, x0, 2);
+  const EnsembleResult a = run_batch_coupled(
+      o,
+      [](double, const auto& x, const auto& acc) {
+        using S = typename std::decay_t<decltype(std::get<0>(x))>::Scalar;
+        return Eigen::Matrix<S, 2, 1>(std::get<1>(x)(0) - std::get<0>(x)(0), std::get<0>(acc)(0));
+      },
+      fine, coarse);
+  const CoupledObserve dyn = [](double, const std::vector<VecX>& x, const std::vector<VecX>& acc,
+                                VecX& y) {
+    y.resize(2);
+    y << x[1](0) - x[0](0), acc[0](0);
+  };
+  const EnsembleResult b = run_batch_coupled(o, dyn, 2, fine, coarse);
+  for (int i = 0; i < 2; ++i)
+    for (int c = 0; c < 2; ++c) {
+      EXPECT_EQ(a.mean(i, c), b.mean(i, c));
+      EXPECT_EQ(a.stderr_(i, c), b.stderr_(i, c));
+    }
+  const CoupledObserve wrong = [](double, const std::vector<VecX>&, const std::vector<VecX>&,
+                                  VecX& y) { y.resize(3); };
+  EXPECT_THROW(run_batch_coupled(o, wrong, 2, fine), InputError);
 }

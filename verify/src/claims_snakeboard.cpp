@@ -455,15 +455,24 @@ Result check_Z(const Context& ctx) {
   const int steps = ctx.quick ? 100 : 200;
   o.t_end = ctx.quick ? 2.0 : 4.0;
   for (int i = 1; i <= 4; ++i) o.times.push_back(o.t_end * i / 4.0);
-  o.observe = observe_joint;
-  o.observe_dim = 10;
   o.threads = 0;
   o.seed = ctx.seed;
   o.steps = 2 * steps;
-  const auto fine = snakeboard_joint_batch_run(p, snakeboard_joint_start(q0), o);
-  o.steps = steps;
-  o.seed = ctx.seed ^ 0x9e3779b97f4a7c15ULL;
-  const auto coarse = snakeboard_joint_batch_run(p, snakeboard_joint_start(q0), o);
+  // A fine member (2·steps) and a coarsen-2 member (steps) on the same
+  // Brownian path: y = (the fine observables (10), coarse − fine of Γ − Z (2)).
+  // Euler–Heun is weak order 1, so the fine bias is about coarse − fine, and
+  // on one path that difference has a standard error far below the marginal
+  // one (formerly the coarse run used an independent stream, and the budget
+  // carried 2√(se_c² + se_f²)).
+  const stochastic::CoupledObserve pair_observe = [](double t, const std::vector<VecX>& x,
+                                                     const std::vector<VecX>&, VecX& y) {
+    VecX yf, yc;
+    observe_joint(t, x[0], yf);
+    observe_joint(t, x[1], yc);
+    y.resize(12);
+    y << yf, yc(0) - yf(0), yc(1) - yf(1);
+  };
+  const auto fine = snakeboard_joint_batch_pair(p, snakeboard_joint_start(q0), o, pair_observe, 12);
   const double k = tol::kSigma;
   auto worst = Extremum::max("|E[Gamma - Z]| / (k se + bias)");
   auto bias_max = Extremum::max("bias budget");
@@ -475,8 +484,7 @@ Result check_Z(const Context& ctx) {
   for (std::size_t i = 0; i < o.times.size(); ++i) {
     for (int c = 0; c < 2; ++c) {
       const double m = fine.mean(i, c), se = fine.stderr_(i, c);
-      const double dse = std::hypot(se, coarse.stderr_(i, c));
-      const double bias = std::abs(coarse.mean(i, c) - m) + 2.0 * dse;
+      const double bias = std::abs(fine.mean(i, 10 + c)) + 2.0 * fine.stderr_(i, 10 + c);
       const double ratio = std::abs(m) / (k * se + bias);
       if (!(ratio <= worst.value())) {
         w_est = m;
@@ -510,8 +518,8 @@ Result check_Z(const Context& ctx) {
         "power "
         "against the print), "
      << o.paths << " paths at " << 2 * steps << " steps (fine, " << ctx.seed_line() << ") and "
-     << steps << " steps (coarse, independent stream) on [0, " << o.t_end
-     << "]; paths stop at |cos phi| < delta = " << p.delta
+     << steps << " steps (a coarsen-2 member on the same Brownian paths, run_batch_coupled) on [0, "
+     << o.t_end << "]; paths stop at |cos phi| < delta = " << p.delta
      << " and means are conditional on survival (survival depends on W1 only, so E[Gamma 1_surv] = "
         "E[Z 1_surv]). Z = E[g|X] (x^h, y^h, 1)^T in homogeneous coordinates (E[g] is affine, not "
         "in SE(2)); "
@@ -539,10 +547,14 @@ Result check_Z(const Context& ctx) {
   // path, which is X-measurable (phi is a coordinate of X^h, driven by W1
   // alone), and Z = E[g|X] X^h; so E[(Gamma - Z) 1{tau > t}] =
   // E[(E[g|X] - E[g|X]) X^h 1{tau > t}] = 0 exactly: the conditional mean
-  // that the check tests is zero on survivors too, at any P(tau <= t).
+  // that the check tests is zero on survivors too, at any P(tau <= t).  The
+  // coupled run stops a path when either member's phi leaves the band; the
+  // coarse member's phi is a function of the same W1 path, so the joint
+  // stop is X-measurable as well.
   std::ostringstream dp;
   dp << "P(tau <= t) up to " << fine.p_stopped(fine.p_stopped.size() - 1)
-     << "; no survival-bias budget: the stop is X-measurable, so the identity holds conditionally "
+     << " (the fine or the coarse member's phi); no survival-bias budget: the stop is "
+        "X-measurable (both phi paths are functions of W1), so the identity holds conditionally "
         "on it";
   c.info("dropped paths", dp.str());
   c.printed_as("E[Gamma_t] = E[E[g_t|X] X^h_t] (derived e:E[g])");

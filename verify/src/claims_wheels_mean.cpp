@@ -242,26 +242,25 @@ Result check_wheels_mean(const Context& ctx) {
   o.t_end = T;
   o.times = times;
   o.threads = 0;
-  o.observe_dim = 3;
-  o.observe = [](double, const VecX& x, VecX& y) {
-    y.resize(3);
-    y << x(2), x(3), x(4);
-  };
-  // The engine `nhdiff simulate wheels` runs (choose_engine: its compiled
-  // batch kernels for Euler–Heun).
-  auto scheme = make_scheme(spec.default_scheme);
-  const std::string engine = choose_engine(spec, scheme->name(), 0);
-  auto simulate = [&](const EnsembleOptions& opt) {
-    return run_spec_ensemble(spec, *scheme, engine, opt);
-  };
+  // The model `nhdiff simulate wheels` runs (choose_engine: its compiled
+  // batch kernels for Euler–Heun), at 2·steps_coarse steps and, on the same
+  // Brownian paths, at steps_coarse (the spec's batch_pair hook, a coarsen-2
+  // member of run_batch_coupled): y = (x, y, θ of the fine member, coarse −
+  // fine of the three).  Formerly the coarse run used an independent stream,
+  // and the bias budget carried 2√(se_c² + se_f²).
+  const std::string scheme = spec.default_scheme;
+  const std::string engine = choose_engine(spec, scheme, 0);
+  if (engine != "batch" || !spec.batch_pair)
+    throw std::logic_error("e:A^u: `simulate wheels` no longer runs on the batch kernels");
   o.steps = 2 * steps_coarse;
   o.seed = ctx.seed;
-  EnsembleResult fine = simulate(o);
-  o.steps = steps_coarse;
-  o.seed = ctx.seed ^ 0x9e3779b97f4a7c15ULL;  // an independent stream for the coarse run
-  EnsembleResult coarse = simulate(o);
-  os << "Monte Carlo on the " << (engine == "batch" ? "batch kernels" : "type-erased engine")
-     << " of `simulate wheels`. ";
+  const stochastic::CoupledObserve pair_obs = [](double, const std::vector<VecX>& x,
+                                                 const std::vector<VecX>&, VecX& y) {
+    y.resize(6);
+    y << x[0](2), x[0](3), x[0](4), x[1](2) - x[0](2), x[1](3) - x[0](3), x[1](4) - x[0](4);
+  };
+  EnsembleResult fine = spec.batch_pair(o, scheme, 2, pair_obs, 6);
+  os << "Monte Carlo on the batch kernels of `simulate wheels`. ";
 
   const double k = tol::kSigma;  // 18 comparisons: P(any |z| > 4) ≈ 18 · 6.3e-5 ≈ 1e-3
   double worst_ratio = 0.0, w_est = 0.0, w_exp = 0.0, w_se = 0.0, w_bias = 0.0;
@@ -289,17 +288,17 @@ Result check_wheels_mean(const Context& ctx) {
   tab.precision(4);
   for (std::size_t i = 0; i < times.size(); ++i) {
     const double t = times[i];
-    if (fine.survivors[i] != paths || coarse.survivors[i] != paths) alive = false;
+    if (fine.survivors[i] != paths) alive = false;
     WheelsMean m = wheels_mean(p, t);
     const double want[3] = {m.x, m.y, wheels_theta_mean(t)};
     auto band_xy = Extremum::max("band for x, y"), se_xy = Extremum::max("stderr of x, y");
     for (int c = 0; c < 3; ++c) {
       const double est = fine.mean(i, c), se = fine.stderr_(i, c);
-      const double diff = coarse.mean(i, c) - est;
-      const double se_diff = std::hypot(coarse.stderr_(i, c), se);
+      const double diff = fine.mean(i, 3 + c);
+      const double se_diff = fine.stderr_(i, 3 + c);
       // Bias budget of the fine run: Euler–Heun's weak error is O(h), so the
       // fine bias ≈ coarse − fine; its measured size plus two of its standard
-      // errors bounds it (the runs are independent).
+      // errors (of the pathwise difference on common paths) bounds it.
       const double bias = std::abs(diff) + 2.0 * se_diff;
       const double band = k * se + bias;
       const double ratio = std::abs(est - want[c]) / band;
@@ -330,13 +329,13 @@ Result check_wheels_mean(const Context& ctx) {
       }
     }
     tab << " t=" << t << ": MC " << fmt_xy(fine.mean(i, 0), fine.mean(i, 1)) << " +- " << se_xy
-        << " (coarse " << fmt_xy(coarse.mean(i, 0), coarse.mean(i, 1)) << "), derived "
+        << " (coarse − fine " << fmt_xy(fine.mean(i, 3), fine.mean(i, 4)) << "), derived "
         << fmt_xy(m.x, m.y) << ";";
   }
   std::ostringstream ev;
   ev << "worst of 18 comparisons (x, y, theta at 6 times) by |MC - derived| / band, band = " << k
      << " se + bias; bias budget |coarse - fine| + 2 se(diff) (Euler-Heun weak order 1, "
-        "independent runs), max over "
+        "the pathwise difference on common Brownian paths), max over "
         "times "
      << max_bias << " for x, y and " << max_bias_th << " for theta (max se " << max_se
      << " for x, y, " << max_se_th << " for theta); worst ratio " << worst_ratio << ";"
@@ -370,10 +369,12 @@ Result check_wheels_mean(const Context& ctx) {
   os << "(i) derived E(x_T, y_T) = " << fmt_xy(mT.x, mT.y)
      << "; printed line 1 (exact E cos, E sin) " << fmt_xy(l1T.x, l1T.y)
      << ", printed line 2 (e^{kappa t} cos theta(s)) " << fmt_xy(l2T.x, l2T.y)
-     << ". (ii) Monte Carlo of `nhdiff simulate wheels` (run_ensemble, " << spec.default_scheme
-     << ", lambda at the stage times, grid through t1 and T): " << paths << " paths at "
-     << 2 * steps_coarse << " steps (fine, seed " << ctx.seed << ") and " << paths << " at "
-     << steps_coarse << " steps (coarse, independent stream); observables x, y, theta at 6 times; "
+     << ". (ii) Monte Carlo of `nhdiff simulate wheels` (its batch kernels on run_batch_coupled, "
+     << spec.default_scheme << ", lambda at the stage times, grid through t1 and T): " << paths
+     << " paths at " << 2 * steps_coarse << " steps (fine, seed " << ctx.seed << ") and " << paths
+     << " at " << steps_coarse
+     << " steps (a coarsen-2 member on the same Brownian paths); observables x, y, theta at 6 "
+        "times; "
      << ctx.seed_line();
   return ch.result(os.str());
 }

@@ -44,6 +44,16 @@ struct SimulationSpec {
                                            const std::string& scheme)>
       batch;
   std::vector<std::string> batch_schemes;
+  /// Optional, with `batch`: the same model at two step sizes on one
+  /// Brownian path (stochastic::run_batch_step_pair): a member on o's grid
+  /// and one coarsened by `coarsen`, from x0, under the named batch scheme;
+  /// observe(t, {fine state, coarse state}, {}, y) per path, observe_dim
+  /// values (the spec's own observe map is not applied).  The claims' bias
+  /// budgets |coarse − fine| + 2 se(coarse − fine) come from it.
+  std::function<stochastic::EnsembleResult(
+      const stochastic::EnsembleOptions&, const std::string& scheme, int coarsen,
+      const stochastic::CoupledObserve& observe, int observe_dim)>
+      batch_pair;
 };
 
 /// The engine that runs `spec` with the scheme named `scheme`: "batch" when

@@ -267,10 +267,27 @@ stochastic::EnsembleResult snakeboard_gamma_batch_run(const SnakeboardParams& p,
                                                       const stochastic::EnsembleOptions& o,
                                                       const std::string& scheme);
 
+/// The same at two step sizes on one Brownian path (SimulationSpec::batch_pair).
+stochastic::EnsembleResult snakeboard_gamma_batch_pair(const SnakeboardParams& p, const VecX& q0,
+                                                       const stochastic::EnsembleOptions& o,
+                                                       const std::string& scheme, int coarsen,
+                                                       const stochastic::CoupledObserve& observe,
+                                                       int observe_dim);
+
 /// Ensemble of the joint state on the batch engine (Euler–Heun;
 /// mechanics/src/snakeboard_batch.cpp), from x0 (snakeboard_joint_start).
 stochastic::EnsembleResult snakeboard_joint_batch_run(const SnakeboardParams& p, const VecX& x0,
                                                       const stochastic::EnsembleOptions& o);
+
+/// The joint state at two step sizes on one Brownian path (batch engine,
+/// run_batch_coupled): a fine Euler–Heun member on the grid of o.steps and a
+/// coarsen-2 member, both from x0; `observe(t, {fine, coarse}, {}, y)` is
+/// called per path and output time (o.observe must be unset).  Output times
+/// must fall on the coarse grid (InputError otherwise).
+stochastic::EnsembleResult snakeboard_joint_batch_pair(const SnakeboardParams& p, const VecX& x0,
+                                                       const stochastic::EnsembleOptions& o,
+                                                       const stochastic::CoupledObserve& observe,
+                                                       int observe_dim);
 
 /// Type-erased systems (mechanics/src/snakeboard_sde.cpp; one TU so the AD
 /// instantiations compile once).  Both stop a path at |cos φ| < p.delta.

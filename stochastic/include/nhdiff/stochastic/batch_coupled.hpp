@@ -14,7 +14,9 @@
 //     summed increments ΔW = Σ ΔW_i and, for srk15, ΔZ accumulated as
 //     ΔZ ← ΔZ + ΔZ_i + ΔW_acc h_i (ΔZ = ∫(W_s − W_t) ds over the step), so
 //     fine − coarse on one path estimates the weak bias at h with a small
-//     standard error;
+//     standard error.  The grid is then the coarsest member's (steps / L
+//     uniform steps, L the lcm of the factors, with the output times and
+//     breakpoints inserted), each step cut into L equal fine steps;
 //   * path integrals: a member's `integral(model, st, before, inc, after,
 //     acc)` updates a fixed-size vector after each of its steps (∫f dt, Itô
 //     sums as control variates, Lévy areas), on lanes;
@@ -36,8 +38,8 @@
 // The observable gets (t, xs, accs): std::tuples of the members' states and
 // integrals on the lanes, and returns a fixed-size column vector of the lane
 // scalar.  Refusals (InputError, one line): members with different noise
-// dimensions; a coarsened member whose grid misses an output time or a
-// breakpoint; weak2 (three-point increments cannot be summed) with
+// dimensions; steps that are not a multiple of the lcm of the coarsening
+// factors; weak2 (three-point increments cannot be summed) with
 // coarsen > 1, or mixed with Gaussian members; the schemes resolve_scheme
 // refuses.  Lanes: all members run on simd::Batch when every model takes it,
 // else one path at a time (lane_scalar_t); SL = double forces the scalar
@@ -47,6 +49,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
 #include <string>
 #include <tuple>
 #include <type_traits>
@@ -121,14 +124,16 @@ struct CoupledLanes {
   using M = typename Mb::Model;
   using Aligned = std::vector<double, xsimd::aligned_allocator<double, 64>>;
   static constexpr int I = Mb::Integral::dim;
+  BatchScheme scheme;  // resolved
   int n = 0, d = 0, k = 0, npend = 0;
   Aligned x, acc, pend;  // pend: ΔW (k), then ΔZ (k) for srk15
   double pend_h = 0.0;
   CoupledLanes(const Mb& mb, int size)
-      : n(size),
+      : scheme(resolve_scheme<M>(mb.scheme)),
+        n(size),
         d(dim_of(*mb.model)),
         k(noise_dim_of(*mb.model)),
-        npend(mb.coarsen > 1 ? (mb.scheme == BatchScheme::srk15 ? 2 * k : k) : 0),
+        npend(mb.coarsen > 1 ? (scheme == BatchScheme::srk15 ? 2 * k : k) : 0),
         x(static_cast<std::size_t>(d) * size),
         acc(static_cast<std::size_t>(I) * size, 0.0),
         pend(static_cast<std::size_t>(npend) * size, 0.0) {}
@@ -166,13 +171,13 @@ void coupled_member_step(const Mb& mb, CoupledLanes<Mb>& L, const std::vector<do
   constexpr int kInc = M::noise_dim > 0 ? batch_max_normals_per_step(M::noise_dim)
                                         : batch_max_normals_per_step(kMaxDynamicNoiseDim);
   S inc[kInc];
-  batch_increments<S>(mb.scheme, k, fine, z + l, n, inc);
+  batch_increments<S>(L.scheme, k, fine, z + l, n, inc);
   const int c = mb.coarsen;
   StepTimes st = fine;
   if (c > 1) {
     // Append this fine step to the pending sum: ΔZ first (it needs the ΔW
     // summed so far), then ΔW.
-    const bool area = mb.scheme == BatchScheme::srk15;
+    const bool area = L.scheme == BatchScheme::srk15;
     for (int j = 0; j < k; ++j) {
       const S w = simd::load<S>(L.pending(j) + l);
       if (area) {
@@ -190,7 +195,7 @@ void coupled_member_step(const Mb& mb, CoupledLanes<Mb>& L, const std::vector<do
   }
   StateOf<M, S> x = load_member_state<S>(mb, L, l);
   const StateOf<M, S> before = x;
-  batch_step<S>(m, mb.scheme, st, x, inc);
+  batch_step<S>(m, L.scheme, st, x, inc);
   S sum = x(0);
   for (int i = 1; i < L.d; ++i) sum += x(i);
   const auto fin = simd::is_finite(sum);
@@ -233,16 +238,13 @@ void check_coupled_member(const Mb& mb, int index, int k) {
 
 }  // namespace detail
 
-/// Run a coupled ensemble of the batch members `members` (BatchMember, at
-/// least one) and return the statistics of `observe` at the output times
-/// (opt.times, or t_end).  From opt: paths, steps, t0, t_end, times, seed,
-/// threads, batch (the block size, a multiple of BatchNormals::kChunk),
-/// checkpoint/resume, parts, cancel and progress; observe, record_paths,
-/// track_defect and scheme_options are not read (observe and record_paths
-/// are refused when set).
-template <class SL = void, class Obs, class... Mbs>
-EnsembleResult run_batch_coupled(const EnsembleOptions& opt, const Obs& observe,
-                                 const Mbs&... members) {
+namespace detail {
+/// The runner behind both run_batch_coupled overloads.  Dyn: the observable
+/// is a CoupledObserve (per path, on doubles) of dimension dyn_odim;
+/// otherwise a functor on the lanes' tuples.
+template <class SL, bool Dyn, class Obs, class... Mbs>
+EnsembleResult run_batch_coupled_impl(const EnsembleOptions& opt, const Obs& observe, int dyn_odim,
+                                      const Mbs&... members) {
   static_assert(sizeof...(Mbs) >= 1, "run_batch_coupled: at least one member");
   static_assert((detail::is_batch_member<Mbs>::value && ...),
                 "run_batch_coupled: members are BatchMember (batch_member(model, scheme, x0))");
@@ -254,10 +256,18 @@ EnsembleResult run_batch_coupled(const EnsembleOptions& opt, const Obs& observe,
   constexpr int W = simd::lanes<S>::value;
   using XsT = std::tuple<StateOf<typename Mbs::Model, S>...>;
   using AsT = std::tuple<Eigen::Matrix<S, Mbs::Integral::dim, 1>...>;
-  using ObsVec =
-      std::decay_t<decltype(observe(0.0, std::declval<const XsT&>(), std::declval<const AsT&>()))>;
-  constexpr int odim = ObsVec::RowsAtCompileTime;
-  static_assert(odim > 0, "run_batch_coupled: the observable must return a fixed-size vector");
+  constexpr int odim_static = [] {
+    if constexpr (Dyn)
+      return -1;
+    else
+      return std::decay_t<decltype(std::declval<const Obs&>()(
+          0.0, std::declval<const XsT&>(), std::declval<const AsT&>()))>::RowsAtCompileTime;
+  }();
+  static_assert(Dyn || odim_static > 0,
+                "run_batch_coupled: the observable must return a fixed-size vector");
+  if (Dyn && dyn_odim < 1)
+    throw InputError("run_batch_coupled: observe_dim must be ≥ 1 with a CoupledObserve");
+  const int odim = Dyn ? dyn_odim : odim_static;
   constexpr std::size_t K = sizeof...(Mbs);
   const auto& m0 = std::get<0>(std::forward_as_tuple(members...));
   const int k = noise_dim_of(*m0.model);
@@ -300,7 +310,27 @@ EnsembleResult run_batch_coupled(const EnsembleOptions& opt, const Obs& observe,
       ...);
   std::vector<double> must = times;
   must.insert(must.end(), bps.begin(), bps.end());
-  const std::vector<double> grid = make_grid(opt.t0, opt.t_end, opt.steps, must);
+  // With coarsened members the grid is the coarsest member's grid — the
+  // uniform grid of steps / L steps with the output times and breakpoints
+  // inserted, L the lcm of the coarsening factors — with every step cut into
+  // L equal parts, so that every member's grid holds every output time and
+  // breakpoint.  Without, it is run_batch_ensemble's grid.
+  int L = 1;
+  for (std::size_t m = 0; m < K; ++m) L = std::lcm(L, coarsen[m]);
+  if (opt.steps % L != 0)
+    throw InputError("run_batch_coupled: steps (" + std::to_string(opt.steps) +
+                     ") must be a multiple of " + std::to_string(L) +
+                     ", the least common multiple of the members' coarsening factors");
+  const std::vector<double> grid = [&] {
+    const std::vector<double> g = make_grid(opt.t0, opt.t_end, opt.steps / L, must);
+    if (L == 1) return g;
+    std::vector<double> f;
+    f.reserve((g.size() - 1) * L + 1);
+    for (std::size_t i = 0; i + 1 < g.size(); ++i)
+      for (int j = 0; j < L; ++j) f.push_back(g[i] + (g[i + 1] - g[i]) * j / L);
+    f.push_back(g.back());
+    return f;
+  }();
   const double eps = 1e-12 * (opt.t_end - opt.t0);
   auto grid_index = [&](double t) {
     auto it = std::min_element(grid.begin(), grid.end(), [&](double a, double b) {
@@ -341,6 +371,7 @@ EnsembleResult run_batch_coupled(const EnsembleOptions& opt, const Obs& observe,
         z(static_cast<std::size_t>(nz) * B);
     std::vector<double> y(static_cast<std::size_t>(odim) * B);
     VecX yv(odim);
+    std::vector<VecX> dxs(K), das(K);
     const std::int64_t p0 = b * B;
     const int nb = static_cast<int>(std::min<std::int64_t>(B, opt.paths - p0));
     // Starts: x0, then the member's per-path law on the block's real paths.
@@ -388,13 +419,41 @@ EnsembleResult run_batch_coupled(const EnsembleOptions& opt, const Obs& observe,
         }
       }
       const double t = grid[s];
-      for (int l = 0; l < B; l += W) {
-        const XsT xs = std::apply(
-            [&](auto&... L) { return XsT{detail::load_member_state<S>(members, L, l)...}; }, lanes);
-        const AsT as = std::apply(
-            [&](auto&... L) { return AsT{detail::load_member_integral<S>(L, l)...}; }, lanes);
-        const ObsVec v = observe(t, xs, as);
-        for (int c = 0; c < odim; ++c) simd::store<S>(v(c), y.data() + c * B + l);
+      if constexpr (!Dyn) {
+        for (int l = 0; l < B; l += W) {
+          const XsT xs = std::apply(
+              [&](auto&... L) { return XsT{detail::load_member_state<S>(members, L, l)...}; },
+              lanes);
+          const AsT as = std::apply(
+              [&](auto&... L) { return AsT{detail::load_member_integral<S>(L, l)...}; }, lanes);
+          const auto v = observe(t, xs, as);
+          for (int c = 0; c < odim; ++c) simd::store<S>(v(c), y.data() + c * B + l);
+        }
+      } else {
+        // Per path, on doubles: the states and integrals of the live paths.
+        for (int l = 0; l < nb; ++l) {
+          if (alive[l] != 1.0) continue;
+          std::size_t mi = 0;
+          std::apply(
+              [&](auto&... L) {
+                (
+                    [&](auto& Lm) {
+                      dxs[mi].resize(Lm.d);
+                      for (int i = 0; i < Lm.d; ++i) dxs[mi](i) = Lm.coord(i)[l];
+                      das[mi].resize(Lm.I);
+                      for (int i = 0; i < Lm.I; ++i) das[mi](i) = Lm.integral(i)[l];
+                      ++mi;
+                    }(L),
+                    ...);
+              },
+              lanes);
+          observe(t, dxs, das, yv);
+          if (yv.size() != odim)
+            throw InputError("run_batch_coupled: the observable returned " +
+                             std::to_string(yv.size()) + " values; observe_dim is " +
+                             std::to_string(odim));
+          for (int c = 0; c < odim; ++c) y[static_cast<std::size_t>(c) * B + l] = yv(c);
+        }
       }
       for (int l = 0; l < nb; ++l) {
         const double code = alive[l];
@@ -415,6 +474,44 @@ EnsembleResult run_batch_coupled(const EnsembleOptions& opt, const Obs& observe,
     }
   };
   return detail::drive_blocks({opt.paths, B, times, grid, odim}, opt, run_block);
+}
+}  // namespace detail
+
+/// Run a coupled ensemble of the batch members `members` (BatchMember, at
+/// least one) and return the statistics of `observe` at the output times
+/// (opt.times, or t_end).  From opt: paths, steps, t0, t_end, times, seed,
+/// threads, batch (the block size, a multiple of BatchNormals::kChunk),
+/// checkpoint/resume, parts, cancel and progress; observe, record_paths,
+/// track_defect and scheme_options are not read (observe and record_paths
+/// are refused when set).  `observe(t, xs, accs)` takes std::tuples of the
+/// members' states and integrals on the lanes.
+template <class SL = void, class Obs, class... Mbs>
+requires(!std::is_convertible_v<Obs, CoupledObserve>) EnsembleResult
+    run_batch_coupled(const EnsembleOptions& opt, const Obs& observe, const Mbs&... members) {
+  return detail::run_batch_coupled_impl<SL, false>(opt, observe, -1, members...);
+}
+
+/// The same with the type-erased engine's per-path observable
+/// (ensemble.hpp's CoupledObserve: y = φ(t, states, integrals) on doubles,
+/// observe_dim values), called once per live path and output time, never per
+/// step: for observables that are not worth compiling for lanes.
+template <class SL = void, class... Mbs>
+EnsembleResult run_batch_coupled(const EnsembleOptions& opt, const CoupledObserve& observe,
+                                 int observe_dim, const Mbs&... members) {
+  if (!observe) throw InputError("run_batch_coupled: an empty CoupledObserve");
+  return detail::run_batch_coupled_impl<SL, true>(opt, observe, observe_dim, members...);
+}
+
+/// One model at two step sizes on one Brownian path: a member on o's grid
+/// and one coarsened by `coarsen`, both from x0 under `scheme`;
+/// `observe(t, {fine, coarse}, {}, y)` per path.  What a bias budget
+/// |coarse − fine| + 2 se(coarse − fine) needs (SimulationSpec::batch_pair).
+template <class SL = void, SdeModel M>
+EnsembleResult run_batch_step_pair(const M& m, const StateOf<M, double>& x0,
+                                   const EnsembleOptions& o, BatchScheme scheme, int coarsen,
+                                   const CoupledObserve& observe, int observe_dim) {
+  return run_batch_coupled<SL>(o, observe, observe_dim, batch_member(m, scheme, x0),
+                               batch_member(m, scheme, x0, coarsen));
 }
 
 }  // namespace nhdiff::stochastic

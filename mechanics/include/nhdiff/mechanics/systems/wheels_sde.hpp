@@ -95,5 +95,11 @@ struct WheelsSde {
 stochastic::EnsembleResult wheels_batch_run(const WheelsParams& p, const VecX& x0,
                                             const stochastic::EnsembleOptions& o,
                                             const std::string& scheme = "euler-heun");
+/// The same at two step sizes on one Brownian path (SimulationSpec::batch_pair).
+stochastic::EnsembleResult wheels_batch_pair(const WheelsParams& p, const VecX& x0,
+                                             const stochastic::EnsembleOptions& o,
+                                             const std::string& scheme, int coarsen,
+                                             const stochastic::CoupledObserve& observe,
+                                             int observe_dim);
 
 }  // namespace nhdiff::mechanics
