@@ -362,9 +362,10 @@ struct PairOut {
   bool alive;
 };
 
-/// Fine (2·steps) and coarse (steps, independent stream) runs of a pair;
-/// bias budget of the fine run |coarse − fine| + 2 se(diff) (Euler–Heun is
-/// weak order 1, so the fine bias ≈ coarse − fine).
+/// Fine (2·steps) and coarse (steps) members of a pair on the same Brownian
+/// paths (run_coupled_ensemble, a coarsen-2 member); bias budget of the fine
+/// run |coarse − fine| + 2 se(coarse − fine), the difference taken path by
+/// path (Euler–Heun is weak order 1, so the fine bias ≈ coarse − fine).
 PairOut run_pair(const stochastic::System& ps, const VecX& q0, const VecX& w, double T, int steps,
                  std::int64_t paths, std::uint64_t seed, FiniteCheck& fin) {
   // The observables are formed on the ensemble's worker threads; the sample
@@ -378,29 +379,34 @@ PairOut run_pair(const stochastic::System& ps, const VecX& q0, const VecX& w, do
   o.paths = paths;
   o.t_end = T;
   o.threads = 0;
-  o.observe_dim = 2;
-  o.observe = [&](double, const VecX& x, VecX& y) {
-    y.resize(2);
-    y(0) = w.dot(x.head(n) - x.tail(n));
-    y(1) = (x.head(n) - q0).squaredNorm() - (x.tail(n) - q0).squaredNorm();
-  };
-  auto scheme = stochastic::make_scheme("euler-heun");
   o.steps = 2 * steps;
   o.seed = seed;
-  EnsembleResult fine = stochastic::run_ensemble(ps, *scheme, x0, o);
-  o.steps = steps;
-  o.seed = seed ^ 0x9e3779b97f4a7c15ULL;  // an independent stream for the coarse run
-  EnsembleResult coarse = stochastic::run_ensemble(ps, *scheme, x0, o);
-  PairOut r{};
-  const int last = static_cast<int>(fine.times.size()) - 1;
+  // y = (w·(q − q'), |q − q0|² − |q' − q0|²) of the fine member, then coarse − fine of both.
+  auto obs2 = [&](const VecX& x, double& a, double& b) {
+    a = w.dot(x.head(n) - x.tail(n));
+    b = (x.head(n) - q0).squaredNorm() - (x.tail(n) - q0).squaredNorm();
+  };
+  const stochastic::CoupledObserve observe = [&](double, const std::vector<VecX>& x,
+                                                 const std::vector<VecX>&, VecX& y) {
+    double fa, fb, ca, cb;
+    obs2(x[0], fa, fb);
+    obs2(x[1], ca, cb);
+    y.resize(4);
+    y << fa, fb, ca - fa, cb - fb;
+  };
+  auto scheme = stochastic::make_scheme("euler-heun");
+  const EnsembleResult r = stochastic::run_coupled_ensemble(
+      {stochastic::CoupledMember(ps, *scheme, x0), stochastic::CoupledMember(ps, *scheme, x0, 2)},
+      observe, 4, o);
+  PairOut out{};
+  const int last = static_cast<int>(r.times.size()) - 1;
   for (int c = 0; c < 2; ++c) {
-    r.est[c] = fin.pass(fine.mean(last, c));
-    r.se[c] = fin.pass(fine.stderr_(last, c));
-    r.bias[c] = fin.pass(std::abs(coarse.mean(last, c) - r.est[c]) +
-                         2.0 * std::hypot(coarse.stderr_(last, c), r.se[c]));
+    out.est[c] = fin.pass(r.mean(last, c));
+    out.se[c] = fin.pass(r.stderr_(last, c));
+    out.bias[c] = fin.pass(std::abs(r.mean(last, 2 + c)) + 2.0 * r.stderr_(last, 2 + c));
   }
-  r.alive = fine.survivors[last] == paths && coarse.survivors[last] == paths;
-  return r;
+  out.alive = r.survivors[last] == paths;
+  return out;
 }
 
 Result check_mot_pg(const Context& ctx) {
@@ -539,7 +545,8 @@ Result check_mot_pg(const Context& ctx) {
      << "Stratonovich SDE on Q x Q driven by the same W (the closed q-part of e:mot-PG, by the "
         "e:Pi step of "
      << "(i)), run_ensemble euler-heun, T = " << T << ", " << paths << " paths at " << 2 * steps
-     << " steps (fine) and " << steps << " steps (coarse, independent stream); rule " << k
+     << " steps (fine) and " << steps
+     << " steps (a coarsen-2 member on the same Brownian paths, run_coupled_ensemble); rule " << k
      << " se + bias.";
   c.printed_as("b_F' − b_F = ½Σ dO_ji[Πu'_i] Πu_j (formula (1))");
   c.printed_as("constrained BM: Itô drift in F = in F'");
