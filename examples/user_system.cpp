@@ -18,6 +18,7 @@
 using namespace nhdiff;
 
 struct SinhParticle {
+  static constexpr bool simd_lanes = true;  // no branch on q: simulate runs on SIMD lanes
   double c = 1.0;
   int dim_q() const { return 3; }
   int dim_base() const { return 2; }

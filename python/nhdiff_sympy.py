@@ -307,6 +307,11 @@ def generate_source(coords, metric, connection, generators, params=None, base="p
                       "group of dimension %d" % (n, k)
     if group is None:
         group = "dim %d" % k
+    # SIMD lanes (the batch engine) need every function for simd::Batch and
+    # its duals: abs branches on a value and xsimd's pow takes integer
+    # exponents only, so a system using either runs on the type-erased engine.
+    text = "".join(body)
+    lanes = "false" if re.search(r"\b(abs|pow)\(", text) else "true"
     members = "".join("  double p_%s = %s;\n" % (p, repr(v)) for p, v in pnames)
     setters = "".join("        s.p_%s = p.at(%s);\n" % (p, _cxx_string(p)) for p, _ in pnames)
     plist = ", ".join("{%s, %s, %s}" % (_cxx_string(p), repr(v), _cxx_string("parameter " + p))
@@ -325,6 +330,7 @@ namespace {{
 using namespace nhdiff;
 
 struct Generated {{
+  static constexpr bool simd_lanes = {lanes};  // simulate on SIMD lanes (no abs, no general pow)
 {members}  int dim_q() const {{ return {n}; }}
   int dim_base() const {{ return {m}; }}
   int dim_group() const {{ return {k}; }}
@@ -348,7 +354,7 @@ mechanics::SystemInfo generated_system() {{
 NHDIFF_SYSTEM_MODULE(generated_system());
 
 int main(int argc, char** argv) {{ return cli::run(argc, argv, {{generated_system()}}); }}
-""".format(members=members, n=n, m=m, k=k, body="".join(body), name=_cxx_string(name),
+""".format(members=members, lanes=lanes, n=n, m=m, k=k, body="".join(body), name=_cxx_string(name),
            description=_cxx_string(description), plist=plist, clist=clist, perl=perl,
            group=_cxx_string(group), setters=setters)
     return name, src

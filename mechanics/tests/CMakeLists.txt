@@ -13,6 +13,6 @@ nhdiff_add_test(wheels_tests
 target_compile_definitions(wheels_tests PRIVATE NHDIFF_SYMBOLIC_DIR="${NHDIFF_SYMBOLIC_OUT}")
 nhdiff_add_test(constrained_brownian_tests
   SOURCES test_constrained_brownian.cpp test_robot_simulation.cpp test_snakeboard.cpp test_ball_lie.cpp test_chaplygin_sde.cpp
-          test_cbm_model.cpp
+          test_cbm_model.cpp test_erased_chaplygin.cpp
   LIBS nhdiff::mechanics)
 target_include_directories(constrained_brownian_tests PRIVATE ${PROJECT_SOURCE_DIR}/bench)

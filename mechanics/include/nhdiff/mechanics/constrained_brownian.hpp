@@ -30,6 +30,7 @@
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/mechanics/chaplygin.hpp"
 #include "nhdiff/mechanics/concepts.hpp"
+#include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mutation.hpp"
 #include "nhdiff/stochastic/sde.hpp"
 
@@ -125,5 +126,24 @@ struct ConnectionForms {
     return sys.template connection<S>(q);
   }
 };
+
+/// Constrained Brownian motion of the Chaplygin system `sys` on Q as what
+/// `simulate` runs: Stratonovich, default scheme euler-heun, start q0 = 0
+/// with the entries named in `start` replaced (names = `coords`, the Q
+/// coordinates), t_end = 1.  No weak2 terms (they would need third-order
+/// nested duals through the horizontal lift); the weak2 scheme refuses it.
+template <class Sys>
+SimulationSpec constrained_brownian_simulation(const Sys& sys, const std::string& name,
+                                               const std::vector<std::string>& coords,
+                                               const ParamMap& start = {}) {
+  SimulationSpec s;
+  s.system = stochastic::erase<false>(constrained_brownian_sde(sys), name);
+  s.x0 = apply_start(name, coords, VecX::Zero(sys.dim_q()), start);
+  s.t_end = 1.0;
+  s.coords = coords;
+  s.start_coords = coords;
+  s.start = s.x0;
+  return s;
+}
 
 }  // namespace nhdiff::mechanics

@@ -30,14 +30,6 @@ struct MeasureOptions {
 MeasureResult measure_on_torus(const ChaplyginModel& model, const std::vector<VecX>& at,
                                const MeasureOptions& opt = {});
 
-/// The topology of a base chart T^k × R^j: periods[i] > 0 is the period of
-/// coordinate i (2π for an angle), 0 marks a coordinate ranging over R.
-struct BaseTopology {
-  std::vector<double> periods;
-  static BaseTopology torus(int m) { return {std::vector<double>(m, 2.0 * M_PI)}; }
-  static BaseTopology plane(int m) { return {std::vector<double>(m, 0.0)}; }
-};
-
 /// The verdict on a base T^k × R^j.  `periods` of the result lists ∮β over
 /// the cycles of the periodic coordinates, in coordinate order.  Throws
 /// InputError when a declared period is not one of β (naming the

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "nhdiff/abi.hpp"
+#include "nhdiff/mechanics/system_info.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
 
 namespace nhdiff::mechanics {
@@ -46,7 +47,8 @@ inline std::string system_module_abi() {
 #endif
   t += "; sizes " + std::to_string(sizeof(SystemInfo)) + " " +
        std::to_string(sizeof(SimulationSpec)) + " " + std::to_string(sizeof(DriftResult)) + " " +
-       std::to_string(sizeof(MeasureResult)) + " " + std::to_string(sizeof(PlanResult));
+       std::to_string(sizeof(MeasureResult)) + " " + std::to_string(sizeof(PlanResult)) + " " +
+       std::to_string(sizeof(ChaplyginDescription)) + " " + std::to_string(sizeof(ErasedChaplygin));
   return t;
 }
 

@@ -12,6 +12,7 @@
 // that are G-Chaplygin (the mechanics layer fills them for its systems).
 // The stochastic layer's systems (wheels, sphere) add their entries the same
 // way (see add_wheels_systems below).
+#include <cmath>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -25,6 +26,14 @@
 #include "nhdiff/mechanics/simulation.hpp"
 
 namespace nhdiff::mechanics {
+
+/// The topology of a base chart T^k × R^j: periods[i] > 0 is the period of
+/// coordinate i (2π for an angle), 0 marks a coordinate ranging over R.
+struct BaseTopology {
+  std::vector<double> periods;
+  static BaseTopology torus(int m) { return {std::vector<double>(m, 2.0 * M_PI)}; }
+  static BaseTopology plane(int m) { return {std::vector<double>(m, 0.0)}; }
+};
 
 class ChaplyginModel;  // chaplygin_model.hpp
 
