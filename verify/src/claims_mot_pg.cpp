@@ -61,11 +61,13 @@
 #include "nhdiff/geometry/frame_bundle.hpp"
 #include "nhdiff/mechanics/chaplygin.hpp"
 #include "nhdiff/mechanics/constrained_brownian.hpp"
+#include "nhdiff/mechanics/constrained_brownian_model.hpp"
 #include "nhdiff/mechanics/constrained_diffusion.hpp"
 #include "nhdiff/mechanics/nonholonomic.hpp"
 #include "nhdiff/mechanics/systems/nh_particle.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
 #include "nhdiff/mechanics/systems/robot.hpp"
+#include "nhdiff/stochastic/batch_coupled.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
@@ -357,23 +359,159 @@ stochastic::System pair_system(const Sys& sys, const FrameField<Sys>& F, const F
   return stochastic::erase<false>(sde, name);
 }
 
+/// The same pair equation on SIMD lanes (the batch engine), written with the
+/// lane-safe pieces of the library: the horizontal lift and Cholesky of
+/// ConstrainedBrownianModel / stochastic/lane_linalg.hpp, Gram–Schmidt in μ,
+/// and the Koszul form of the connection, so that no Christoffel symbol and
+/// no μ⁻¹ is needed:
+///   F = R · GS(Rᵀ μ R) (· O(q) for the rotated frame), Π = H μ0⁻¹ Hᵀ μ,
+///   X_0^F = −½ H μ0⁻¹ Hᵀ Σ_i [μ (Du_i)[X_i] + μΓ(X_i, u_i)],  X_i = Π u_i,
+///   μΓ(X, u)_l = ½ [(Dμ[X] u)_l + (Dμ[u] X)_l − Xᵀ (∂_l μ) u].
+/// check_mot_pg checks it against pair_system (the scalar route of part (i))
+/// at random points before it runs.
+template <class Sys, int N, int Mb>
+struct PairLaneModel {
+  static constexpr bool batch_flatten = false;  // the system's dynamic-size functors
+  static constexpr int dim = 2 * N;
+  static constexpr int noise_dim = N;
+  static constexpr stochastic::NoiseClass noise_class = stochastic::NoiseClass::general;
+  static constexpr stochastic::Calculus calculus = stochastic::Calculus::stratonovich;
+  template <class S>
+  using MatN = Eigen::Matrix<S, N, N>;
+  template <class S>
+  using VecN = Eigen::Matrix<S, N, 1>;
+
+  ConstrainedBrownianModel<Sys, N, Mb> cbm;  // its horizontal lift
+  Eigen::Matrix<double, N, N> R;
+  const RotationField* rot = nullptr;
+  bool constrained = false;
+
+  template <class S>
+  MatN<S> metric(const VecN<S>& q) const {
+    const Mat<S> mu = cbm.sys.template metric<S>(Vec<S>(q));
+    MatN<S> out;
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) out(i, j) = mu(i, j);
+    return out;
+  }
+  /// The frame field (columns u_i): plain or rotated by O(q).
+  template <class S>
+  MatN<S> frame(const VecN<S>& q, bool rotated) const {
+    const MatN<S> mu = metric<S>(q);
+    MatN<S> Rs;
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) Rs(i, j) = S(R(i, j));
+    const MatN<S> F = stochastic::lane::mul(
+        Rs, stochastic::lane::gram_schmidt(
+                MatN<S>(stochastic::lane::tmul(Rs, stochastic::lane::mul(mu, Rs)))));
+    if (!rotated) return F;
+    const Mat<S> O = (*rot)(Vec<S>(q));
+    MatN<S> Os;
+    for (int i = 0; i < N; ++i)
+      for (int j = 0; j < N; ++j) Os(i, j) = O(i, j);
+    return stochastic::lane::mul(F, Os);
+  }
+  /// H μ0⁻¹ Hᵀ v (v a column): Π μ⁻¹ applied to v.
+  template <class S>
+  VecN<S> lift_solve(const Eigen::Matrix<S, N, Mb>& H, const MatN<S>& mu, const VecN<S>& v) const {
+    const Eigen::Matrix<S, Mb, Mb> mu0 = stochastic::lane::tmul(H, stochastic::lane::mul(mu, H));
+    const Eigen::Matrix<S, Mb, 1> z =
+        stochastic::lane::spd_solve(mu0, Eigen::Matrix<S, Mb, 1>(stochastic::lane::tmul(H, v)));
+    return stochastic::lane::mul(H, z);
+  }
+  /// Π(q) F(q).
+  template <class S>
+  MatN<S> naive_noise(const VecN<S>& q, bool rotated) const {
+    const Eigen::Matrix<S, N, Mb> H = cbm.template horizontal_lift<S>(Vec<S>(q));
+    const MatN<S> mu = metric<S>(q), F = frame<S>(q, rotated);
+    const MatN<S> muF = stochastic::lane::mul(mu, F);
+    MatN<S> out;
+    for (int c = 0; c < N; ++c) out.col(c) = lift_solve<S>(H, mu, VecN<S>(muF.col(c)));
+    return out;
+  }
+  /// X_0^F(q).
+  template <class S>
+  VecN<S> cbm_drift(const VecN<S>& q, bool rotated) const {
+    using D = ad::Dual<S>;
+    const Eigen::Matrix<S, N, Mb> H = cbm.template horizontal_lift<S>(Vec<S>(q));
+    const MatN<S> mu = metric<S>(q), F = frame<S>(q, rotated);
+    MatN<S> X;  // X_i = Π u_i
+    {
+      const MatN<S> muF = stochastic::lane::mul(mu, F);
+      for (int c = 0; c < N; ++c) X.col(c) = lift_solve<S>(H, mu, VecN<S>(muF.col(c)));
+    }
+    std::array<MatN<S>, N> dmu;  // ∂_l μ
+    VecN<D> qd;
+    for (int l = 0; l < N; ++l) {
+      for (int i = 0; i < N; ++i) qd(i) = D(q(i), S(i == l ? 1.0 : 0.0));
+      const MatN<D> md = metric<D>(qd);
+      for (int r = 0; r < N; ++r)
+        for (int c = 0; c < N; ++c) dmu[l](r, c) = md(r, c).d;
+    }
+    VecN<S> w;
+    for (int i = 0; i < N; ++i) w(i) = S(0.0);
+    for (int a = 0; a < N; ++a) {
+      for (int i = 0; i < N; ++i) qd(i) = D(q(i), X(i, a));
+      const MatN<D> Fd = frame<D>(qd, rotated);  // column a's dual part: (Du_a)[X_a]
+      for (int l = 0; l < N; ++l) {
+        S v = S(0.0);
+        for (int j = 0; j < N; ++j) {
+          S dX = S(0.0), du = S(0.0);  // (Dμ[X_a])_{lj}, (Dμ[u_a])_{lj}
+          for (int r = 0; r < N; ++r) {
+            dX += dmu[r](l, j) * X(r, a);
+            du += dmu[r](l, j) * F(r, a);
+          }
+          v += mu(l, j) * Fd(j, a).d + 0.5 * (dX * F(j, a) + du * X(j, a));
+        }
+        S g = S(0.0);  // X_aᵀ (∂_l μ) u_a
+        for (int r = 0; r < N; ++r)
+          for (int c = 0; c < N; ++c) g += X(r, a) * dmu[l](r, c) * F(c, a);
+        w(l) += v - 0.5 * g;
+      }
+    }
+    const VecN<S> z = lift_solve<S>(H, mu, w);
+    return VecN<S>(-0.5 * z);
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 2 * N, 1> drift(const T&, const Eigen::Matrix<S, 2 * N, 1>& x) const {
+    Eigen::Matrix<S, 2 * N, 1> out;
+    for (int i = 0; i < 2 * N; ++i) out(i) = S(0.0);
+    if (constrained) {
+      const VecN<S> a = cbm_drift<S>(VecN<S>(x.template head<N>()), false);
+      const VecN<S> b = cbm_drift<S>(VecN<S>(x.template tail<N>()), true);
+      out.template head<N>() = a;
+      out.template tail<N>() = b;
+    }
+    return out;
+  }
+  template <class S, class T>
+  Eigen::Matrix<S, 2 * N, N> noise(const T&, const Eigen::Matrix<S, 2 * N, 1>& x) const {
+    Eigen::Matrix<S, 2 * N, N> B;
+    B.template topRows<N>() = naive_noise<S>(VecN<S>(x.template head<N>()), false);
+    B.template bottomRows<N>() = naive_noise<S>(VecN<S>(x.template tail<N>()), true);
+    return B;
+  }
+};
+
 struct PairOut {
   double est[2], se[2], bias[2];  // observables: w·(q − q'), |q − q0|² − |q' − q0|²
   bool alive;
 };
 
 /// Fine (2·steps) and coarse (steps) members of a pair on the same Brownian
-/// paths (run_coupled_ensemble, a coarsen-2 member); bias budget of the fine
-/// run |coarse − fine| + 2 se(coarse − fine), the difference taken path by
-/// path (Euler–Heun is weak order 1, so the fine bias ≈ coarse − fine).
-PairOut run_pair(const stochastic::System& ps, const VecX& q0, const VecX& w, double T, int steps,
+/// paths (run_batch_step_pair: a coarsen-2 member of run_batch_coupled, on
+/// SIMD lanes); bias budget of the fine run |coarse − fine| + 2 se(coarse −
+/// fine), the difference taken path by path (Euler–Heun is weak order 1, so
+/// the fine bias ≈ coarse − fine).
+template <class Model>
+PairOut run_pair(const Model& model, const VecX& q0, const VecX& w, double T, int steps,
                  std::int64_t paths, std::uint64_t seed, FiniteCheck& fin) {
   // The observables are formed on the ensemble's worker threads; the sample
   // streams are per claim thread, so the resulting means, standard errors
   // and budgets go through `fin` below, on this thread (a path that turns
   // non-finite is stopped by the ensemble and caught by `alive`).
   const int n = static_cast<int>(q0.size());
-  VecX x0(2 * n);
+  stochastic::StateOf<Model, double> x0;
   x0 << q0, q0;
   EnsembleOptions o;
   o.paths = paths;
@@ -394,10 +532,8 @@ PairOut run_pair(const stochastic::System& ps, const VecX& q0, const VecX& w, do
     y.resize(4);
     y << fa, fb, ca - fa, cb - fb;
   };
-  auto scheme = stochastic::make_scheme("euler-heun");
-  const EnsembleResult r = stochastic::run_coupled_ensemble(
-      {stochastic::CoupledMember(ps, *scheme, x0), stochastic::CoupledMember(ps, *scheme, x0, 2)},
-      observe, 4, o);
+  const EnsembleResult r = stochastic::run_batch_step_pair(
+      model, x0, o, stochastic::BatchScheme::euler_heun, 2, observe, 4);
   PairOut out{};
   const int last = static_cast<int>(r.times.size()) - 1;
   for (int c = 0; c < 2; ++c) {
@@ -506,14 +642,49 @@ Result check_mot_pg(const Context& ctx) {
   Fr.mode = FrameMode::rotated;
   const VecX db = naive_ito_drift(part, Fr, q0) - naive_ito_drift(part, F, q0);
   const VecX w = db / db.norm();  // f1 = w·q: the direction the drifts part in
-  // quick: 4000 paths × (16 + 8) steps × 2 pairs ≈ 2e5 path-steps of a
-  // 6-dimensional SDE (≈ 4 s of CPU); full: 5 × the paths, 3 × the steps.
+  // The pair on SIMD lanes (PairLaneModel), checked first against the
+  // scalar route pair_system (Christoffel symbols of the library, the
+  // frames of part (i)) at random points: drift and noise to rounding.
+  using Lanes = PairLaneModel<NonholonomicParticleSystem, 3, 2>;
+  const Eigen::Matrix3d R3 = R;
+  const Lanes naive{{part}, R3, &rot, false}, cbm{{part}, R3, &rot, true};
+  {
+    const stochastic::System naive_s = pair_system(part, F, Fr, false, "naive pair");
+    const stochastic::System cbm_s = pair_system(part, F, Fr, true, "constrained BM pair");
+    auto same = Extremum::max("|pair on lanes - pair_system| / (1 + |pair_system|)");
+    for (int t = 0; t < 20; ++t) {
+      VecX x(6);
+      x << q0 + 0.5 * sampling::normal_vector(rng, 3), q0 + 0.5 * sampling::normal_vector(rng, 3);
+      const Eigen::Matrix<double, 6, 1> xs = x;
+      for (const auto* pr : {&naive, &cbm}) {
+        const stochastic::System& ref = pr == &naive ? naive_s : cbm_s;
+        VecX a;
+        MatX B;
+        ref.drift(0.0, x, a);
+        ref.noise(0.0, x, B);
+        const VecX al = pr->drift(0.0, xs);
+        const MatX Bl = pr->noise(0.0, xs);
+        same.add(max_of({max_abs(al - a) / (1 + max_abs(a)), max_abs(Bl - B) / (1 + max_abs(B))}));
+      }
+    }
+    // Two orders of the same O(10³) operations (Christoffel symbols and a
+    // pivoted solve vs the Koszul form and Cholesky) on O(1) data.
+    const tol::Tol tl = tol::rounding(1000, 1.0);
+    std::ostringstream g;
+    g << "max over 20 random points of Q x Q near q0, drift and noise of both pairs: "
+      << same.value() << " <= " << tl.text();
+    // A guard, not evidence: it shows that the Monte Carlo below runs the
+    // equation part (i) checked (NaN fails it).
+    c.guard("the pair on lanes = pair_system (the scalar route)", same.value() <= tl.value,
+            g.str());
+  }
+  // quick: 4000 paths × (32 + 16) steps × 2 pairs; full: 40000 paths ×
+  // (96 + 48) steps (about 0.5 µs per path-step of the 6-dimensional pair on
+  // lanes; formerly 20000 paths × (48 + 24) on the type-erased engine).
   const double T = 0.5;
-  const int steps = ctx.quick ? 8 : 24;
-  const std::int64_t paths = ctx.quick ? 4000 : 20000;
+  const int steps = ctx.quick ? 16 : 48;
+  const std::int64_t paths = ctx.quick ? 4000 : 40000;
   FiniteCheck fin("Monte Carlo observables");
-  const stochastic::System naive = pair_system(part, F, Fr, false, "naive pair");
-  const stochastic::System cbm = pair_system(part, F, Fr, true, "constrained BM pair");
   const PairOut pn = run_pair(naive, q0, w, T, steps, paths, ctx.seed ^ 0x1111, fin);
   const PairOut pc = run_pair(cbm, q0, w, T, steps, paths, ctx.seed ^ 0x2222, fin);
   const double k = 5.0;  // two-sided 5σ: 5.7e-7 per comparison, 3 comparisons
@@ -544,9 +715,9 @@ Result check_mot_pg(const Context& ctx) {
      << ": the two frames' equations as one "
      << "Stratonovich SDE on Q x Q driven by the same W (the closed q-part of e:mot-PG, by the "
         "e:Pi step of "
-     << "(i)), run_ensemble euler-heun, T = " << T << ", " << paths << " paths at " << 2 * steps
-     << " steps (fine) and " << steps
-     << " steps (a coarsen-2 member on the same Brownian paths, run_coupled_ensemble); rule " << k
+     << "(i)), on SIMD lanes (PairLaneModel, checked against pair_system), euler-heun, T = " << T
+     << ", " << paths << " paths at " << 2 * steps << " steps (fine) and " << steps
+     << " steps (a coarsen-2 member on the same Brownian paths, run_batch_coupled); rule " << k
      << " se + bias.";
   c.printed_as("b_F' − b_F = ½Σ dO_ji[Πu'_i] Πu_j (formula (1))");
   c.printed_as("constrained BM: Itô drift in F = in F'");
