@@ -19,6 +19,7 @@
 
 #include "commands.hpp"
 #include "nhdiff/geometry/numbers.hpp"
+#include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/registry.hpp"
 
@@ -33,6 +34,8 @@ struct VerifyOptions {
   bool ctest = false;
   int jobs = 0;  ///< claims run at once; ≤ 0: hardware concurrency
   std::uint64_t seed = 20260101;
+  std::string system;               ///< --system NAME: the general claims on NAME
+  std::vector<std::string> params;  ///< --param k=v for --system
 };
 
 nlohmann::json number_or_null(double x) {
@@ -80,6 +83,24 @@ int run_verify(const VerifyOptions& o) {
   if (!o.filter.empty() && selected.empty())
     return usage_error("verify: --filter '" + o.filter + "' matches no claim id");
 
+  // --system NAME: the general claims run on NAME's Chaplygin model at the
+  // given parameters (issue 23 item 4); the others are listed as not
+  // applying, with the reason.
+  std::unique_ptr<SystemUnderTest> sut;
+  if (!o.system.empty()) {
+    if (o.list) return usage_error("verify: --system and --list cannot be combined");
+    const mechanics::SystemInfo& info = registry().at(o.system);
+    SystemModelSource src{o.system, nullptr};
+    if (info.model) src.model = info.model(mechanics::resolve_params(info, o.params));
+    sut = std::make_unique<SystemUnderTest>(system_under_test(src));
+  } else if (!o.params.empty()) {
+    return usage_error("verify: --param is for --system NAME");
+  }
+  // Why a claim is not run on the system under test (empty: it is run).
+  auto not_run_reason = [&](const Claim& c) -> std::string {
+    return sut ? not_run_on_system_reason(c) : std::string();
+  };
+
   if (o.ctest) {  // machine list for cmake/discover_claims.cmake.in
     for (const Claim* c : selected)
       if (c->check) std::cout << c->id << '\t' << exact_regex(c->id) << '\n';
@@ -89,6 +110,7 @@ int run_verify(const VerifyOptions& o) {
   nlohmann::json out;
   out["claims"] = nlohmann::json::array();
   int counts[4] = {0, 0, 0, 0};
+  int not_applicable = 0;
   const bool tty = !o.json && isatty(STDOUT_FILENO);
   if (!o.json) {
     std::cout << std::left << std::setw(28) << "id" << std::setw(30) << "reference" << std::setw(12)
@@ -127,7 +149,33 @@ int run_verify(const VerifyOptions& o) {
       j["stderr"] = nullptr;
       j["detail"] = c->check ? ("check in " + c->where) : "no check yet";
       if (!c->check) ++counts[static_cast<int>(Verdict::pending)];
+    } else if (const std::string why = not_run_reason(*c); !why.empty()) {
+      j["verdict"] = c->general ? nlohmann::json("pending") : nlohmann::json(nullptr);
+      j["residual"] = nullptr;
+      j["tolerance"] = nullptr;
+      j["stderr"] = nullptr;
+      j["detail"] = why;
+      j["applies"] = c->general;
+      j["reason"] = why;
+      if (c->general)
+        ++counts[static_cast<int>(Verdict::pending)];
+      else
+        ++not_applicable;
+    } else if (!r.not_applicable.empty()) {  // decided by the check: outside its hypotheses
+      j["verdict"] = nullptr;
+      j["residual"] = nullptr;
+      j["tolerance"] = nullptr;
+      j["stderr"] = nullptr;
+      j["detail"] = r.detail;
+      j["applies"] = false;
+      j["reason"] = r.not_applicable;
+      j["seconds"] = secs;
+      ++not_applicable;
     } else {
+      if (sut) {
+        j["applies"] = true;
+        j["reason"] = nullptr;
+      }
       j["verdict"] = to_string(r.verdict);
       j["residual"] = number_or_null(r.residual);
       j["tolerance"] = number_or_null(r.tolerance);
@@ -165,7 +213,11 @@ int run_verify(const VerifyOptions& o) {
     }
     out["claims"].push_back(j);
     if (!o.json) {
-      std::string verdict = o.list ? (c->check ? "has check" : "pending") : to_string(r.verdict);
+      const std::string why = o.list ? std::string() : not_run_reason(*c);
+      std::string verdict = o.list                      ? (c->check ? "has check" : "pending")
+                            : !why.empty()              ? (c->general ? "pending" : "n/a")
+                            : !r.not_applicable.empty() ? "n/a"
+                                                        : to_string(r.verdict);
       if (tty && !o.list) {
         const char* col = r.verdict == Verdict::failed      ? "\033[31m"
                           : r.verdict == Verdict::pending   ? "\033[33m"
@@ -178,8 +230,13 @@ int run_verify(const VerifyOptions& o) {
                 << (o.list ? "-" : fmt_num(r.residual)) << std::setw(11)
                 << (o.list ? "-" : fmt_num(r.tolerance)) << std::setw(11)
                 << (o.list ? "-" : fmt_num(r.stderr_)) << verdict << "\n";
-      if (!o.list && (r.verdict == Verdict::failed || !o.quick) && !r.detail.empty())
+      if (!why.empty()) {
+        if (c->general) std::cout << "    " << why << "\n";
+      } else if (!r.not_applicable.empty()) {
+        std::cout << "    does not apply: " << r.not_applicable << "\n";
+      } else if (!o.list && (r.verdict == Verdict::failed || !o.quick) && !r.detail.empty()) {
         std::cout << "    " << r.detail << "\n";
+      }
       std::cout.flush();
     }
   };
@@ -191,6 +248,10 @@ int run_verify(const VerifyOptions& o) {
                       {"corrected", counts[1]},
                       {"failed", counts[2]},
                       {"pending", counts[3]}};
+    if (sut) {
+      out["summary"]["not_applicable"] = not_applicable;
+      out["system"] = sut->name;
+    }
     out["seed"] = o.seed;
     out["mode"] = o.quick ? "quick" : "full";
     out["interrupted"] = !signal_name.empty();
@@ -208,6 +269,8 @@ int run_verify(const VerifyOptions& o) {
                   << " claims)";
       std::cout << ": " << counts[0] << " confirmed, " << counts[1] << " corrected, " << counts[2]
                 << " failed, " << counts[3] << " pending"
+                << (sut ? ", " + std::to_string(not_applicable) + " not applicable to " + sut->name
+                        : std::string())
                 << (o.list ? "" : (o.quick ? "  (quick mode)" : "  (full mode)")) << "  seed "
                 << o.seed << "\n";
     }
@@ -247,7 +310,9 @@ int run_verify(const VerifyOptions& o) {
       pool.emplace_back([&, next] {
         for (std::size_t i; (i = next->fetch_add(1)) < n_sel;) {
           const auto t0 = std::chrono::steady_clock::now();
-          Result r = reg.run(*selected[i], o.seed, o.quick);
+          Result r;
+          if (not_run_reason(*selected[i]).empty())
+            r = reg.run(*selected[i], o.seed, o.quick, sut.get());
           const double secs =
               std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
           std::lock_guard<std::mutex> lk(mu);
@@ -306,6 +371,10 @@ void add_verify_command(CLI::App& app, int& exit_code) {
   add_integer_option(sub, "--jobs", opts->jobs, 1, kMaxThreads,
                      "Claims run at once; the verdicts and numbers do not depend on it",
                      "the hardware threads");
+  sub->add_option("--system", opts->system,
+                  "Run the claims that hold for every Chaplygin system on this system (its model "
+                  "at --param values); the others are listed as not applying");
+  sub->add_option("--param", opts->params, "parameter k=v of the --system (repeatable)");
   sub->add_flag("--ctest", opts->ctest, "With --list: id<TAB>exact-regex per checked claim")
       ->group("");  // hidden: used by the ctest discovery script
   sub->callback([opts, &exit_code] { exit_code = run_verify(*opts); });

@@ -26,6 +26,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -587,9 +588,23 @@ PyResult simulate(const py::object& system, const py::object& paths, const py::o
 
 // ---- verify --------------------------------------------------------------------
 
-py::list verify(const py::object& filter, bool quick, unsigned long long seed) {
+py::list verify(const py::object& filter, bool quick, unsigned long long seed,
+                const py::object& system, const py::dict& params) {
   using namespace nhdiff::verify;
   const Registry& reg = Registry::instance();
+  // system=NAME: the general claims on NAME (as `nhdiff verify --system`).
+  std::optional<SystemUnderTest> sut;
+  if (!system.is_none()) {
+    const std::string name = system.cast<std::string>();
+    const SystemInfo& info = find_system(name);
+    SystemModelSource src{name, nullptr};
+    if (info.model)
+      src.model = info.model(
+          nhdiff::mechanics::resolve_param_values(info, to_param_map(params, "--param")));
+    sut = system_under_test(src);
+  } else if (!params.empty()) {
+    throw InputError("verify: params are for system=NAME");
+  }
   const std::string f = filter.is_none() ? std::string() : filter.cast<std::string>();
   std::regex re;
   try {
@@ -606,18 +621,30 @@ py::list verify(const py::object& filter, bool quick, unsigned long long seed) {
   for (const Claim* c : selected) {
     Result r;
     double secs = 0;
-    {
+    const std::string why = sut ? not_run_on_system_reason(*c) : std::string();
+    if (why.empty()) {
       py::gil_scoped_release nogil;
       const auto t0 = std::chrono::steady_clock::now();
-      r = reg.run(*c, seed, quick);
+      r = reg.run(*c, seed, quick, sut ? &*sut : nullptr);
       secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } else {
+      r.verdict = Verdict::pending;
+      r.detail = why;
     }
+    const std::string reason = !why.empty() ? why : r.not_applicable;
     py::dict d;
+    if (sut) {
+      d["system"] = sut->name;
+      d["applies"] = reason.empty() || (!why.empty() && c->general);
+      d["reason"] = reason.empty() ? py::object(py::none()) : py::object(py::str(reason));
+    }
     d["id"] = c->id;
     d["ref"] = c->ref;
     d["kind"] = to_string(c->kind);
     d["statement"] = c->statement;
-    d["verdict"] = to_string(r.verdict);
+    d["verdict"] = sut && !reason.empty() && !(c->general && !why.empty())
+                       ? py::object(py::none())
+                       : py::object(py::str(to_string(r.verdict)));
     d["residual"] = num_or_none(r.residual);
     d["tolerance"] = num_or_none(r.tolerance);
     d["stderr"] = num_or_none(r.stderr_);
@@ -932,7 +959,10 @@ PYBIND11_MODULE(nhdiff, m) {
       "loaded; returns its System (every method of a built-in one).  See nhdiff_sympy.py.");
 
   m.def("verify", &verify, py::arg("filter") = py::none(), py::arg("quick") = true,
-        py::arg("seed") = 20260101ULL,
+        py::arg("seed") = 20260101ULL, py::arg("system") = py::none(),
+        py::arg("params") = py::dict(),
         "Run the claim checks (as `nhdiff verify`): one dict per claim with id, ref, kind, "
-        "statement, verdict, residual, tolerance, stderr, detail, seconds, seed, erratum.");
+        "statement, verdict, residual, tolerance, stderr, detail, seconds, seed, erratum.  "
+        "system=NAME (params={k: v}): the claims that hold for every Chaplygin system run on "
+        "NAME (as `nhdiff verify --system`); each dict adds system, applies and reason.");
 }

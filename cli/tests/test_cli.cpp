@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -65,6 +66,48 @@ TEST(Cli, ListJsonHasTheDesignShape) {
   }
   for (const char* f : {"confirmed", "corrected", "failed", "pending"})
     EXPECT_TRUE(j["summary"].contains(f)) << f;
+}
+
+// verify --system NAME (issue 23 item 4): the general claims run on NAME's
+// model (their details name it), the others are listed as not applying with
+// a reason, a check outside its hypotheses says so (e:JK on the robot: its
+// group is not abelian), and bad uses are one-line errors with exit 2.
+TEST(Cli, VerifySystemRunsTheGeneralClaimsOnTheSystem) {
+  RunResult r =
+      run("verify --system particle --param a=0.8 --quick --json --filter "
+          "'^(lem:b|e:beta2|e:JK|e:Z|thm:main)$'");
+  ASSERT_EQ(r.status, 0) << r.out;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["system"], "particle");
+  std::map<std::string, nlohmann::json> rows;
+  for (const auto& c : j["claims"]) rows[c["id"].get<std::string>()] = c;
+  for (const char* id : {"lem:b", "e:beta2", "e:JK"}) {
+    EXPECT_EQ(rows[id]["verdict"], "confirmed") << id;
+    EXPECT_EQ(rows[id]["applies"], true) << id;
+    EXPECT_NE(rows[id]["detail"].get<std::string>().find("1 system (particle)"), std::string::npos)
+        << id;
+  }
+  EXPECT_EQ(rows["e:Z"]["applies"], false);
+  EXPECT_TRUE(rows["e:Z"]["verdict"].is_null());
+  EXPECT_FALSE(rows["e:Z"]["reason"].get<std::string>().empty());
+  EXPECT_EQ(rows["thm:main"]["verdict"], "pending");
+  EXPECT_EQ(j["summary"]["not_applicable"], 1);
+  RunResult rob = run("verify --system robot --quick --json --filter '^e:JK$'");
+  ASSERT_EQ(rob.status, 0);
+  auto jr = nlohmann::json::parse(rob.out);
+  EXPECT_EQ(jr["claims"][0]["applies"], false);
+  EXPECT_NE(jr["claims"][0]["reason"].get<std::string>().find("not known to be abelian"),
+            std::string::npos);
+  for (const auto& [args, word] : std::vector<std::pair<std::string, std::string>>{
+           {"verify --system wheels --quick", "no Chaplygin model"},
+           {"verify --param a=1 --quick", "--param is for --system"},
+           {"verify --system particle --param nope=1 --quick", "nope"},
+           {"verify --system nothing --quick", "nothing"}}) {
+    RunResult e = run(args, true);
+    EXPECT_EQ(e.status, 2) << args << ": " << e.out;
+    EXPECT_NE(e.out.find(word), std::string::npos) << args << ": " << e.out;
+    EXPECT_EQ(lines(e.out), 1) << args << ": " << e.out;
+  }
 }
 
 // `report --figures-only --quick`: the figures' files in OUT/figures (about a

@@ -265,6 +265,25 @@ def test_verify_records():
         nhdiff.verify(filter="^no-such-claim$")
 
 
+def test_verify_on_a_system():
+    # The general claims on the built-in particle (as `nhdiff verify --system particle`):
+    # lem:b and e:JK run on it and are decided by their own rule; e:Z does not apply;
+    # the robot's group is not abelian, so e:JK does not apply to it, with the reason.
+    recs = {r["id"]: r for r in nhdiff.verify(filter="^(lem:b|e:JK|e:Z)$", quick=True,
+                                               system="particle", params={"a": 0.8})}
+    assert recs["lem:b"]["verdict"] == "confirmed" and recs["lem:b"]["applies"] is True
+    assert "1 system (particle)" in recs["lem:b"]["detail"]
+    assert recs["e:JK"]["verdict"] == "confirmed" and recs["e:JK"]["system"] == "particle"
+    assert recs["e:Z"]["applies"] is False and recs["e:Z"]["verdict"] is None
+    assert "not a statement about every Chaplygin system" in recs["e:Z"]["reason"]
+    robot = nhdiff.verify(filter="^e:JK$", quick=True, system="robot")[0]
+    assert robot["applies"] is False and "not known to be abelian" in robot["reason"]
+    with pytest.raises(ValueError, match="no Chaplygin model"):
+        nhdiff.verify(filter="^lem:b$", system="wheels")
+    with pytest.raises(ValueError, match="system=NAME"):
+        nhdiff.verify(filter="^lem:b$", params={"a": 1.0})
+
+
 # ---- built-in metrics --------------------------------------------------------
 
 def test_builtin_metrics_curvature():

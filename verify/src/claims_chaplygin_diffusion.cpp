@@ -621,6 +621,9 @@ void register_chaplygin_diffusion_claims(Registry& r) {
   r.add_check("e:AM", Kind::identity, check_am, __FILE__);
   r.add_check("thm:chap-diff", Kind::identity, check_chap_diff, __FILE__);
   r.add_check("thm:main", Kind::identity, check_main, __FILE__);
+  // Statements about every Chaplygin system whose checks run on their own
+  // populations only so far (verify --system lists them as such).
+  for (const char* id : {"e:AM", "thm:chap-diff", "thm:main"}) r.mark_general(id, false);
 }
 
 }  // namespace nhdiff::verify

@@ -759,6 +759,7 @@ void register_constrained_claims(Registry& r) {
   r.add_check("e:nabla-nh", Kind::identity, check_nabla_nh, __FILE__);
   r.add_check("cor:nh-diff", Kind::identity, check_cor_nh_diff, __FILE__);
   r.add_check("prop:Gamma-nh", Kind::statistical, check_gamma_nh, __FILE__);
+  r.mark_general("prop:Gamma-nh", false);  // its own population only so far
   r.add_check("e:equ", Kind::identity, check_equ, __FILE__);
   r.add_check("e:Pi-Pi", Kind::identity, check_pi_pi, __FILE__);
 }

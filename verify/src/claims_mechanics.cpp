@@ -78,36 +78,54 @@ double printed_b_rob(const RobotParams& p) {
 /// robots (non-abelian SE(2), some with l = 0), the rolling disk, and random
 /// abelian systems on T² × R² (generic, non-diagonal, β not closed).
 struct Population {
-  std::vector<std::unique_ptr<ChaplyginModel>> models;
+  /// The models the checks evaluate (const: a system under test's model is
+  /// shared with its registry entry).
+  std::vector<std::shared_ptr<const ChaplyginModel>> models;
+  /// The built-in population's models, mutable (the structured points set
+  /// their fibre point); empty for a system under test.
+  std::vector<std::unique_ptr<ChaplyginModel>> owned;
   std::vector<std::string> names;
   std::vector<int> group_dim;
   std::vector<bool> abelian;
 };
 
-Population population(std::mt19937_64& rng, int n_robot, int n_random) {
+/// The claim's own population, or (verify --system) the system under test
+/// alone.  The models are in `models` and, for the built-in population, in
+/// `owned` too (the same objects).
+Population population(const Context& ctx, std::mt19937_64& rng, int n_robot, int n_random) {
   Population pop;
+  if (ctx.system) {
+    pop.models.push_back(ctx.system->model);
+    pop.names.push_back(ctx.system->name);
+    pop.abelian.push_back(false);  // not used by the general checks that take a system
+    return pop;
+  }
   for (int i = 0; i < n_robot; ++i) {
     RobotParams p = rand_robot(rng, i);
     auto m = make_robot_model(p);
     m->set_fibre_point(rand_vec(rng, 3, 2.0));
-    pop.models.push_back(std::move(m));
+    pop.owned.push_back(std::move(m));
     pop.names.push_back("robot" + robot_str(p));
     pop.abelian.push_back(false);
   }
   {
     std::uniform_real_distribution<double> U(0.5, 2.0);
     RollingDiskParams d{U(rng), U(rng) * 0.5, U(rng) * 0.1, U(rng) * 0.05};
-    pop.models.push_back(make_rolling_disk_model(d));
+    pop.owned.push_back(make_rolling_disk_model(d));
     pop.names.push_back("rolling_disk");
     pop.abelian.push_back(true);
   }
   for (int i = 0; i < n_random; ++i) {
     auto m = make_random_chaplygin_model(rng());
     m->set_fibre_point(rand_vec(rng, 2, 2.0));
-    pop.models.push_back(std::move(m));
+    pop.owned.push_back(std::move(m));
     pop.names.push_back("random_chaplygin");
     pop.abelian.push_back(true);
   }
+  // The checks read `models`; a shared_ptr that does not own (the
+  // population's unique_ptrs do, and outlive the check's loops).
+  for (auto& m : pop.owned)
+    pop.models.emplace_back(std::shared_ptr<const ChaplyginModel>(), m.get());
   return pop;
 }
 
@@ -348,7 +366,7 @@ Result check_lem_b(const Context& ctx) {
   // b of e:AM (convention free: Σ ∇^{μ0}_{u_a}u_a − ∇^M_{u_a}u_a with ∇^M
   // from Π∇^μ on horizontal lifts) against μ0^{-1}β (β by e:beta2).
   auto rng = ctx.rng();
-  Population pop = population(rng, ctx.quick ? 10 : 30, ctx.quick ? 6 : 20);
+  Population pop = population(ctx, rng, ctx.quick ? 10 : 30, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 7 : 20;
   auto res = Extremum::max("b vs mu0^-1 beta residual");
   auto miss = Extremum::max("b vs -mu0^-1 beta");
@@ -357,7 +375,7 @@ Result check_lem_b(const Context& ctx) {
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, 2, 4.0);
+      VecX x = rand_vec(rng, m->dim_base(), ctx.system ? ctx.system->box : 4.0);
       VecX b = m->drift(x), bb = m->drift_from_beta(x);
       res.add(max_abs(b - bb) / (1.0 + max_abs(b)));
       miss.add(max_abs(b + bb) / (1.0 + max_abs(b)));
@@ -375,10 +393,10 @@ Result check_lem_b(const Context& ctx) {
           kPowerMargin * t.value, "random systems have beta != 0");
   std::ostringstream os;
   os << n << " points over " << pop.models.size()
-     << " systems (robots with random parameters incl. l = 0, rolling disk, random abelian "
-        "Chaplygin"
-        " systems with non-closed beta), "
-     << ctx.seed_line();
+     << (ctx.system ? " system (" + ctx.system->name + ")"
+                    : std::string(" systems (robots with random parameters incl. l = 0, rolling "
+                                  "disk, random abelian Chaplygin systems with non-closed beta)"))
+     << ", " << ctx.seed_line();
   c.printed_as("b (e:AM, convention free) = mu0^-1 beta (e:beta2)");
   return c.result(os.str());
 }
@@ -461,7 +479,7 @@ Result check_b_rob(const Context& ctx) {
 
 Result check_beta2(const Context& ctx) {
   auto rng = ctx.rng();
-  Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
+  Population pop = population(ctx, rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
   auto res = Extremum::max("beta1 vs beta2 residual");
   auto miss = Extremum::max("beta1 vs -beta2");
@@ -470,7 +488,7 @@ Result check_beta2(const Context& ctx) {
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, 2, 4.0);
+      VecX x = rand_vec(rng, m->dim_base(), ctx.system ? ctx.system->box : 4.0);
       VecX b1 = m->beta_by_divergence(x), b2 = m->beta(x);
       res.add(max_abs(b1 - b2) / (1.0 + max_abs(b2)));
       miss.add(max_abs(b1 + b2) / (1.0 + max_abs(b2)));
@@ -478,17 +496,34 @@ Result check_beta2(const Context& ctx) {
       kappa.add(chap_kappa(*m, x));
       ++n;
     }
-  // Structured points (exact zeros; the particle with constant metric).
+  // Structured points (exact zeros; the particle with constant metric):
+  // the origin and the axes of the base of the population or of the system
+  // under test.
   auto res_s = Extremum::max("beta1 vs beta2 residual at structured points");
   int n_s = 0;
-  const int nsys_s = structured::for_each_model(pop.models, [&](const ChaplyginModel& m) {
-    for (const VecX& x : structured::base_points()) {
+  auto structured_at = [&](const ChaplyginModel& m) {
+    const int mb = m.dim_base();
+    std::vector<VecX> pts;
+    if (mb == 2) {
+      pts = structured::base_points();
+    } else {
+      pts.push_back(VecX::Zero(mb));
+      for (int i = 0; i < mb; ++i) pts.push_back(VecX::Unit(mb, i));
+    }
+    for (const VecX& x : pts) {
       VecX b1 = m.beta_by_divergence(x), b2 = m.beta(x);
       res_s.add(max_abs(b1 - b2) / (1.0 + max_abs(b2)));
       kappa.add(chap_kappa(m, x));
       ++n_s;
     }
-  });
+  };
+  int nsys_s = 0;
+  if (ctx.system) {
+    structured_at(*ctx.system->model);
+    nsys_s = 1;
+  } else {
+    nsys_s = structured::for_each_model(pop.owned, structured_at);
+  }
   // AD through second derivatives (~10^4 flops on O(1) data) and the solves
   // of hl, μ^{-1}, μ0^{-1}; relative to 1+|β|.
   const tol::Tol t = ad_tol(1e4, 5, kappa);
@@ -501,7 +536,10 @@ Result check_beta2(const Context& ctx) {
   c.power("beta2 with its sign flipped is rejected", miss, kPowerMargin * t.value,
           "random systems have beta != 0");
   std::ostringstream os;
-  os << n << " random points over " << pop.models.size() << " systems, " << ctx.seed_line()
+  os << n << " random points over "
+     << (ctx.system ? "1 system (" + ctx.system->name + ")"
+                    : std::to_string(pop.models.size()) + " systems")
+     << ", " << ctx.seed_line()
      << "; beta by e:beta1 (by AD through geometry::SasakiMetric) vs e:beta2 (orthonormal frame, J "
         "and Curv)";
   c.printed_as("e:beta1 (-div X^nh, Sasaki volume) = e:beta2 (frame formula)");
@@ -512,7 +550,7 @@ Result check_lem_div(const Context& ctx) {
   // (1) div_σ X is fibre linear; (2) it equals −Σ_i Ξ(u_i)(X(u), u_i^h),
   // with Ξ the correction form and X the reduced field (Tτ u_i^h = u_i).
   auto rng = ctx.rng();
-  Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
+  Population pop = population(ctx, rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
   auto res_lin = Extremum::max("fibre-linearity residual of div");
   auto res_formula = Extremum::max("div formula residual");
@@ -560,7 +598,7 @@ Result check_lem_div(const Context& ctx) {
   // zeros; linearity is tested on pairs of them (u, w) with a = 2, c = −3.
   auto res_s = Extremum::max("div linearity and formula residual at structured points");
   int n_s = 0;
-  const int nsys_s = structured::for_each_model(pop.models, [&](const ChaplyginModel& m) {
+  const int nsys_s = structured::for_each_model(pop.owned, [&](const ChaplyginModel& m) {
     const auto us = structured::velocities();
     for (const VecX& x : structured::base_points()) {
       kappa.add(chap_kappa(m, x));
@@ -606,8 +644,13 @@ Result check_JK(const Context& ctx) {
   // systems); for abelian G it equals correction_form_abelian with
   // Curv_0 = dA on horizontal lifts (dA by AD of the connection matrix —
   // an independent route from the bracket of horizontal lifts).
+  if (ctx.system && ctx.system->model->dim_group() != 1)
+    throw NotApplicable("the group of " + ctx.system->name + " has dimension " +
+                        std::to_string(ctx.system->model->dim_group()) +
+                        " and is not known to be abelian: the check evaluates the printed form "
+                        "through the abelian formula Xi = J . dA(hl, hl)");
   auto rng = ctx.rng();
-  Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
+  Population pop = population(ctx, rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
   auto res_fib = Extremum::max("fibre-independence residual of Xi");
   auto res_ab = Extremum::max("abelian-form residual of Xi");
@@ -618,16 +661,20 @@ Result check_JK(const Context& ctx) {
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = pop.models[k];
     const int nq = m->dim_q(), mb = m->dim_base(), kg = m->dim_group();
+    // A system under test: points in its box; its group is known abelian
+    // when it is one-dimensional (otherwise only the fibre independence).
+    const double box = ctx.system ? ctx.system->box : 4.0;
+    const bool abelian = ctx.system ? kg == 1 : static_cast<bool>(pop.abelian[k]);
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, mb, 4.0), u = rand_vec(rng, mb, 1.5);
-      VecX q1 = lift_point<double>(x, rand_vec(rng, kg, 4.0));
-      VecX q2 = lift_point<double>(x, rand_vec(rng, kg, 4.0));
+      VecX x = rand_vec(rng, mb, box), u = rand_vec(rng, mb, 1.5);
+      VecX q1 = lift_point<double>(x, rand_vec(rng, kg, box));
+      VecX q2 = lift_point<double>(x, rand_vec(rng, kg, box));
       MatX X1 = m->correction(q1, u), X2 = m->correction(q2, u);
       res_fib.add(max_abs(X1 - X2) / (1 + max_abs(X1)));
       scale.add(max_abs(X1));
       for (const VecX* q : {&q1, &q2})
         kappa.add(max_of({cond(m->connection(*q).rightCols(kg)), cond(m->metric(*q))}));
-      if (pop.abelian[k]) {
+      if (abelian) {
         auto dA = m->connection_derivative(q1);  // dA[l](a, j) = ∂_l A^a_j
         MatX H = m->horizontal_lift(q1);
         VecX J = m->momentum(q1, H * u);
@@ -661,8 +708,10 @@ Result check_JK(const Context& ctx) {
           "Xi = -J . dA(hl, hl)");
   std::ostringstream os;
   os << n << " (system, x, u, two fibre points) samples over " << pop.models.size()
-     << " systems (robots: SE(2) non-abelian; rolling disk and random systems: abelian R^2), "
-     << ctx.seed_line();
+     << (ctx.system ? " system (" + ctx.system->name + ")"
+                    : std::string(" systems (robots: SE(2) non-abelian; rolling disk and random "
+                                  "systems: abelian R^2)"))
+     << ", " << ctx.seed_line();
   c.printed_as("abelian G: Xi = J . dA(hl, hl)");
   return c.result(os.str());
 }
@@ -676,7 +725,7 @@ Result check_mu0_isometry(const Context& ctx) {
   // of the SymPy derivation, and the invariance of μ and A gives the
   // well-definedness.
   auto rng = ctx.rng();
-  Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
+  Population pop = population(ctx, rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 10 : 30;
   auto res_iso = Extremum::max("mu0 isometry residual");
   auto res_well = Extremum::max("mu0 well-definedness residual");
@@ -789,7 +838,7 @@ Result check_N1(const Context& ctx) {
   // coordinate formula with the volume density det μ0, against the right
   // side.
   auto rng = ctx.rng();
-  Population pop = population(rng, ctx.quick ? 6 : 20, ctx.quick ? 6 : 20);
+  Population pop = population(ctx, rng, ctx.quick ? 6 : 20, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 9 : 20;
   auto res = Extremum::max("div(N X) residual");
   auto res_fd = Extremum::max("finite-difference div(N X) vs N(<d log N, X> + div X)");
@@ -833,7 +882,7 @@ Result check_N1(const Context& ctx) {
   // Structured z = (x, u) with exact zeros, one random N each.
   auto res_s = Extremum::max("div(N X) residual at structured points");
   int n_s = 0;
-  const int nsys_s = structured::for_each_model(pop.models, [&](const ChaplyginModel& m) {
+  const int nsys_s = structured::for_each_model(pop.owned, [&](const ChaplyginModel& m) {
     for (const VecX& x : structured::base_points())
       for (const VecX& u : structured::velocities()) {
         const MatX modes = rand_modes(rng);
@@ -989,7 +1038,7 @@ Result check_lm_nh_vf(const Context& ctx) {
   // Tτ X = Tτ X0 = u and K(X − X0) = −Σ_i Ξ(u)(X, u_i^h) u_i, i.e.
   // P_ver(X − X0) = −Σ Ξ(u)(X, u_i^h) u_i^v.
   auto rng = ctx.rng();
-  Population pop = population(rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
+  Population pop = population(ctx, rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
   auto res_t = Extremum::max("|T tau X - u|");
   auto res_v = Extremum::max("vertical-part residual");
@@ -1064,6 +1113,7 @@ void register_mechanics_claims(Registry& r) {
           "-1)"});
   r.add_check("e:u_i", Kind::identity, check_u_i, F);
   r.add_check("lem:b", Kind::identity, check_lem_b, F);
+  r.mark_general("lem:b");
   r.add_check(
       "e:b-rob", Kind::identity, check_b_rob, F,
       Erratum{
@@ -1082,11 +1132,17 @@ void register_mechanics_claims(Registry& r) {
           "gives the same b, and mechanics/tests/test_chaplygin.cpp checks the machinery against "
           "it"});
   r.add_check("e:beta2", Kind::identity, check_beta2, F);
+  r.mark_general("e:beta2");
   r.add_check("lem:div", Kind::identity, check_lem_div, F);
   r.add_check("e:JK", Kind::identity, check_JK, F);
   r.add_check("sec2:mu0-isometry", Kind::identity, check_mu0_isometry, F);
   r.add_check("e:N1", Kind::identity, check_N1, F);
   r.add_check("prop:pm", Kind::identity, check_prop_pm, F);
+  // Statements about every Chaplygin system whose checks run on their own
+  // populations only so far (verify --system lists them as such).
+  r.mark_general("e:JK");
+  for (const char* id : {"sec2:mu0-isometry", "lem:div", "e:N1", "prop:pm"})
+    r.mark_general(id, false);
   r.add_check("lm:nh-vf", Kind::identity, check_lm_nh_vf, F);
   register_mechanics_section2_claims(r);
   register_mechanics_examples_claims(r);

@@ -4,7 +4,9 @@
 #include <initializer_list>
 #include <sstream>
 #include <stdexcept>
+
 #include <utility>
+#include "nhdiff/geometry/types.hpp"
 
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
@@ -105,7 +107,40 @@ std::uint64_t Registry::claim_seed(std::uint64_t global, const std::string& id) 
   return z ^ (z >> 31);
 }
 
-Result Registry::run(const Claim& c, std::uint64_t global_seed, bool quick) const {
+void Registry::mark_general(const std::string& id, bool takes_system) {
+  for (auto& c : claims_)
+    if (c.id == id) {
+      if (!c.check) throw std::logic_error("mark_general: claim " + id + " has no check");
+      c.general = true;
+      c.takes_system = takes_system;
+      return;
+    }
+  throw std::logic_error("mark_general: unknown claim id " + id);
+}
+
+std::string not_run_on_system_reason(const Claim& c) {
+  if (c.takes_system) return "";
+  if (c.general)
+    return "holds for every Chaplygin system, but its check runs on its own population only "
+           "(not yet on a given system)";
+  return "not a statement about every Chaplygin system (" + c.ref + ")";
+}
+
+SystemUnderTest system_under_test(const SystemModelSource& s) {
+  if (!s.model)
+    throw nhdiff::InputError("verify --system " + s.name +
+                             ": the system has no Chaplygin model (the general claims are about "
+                             "G-Chaplygin systems; give a system with drift and measure from one)");
+  SystemUnderTest t;
+  t.name = s.name;
+  t.model = s.model;
+  return t;
+}
+
+Result Registry::run(const Claim& c, std::uint64_t global_seed, bool quick,
+                     const SystemUnderTest* system) const {
+  if (system && !c.takes_system)
+    throw std::logic_error("Registry::run: claim " + c.id + " does not take a system");
   Result r;
   if (!c.check) {
     r.verdict = Verdict::pending;
@@ -115,11 +150,18 @@ Result Registry::run(const Claim& c, std::uint64_t global_seed, bool quick) cons
   Context ctx;
   ctx.seed = claim_seed(global_seed, c.id);
   ctx.quick = quick;
+  ctx.system = system;
   // The scope lets every sample stream of the check report non-finite
   // samples to this run (and arms the NaN injection when asked for).
   detail::ClaimScope scope(c.id);
   try {
     r = c.check(ctx);
+  } catch (const NotApplicable& e) {
+    r = Result{};
+    r.verdict = Verdict::pending;
+    r.not_applicable = e.what();
+    r.detail = std::string("does not apply: ") + e.what();
+    return r;
   } catch (const std::exception& e) {
     r = Result{};
     r.verdict = Verdict::failed;

@@ -8,10 +8,16 @@
 #include <cstdint>
 #include <functional>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <string>
 #include <vector>
+
+namespace nhdiff::mechanics {
+class ChaplyginModel;
+}
 
 namespace nhdiff::verify {
 
@@ -83,9 +89,23 @@ struct SubCheck {
 /// What a check is given: its own seed (derived from the global --seed and
 /// the claim id, so that one claim rerun alone gives the same numbers) and
 /// the mode (quick = sized for ctest/CI, full = `make verify`).
+/// A user's (or a built-in) system that `verify --system NAME` runs the
+/// general claims on: its Chaplygin model at the given parameters.  A
+/// general claim's population is then this model alone, at random points of
+/// its base (and fibre), instead of the claim's own population.
+struct SystemUnderTest {
+  std::string name;
+  std::shared_ptr<const mechanics::ChaplyginModel> model;
+  /// Random base points are drawn from [−box, box] per coordinate (the
+  /// claims' own populations use their own boxes).
+  double box = 1.0;
+};
+
 struct Context {
   std::uint64_t seed = 0;
   bool quick = false;
+  /// Set by `verify --system`: the population of a general claim.
+  const SystemUnderTest* system = nullptr;
   /// A generator seeded with this claim's seed.
   std::mt19937_64 rng() const { return std::mt19937_64(seed); }
   /// "seed N, quick mode" / "seed N, full mode" for claim details.
@@ -110,6 +130,17 @@ struct Result {
   /// sub-check with the largest residual/tolerance ratio.
   std::vector<SubCheck> subchecks;
   std::string carried_by;
+  /// verify --system: non-empty when the claim does not apply to the system
+  /// under test (the reason: group not abelian, ...); the verdict is then
+  /// not a finding.
+  std::string not_applicable;
+};
+
+/// Thrown by a general claim's check when the system under test is outside
+/// the claim's hypotheses (Registry::run turns it into Result::not_applicable).
+class NotApplicable : public std::runtime_error {
+ public:
+  explicit NotApplicable(const std::string& why) : std::runtime_error(why) {}
 };
 
 /// An erratum: what the paper prints, what is right, and the evidence.
@@ -129,6 +160,11 @@ struct Claim {
   CheckFn check;  // empty → pending
   std::optional<Erratum> erratum;
   std::string where;  // source file of the check
+  /// The statement holds for every Chaplygin system (issue 23 item 4) ...
+  bool general = false;
+  /// ... and the check takes its population from Context::system when set
+  /// (verify --system); a general claim without it is listed as such.
+  bool takes_system = false;
 };
 
 class Registry {
@@ -148,7 +184,15 @@ class Registry {
   static std::uint64_t claim_seed(std::uint64_t global, const std::string& id);
 
   /// Run one claim; exceptions become a `failed` verdict with the message.
-  Result run(const Claim& c, std::uint64_t global_seed, bool quick) const;
+  /// With `system`, the claim's population is that system (general claims
+  /// only: std::logic_error otherwise).
+  Result run(const Claim& c, std::uint64_t global_seed, bool quick,
+             const SystemUnderTest* system = nullptr) const;
+
+  /// Declare that claim `id`'s statement holds for every Chaplygin system
+  /// and, with `takes_system`, that its check runs on the system given in
+  /// Context::system (throws if the id has no check).
+  void mark_general(const std::string& id, bool takes_system = true);
 
   void add_catalogue_entry(const std::string& id, const std::string& ref,
                            const std::string& statement);
@@ -156,6 +200,19 @@ class Registry {
  private:
   std::vector<Claim> claims_;
 };
+
+/// verify --system: why claim `c` is not run on a system under test, or ""
+/// when it is (a general claim whose check takes a system).  The one rule of
+/// the command line and of Python's nhdiff.verify(system=...).
+std::string not_run_on_system_reason(const Claim& c);
+
+/// The system under test `name` from its model at `params`; InputError
+/// naming the system when it has no Chaplygin model.
+struct SystemModelSource {
+  std::string name;
+  std::shared_ptr<const mechanics::ChaplyginModel> model;  ///< empty: no model
+};
+SystemUnderTest system_under_test(const SystemModelSource& s);
 
 /// Helper for identity checks: confirmed if residual ≤ tolerance.
 Result identity_result(double residual, double tolerance, std::string detail,
