@@ -287,21 +287,9 @@ EnsembleResult run_batch_coupled_impl(const EnsembleOptions& opt, const Obs& obs
     throw InputError(
         "run_batch_coupled: members with discrete (three-point, weak2) and Gaussian increments "
         "cannot share a path");
-  if (opt.paths < 1) throw InputError("--paths must be ≥ 1");
-  if (opt.steps < 1) throw InputError("--steps must be ≥ 1");
-  if (opt.batch <= 0 || opt.batch % BatchNormals::kChunk != 0)
-    throw InputError(
-        "batch engine: block size (EnsembleOptions::batch) must be a positive multiple of " +
-        std::to_string(BatchNormals::kChunk));
+  detail::check_batch_run_options(opt);
   if (opt.observe) throw InputError("run_batch_coupled: the observable is an argument, not opt");
-  if (opt.record_paths != 0) throw InputError("batch engine: record_paths is not supported");
-
-  std::vector<double> times = opt.times.empty() ? std::vector<double>{opt.t_end} : opt.times;
-  for (double t : times)
-    if (!(t > opt.t0) || t > opt.t_end * (1 + 1e-15) + 1e-300)
-      throw InputError("--times: every time must lie in (t0, t-end]");
-  std::sort(times.begin(), times.end());
-  times.erase(std::unique(times.begin(), times.end()), times.end());
+  const std::vector<double> times = detail::batch_output_times(opt);
   std::vector<double> bps;
   (
       [&] {

@@ -189,6 +189,29 @@ class PathBlock {
 };
 
 namespace detail {
+/// The checks of a run's options shared by run_batch_ensemble and
+/// run_batch_coupled (paths, steps, block size, record_paths).
+inline void check_batch_run_options(const EnsembleOptions& opt) {
+  if (opt.paths < 1) throw InputError("--paths must be ≥ 1");
+  if (opt.steps < 1) throw InputError("--steps must be ≥ 1");
+  if (opt.batch <= 0 || opt.batch % BatchNormals::kChunk != 0)
+    throw InputError(
+        "batch engine: block size (EnsembleOptions::batch) must be a positive multiple of " +
+        std::to_string(BatchNormals::kChunk));
+  if (opt.record_paths != 0) throw InputError("batch engine: record_paths is not supported");
+}
+/// The run's output times: opt.times (or t_end), each in (t0, t_end],
+/// sorted, without repeats.
+inline std::vector<double> batch_output_times(const EnsembleOptions& opt) {
+  std::vector<double> times = opt.times.empty() ? std::vector<double>{opt.t_end} : opt.times;
+  for (double t : times)
+    if (!(t > opt.t0) || t > opt.t_end * (1 + 1e-15) + 1e-300)
+      throw InputError("--times: every time must lie in (t0, t-end]");
+  std::sort(times.begin(), times.end());
+  times.erase(std::unique(times.begin(), times.end()), times.end());
+  return times;
+}
+
 template <BatchScheme Sch, class S, SdeModel M>
 inline void advance_block_body(const M& m, const std::vector<double>& grid, int s_begin, int s_end,
                                const BatchNormals& rng, std::uint64_t first_path,
@@ -391,13 +414,7 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0,
     throw InputError("batch engine: the start has " + std::to_string(x0.size()) +
                      " coordinates; the model has " + std::to_string(d));
   const BatchScheme scheme = resolve_scheme<M>(scheme_choice);
-  if (opt.paths < 1) throw InputError("--paths must be ≥ 1");
-  if (opt.steps < 1) throw InputError("--steps must be ≥ 1");
-  if (opt.batch <= 0 || opt.batch % BatchNormals::kChunk != 0)
-    throw InputError(
-        "batch engine: block size (EnsembleOptions::batch) must be a positive multiple of " +
-        std::to_string(BatchNormals::kChunk));
-  if (opt.record_paths != 0) throw InputError("batch engine: record_paths is not supported");
+  detail::check_batch_run_options(opt);
   if (opt.track_defect) throw InputError("batch engine: track_defect is not supported");
   const bool dyn_obs = static_cast<bool>(opt.observe);
   if (dyn_obs && !default_obs)
@@ -407,12 +424,7 @@ EnsembleResult run_batch_ensemble(const M& m, const StateOf<M, double>& x0,
     throw InputError("EnsembleOptions: observe_dim must be set with observe");
   const int odim = dyn_obs ? opt.observe_dim : odim_static > 0 ? odim_static : d;
 
-  std::vector<double> times = opt.times.empty() ? std::vector<double>{opt.t_end} : opt.times;
-  for (double t : times)
-    if (!(t > opt.t0) || t > opt.t_end * (1 + 1e-15) + 1e-300)
-      throw InputError("--times: every time must lie in (t0, t-end]");
-  std::sort(times.begin(), times.end());
-  times.erase(std::unique(times.begin(), times.end()), times.end());
+  const std::vector<double> times = detail::batch_output_times(opt);
   std::vector<double> must = times;
   for (double b : breakpoints_of(m)) must.push_back(b);
   const std::vector<double> grid = make_grid(opt.t0, opt.t_end, opt.steps, must);
