@@ -13,7 +13,6 @@
 
 #include "nhdiff/mechanics/constrained_brownian.hpp"
 #include "nhdiff/mechanics/constrained_brownian_model.hpp"
-#include "nhdiff/mechanics/erased_chaplygin.hpp"
 #include "nhdiff/stochastic/batch_coupled.hpp"
 
 namespace nhdiff::mechanics::detail {
@@ -34,10 +33,11 @@ SimulationSpec chaplygin_simulation(const Sys& sys, const std::string& name,
     throw std::logic_error(
         "chaplygin_simulation: the declared dimensions differ from the system's");
   SimulationSpec s = constrained_brownian_simulation(sys, name, coords, start);
-  bool lanes = true;
-  if constexpr (std::is_same_v<Sys, ErasedChaplygin>) lanes = sys.lanes();
   if constexpr (LaneSafeSystem<Sys>) {
-    if (!lanes) return s;
+    // A type that decides at run time (ErasedChaplygin: whether the held
+    // system declared lanes) says so through lanes().
+    if constexpr (requires { sys.lanes(); })
+      if (!sys.lanes()) return s;
     // General noise (the X_a do not commute where the curvature is non-zero):
     // the Euler schemes and Platen's derivative-free weak2.
     s.batch_schemes = {"euler-heun", "euler-maruyama", "weak2"};

@@ -334,10 +334,12 @@ TEST(BatchCoupled, JointStoppingAndStartLaws) {
       },
       batch_member(gbm, BatchScheme::euler_heun, x0).with_start(Alternate{}),
       batch_member(gbm, BatchScheme::euler_heun, x0));
-  // Linear SDE: the ratio of the two paths is the start ratio, 1 or 2, so
-  // its mean is 1.5 within its binomial se (4 se).
-  EXPECT_NEAR(r.mean(1, 0), 1.5, 4 * r.stderr_(1, 0) + 1e-12);
-  EXPECT_NEAR(r.stderr_(1, 0), 0.5 / std::sqrt(3000.0), 0.01);
+  // Linear SDE on one path: the ratio of the two paths is the start ratio,
+  // exactly 1 or 2 (to rounding of 50 Heun steps, 1e-12), on alternate
+  // paths: its mean over 3000 paths is 1.5 and its sample standard deviation
+  // 0.5·√(n/(n−1)), so the standard error is 0.5/√(n − 1).
+  EXPECT_NEAR(r.mean(1, 0), 1.5, 1e-12);
+  EXPECT_NEAR(r.stderr_(1, 0), 0.5 / std::sqrt(2999.0), 1e-12);
 }
 
 TEST(BatchCoupled, RefusalsNameTheRule) {

@@ -106,15 +106,12 @@ class ErasedChaplygin {
       return d1_;
     } else if constexpr (std::is_same_v<S, D2>) {
       return d2_;
-    } else if constexpr (std::is_same_v<S, B> || std::is_same_v<S, DB>) {
-      const auto& t = [this]() -> const erased_detail::Fns<S>& {
-        if constexpr (std::is_same_v<S, B>)
-          return b_;
-        else
-          return db_;
-      }();
-      if (!t.metric) throw_no_lanes();
-      return t;
+    } else if constexpr (std::is_same_v<S, B>) {
+      if (!b_.metric) throw_no_lanes();
+      return b_;
+    } else if constexpr (std::is_same_v<S, DB>) {
+      if (!db_.metric) throw_no_lanes();
+      return db_;
     } else {
       static_assert(erased_detail::always_false<S>,
                     "ErasedChaplygin: the library evaluates a Chaplygin system at a scalar that "

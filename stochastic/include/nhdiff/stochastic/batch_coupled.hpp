@@ -333,29 +333,15 @@ EnsembleResult run_batch_coupled_impl(const EnsembleOptions& opt, const Obs& obs
     if (!on) throw std::logic_error("output time not on grid");
     out_index[i] = gi;
   }
-  for (std::size_t m = 0; m < K; ++m) {
-    const int c = coarsen[m];
-    if (c == 1) continue;
-    for (int i = 0; i < nt; ++i)
-      if (out_index[i] % c != 0)
-        throw InputError("coupled member " + std::to_string(m) + " (coarsen " + std::to_string(c) +
-                         "): output time " + std::to_string(times[i]) +
-                         " is not a point of its grid (fine index " + std::to_string(out_index[i]) +
-                         "); choose steps so that it is");
-    for (double b : bps) {
-      const auto [gi, on] = grid_index(b);
-      if (on && gi % c != 0)
-        throw InputError("coupled member " + std::to_string(m) + " (coarsen " + std::to_string(c) +
-                         "): breakpoint " + std::to_string(b) + " is not a point of its grid");
-    }
-  }
-
+  // Every output time and breakpoint is a point of the coarsest grid, whose
+  // points are the fine indices that are multiples of L: each member's grid
+  // holds them by construction.
   const int B = opt.batch;
   const BatchNormals rng(opt.seed);
   auto run_block = [&](std::int64_t b, detail::BlockStats& bs) {
     std::tuple<detail::CoupledLanes<Mbs>...> lanes{detail::CoupledLanes<Mbs>(members, B)...};
-    typename detail::CoupledLanes<typename std::tuple_element_t<0, std::tuple<Mbs...>>>::Aligned
-        alive(static_cast<std::size_t>(B), 1.0),
+    std::vector<double, xsimd::aligned_allocator<double, 64>> alive(static_cast<std::size_t>(B),
+                                                                    1.0),
         z(static_cast<std::size_t>(nz) * B);
     std::vector<double> y(static_cast<std::size_t>(odim) * B);
     VecX yv(odim);
@@ -388,8 +374,7 @@ EnsembleResult run_batch_coupled_impl(const EnsembleOptions& opt, const Obs& obs
           const S code = simd::load<S>(alive.data() + l);
           const auto was = simd::value_to_mask(code);
           auto ok = was;
-          auto nonfin = simd::mask_not(was);
-          nonfin = simd::mask_and(nonfin, was);  // all false
+          auto nonfin = simd::value_to_mask(S(0.0));  // no member non-finite yet
           std::apply(
               [&](auto&... L) {
                 (detail::coupled_member_step<S>(members, L, grid, s, fine, z.data(), l, was, ok,
