@@ -235,6 +235,20 @@ SubCheck& Checks::power(std::string name, double miss, double threshold, std::st
   return add(std::move(s));
 }
 
+SubCheck& Checks::power_unless_degenerate(std::string name, double miss, double threshold,
+                                          double separation, bool on_system, std::string text) {
+  if (on_system && std::isfinite(separation) && std::isfinite(threshold) &&
+      separation <= threshold) {
+    std::ostringstream os;
+    os << "not measurable on this system: the alternative differs from the statement by at most "
+       << separation << " (threshold " << threshold
+       << "), so no correct library could reject it here";
+    if (!text.empty()) os << "; alternative: " << text;
+    return info(std::move(name) + " (degenerate)", os.str());
+  }
+  return power(std::move(name), miss, threshold, std::move(text));
+}
+
 SubCheck& Checks::guard(std::string name, bool ok, std::string text) {
   SubCheck s;
   s.name = std::move(name);

@@ -129,6 +129,27 @@ Population population(const Context& ctx, std::mt19937_64& rng, int n_robot, int
   return pop;
 }
 
+/// The system under test's model (verify --system), or nullptr.
+const ChaplyginModel* system_model(const Context& ctx) {
+  return ctx.system ? ctx.system->model.get() : nullptr;
+}
+
+/// Half-width of the box of random base and fibre points: the system under
+/// test's (verify --system) or the claims' own 4.
+double point_box(const Context& ctx) { return ctx.system ? ctx.system->box : 4.0; }
+
+/// "N systems", or "1 system (NAME)" under verify --system.
+std::string systems_line(const Context& ctx, const Population& pop) {
+  if (ctx.system) return "1 system (" + ctx.system->name + ")";
+  return std::to_string(pop.models.size()) + " systems";
+}
+
+/// "N systems including the non-holonomic particles", or the system under test.
+std::string structured_systems(const Context& ctx, int nsys) {
+  if (ctx.system) return "the system under test (" + ctx.system->name + ")";
+  return std::to_string(nsys) + " systems including the non-holonomic particles";
+}
+
 // ---------------------------------------------------------------------------
 // Sub-check helpers (issue #8 items 3 and 6).
 
@@ -370,6 +391,7 @@ Result check_lem_b(const Context& ctx) {
   const int per = ctx.quick ? 7 : 20;
   auto res = Extremum::max("b vs mu0^-1 beta residual");
   auto miss = Extremum::max("b vs -mu0^-1 beta");
+  auto sep = Extremum::max("2 |mu0^-1 beta|");
   auto scale = Extremum::max("|b|");
   auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
@@ -379,6 +401,7 @@ Result check_lem_b(const Context& ctx) {
       VecX b = m->drift(x), bb = m->drift_from_beta(x);
       res.add(max_abs(b - bb) / (1.0 + max_abs(b)));
       miss.add(max_abs(b + bb) / (1.0 + max_abs(b)));
+      sep.add(2 * max_abs(bb) / (1.0 + max_abs(b)));
       scale.add(max_abs(b));
       kappa.add(chap_kappa(*m, x));
       ++n;
@@ -389,8 +412,9 @@ Result check_lem_b(const Context& ctx) {
   Checks c;
   c.evidence("b (e:AM, convention free) = mu0^-1 beta (e:beta2)", Method::other_formula, res, t,
              "relative to 1+|b|; |b| up to " + num(scale));
-  c.power("b = -mu0^-1 beta (curvature sign convention flipped) is rejected", miss,
-          kPowerMargin * t.value, "random systems have beta != 0");
+  c.power_unless_degenerate("b = -mu0^-1 beta (curvature sign convention flipped) is rejected",
+                            miss, kPowerMargin * t.value, sep, ctx.system != nullptr,
+                            "random systems have beta != 0");
   std::ostringstream os;
   os << n << " points over " << pop.models.size()
      << (ctx.system ? " system (" + ctx.system->name + ")"
@@ -483,6 +507,7 @@ Result check_beta2(const Context& ctx) {
   const int per = ctx.quick ? 8 : 20;
   auto res = Extremum::max("beta1 vs beta2 residual");
   auto miss = Extremum::max("beta1 vs -beta2");
+  auto sep = Extremum::max("2 |beta2|");
   auto scale = Extremum::max("|beta|");
   auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
@@ -492,6 +517,7 @@ Result check_beta2(const Context& ctx) {
       VecX b1 = m->beta_by_divergence(x), b2 = m->beta(x);
       res.add(max_abs(b1 - b2) / (1.0 + max_abs(b2)));
       miss.add(max_abs(b1 + b2) / (1.0 + max_abs(b2)));
+      sep.add(2 * max_abs(b2) / (1.0 + max_abs(b2)));
       scale.add(max_abs(b2));
       kappa.add(chap_kappa(*m, x));
       ++n;
@@ -502,28 +528,15 @@ Result check_beta2(const Context& ctx) {
   auto res_s = Extremum::max("beta1 vs beta2 residual at structured points");
   int n_s = 0;
   auto structured_at = [&](const ChaplyginModel& m) {
-    const int mb = m.dim_base();
-    std::vector<VecX> pts;
-    if (mb == 2) {
-      pts = structured::base_points();
-    } else {
-      pts.push_back(VecX::Zero(mb));
-      for (int i = 0; i < mb; ++i) pts.push_back(VecX::Unit(mb, i));
-    }
-    for (const VecX& x : pts) {
+    for (const VecX& x : structured::base_points(m.dim_base())) {
       VecX b1 = m.beta_by_divergence(x), b2 = m.beta(x);
       res_s.add(max_abs(b1 - b2) / (1.0 + max_abs(b2)));
       kappa.add(chap_kappa(m, x));
       ++n_s;
     }
   };
-  int nsys_s = 0;
-  if (ctx.system) {
-    structured_at(*ctx.system->model);
-    nsys_s = 1;
-  } else {
-    nsys_s = structured::for_each_model(pop.owned, structured_at);
-  }
+  const int nsys_s =
+      structured::for_each_model_or_system(system_model(ctx), pop.owned, structured_at);
   // AD through second derivatives (~10^4 flops on O(1) data) and the solves
   // of hl, μ^{-1}, μ0^{-1}; relative to 1+|β|.
   const tol::Tol t = ad_tol(1e4, 5, kappa);
@@ -532,9 +545,9 @@ Result check_beta2(const Context& ctx) {
              res, t, "random points, relative to 1+|beta|, |beta| up to " + num(scale));
   c.evidence("e:beta1 = e:beta2 at structured points", Method::other_formula, res_s, t,
              std::to_string(n_s) + " points (origin, axes, zero fibre point) over " +
-                 std::to_string(nsys_s) + " systems including the non-holonomic particles");
-  c.power("beta2 with its sign flipped is rejected", miss, kPowerMargin * t.value,
-          "random systems have beta != 0");
+                 structured_systems(ctx, nsys_s));
+  c.power_unless_degenerate("beta2 with its sign flipped is rejected", miss, kPowerMargin * t.value,
+                            sep, ctx.system != nullptr, "random systems have beta != 0");
   std::ostringstream os;
   os << n << " random points over "
      << (ctx.system ? "1 system (" + ctx.system->name + ")"
@@ -555,41 +568,46 @@ Result check_lem_div(const Context& ctx) {
   auto res_lin = Extremum::max("fibre-linearity residual of div");
   auto res_formula = Extremum::max("div formula residual");
   auto miss = Extremum::max("div vs +sum Xi(u_i)(X, u_i^h)");
+  auto sep = Extremum::max("2 |sum Xi(u_i)(X, u_i^h)|");
   auto scale = Extremum::max("|div|");
   auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
   auto formula = [](const ChaplyginModel& m, const VecX& x, const VecX& u) {
-    VecX z(4);
+    const int mb = m.dim_base();
+    VecX z(2 * mb);
     z << x, u;
     VecX X = m.nonholonomic_field(z);
     MatX Ufr = m.frame(x);
     Tensor3<double> G = m.christoffel_base(x);
     double f = 0.0;
-    for (int k = 0; k < 2; ++k) {
-      MatX Xi = m.correction(m.lift(x), Ufr.col(k));  // Ξ(u_k), 4×4 on T_{(x,·)}TM
-      VecX uh(4);  // horizontal lift of u_k at (x, u): (u_k, −Γ(u, u_k))
-      uh.head(2) = Ufr.col(k);
-      uh.tail(2) = -geometry::contract(G, u, VecX(Ufr.col(k)));
+    for (int k = 0; k < mb; ++k) {
+      MatX Xi = m.correction(m.lift(x), Ufr.col(k));  // Ξ(u_k), 2m×2m on T_{(x,·)}TM
+      VecX uh(2 * mb);  // horizontal lift of u_k at (x, u): (u_k, −Γ(u, u_k))
+      uh.head(mb) = Ufr.col(k);
+      uh.tail(mb) = -geometry::contract(G, u, VecX(Ufr.col(k)));
       f -= X.dot(Xi * uh);
     }
     return f;
   };
+  auto div_at = [](const ChaplyginModel& m, const VecX& x, const VecX& v) {
+    VecX z(2 * m.dim_base());
+    z << x, v;
+    return m.sasaki_divergence(z);
+  };
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, 2, 4.0);
-      VecX u = rand_vec(rng, 2, 1.5), w = rand_vec(rng, 2, 1.5);
+      const int mb = m->dim_base();
+      VecX x = rand_vec(rng, mb, point_box(ctx));
+      VecX u = rand_vec(rng, mb, 1.5), w = rand_vec(rng, mb, 1.5);
       std::uniform_real_distribution<double> U(-2, 2);
       const double a = U(rng), c = U(rng);
-      auto div = [&](const VecX& v) {
-        VecX z(4);
-        z << x, v;
-        return m->sasaki_divergence(z);
-      };
+      auto div = [&](const VecX& v) { return div_at(*m, x, v); };
       const double du = div(u), dw = div(w), dmix = div(a * u + c * w);
       res_lin.add(std::abs(dmix - a * du - c * dw) / (1 + std::abs(dmix)));
       const double f = formula(*m, x, u);
       res_formula.add(std::abs(du - f) / (1 + std::abs(du)));
       miss.add(std::abs(du + f) / (1 + std::abs(du)));
+      sep.add(2 * std::abs(f) / (1 + std::abs(du)));
       scale.add(std::abs(du));
       kappa.add(chap_kappa(*m, x));
       ++n;
@@ -598,25 +616,22 @@ Result check_lem_div(const Context& ctx) {
   // zeros; linearity is tested on pairs of them (u, w) with a = 2, c = −3.
   auto res_s = Extremum::max("div linearity and formula residual at structured points");
   int n_s = 0;
-  const int nsys_s = structured::for_each_model(pop.owned, [&](const ChaplyginModel& m) {
-    const auto us = structured::velocities();
-    for (const VecX& x : structured::base_points()) {
-      kappa.add(chap_kappa(m, x));
-      for (size_t i = 0; i < us.size(); ++i) {
-        const VecX& u = us[i];
-        const VecX& w = us[(i + 1) % us.size()];
-        auto div = [&](const VecX& v) {
-          VecX z(4);
-          z << x, v;
-          return m.sasaki_divergence(z);
-        };
-        const double du = div(u), dmix = div(2.0 * u - 3.0 * w);
-        res_s.add(std::abs(dmix - 2.0 * du + 3.0 * div(w)) / (1 + std::abs(dmix)));
-        res_s.add(std::abs(du - formula(m, x, u)) / (1 + std::abs(du)));
-        ++n_s;
-      }
-    }
-  });
+  const int nsys_s = structured::for_each_model_or_system(
+      system_model(ctx), pop.owned, [&](const ChaplyginModel& m) {
+        const auto us = structured::velocities(m.dim_base());
+        for (const VecX& x : structured::base_points(m.dim_base())) {
+          kappa.add(chap_kappa(m, x));
+          for (size_t i = 0; i < us.size(); ++i) {
+            const VecX& u = us[i];
+            const VecX& w = us[(i + 1) % us.size()];
+            auto div = [&](const VecX& v) { return div_at(m, x, v); };
+            const double du = div(u), dmix = div(2.0 * u - 3.0 * w);
+            res_s.add(std::abs(dmix - 2.0 * du + 3.0 * div(w)) / (1 + std::abs(dmix)));
+            res_s.add(std::abs(du - formula(m, x, u)) / (1 + std::abs(du)));
+            ++n_s;
+          }
+        }
+      });
   // Both sides AD of the Sasaki metric's Christoffel symbols resp. J and
   // Curv (~10^4 flops on O(1) data) through the solves of hl, μ^{-1},
   // μ0^{-1}; relative to 1+|div|.
@@ -627,13 +642,14 @@ Result check_lem_div(const Context& ctx) {
   c.evidence(
       "div_sigma X = -sum_i Xi(u_i)(X(u), u_i^h)", Method::other_formula, res_formula, t,
       "AD of the Sasaki metric (geometry layer) vs Xi from J and Curv; |div| up to " + num(scale));
-  c.evidence("linearity and formula at structured points", Method::other_formula, res_s, t,
-             std::to_string(n_s) + " (x, u) with exact zeros over " + std::to_string(nsys_s) +
-                 " systems including the non-holonomic particles");
-  c.power("the formula with the opposite sign is rejected", miss, kPowerMargin * t.value,
-          "div = +sum Xi(u_i)(X, u_i^h)");
+  c.evidence(
+      "linearity and formula at structured points", Method::other_formula, res_s, t,
+      std::to_string(n_s) + " (x, u) with exact zeros over " + structured_systems(ctx, nsys_s));
+  c.power_unless_degenerate("the formula with the opposite sign is rejected", miss,
+                            kPowerMargin * t.value, sep, ctx.system != nullptr,
+                            "div = +sum Xi(u_i)(X, u_i^h)");
   std::ostringstream os;
-  os << n << " random points (x, u, w, a, c) over " << pop.models.size() << " systems, "
+  os << n << " random points (x, u, w, a, c) over " << systems_line(ctx, pop) << ", "
      << ctx.seed_line();
   c.printed_as("div_sigma X = -sum_i Xi(u_i)(X(u), u_i^h)");
   return c.result(os.str());
@@ -655,6 +671,7 @@ Result check_JK(const Context& ctx) {
   auto res_fib = Extremum::max("fibre-independence residual of Xi");
   auto res_ab = Extremum::max("abelian-form residual of Xi");
   auto miss = Extremum::max("abelian form with Curv = +dA");
+  auto sep = Extremum::max("2 |J . dA(hl, hl)|");
   auto scale = Extremum::max("|Xi|");
   auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
@@ -690,6 +707,7 @@ Result check_JK(const Context& ctx) {
             }
         res_ab.add(max_abs(Xab - X1.topLeftCorner(mb, mb)) / (1 + max_abs(X1)));
         miss.add(max_abs(Xab + X1.topLeftCorner(mb, mb)) / (1 + max_abs(X1)));
+        sep.add(2 * max_abs(Xab) / (1 + max_abs(X1)));
       }
       ++n;
     }
@@ -704,8 +722,9 @@ Result check_JK(const Context& ctx) {
           num(scale));
   c.evidence("abelian G: Xi = J . dA(hl, hl)", Method::other_formula, res_ab, t,
              "dA by AD of the connection matrix vs the bracket of horizontal lifts");
-  c.power("abelian form with the opposite curvature sign is rejected", miss, kPowerMargin * t.value,
-          "Xi = -J . dA(hl, hl)");
+  c.power_unless_degenerate("abelian form with the opposite curvature sign is rejected", miss,
+                            kPowerMargin * t.value, sep, ctx.system != nullptr,
+                            "Xi = -J . dA(hl, hl)");
   std::ostringstream os;
   os << n << " (system, x, u, two fibre points) samples over " << pop.models.size()
      << (ctx.system ? " system (" + ctx.system->name + ")"
@@ -731,14 +750,16 @@ Result check_mu0_isometry(const Context& ctx) {
   auto res_well = Extremum::max("mu0 well-definedness residual");
   auto res_hl = Extremum::max("mu(hl u, hl u) - mu0(u, u)");
   auto miss = Extremum::max("isometry with mu restricted to the base coordinates");
+  auto sep = Extremum::max("|mu0(dx, dx) - mu(dx, dx)|");
   auto kappa = Extremum::max("cond(A), cond(A_F)", 1.0);
   int n = 0;
+  const double box = point_box(ctx);
   for (auto& m : pop.models) {
     const int mb = m->dim_base(), kg = m->dim_group();
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, mb, 4.0);
-      VecX q = lift_point<double>(x, rand_vec(rng, kg, 4.0));
-      VecX q2 = lift_point<double>(x, rand_vec(rng, kg, 4.0));
+      VecX x = rand_vec(rng, mb, box);
+      VecX q = lift_point<double>(x, rand_vec(rng, kg, box));
+      VecX q2 = lift_point<double>(x, rand_vec(rng, kg, box));
       const MatX A = m->connection(q);
       Eigen::JacobiSVD<MatX> svd(A, Eigen::ComputeFullV);
       MatX N = svd.matrixV().rightCols(mb);  // basis of ker A
@@ -750,15 +771,18 @@ Result check_mu0_isometry(const Context& ctx) {
       const double rhs = dx.dot(mu0 * dx);
       res_iso.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
       res_well.add(max_abs(mu0 - mu0b) / (1 + max_abs(mu0)));
-      miss.add(std::abs(lhs - dx.dot(mu.topLeftCorner(mb, mb) * dx)) / (1 + std::abs(lhs)));
+      const double alt = dx.dot(mu.topLeftCorner(mb, mb) * dx);
+      miss.add(std::abs(lhs - alt) / (1 + std::abs(lhs)));
+      sep.add(std::abs(rhs - alt) / (1 + std::abs(lhs)));
       const VecX hu = m->horizontal_lift(q) * dx;
       res_hl.add(std::abs(hu.dot(mu * hu) - rhs) / (1 + std::abs(rhs)));
       kappa.add(max_of({cond(A), cond(A.rightCols(kg)), cond(m->connection(q2).rightCols(kg))}));
       ++n;
     }
   }
-  // The robot: μ0 against the closed form of verify/symbolic/robot_chaplygin.py.
-  const int nrob = ctx.quick ? 20 : 100;
+  // The robot: μ0 against the closed form of verify/symbolic/robot_chaplygin.py
+  // (not under verify --system: it is the robot's anchor, not the system's).
+  const int nrob = ctx.system ? 0 : ctx.quick ? 20 : 100;
   auto res_cf = Extremum::max("robot mu0 vs closed form");
   for (int s = 0; s < nrob; ++s) {
     RobotParams p = rand_robot(rng, s);
@@ -777,26 +801,34 @@ Result check_mu0_isometry(const Context& ctx) {
   c.evidence("mu0 is the same at two points of the fibre", Method::other_formula, res_well, t,
              "mu0 = H^T mu H evaluated at q and at a second random q2 over the same x "
              "(G-invariance of mu, A)");
-  c.evidence(
-      "robot: mu0 = closed form of the SymPy derivation", Method::closed_form, res_cf, t,
-      std::to_string(nrob) +
-          " random robots at random q; closed_forms.mu0 of out/robot_chaplygin.json, typed in");
+  if (nrob > 0)
+    c.evidence(
+        "robot: mu0 = closed form of the SymPy derivation", Method::closed_form, res_cf, t,
+        std::to_string(nrob) +
+            " random robots at random q; closed_forms.mu0 of out/robot_chaplygin.json, typed in");
   c.consistency("mu(hl u, hl u) = mu0(u, u)", res_hl, t,
                 "mu0 is defined as H^T mu H: holds by construction");
-  c.power("mu0 = mu restricted to the base coordinates is rejected", miss, kPowerMargin * t.value,
-          "the lift forgotten: mu(d_x, d_x) instead of mu(hl, hl)");
+  c.power_unless_degenerate("mu0 = mu restricted to the base coordinates is rejected", miss,
+                            kPowerMargin * t.value, sep, ctx.system != nullptr,
+                            "the lift forgotten: mu(d_x, d_x) instead of mu(hl, hl)");
   std::ostringstream os;
-  os << n << " samples over " << pop.models.size() << " systems, " << ctx.seed_line();
+  os << n << " samples over " << systems_line(ctx, pop) << ", " << ctx.seed_line();
   c.printed_as("mu(d, d) = mu0(T pi d, T pi d), d in ker A by SVD");
   return c.result(os.str());
 }
 
-/// One random positive density N = exp(trig polynomial) with 3 modes.
-MatX rand_modes(std::mt19937_64& rng) {
+/// One random positive density N = exp(trig polynomial) with 3 modes on an
+/// m-dimensional base: row r is (a_r, φ_r, k_r) with integer k_r ∈ [−2, 2]^m
+/// (periodic on the torus; on R^m any smooth positive N serves).
+MatX rand_modes(std::mt19937_64& rng, int m = 2) {
   std::uniform_real_distribution<double> U(-1, 1), P(0, 6.283185307179586);
   std::uniform_int_distribution<int> K(-2, 2);
-  MatX modes(3, 4);
-  for (int r = 0; r < 3; ++r) modes.row(r) << 0.7 * U(rng), P(rng), K(rng), K(rng);
+  MatX modes(3, 2 + m);
+  for (int r = 0; r < 3; ++r) {
+    modes(r, 0) = 0.7 * U(rng);
+    modes(r, 1) = P(rng);
+    for (int i = 0; i < m; ++i) modes(r, 2 + i) = K(rng);
+  }
   return modes;
 }
 
@@ -810,17 +842,18 @@ constexpr double kFdStep = 1e-4;
 /// returns max_i |ρ N X^i| / ρ at z (the size of the differenced values).
 double fd_div_NX(const ChaplyginModel& m, const VecX& z, const MatX& modes, double h, bool flat,
                  double* mag = nullptr) {
+  const int mb = m.dim_base();
   auto rho = [&](const VecX& y) {
-    return flat ? 1.0 : m.reduced_metric_base(VecX(y.head(2))).determinant();
+    return flat ? 1.0 : m.reduced_metric_base(VecX(y.head(mb))).determinant();
   };
   auto g = [&](const VecX& y) {
-    const VecX x = y.head(2);
+    const VecX x = y.head(mb);
     return VecX(rho(y) * std::exp(ChaplyginModel::trig_log_density(x, modes)) *
                 m.nonholonomic_field(y));
   };
   double s = 0.0;
-  for (int i = 0; i < 4; ++i) {
-    VecX e = VecX::Zero(4);
+  for (int i = 0; i < 2 * mb; ++i) {
+    VecX e = VecX::Zero(2 * mb);
     e(i) = h;
     s += (g(z + e)(i) - g(z - e)(i)) / (2 * h);
   }
@@ -845,18 +878,20 @@ Result check_N1(const Context& ctx) {
   auto trunc = Extremum::max("measured third-derivative constant (step doubling)");
   auto fd_scale = Extremum::max("size of the differenced values", 1.0);
   auto miss = Extremum::max("flat divergence vs N(<d log N, X> + div X)");
+  auto sep = Extremum::max("flat vs volume-weighted finite differences");
   auto scale = Extremum::max("|div(N X)|");
   auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
   const double h = kFdStep;
   auto sample = [&](const ChaplyginModel& m, const VecX& x, const VecX& u, const MatX& modes,
                     Extremum& leibniz) {
-    VecX z(4);
+    const int mb = m.dim_base();
+    VecX z(2 * mb);
     z << x, u;
     const double lhs = m.trig_density_divergence(z, modes);
     const double N = std::exp(ChaplyginModel::trig_log_density(x, modes));
     VecX X = m.nonholonomic_field(z);
-    const double rhs = N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(2)) +
+    const double rhs = N * (ChaplyginModel::trig_log_density_gradient(x, modes).dot(X.head(mb)) +
                             m.sasaki_divergence(z));
     leibniz.add(std::abs(lhs - rhs) / (1 + std::abs(lhs)));
     double mag = 0.0;
@@ -868,28 +903,32 @@ Result check_N1(const Context& ctx) {
     trunc.add(std::abs(fd2 - fd) / (3 * h * h) / w);
     // 8 values of size mag (4 differences), each /(2h): 4 mag ε / h.
     fd_scale.add(4 * mag / w);
-    miss.add(std::abs(fd_div_NX(m, z, modes, h, true) - rhs) / w);
+    const double fd_flat = fd_div_NX(m, z, modes, h, true);
+    miss.add(std::abs(fd_flat - rhs) / w);
+    sep.add(std::abs(fd_flat - fd) / w);
     scale.add(std::abs(lhs));
     kappa.add(chap_kappa(m, x));
   };
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
-      const MatX modes = rand_modes(rng);
-      VecX x = rand_vec(rng, 2, 4.0), u = rand_vec(rng, 2, 1.5);
+      const int mb = m->dim_base();
+      const MatX modes = rand_modes(rng, mb);
+      VecX x = rand_vec(rng, mb, point_box(ctx)), u = rand_vec(rng, mb, 1.5);
       sample(*m, x, u, modes, res);
       ++n;
     }
   // Structured z = (x, u) with exact zeros, one random N each.
   auto res_s = Extremum::max("div(N X) residual at structured points");
   int n_s = 0;
-  const int nsys_s = structured::for_each_model(pop.owned, [&](const ChaplyginModel& m) {
-    for (const VecX& x : structured::base_points())
-      for (const VecX& u : structured::velocities()) {
-        const MatX modes = rand_modes(rng);
-        sample(m, x, u, modes, res_s);
-        ++n_s;
-      }
-  });
+  const int nsys_s = structured::for_each_model_or_system(
+      system_model(ctx), pop.owned, [&](const ChaplyginModel& m) {
+        for (const VecX& x : structured::base_points(m.dim_base()))
+          for (const VecX& u : structured::velocities(m.dim_base())) {
+            const MatX modes = rand_modes(rng, m.dim_base());
+            sample(m, x, u, modes, res_s);
+            ++n_s;
+          }
+      });
   const tol::Tol t_ad = ad_tol(1e4, 5, kappa);
   const tol::Tol t_fd = plus(tol::finite_difference(2, h, trunc, fd_scale), t_ad);
   Checks c;
@@ -904,17 +943,18 @@ Result check_N1(const Context& ctx) {
   c.consistency(
       "Leibniz rule of the AD divergence at random points", res, t_ad,
       "div(N X) and div X both by geometry::divergence: agreement is that code's product rule");
-  c.consistency("Leibniz rule of the AD divergence at structured points", res_s, t_ad,
-                std::to_string(n_s) + " z with exact zeros over " + std::to_string(nsys_s) +
-                    " systems including the non-holonomic particles");
-  c.power("the flat divergence sum_i d_i(N X^i) (volume density dropped) is rejected", miss,
-          kPowerMargin * t_fd.value, "same differences without det(mu0)");
+  c.consistency(
+      "Leibniz rule of the AD divergence at structured points", res_s, t_ad,
+      std::to_string(n_s) + " z with exact zeros over " + structured_systems(ctx, nsys_s));
+  c.power_unless_degenerate(
+      "the flat divergence sum_i d_i(N X^i) (volume density dropped) is rejected", miss,
+      kPowerMargin * t_fd.value, sep, ctx.system != nullptr, "same differences without det(mu0)");
   c.info("consequence",
          "L_X(N vol_sigma) = div(N X) vol_sigma vanishes iff <d log N, X> + div X = 0; "
          "|div(N X)| up to " +
              num(scale));
   std::ostringstream os;
-  os << n << " random (system, z, random N) samples over " << pop.models.size() << " systems and "
+  os << n << " random (system, z, random N) samples over " << systems_line(ctx, pop) << " and "
      << n_s << " structured z, " << ctx.seed_line();
   c.printed_as("div_sigma(N X) by finite differences = N(<d log N, X> + div_sigma X)");
   return c.result(os.str());
@@ -1141,8 +1181,8 @@ void register_mechanics_claims(Registry& r) {
   // Statements about every Chaplygin system whose checks run on their own
   // populations only so far (verify --system lists them as such).
   r.mark_general("e:JK");
-  for (const char* id : {"sec2:mu0-isometry", "lem:div", "e:N1", "prop:pm"})
-    r.mark_general(id, false);
+  for (const char* id : {"sec2:mu0-isometry", "lem:div", "e:N1"}) r.mark_general(id);
+  r.mark_general("prop:pm", false);
   r.add_check("lm:nh-vf", Kind::identity, check_lm_nh_vf, F);
   register_mechanics_section2_claims(r);
   register_mechanics_examples_claims(r);

@@ -24,12 +24,36 @@ inline std::vector<VecX> base_points() {
     out.push_back((VecX(2) << a, b).finished());
   return out;
 }
+/// Base points with exact zeros in any dimension m: the list above for
+/// m = 2; otherwise the origin, each axis at 1, and 0.7 e_1, −1.1 e_m,
+/// (π/2) e_1 (every entry but one exactly zero).
+inline std::vector<VecX> base_points(int m) {
+  if (m == 2) return base_points();
+  std::vector<VecX> out{VecX::Zero(m)};
+  for (int i = 0; i < m; ++i) out.push_back(VecX::Unit(m, i));
+  out.push_back(0.7 * VecX::Unit(m, 0));
+  out.push_back(-1.1 * VecX::Unit(m, m - 1));
+  out.push_back(M_PI / 2 * VecX::Unit(m, 0));
+  return out;
+}
 /// Velocities with exact zeros: unit vectors, their negatives and 0.
 inline std::vector<VecX> velocities() {
   std::vector<VecX> out;
   for (const auto& [a, b] :
        {std::pair{0.0, 1.0}, std::pair{1.0, 0.0}, std::pair{-1.0, 0.0}, std::pair{0.0, 0.0}})
     out.push_back((VecX(2) << a, b).finished());
+  return out;
+}
+/// Velocities with exact zeros in any dimension m: the list above for
+/// m = 2; otherwise ±e_i for each axis and 0.
+inline std::vector<VecX> velocities(int m) {
+  if (m == 2) return velocities();
+  std::vector<VecX> out;
+  for (int i = 0; i < m; ++i) {
+    out.push_back(VecX::Unit(m, i));
+    out.push_back(-VecX::Unit(m, i));
+  }
+  out.push_back(VecX::Zero(m));
   return out;
 }
 
@@ -51,6 +75,20 @@ inline int for_each_model(const std::vector<std::unique_ptr<mechanics::Chaplygin
   fn(*p1);
   fn(*p2);
   return n + 2;
+}
+
+/// verify --system: the system under test alone (its model is shared with
+/// its registry entry, so its fibre point is left as it is); otherwise
+/// for_each_model over the claim's own models and the two particles.
+inline int for_each_model_or_system(
+    const mechanics::ChaplyginModel* system,
+    const std::vector<std::unique_ptr<mechanics::ChaplyginModel>>& models,
+    const std::function<void(const mechanics::ChaplyginModel&)>& fn) {
+  if (system) {
+    fn(*system);
+    return 1;
+  }
+  return for_each_model(models, fn);
 }
 
 }  // namespace nhdiff::verify::structured

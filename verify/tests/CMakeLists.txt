@@ -1,5 +1,5 @@
 nhdiff_add_test(verify_tests
-  SOURCES test_registry.cpp test_checks.cpp test_aggregate.cpp test_figures.cpp test_budget.cpp test_symbolic_anchors.cpp test_geometry_helpers.cpp
+  SOURCES test_registry.cpp test_checks.cpp test_aggregate.cpp test_figures.cpp test_budget.cpp test_symbolic_anchors.cpp test_geometry_helpers.cpp test_verify_system.cpp
   LIBS nhdiff::verify)
 target_include_directories(verify_tests PRIVATE ${PROJECT_SOURCE_DIR}/verify/src)
 target_compile_definitions(verify_tests PRIVATE

@@ -54,6 +54,18 @@ class Checks {
                         std::string text = "");
   /// A wrong alternative that must be rejected: ok iff miss > threshold.
   SubCheck& power(std::string name, double miss, double threshold, std::string text = "");
+  /// verify --system: a power test whose alternative cannot be told apart
+  /// from the statement on the system under test.  `separation` is the
+  /// largest difference, over the sampled points and in the normalisation
+  /// of `miss`, between what the statement and the alternative predict,
+  /// computed from the independent route (e.g. 2|mu0^-1 beta| for a sign
+  /// flip of beta).  When `on_system` is set and the separation is finite
+  /// and ≤ threshold, no correct library could reject the alternative there
+  /// (beta ≡ 0, say): the sub-check is an info that says so, with the
+  /// separation.  Otherwise it is power(name, miss, threshold, text); a
+  /// non-finite separation never makes a power test degenerate.
+  SubCheck& power_unless_degenerate(std::string name, double miss, double threshold,
+                                    double separation, bool on_system, std::string text = "");
   /// A precondition of the comparison.
   SubCheck& guard(std::string name, bool ok, std::string text = "");
   /// Reported only.

@@ -1,0 +1,124 @@
+// verify --system (issue 23 item 4): the general claims whose checks take a
+// population run on a system that is none of the built-in ones, with a base
+// of dimension 3 (the claims' own populations all have 2-dimensional bases),
+// through the user's route (chaplygin_system_info).  A holonomic instance of
+// the same system (beta = 0) shows that a power test whose alternative equals
+// the statement on the system is reported as degenerate, not as a failure,
+// and only under --system.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "nhdiff/mechanics/chaplygin_model.hpp"
+#include "nhdiff/mechanics/system_info.hpp"
+#include "nhdiff/verify/registry.hpp"
+
+using namespace nhdiff;
+using namespace nhdiff::verify;
+
+namespace {
+
+// Q = R^4 ∋ (x, y, w, z), G = R translating z, base M = R^3 ∋ (x, y, w).
+// Metric: μ = dx² + (1 + 0.3 x²) dy² + 2 dw² + 0.4 dx dw (positive definite:
+// the (x, w) block [[1, 0.2], [0.2, 2]] has determinant 1.96).  Constraint:
+// ż = c y ẋ + d sin(x) ẇ, i.e. A = dz − c y dx − d sin(x) dw.  With c = d = 0
+// the constraint is holonomic (A = dz), hl is the inclusion and β = 0.
+struct ThreeBaseParticle {
+  double c = 1.0, d = 0.7;
+  int dim_q() const { return 4; }
+  int dim_base() const { return 3; }
+  int dim_group() const { return 1; }
+  template <class S>
+  Mat<S> metric(const Vec<S>& q) const {
+    Mat<S> g = Mat<S>::Identity(4, 4);
+    g(1, 1) = S(1.0) + 0.3 * q(0) * q(0);
+    g(2, 2) = S(2.0);
+    g(0, 2) = g(2, 0) = S(0.2);
+    return g;
+  }
+  template <class S>
+  Mat<S> connection(const Vec<S>& q) const {
+    using std::sin;
+    Mat<S> A(1, 4);
+    A << -c * q(1), S(0.0), -d * sin(q(0)), S(1.0);
+    return A;
+  }
+  template <class S>
+  Mat<S> generators(const Vec<S>&) const {
+    Mat<S> Z = Mat<S>::Zero(4, 1);
+    Z(3, 0) = S(1.0);
+    return Z;
+  }
+};
+
+mechanics::SystemInfo three_base_info() {
+  return mechanics::chaplygin_system_info(
+      {.name = "three_base_particle",
+       .description = "test system with a 3-dimensional base",
+       .params = {{"c", 1.0, "y dx term"}, {"d", 0.7, "sin(x) dw term"}},
+       .coords = {"x", "y", "w", "z"},
+       .base = mechanics::BaseTopology::plane(3),
+       .group = "R"},
+      [](const mechanics::ParamMap& p) { return ThreeBaseParticle{p.at("c"), p.at("d")}; });
+}
+
+SystemUnderTest sut(double c, double d) {
+  const mechanics::SystemInfo info = three_base_info();
+  mechanics::ParamMap p{{"c", c}, {"d", d}};
+  return system_under_test(SystemModelSource{"three_base_particle", info.model(p)});
+}
+
+const char* const kPorted[] = {"sec2:mu0-isometry", "lem:div", "e:N1",
+                               "lem:b",             "e:beta2", "e:JK"};
+
+bool has_degenerate_info(const Result& r) {
+  for (const auto& s : r.subchecks)
+    if (s.basis == Basis::info && s.name.find("(degenerate)") != std::string::npos) return true;
+  return false;
+}
+int power_count(const Result& r) {
+  int n = 0;
+  for (const auto& s : r.subchecks) n += s.basis == Basis::power;
+  return n;
+}
+
+}  // namespace
+
+TEST(VerifySystem, GeneralClaimsConfirmOnAThreeDimensionalBase) {
+  const Registry& reg = Registry::instance();
+  const SystemUnderTest s = sut(1.0, 0.7);
+  ASSERT_EQ(s.model->dim_base(), 3);
+  for (const char* id : kPorted) {
+    const Claim* c = reg.find(id);
+    ASSERT_NE(c, nullptr) << id;
+    EXPECT_TRUE(c->general && c->takes_system) << id;
+    const Result r = reg.run(*c, 20260101, true, &s);
+    EXPECT_EQ(r.verdict, Verdict::confirmed) << id << ": " << r.detail;
+    EXPECT_TRUE(r.not_applicable.empty()) << id << ": " << r.not_applicable;
+    EXPECT_NE(r.detail.find("three_base_particle"), std::string::npos) << id << ": " << r.detail;
+    // β ≠ 0 and the constraint is not holonomic: every power test is measured.
+    EXPECT_FALSE(has_degenerate_info(r)) << id << ": " << r.detail;
+    EXPECT_GE(power_count(r), 1) << id << ": " << r.detail;
+  }
+}
+
+TEST(VerifySystem, APowerTestTheSystemCannotSeparateIsReportedAsDegenerate) {
+  const Registry& reg = Registry::instance();
+  const SystemUnderTest flat = sut(0.0, 0.0);  // A = dz: β = 0, hl the inclusion
+  for (const char* id : {"lem:b", "e:beta2", "lem:div", "sec2:mu0-isometry", "e:JK"}) {
+    const Result r = reg.run(*reg.find(id), 20260101, true, &flat);
+    EXPECT_EQ(r.verdict, Verdict::confirmed) << id << ": " << r.detail;
+    EXPECT_TRUE(has_degenerate_info(r)) << id << ": " << r.detail;
+  }
+  // The volume density det μ0 = 1.96 (1 + 0.3 x²) is not constant: e:N1's
+  // power test still separates.
+  const Result n1 = reg.run(*reg.find("e:N1"), 20260101, true, &flat);
+  EXPECT_EQ(n1.verdict, Verdict::confirmed) << n1.detail;
+  EXPECT_FALSE(has_degenerate_info(n1)) << n1.detail;
+  // The claims' own populations never declare a power test degenerate.
+  for (const char* id : kPorted) {
+    const Result r = reg.run(*reg.find(id), 20260101, true);
+    EXPECT_FALSE(has_degenerate_info(r)) << id;
+    EXPECT_GE(power_count(r), 1) << id;
+  }
+}
