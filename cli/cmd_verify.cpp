@@ -90,7 +90,7 @@ int run_verify(const VerifyOptions& o) {
   if (!o.system.empty()) {
     if (o.list) return usage_error("verify: --system and --list cannot be combined");
     const mechanics::SystemInfo& info = registry().at(o.system);
-    SystemModelSource src{o.system, nullptr};
+    SystemModelSource src{o.system, nullptr, info.base_topology.periods, info.base_topology.box};
     if (info.model) src.model = info.model(mechanics::resolve_params(info, o.params));
     sut = std::make_unique<SystemUnderTest>(system_under_test(src));
   } else if (!o.params.empty()) {

@@ -92,25 +92,33 @@ def main():
             errors.append("%s: exit %d, stderr %r (expected 2, one line naming %s)"
                           % (" ".join(args), p.returncode, p.stderr, word))
 
-    # The general claims on the user's system (verify --system): lem:b, e:beta2 and e:JK run on
-    # sinh_particle at c = 0.5 (its group R is abelian) and are confirmed; e:Z (about the
-    # snakeboard) does not apply; thm:main holds for every Chaplygin system but its check does not
-    # take a system yet (pending).  The claims' own tolerances and powers decide.
+    # The general claims on the user's system (verify --system) run on sinh_particle at c = 0.5
+    # (its group R is abelian; its base R^2) and are confirmed; thm:main needs the base T^2 and
+    # does not apply, nor does e:Z (about the snakeboard); prop:comp holds for every Chaplygin
+    # system but its check does not take a system yet (pending).  The claims' own tolerances and
+    # powers decide.
+    general = ("sec2:mu0-isometry", "e:JK", "lem:div", "e:beta2", "e:N1", "e:AM", "lem:b",
+               "prop:pm")
     v = run(binary, "verify", "--system", "sinh_particle", "--param", "c=0.5", "--quick", "--json",
-            "--filter", "^(lem:b|e:beta2|e:JK|e:Z|thm:main)$")
+            "--filter", "^(%s|e:Z|thm:main|prop:comp)$" % "|".join(general))
     rows = {c["id"]: c for c in v["claims"]}
     if v.get("system") != "sinh_particle":
         errors.append("verify --system: system field %r" % v.get("system"))
-    for cid in ("lem:b", "e:beta2", "e:JK"):
+    for cid in general:
         c = rows.get(cid, {})
         if c.get("verdict") != "confirmed" or c.get("applies") is not True or \
                 "1 system (sinh_particle)" not in c.get("detail", ""):
             errors.append("verify --system: %s verdict %r applies %r" % (cid, c.get("verdict"), c.get("applies")))
-    if rows.get("e:Z", {}).get("applies") is not False or not rows["e:Z"].get("reason"):
-        errors.append("verify --system: e:Z should not apply, with a reason")
-    if rows.get("thm:main", {}).get("verdict") != "pending":
-        errors.append("verify --system: thm:main should be pending on a given system")
-    print("verify --system sinh_particle: lem:b, e:beta2, e:JK confirmed; e:Z not applicable")
+    if "verdict: preserved measure" not in rows.get("prop:pm", {}).get("detail", ""):
+        errors.append("verify --system: prop:pm should find the preserved measure")
+    for cid, word in (("e:Z", ""), ("thm:main", "T^2")):
+        c = rows.get(cid, {})
+        if c.get("applies") is not False or word not in (c.get("reason") or "") or not c.get("reason"):
+            errors.append("verify --system: %s should not apply, with a reason naming %r" % (cid, word))
+    if rows.get("prop:comp", {}).get("verdict") != "pending":
+        errors.append("verify --system: prop:comp should be pending on a given system")
+    print("verify --system sinh_particle: %d general claims confirmed; thm:main and e:Z not "
+          "applicable" % len(general))
 
     sim = exp["simulation"]
     start = ["--start"] + ["%s=%r" % (n, v) for n, v in zip(("x", "y", "z"), sim["start"])]

@@ -597,7 +597,7 @@ py::list verify(const py::object& filter, bool quick, unsigned long long seed,
   if (!system.is_none()) {
     const std::string name = system.cast<std::string>();
     const SystemInfo& info = find_system(name);
-    SystemModelSource src{name, nullptr};
+    SystemModelSource src{name, nullptr, info.base_topology.periods, info.base_topology.box};
     if (info.model)
       src.model = info.model(
           nhdiff::mechanics::resolve_param_values(info, to_param_map(params, "--param")));

@@ -90,8 +90,10 @@ TEST(Cli, VerifySystemRunsTheGeneralClaimsOnTheSystem) {
   EXPECT_EQ(rows["e:Z"]["applies"], false);
   EXPECT_TRUE(rows["e:Z"]["verdict"].is_null());
   EXPECT_FALSE(rows["e:Z"]["reason"].get<std::string>().empty());
-  EXPECT_EQ(rows["thm:main"]["verdict"], "pending");
-  EXPECT_EQ(j["summary"]["not_applicable"], 1);
+  // thm:main needs the base T^2; the particle's is R^2.
+  EXPECT_EQ(rows["thm:main"]["applies"], false);
+  EXPECT_NE(rows["thm:main"]["reason"].get<std::string>().find("T^2"), std::string::npos);
+  EXPECT_EQ(j["summary"]["not_applicable"], 2);
   RunResult rob = run("verify --system robot --quick --json --filter '^e:JK$'");
   ASSERT_EQ(rob.status, 0);
   auto jr = nlohmann::json::parse(rob.out);

@@ -30,6 +30,7 @@ VecX point_from(const SystemInfo& info, const ParamMap& at) {
 /// Drift and measure hooks for a Chaplygin system on a torus base.
 void attach_torus_hooks(SystemInfo& info, ModelFactory make) {
   auto coords = info.base_coords;
+  info.base_topology = BaseTopology::torus(static_cast<int>(coords.size()));
   info.model = [make](const ParamMap& params) {
     return std::shared_ptr<const ChaplyginModel>(make(params));
   };

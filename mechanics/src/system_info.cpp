@@ -72,6 +72,10 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d,
   info.base_coords.assign(d.coords.begin(), d.coords.begin() + m);
   info.at_coords = info.base_coords;
   info.base = base_label(d.base);
+  if (!(std::isfinite(d.base.box) && d.base.box > 0))
+    throw std::invalid_argument("chaplygin_system_info(" + name +
+                                "): base.box must be a positive finite half-width");
+  info.base_topology = d.base;
   info.group = std::move(d.group);
   auto point = [names = info.base_coords](const ParamMap& at) {
     VecX x(static_cast<int>(names.size()));

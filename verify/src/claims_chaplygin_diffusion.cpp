@@ -41,19 +41,22 @@ namespace {
 using namespace nhdiff::mechanics;
 constexpr double kTwoPi = 2 * std::numbers::pi;
 
-/// f(x) = Σ a_r sin(k_r·x + φ_r) on T² with integer k_r.
+/// f(x) = Σ a_r sin(k_r·x + φ_r) on an m-dimensional base with integer
+/// k_r ∈ [−2, 2]^m (periodic on T^m; any smooth test function on R^m); the
+/// last entry of k_0 is 1, so that f is never constant.
 struct TorusTest {
   double a[3], ph[3];
-  int k[3][2];
-  static TorusTest sample(std::mt19937_64& rng) {
+  std::vector<int> k[3];
+  static TorusTest sample(std::mt19937_64& rng, int m = 2) {
     std::uniform_int_distribution<int> K(-2, 2);
     TorusTest t{};
     for (int r = 0; r < 3; ++r) {
       const VecX ap = geometry::random_vector(2, rng);  // standard normal amplitude and phase
       t.a[r] = ap(0);
       t.ph[r] = ap(1);
-      t.k[r][0] = K(rng);
-      t.k[r][1] = r == 0 ? 1 : K(rng);
+      t.k[r].resize(static_cast<std::size_t>(m));
+      for (int i = 0; i < m; ++i)
+        t.k[r][static_cast<std::size_t>(i)] = r == 0 && i == m - 1 ? 1 : K(rng);
     }
     return t;
   }
@@ -61,8 +64,11 @@ struct TorusTest {
   S operator()(const Vec<S>& x) const {
     using std::sin;
     S s(0.0);
-    for (int r = 0; r < 3; ++r)
-      s += a[r] * sin(double(k[r][0]) * x(0) + double(k[r][1]) * x(1) + ph[r]);
+    for (int r = 0; r < 3; ++r) {
+      S arg(ph[r]);
+      for (int i = 0; i < x.size(); ++i) arg += double(k[r][static_cast<std::size_t>(i)]) * x(i);
+      s += a[r] * sin(arg);
+    }
     return s;
   }
 };
@@ -76,11 +82,12 @@ double base_generator(const ChaplyginModel& m, const F& f, const VecX& x, double
   VecX df = grad(x);
   MatX mi = m.reduced_metric_base(x).inverse();
   Tensor3<double> G = m.christoffel_base(x);
+  const int mb = m.dim_base();
   double lap = 0;
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j) {
+  for (int i = 0; i < mb; ++i)
+    for (int j = 0; j < mb; ++j) {
       double h = H(i, j);
-      for (int k = 0; k < 2; ++k) h -= G(k, i, j) * df(k);
+      for (int k = 0; k < mb; ++k) h -= G(k, i, j) * df(k);
       lap += mi(i, j) * h;
     }
   return 0.5 * lap + 0.5 * drift_sign * m.drift(x).dot(df);
@@ -173,34 +180,38 @@ std::vector<Named> models(std::uint64_t seed) {
 }
 
 // ---- e:AM --------------------------------------------------------------
-template <class Sys>
-void am_residual(const Sys& sys, const ChaplyginModel& model, std::mt19937_64& rng, int npts,
-                 Extremum& res, Extremum& fibre_spread, Extremum& flipped, Extremum& kappa) {
-  const int n = sys.dim_q();
-  SystemMetric<Sys> g{sys};
-  ConnectionForms<Sys> alpha{sys};
-  std::uniform_real_distribution<double> ang(0, kTwoPi);
+/// The Q-side generator of constrained Brownian motion (the model's
+/// coefficients, constrained_diffusion.hpp) on f∘π at two random points of
+/// the fibre over each random base point, against the base generator
+/// ½Δ^{μ0} + ½b from the mechanics layer's μ0, Γ(μ0) and drift.  `point`
+/// draws a base point; the fibre coordinates are standard normal, or drawn
+/// by `fibre` when it is given (verify --system).
+template <class BasePoint, class FibrePoint>
+void am_residual(const ChaplyginModel& model, std::mt19937_64& rng, int npts,
+                 const BasePoint& point, const FibrePoint& fibre, Extremum& res,
+                 Extremum& fibre_spread, Extremum& flipped, Extremum& sep, Extremum& kappa) {
+  const int n = model.dim_q(), mb = model.dim_base();
   for (int t = 0; t < npts; ++t) {
-    TorusTest f = TorusTest::sample(rng);
-    auto fQ = [&](const auto& q) {
-      using S = typename std::decay_t<decltype(q)>::Scalar;
-      return f(Vec<S>(q.head(2)));
-    };
-    VecX x(2);
-    x << ang(rng), ang(rng);
+    TorusTest f = TorusTest::sample(rng, mb);
+    const VecX x = point();
     const double AM = base_generator(model, f, x);
     const double AM_flip = base_generator(model, f, x, -1.0);
+    // f∘π has ∂²(f∘π) = [∂²f 0; 0 0] and d(f∘π) = (df, 0).
+    auto grad = [&](const auto& p) { return ad::gradient([&](const auto& r) { return f(r); }, p); };
+    const MatX H = ad::jacobian(grad, x);
+    const VecX df = grad(x);
     double first = 0;
     for (int fib = 0; fib < 2; ++fib) {  // two points of the fibre over x
       VecX q(n);
-      q.head(2) = x;
-      const VecX w = geometry::random_vector(n, rng);  // fibre coordinates: standard normal
-      for (int i = 2; i < n; ++i) q(i) = w(i);
-      MatX u = orthonormal_frame_field(g, q, MatX::Identity(n, n));
-      const double AQ = constrained_generator_hessian(g, alpha, fQ, q, u);
+      q.head(mb) = x;
+      q.tail(n - mb) = fibre(n);
+      const GeneratorCoefficients gc = model.constrained_generator(q);
+      const double AQ =
+          0.5 * gc.a.topLeftCorner(mb, mb).cwiseProduct(H).sum() + gc.c.head(mb).dot(df);
       res.add(std::abs(AQ - AM) / (1 + std::abs(AM)));
       flipped.add(std::abs(AQ - AM_flip) / (1 + std::abs(AM)));
-      const MatX mu = geometry::metric_matrix(g, q), a = alpha(q);
+      sep.add(std::abs(AM - AM_flip) / (1 + std::abs(AM)));
+      const MatX mu = model.metric(q), a = model.connection(q);
       // Q side: the Gram matrix αμ^{-1}αᵀ is formed with μ^{-1}, so their
       // conditions multiply; the base side's μ0 solve adds its own.
       kappa.add(condition_number(mu) * condition_number(MatX(a * mu.inverse() * a.transpose())) +
@@ -219,33 +230,52 @@ Result check_am(const Context& ctx) {
   auto res = Extremum::max("Q-side vs base generator residual");
   auto spread = Extremum::max("fibre dependence of the Q-side generator");
   auto flipped = Extremum::max("Q-side vs base generator with -b");
+  auto sep = Extremum::max("|b . df| (what the flip changes)");
   auto kappa = Extremum::max("cond(mu) cond(alpha mu^-1 alpha^T) + cond(mu0)");
-  RobotParams r0;
-  r0.l = 0.0;
-  RobotParams r1;
-  am_residual(RobotSystem{r0}, *make_robot_model(r0), rng, npts, res, spread, flipped, kappa);
-  am_residual(RobotSystem{r1}, *make_robot_model(r1), rng, npts, res, spread, flipped, kappa);
-  am_residual(RollingDiskSystem{RollingDiskParams{}}, *make_rolling_disk_model(RollingDiskParams{}),
-              rng, npts, res, spread, flipped, kappa);
-  const std::uint64_t rs = ctx.seed % 1000003;
-  am_residual(RandomChaplyginSystem::sample(rs), *make_random_chaplygin_model(rs), rng, npts, res,
-              spread, flipped, kappa);
+  std::ostringstream os;
+  if (ctx.system) {
+    const SystemUnderTest& st = *ctx.system;
+    am_residual(
+        *st.model, rng, npts, [&] { return st.random_base_point(rng); },
+        [&](int) { return st.random_fibre_point(rng); }, res, spread, flipped, sep, kappa);
+    os << npts << " random (x, two fibre points, f) on 1 system (" << st.name << "), ";
+  } else {
+    std::uniform_real_distribution<double> ang(0, kTwoPi);
+    auto torus_point = [&] {
+      VecX x(2);
+      x << ang(rng), ang(rng);
+      return x;
+    };
+    auto normal_fibre = [&](int n) {  // fibre coordinates: standard normal
+      const VecX w = geometry::random_vector(n, rng);
+      return VecX(w.tail(n - 2));
+    };
+    RobotParams r0;
+    r0.l = 0.0;
+    RobotParams r1;
+    const std::uint64_t rs = ctx.seed % 1000003;
+    for (const auto& m :
+         {make_robot_model(r0), make_robot_model(r1), make_rolling_disk_model(RollingDiskParams{}),
+          make_random_chaplygin_model(rs)})
+      am_residual(*m, rng, npts, torus_point, normal_fibre, res, spread, flipped, sep, kappa);
+    os << npts << " random (x, two fibre points, f) per system (robot l=0, robot l=" << r1.l
+       << ", rolling disk, random Chaplygin seed " << rs << "), ";
+  }
   // Both sides are AD (exact up to rounding) of O(1) data through solves:
   // Π's (μ and the k×k Gram, nested: conditions multiply) on Q, μ0's
   // inverse on the base (adds); n ≤ 5, κ measured, worst over the points.
   const tol::Tol tol_id = tol::algebraic(5, kappa);
   Checks c;
   c.evidence("A^Q(f∘π) = ½Δ^{μ0}f + ½b·df", Method::other_formula, res, tol_id,
-             "left: frame-free generator of constrained BM on Q (constrained_generator_hessian); "
-             "right: the "
+             "left: the generator of constrained BM on Q (ChaplyginModel::constrained_generator, "
+             "the frame-free form); right: the "
              "mechanics layer's μ0, Γ(μ0) and convention-free drift b; relative to 1+|A^M f|");
   c.evidence("A^Q(f∘π) is basic: two points of the fibre", Method::other_formula, spread, tol_id,
              "the Q-side at a second, random point over x; relative to 1+|A^M f|");
-  c.power("sign-flipped drift ½Δ^{μ0} − ½b rejected", flipped, tol_id,
-          "b ≠ 0 on the robot with l ≠ 0 and the random Chaplygin system");
-  std::ostringstream os;
-  os << npts << " random (x, two fibre points, f) per system (robot l=0, robot l=" << r1.l
-     << ", rolling disk, random Chaplygin seed " << rs << "), " << ctx.seed_line();
+  c.power_unless_degenerate("sign-flipped drift ½Δ^{μ0} − ½b rejected", flipped, tol_id.value, sep,
+                            ctx.system != nullptr,
+                            "b ≠ 0 on the robot with l ≠ 0 and the random Chaplygin system");
+  os << ctx.seed_line();
   c.printed_as("A^Q(f∘π) = ½Δ^{μ0}f + ½b·df");
   return c.result(os.str());
 }
@@ -277,10 +307,9 @@ struct BaseFacts {
   double trunc = 0;        // Galerkin change K → K+4
 };
 
-BaseFacts base_facts(const Named& nm, std::mt19937_64& rng) {
-  const ChaplyginModel& m = *nm.model;
+BaseFacts base_facts(const std::string& name, const ChaplyginModel& m, std::mt19937_64& rng) {
   BaseFacts bf;
-  bf.name = nm.name;
+  bf.name = name;
   bf.preserved = measure_on_torus(m, {}).preserved_measure;
   auto d = torus_diffusion(m);
   stochastic::TorusStationary st(d, kGalerkinK), stf(d, kGalerkinK + 4);
@@ -515,10 +544,98 @@ void report_evidence_by_drift(Checks& c) {
                                   "the printed sub-checks read the b != 0 ones");
 }
 
+/// verify --system for thm:chap-diff and thm:main: the system's base must be
+/// the torus the Kolmogorov tools solve on.
+const SystemUnderTest& torus_system(const Context& ctx) {
+  const SystemUnderTest& st = *ctx.system;
+  if (st.model->dim_base() != 2 || !st.base_is_standard_torus())
+    throw NotApplicable(
+        "the check solves for the stationary density on the compact base T^2 = (R/2piZ)^2 "
+        "(Galerkin in Fourier modes); the base of " +
+        st.name + " is not declared as that torus");
+  return st;
+}
+
+/// Where the statement predicts a non-zero value (no preserved measure),
+/// the evidence is that value beyond kNonzeroBands zero-level bands: the
+/// rule by which a printed form is rejected (checks.hpp, 3 bands).  The
+/// claims' own populations keep kNonzeroMargin for their power tests, whose
+/// systems are chosen; a user's system is not.
+constexpr double kNonzeroBands = 3;
+/// kNonzeroBands × zero level / |value|: ≤ 1 iff the value is beyond the
+/// bands (a NaN or zero value fails).
+double nonzero_ratio(double value, const tol::Tol& z) {
+  return kNonzeroBands * z.value / std::abs(value);
+}
+const char* const kNonzeroRule =
+    "3 x zero level / |value|, <= 1 when the value is beyond 3 bands of the solver's zero level";
+
+/// thm:chap-diff on the system under test: its measure verdict (mechanics
+/// layer) against the symmetry of A^M with respect to the Galerkin
+/// equilibrium (Kolmogorov tools), and the equilibrium against N vol/∫N.
+Result chap_diff_on_system(const Context& ctx) {
+  const SystemUnderTest& st = torus_system(ctx);
+  std::mt19937_64 rng = ctx.rng();
+  const BaseFacts b = base_facts(st.name, *st.model, rng);
+  const tol::Tol z = zero_level(b.trunc);
+  Checks c;
+  std::string printed;
+  if (b.preserved) {
+    printed = b.name + ": A^M symmetric w.r.t. its equilibrium";
+    c.evidence(printed, Method::spectral, b.sym_defect, z,
+               "<A f, h>_phi - <f, A h>_phi with phi the Galerkin equilibrium, 40^2 quadrature");
+    c.evidence(b.name + ": equilibrium = N vol/int N", Method::spectral, b.density_err, z,
+               "max |phi Z/N - 1| at 20 random points, N from the mechanics layer's potential");
+  } else {
+    printed = b.name + " (no preserved measure): A^M not symmetric w.r.t. its equilibrium";
+    c.evidence(printed, Method::spectral, nonzero_ratio(b.sym_defect, z), 1.0, kNonzeroRule);
+  }
+  std::ostringstream os;
+  os << "1 system (" << st.name << ") on T^2, Galerkin K=" << kGalerkinK << " (vs "
+     << kGalerkinK + 4 << "), 40^2 quadrature, " << ctx.seed_line()
+     << ": preserved measure <=> A^M symmetric w.r.t. its equilibrium" << describe({b});
+  c.printed_as(printed);
+  return c.result(os.str());
+}
+
+/// thm:main on the system under test: preserved measure ⇔ J = 0 ⇔ e_p = 0
+/// (and A^M symmetric, equilibrium N vol/∫N).
+Result main_on_system(const Context& ctx) {
+  const SystemUnderTest& st = torus_system(ctx);
+  std::mt19937_64 rng = ctx.rng();
+  const BaseFacts b = base_facts(st.name, *st.model, rng);
+  const tol::Tol z = zero_level(b.trunc);
+  Checks c;
+  std::string printed;
+  if (b.preserved) {
+    printed = b.name + ": entropy production = 0";
+    c.evidence(b.name + ": current J = 0", Method::spectral, b.current, z,
+               "max|J|/max phi on a 20^2 grid");
+    c.evidence(printed, Method::spectral, std::abs(b.ep), z, "40^2 quadrature");
+    c.evidence(b.name + ": A^M symmetric (reversible)", Method::spectral, b.sym_defect, z,
+               "<A f, h>_phi - <f, A h>_phi");
+    c.evidence(b.name + ": equilibrium = N vol/int N", Method::spectral, b.density_err, z,
+               "max |phi Z/N - 1| at 20 random points");
+  } else {
+    printed = b.name + " (no preserved measure): entropy production > 0";
+    c.evidence(printed, Method::spectral, nonzero_ratio(b.ep, z), 1.0, kNonzeroRule);
+    c.evidence(b.name + " (no preserved measure): current J != 0", Method::spectral,
+               nonzero_ratio(b.current, z), 1.0, kNonzeroRule);
+  }
+  std::ostringstream os;
+  os << "1 system (" << st.name << ") on T^2, Galerkin K=" << kGalerkinK << " (vs "
+     << kGalerkinK + 4 << "), " << ctx.seed_line()
+     << ": preserved measure <=> reversible (J = 0, symmetric) <=> e_p = 0" << describe({b});
+  c.printed_as(printed);
+  return c.result(os.str());
+}
+
 Result check_chap_diff(const Context& ctx) {
+  if (ctx.system) return chap_diff_on_system(ctx);
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
-  for (const auto& nm : models(ctx.seed % 1000003)) facts.push_back(base_facts(nm, rng));
+  for (const auto& nm : models(ctx.seed % 1000003))
+    facts.push_back(base_facts(nm.name, *nm.model, rng));
   Checks c;
   bool seen_yes = false, seen_no = false;
   for (const auto& b : facts) {
@@ -563,9 +680,11 @@ Result check_chap_diff(const Context& ctx) {
 }
 
 Result check_main(const Context& ctx) {
+  if (ctx.system) return main_on_system(ctx);
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
-  for (const auto& nm : models(ctx.seed % 1000003)) facts.push_back(base_facts(nm, rng));
+  for (const auto& nm : models(ctx.seed % 1000003))
+    facts.push_back(base_facts(nm.name, *nm.model, rng));
   Checks c;
   for (const auto& b : facts) {
     const tol::Tol z = zero_level(b.trunc);
@@ -621,9 +740,9 @@ void register_chaplygin_diffusion_claims(Registry& r) {
   r.add_check("e:AM", Kind::identity, check_am, __FILE__);
   r.add_check("thm:chap-diff", Kind::identity, check_chap_diff, __FILE__);
   r.add_check("thm:main", Kind::identity, check_main, __FILE__);
-  // Statements about every Chaplygin system whose checks run on their own
-  // populations only so far (verify --system lists them as such).
-  for (const char* id : {"e:AM", "thm:chap-diff", "thm:main"}) r.mark_general(id, false);
+  // Statements about every Chaplygin system; verify --system runs them on
+  // the system (thm:chap-diff and thm:main need the base T^2).
+  for (const char* id : {"e:AM", "thm:chap-diff", "thm:main"}) r.mark_general(id);
 }
 
 }  // namespace nhdiff::verify

@@ -134,9 +134,15 @@ const ChaplyginModel* system_model(const Context& ctx) {
   return ctx.system ? ctx.system->model.get() : nullptr;
 }
 
-/// Half-width of the box of random base and fibre points: the system under
-/// test's (verify --system) or the claims' own 4.
-double point_box(const Context& ctx) { return ctx.system ? ctx.system->box : 4.0; }
+/// A random base point: the system under test's, by its declared topology
+/// (verify --system), or uniform in the claims' own box [−4, 4]^m.
+VecX base_point(const Context& ctx, std::mt19937_64& rng, int mb) {
+  return ctx.system ? ctx.system->random_base_point(rng) : rand_vec(rng, mb, 4.0);
+}
+/// A random fibre point, likewise ([−box, box]^k or [−4, 4]^k).
+VecX fibre_point(const Context& ctx, std::mt19937_64& rng, int kg) {
+  return ctx.system ? ctx.system->random_fibre_point(rng) : rand_vec(rng, kg, 4.0);
+}
 
 /// "N systems", or "1 system (NAME)" under verify --system.
 std::string systems_line(const Context& ctx, const Population& pop) {
@@ -397,7 +403,7 @@ Result check_lem_b(const Context& ctx) {
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, m->dim_base(), ctx.system ? ctx.system->box : 4.0);
+      VecX x = base_point(ctx, rng, m->dim_base());
       VecX b = m->drift(x), bb = m->drift_from_beta(x);
       res.add(max_abs(b - bb) / (1.0 + max_abs(b)));
       miss.add(max_abs(b + bb) / (1.0 + max_abs(b)));
@@ -513,7 +519,7 @@ Result check_beta2(const Context& ctx) {
   int n = 0;
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, m->dim_base(), ctx.system ? ctx.system->box : 4.0);
+      VecX x = base_point(ctx, rng, m->dim_base());
       VecX b1 = m->beta_by_divergence(x), b2 = m->beta(x);
       res.add(max_abs(b1 - b2) / (1.0 + max_abs(b2)));
       miss.add(max_abs(b1 + b2) / (1.0 + max_abs(b2)));
@@ -597,7 +603,7 @@ Result check_lem_div(const Context& ctx) {
   for (auto& m : pop.models)
     for (int s = 0; s < per; ++s) {
       const int mb = m->dim_base();
-      VecX x = rand_vec(rng, mb, point_box(ctx));
+      VecX x = base_point(ctx, rng, mb);
       VecX u = rand_vec(rng, mb, 1.5), w = rand_vec(rng, mb, 1.5);
       std::uniform_real_distribution<double> U(-2, 2);
       const double a = U(rng), c = U(rng);
@@ -680,12 +686,11 @@ Result check_JK(const Context& ctx) {
     const int nq = m->dim_q(), mb = m->dim_base(), kg = m->dim_group();
     // A system under test: points in its box; its group is known abelian
     // when it is one-dimensional (otherwise only the fibre independence).
-    const double box = ctx.system ? ctx.system->box : 4.0;
     const bool abelian = ctx.system ? kg == 1 : static_cast<bool>(pop.abelian[k]);
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, mb, box), u = rand_vec(rng, mb, 1.5);
-      VecX q1 = lift_point<double>(x, rand_vec(rng, kg, box));
-      VecX q2 = lift_point<double>(x, rand_vec(rng, kg, box));
+      VecX x = base_point(ctx, rng, mb), u = rand_vec(rng, mb, 1.5);
+      VecX q1 = lift_point<double>(x, fibre_point(ctx, rng, kg));
+      VecX q2 = lift_point<double>(x, fibre_point(ctx, rng, kg));
       MatX X1 = m->correction(q1, u), X2 = m->correction(q2, u);
       res_fib.add(max_abs(X1 - X2) / (1 + max_abs(X1)));
       scale.add(max_abs(X1));
@@ -753,13 +758,12 @@ Result check_mu0_isometry(const Context& ctx) {
   auto sep = Extremum::max("|mu0(dx, dx) - mu(dx, dx)|");
   auto kappa = Extremum::max("cond(A), cond(A_F)", 1.0);
   int n = 0;
-  const double box = point_box(ctx);
   for (auto& m : pop.models) {
     const int mb = m->dim_base(), kg = m->dim_group();
     for (int s = 0; s < per; ++s) {
-      VecX x = rand_vec(rng, mb, box);
-      VecX q = lift_point<double>(x, rand_vec(rng, kg, box));
-      VecX q2 = lift_point<double>(x, rand_vec(rng, kg, box));
+      VecX x = base_point(ctx, rng, mb);
+      VecX q = lift_point<double>(x, fibre_point(ctx, rng, kg));
+      VecX q2 = lift_point<double>(x, fibre_point(ctx, rng, kg));
       const MatX A = m->connection(q);
       Eigen::JacobiSVD<MatX> svd(A, Eigen::ComputeFullV);
       MatX N = svd.matrixV().rightCols(mb);  // basis of ker A
@@ -913,7 +917,7 @@ Result check_N1(const Context& ctx) {
     for (int s = 0; s < per; ++s) {
       const int mb = m->dim_base();
       const MatX modes = rand_modes(rng, mb);
-      VecX x = rand_vec(rng, mb, point_box(ctx)), u = rand_vec(rng, mb, 1.5);
+      VecX x = base_point(ctx, rng, mb), u = rand_vec(rng, mb, 1.5);
       sample(*m, x, u, modes, res);
       ++n;
     }
@@ -960,7 +964,127 @@ Result check_N1(const Context& ctx) {
   return c.result(os.str());
 }
 
+/// prop:pm on the system under test: the mechanics layer's verdict
+/// (measure_verdict on the declared topology) against the claim's own test
+/// of exactness at its own points (dβ by AD, the periods ∮β by Gauss–Legendre
+/// line integration along the coordinate cycles, where the verdict uses the
+/// trapezoidal rule), and, where a measure is preserved, div_σ(e^F X) = 0 at
+/// random and structured points of TM with F the line integral of β.
+Result prop_pm_on_system(const Context& ctx) {
+  const SystemUnderTest& st = *ctx.system;
+  const ChaplyginModel& m = *st.model;
+  const int mb = m.dim_base();
+  auto rng = ctx.rng();
+  BaseTopology topo;
+  topo.periods =
+      st.periods.empty() ? std::vector<double>(static_cast<std::size_t>(mb), 0.0) : st.periods;
+  MeasureOptions mo;
+  mo.closed_samples = ctx.quick ? 6 : 24;
+  mo.div_samples = ctx.quick ? 3 : 8;
+  mo.seed = rng();
+  const MeasureResult r = measure_verdict(m, topo, {}, mo);
+  const int npts = ctx.quick ? 12 : 40;
+  auto dbeta = Extremum::max("max |d beta| at the claim's points");
+  auto period = Extremum::max("max |line-integral period|");
+  auto period_diff = Extremum::max("verdict's periods vs line-integral periods");
+  auto div_res = Extremum::max("|div(e^F X)| / (e^F (1 + |div X|))");
+  auto div_flat = Extremum::max("|div X| / (1 + |div X|) (N = 1)");
+  auto kappa = Extremum::max("cond of the solves", 1.0);
+  std::vector<VecX> xs;
+  for (int i = 0; i < npts; ++i) xs.push_back(st.random_base_point(rng));
+  for (const VecX& x : xs) {
+    dbeta.add(max_abs(m.dbeta(x)) / (1 + max_abs(m.beta(x))));
+    kappa.add(chap_kappa(m, x));
+  }
+  // The periods: F(x + P e_i) − F(x) along the cycle of coordinate i, at the
+  // first few points (for a closed β it does not depend on x).
+  int ip = 0;
+  for (int i = 0; i < mb; ++i) {
+    const double P = topo.periods[static_cast<std::size_t>(i)];
+    if (!(P > 0)) continue;
+    for (int k = 0; k < 3; ++k) {  // npts >= 12
+      const VecX& x = xs[static_cast<std::size_t>(k)];
+      const double line = m.potential(x + P * VecX::Unit(mb, i), x);
+      period.add(std::abs(line) / (1 + P));
+      if (r.beta_closed && ip < static_cast<int>(r.periods.size()))
+        period_diff.add(std::abs(line - r.periods[static_cast<std::size_t>(ip)]) / (1 + P));
+    }
+    ++ip;
+  }
+  // div(e^F X), F from the origin, at random and structured z = (x, u).
+  auto div_at = [&](const VecX& x, const VecX& u) {
+    VecX z(2 * mb);
+    z << x, u;
+    const double N = std::exp(m.potential(x, VecX::Zero(mb)));
+    const double dX = m.sasaki_divergence(z);
+    div_res.add(std::abs(m.density_divergence(z, VecX::Zero(mb))) / (N * (1 + std::abs(dX))));
+    div_flat.add(std::abs(dX) / (1 + std::abs(dX)));
+  };
+  int n_div = 0;
+  for (const VecX& x : xs) {
+    div_at(x, rand_vec(rng, mb, 1.5));
+    ++n_div;
+  }
+  if (r.preserved_measure) {
+    for (const VecX& x : structured::base_points(mb))
+      for (const VecX& u : structured::velocities(mb)) {
+        div_at(x, u);
+        ++n_div;
+      }
+  }
+  // AD of β, dβ and div_σ(e^F X) (~10^4 flops on O(1) data) through the
+  // solves of hl, μ^{-1}, μ0^{-1}; the 20-point Gauss–Legendre and 64-point
+  // trapezoidal rules are exact to rounding for these analytic integrands.
+  const tol::Tol t = ad_tol(1e4, 5, kappa);
+  const double obstruction = max_of({double(dbeta), double(period)});
+  const bool own_exact = dbeta <= t.value && period <= t.value;
+  Checks c;
+  c.evidence("the verdict's exactness test agrees with the claim's own", Method::other_formula,
+             std::isfinite(obstruction) && r.preserved_measure == own_exact ? 0.0 : 1.0,
+             tol::fixed(0.5, "a disagreement of the two exactness tests counts 1: none allowed"),
+             "measure_verdict: beta closed " + std::string(r.beta_closed ? "yes" : "no") +
+                 ", exact " + (r.beta_exact ? "yes" : "no") + "; the claim: max |d beta| " +
+                 num(dbeta) + ", max |period| " + num(period) + " at " + std::to_string(npts) +
+                 " points of its own");
+  if (r.beta_closed && !r.periods.empty())
+    c.evidence("periods: trapezoidal rule (verdict) = line integrals (claim)",
+               Method::other_formula, period_diff, t,
+               "64-point trapezoidal rule vs 20-point Gauss-Legendre along the same cycles");
+  std::string printed;
+  if (r.preserved_measure) {
+    printed = "beta exact => div(N X) = 0 with N = e^F";
+    c.evidence(printed, Method::other_formula, div_res, t,
+               std::to_string(n_div) +
+                   " points of TM (random, and structured: origin, axes, unit velocities); F "
+                   "the line integral of beta from the origin, div by AD of the Sasaki metric; "
+                   "relative to e^F (1 + |div X|)");
+    c.power_unless_degenerate("N = 1 (the volume, beta ignored) is rejected", div_flat,
+                              kPowerMargin * t.value, div_flat, true,
+                              "max |div_sigma X| at the same points");
+  } else {
+    printed = "no preserved measure => beta not exact (d beta != 0 or a period != 0)";
+    c.evidence(printed, Method::other_formula, 3 * t.value / obstruction, 1.0,
+               "3 x tolerance / max(|d beta|, |period|): <= 1 when the obstruction is beyond 3 "
+               "bands of the rounding level");
+    // With d beta != 0 the candidate N = e^F fails pointwise; with beta
+    // closed the obstruction is global (F is not periodic) and the candidate
+    // preserves the volume on the covering space: the test is then degenerate.
+    c.power_unless_degenerate(
+        "N = e^F (F the line integral of beta) preserving the volume is rejected", div_res,
+        kPowerMargin * t.value, div_res, true,
+        "max |div(e^F X)| at " + std::to_string(n_div) + " random points of TM");
+  }
+  c.printed_as(printed);
+  std::ostringstream os;
+  os << "1 system (" << st.name << "), base periods (";
+  for (int i = 0; i < mb; ++i) os << (i ? ", " : "") << topo.periods[static_cast<std::size_t>(i)];
+  os << "), verdict: " << (r.preserved_measure ? "preserved measure" : "no preserved measure")
+     << ", " << ctx.seed_line();
+  return c.result(os.str());
+}
+
 Result check_prop_pm(const Context& ctx) {
+  if (ctx.system) return prop_pm_on_system(ctx);
   // Verdicts: robot l ≠ 0 (β closed, non-zero periods → no measure); robot
   // l = 0 and rolling disk (β exact → N = e^F, div(N X) = 0); random systems
   // (β not closed → no measure).  The exact case with a NON-trivial N is the
@@ -1182,7 +1306,7 @@ void register_mechanics_claims(Registry& r) {
   // populations only so far (verify --system lists them as such).
   r.mark_general("e:JK");
   for (const char* id : {"sec2:mu0-isometry", "lem:div", "e:N1"}) r.mark_general(id);
-  r.mark_general("prop:pm", false);
+  r.mark_general("prop:pm");
   r.add_check("lm:nh-vf", Kind::identity, check_lm_nh_vf, F);
   register_mechanics_section2_claims(r);
   register_mechanics_examples_claims(r);

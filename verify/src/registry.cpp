@@ -7,6 +7,7 @@
 
 #include <utility>
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/mechanics/chaplygin_model.hpp"
 
 #include "nhdiff/verify/aggregate.hpp"
 #include "nhdiff/verify/checks.hpp"
@@ -131,10 +132,49 @@ SystemUnderTest system_under_test(const SystemModelSource& s) {
     throw nhdiff::InputError("verify --system " + s.name +
                              ": the system has no Chaplygin model (the general claims are about "
                              "G-Chaplygin systems; give a system with drift and measure from one)");
+  if (!s.periods.empty() && static_cast<int>(s.periods.size()) != s.model->dim_base())
+    throw nhdiff::InputError("verify --system " + s.name + ": " + std::to_string(s.periods.size()) +
+                             " base periods for a base of dimension " +
+                             std::to_string(s.model->dim_base()));
+  for (double p : s.periods)
+    if (!(std::isfinite(p) && p >= 0))
+      throw nhdiff::InputError("verify --system " + s.name +
+                               ": a base period must be finite and >= 0 (0: a line)");
+  if (!(std::isfinite(s.box) && s.box > 0))
+    throw nhdiff::InputError("verify --system " + s.name +
+                             ": the sampling box must be a positive finite half-width");
   SystemUnderTest t;
   t.name = s.name;
   t.model = s.model;
+  t.periods = s.periods;
+  t.box = s.box;
   return t;
+}
+
+VecX SystemUnderTest::random_base_point(std::mt19937_64& rng) const {
+  const int m = model->dim_base();
+  VecX x(m);
+  for (int i = 0; i < m; ++i) {
+    const double p = periods.empty() ? 0.0 : periods[static_cast<std::size_t>(i)];
+    x(i) = p > 0 ? std::uniform_real_distribution<double>(0.0, p)(rng)
+                 : std::uniform_real_distribution<double>(-box, box)(rng);
+  }
+  return x;
+}
+
+VecX SystemUnderTest::random_fibre_point(std::mt19937_64& rng) const {
+  const int k = model->dim_group();
+  VecX f(k);
+  std::uniform_real_distribution<double> U(-box, box);
+  for (int i = 0; i < k; ++i) f(i) = U(rng);
+  return f;
+}
+
+bool SystemUnderTest::base_is_standard_torus() const {
+  if (periods.empty()) return false;
+  for (double p : periods)
+    if (std::abs(p - 2 * M_PI) > 1e-12) return false;
+  return true;
 }
 
 Result Registry::run(const Claim& c, std::uint64_t global_seed, bool quick,

@@ -11,6 +11,7 @@
 
 #include "nhdiff/mechanics/chaplygin_model.hpp"
 #include "nhdiff/mechanics/system_info.hpp"
+#include "nhdiff/mechanics/system_registry.hpp"
 #include "nhdiff/verify/registry.hpp"
 
 using namespace nhdiff;
@@ -59,7 +60,9 @@ mechanics::SystemInfo three_base_info() {
        .coords = {"x", "y", "w", "z"},
        .base = mechanics::BaseTopology::plane(3),
        .group = "R"},
-      [](const mechanics::ParamMap& p) { return ThreeBaseParticle{p.at("c"), p.at("d")}; });
+      [](const mechanics::ParamMap& p) {
+        return ThreeBaseParticle{p.at("c"), p.at("d")};
+      });
 }
 
 SystemUnderTest sut(double c, double d) {
@@ -68,8 +71,8 @@ SystemUnderTest sut(double c, double d) {
   return system_under_test(SystemModelSource{"three_base_particle", info.model(p)});
 }
 
-const char* const kPorted[] = {"sec2:mu0-isometry", "lem:div", "e:N1",
-                               "lem:b",             "e:beta2", "e:JK"};
+const char* const kPorted[] = {"sec2:mu0-isometry", "lem:div", "e:N1", "lem:b",
+                               "e:beta2",           "e:JK",    "e:AM", "prop:pm"};
 
 bool has_degenerate_info(const Result& r) {
   for (const auto& s : r.subchecks)
@@ -105,7 +108,7 @@ TEST(VerifySystem, GeneralClaimsConfirmOnAThreeDimensionalBase) {
 TEST(VerifySystem, APowerTestTheSystemCannotSeparateIsReportedAsDegenerate) {
   const Registry& reg = Registry::instance();
   const SystemUnderTest flat = sut(0.0, 0.0);  // A = dz: β = 0, hl the inclusion
-  for (const char* id : {"lem:b", "e:beta2", "lem:div", "sec2:mu0-isometry", "e:JK"}) {
+  for (const char* id : {"lem:b", "e:beta2", "lem:div", "sec2:mu0-isometry", "e:JK", "e:AM"}) {
     const Result r = reg.run(*reg.find(id), 20260101, true, &flat);
     EXPECT_EQ(r.verdict, Verdict::confirmed) << id << ": " << r.detail;
     EXPECT_TRUE(has_degenerate_info(r)) << id << ": " << r.detail;
@@ -120,5 +123,77 @@ TEST(VerifySystem, APowerTestTheSystemCannotSeparateIsReportedAsDegenerate) {
     const Result r = reg.run(*reg.find(id), 20260101, true);
     EXPECT_FALSE(has_degenerate_info(r)) << id;
     EXPECT_GE(power_count(r), 1) << id;
+  }
+}
+
+// thm:chap-diff and thm:main solve on T^2: they run on a built-in system whose
+// declared base is that torus, on both branches of the measure verdict (the
+// rolling disk preserves the volume, the robot with l != 0 preserves no
+// measure), and do not apply to a base R^3.
+TEST(VerifySystem, TheoremsOnTheTorusFollowTheDeclaredTopology) {
+  const Registry& reg = Registry::instance();
+  for (const char* name : {"rolling_disk", "robot"}) {
+    const mechanics::SystemInfo& info = mechanics::system_registry().at(name);
+    ASSERT_EQ(info.base_topology.periods.size(), 2u) << name;
+    const SystemUnderTest s =
+        system_under_test(SystemModelSource{name, info.model(mechanics::resolve_params(info, {})),
+                                            info.base_topology.periods, info.base_topology.box});
+    ASSERT_TRUE(s.base_is_standard_torus()) << name;
+    for (const char* id : {"thm:chap-diff", "thm:main"}) {
+      const Result r = reg.run(*reg.find(id), 20260101, true, &s);
+      EXPECT_EQ(r.verdict, Verdict::confirmed) << name << " " << id << ": " << r.detail;
+      EXPECT_NE(
+          r.detail.find(std::string("measure ") + (std::string(name) == "robot" ? "no" : "yes")),
+          std::string::npos)
+          << name << " " << id << ": " << r.detail;
+    }
+  }
+  const SystemUnderTest flat3 = sut(1.0, 0.7);
+  for (const char* id : {"thm:chap-diff", "thm:main"}) {
+    const Result r = reg.run(*reg.find(id), 20260101, true, &flat3);
+    EXPECT_NE(r.not_applicable.find("T^2"), std::string::npos) << id << ": " << r.not_applicable;
+  }
+}
+
+// Random points follow the declared topology: periodic coordinates in
+// [0, period), lines and fibre coordinates in [-box, box].
+TEST(VerifySystem, RandomPointsFollowTheDeclaredTopologyAndBox) {
+  const mechanics::SystemInfo info = three_base_info();
+  SystemModelSource src{
+      "three_base_particle", info.model({{"c", 1.0}, {"d", 0.7}}), {2 * M_PI, 0.0, 3.0}, 0.25};
+  const SystemUnderTest s = system_under_test(src);
+  std::mt19937_64 rng(7);
+  for (int i = 0; i < 200; ++i) {
+    const VecX x = s.random_base_point(rng), f = s.random_fibre_point(rng);
+    EXPECT_TRUE(x(0) >= 0 && x(0) < 2 * M_PI) << x.transpose();
+    EXPECT_TRUE(std::abs(x(1)) <= 0.25) << x.transpose();
+    EXPECT_TRUE(x(2) >= 0 && x(2) < 3.0) << x.transpose();
+    EXPECT_TRUE(std::abs(f(0)) <= 0.25) << f.transpose();
+  }
+  EXPECT_FALSE(s.base_is_standard_torus());
+  src.periods = {1.0};  // wrong length
+  EXPECT_THROW(system_under_test(src), nhdiff::InputError);
+  src.periods = {};
+  src.box = 0.0;
+  EXPECT_THROW(system_under_test(src), nhdiff::InputError);
+}
+
+// prop:pm on both branches: the rolling disk (beta = 0, the volume) and the
+// particle (beta exact and non-zero, N = (1 + f^2)^(-1/2)) preserve a
+// measure, the robot with l != 0 (beta closed with non-zero periods) none;
+// the detail names the verdict the run found.
+TEST(VerifySystem, PreservedMeasureOnBothBranches) {
+  const Registry& reg = Registry::instance();
+  for (const auto& [name, preserved] : std::vector<std::pair<std::string, bool>>{
+           {"rolling_disk", true}, {"particle", true}, {"robot", false}}) {
+    const mechanics::SystemInfo& info = mechanics::system_registry().at(name);
+    const SystemUnderTest s =
+        system_under_test(SystemModelSource{name, info.model(mechanics::resolve_params(info, {})),
+                                            info.base_topology.periods, info.base_topology.box});
+    const Result r = reg.run(*reg.find("prop:pm"), 20260101, true, &s);
+    EXPECT_EQ(r.verdict, Verdict::confirmed) << name << ": " << r.detail;
+    EXPECT_NE(r.detail.find(preserved ? "verdict: preserved measure" : "verdict: no preserved"),
+              std::string::npos)
+        << name << ": " << r.detail;
   }
 }

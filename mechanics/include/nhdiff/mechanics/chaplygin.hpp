@@ -89,6 +89,19 @@ struct SystemMetric {
   }
 };
 
+/// D = ker A as annihilating forms (the rows of the connection matrix), for
+/// the general-constraint generators of constrained_diffusion.hpp.
+template <class Sys>
+struct ConnectionForms {
+  const Sys& sys;
+  int dim() const { return sys.dim_q(); }
+  int rank_codim() const { return sys.dim_group(); }
+  template <class S>
+  Mat<S> operator()(const Vec<S>& q) const {
+    return sys.template connection<S>(q);
+  }
+};
+
 /// q = (x, f).
 template <class S>
 Vec<S> lift_point(const Vec<S>& x, const Vec<S>& f) {

@@ -12,6 +12,7 @@
 
 #include "nhdiff/mechanics/chaplygin.hpp"
 #include "nhdiff/mechanics/concepts.hpp"
+#include "nhdiff/mechanics/constrained_diffusion.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -40,6 +41,10 @@ class ChaplyginModel {
   virtual Tensor3<double> christoffel_q(const VecX& q) const = 0;
   /// ∂_l A(q) for l = 0..n−1 (k×n each), by AD.
   virtual std::vector<MatX> connection_derivative(const VecX& q) const = 0;
+  /// The generator of constrained Brownian motion on Q at q, as coefficients
+  /// (constrained_generator_coefficients in the Gram–Schmidt frame of the
+  /// coordinate fields; the operator does not depend on the frame).
+  virtual GeneratorCoefficients constrained_generator(const VecX& q) const = 0;
 
   // --- base-level objects (section f0) --------------------------------------
   virtual MatX reduced_metric_base(const VecX& x) const = 0;
@@ -124,6 +129,12 @@ class ChaplyginModelImpl : public ChaplyginModel {
     for (int l = 0; l < q.size(); ++l)
       out.push_back(ad::partial_matrix([&](const auto& p) { return sys_.connection(p); }, q, l));
     return out;
+  }
+  GeneratorCoefficients constrained_generator(const VecX& q) const override {
+    const int n = sys_.dim_q();
+    return constrained_generator_coefficients(
+        SystemMetric<Sys>{sys_}, ConnectionForms<Sys>{sys_}, q,
+        orthonormal_frame_field(SystemMetric<Sys>{sys_}, q, MatX::Identity(n, n)));
   }
 
   MatX reduced_metric_base(const VecX& x) const override {

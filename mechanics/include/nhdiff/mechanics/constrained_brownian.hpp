@@ -114,19 +114,6 @@ constrained_brownian_sde(const Sys& sys) {
                               ConstrainedBrownianNoise<Sys>{sys});
 }
 
-/// D = ker A as annihilating forms (the rows of the connection matrix), for
-/// the general-constraint generators of constrained_diffusion.hpp.
-template <class Sys>
-struct ConnectionForms {
-  const Sys& sys;
-  int dim() const { return sys.dim_q(); }
-  int rank_codim() const { return sys.dim_group(); }
-  template <class S>
-  Mat<S> operator()(const Vec<S>& q) const {
-    return sys.template connection<S>(q);
-  }
-};
-
 /// Constrained Brownian motion of the Chaplygin system `sys` on Q as what
 /// `simulate` runs: Stratonovich, default scheme euler-heun, start q0 = 0
 /// with the entries named in `start` replaced (names = `coords`, the Q

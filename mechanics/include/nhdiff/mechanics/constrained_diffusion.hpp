@@ -134,29 +134,47 @@ double constrained_generator_paper(const M& g, const C& alpha, const F& f, const
   return A;
 }
 
-/// The same generator in frame-free form (our derivation through parallel
-/// frames along horizontal curves): for any orthonormal basis u_i of T_qQ,
-///   A f = ½ Σ [Hess f(Πu_i, Πu_i) + df((∇_{Πu_i}Π) u_i)].
+/// The generator of constrained Brownian motion on Q at q as a second-order
+/// operator in coordinates, A f = ½ Σ_jk a^jk ∂_j∂_k f + Σ_k c^k ∂_k f.
+struct GeneratorCoefficients {
+  MatX a;  ///< n×n, symmetric positive semi-definite of rank dim D: Σ_i (Πu_i)(Πu_i)ᵀ
+  VecX c;  ///< n
+};
+
+/// The frame-free form (our derivation through parallel frames along
+/// horizontal curves): for any μ-orthonormal basis u_i of T_qQ (the columns
+/// of `u`),
+///   A f = ½ Σ_i [Hess f(Πu_i, Πu_i) + df((∇_{Πu_i}Π) u_i)],
+/// so that, with Hess f = ∂²f − Γ^k ∂_k f,
+///   a = Σ_i (Πu_i)(Πu_i)ᵀ,   c = ½ Σ_i [(∇_{Πu_i}Π) u_i − Γ(Πu_i, Πu_i)].
+template <class M, class C>
+GeneratorCoefficients constrained_generator_coefficients(const M& g, const C& alpha, const VecX& q,
+                                                         const MatX& u) {
+  const int n = g.dim();
+  Tensor3<double> G = geometry::christoffel(g, q);
+  MatX P = orthogonal_projection(g, alpha, q);
+  GeneratorCoefficients out{MatX::Zero(n, n), VecX::Zero(n)};
+  for (int i = 0; i < n; ++i) {
+    VecX pu = P * u.col(i);
+    out.a += pu * pu.transpose();
+    out.c += 0.5 * (projection_derivative(g, alpha, q, pu) * u.col(i));
+    for (int k = 0; k < n; ++k)
+      for (int j = 0; j < n; ++j)
+        for (int l = 0; l < n; ++l) out.c(k) -= 0.5 * G(k, j, l) * pu(j) * pu(l);
+  }
+  return out;
+}
+
+/// The frame-free generator applied to f at q (constrained_generator_coefficients
+/// with ∂f and ∂²f by AD).
 template <class M, class C, class F>
 double constrained_generator_hessian(const M& g, const C& alpha, const F& f, const VecX& q,
                                      const MatX& u) {
-  const int n = g.dim();
   auto grad = [&](const auto& p) { return ad::gradient([&](const auto& r) { return f(r); }, p); };
-  MatX H = ad::jacobian(grad, q);
-  VecX df = grad(q);
-  Tensor3<double> G = geometry::christoffel(g, q);
-  MatX Hess = H;  // ∇df = ∂²f − Γ^k_ij ∂_k f
-  for (int i = 0; i < n; ++i)
-    for (int j = 0; j < n; ++j)
-      for (int k = 0; k < n; ++k) Hess(i, j) -= G(k, i, j) * df(k);
-  MatX P = orthogonal_projection(g, alpha, q);
-  double A = 0;
-  for (int i = 0; i < n; ++i) {
-    VecX pu = P * u.col(i);
-    VecX dPu = projection_derivative(g, alpha, q, pu) * u.col(i);
-    A += 0.5 * (pu.dot(Hess * pu) + df.dot(dPu));
-  }
-  return A;
+  const MatX H = ad::jacobian(grad, q);
+  const VecX df = grad(q);
+  const GeneratorCoefficients gc = constrained_generator_coefficients(g, alpha, q, u);
+  return 0.5 * gc.a.cwiseProduct(H).sum() + gc.c.dot(df);
 }
 
 /// Stratonovich noise fields on the frame bundle F: the i-th field at

@@ -31,6 +31,11 @@ namespace nhdiff::mechanics {
 /// coordinate i (2π for an angle), 0 marks a coordinate ranging over R.
 struct BaseTopology {
   std::vector<double> periods;
+  /// Half-width of the box [−box, box] that `verify --system` draws the
+  /// non-periodic base coordinates and the fibre coordinates from (periodic
+  /// ones are drawn from [0, period)).  A system whose data are only
+  /// meaningful near the origin declares a smaller one.
+  double box = 1.0;
   static BaseTopology torus(int m) { return {std::vector<double>(m, 2.0 * M_PI)}; }
   static BaseTopology plane(int m) { return {std::vector<double>(m, 0.0)}; }
 };
@@ -128,6 +133,9 @@ struct SystemInfo {
   std::vector<std::string> at_coords;    // names `--at` accepts (base coordinates, or w x y z)
   std::string base;                      // "T^2", "SO(3)", ...
   std::string group;                     // "SE(2)", "R^2", ...
+  /// Periods and sampling box of the base coordinates `base_coords` where
+  /// they are a global chart of M (periods empty otherwise, e.g. SO(3)).
+  BaseTopology base_topology;
   /// Optional hooks; empty when the system has no such computation.
   std::function<DriftResult(const ParamMap& params, const ParamMap& at)> drift;
   std::function<MeasureResult(const ParamMap& params, const std::vector<ParamMap>& at)> measure;

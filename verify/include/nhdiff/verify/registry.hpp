@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "nhdiff/geometry/types.hpp"
+
 namespace nhdiff::mechanics {
 class ChaplyginModel;
 }
@@ -96,9 +98,18 @@ struct SubCheck {
 struct SystemUnderTest {
   std::string name;
   std::shared_ptr<const mechanics::ChaplyginModel> model;
-  /// Random base points are drawn from [−box, box] per coordinate (the
-  /// claims' own populations use their own boxes).
+  /// The declared topology of the base chart: periods[i] > 0 for a periodic
+  /// coordinate (drawn from [0, period)), 0 for a line (drawn from
+  /// [−box, box]); empty: every coordinate a line.  The claims' own
+  /// populations use their own boxes.
+  std::vector<double> periods;
   double box = 1.0;
+  /// A random point of the base by the declared topology.
+  VecX random_base_point(std::mt19937_64& rng) const;
+  /// A random fibre point (group coordinates) in [−box, box]^k.
+  VecX random_fibre_point(std::mt19937_64& rng) const;
+  /// The base is the torus (R/2πZ)^m.
+  bool base_is_standard_torus() const;
 };
 
 struct Context {
@@ -211,6 +222,8 @@ std::string not_run_on_system_reason(const Claim& c);
 struct SystemModelSource {
   std::string name;
   std::shared_ptr<const mechanics::ChaplyginModel> model;  ///< empty: no model
+  std::vector<double> periods;                             ///< SystemInfo::base_topology.periods
+  double box = 1.0;                                        ///< SystemInfo::base_topology.box
 };
 SystemUnderTest system_under_test(const SystemModelSource& s);
 
