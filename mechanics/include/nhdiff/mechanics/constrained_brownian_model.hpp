@@ -35,6 +35,7 @@
 
 #include "nhdiff/geometry/autodiff.hpp"
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/mutation.hpp"
 #include "nhdiff/stochastic/lane_linalg.hpp"
 #include "nhdiff/stochastic/model.hpp"
 
@@ -144,10 +145,11 @@ struct ConstrainedBrownianModel {
     }
     const Eigen::Matrix<S, Mb, 1> z = stochastic::lane::spd_solve(mu0, Htw);
     auto out = stochastic::lane::sized<VecN<S>>(n, 1);
+    const double half = NHDIFF_MUTANT("cbm_drift_half") ? -1.0 : -0.5;
     for (int i = 0; i < n; ++i) {
       S v = S(0.0);
       for (int c = 0; c < m; ++c) v += H(i, c) * z(c);
-      out(i) = -0.5 * v;
+      out(i) = half * v;
     }
     return out;
   }
