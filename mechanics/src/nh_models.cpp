@@ -20,10 +20,10 @@ class NHImpl : public NonholonomicModel {
   int dim_q() const override { return sys_.dim_q(); }
   int rank() const override { return sys_.rank(); }
   MatX metric(const VecX& q) const override {
-    return geometry::metric_matrix(NHMetric<Sys>{sys_}, q);
+    return geometry::metric_matrix(SystemMetric<Sys>{sys_}, q);
   }
   Tensor3<double> christoffel(const VecX& q) const override {
-    return geometry::christoffel(NHMetric<Sys>{sys_}, q);
+    return geometry::christoffel(SystemMetric<Sys>{sys_}, q);
   }
   MatX constraint_forms(const VecX& q) const override {
     return sys_.template constraint_forms<double>(q);

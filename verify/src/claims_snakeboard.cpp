@@ -127,7 +127,7 @@ BaseGenerator projected_generator(const SnakeboardParams& p, const VecX& q, doub
                                   const MatX& u) {
   SnakeboardSystem sys{p};
   SnakeboardMetric g{p};
-  AnnihilatorOf<SnakeboardSystem> al{sys};
+  ConstraintForms<SnakeboardSystem> al{sys};
   const double s2 = p.sigma * p.sigma;
   VecX U = snakeboard_gait_velocity(p, t);
   VecX hlU = nh_horizontal_lift<double>(sys, q, U);

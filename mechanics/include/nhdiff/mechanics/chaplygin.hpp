@@ -28,6 +28,7 @@
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
+#include "nhdiff/mechanics/adapters.hpp"
 #include "nhdiff/mutation.hpp"
 
 namespace nhdiff::mechanics {
@@ -75,30 +76,6 @@ struct ConnectionFromDistribution : Base {
                         format_point(qv));
     }
     return Mat<S>(linalg::inverse(M).bottomRows(k));
-  }
-};
-
-/// μ of a system as a geometry::Metric object on Q.
-template <class Sys>
-struct SystemMetric {
-  const Sys& sys;
-  int dim() const { return sys.dim_q(); }
-  template <class S>
-  Mat<S> operator()(const Vec<S>& q) const {
-    return sys.template metric<S>(q);
-  }
-};
-
-/// D = ker A as annihilating forms (the rows of the connection matrix), for
-/// the general-constraint generators of constrained_diffusion.hpp.
-template <class Sys>
-struct ConnectionForms {
-  const Sys& sys;
-  int dim() const { return sys.dim_q(); }
-  int rank_codim() const { return sys.dim_group(); }
-  template <class S>
-  Mat<S> operator()(const Vec<S>& q) const {
-    return sys.template connection<S>(q);
   }
 };
 

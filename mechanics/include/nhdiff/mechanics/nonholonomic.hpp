@@ -21,20 +21,14 @@
 #include "nhdiff/geometry/linalg.hpp"
 #include "nhdiff/geometry/metric.hpp"
 #include "nhdiff/geometry/tangent_bundle.hpp"
+#include "nhdiff/mechanics/adapters.hpp"
 #include "nhdiff/mechanics/concepts.hpp"
 
 namespace nhdiff::mechanics {
 
-/// μ of a non-holonomic system as a geometry::Metric.
+/// Old name of SystemMetric (adapters.hpp), kept for one release.
 template <class Sys>
-struct NHMetric {
-  const Sys& sys;
-  int dim() const { return sys.dim_q(); }
-  template <class S>
-  Mat<S> operator()(const Vec<S>& q) const {
-    return sys.template metric<S>(q);
-  }
-};
+using NHMetric = SystemMetric<Sys>;
 
 /// Π(q) = I − μ^{-1}Φᵀ(Φ μ^{-1} Φᵀ)^{-1} Φ: the μ-orthogonal projection onto
 /// D = ker Φ (e:Pi); I − Π projects onto D^⊥.
@@ -119,7 +113,7 @@ MatX tangent_D_basis(const Sys& sys, const VecX& q, const VecX& v) {
 /// Ω = −dθ at (q, v) (geometry's riemannian_omega).
 template <class Sys>
 MatX omega_TQ(const Sys& sys, const VecX& q, const VecX& v) {
-  return geometry::riemannian_omega(NHMetric<Sys>{sys}, q, v);
+  return geometry::riemannian_omega(SystemMetric<Sys>{sys}, q, v);
 }
 
 /// Basis of C^Ω at (q, v): the Ω-orthogonal complement of C in T_{(q,v)}TQ,
@@ -175,7 +169,7 @@ VecX constrained_field(const Sys& sys, const VecX& q, const VecX& v) {
 template <class Sys>
 VecX lagrange_multiplier_acceleration(const Sys& sys, const VecX& q, const VecX& v) {
   const int n = sys.dim_q(), c = n - sys.rank();
-  NHMetric<Sys> g{sys};
+  SystemMetric<Sys> g{sys};
   MatX mu = geometry::metric_matrix(g, q);
   MatX Phi = sys.template constraint_forms<double>(q);
   MatX dPhi = MatX::Zero(c, n);

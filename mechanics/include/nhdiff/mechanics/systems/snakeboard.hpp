@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "nhdiff/geometry/types.hpp"
+#include "nhdiff/mechanics/adapters.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -237,18 +238,9 @@ struct SnakeboardSystem {
   std::vector<int> base_indices() const { return {0, 1}; }
 };
 
-/// The constraint forms of a system as an annihilator object for
-/// constrained_diffusion.hpp (dim, rank_codim, operator()).
+/// Old name of ConstraintForms (adapters.hpp), kept for one release.
 template <class Sys>
-struct AnnihilatorOf {
-  const Sys& sys;
-  int dim() const { return sys.dim_q(); }
-  int rank_codim() const { return sys.dim_q() - sys.rank(); }
-  template <class S>
-  Mat<S> operator()(const Vec<S>& q) const {
-    return sys.template constraint_forms<S>(q);
-  }
-};
+using AnnihilatorOf = ConstraintForms<Sys>;
 
 /// The gait velocities (u_φ'(t), u_ψ'(t)) of u_φ = a_φ sin(ω_φ t),
 /// u_ψ = a_ψ sin(ω_ψ t): the control U = u_φ' ∂φ + u_ψ' ∂ψ on M.
