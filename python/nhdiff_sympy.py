@@ -440,6 +440,9 @@ def _build(entry, src, cmake_dir, program):
     cmake = _tool("cmake", "cmake")
     cxx = _tool(nhdiff.build_info()["cxx_compiler"], "g++")
     os.makedirs(entry, exist_ok=True)
+    if os.path.exists(os.path.join(entry, "complete")) and (
+            not program or os.path.exists(os.path.join(entry, "build", "program"))):
+        return  # built by another process while this one waited for the lock
     targets = ["module"] + (["program"] if program else [])
     if not os.path.exists(os.path.join(entry, "complete")):
         for f in os.listdir(entry):  # a build that was interrupted: start over
@@ -457,8 +460,6 @@ def _build(entry, src, cmake_dir, program):
             cfg += ["-DCMAKE_CXX_COMPILER_LAUNCHER=" + shutil.which("ccache")]
         _run(cfg, os.path.join(entry, "build.log"), "configuring against the nhdiff package at "
              + cmake_dir)
-    elif program and os.path.exists(os.path.join(entry, "build", "program")):
-        return
     _run([cmake, "--build", os.path.join(entry, "build"), "--target"] + targets,
          os.path.join(entry, "build.log"), "compiling the generated system")
     tmp = os.path.join(entry, "complete.tmp")

@@ -237,6 +237,40 @@ def test_sympy_cache_is_reused(tmp_path):
     assert os.path.getsize(os.path.join(entry, "build.log")) == log  # nothing rebuilt
 
 
+_CONCURRENT_CHILD = r"""
+import json, sys
+import sympy as sp
+import nhdiff
+x, y, z, c = sp.symbols("x y z c")
+s = nhdiff.chaplygin_system([x, y, z], sp.eye(3), sp.Matrix([[-c * sp.sin(y) * y, 0, 1]]),
+                            sp.Matrix([0, 0, 1]), params={"c": 0.8}, name="concurrent_particle")
+print(json.dumps(s.drift([[0.1, 0.7], [0.0, -1.2]]).tolist()))
+"""
+
+
+def test_sympy_two_processes_compile_one_system_once(tmp_path):
+    # Two processes ask at the same moment for a system nobody has compiled
+    # (a fresh cache): one compiles under the lock, the other waits and loads
+    # the same module.  Both get the same numbers; the cache holds one entry,
+    # built once (one compile in its log).
+    env = dict(os.environ, NHDIFF_CACHE_DIR=str(tmp_path))
+    procs = [subprocess.Popen([sys.executable, "-c", _CONCURRENT_CHILD], env=env,
+                              stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+             for _ in range(2)]
+    outs = [p.communicate(timeout=600) for p in procs]
+    for p, (out, err) in zip(procs, outs):
+        assert p.returncode == 0, err
+    assert outs[0][0] == outs[1][0]
+    assert np.all(np.isfinite(np.array(json.loads(outs[0][0]))))
+    entries = [d for d in os.listdir(tmp_path) if os.path.isdir(os.path.join(tmp_path, d))]
+    assert len(entries) == 1, entries
+    entry = os.path.join(tmp_path, entries[0])
+    assert os.path.exists(os.path.join(entry, "complete"))
+    with open(os.path.join(entry, "build.log")) as f:
+        commands = [l for l in f if l.startswith("$ ")]
+    assert sum(" --build " in l for l in commands) == 1, commands
+
+
 def test_sympy_errors_name_the_expression(monkeypatch):
     x, y, z, c = sp.symbols("x y z c")
     Z = sp.Matrix([0, 0, 1])
