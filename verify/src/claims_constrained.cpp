@@ -7,6 +7,7 @@
 #include <limits>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "condition_number.hpp"
 #include "eigen_reduce.hpp"
@@ -379,13 +380,18 @@ Result check_cor_nh_diff(const Context& ctx) {
 // Frame-bundle Monte Carlo for prop:Gamma-nh.
 //
 // y(t) = (f(ρΓ_t) − f(q) − Z_t)/t with Z a mean-zero control variate, at
-// t = T/4, T/2, T, on a coarse (h) and a fine (h/2) Heun discretisation of
-// the same Brownian path.  E y(t) = A f + a t + b h + …: Richardson in t,
-// R = 2y(T/4) − y(T/2), removes a t; the fine path halves b h.
+// t = T/4, T/2, T, on three Heun discretisations of the same Brownian path
+// (h/2 fine, h and 2h by coarsened members).  E y(t) = A f + a t + b t² +
+// c h + d h² + …: Richardson in t, R = 2y(T/4) − y(T/2), removes a t and
+// leaves −b T²/8; Richardson in h, E = 2R_fine − R_coarse, removes c h.
+// Remainders from the third level of each (the standard Richardson error
+// estimate): R' = 2y(T/2) − y(T) = A − b T²/2, so R's t-remainder is
+// (R' − R)/3; E' = 2R_coarse − R_coarsest has 4× E's d h² term, so E's
+// h-remainder is (E' − E)/3.
 struct McOut {
-  double estimate, se;       // R on the fine path
-  double t_bias, t_bias_se;  // mean of [2y(T/2) − y(T)] − R, fine path
-  double h_bias, h_bias_se;  // mean of R_coarse − R_fine
+  double estimate, se;       // E = 2R_fine − R_coarse
+  double t_bias, t_bias_se;  // mean of R' − R on the fine path
+  double h_bias, h_bias_se;  // mean of E' − E = 3R_coarse − R_coarsest − 2R_fine
   bool alive;                // every path reached T
 };
 
@@ -460,11 +466,13 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
       if (std::abs(t + h - t_lev[lev]) <= eps_t) acc(lev) = f(VecX(after.head(n)));
   };
   auto heun = stochastic::make_scheme("euler-heun");
-  stochastic::CoupledMember mf{sys, *heun, x0}, mc{sys, *heun, x0, 2};
+  stochastic::CoupledMember mf{sys, *heun, x0}, mc{sys, *heun, x0, 2}, mcc{sys, *heun, x0, 4};
   mf.integral_dim = snap + 4;
   mf.integral = fine_integral;
   mc.integral_dim = 2;
   mc.integral = coarse_integral;
+  mcc.integral_dim = 2;  // T/4 and T/2 are points of its grid: steps is a multiple of 4
+  mcc.integral = coarse_integral;
   stochastic::EnsembleOptions o;
   o.paths = paths;
   o.steps = fine;
@@ -472,24 +480,29 @@ McOut frame_bundle_monte_carlo(const Sample& s, const TestFunction& f, const Mat
   o.seed = seed;
   o.threads = 1;
   // y(t) = (f(ρΓ_t) − f(q) − z_t)/t at t = T/4, T/2, T (fine) and T/4, T/2
-  // (coarse, same z); observables R_fine, [2y(T/2) − y(T)] − R_fine,
-  // R_coarse − R_fine with R = 2y(T/4) − y(T/2).
+  // (coarse and coarsest, same z); observables E = 2R_fine − R_coarse,
+  // R'_fine − R_fine and E' − E, with R = 2y(T/4) − y(T/2), R' = 2y(T/2) − y(T).
   const auto observe = [&, n, nW, snap](double, const std::vector<VecX>& x,
                                         const std::vector<VecX>& a, VecX& y) {
     const VecX& af = a[0];
     const MatX area = Eigen::Map<const MatX>(af.data() + nW, n, n);
     const double zT = control(VecX(af.head(n)), area, T);
-    double yf[3], yc[2];
+    double yf[3], yc[2], ycc[2];
     for (int lev = 0; lev < 2; ++lev) {
       yf[lev] = (af(snap + 2 * lev) - f0 - af(snap + 2 * lev + 1)) / t_lev[lev];
       yc[lev] = (a[1](lev) - f0 - af(snap + 2 * lev + 1)) / t_lev[lev];
+      ycc[lev] = (a[2](lev) - f0 - af(snap + 2 * lev + 1)) / t_lev[lev];
     }
     yf[2] = (f(VecX(x[0].head(n))) - f0 - zT) / T;
-    const double Rf = 2 * yf[0] - yf[1], Rf2 = 2 * yf[1] - yf[2], Rc = 2 * yc[0] - yc[1];
+    const double Rf = 2 * yf[0] - yf[1], Rf2 = 2 * yf[1] - yf[2], Rc = 2 * yc[0] - yc[1],
+                 Rcc = 2 * ycc[0] - ycc[1];
     y.resize(3);
-    y << Rf, Rf2 - Rf, Rc - Rf;
+    y << 2 * Rf - Rc, Rf2 - Rf, 3 * Rc - Rcc - 2 * Rf;
   };
-  const stochastic::EnsembleResult r = stochastic::run_coupled_ensemble({mf, mc}, observe, 3, o);
+  if (steps % 2 != 0)
+    throw std::logic_error("frame_bundle_monte_carlo: steps must be even (coarsest member)");
+  const stochastic::EnsembleResult r =
+      stochastic::run_coupled_ensemble({mf, mc, mcc}, observe, 3, o);
   McOut out{};
   out.estimate = fin.pass(r.mean(0, 0));
   out.se = fin.pass(r.stderr_(0, 0));
@@ -543,12 +556,11 @@ Result check_gamma_nh(const Context& ctx) {
   const int steps = 8;
   FiniteCheck fin("Monte Carlo means and standard errors of A f");
   McOut mc = frame_bundle_monte_carlo(s, f, e0, T, steps, paths, ctx.seed ^ 0x5a5a, fin);
-  // Bias budget, measured on the same paths: the Richardson remainder in t
-  // is below the change of R between levels (T/4,T/2) and (T/2,T); the Heun
-  // bias at h/2 is about R_coarse − R_fine (weak order 1).  Each gets two of
-  // its own paired standard errors added.
+  // Bias budget, measured on the same paths (McOut): the t-remainder of the
+  // extrapolation is (R' − R)/3 and its h-remainder (E' − E)/3, each with two
+  // of its own paired standard errors.
   const double bias =
-      std::abs(mc.t_bias) + 2 * mc.t_bias_se + std::abs(mc.h_bias) + 2 * mc.h_bias_se;
+      (std::abs(mc.t_bias) + 2 * mc.t_bias_se) / 3 + (std::abs(mc.h_bias) + 2 * mc.h_bias_se) / 3;
   const double k = tol::kSigma;  // two-sided 4σ: false-failure probability 6e-5
   const double target = gf.hessian;
   const double wrong_gap = std::abs(mc.estimate - gf.naive);
@@ -561,13 +573,15 @@ Result check_gamma_nh(const Context& ctx) {
   c.evidence("frame-bundle generator ½Σ(Π_F L_i)² = Hessian form", Method::other_formula, r_fb,
              tol_id, "second derivatives along the frame-bundle fields by AD; relative to 1+|A f|");
   std::ostringstream mt;
-  mt << "Stratonovich Heun on (q, e), T = " << T << ", " << steps << " and " << 2 * steps
-     << " steps on the same Brownian paths, " << paths << " paths, seed " << (ctx.seed ^ 0x5a5a)
+  mt << "Stratonovich Heun on (q, e), T = " << T << ", " << steps / 2 << ", " << steps << " and "
+     << 2 * steps << " steps on the same Brownian paths, " << paths << " paths, seed "
+     << (ctx.seed ^ 0x5a5a)
      << ", mean-zero control variate from the Stratonovich–Taylor terms to second order incl. Lévy "
-        "areas, "
-        "Richardson in t; bias budget = t-remainder "
-     << mc.t_bias << " ± " << mc.t_bias_se << " + h-bias " << mc.h_bias << " ± " << mc.h_bias_se
-     << " (each with 2 of its paired standard errors)";
+        "areas, Richardson in t (levels T/4, T/2) and in h ("
+     << 2 * steps << " and " << steps
+     << " steps); bias budget from the third level of each, (R' − R)/3 with R' − R = " << mc.t_bias
+     << " ± " << mc.t_bias_se << " and (E' − E)/3 with E' − E = " << mc.h_bias << " ± "
+     << mc.h_bias_se << " (each with 2 of its paired standard errors)";
   c.evidence_stat("frame-bundle Monte Carlo of A f", Method::monte_carlo, mc.estimate, target,
                   mc.se, k, bias, mt.str());
   // Power: the wrong alternative lies outside the acceptance band by ≥ 50 %.

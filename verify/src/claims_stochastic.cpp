@@ -5,8 +5,10 @@
 //                    ½ Σ (DX_i) X_i) agrees with simulation.
 #include <array>
 #include <cmath>
+#include <initializer_list>
 #include <random>
 #include <sstream>
+#include <utility>
 
 #include "nhdiff/stochastic/ensemble.hpp"
 #include "nhdiff/verify/aggregate.hpp"
@@ -269,12 +271,17 @@ Result check_strat_ito(const Context& ctx) {
   auto em = make_scheme("euler-maruyama");
   std::ostringstream det;
   det << M << " paths, T=" << T
-      << ", Euler–Heun and Euler–Maruyama on the same Brownian paths with " << N << " and " << 2 * N
-      << " steps (run_coupled_ensemble: five members on one path, the " << N
-      << "-step ones with coarsen 2); seed " << ctx.seed << " ^ (direction + 1)"
-      << ". D(h) = E[φ(X^Heun_T) − φ(X^EM_T)], φ = each coordinate; estimate 2D(h/2) − D(h) "
-         "(Richardson; "
-         "zero if the conversion is right), bias budget |D(h) − D(h/2)| (measured), 4-sigma rule. "
+      << ", Euler–Heun and Euler–Maruyama on the same Brownian paths with " << N << ", " << 2 * N
+      << " and " << 4 * N
+      << " steps (run_coupled_ensemble: seven members on one path, the coarser ones with coarsen "
+         "4 and 2); seed "
+      << ctx.seed << " ^ (direction + 1)"
+      << ". D(h) = E[φ(X^Heun_T) − φ(X^EM_T)], φ = each coordinate, h = T/" << N
+      << "; estimate R(h/2) = 2D(h/4) − D(h/2) (Richardson; zero if the conversion is right). "
+         "Bias budget from the three levels: with D(h) = a h + b h² + O(h³) (both schemes weak "
+         "order 1, Talay–Tubaro expansions), R(h) = 2D(h/2) − D(h) = −b h²/2 + O(h³), so "
+         "R(h/2) = R(h)/4 and the remainder of R(h/2) is (R(h) − R(h/2))/3, measured on the same "
+         "paths with 2 of its paired standard errors; 4-sigma rule. "
          "Power: the unconverted drift (the other calculus' drift read as-is) must be off by ≥ 3 "
          "tolerances in some coordinate, for each direction.";
   Checks chk;
@@ -297,46 +304,62 @@ Result check_strat_ito(const Context& ctx) {
     // conversion happens inside the schemes: drift_for is the identity.
     // Unconverted alternative: the other scheme's drift read as-is.
     System wrong_sys = dir == 0 ? erase<false>(base, "S") : erase<false>(base, "I");
-    // Members: Heun and EM at h (coarsen 2) and at h/2, and the
-    // unconverted alternative at h/2; every drift read as written.
-    std::vector<CoupledMember> mem{{strat_sys, *heun, x0, 2},
+    // Members: Heun and EM at h (coarsen 4), h/2 (coarsen 2) and h/4, and
+    // the unconverted alternative at h/4; every drift read as written.
+    std::vector<CoupledMember> mem{{strat_sys, *heun, x0, 4},
+                                   {ito_sys, *em, x0, 4},
+                                   {strat_sys, *heun, x0, 2},
                                    {ito_sys, *em, x0, 2},
                                    {strat_sys, *heun, x0},
                                    {ito_sys, *em, x0},
                                    {wrong_sys, dir == 0 ? *em : *heun, x0}};
     for (auto& m : mem) m.scheme_options.raw_drift = true;
     const auto obs = [dir](double, const std::vector<VecX>& x, const std::vector<VecX>&, VecX& y) {
-      y.resize(6);  // D(h) x, y; D(h/2) x, y; Dwrong(h/2) x, y
+      y.resize(8);  // D(h) x, y; D(h/2) x, y; D(h/4) x, y; Dwrong(h/4) x, y
       y.segment(0, 2) = x[0] - x[1];
       y.segment(2, 2) = x[2] - x[3];
-      y.segment(4, 2) = dir == 0 ? VecX(x[2] - x[4]) : VecX(x[4] - x[3]);
+      y.segment(4, 2) = x[4] - x[5];
+      y.segment(6, 2) = dir == 0 ? VecX(x[4] - x[6]) : VecX(x[6] - x[5]);
     };
     EnsembleOptions o;
     o.paths = M;
-    o.steps = 2 * N;
+    o.steps = 4 * N;
     o.t_end = T;
     o.seed = ctx.seed ^ static_cast<std::uint64_t>(dir + 1);
     o.threads = 0;
-    const EnsembleResult er = run_coupled_ensemble(mem, obs, 6, o);
+    const EnsembleResult er = run_coupled_ensemble(mem, obs, 8, o);
     const double lost = static_cast<double>(M - er.survivors[0]);  // any loss fails the check
     const VecX mean = er.mean.row(0).transpose() * (lost == 0 ? 1.0 : std::nan(""));
     const MatX C = er.cov[0];
     auto dir_power = Extremum::max("power of the unconverted drift, per coordinate");
+    // The paired standard error of Σ_j w_j D_j (D_j = coordinate c at level j).
+    auto combo = [&](int c, std::initializer_list<std::pair<int, double>> w) {
+      double m = 0, v = 0;
+      for (const auto& [i, wi] : w) {
+        m += wi * mean(2 * i + c);
+        for (const auto& [j, wj] : w) v += wi * wj * C(2 * i + c, 2 * j + c);
+      }
+      return std::pair<double, double>{m, std::sqrt(v / M)};
+    };
     for (int c = 0; c < 2; ++c) {
-      // Richardson 2D(h/2) − D(h) with paired stderr; budget |D(h) − D(h/2)|.
-      const double est = 2 * mean(2 + c) - mean(c);
-      const double se = std::sqrt((4 * C(2 + c, 2 + c) - 4 * C(2 + c, c) + C(c, c)) / M);
-      const double bias = std::abs(mean(c) - mean(2 + c));
+      // R(h/2) = 2D(h/4) − D(h/2) with its paired stderr; the budget is
+      // (R(h) − R(h/2))/3 = (3D(h/2) − D(h) − 2D(h/4))/3 with 2 of its own.
+      const auto [est, se] = combo(c, {{2, 2.0}, {1, -1.0}});
+      const auto [delta, delta_se] = combo(c, {{1, 3.0}, {0, -1.0}, {2, -2.0}});
+      const double bias = (std::abs(delta) + 2 * delta_se) / 3;
       const double k = tol::kSigma;
       const double tol = k * se + bias;
-      const double wr = mean(4 + c), wse = std::sqrt(C(4 + c, 4 + c) / M);
+      const double wr = mean(6 + c), wse = std::sqrt(C(6 + c, 6 + c) / M);
       const double power = std::abs(wr) / (tol + k * wse);
       dir_power.add(power);
       const std::string name =
           std::string(dir == 0 ? "S→Itô" : "Itô→S") + " coord " + std::to_string(c);
       chk.evidence_stat(name + ": 2D(h/2)−D(h) = 0", Method::monte_carlo, est, 0.0, se, k, bias,
-                        "D(h/2)=" + fmt(mean(2 + c)) + ", D(h)=" + fmt(mean(c)) + "; unconverted " +
-                            fmt(wr) + "±" + fmt(wse) + " (" + fmt(power) + " tolerances)");
+                        "at the finest pair (h/2, h/4): D(h)=" + fmt(mean(c)) +
+                            ", D(h/2)=" + fmt(mean(2 + c)) + ", D(h/4)=" + fmt(mean(4 + c)) +
+                            "; R(h) − R(h/2) = " + fmt(delta) + "±" + fmt(delta_se) +
+                            "; unconverted " + fmt(wr) + "±" + fmt(wse) + " (" + fmt(power) +
+                            " tolerances)");
     }
     chk.power(
         std::string(dir == 0 ? "S→Itô" : "Itô→S") + ": unconverted drift rejected", dir_power,
