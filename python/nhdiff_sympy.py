@@ -229,7 +229,7 @@ def _periods(base, m):
 
 
 def generate_source(coords, metric, connection, generators, params=None, base="plane",
-                    name=None, description=None, group=None):
+                    name=None, description=None, group=None, box=1.0):
     """The C++ source of the system module (and of a cli::run program: the
     same file has a main).  Returns (name, source)."""
     sp = _sympy()
@@ -277,6 +277,13 @@ def generate_source(coords, metric, connection, generators, params=None, base="p
                              "finite" % (p, v))
         pnames.append((p, fv))
     periods = _periods(base, m)
+    try:
+        box = float(box)
+    except (TypeError, ValueError):
+        raise ValueError("nhdiff.chaplygin_system: box = %r must be a number" % (box,)) from None
+    if not (math.isfinite(box) and box > 0):
+        raise ValueError("nhdiff.chaplygin_system: box = %r: the sampling half-width must be "
+                         "positive and finite" % (box,))
     known = {nm: "q(%d)" % i for i, nm in enumerate(names)}
     known.update({p: "p_%s" % p for p, _ in pnames})
     for what, M in (("metric", g), ("connection", A), ("generators", Z)):
@@ -296,7 +303,7 @@ def generate_source(coords, metric, connection, generators, params=None, base="p
                            ("generators", Z, "generators")):
         body.append(_cxx_function(sp, Printer(dict(known)), fname, M, what))
     key_text = repr((names, [str(e) for e in g], [str(e) for e in A], [str(e) for e in Z],
-                     pnames, periods, description, group))
+                     pnames, periods, box, description, group))
     if name is None:
         name = "sympy_" + hashlib.sha256(key_text.encode()).hexdigest()[:10]
     if not isinstance(name, str) or not _NAME.match(name):
@@ -342,7 +349,7 @@ mechanics::SystemInfo generated_system() {{
        .description = {description},
        .params = {{{plist}}},
        .coords = {{{clist}}},
-       .base = mechanics::BaseTopology{{std::vector<double>{{{perl}}}}},
+       .base = mechanics::BaseTopology{{std::vector<double>{{{perl}}}, {box!r}}},
        .group = {group}}},
       [](const mechanics::ParamMap& p) {{
         Generated s;
@@ -355,7 +362,7 @@ NHDIFF_SYSTEM_MODULE(generated_system());
 
 int main(int argc, char** argv) {{ return cli::run(argc, argv, {{generated_system()}}); }}
 """.format(members=members, lanes=lanes, n=n, m=m, k=k, body="".join(body), name=_cxx_string(name),
-           description=_cxx_string(description), plist=plist, clist=clist, perl=perl,
+           description=_cxx_string(description), plist=plist, clist=clist, perl=perl, box=box,
            group=_cxx_string(group), setters=setters)
     return name, src
 
@@ -469,17 +476,19 @@ def _build(entry, src, cmake_dir, program):
 
 
 def chaplygin_system(coords, metric, connection, generators, params=None, base="plane",
-                     name=None, description=None, group=None, program=False):
+                     name=None, description=None, group=None, program=False, box=1.0):
     """A G-Chaplygin system from SymPy: coords (symbols of Q, the base's
     first), metric (n×n), connection (k×n, the rows of A; D = ker A),
     generators (n×k, the infinitesimal generators ξ_Q of a basis of the Lie
     algebra), params ({name: default}; symbols of these names may appear),
-    base ('plane', 'torus' or one period per base coordinate, 0 for R).
+    base ('plane', 'torus' or one period per base coordinate, 0 for R),
+    box (the half-width nhdiff.verify(system=...) samples non-periodic base
+    and fibre coordinates from; default 1).
     Returns nhdiff.system(name) at the defaults; nhdiff.system(name, **p)
     for other values.  program=True also links the same object file into a
     cli::run program (generated(name)["program"])."""
     name, src = generate_source(coords, metric, connection, generators, params, base, name,
-                                description, group)
+                                description, group, box)
     cmake_dir = _cmake_dir()
     info = nhdiff.build_info()
     key = hashlib.sha256("\n".join([src, _CMAKE, info["abi"], info["version"], cmake_dir,

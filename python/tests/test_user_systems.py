@@ -271,6 +271,23 @@ def test_sympy_two_processes_compile_one_system_once(tmp_path):
     assert sum(" --build " in l for l in commands) == 1, commands
 
 
+def test_sympy_box_is_the_sampling_box_of_verify():
+    # The declared box reaches the generated entry's BaseTopology (what
+    # verify(system=...) samples from); a box that is not a positive finite
+    # half-width is refused before any compile.
+    import nhdiff_sympy
+
+    x, y, z, c = sp.symbols("x y z c")
+    args = ([x, y, z], sp.eye(3), sp.Matrix([[-c * sp.sinh(y), 0, 1]]), sp.Matrix([0, 0, 1]))
+    _, src = nhdiff_sympy.generate_source(*args, params={"c": 1.0}, name="boxed", box=0.25)
+    assert "BaseTopology{std::vector<double>{0.0, 0.0}, 0.25}" in src, src
+    _, src1 = nhdiff_sympy.generate_source(*args, params={"c": 1.0}, name="boxed")
+    assert src1 != src  # the box is part of the description (and of the cache key)
+    for bad in (0.0, -1.0, float("nan"), "wide"):
+        with pytest.raises(ValueError, match="box"):
+            nhdiff_sympy.generate_source(*args, params={"c": 1.0}, name="boxed", box=bad)
+
+
 def test_sympy_errors_name_the_expression(monkeypatch):
     x, y, z, c = sp.symbols("x y z c")
     Z = sp.Matrix([0, 0, 1])
