@@ -584,13 +584,13 @@ Result check_gamma_nh(const Context& ctx) {
      << mc.h_bias_se << " (each with 2 of its paired standard errors)";
   c.evidence_stat("frame-bundle Monte Carlo of A f", Method::monte_carlo, mc.estimate, target,
                   mc.se, k, bias, mt.str());
-  // Power: the wrong alternative lies outside the acceptance band by ≥ 50 %.
+  // Power: the wrong alternative lies beyond 3 acceptance bands (the rule
+  // by which a printed form is rejected, checks.hpp).
   std::ostringstream pw;
-  pw << "the form without −½ΣΠ∇_{Πu_i}u_i gives " << gf.naive
-     << "; required gap > 1.5 × (kσ + bias)";
+  pw << "the form without −½ΣΠ∇_{Πu_i}u_i gives " << gf.naive << "; required gap > 3 × (kσ + bias)";
   c.guard("every path reached T", mc.alive, std::to_string(paths) + " paths started");
-  c.power("purely second-order form rejected by the simulation", wrong_gap,
-          1.5 * (k * mc.se + bias), pw.str());
+  c.power("purely second-order form rejected by the simulation", wrong_gap, 3 * (k * mc.se + bias),
+          pw.str());
   std::ostringstream os;
   os << "identities at " << N << " random (μ, D, f, frame) in dims 3–4, " << ctx.seed_line()
      << "; frame-bundle simulation at the candidate (of 12 seeded) with the largest first-order "

@@ -704,11 +704,11 @@ Result check_mot_pg(const Context& ctx) {
         std::string("constrained BM (prop:Gamma-nh) in two frames: ") + obs[cc] + " = 0",
         Method::monte_carlo, pc.est[cc], 0.0, pc.se[cc], k, pc.bias[cc],
         "paired (same W); bias budget |coarse - fine| + 2 se(diff)");
-  // Power: the constrained pair's acceptance band for f1 would reject the
-  // naive pair's difference by a margin of 50 %.
+  // Power: the naive pair's difference lies beyond 3 of the constrained
+  // pair's acceptance bands for f1 (the rule by which a printed form is
+  // rejected, checks.hpp).
   c.power("naive difference outside the constrained pair's band", std::abs(pn.est[0]),
-          1.5 * (k * pc.se[0] + pc.bias[0]),
-          "required > 1.5 x (k se + bias) of the constrained pair");
+          3 * (k * pc.se[0] + pc.bias[0]), "required > 3 x (k se + bias) of the constrained pair");
   c.guard("every path reached T", pn.alive && pc.alive, std::to_string(paths) + " paths per run");
   os << "(ii) Monte Carlo, nh_particle a = " << part.a << ", eps = " << part.eps << ", q0 = ("
      << q0.transpose() << "), |b_F - b_F'|(q0) = " << db.norm()

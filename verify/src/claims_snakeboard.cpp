@@ -477,7 +477,10 @@ Result check_Z(const Context& ctx) {
   auto worst = Extremum::max("|E[Gamma - Z]| / (k se + bias)");
   auto bias_max = Extremum::max("bias budget");
   auto se_max = Extremum::max("se of Gamma - Z");
-  auto pw_printed = Extremum::max("|E[Gamma - Z_printed]| / se");
+  // In acceptance bands of the derived form's comparison at the same time
+  // and coordinate, k se + bias (issue 22 item 3: a power test rejects by
+  // >= 3 bands, the rule of the printed forms).
+  auto pw_printed = Extremum::max("|E[Gamma - Z_printed]| / (k se + bias)");
   auto pw_naive = Extremum::max("|E[Gamma - X^h]| / se");
   double w_est = 0, w_se = 0, w_bias = 0;
   std::ostringstream tab;
@@ -494,7 +497,7 @@ Result check_Z(const Context& ctx) {
       worst.add(ratio);
       bias_max.add(bias);
       se_max.add(se);
-      pw_printed.add(std::abs(fine.mean(i, 2 + c)) / fine.stderr_(i, 2 + c));
+      pw_printed.add(std::abs(fine.mean(i, 2 + c)) / (k * se + bias));
       pw_naive.add(std::abs(fine.mean(i, 4 + c)) / fine.stderr_(i, 4 + c));
     }
     tab << " t=" << o.times[i] << ": E Gamma (" << fine.mean(i, 6) << ", " << fine.mean(i, 7)
@@ -537,8 +540,9 @@ Result check_Z(const Context& ctx) {
                   0.0, w_se, k, w_bias, ev.str());
   // Power is required against the print only; E[g] = e is reported (the
   // board's fibre motion is small at this sigma, so it is rejected weakly).
-  c.power("printed e:E[g] ODE rejected", pw_printed, k,
-          "max over times and x, y of |E[Gamma - Z_printed]| / se");
+  c.power("printed e:E[g] ODE rejected", pw_printed, 3.0,
+          "max over times and x, y of |E[Gamma - Z_printed]| / (k se + bias), in acceptance bands "
+          "of the derived form's comparison there; threshold 3 bands");
   std::ostringstream nv;
   nv << "with E[g] = e (no reconstruction) |E[Gamma - X^h]| reaches " << pw_naive.value() << " se";
   c.info("no reconstruction", nv.str());
