@@ -570,10 +570,12 @@ double nonzero_ratio(double value, const tol::Tol& z) {
 const char* const kNonzeroRule =
     "3 x zero level / |value|, <= 1 when the value is beyond 3 bands of the solver's zero level";
 
-/// thm:chap-diff on the system under test: its measure verdict (mechanics
-/// layer) against the symmetry of A^M with respect to the Galerkin
-/// equilibrium (Kolmogorov tools), and the equilibrium against N vol/∫N.
-Result chap_diff_on_system(const Context& ctx) {
+/// thm:chap-diff (main = false) and thm:main (main = true) on the system
+/// under test: its measure verdict (mechanics layer) against what the
+/// Kolmogorov tools find for A^M on T^2.  thm:chap-diff: preserved measure
+/// <=> A^M symmetric w.r.t. its equilibrium, which is then N vol/int N;
+/// thm:main adds <=> J = 0 <=> e_p = 0.
+Result torus_theorem_on_system(const Context& ctx, bool main) {
   const SystemUnderTest& st = torus_system(ctx);
   std::mt19937_64 rng = ctx.rng();
   const BaseFacts b = base_facts(st.name, *st.model, rng);
@@ -581,57 +583,38 @@ Result chap_diff_on_system(const Context& ctx) {
   Checks c;
   std::string printed;
   if (b.preserved) {
-    printed = b.name + ": A^M symmetric w.r.t. its equilibrium";
-    c.evidence(printed, Method::spectral, b.sym_defect, z,
+    const std::string sym = b.name + ": A^M symmetric w.r.t. its equilibrium (reversible)";
+    printed = main ? b.name + ": entropy production = 0" : sym;
+    if (main) {
+      c.evidence(b.name + ": current J = 0", Method::spectral, b.current, z,
+                 "max|J|/max phi on a 20^2 grid");
+      c.evidence(printed, Method::spectral, std::abs(b.ep), z, "40^2 quadrature");
+    }
+    c.evidence(sym, Method::spectral, b.sym_defect, z,
                "<A f, h>_phi - <f, A h>_phi with phi the Galerkin equilibrium, 40^2 quadrature");
     c.evidence(b.name + ": equilibrium = N vol/int N", Method::spectral, b.density_err, z,
                "max |phi Z/N - 1| at 20 random points, N from the mechanics layer's potential");
+  } else if (main) {
+    printed = b.name + " (no preserved measure): entropy production > 0";
+    c.evidence(printed, Method::spectral, nonzero_ratio(b.ep, z), 1.0, kNonzeroRule);
+    c.evidence(b.name + " (no preserved measure): current J != 0", Method::spectral,
+               nonzero_ratio(b.current, z), 1.0, kNonzeroRule);
   } else {
     printed = b.name + " (no preserved measure): A^M not symmetric w.r.t. its equilibrium";
     c.evidence(printed, Method::spectral, nonzero_ratio(b.sym_defect, z), 1.0, kNonzeroRule);
   }
   std::ostringstream os;
   os << "1 system (" << st.name << ") on T^2, Galerkin K=" << kGalerkinK << " (vs "
-     << kGalerkinK + 4 << "), 40^2 quadrature, " << ctx.seed_line()
-     << ": preserved measure <=> A^M symmetric w.r.t. its equilibrium" << describe({b});
-  c.printed_as(printed);
-  return c.result(os.str());
-}
-
-/// thm:main on the system under test: preserved measure ⇔ J = 0 ⇔ e_p = 0
-/// (and A^M symmetric, equilibrium N vol/∫N).
-Result main_on_system(const Context& ctx) {
-  const SystemUnderTest& st = torus_system(ctx);
-  std::mt19937_64 rng = ctx.rng();
-  const BaseFacts b = base_facts(st.name, *st.model, rng);
-  const tol::Tol z = zero_level(b.trunc);
-  Checks c;
-  std::string printed;
-  if (b.preserved) {
-    printed = b.name + ": entropy production = 0";
-    c.evidence(b.name + ": current J = 0", Method::spectral, b.current, z,
-               "max|J|/max phi on a 20^2 grid");
-    c.evidence(printed, Method::spectral, std::abs(b.ep), z, "40^2 quadrature");
-    c.evidence(b.name + ": A^M symmetric (reversible)", Method::spectral, b.sym_defect, z,
-               "<A f, h>_phi - <f, A h>_phi");
-    c.evidence(b.name + ": equilibrium = N vol/int N", Method::spectral, b.density_err, z,
-               "max |phi Z/N - 1| at 20 random points");
-  } else {
-    printed = b.name + " (no preserved measure): entropy production > 0";
-    c.evidence(printed, Method::spectral, nonzero_ratio(b.ep, z), 1.0, kNonzeroRule);
-    c.evidence(b.name + " (no preserved measure): current J != 0", Method::spectral,
-               nonzero_ratio(b.current, z), 1.0, kNonzeroRule);
-  }
-  std::ostringstream os;
-  os << "1 system (" << st.name << ") on T^2, Galerkin K=" << kGalerkinK << " (vs "
-     << kGalerkinK + 4 << "), " << ctx.seed_line()
-     << ": preserved measure <=> reversible (J = 0, symmetric) <=> e_p = 0" << describe({b});
+     << kGalerkinK + 4 << "), 40^2 quadrature, " << ctx.seed_line() << ": preserved measure <=> "
+     << (main ? "reversible (J = 0, symmetric) <=> e_p = 0"
+              : "A^M symmetric w.r.t. its equilibrium")
+     << describe({b});
   c.printed_as(printed);
   return c.result(os.str());
 }
 
 Result check_chap_diff(const Context& ctx) {
-  if (ctx.system) return chap_diff_on_system(ctx);
+  if (ctx.system) return torus_theorem_on_system(ctx, false);
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
   for (const auto& nm : models(ctx.seed % 1000003))
@@ -680,7 +663,7 @@ Result check_chap_diff(const Context& ctx) {
 }
 
 Result check_main(const Context& ctx) {
-  if (ctx.system) return main_on_system(ctx);
+  if (ctx.system) return torus_theorem_on_system(ctx, true);
   std::mt19937_64 rng = ctx.rng();
   std::vector<BaseFacts> facts;
   for (const auto& nm : models(ctx.seed % 1000003))
