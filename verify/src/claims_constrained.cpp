@@ -773,7 +773,10 @@ void register_constrained_claims(Registry& r) {
   r.add_check("e:nabla-nh", Kind::identity, check_nabla_nh, __FILE__);
   r.add_check("cor:nh-diff", Kind::identity, check_cor_nh_diff, __FILE__);
   r.add_check("prop:Gamma-nh", Kind::statistical, check_gamma_nh, __FILE__);
-  r.mark_general("prop:Gamma-nh", false);  // its own population only so far
+  r.mark_general("prop:Gamma-nh", false,
+                 "its generator forms differentiate the metric and the constraint forms on Q to "
+                 "second order by AD and simulate on the frame bundle of Q, through the typed "
+                 "system; a system under test gives its Chaplygin model only");
   r.add_check("e:equ", Kind::identity, check_equ, __FILE__);
   r.add_check("e:Pi-Pi", Kind::identity, check_pi_pi, __FILE__);
 }

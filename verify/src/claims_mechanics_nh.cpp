@@ -639,7 +639,9 @@ void register_mechanics_section2_claims(Registry& r) {
   r.add_check("sec2:nh-dynamics", Kind::identity, check_nh_dynamics, F);
   r.add_check("e:C-G", Kind::identity, check_C_G, F);
   r.add_check("prop:comp", Kind::identity, check_prop_comp, F);
-  r.mark_general("prop:comp", false);  // its own population only so far
+  r.mark_general("prop:comp", false,
+                 "it compares the system on TQ (the non-holonomic model: C, Omega on C, P X_H) "
+                 "with its reduction, and a system under test gives its Chaplygin model only");
 }
 
 }  // namespace nhdiff::verify

@@ -108,12 +108,13 @@ std::uint64_t Registry::claim_seed(std::uint64_t global, const std::string& id) 
   return z ^ (z >> 31);
 }
 
-void Registry::mark_general(const std::string& id, bool takes_system) {
+void Registry::mark_general(const std::string& id, bool takes_system, std::string why_not) {
   for (auto& c : claims_)
     if (c.id == id) {
       if (!c.check) throw std::logic_error("mark_general: claim " + id + " has no check");
       c.general = true;
       c.takes_system = takes_system;
+      c.not_on_system = std::move(why_not);
       return;
     }
   throw std::logic_error("mark_general: unknown claim id " + id);
@@ -123,7 +124,8 @@ std::string not_run_on_system_reason(const Claim& c) {
   if (c.takes_system) return "";
   if (c.general)
     return "holds for every Chaplygin system, but its check runs on its own population only "
-           "(not yet on a given system)";
+           "(not yet on a given system" +
+           (c.not_on_system.empty() ? std::string() : ": " + c.not_on_system) + ")";
   return "not a statement about every Chaplygin system (" + c.ref + ")";
 }
 

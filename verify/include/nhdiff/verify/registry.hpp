@@ -176,6 +176,9 @@ struct Claim {
   /// ... and the check takes its population from Context::system when set
   /// (verify --system); a general claim without it is listed as such.
   bool takes_system = false;
+  /// A general claim that does not take a system: why not (what its check
+  /// needs that a system under test does not give); shown by verify --system.
+  std::string not_on_system;
 };
 
 class Registry {
@@ -203,7 +206,9 @@ class Registry {
   /// Declare that claim `id`'s statement holds for every Chaplygin system
   /// and, with `takes_system`, that its check runs on the system given in
   /// Context::system (throws if the id has no check).
-  void mark_general(const std::string& id, bool takes_system = true);
+  /// `why_not`: with takes_system = false, what the check needs that a
+  /// system under test does not give (verify --system prints it).
+  void mark_general(const std::string& id, bool takes_system = true, std::string why_not = "");
 
   void add_catalogue_entry(const std::string& id, const std::string& ref,
                            const std::string& statement);
