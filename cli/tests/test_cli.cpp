@@ -98,8 +98,7 @@ TEST(Cli, VerifySystemRunsTheGeneralClaimsOnTheSystem) {
   ASSERT_EQ(rob.status, 0);
   auto jr = nlohmann::json::parse(rob.out);
   EXPECT_EQ(jr["claims"][0]["applies"], false);
-  EXPECT_NE(jr["claims"][0]["reason"].get<std::string>().find("not known to be abelian"),
-            std::string::npos);
+  EXPECT_NE(jr["claims"][0]["reason"].get<std::string>().find("is not abelian"), std::string::npos);
   for (const auto& [args, word] : std::vector<std::pair<std::string, std::string>>{
            {"verify --system wheels --quick", "no Chaplygin model"},
            {"verify --param a=1 --quick", "--param is for --system"},

@@ -277,7 +277,7 @@ def test_verify_on_a_system():
     assert recs["e:Z"]["applies"] is False and recs["e:Z"]["verdict"] is None
     assert "not a statement about every Chaplygin system" in recs["e:Z"]["reason"]
     robot = nhdiff.verify(filter="^e:JK$", quick=True, system="robot")[0]
-    assert robot["applies"] is False and "not known to be abelian" in robot["reason"]
+    assert robot["applies"] is False and "not abelian" in robot["reason"]
     with pytest.raises(ValueError, match="no Chaplygin model"):
         nhdiff.verify(filter="^lem:b$", system="wheels")
     with pytest.raises(ValueError, match="system=NAME"):

@@ -661,16 +661,55 @@ Result check_lem_div(const Context& ctx) {
   return c.result(os.str());
 }
 
+/// Step of the central differences of the generators in the abelian test
+/// below (an algorithm parameter): truncation h²|∂³ξ||ξ| ~ 1e-8 against
+/// rounding ε|ξ|/h ~ 1e-12 for O(1) data.
+constexpr double kBracketStep = 1e-4;
+/// Largest |[ξ_a, ξ_b]| / (1 + |ξ|²) over 8 random points of Q: the brackets
+/// of the fundamental fields (central differences of the generators).  For
+/// a connected group acting effectively they vanish iff G is abelian.
+double generator_bracket(const ChaplyginModel& m, const SystemUnderTest& st, std::mt19937_64& rng) {
+  const int n = m.dim_q(), k = m.dim_group();
+  auto out = Extremum::max("max |[xi_a, xi_b]| / (1 + |xi|^2)");
+  for (int s = 0; s < 8; ++s) {
+    const VecX q = lift_point<double>(st.random_base_point(rng), st.random_fibre_point(rng));
+    const MatX Z = m.generators(q);
+    std::vector<MatX> dZ;  // dZ[l] = ∂_l Z
+    for (int l = 0; l < n; ++l) {
+      const VecX e = kBracketStep * VecX::Unit(n, l);
+      dZ.push_back((m.generators(q + e) - m.generators(q - e)) / (2 * kBracketStep));
+    }
+    for (int a = 0; a < k; ++a)
+      for (int b = a + 1; b < k; ++b) {
+        VecX br = VecX::Zero(n);  // [ξ_a, ξ_b]^i = ξ_a^l ∂_l ξ_b^i − ξ_b^l ∂_l ξ_a^i
+        for (int l = 0; l < n; ++l) br += Z(l, a) * dZ[l].col(b) - Z(l, b) * dZ[l].col(a);
+        out.add(max_abs(br) / (1 + max_abs(Z) * max_abs(Z)));
+      }
+  }
+  return out;
+}
+
+/// Above this the generators do not commute (the bracket of a non-abelian
+/// group's fields is of the size of its structure constants, O(1) here; the
+/// differences put ~1e-8 into a zero bracket).
+constexpr double kBracketFloor = 1e-6;
+
 Result check_JK(const Context& ctx) {
   // Ξ(u) does not depend on q ∈ π^{-1}(x) (non-abelian robot and abelian
   // systems); for abelian G it equals correction_form_abelian with
   // Curv_0 = dA on horizontal lifts (dA by AD of the connection matrix —
   // an independent route from the bracket of horizontal lifts).
-  if (ctx.system && ctx.system->model->dim_group() != 1)
-    throw NotApplicable("the group of " + ctx.system->name + " has dimension " +
-                        std::to_string(ctx.system->model->dim_group()) +
-                        " and is not known to be abelian: the check evaluates the printed form "
-                        "through the abelian formula Xi = J . dA(hl, hl)");
+  if (ctx.system) {  // the run decides whether G is abelian: do its generators commute?
+    auto brng = ctx.rng();
+    const double br = generator_bracket(*ctx.system->model, *ctx.system, brng);
+    if (!(br <= kBracketFloor))
+      throw NotApplicable("the group of " + ctx.system->name +
+                          " is not abelian: its generators do not commute (max |[xi_a, xi_b]| "
+                          "relative to 1 + |xi|^2 is " +
+                          num(br) + " > " + num(kBracketFloor) +
+                          " at random points), and the check evaluates the printed form through "
+                          "the abelian formula Xi = J . dA(hl, hl)");
+  }
   auto rng = ctx.rng();
   Population pop = population(ctx, rng, ctx.quick ? 8 : 25, ctx.quick ? 6 : 20);
   const int per = ctx.quick ? 8 : 20;
@@ -684,9 +723,8 @@ Result check_JK(const Context& ctx) {
   for (size_t k = 0; k < pop.models.size(); ++k) {
     auto& m = pop.models[k];
     const int nq = m->dim_q(), mb = m->dim_base(), kg = m->dim_group();
-    // A system under test: points in its box; its group is known abelian
-    // when it is one-dimensional (otherwise only the fibre independence).
-    const bool abelian = ctx.system ? kg == 1 : static_cast<bool>(pop.abelian[k]);
+    // A system under test reaches here only with commuting generators.
+    const bool abelian = ctx.system ? true : static_cast<bool>(pop.abelian[k]);
     for (int s = 0; s < per; ++s) {
       VecX x = base_point(ctx, rng, mb), u = rand_vec(rng, mb, 1.5);
       VecX q1 = lift_point<double>(x, fibre_point(ctx, rng, kg));

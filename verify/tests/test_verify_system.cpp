@@ -197,3 +197,27 @@ TEST(VerifySystem, PreservedMeasureOnBothBranches) {
         << name << ": " << r.detail;
   }
 }
+
+// e:JK's printed form is the abelian formula: the run decides whether the
+// group is abelian from the brackets of its generators.  The rolling disk's
+// R^2 translations commute (the claim runs and confirms), the robot's SE(2)
+// fields do not (the claim does not apply, and says why).
+TEST(VerifySystem, AbelianGroupIsDecidedByTheBracketsOfTheGenerators) {
+  const Registry& reg = Registry::instance();
+  for (const auto& [name, abelian] :
+       std::vector<std::pair<std::string, bool>>{{"rolling_disk", true}, {"robot", false}}) {
+    const mechanics::SystemInfo& info = mechanics::system_registry().at(name);
+    const SystemUnderTest s =
+        system_under_test(SystemModelSource{name, info.model(mechanics::resolve_params(info, {})),
+                                            info.base_topology.periods, info.base_topology.box});
+    ASSERT_EQ(s.model->dim_group(), abelian ? 2 : 3) << name;
+    const Result r = reg.run(*reg.find("e:JK"), 20260101, true, &s);
+    if (abelian) {
+      EXPECT_EQ(r.verdict, Verdict::confirmed) << name << ": " << r.detail;
+      EXPECT_TRUE(r.not_applicable.empty()) << name << ": " << r.not_applicable;
+    } else {
+      EXPECT_NE(r.not_applicable.find("is not abelian"), std::string::npos)
+          << name << ": " << r.not_applicable;
+    }
+  }
+}
