@@ -89,16 +89,30 @@ Result check_re(const Context& ctx) {
     e2.emplace_back("|R - R_ref|^2" + at);
     w2.emplace_back("|R - Kg|^2" + at);
   }
+  // Per path: the intercept of |R − gK|²(h) at h → 0 by Richardson on the
+  // two finest levels, x = (4 s(h/2) − s(h))/3 with h = 1/128 (s = |R − gK|²
+  // is O(h²) on each path: the difference is first order, sub-check (2)),
+  // the same on the next pair, y, and the wrong order's intercept.
+  Moments icpt("Richardson intercept of |R - gK|^2, h = 1/128, 1/256"),
+      icpt_diff("(next pair's intercept) - (finest pair's)"),
+      icpt_wrong("Richardson intercept of |R - Kg|^2, h = 1/128, 1/256");
   for (int p = 0; p < paths; ++p) {
     auto fine = fine_increments(ctx.seed, static_cast<std::uint64_t>(p), n_ref, t);
     const Mat3 Rref = integrate(mod, fine).R;
+    double sd[L], sw[L];
     for (int l = 0; l < L; ++l) {
       auto inc = coarsen(fine, n_ref / levels[l]);
       Integrated r = integrate(mod, inc);
-      d2[l].add((r.R - r.gK).squaredNorm());
+      sd[l] = (r.R - r.gK).squaredNorm();
+      sw[l] = (r.R - r.Kg).squaredNorm();
+      d2[l].add(sd[l]);
       e2[l].add((r.R - Rref).squaredNorm());
-      w2[l].add((r.R - r.Kg).squaredNorm());
+      w2[l].add(sw[l]);
     }
+    const double x = (4 * sd[L - 1] - sd[L - 2]) / 3, y = (4 * sd[L - 2] - sd[L - 3]) / 3;
+    icpt.add(x);
+    icpt_diff.add(y - x);
+    icpt_wrong.add((4 * sw[L - 1] - sw[L - 2]) / 3);
   }
   std::vector<double> d(L), e(L), w(L);
   for (int l = 0; l < L; ++l) {
@@ -171,7 +185,28 @@ Result check_re(const Context& ctx) {
           "RMS|R − K·g| at h = 1/256 (slope " + fmt_num(sw) +
               ") stays O(1); threshold 10 x the agreement "
               "tolerance");
-  c.printed_as("agreement at h = 1/256");
+  // (4) The statement itself: the two integrations agree in the limit h → 0.
+  // With s(h) = E|R − gK|² = a h² + b h^{5/2} + O(h³) (d = C h + D h^{3/2},
+  // squared), Richardson x = (4 s(h/2) − s(h))/3 leaves b' h^{5/2}, so the
+  // next pair's y has 2^{5/2} times x's remainder and x's remainder is
+  // (y − x)/(2^{5/2} − 1): the bias budget, with 2 of its paired standard
+  // errors.  A non-zero limit (a wrong reconstruction) keeps x ≈ y ≈ the
+  // limit: small budget, large |x|.
+  double xm = 0, xse = 0, dm = 0, dse = 0, wm = 0, wse = 0;
+  icpt.mean_se(paths, xm, xse);
+  icpt_diff.mean_se(paths, dm, dse);
+  icpt_wrong.mean_se(paths, wm, wse);
+  const double rich = std::pow(2.0, 2.5) - 1;
+  const double bias = (std::abs(dm) + 2 * dse) / rich;
+  const double k = tol::kSigma;
+  c.evidence_stat("limit h -> 0 of E|R - gK|^2 = 0", Method::monte_carlo, xm, 0.0, xse, k, bias,
+                  "Richardson intercept from h = 1/128 and 1/256 on the same paths; remainder "
+                  "(y - x)/(2^2.5 - 1) with y - x = " +
+                      fmt_num(dm, 3) + " +- " + fmt_num(dse, 3) + " from the pair 1/64, 1/128");
+  c.power("wrong order x^h·g: its limit is not 0", std::abs(wm), 3 * (k * xse + bias),
+          "Richardson intercept of E|R - Kg|^2 = " + fmt_num(wm, 3) + " +- " + fmt_num(wse, 3) +
+              "; required > 3 acceptance bands of the intercept test");
+  c.printed_as("limit h -> 0 of E|R - gK|^2 = 0");
   return c.result(
       head +
       " e:g^w is read as δg = T_eR_g(A v_0 δt + Σ A v_α δB^α); the printed display omits "
