@@ -92,6 +92,7 @@ int run_verify(const VerifyOptions& o) {
     const mechanics::SystemInfo& info = registry().at(o.system);
     SystemModelSource src{o.system, nullptr, info.base_topology.periods, info.base_topology.box};
     if (info.model) src.model = info.model(mechanics::resolve_params(info, o.params));
+    if (info.nh_model) src.nh_model = info.nh_model(mechanics::resolve_params(info, o.params));
     sut = std::make_unique<SystemUnderTest>(system_under_test(src));
   } else if (!o.params.empty()) {
     return usage_error("verify: --param is for --system NAME");

@@ -94,13 +94,13 @@ def main():
 
     # The general claims on the user's system (verify --system) run on sinh_particle at c = 0.5
     # (its group R is abelian; its base R^2) and are confirmed; thm:main needs the base T^2 and
-    # does not apply, nor does e:Z (about the snakeboard); prop:comp holds for every Chaplygin
-    # system but its check does not take a system yet (pending).  The claims' own tolerances and
-    # powers decide.
-    general = ("sec2:mu0-isometry", "e:JK", "lem:div", "e:beta2", "e:N1", "e:AM", "lem:b",
-               "prop:pm")
+    # does not apply, nor does e:Z (about the snakeboard); prop:Gamma-nh holds for every
+    # Chaplygin system but its check does not take a system yet (pending).  The claims' own
+    # tolerances and powers decide.
+    general = ("sec2:mu0-isometry", "e:JK", "lem:div", "e:beta2", "e:N1", "prop:comp", "e:AM",
+               "lem:b", "prop:pm")
     v = run(binary, "verify", "--system", "sinh_particle", "--param", "c=0.5", "--quick", "--json",
-            "--filter", "^(%s|e:Z|thm:main|prop:comp)$" % "|".join(general))
+            "--filter", "^(%s|e:Z|thm:main|prop:Gamma-nh)$" % "|".join(general))
     rows = {c["id"]: c for c in v["claims"]}
     if v.get("system") != "sinh_particle":
         errors.append("verify --system: system field %r" % v.get("system"))
@@ -115,8 +115,8 @@ def main():
         c = rows.get(cid, {})
         if c.get("applies") is not False or word not in (c.get("reason") or "") or not c.get("reason"):
             errors.append("verify --system: %s should not apply, with a reason naming %r" % (cid, word))
-    if rows.get("prop:comp", {}).get("verdict") != "pending":
-        errors.append("verify --system: prop:comp should be pending on a given system")
+    if rows.get("prop:Gamma-nh", {}).get("verdict") != "pending":
+        errors.append("verify --system: prop:Gamma-nh should be pending on a given system")
     print("verify --system sinh_particle: %d general claims confirmed; thm:main and e:Z not "
           "applicable" % len(general))
 

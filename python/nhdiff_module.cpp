@@ -598,9 +598,10 @@ py::list verify(const py::object& filter, bool quick, unsigned long long seed,
     const std::string name = system.cast<std::string>();
     const SystemInfo& info = find_system(name);
     SystemModelSource src{name, nullptr, info.base_topology.periods, info.base_topology.box};
-    if (info.model)
-      src.model = info.model(
-          nhdiff::mechanics::resolve_param_values(info, to_param_map(params, "--param")));
+    const auto values =
+        nhdiff::mechanics::resolve_param_values(info, to_param_map(params, "--param"));
+    if (info.model) src.model = info.model(values);
+    if (info.nh_model) src.nh_model = info.nh_model(values);
     sut = system_under_test(src);
   } else if (!params.empty()) {
     throw InputError("verify: params are for system=NAME");

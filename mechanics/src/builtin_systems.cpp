@@ -4,6 +4,7 @@
 #include <random>
 
 #include "nhdiff/mechanics/measure.hpp"
+#include "nhdiff/mechanics/nh_model.hpp"
 #include "nhdiff/mechanics/simulation.hpp"
 #include "nhdiff/mechanics/system_info.hpp"
 #include "nhdiff/mechanics/system_registry.hpp"
@@ -162,6 +163,9 @@ void add_mechanics_systems(SystemRegistry& reg) {
     s.base = "T^2";
     s.group = "SE(2)";
     attach_torus_hooks(s, [](const ParamMap& p) { return make_robot_model(robot_params(p)); });
+    s.nh_model = [](const ParamMap& p) {
+      return std::shared_ptr<const NonholonomicModel>(make_robot_nh_model(robot_params(p)));
+    };
     s.simulate = [coords = s.coords](const ParamMap& p, const ParamMap& start) {
       return robot_simulation(robot_params(p), coords, start);
     };
@@ -185,6 +189,10 @@ void add_mechanics_systems(SystemRegistry& reg) {
       RollingDiskParams r{p.at("m"), p.at("R"), p.at("I"), p.at("J")};
       return make_rolling_disk_model(r);
     });
+    s.nh_model = [](const ParamMap& p) {
+      RollingDiskParams r{p.at("m"), p.at("R"), p.at("I"), p.at("J")};
+      return std::shared_ptr<const NonholonomicModel>(make_rolling_disk_nh_model(r));
+    };
     s.simulate = [coords = s.coords](const ParamMap& p, const ParamMap& start) {
       RollingDiskParams r{p.at("m"), p.at("R"), p.at("I"), p.at("J")};
       return rolling_disk_simulation(r, coords, start);
@@ -275,6 +283,10 @@ void add_mechanics_systems(SystemRegistry& reg) {
         throw InputError("random_chaplygin: parameter seed must be a non-negative integer");
       return make_random_chaplygin_model(static_cast<std::uint64_t>(sd), p.at("eps"));
     });
+    s.nh_model = [](const ParamMap& p) {  // the same data (seed, eps) as the model
+      return std::shared_ptr<const NonholonomicModel>(
+          make_random_chaplygin_nh_model(static_cast<std::uint64_t>(p.at("seed")), p.at("eps")));
+    };
     s.simulate = [coords = s.coords](const ParamMap& p, const ParamMap& start) {
       double sd = p.at("seed");
       if (!(sd >= 0.0) || sd != std::floor(sd))

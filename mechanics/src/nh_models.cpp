@@ -2,6 +2,7 @@
 #include <random>
 
 #include "nhdiff/geometry/random_metric.hpp"
+#include "nhdiff/mechanics/erased_chaplygin.hpp"
 #include "nhdiff/mechanics/nh_model.hpp"
 #include "nhdiff/mechanics/nonholonomic.hpp"
 #include "nhdiff/mechanics/systems/random_chaplygin.hpp"
@@ -111,6 +112,10 @@ struct HolonomicSystem {
 
 }  // namespace
 
+std::unique_ptr<NonholonomicModel> make_chaplygin_nh_model(const ErasedChaplygin& sys) {
+  return std::make_unique<NHImpl<ChaplyginAsNH<ErasedChaplygin>>>(
+      ChaplyginAsNH<ErasedChaplygin>{sys});
+}
 std::unique_ptr<NonholonomicModel> make_robot_nh_model(const RobotParams& p) {
   validate(p);
   return std::make_unique<NHImpl<ChaplyginAsNH<RobotSystem>>>(

@@ -9,6 +9,7 @@
 
 #include "erased_constructions.hpp"
 #include "nhdiff/mechanics/measure.hpp"
+#include "nhdiff/mechanics/nh_model.hpp"
 
 namespace nhdiff::mechanics {
 
@@ -84,6 +85,9 @@ SystemInfo chaplygin_system_info(ChaplyginDescription d,
   };
   // The model itself (μ, μ0, β, Christoffel symbols: what the Python
   // module's System offers beside drift and measure).
+  info.nh_model = [build](const ParamMap& params) {
+    return std::shared_ptr<const NonholonomicModel>(make_chaplygin_nh_model(build(params)));
+  };
   info.model = [build](const ParamMap& params) {
     return std::shared_ptr<const ChaplyginModel>(detail::erased_chaplygin_model(build(params)));
   };

@@ -556,42 +556,68 @@ Result check_prop_comp(const Context& ctx) {
   // (1)-(2): Ω(X, Y) = (Ω_M − Ξ)(T(Tπ)X, T(Tπ)Y) for X, Y ∈ C at (q, hl u);
   // (3): T(Tπ) P X_H(q, hl u) = X^nh(x, u).
   auto rng = ctx.rng();
-  auto pairs = chap_pairs(rng, ctx.quick ? 8 : 25);
   const int per = ctx.quick ? 12 : 30;
   auto res_form = Extremum::max("form residual");
   auto res_field = Extremum::max("field residual");
   auto miss = Extremum::max("form residual with Xi dropped");
+  auto sep = Extremum::max("|Xi on C| (what dropping it changes)");
   auto kappa = Extremum::max("cond of the solves", 1.0);
   int n = 0;
-  for (auto& pr : pairs) {
-    const int nq = pr.nh->dim_q(), mb = pr.ch->dim_base(), kg = pr.ch->dim_group();
+  // One sample at q = (x, f) with the model's section through the fibre
+  // point f (the base-level objects are evaluated there).
+  auto sample = [&](const ChaplyginModel& ch, const NonholonomicModel& nh, const VecX& x,
+                    const VecX& f, const VecX& u) {
+    const int nq = nh.dim_q(), mb = ch.dim_base(), kg = ch.dim_group();
+    VecX q(nq);
+    q << x, f;
+    VecX v = ch.horizontal_lift(q) * u;
+    MatX C = nh.c_basis(q, v), W = nh.omega(q, v);
+    VecX z(2 * mb);
+    z << x, u;
+    MatX Wnh = ch.omega_nh(z);
+    MatX TTpi = MatX::Zero(2 * mb, 2 * nq);
+    TTpi.block(0, 0, mb, mb).setIdentity();
+    TTpi.block(mb, nq, mb, mb).setIdentity();
+    MatX lhs = C.transpose() * W * C;
+    MatX rhs = (TTpi * C).transpose() * Wnh * (TTpi * C);
+    res_form.add(max_abs(lhs - rhs) / (1 + max_abs(lhs)));
+    const MatX Xi = ch.correction(q, u);
+    const MatX WM = Wnh + Xi;  // Ω_M alone
+    miss.add(max_abs(lhs - (TTpi * C).transpose() * WM * (TTpi * C)) / (1 + max_abs(lhs)));
+    sep.add(max_abs(MatX((TTpi * C).transpose() * Xi * (TTpi * C))) / (1 + max_abs(lhs)));
+    VecX XC = nh.constrained_field(q, v);
+    VecX Xnh = ch.nonholonomic_field(z);
+    res_field.add(max_abs(TTpi * XC - Xnh) / (1 + max_abs(Xnh)));
+    MatX Bm(2 * nq, 2 * nq);
+    Bm << C, nh.c_omega_basis(q, v);
+    kappa.add(max_of({cond(Bm), cond(W), cond(Wnh), cond(ch.connection(q).rightCols(kg)),
+                      cond(ch.metric(q)), cond(ch.reduced_metric_base(x))}));
+    ++n;
+  };
+  std::string population;
+  if (ctx.system) {
+    const SystemUnderTest& st = *ctx.system;
+    if (!st.nh_model)
+      throw NotApplicable(
+          "the entry of " + st.name +
+          " has no model on TQ (SystemInfo::nh_model) to compare the reduction with");
+    // The shared model's fibre point stays as it is: q = (x, its fibre point).
     for (int s = 0; s < per; ++s) {
-      VecX x = rvec(rng, mb, 3.0), f = rvec(rng, kg, 3.0), u = rvec(rng, mb, 1.0);
-      VecX q(nq);
-      q << x, f;
-      pr.ch->set_fibre_point(f);
-      VecX v = pr.ch->horizontal_lift(q) * u;
-      MatX C = pr.nh->c_basis(q, v), W = pr.nh->omega(q, v);
-      VecX z(2 * mb);
-      z << x, u;
-      MatX Wnh = pr.ch->omega_nh(z);
-      MatX TTpi = MatX::Zero(2 * mb, 2 * nq);
-      TTpi.block(0, 0, mb, mb).setIdentity();
-      TTpi.block(mb, nq, mb, mb).setIdentity();
-      MatX lhs = C.transpose() * W * C;
-      MatX rhs = (TTpi * C).transpose() * Wnh * (TTpi * C);
-      res_form.add(max_abs(lhs - rhs) / (1 + max_abs(lhs)));
-      const MatX WM = Wnh + pr.ch->correction(q, u);  // Ω_M alone
-      miss.add(max_abs(lhs - (TTpi * C).transpose() * WM * (TTpi * C)) / (1 + max_abs(lhs)));
-      VecX XC = pr.nh->constrained_field(q, v);
-      VecX Xnh = pr.ch->nonholonomic_field(z);
-      res_field.add(max_abs(TTpi * XC - Xnh) / (1 + max_abs(Xnh)));
-      MatX Bm(2 * nq, 2 * nq);
-      Bm << C, pr.nh->c_omega_basis(q, v);
-      kappa.add(max_of({cond(Bm), cond(W), cond(Wnh), cond(pr.ch->connection(q).rightCols(kg)),
-                        cond(pr.ch->metric(q)), cond(pr.ch->reduced_metric_base(x))}));
-      ++n;
+      const VecX x = st.random_base_point(rng), u = rvec(rng, st.model->dim_base(), 1.0);
+      sample(*st.model, *st.nh_model, x, st.model->fibre_point(), u);
     }
+    population = "1 system (" + st.name + ")";
+  } else {
+    auto pairs = chap_pairs(rng, ctx.quick ? 8 : 25);
+    for (auto& pr : pairs) {
+      const int mb = pr.ch->dim_base(), kg = pr.ch->dim_group();
+      for (int s = 0; s < per; ++s) {
+        VecX x = rvec(rng, mb, 3.0), f = rvec(rng, kg, 3.0), u = rvec(rng, mb, 1.0);
+        pr.ch->set_fibre_point(f);
+        sample(*pr.ch, *pr.nh, x, f, u);
+      }
+    }
+    population = std::to_string(pairs.size()) + " Chaplygin systems";
   }
   // Independent constructions on Q and on M: AD (~10^4 flops on O(1) data)
   // and solves of size ≤ 2n = 10 with measured condition; relative.
@@ -602,10 +628,11 @@ Result check_prop_comp(const Context& ctx) {
       "Omega on C at (q, hl u) by riemannian_omega on TQ vs Omega_M - Xi on TM (Xi by e:JK)");
   c.evidence("T(T pi) X^C_H = X^nh", Method::other_formula, res_field, t,
              "P X_H on TQ vs the reduced field from i_X Omega_nh = dh0");
-  c.power("the pull-back of Omega_M alone (Xi dropped) is rejected", miss, kPowerMargin * t.value,
-          "robots and random systems have Xi != 0");
+  c.power_unless_degenerate("the pull-back of Omega_M alone (Xi dropped) is rejected", miss,
+                            kPowerMargin * t.value, sep, ctx.system != nullptr,
+                            "robots and random systems have Xi != 0");
   std::ostringstream os;
-  os << n << " points over " << pairs.size() << " Chaplygin systems, " << ctx.seed_line();
+  os << n << " points over " << population << ", " << ctx.seed_line();
   c.printed_as("Omega^C = pull-back of Omega_nh = Omega_M - Xi");
   c.printed_as("T(T pi) X^C_H = X^nh");
   return c.result(os.str());
@@ -639,9 +666,7 @@ void register_mechanics_section2_claims(Registry& r) {
   r.add_check("sec2:nh-dynamics", Kind::identity, check_nh_dynamics, F);
   r.add_check("e:C-G", Kind::identity, check_C_G, F);
   r.add_check("prop:comp", Kind::identity, check_prop_comp, F);
-  r.mark_general("prop:comp", false,
-                 "it compares the system on TQ (the non-holonomic model: C, Omega on C, P X_H) "
-                 "with its reduction, and a system under test gives its Chaplygin model only");
+  r.mark_general("prop:comp");
 }
 
 }  // namespace nhdiff::verify

@@ -150,6 +150,7 @@ SystemUnderTest system_under_test(const SystemModelSource& s) {
   t.model = s.model;
   t.periods = s.periods;
   t.box = s.box;
+  t.nh_model = s.nh_model;
   return t;
 }
 

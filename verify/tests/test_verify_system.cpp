@@ -68,11 +68,13 @@ mechanics::SystemInfo three_base_info() {
 SystemUnderTest sut(double c, double d) {
   const mechanics::SystemInfo info = three_base_info();
   mechanics::ParamMap p{{"c", c}, {"d", d}};
-  return system_under_test(SystemModelSource{"three_base_particle", info.model(p)});
+  return system_under_test(
+      SystemModelSource{"three_base_particle", info.model(p), {}, 1.0, info.nh_model(p)});
 }
 
 const char* const kPorted[] = {"sec2:mu0-isometry", "lem:div", "e:N1", "lem:b",
-                               "e:beta2",           "e:JK",    "e:AM", "prop:pm"};
+                               "e:beta2",           "e:JK",    "e:AM", "prop:pm",
+                               "prop:comp"};
 
 bool has_degenerate_info(const Result& r) {
   for (const auto& s : r.subchecks)

@@ -43,6 +43,11 @@ class NonholonomicModel {
                                       bool use_P) const = 0;
 };
 
+class ErasedChaplygin;  // erased_chaplygin.hpp
+/// Any Chaplygin system (a user's, through erase_chaplygin) as a
+/// non-holonomic system on Q with D = ker A (ChaplyginAsNH), compiled once in
+/// the library.
+std::unique_ptr<NonholonomicModel> make_chaplygin_nh_model(const ErasedChaplygin& sys);
 std::unique_ptr<NonholonomicModel> make_robot_nh_model(const RobotParams& p);
 std::unique_ptr<NonholonomicModel> make_rolling_disk_nh_model(const RollingDiskParams& p);
 /// printed_sign: use the paper's printed ω2 (see systems/snakeboard.hpp).

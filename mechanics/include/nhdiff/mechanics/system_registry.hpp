@@ -40,7 +40,8 @@ struct BaseTopology {
   static BaseTopology plane(int m) { return {std::vector<double>(m, 0.0)}; }
 };
 
-class ChaplyginModel;  // chaplygin_model.hpp
+class ChaplyginModel;     // chaplygin_model.hpp
+class NonholonomicModel;  // nh_model.hpp
 
 struct SystemParam {
   std::string name;
@@ -155,6 +156,10 @@ struct SystemInfo {
   /// and `base_coords`; empty where there is none in global coordinates.
   /// Used by the Python module; not one of capabilities().
   std::function<std::shared_ptr<const ChaplyginModel>(const ParamMap& params)> model;
+  /// The same system as a non-holonomic system on Q (D = ker A; nh_model.hpp:
+  /// C, Ω on C, P X_H), for the claims about TQ under verify --system; empty
+  /// where there is none.
+  std::function<std::shared_ptr<const NonholonomicModel>(const ParamMap& params)> nh_model;
 };
 
 /// What an entry provides, from its hooks (never its name): a subset of

@@ -19,7 +19,8 @@
 
 namespace nhdiff::mechanics {
 class ChaplyginModel;
-}
+class NonholonomicModel;
+}  // namespace nhdiff::mechanics
 
 namespace nhdiff::verify {
 
@@ -98,6 +99,9 @@ struct SubCheck {
 struct SystemUnderTest {
   std::string name;
   std::shared_ptr<const mechanics::ChaplyginModel> model;
+  /// The same system on TQ (D = ker A), for the claims about C and Ω on C;
+  /// empty where the entry has none (those claims then do not apply).
+  std::shared_ptr<const mechanics::NonholonomicModel> nh_model;
   /// The declared topology of the base chart: periods[i] > 0 for a periodic
   /// coordinate (drawn from [0, period)), 0 for a line (drawn from
   /// [−box, box]); empty: every coordinate a line.  The claims' own
@@ -229,6 +233,7 @@ struct SystemModelSource {
   std::shared_ptr<const mechanics::ChaplyginModel> model;  ///< empty: no model
   std::vector<double> periods;                             ///< SystemInfo::base_topology.periods
   double box = 1.0;                                        ///< SystemInfo::base_topology.box
+  std::shared_ptr<const mechanics::NonholonomicModel> nh_model;  ///< SystemInfo::nh_model
 };
 SystemUnderTest system_under_test(const SystemModelSource& s);
 
