@@ -182,7 +182,7 @@ struct Claim {
   bool takes_system = false;
   /// A general claim that does not take a system: why not (what its check
   /// needs that a system under test does not give); shown by verify --system.
-  std::string not_on_system;
+  std::string not_on_system = {};
 };
 
 class Registry {
