@@ -233,7 +233,7 @@ struct SystemModelSource {
   std::shared_ptr<const mechanics::ChaplyginModel> model;  ///< empty: no model
   std::vector<double> periods;                             ///< SystemInfo::base_topology.periods
   double box = 1.0;                                        ///< SystemInfo::base_topology.box
-  std::shared_ptr<const mechanics::NonholonomicModel> nh_model;  ///< SystemInfo::nh_model
+  std::shared_ptr<const mechanics::NonholonomicModel> nh_model = {};  ///< SystemInfo::nh_model
 };
 SystemUnderTest system_under_test(const SystemModelSource& s);
 
