@@ -63,7 +63,12 @@ class Checks {
   /// and ≤ threshold, no correct library could reject the alternative there
   /// (beta ≡ 0, say): the sub-check is an info that says so, with the
   /// separation.  Otherwise it is power(name, miss, threshold, text); a
-  /// non-finite separation never makes a power test degenerate.
+  /// non-finite separation never makes a power test degenerate.  Where the
+  /// evidence passes, miss ≈ separation (for prop:pm's tests they are the
+  /// same number), so under --system such a test tells the user whether the
+  /// claim has power on their system; it is not a further check of the
+  /// library, and the verdict rests on the evidence.  The claims' own
+  /// populations (on_system false) keep plain power tests.
   SubCheck& power_unless_degenerate(std::string name, double miss, double threshold,
                                     double separation, bool on_system, std::string text = "");
   /// A precondition of the comparison.
